@@ -1,0 +1,1 @@
+"""Robot description files shipped with drake_admittance (data only)."""

@@ -1,0 +1,80 @@
+"""The ``drake-admittance`` command line.
+
+Each subcommand lives in its own module ``drake_admittance.commands.<name>`` with two
+functions, ``configure(parser)`` and ``run(args) -> int``; modules are imported only when
+their subcommand runs, so ``drake-admittance --help`` and ``tune`` never import pydrake.
+
+Exit codes: 0 success, 1 a valid run whose result is "not good" (e.g. a log not valid for
+tuning), 2 bad input (one line on stderr naming the problem, no traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import importlib.util
+import logging
+import sys
+
+from drake_admittance import __version__
+
+#: subcommand name -> (module, one-line help)
+SUBCOMMANDS: dict[str, tuple[str, str]] = {
+    "simulate": ("drake_admittance.commands.simulate", "run a scenario's closed loop in Drake"),
+    "tune": ("drake_admittance.commands.tune", "tune the detection threshold from a log"),
+    "compare": ("drake_admittance.commands.compare", "run every strategy side by side"),
+    "sweep": ("drake_admittance.commands.sweep", "stability chart: human stiffness x inertia"),
+    "bench": ("drake_admittance.commands.bench", "measure speed figures in one run"),
+}
+
+
+class InputError(Exception):
+    """Bad user input: printed as one line, exit code 2."""
+
+
+def _available() -> dict[str, tuple[str, str]]:
+    out = {}
+    for name, (module, help_) in SUBCOMMANDS.items():
+        if importlib.util.find_spec(module) is not None:
+            out[name] = (module, help_)
+    return out
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="drake-admittance",
+        description="Variable admittance control with oscillation detection and an energy "
+        "tank, simulated on a KUKA LWR 4+ in Drake.",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name, (module, help_) in _available().items():
+        p = sub.add_parser(name, help=help_, description=help_)
+        p.set_defaults(_module=module)
+        importlib.import_module(module).configure(p)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(
+        level=logging.DEBUG if args.verbose else logging.WARNING,
+        format="%(levelname)s %(name)s: %(message)s",
+    )
+    if args.command is None:
+        parser.print_help()
+        return 0
+    module = importlib.import_module(args._module)
+    try:
+        return int(module.run(args) or 0)
+    except (InputError, ValueError, FileNotFoundError, OSError) as e:
+        # Bad input: one line, no traceback.
+        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        print(f"drake-admittance {args.command}: error: {msg}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Subcommands of the drake-admittance CLI (one module each)."""
