@@ -1,0 +1,75 @@
+"""Argument validation shared by the parameter dataclasses (pure Python/numpy).
+
+Every failure raises ``ValueError`` whose message starts with the argument's name, so a
+user can tell at once which argument is wrong and why.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+
+def scalar(name: str, value, *, positive: bool = True, allow_zero: bool = False) -> float:
+    """A finite float; positive (or non-negative with ``allow_zero``) when asked."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a number, got {value!r}") from None
+    if not math.isfinite(x):
+        raise ValueError(f"{name}: must be finite, got {x}")
+    if positive and not (x > 0 or (allow_zero and x == 0)):
+        rule = "non-negative" if allow_zero else "positive"
+        raise ValueError(f"{name}: must be {rule}, got {x}")
+    return x
+
+
+def vector6(name: str, value, *, positive: bool = True, allow_zero: bool = False) -> tuple:
+    """A 6-vector of finite floats (rotational part first), as a tuple."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected 6 numbers, got {value!r}") from None
+    if arr.shape != (6,):
+        raise ValueError(f"{name}: expected 6 values [rx, ry, rz, x, y, z], got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: must be finite, got {arr.tolist()}")
+    if positive:
+        bad = ~(arr > 0) if not allow_zero else ~(arr >= 0)
+        if bad.any():
+            rule = "non-negative" if allow_zero else "positive"
+            raise ValueError(
+                f"{name}: every component must be {rule}, got {arr.tolist()} "
+                f"(component {int(np.argmax(bad))})"
+            )
+    return tuple(float(v) for v in arr)
+
+
+def bools6(name: str, value: Sequence) -> tuple:
+    """Six booleans (which DOFs are active)."""
+    try:
+        items = tuple(value)
+    except TypeError:
+        raise ValueError(f"{name}: expected 6 booleans, got {value!r}") from None
+    if len(items) != 6:
+        raise ValueError(f"{name}: expected 6 booleans [rx, ry, rz, x, y, z], got {len(items)}")
+    out = []
+    for v in items:
+        if isinstance(v, bool | np.bool_) or v in (0, 1):
+            out.append(bool(v))
+        else:
+            raise ValueError(f"{name}: expected booleans, got {v!r}")
+    if not any(out):
+        raise ValueError(f"{name}: at least one DOF must be active")
+    return tuple(out)
+
+
+def weights6(name: str, value) -> tuple:
+    """Six non-negative weights that sum to 1 (eq. 19)."""
+    w = vector6(name, value, positive=True, allow_zero=True)
+    total = math.fsum(w)
+    if abs(total - 1.0) > 1e-9:
+        raise ValueError(f"{name}: must sum to 1 (eq. 19), got sum {total!r}")
+    return w

@@ -1,0 +1,174 @@
+"""Passivity-preserving inertia/damping adaptation, eq. (20)–(25), with SPEC §2.4's rule.
+
+On a detection at tick ``i`` the inertia of every DOF rises by ``s_j`` and then decays back by
+the forgetting factor ``β`` per period; damping follows with the constant ratio ``R_d``::
+
+    s_j       = min( 2 α_j (T_i − δ) / Ẋ_j², m̄_j )  if detected_i else 0      (eq. 22)
+    Δm_{i+1}  = β Δm_i + s                                                (eq. 24)
+    m_{i+1}   = m(0) + Δm_{i+1}        d_{i+1} = R_d ⊙ m_{i+1}            (eq. 25)
+
+**Keeping the tank's promise.** The increase ``m_{i+1} − m_i ≤ s`` is booked by the tank one
+tick later, at ``v_{i+1}``, as ``½ Σ_j (m_{i+1,j} − m_{i,j}) v_{i+1,j}²``. Eq. (22) pays for it
+from ``T_i − δ`` assuming ``|v_{i+1,j}| ≤ Ẋ_j``. Two things break that assumption and the
+adapter guards against both:
+
+1. *An earlier increase still unpaid* (detections on consecutive ticks): the tank books the
+   previous increase ``m_i − m_{i−1}`` at ``v_i`` in the same tick, so the energy really
+   available is ``E_i = T_i − δ − ½ Σ_j max(0, m_{i,j} − m_{i−1,j}) v_{i,j}²``, computed
+   exactly from the adapter's own state and the input ``v_i``.
+2. *Fast motion* (``|v_j| > Ẋ_j``): the velocity bound used for DOF ``j`` becomes
+   ``V_j = κ |v_j|`` with ``κ = VELOCITY_MARGIN = 1.2`` instead of ``Ẋ_j``.
+
+So ``s_j = min(2 α_j E_i⁺ / V_j², m̄_j)`` with ``V_j = Ẋ_j`` if ``|v_j| ≤ Ẋ_j`` else ``κ|v_j|``,
+and a relative safety of ``SAFETY = 1e-12`` on ``E_i`` against rounding. When no increase is
+unpaid and ``|v_j| ≤ Ẋ_j`` this is eq. (22) to 1e-12.
+
+**The guarantee.** The admittance step is a convex combination,
+``v_{i+1} = λ v_i + (1 − λ) F_i / d_i`` with ``λ = 1/(1 + h R_d)``, so
+``|v_{i+1,j}| ≤ V_j`` — and the tank never reaches a ``deficit`` — whenever the wrench obeys
+``|F_{i,j}| ≤ d_{i,j} Ẋ_j``: the admittance's own steady-state speed stays within the robot's
+bound (Assumption 1 read for the admittance). Beyond ``Ẋ_j`` the margin ``κ`` tolerates
+``|F_j|/d_j`` up to ``Ẋ_j (κ − λ)/(1 − λ)`` (≈ 21 Ẋ_j at h R_d = 0.01). The adapter has no
+wrench input (SPEC §2.4 fixes its ports), so this is the strongest guarantee it can give;
+``deficit`` makes any violation visible.
+
+Inactive DOFs (``active_dofs``, an addition to the SPEC's arguments, default all active) get
+``s_j = 0``: the paper's experiments adapt only the DOF they move.
+Units: inertia kg·m² or kg, damping N·m·s/rad or N·s/m, energy J, velocity rad/s or m/s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from drake_admittance.core import _validate
+
+#: ``κ``: velocity bound used when ``|v_j| > Ẋ_j`` is ``κ |v_j|`` (see module docstring).
+VELOCITY_MARGIN = 1.2
+#: Relative safety on the spendable energy, against floating-point rounding [-].
+SAFETY = 1e-12
+
+
+@dataclass(frozen=True)
+class AdapterParams:
+    """Constant parameters of the adapter.
+
+    Attributes:
+        nominal_inertia: ``m(0)`` [kg·m², kg] (6,), positive.
+        nominal_damping: ``d(0)`` [N·m·s/rad, N·s/m] (6,), positive.
+        weights: ``α`` (6,), non-negative, summing to 1 (eq. 19).
+        velocity_bounds: ``Ẋ`` [rad/s, m/s] (6,), positive.
+        max_inertia_step: ``m̄`` [kg·m², kg] (6,), positive (eq. 21).
+        forgetting_factor: ``β ∈ (0, 1]`` per period (eq. 24).
+        min_energy: tank floor ``δ`` [J], positive.
+        period: control period ``h`` [s].
+        active_dofs: six booleans; inactive DOFs never adapt.
+    """
+
+    nominal_inertia: tuple
+    nominal_damping: tuple
+    weights: tuple
+    velocity_bounds: tuple
+    max_inertia_step: tuple
+    forgetting_factor: float
+    min_energy: float
+    period: float = 1e-3
+    active_dofs: tuple = (True,) * 6
+    m0: np.ndarray = field(init=False, repr=False, compare=False)
+    d0: np.ndarray = field(init=False, repr=False, compare=False)
+    damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
+    spend_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    m_bar: np.ndarray = field(init=False, repr=False, compare=False)
+    x_dot_bound: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        s = object.__setattr__
+        V = _validate
+        s(self, "nominal_inertia", V.vector6("nominal_inertia", self.nominal_inertia))
+        s(self, "nominal_damping", V.vector6("nominal_damping", self.nominal_damping))
+        s(self, "weights", V.weights6("weights", self.weights))
+        s(self, "velocity_bounds", V.vector6("velocity_bounds", self.velocity_bounds))
+        s(self, "max_inertia_step", V.vector6("max_inertia_step", self.max_inertia_step))
+        beta = V.scalar("forgetting_factor", self.forgetting_factor)
+        if not 0.0 < beta <= 1.0:
+            raise ValueError(f"forgetting_factor: β must lie in (0, 1], got {beta}")
+        s(self, "forgetting_factor", beta)
+        s(self, "min_energy", V.scalar("min_energy", self.min_energy))
+        s(self, "period", V.scalar("period", self.period))
+        s(self, "active_dofs", V.bools6("active_dofs", self.active_dofs))
+        mask = np.array(self.active_dofs, dtype=float)
+        m0 = np.array(self.nominal_inertia)
+        d0 = np.array(self.nominal_damping)
+        Xd = np.array(self.velocity_bounds)
+        derived = {
+            "m0": m0,
+            "d0": d0,
+            "damping_ratio": d0 / m0,  # R_d, eq. (8)
+            "spend_gain": 2.0 * mask * np.array(self.weights),  # 2 α_j, 0 where inactive
+            "m_bar": np.array(self.max_inertia_step),
+            "x_dot_bound": Xd,
+        }
+        for k, a in derived.items():
+            a.setflags(write=False)
+            s(self, k, a)
+
+
+class AdapterState(NamedTuple):
+    """delta_inertia: ``Δm_i``; inertia: ``m_i``; damping: ``d_i``; previous_inertia:
+    ``m_{i−1}`` — all (6,), in kg·m²/kg and N·m·s/rad, N·s/m."""
+
+    delta_inertia: np.ndarray
+    inertia: np.ndarray
+    damping: np.ndarray
+    previous_inertia: np.ndarray
+
+
+def adapter_initial_state(params: AdapterParams) -> AdapterState:
+    """``Δm_0 = 0``, ``m_0 = m(0)``, ``d_0 = d(0)``, ``m_{−1} = m(0)``."""
+    return AdapterState(np.zeros(6), params.m0.copy(), params.d0.copy(), params.m0.copy())
+
+
+def inertia_increment(
+    params: AdapterParams,
+    state: AdapterState,
+    detected: bool,
+    tank_energy: float,
+    velocity: np.ndarray,
+) -> np.ndarray:
+    """``s`` of eq. (22) with the guards of the module docstring [kg·m², kg] (6,)."""
+    if not detected:
+        return np.zeros(6)
+    v2 = velocity * velocity
+    unpaid = 0.5 * float(np.maximum(state.inertia - state.previous_inertia, 0.0) @ v2)
+    energy = tank_energy - params.min_energy - unpaid
+    energy -= SAFETY * (abs(tank_energy) + params.min_energy)
+    if energy <= 0.0:
+        return np.zeros(6)
+    speed = np.abs(velocity)
+    bound = np.where(speed <= params.x_dot_bound, params.x_dot_bound, VELOCITY_MARGIN * speed)
+    return np.minimum(params.spend_gain * energy / (bound * bound), params.m_bar)
+
+
+def adapter_step(
+    params: AdapterParams,
+    state: AdapterState,
+    detected: bool,
+    tank_energy: float,
+    velocity: np.ndarray,
+) -> AdapterState:
+    """One period of eq. (22)–(25); returns the state at tick ``i+1``.
+
+    Args:
+        params: constants.
+        state: state at tick ``i``.
+        detected: the detector's flag at tick ``i``.
+        tank_energy: ``T_i`` [J].
+        velocity: admittance velocity ``v_i`` [rad/s, m/s] (6,).
+    """
+    s = inertia_increment(params, state, detected, tank_energy, velocity)
+    dm = params.forgetting_factor * state.delta_inertia + s
+    m = params.m0 + dm
+    return AdapterState(dm, m, params.damping_ratio * m, state.inertia)

@@ -1,0 +1,114 @@
+"""Admittance model, eq. (4): ``M(t) ẍ + D(t) ẋ = F(t)`` with diagonal M, D.
+
+Discretised semi-implicitly in the damping, component-wise (SPEC §2.1)::
+
+    v_{i+1} = (m_i ⊙ v_i + h F_i) ⊘ (m_i + h d_i)     (inactive DOFs: 0)
+    a_{i+1} = (v_{i+1} − v_i) / h
+    p_{i+1} = p_i + h v_{i+1}[3:6]
+    R_{i+1} = exp(h [v_{i+1}[0:3]]×) R_i               (angular velocity in W)
+    K_{i+1} = ½ Σ_j m_{i,j} v_{i+1,j}²
+
+The step is passive for any ``h``: ``K_{i+1} − ½ Σ m_i v_i² = h F_i·v_{i+1} − h Σ d_i v_{i+1}²
+− ½ Σ m_i (v_{i+1} − v_i)²``. Every 6-vector is rotational part first ``[rx, ry, rz, x, y, z]``;
+units rad/s, m/s (velocity), rad/s², m/s² (acceleration), N·m, N (wrench), kg·m², kg (inertia),
+N·m·s/rad, N·s/m (damping), J (energy).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from drake_admittance.core import _validate
+
+
+@dataclass(frozen=True)
+class AdmittanceParams:
+    """Constant parameters of the admittance.
+
+    Attributes:
+        period: control period ``h`` [s].
+        active_dofs: six booleans; an inactive DOF keeps zero velocity and acceleration.
+    """
+
+    period: float = 1e-3
+    active_dofs: tuple = (True,) * 6
+    mask: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "period", _validate.scalar("period", self.period))
+        object.__setattr__(self, "active_dofs", _validate.bools6("active_dofs", self.active_dofs))
+        mask = np.array(self.active_dofs, dtype=float)
+        mask.setflags(write=False)
+        object.__setattr__(self, "mask", mask)
+
+
+class AdmittanceState(NamedTuple):
+    """State of the admittance at tick ``i``.
+
+    velocity: ``v_i`` = V_WE reference [rad/s, m/s] (6,); acceleration: ``a_i`` [rad/s², m/s²]
+    (6,); p_WE: reference position of E in W [m] (3,); R_WE: reference orientation (3, 3);
+    kinetic_energy: ``K_i`` [J].
+    """
+
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    p_WE: np.ndarray
+    R_WE: np.ndarray
+    kinetic_energy: float
+
+
+def admittance_initial_state(p_WE=(0.0, 0.0, 0.0), R_WE=None) -> AdmittanceState:
+    """``v_0 = a_0 = 0``, ``K_0 = 0`` at the given pose (identity rotation by default)."""
+    R = np.eye(3) if R_WE is None else np.array(R_WE, dtype=float).reshape(3, 3)
+    return AdmittanceState(np.zeros(6), np.zeros(6), np.array(p_WE, dtype=float), R, 0.0)
+
+
+def rotation_exp(w: np.ndarray) -> np.ndarray:
+    """``exp([w]×)`` for a rotation vector ``w`` [rad] (Rodrigues' formula)."""
+    wx, wy, wz = float(w[0]), float(w[1]), float(w[2])
+    th2 = wx * wx + wy * wy + wz * wz
+    if th2 < 1e-24:
+        # Second-order series; exact to rounding for |w| < 1e-12.
+        return np.array([[1.0, -wz, wy], [wz, 1.0, -wx], [-wy, wx, 1.0]])
+    th = math.sqrt(th2)
+    a = math.sin(th) / th
+    b = (1.0 - math.cos(th)) / th2
+    return np.array(
+        [
+            [1.0 - b * (wy * wy + wz * wz), b * wx * wy - a * wz, b * wx * wz + a * wy],
+            [b * wx * wy + a * wz, 1.0 - b * (wx * wx + wz * wz), b * wy * wz - a * wx],
+            [b * wx * wz - a * wy, b * wy * wz + a * wx, 1.0 - b * (wx * wx + wy * wy)],
+        ]
+    )
+
+
+def admittance_step(
+    params: AdmittanceParams,
+    state: AdmittanceState,
+    wrench: np.ndarray,
+    inertia: np.ndarray,
+    damping: np.ndarray,
+) -> AdmittanceState:
+    """One period of eq. (4); returns the state at tick ``i+1``.
+
+    Args:
+        params: constants.
+        state: state at tick ``i``.
+        wrench: ``F_i``, the human's wrench on the robot at E, in W [N·m, N] (6,).
+        inertia: ``m_i`` [kg·m², kg] (6,), positive.
+        damping: ``d_i`` [N·m·s/rad, N·s/m] (6,), non-negative.
+    """
+    h = params.period
+    v = state.velocity
+    v_next = (inertia * v + h * wrench) / (inertia + h * damping)
+    v_next *= params.mask
+    a_next = (v_next - v) / h
+    p_next = state.p_WE + h * v_next[3:]
+    w = v_next[:3]
+    R_next = state.R_WE if not w.any() else rotation_exp(h * w) @ state.R_WE
+    K_next = 0.5 * float(inertia @ (v_next * v_next))
+    return AdmittanceState(v_next, a_next, p_next, R_next, K_next)

@@ -1,0 +1,89 @@
+"""Oscillation detection index, eq. (6)–(9).
+
+With the velocity and acceleration bounds ``Ẋ, Ẍ`` of Assumption 1 and the constant
+damping-to-inertia ratio ``R_d = M(0)⁻¹ D(0)`` (eq. 8)::
+
+    ė_j = (ẋ̄_j − ẋ_j) / Ẋ_j        ë_j = (ẍ̄_j − ẍ_j) / Ẍ_j      (active j only)   (6), (7)
+    ψ = ‖ ë + R_d ė ‖₂              detected = ψ > ε                                (9)
+
+``ẋ̄, ẍ̄`` come from the admittance (reference), ``ẋ, ẍ`` are measured at E. Velocities in
+rad/s or m/s, accelerations in rad/s² or m/s², ``R_d`` in 1/s; ψ is dimensionless [1/s²·s²].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from drake_admittance.core import _validate
+
+
+@dataclass(frozen=True)
+class DetectorParams:
+    """Constant parameters of the detector.
+
+    Attributes:
+        threshold: ``ε`` (dimensionless), > 0.
+        velocity_bounds: ``Ẋ`` [rad/s, m/s] (6,), positive.
+        acceleration_bounds: ``Ẍ`` [rad/s², m/s²] (6,), positive.
+        damping_ratio: diagonal of ``R_d = M(0)⁻¹ D(0)`` [1/s] (6,), positive.
+        period: control period ``h`` [s].
+        active_dofs: six booleans; inactive DOFs contribute nothing to ψ.
+    """
+
+    threshold: float
+    velocity_bounds: tuple
+    acceleration_bounds: tuple
+    damping_ratio: tuple
+    period: float = 1e-3
+    active_dofs: tuple = (True,) * 6
+    velocity_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    acceleration_gain: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        s = object.__setattr__
+        s(self, "threshold", _validate.scalar("threshold", self.threshold))
+        s(self, "velocity_bounds", _validate.vector6("velocity_bounds", self.velocity_bounds))
+        s(
+            self,
+            "acceleration_bounds",
+            _validate.vector6("acceleration_bounds", self.acceleration_bounds),
+        )
+        s(self, "damping_ratio", _validate.vector6("damping_ratio", self.damping_ratio))
+        s(self, "period", _validate.scalar("period", self.period))
+        s(self, "active_dofs", _validate.bools6("active_dofs", self.active_dofs))
+        mask = np.array(self.active_dofs, dtype=float)
+        # ψ = ‖ (ẍ̄ − ẍ)/Ẍ + R_d (ẋ̄ − ẋ)/Ẋ ‖ restricted to active DOFs.
+        vel_gain = mask * np.array(self.damping_ratio) / np.array(self.velocity_bounds)
+        acc_gain = mask / np.array(self.acceleration_bounds)
+        for a in (vel_gain, acc_gain):
+            a.setflags(write=False)
+        s(self, "velocity_gain", vel_gain)
+        s(self, "acceleration_gain", acc_gain)
+
+
+def detection_index(
+    params: DetectorParams,
+    reference_velocity: np.ndarray,
+    reference_acceleration: np.ndarray,
+    measured_velocity: np.ndarray,
+    measured_acceleration: np.ndarray,
+) -> tuple[float, bool]:
+    """ψ of eq. (9) and the flag ``ψ > ε``.
+
+    Args:
+        params: constants.
+        reference_velocity: ``ẋ̄`` [rad/s, m/s] (6,), the admittance's velocity.
+        reference_acceleration: ``ẍ̄`` [rad/s², m/s²] (6,).
+        measured_velocity: ``ẋ`` [rad/s, m/s] (6,), V_WE measured.
+        measured_acceleration: ``ẍ`` [rad/s², m/s²] (6,).
+
+    Returns:
+        ``(ψ, detected)``.
+    """
+    r = params.acceleration_gain * (reference_acceleration - measured_acceleration)
+    r += params.velocity_gain * (reference_velocity - measured_velocity)
+    psi = math.sqrt(float(r @ r))
+    return psi, psi > params.threshold

@@ -1,0 +1,15 @@
+"""Drake LeafSystems of the controller (thin wrappers over :mod:`drake_admittance.core`)."""
+
+from drake_admittance.systems._common import NonFiniteInputError
+from drake_admittance.systems.admittance_model import AdmittanceModel
+from drake_admittance.systems.energy_tank import EnergyTank
+from drake_admittance.systems.oscillation_detector import OscillationDetector
+from drake_admittance.systems.parameter_adapter import ParameterAdapter
+
+__all__ = [
+    "AdmittanceModel",
+    "EnergyTank",
+    "NonFiniteInputError",
+    "OscillationDetector",
+    "ParameterAdapter",
+]

@@ -1,0 +1,23 @@
+"""Helpers shared by the controller LeafSystems."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class NonFiniteInputError(RuntimeError):
+    """A controller input held NaN or inf; raised from a discrete update to stop the
+    simulation with the last finite state held (returning ``EventStatus.Failed`` from Python
+    crashes pydrake 1.51)."""
+
+
+def checked(system, port, context) -> np.ndarray:
+    """``port.Eval(context)``, raising :class:`NonFiniteInputError` naming the system, the
+    port and the time when any entry is not finite."""
+    value = port.Eval(context)
+    if not np.isfinite(value).all():
+        raise NonFiniteInputError(
+            f"{system.get_name() or type(system).__name__}: input port '{port.get_name()}' "
+            f"is not finite at t = {context.get_time():.6f} s: {np.asarray(value).tolist()}"
+        )
+    return value

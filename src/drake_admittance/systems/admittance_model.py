@@ -1,0 +1,133 @@
+"""``AdmittanceModel``: the variable admittance of eq. (4) as a Drake LeafSystem."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.framework import LeafSystem
+
+from drake_admittance.core import admittance as core
+from drake_admittance.systems._common import NonFiniteInputError, checked
+
+
+class AdmittanceModel(LeafSystem):
+    """Variable admittance ``M(t) ẍ + D(t) ẋ = F(t)`` (eq. 4), SPEC §2.1.
+
+    Periodic discrete update every ``period`` s (offset 0) calling
+    :func:`drake_admittance.core.admittance.admittance_step`; every output is a state output.
+
+    Input ports:
+        - ``wrench`` (6): ``F_i``, the human's wrench on the robot at E, expressed in W,
+          ``[τx, τy, τz, fx, fy, fz]`` [N·m, N].
+        - ``inertia`` (6): ``m_i`` [kg·m², kg], positive.
+        - ``damping`` (6): ``d_i`` [N·m·s/rad, N·s/m], non-negative.
+
+    Output ports:
+        - ``pose`` (abstract ``RigidTransform``): ``X_WE`` reference.
+        - ``velocity`` (6): ``v_i`` = reference ``V_WE`` [rad/s, m/s].
+        - ``acceleration`` (6): ``a_i`` [rad/s², m/s²].
+        - ``kinetic_energy`` (1): ``K_i = ½ Σ m_{i−1} v_i²`` [J].
+
+    A non-finite input (or a non-positive inertia, negative damping) raises
+    :class:`~drake_admittance.systems.NonFiniteInputError` naming the port and the time.
+
+    Args:
+        period: control period ``h`` [s], > 0.
+        active_dofs: six booleans; inactive DOFs keep zero velocity and acceleration.
+        initial_pose: default ``X_WE`` at ``t = 0`` (settable per context with
+            :meth:`set_initial_pose`).
+    """
+
+    def __init__(self, period=1e-3, active_dofs=(True,) * 6, initial_pose=RigidTransform()):
+        super().__init__()
+        self._params = core.AdmittanceParams(period=period, active_dofs=active_dofs)
+        if not isinstance(initial_pose, RigidTransform):
+            raise ValueError(f"initial_pose: expected a RigidTransform, got {initial_pose!r}")
+        self._wrench = self.DeclareVectorInputPort("wrench", 6)
+        self._inertia = self.DeclareVectorInputPort("inertia", 6)
+        self._damping = self.DeclareVectorInputPort("damping", 6)
+        self._v_index = self.DeclareDiscreteState(6)
+        self._a_index = self.DeclareDiscreteState(6)
+        self._pose_index = self.DeclareDiscreteState(self._pose_to_vector(initial_pose))
+        self._K_index = self.DeclareDiscreteState(1)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._params.period, 0.0, self._update)
+        self._pose_port = self.DeclareAbstractOutputPort(
+            "pose",
+            lambda: AbstractValue.Make(RigidTransform()),
+            self._calc_pose,
+            prerequisites_of_calc={self.discrete_state_ticket(self._pose_index)},
+        )
+        self._velocity_port = self.DeclareStateOutputPort("velocity", self._v_index)
+        self._acceleration_port = self.DeclareStateOutputPort("acceleration", self._a_index)
+        self._K_port = self.DeclareStateOutputPort("kinetic_energy", self._K_index)
+
+    @property
+    def params(self) -> core.AdmittanceParams:
+        return self._params
+
+    @staticmethod
+    def _pose_to_vector(X: RigidTransform) -> np.ndarray:
+        return np.concatenate([X.translation(), X.rotation().matrix().reshape(9)])
+
+    def set_initial_pose(self, context, X_WE: RigidTransform) -> None:
+        """Set the reference pose ``X_WE`` held in ``context`` (and zero the motion)."""
+        xd = context.get_mutable_discrete_state()
+        xd.get_mutable_vector(self._pose_index).SetFromVector(self._pose_to_vector(X_WE))
+        for k in (self._v_index, self._a_index, self._K_index):
+            xd.get_mutable_vector(k).SetZero()
+
+    def get_state(self, context) -> core.AdmittanceState:
+        """The core state held in ``context``."""
+        pose = context.get_discrete_state(self._pose_index).value()
+        return core.AdmittanceState(
+            context.get_discrete_state(self._v_index).value(),
+            context.get_discrete_state(self._a_index).value(),
+            pose[:3],
+            pose[3:].reshape(3, 3),
+            float(context.get_discrete_state(self._K_index).value()[0]),
+        )
+
+    def _calc_pose(self, context, output):
+        pose = context.get_discrete_state(self._pose_index).value()
+        output.set_value(
+            RigidTransform(RotationMatrix(pose[3:].reshape(3, 3)), pose[:3])
+        )
+
+    def _update(self, context, discrete_state):
+        F = checked(self, self._wrench, context)
+        m = checked(self, self._inertia, context)
+        d = checked(self, self._damping, context)
+        if not (m > 0).all() or not (d >= 0).all():
+            raise NonFiniteInputError(
+                f"{self.get_name() or 'AdmittanceModel'}: inertia must be > 0 and damping ≥ 0 "
+                f"at t = {context.get_time():.6f} s, got m={m.tolist()}, d={d.tolist()}"
+            )
+        nxt = core.admittance_step(self._params, self.get_state(context), F, m, d)
+        discrete_state.set_value(self._v_index, nxt.velocity)
+        discrete_state.set_value(self._a_index, nxt.acceleration)
+        pose = discrete_state.get_mutable_value(self._pose_index)
+        pose[:3] = nxt.p_WE
+        pose[3:] = nxt.R_WE.reshape(9)
+        discrete_state.set_value(self._K_index, [nxt.kinetic_energy])
+
+    def get_wrench_input_port(self):
+        return self._wrench
+
+    def get_inertia_input_port(self):
+        return self._inertia
+
+    def get_damping_input_port(self):
+        return self._damping
+
+    def get_pose_output_port(self):
+        return self._pose_port
+
+    def get_velocity_output_port(self):
+        return self._velocity_port
+
+    def get_acceleration_output_port(self):
+        return self._acceleration_port
+
+    def get_kinetic_energy_output_port(self):
+        return self._K_port
