@@ -4,7 +4,7 @@ The tank stores the energy the admittance's damping dissipates and pays for iner
 increases. With ``m_{i−1}, d_{i−1}`` the parameters of the previous tick::
 
     φ_i  = 1 if T_i ≤ T̄ else 0                         (eq. 15)
-    P_D  = Σ_j d_{i−1,j} v_{i,j}²                       (damping power of the step that produced v_i)
+    P_D  = Σ_j d_{i−1,j} v_{i,j}²                       (power of the step that produced v_i)
     ΔK_j = ½ (m_{i,j} − m_{i−1,j}) v_{i,j}²             (energy an inertia change at v_i creates)
     γ_ij = 1 if m_{i,j} > m_{i−1,j} else φ_i            (eq. 16)
     T_{i+1} = T_i + φ_i h P_D − Σ_j γ_ij ΔK_j

@@ -39,7 +39,8 @@ class AdmittanceModel(LeafSystem):
             :meth:`set_initial_pose`).
     """
 
-    def __init__(self, period=1e-3, active_dofs=(True,) * 6, initial_pose=RigidTransform()):
+    # The default pose is copied into the state, never mutated: safe as a default.
+    def __init__(self, period=1e-3, active_dofs=(True,) * 6, initial_pose=RigidTransform()):  # noqa: B008
         super().__init__()
         self._params = core.AdmittanceParams(period=period, active_dofs=active_dofs)
         if not isinstance(initial_pose, RigidTransform):
