@@ -89,10 +89,12 @@ def test_package_url_resolves_with_the_registered_package():
     assert resolved.resolve() == robot.lwr_urdf_path().resolve()
 
 
-def test_network_is_not_enabled():
-    # Our model must load without Drake's remote packages; nothing here turns them on.
-    assert "DRAKE_ALLOW_NETWORK" not in os.environ
-    _plant_with_arm()
+def test_model_references_no_files_so_nothing_is_fetched():
+    # All geometry is primitive: the URDF names no mesh or other package, so loading it
+    # never needs Drake's remote packages (the network is not available here).
+    text = robot.lwr_urdf_path().read_text()
+    for scheme in ("package://", "model://", "file://", "http", "<mesh"):
+        assert scheme not in text
 
 
 # ---------------------------------------------------------------- parsing is clean
