@@ -2,14 +2,20 @@
 
 from drake_admittance.systems._common import NonFiniteInputError
 from drake_admittance.systems.admittance_model import AdmittanceModel
+from drake_admittance.systems.ee_sensor import EndEffectorSensor
 from drake_admittance.systems.energy_tank import EnergyTank
+from drake_admittance.systems.human_arm import HumanArm
 from drake_admittance.systems.oscillation_detector import OscillationDetector
 from drake_admittance.systems.parameter_adapter import ParameterAdapter
+from drake_admittance.systems.passivity_monitor import PassivityMonitor
 
 __all__ = [
     "AdmittanceModel",
+    "EndEffectorSensor",
     "EnergyTank",
+    "HumanArm",
     "NonFiniteInputError",
     "OscillationDetector",
     "ParameterAdapter",
+    "PassivityMonitor",
 ]

@@ -1,0 +1,254 @@
+"""Scenarios: every number a closed-loop run needs, as dataclasses loaded from YAML.
+
+A scenario file is loaded with ``pydrake.common.yaml.yaml_load_typed`` against
+:class:`Scenario`; any field it leaves out keeps the default below, an unknown field is an
+error. Shipped scenarios live in ``drake_admittance/scenarios/*.yaml`` (``fig2``,
+``calibration``, ...); :func:`load_scenario` takes a shipped name or a file path.
+
+Every 6-vector is rotational part first, ``[rx, ry, rz, x, y, z]`` (SPEC §1). Units are in
+each field's comment. This module does not import pydrake at import time.
+"""
+
+import dataclasses
+import importlib.resources
+import math
+import pathlib
+from dataclasses import dataclass, field
+
+SIX_ZERO = [0.0] * 6
+
+
+def _six(*values) -> list[float]:
+    return [float(v) for v in values]
+
+
+@dataclass
+class Episode:
+    """One stiffening of the human arm: relaxed → ramp up → stiff → ramp down → relaxed."""
+
+    start: float = 3.0  # s, when the stiffening ramp begins
+    ramp_up: float = 0.3  # s, relaxed → stiff (linear in stiffness and damping)
+    hold: float = 2.0  # s, stiff
+    ramp_down: float = 0.5  # s, stiff → relaxed
+
+
+@dataclass
+class HandMotion:
+    """The hand's intended motion x_h(t): a sum of sines about the start pose, per DOF."""
+
+    amplitudes: list[list[float]] = field(default_factory=lambda: [_six(0, 0, 0, 0.1, 0, 0)])
+    # ^ rad (rotational) and m (translational): one 6-vector per sine component
+    frequencies: list[float] = field(default_factory=lambda: [0.3])  # Hz, one per component
+    phases: list[float] = field(default_factory=lambda: [0.0])  # rad, one per component
+    ramp_in: float = 1.0  # s, the amplitude fades in over this time from 0 (no start jolt)
+
+
+@dataclass
+class HumanParams:
+    """Spring-damper hand F = K_h(t)(x_h(t) − x) + D_h(t)(ẋ_h(t) − ẋ) (SPEC §3)."""
+
+    relaxed_stiffness: list[float] = field(default_factory=lambda: _six(0, 0, 0, 250, 0, 0))
+    # ^ N·m/rad (rotational), N/m (translational)
+    stiff_stiffness: list[float] = field(default_factory=lambda: _six(0, 0, 0, 2500, 0, 0))
+    # ^ N·m/rad, N/m: the co-contracted arm
+    relaxed_damping: list[float] = field(default_factory=lambda: _six(0, 0, 0, 5, 0, 0))
+    # ^ N·m·s/rad, N·s/m
+    stiff_damping: list[float] = field(default_factory=lambda: _six(0, 0, 0, 5, 0, 0))
+    # ^ N·m·s/rad, N·s/m
+    episodes: list[Episode] = field(default_factory=list)  # stiffening episodes
+    motion: HandMotion = field(default_factory=HandMotion)
+
+
+@dataclass
+class SensorParams:
+    """The F/T sensor between the hand and the admittance's ``wrench`` input."""
+
+    noise_std: list[float] = field(default_factory=lambda: _six(0, 0, 0, 0.02, 0.02, 0.02))
+    # ^ N·m, N: white Gaussian noise per sample, standard deviation
+    cutoff_frequency: float = 200.0  # Hz, first-order low-pass of the sensed wrench (0 = none)
+    delay_ticks: int = 1  # control periods of extra delay on the sensed wrench (≥ 0)
+    seed: int = 0  # noise seed
+
+
+@dataclass
+class RobotParams:
+    """The LWR 4+ and its low-level position loop (SPEC §3)."""
+
+    time_step: float = 1e-3  # s, discrete MultibodyPlant period (LWR 4+ FRI: 1 kHz)
+    initial_positions: list[float] = field(
+        default_factory=lambda: [0.0, -0.5, 0.0, 1.5, 0.0, 2.0 - math.pi, 0.0]
+    )  # rad, q(0) (default: robot.Q_HOME)
+    position_loop_frequency: float = 30.0  # Hz, inverse-dynamics loop: kp = (2πf)², kd = 2ζ(2πf)
+    position_loop_damping_ratio: float = 0.7  # -, ζ of the inverse-dynamics loop
+    reference_bandwidth: float = 12.0  # Hz, 2nd-order low-pass on q̄ (the real robot's bandwidth)
+    reference_damping_ratio: float = 0.7  # -, ζ of that low-pass
+    command_delay_ticks: int = 1  # control periods of delay on the joint command (≥ 0)
+
+
+@dataclass
+class ControllerParams:
+    """The four controller blocks (SPEC §2)."""
+
+    period: float = 1e-3  # s, h: control period of all four blocks
+    active_dofs: list[bool] = field(default_factory=lambda: [False, False, False, True, False, False])
+    # ^ which DOFs the admittance moves (others: zero reference velocity)
+    nominal_inertia: list[float] = field(default_factory=lambda: _six(0.05, 0.05, 0.05, 0.5, 0.5, 0.5))
+    # ^ m(0): kg·m² (rotational), kg (translational)
+    nominal_damping: list[float] = field(default_factory=lambda: _six(0.5, 0.5, 0.5, 5, 5, 5))
+    # ^ d(0): N·m·s/rad, N·s/m
+    threshold: float = 0.6  # -, ε of eq. (9) (tuned from the calibration scenario)
+    velocity_bounds: list[float] = field(default_factory=lambda: _six(3, 3, 3, 1.5, 1.5, 1.5))
+    # ^ Ẋ: rad/s, m/s (Assumption 1)
+    acceleration_bounds: list[float] = field(default_factory=lambda: _six(30, 30, 30, 15, 15, 15))
+    # ^ Ẍ: rad/s², m/s²
+    weights: list[float] = field(default_factory=lambda: _six(0, 0, 0, 1, 0, 0))
+    # ^ α of eq. (19): non-negative, sum 1
+    max_inertia_step: list[float] = field(default_factory=lambda: _six(0.5, 0.5, 0.5, 5, 5, 5))
+    # ^ m̄ of eq. (21): kg·m², kg per period
+    forgetting_factor: float = 0.995  # -, β of eq. (24), per period
+    initial_energy: float = 2.0  # J, T(0)
+    min_energy: float = 0.1  # J, δ
+    max_energy: float = 4.0  # J, T̄
+    adaptation: bool = True  # False: constant M, D (the adapter is disabled)
+
+
+@dataclass
+class Scenario:
+    """A closed-loop run: robot, human, sensor, controller and its length."""
+
+    name: str = "custom"  # -, label for logs and plots
+    description: str = ""  # -, one line for humans
+    duration: float = 10.0  # s, simulated time
+    robot: RobotParams = field(default_factory=RobotParams)
+    human: HumanParams = field(default_factory=HumanParams)
+    sensor: SensorParams = field(default_factory=SensorParams)
+    controller: ControllerParams = field(default_factory=ControllerParams)
+
+
+def shipped_scenarios() -> dict[str, pathlib.Path]:
+    """Shipped scenario names → YAML paths."""
+    root = pathlib.Path(str(importlib.resources.files("drake_admittance.scenarios")))
+    return {p.stem: p for p in sorted(root.glob("*.yaml"))}
+
+
+def load_scenario(name_or_path: str | pathlib.Path) -> Scenario:
+    """Load a shipped scenario by name (``fig2``) or a YAML file by path.
+
+    Raises:
+        FileNotFoundError: no such shipped scenario or file.
+        ValueError: the YAML does not match :class:`Scenario` or breaks a rule of
+            :func:`validate_scenario` (the message names the field).
+    """
+    from pydrake.common.yaml import yaml_load_typed
+
+    shipped = shipped_scenarios()
+    path = shipped.get(str(name_or_path)) or pathlib.Path(name_or_path)
+    if not path.is_file():
+        raise FileNotFoundError(
+            f"no scenario {str(name_or_path)!r}: not a shipped one ({', '.join(shipped)}) "
+            "and not a file"
+        )
+    try:
+        scenario = yaml_load_typed(schema=Scenario, filename=str(path))
+    except Exception as e:  # yaml_load_typed raises RuntimeError/TypeError/ValueError
+        raise ValueError(f"{path.name}: {str(e).strip().splitlines()[0]}") from None
+    validate_scenario(scenario)
+    return scenario
+
+
+def with_overrides(scenario: Scenario, **changes) -> Scenario:
+    """A copy of ``scenario`` with dotted-path fields replaced, e.g.
+    ``with_overrides(s, **{"controller.adaptation": False, "duration": 2.0})``."""
+    s = dataclasses.replace(scenario)
+    s.robot = dataclasses.replace(scenario.robot)
+    s.human = dataclasses.replace(scenario.human)
+    s.sensor = dataclasses.replace(scenario.sensor)
+    s.controller = dataclasses.replace(scenario.controller)
+    for key, value in changes.items():
+        obj = s
+        *parents, leaf = key.split(".")
+        for p in parents:
+            obj = getattr(obj, p)
+        if not hasattr(obj, leaf):
+            raise ValueError(f"{key}: no such scenario field")
+        setattr(obj, leaf, value)
+    validate_scenario(s)
+    return s
+
+
+def validate_scenario(s: Scenario) -> None:
+    """Check the rules the dataclass types cannot express; raise ``ValueError`` naming the
+    field and the rule."""
+
+    def need(ok: bool, name: str, rule: str, value) -> None:
+        if not ok:
+            raise ValueError(f"{name}: {rule}, got {value!r}")
+
+    def finite(x) -> bool:
+        return isinstance(x, int | float) and math.isfinite(x)
+
+    def six(name, vec, *, positive=False, nonneg=False):
+        need(len(vec) == 6, name, "must have 6 values [rx, ry, rz, x, y, z]", vec)
+        for v in vec:
+            need(finite(v), name, "must be finite numbers", vec)
+            if positive:
+                need(v > 0, name, "must be positive", vec)
+            if nonneg:
+                need(v >= 0, name, "must be non-negative", vec)
+
+    need(finite(s.duration) and s.duration > 0, "duration", "must be positive [s]", s.duration)
+    r = s.robot
+    need(finite(r.time_step) and r.time_step > 0, "robot.time_step", "must be positive", r.time_step)
+    need(len(r.initial_positions) == 7, "robot.initial_positions", "needs 7 joint angles",
+         r.initial_positions)
+    for name in ("position_loop_frequency", "position_loop_damping_ratio",
+                 "reference_bandwidth", "reference_damping_ratio"):
+        v = getattr(r, name)
+        need(finite(v) and v > 0, f"robot.{name}", "must be positive", v)
+    need(r.command_delay_ticks >= 0, "robot.command_delay_ticks", "must be ≥ 0",
+         r.command_delay_ticks)
+    h = s.human
+    for name in ("relaxed_stiffness", "stiff_stiffness", "relaxed_damping", "stiff_damping"):
+        six(f"human.{name}", getattr(h, name), nonneg=True)
+    for k, e in enumerate(h.episodes):
+        for name in ("start", "ramp_up", "hold", "ramp_down"):
+            v = getattr(e, name)
+            need(finite(v) and v >= 0, f"human.episodes[{k}].{name}", "must be ≥ 0 [s]", v)
+    m = h.motion
+    n = len(m.frequencies)
+    need(len(m.amplitudes) == n and len(m.phases) == n, "human.motion",
+         "amplitudes, frequencies and phases need one entry per sine", (len(m.amplitudes), n,
+                                                                          len(m.phases)))
+    for k, a in enumerate(m.amplitudes):
+        six(f"human.motion.amplitudes[{k}]", a)
+    for f in m.frequencies:
+        need(finite(f) and f >= 0, "human.motion.frequencies", "must be ≥ 0 [Hz]", m.frequencies)
+    need(finite(m.ramp_in) and m.ramp_in >= 0, "human.motion.ramp_in", "must be ≥ 0", m.ramp_in)
+    se = s.sensor
+    six("sensor.noise_std", se.noise_std, nonneg=True)
+    need(finite(se.cutoff_frequency) and se.cutoff_frequency >= 0, "sensor.cutoff_frequency",
+         "must be ≥ 0 [Hz]", se.cutoff_frequency)
+    need(se.delay_ticks >= 0, "sensor.delay_ticks", "must be ≥ 0", se.delay_ticks)
+    c = s.controller
+    need(finite(c.period) and c.period > 0, "controller.period", "must be positive", c.period)
+    need(len(c.active_dofs) == 6, "controller.active_dofs", "needs 6 booleans", c.active_dofs)
+    need(any(c.active_dofs), "controller.active_dofs", "needs at least one active DOF",
+         c.active_dofs)
+    six("controller.nominal_inertia", c.nominal_inertia, positive=True)
+    six("controller.nominal_damping", c.nominal_damping, positive=True)
+    six("controller.velocity_bounds", c.velocity_bounds, positive=True)
+    six("controller.acceleration_bounds", c.acceleration_bounds, positive=True)
+    six("controller.max_inertia_step", c.max_inertia_step, positive=True)
+    six("controller.weights", c.weights, nonneg=True)
+    need(abs(math.fsum(c.weights) - 1) <= 1e-9, "controller.weights", "must sum to 1", c.weights)
+    need(finite(c.threshold) and c.threshold > 0, "controller.threshold", "must be positive",
+         c.threshold)
+    need(finite(c.forgetting_factor) and 0 < c.forgetting_factor <= 1,
+         "controller.forgetting_factor", "must lie in (0, 1]", c.forgetting_factor)
+    for name in ("initial_energy", "min_energy", "max_energy"):
+        v = getattr(c, name)
+        need(finite(v) and v > 0, f"controller.{name}", "must be positive [J]", v)
+    need(c.min_energy < c.max_energy, "controller.min_energy", "δ must be below max_energy T̄",
+         c.min_energy)
+    need(c.min_energy < c.initial_energy <= c.max_energy, "controller.initial_energy",
+         "must lie in (min_energy, max_energy]", c.initial_energy)

@@ -1,0 +1,54 @@
+"""``EndEffectorSensor``: measured ``V_WE`` and its backward-difference acceleration."""
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.systems.framework import LeafSystem
+
+
+class EndEffectorSensor(LeafSystem):
+    """Samples the handle's spatial velocity every ``h`` and differentiates it.
+
+    State, updated at tick ``n`` from the plant (already stepped to ``x_{n+1}``):
+    ``V_{n+1} = V_WE(x_{n+1})``, ``A_{n+1} = (V_{n+1} − V_n) / h``. The outputs at tick ``n``
+    therefore describe ``x_n``, the same instant as the admittance's reference ``v_n``, which
+    is what the detector compares (eq. 7). The backward difference agrees with the plant's
+    spatial-acceleration output to ~1 % of the signal (feasibility study) and costs no extra
+    dynamics evaluation.
+
+    Input ports:
+        - ``body_spatial_velocities`` (abstract): the plant's
+          ``get_body_spatial_velocities_output_port()``.
+
+    Output ports:
+        - ``velocity`` (6): measured ``V_WE`` in W [rad/s, m/s].
+        - ``acceleration`` (6): measured ``A_WE`` in W [rad/s², m/s²].
+
+    Args:
+        body_index: index of the body whose origin is E (``handle_E``).
+        period: ``h`` [s].
+    """
+
+    def __init__(self, body_index, period=1e-3):
+        super().__init__()
+        self._h = float(period)
+        self._body_index = body_index
+        self._velocities = self.DeclareAbstractInputPort(
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+        self._v_index = self.DeclareDiscreteState(6)
+        self._a_index = self.DeclareDiscreteState(6)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
+        self._v_port = self.DeclareStateOutputPort("velocity", self._v_index)
+        self._a_port = self.DeclareStateOutputPort("acceleration", self._a_index)
+
+    def _update(self, context, discrete_state):
+        V = self._velocities.Eval(context)[self._body_index].get_coeffs()
+        V_prev = context.get_discrete_state(self._v_index).value()
+        discrete_state.set_value(self._v_index, V)
+        discrete_state.set_value(self._a_index, (V - V_prev) / self._h)
+
+    def get_velocity_output_port(self):
+        return self._v_port
+
+    def get_acceleration_output_port(self):
+        return self._a_port
