@@ -94,7 +94,8 @@ class AdmittanceLoop:
             n = ctx.get_discrete_state_vector().size() // q0.size
             ctx.SetDiscreteState(np.tile(q0, n))
         self.admittance.set_initial_pose(
-            self.admittance.GetMyMutableContextFromRoot(context), self.X_WE0)
+            self.admittance.GetMyMutableContextFromRoot(context), self.X_WE0
+        )
 
 
 def _second_order_lowpass(n: int, f_hz: float, zeta: float, h: float) -> LinearSystem:
@@ -136,21 +137,23 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     kp = np.full(n, w * w)
     kd = np.full(n, 2 * r.position_loop_damping_ratio * w)
     idc = builder.AddNamedSystem(
-        "position_controller",
-        InverseDynamicsController(control_plant, kp, np.zeros(n), kd, False))
+        "position_controller", InverseDynamicsController(control_plant, kp, np.zeros(n), kd, False)
+    )
     builder.Connect(plant.get_state_output_port(), idc.get_input_port_estimated_state())
     builder.Connect(idc.get_output_port_control(), plant.get_actuation_input_port())
     filt = builder.AddNamedSystem(
         "reference_filter",
-        _second_order_lowpass(n, r.reference_bandwidth, r.reference_damping_ratio,
-                              scenario.controller.period))
+        _second_order_lowpass(
+            n, r.reference_bandwidth, r.reference_damping_ratio, scenario.controller.period
+        ),
+    )
     builder.Connect(filt.get_output_port(), idc.get_input_port_desired_state())
     delay = None
     q_bar_input = filt.get_input_port()
     if r.command_delay_ticks > 0:
         delay = builder.AddNamedSystem(
-            "command_delay",
-            DiscreteTimeDelay(scenario.controller.period, r.command_delay_ticks, n))
+            "command_delay", DiscreteTimeDelay(scenario.controller.period, r.command_delay_ticks, n)
+        )
         builder.Connect(delay.get_output_port(), filt.get_input_port())
         q_bar_input = delay.get_input_port()
     parts = {"position_controller": idc, "reference_filter": filt, "command_delay": delay}
@@ -169,15 +172,29 @@ def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: 
     m0, d0 = np.array(c.nominal_inertia), np.array(c.nominal_damping)
     adm = builder.AddNamedSystem("admittance", AdmittanceModel(h, active, X_WE0))
     tank = builder.AddNamedSystem(
-        "tank", EnergyTank(c.initial_energy, c.min_energy, c.max_energy, h))
+        "tank", EnergyTank(c.initial_energy, c.min_energy, c.max_energy, h)
+    )
     det = builder.AddNamedSystem(
         "detector",
-        OscillationDetector(c.threshold, c.velocity_bounds, c.acceleration_bounds, d0 / m0, h,
-                            active))
+        OscillationDetector(
+            c.threshold, c.velocity_bounds, c.acceleration_bounds, d0 / m0, h, active
+        ),
+    )
     adapt = builder.AddNamedSystem(
         "adapter",
-        ParameterAdapter(m0, d0, c.weights, c.velocity_bounds, c.max_inertia_step,
-                         c.forgetting_factor, c.min_energy, h, active, enabled=c.adaptation))
+        ParameterAdapter(
+            m0,
+            d0,
+            c.weights,
+            c.velocity_bounds,
+            c.max_inertia_step,
+            c.forgetting_factor,
+            c.min_energy,
+            h,
+            active,
+            enabled=c.adaptation,
+        ),
+    )
     mon = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(h))
     C = builder.Connect
     C(adapt.get_inertia_output_port(), adm.get_inertia_input_port())
@@ -193,8 +210,13 @@ def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: 
     C(adm.get_velocity_output_port(), mon.GetInputPort("velocity"))
     C(adm.get_kinetic_energy_output_port(), mon.GetInputPort("kinetic_energy"))
     C(tank.get_energy_output_port(), mon.GetInputPort("tank_energy"))
-    return {"admittance": adm, "tank": tank, "detector": det, "adapter": adapt,
-            "passivity_monitor": mon}
+    return {
+        "admittance": adm,
+        "tank": tank,
+        "detector": det,
+        "adapter": adapt,
+        "passivity_monitor": mon,
+    }
 
 
 def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
@@ -206,7 +228,8 @@ def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
     noise = None
     if any(s > 0 for s in se.noise_std):
         noise = builder.AddNamedSystem(
-            "sensor_noise", RandomSource(RandomDistribution.kGaussian, 6, h))
+            "sensor_noise", RandomSource(RandomDistribution.kGaussian, 6, h)
+        )
         gain = builder.AddNamedSystem("sensor_noise_std", Gain(np.array(se.noise_std)))
         add = builder.AddNamedSystem("sensor_sum", Adder(2, 6))
         builder.Connect(noise.get_output_port(), gain.get_input_port())
@@ -215,7 +238,9 @@ def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
         port = add.get_output_port()
     filt = None
     if se.cutoff_frequency > 0:
-        filt = builder.AddNamedSystem("sensor_filter", _first_order_lowpass(6, se.cutoff_frequency, h))
+        filt = builder.AddNamedSystem(
+            "sensor_filter", _first_order_lowpass(6, se.cutoff_frequency, h)
+        )
         builder.Connect(port, filt.get_input_port())
         port = filt.get_output_port()
     delay = None
@@ -238,20 +263,23 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     c = scenario.controller
     h = c.period
     plant, scene_graph, control_plant, q_bar_input, pos = AddLwr4PlusWithPositionControl(
-        builder, scenario)
+        builder, scenario
+    )
     q0 = np.array(scenario.robot.initial_positions, dtype=float)
     ctrl_ctx = control_plant.CreateDefaultContext()
     control_plant.SetPositions(ctrl_ctx, q0)
     E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
     X_WE0 = E_ctrl.CalcPoseInWorld(ctrl_ctx)
 
-    params = DifferentialInverseKinematicsParameters(control_plant.num_positions(),
-                                                     control_plant.num_velocities())
+    params = DifferentialInverseKinematicsParameters(
+        control_plant.num_positions(), control_plant.num_velocities()
+    )
     params.set_joint_position_limits((-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD))
     params.set_joint_velocity_limits((-robot.QDOT_LIMIT_RAD_S, robot.QDOT_LIMIT_RAD_S))
     params.set_nominal_joint_position(q0)
     diffik = builder.AddNamedSystem(
-        "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params))
+        "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
+    )
     builder.Connect(diffik.GetOutputPort("joint_positions"), q_bar_input)
 
     ctl = AddAdmittanceController(builder, scenario, X_WE0)
@@ -261,20 +289,26 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
     human = builder.AddNamedSystem("human", HumanArm(scenario.human, E_body, X_WE0, h))
     builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
-    builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                    human.GetInputPort("body_spatial_velocities"))
-    builder.Connect(human.get_applied_force_output_port(),
-                    plant.get_applied_spatial_force_input_port())
+    builder.Connect(
+        plant.get_body_spatial_velocities_output_port(),
+        human.GetInputPort("body_spatial_velocities"),
+    )
+    builder.Connect(
+        human.get_applied_force_output_port(), plant.get_applied_spatial_force_input_port()
+    )
     sensed, sensor_parts = AddForceSensor(builder, scenario, human.get_wrench_output_port())
     builder.Connect(sensed, adm.get_wrench_input_port())
     builder.Connect(sensed, mon.GetInputPort("wrench"))
 
     sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h))
-    builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                    sensor.GetInputPort("body_spatial_velocities"))
+    builder.Connect(
+        plant.get_body_spatial_velocities_output_port(),
+        sensor.GetInputPort("body_spatial_velocities"),
+    )
     builder.Connect(sensor.get_velocity_output_port(), det.get_measured_velocity_input_port())
-    builder.Connect(sensor.get_acceleration_output_port(),
-                    det.get_measured_acceleration_input_port())
+    builder.Connect(
+        sensor.get_acceleration_output_port(), det.get_measured_acceleration_input_port()
+    )
 
     loggers = {}
     if log:
@@ -314,9 +348,25 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     diagram = builder.Build()
     diagram.set_name(f"admittance_loop_{scenario.name}")
     return AdmittanceLoop(
-        diagram=diagram, scenario=scenario, plant=plant, control_plant=control_plant,
-        admittance=adm, tank=ctl["tank"], detector=det, adapter=ctl["adapter"], human=human,
-        sensor=sensor, monitor=mon, diffik=diffik, reference_filter=pos["reference_filter"],
-        command_delay=pos["command_delay"], wrench_delay=sensor_parts["sensor_delay"],
-        wrench_filter=sensor_parts["sensor_filter"], noise=sensor_parts["sensor_noise"],
-        loggers=loggers, q0=q0, X_WE0=X_WE0, scene_graph=scene_graph)
+        diagram=diagram,
+        scenario=scenario,
+        plant=plant,
+        control_plant=control_plant,
+        admittance=adm,
+        tank=ctl["tank"],
+        detector=det,
+        adapter=ctl["adapter"],
+        human=human,
+        sensor=sensor,
+        monitor=mon,
+        diffik=diffik,
+        reference_filter=pos["reference_filter"],
+        command_delay=pos["command_delay"],
+        wrench_delay=sensor_parts["sensor_delay"],
+        wrench_filter=sensor_parts["sensor_filter"],
+        noise=sensor_parts["sensor_noise"],
+        loggers=loggers,
+        q0=q0,
+        X_WE0=X_WE0,
+        scene_graph=scene_graph,
+    )

@@ -90,9 +90,13 @@ class ControllerParams:
     """The four controller blocks (SPEC §2)."""
 
     period: float = 1e-3  # s, h: control period of all four blocks
-    active_dofs: list[bool] = field(default_factory=lambda: [False, False, False, True, False, False])
+    active_dofs: list[bool] = field(
+        default_factory=lambda: [False, False, False, True, False, False]
+    )
     # ^ which DOFs the admittance moves (others: zero reference velocity)
-    nominal_inertia: list[float] = field(default_factory=lambda: _six(0.05, 0.05, 0.05, 0.5, 0.5, 0.5))
+    nominal_inertia: list[float] = field(
+        default_factory=lambda: _six(0.05, 0.05, 0.05, 0.5, 0.5, 0.5)
+    )
     # ^ m(0): kg·m² (rotational), kg (translational)
     nominal_damping: list[float] = field(default_factory=lambda: _six(0.5, 0.5, 0.5, 5, 5, 5))
     # ^ d(0): N·m·s/rad, N·s/m
@@ -198,15 +202,29 @@ def validate_scenario(s: Scenario) -> None:
 
     need(finite(s.duration) and s.duration > 0, "duration", "must be positive [s]", s.duration)
     r = s.robot
-    need(finite(r.time_step) and r.time_step > 0, "robot.time_step", "must be positive", r.time_step)
-    need(len(r.initial_positions) == 7, "robot.initial_positions", "needs 7 joint angles",
-         r.initial_positions)
-    for name in ("position_loop_frequency", "position_loop_damping_ratio",
-                 "reference_bandwidth", "reference_damping_ratio"):
+    need(
+        finite(r.time_step) and r.time_step > 0, "robot.time_step", "must be positive", r.time_step
+    )
+    need(
+        len(r.initial_positions) == 7,
+        "robot.initial_positions",
+        "needs 7 joint angles",
+        r.initial_positions,
+    )
+    for name in (
+        "position_loop_frequency",
+        "position_loop_damping_ratio",
+        "reference_bandwidth",
+        "reference_damping_ratio",
+    ):
         v = getattr(r, name)
         need(finite(v) and v > 0, f"robot.{name}", "must be positive", v)
-    need(r.command_delay_ticks >= 0, "robot.command_delay_ticks", "must be ≥ 0",
-         r.command_delay_ticks)
+    need(
+        r.command_delay_ticks >= 0,
+        "robot.command_delay_ticks",
+        "must be ≥ 0",
+        r.command_delay_ticks,
+    )
     h = s.human
     for name in ("relaxed_stiffness", "stiff_stiffness", "relaxed_damping", "stiff_damping"):
         six(f"human.{name}", getattr(h, name), nonneg=True)
@@ -216,9 +234,12 @@ def validate_scenario(s: Scenario) -> None:
             need(finite(v) and v >= 0, f"human.episodes[{k}].{name}", "must be ≥ 0 [s]", v)
     m = h.motion
     n = len(m.frequencies)
-    need(len(m.amplitudes) == n and len(m.phases) == n, "human.motion",
-         "amplitudes, frequencies and phases need one entry per sine", (len(m.amplitudes), n,
-                                                                          len(m.phases)))
+    need(
+        len(m.amplitudes) == n and len(m.phases) == n,
+        "human.motion",
+        "amplitudes, frequencies and phases need one entry per sine",
+        (len(m.amplitudes), n, len(m.phases)),
+    )
     for k, a in enumerate(m.amplitudes):
         six(f"human.motion.amplitudes[{k}]", a)
     for f in m.frequencies:
@@ -226,14 +247,19 @@ def validate_scenario(s: Scenario) -> None:
     need(finite(m.ramp_in) and m.ramp_in >= 0, "human.motion.ramp_in", "must be ≥ 0", m.ramp_in)
     se = s.sensor
     six("sensor.noise_std", se.noise_std, nonneg=True)
-    need(finite(se.cutoff_frequency) and se.cutoff_frequency >= 0, "sensor.cutoff_frequency",
-         "must be ≥ 0 [Hz]", se.cutoff_frequency)
+    need(
+        finite(se.cutoff_frequency) and se.cutoff_frequency >= 0,
+        "sensor.cutoff_frequency",
+        "must be ≥ 0 [Hz]",
+        se.cutoff_frequency,
+    )
     need(se.delay_ticks >= 0, "sensor.delay_ticks", "must be ≥ 0", se.delay_ticks)
     c = s.controller
     need(finite(c.period) and c.period > 0, "controller.period", "must be positive", c.period)
     need(len(c.active_dofs) == 6, "controller.active_dofs", "needs 6 booleans", c.active_dofs)
-    need(any(c.active_dofs), "controller.active_dofs", "needs at least one active DOF",
-         c.active_dofs)
+    need(
+        any(c.active_dofs), "controller.active_dofs", "needs at least one active DOF", c.active_dofs
+    )
     six("controller.nominal_inertia", c.nominal_inertia, positive=True)
     six("controller.nominal_damping", c.nominal_damping, positive=True)
     six("controller.velocity_bounds", c.velocity_bounds, positive=True)
@@ -241,14 +267,30 @@ def validate_scenario(s: Scenario) -> None:
     six("controller.max_inertia_step", c.max_inertia_step, positive=True)
     six("controller.weights", c.weights, nonneg=True)
     need(abs(math.fsum(c.weights) - 1) <= 1e-9, "controller.weights", "must sum to 1", c.weights)
-    need(finite(c.threshold) and c.threshold > 0, "controller.threshold", "must be positive",
-         c.threshold)
-    need(finite(c.forgetting_factor) and 0 < c.forgetting_factor <= 1,
-         "controller.forgetting_factor", "must lie in (0, 1]", c.forgetting_factor)
+    need(
+        finite(c.threshold) and c.threshold > 0,
+        "controller.threshold",
+        "must be positive",
+        c.threshold,
+    )
+    need(
+        finite(c.forgetting_factor) and 0 < c.forgetting_factor <= 1,
+        "controller.forgetting_factor",
+        "must lie in (0, 1]",
+        c.forgetting_factor,
+    )
     for name in ("initial_energy", "min_energy", "max_energy"):
         v = getattr(c, name)
         need(finite(v) and v > 0, f"controller.{name}", "must be positive [J]", v)
-    need(c.min_energy < c.max_energy, "controller.min_energy", "δ must be below max_energy T̄",
-         c.min_energy)
-    need(c.min_energy < c.initial_energy <= c.max_energy, "controller.initial_energy",
-         "must lie in (min_energy, max_energy]", c.initial_energy)
+    need(
+        c.min_energy < c.max_energy,
+        "controller.min_energy",
+        "δ must be below max_energy T̄",
+        c.min_energy,
+    )
+    need(
+        c.min_energy < c.initial_energy <= c.max_energy,
+        "controller.initial_energy",
+        "must lie in (min_energy, max_energy]",
+        c.initial_energy,
+    )

@@ -40,8 +40,9 @@ def stiff_windows(episodes) -> list[tuple[float, float]]:
     return [(e.start + e.ramp_up, e.start + e.ramp_up + e.hold) for e in episodes]
 
 
-def hand_motion(amplitudes: np.ndarray, frequencies: np.ndarray, phases: np.ndarray,
-                ramp_in: float, t: float) -> tuple[np.ndarray, np.ndarray]:
+def hand_motion(
+    amplitudes: np.ndarray, frequencies: np.ndarray, phases: np.ndarray, ramp_in: float, t: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Offset of the hand from its start pose and its velocity at ``t``.
 
     ``δx_h(t) = r(t) Σ_k A_k (sin(ω_k t + φ_k) − sin φ_k)`` with the fade-in ``r(t)`` rising
@@ -82,9 +83,16 @@ def _log_near_pi(R: np.ndarray, th: float) -> np.ndarray:
     return th * axis
 
 
-def human_wrench(stiffness: np.ndarray, damping: np.ndarray, p_h: np.ndarray, R_h: np.ndarray,
-                 V_h: np.ndarray, p_WE: np.ndarray, R_WE: np.ndarray,
-                 V_WE: np.ndarray) -> np.ndarray:
+def human_wrench(
+    stiffness: np.ndarray,
+    damping: np.ndarray,
+    p_h: np.ndarray,
+    R_h: np.ndarray,
+    V_h: np.ndarray,
+    p_WE: np.ndarray,
+    R_WE: np.ndarray,
+    V_WE: np.ndarray,
+) -> np.ndarray:
     """``F = K (x_h − x) + D (ẋ_h − ẋ)`` [N·m, N] (6,), rotational part first.
 
     Args:

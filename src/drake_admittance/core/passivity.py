@@ -12,8 +12,9 @@ import numpy as np
 PASSIVITY_TOLERANCE = 1e-9
 
 
-def port_work_step(work: float, previous_wrench: np.ndarray, velocity: np.ndarray,
-                   period: float) -> float:
+def port_work_step(
+    work: float, previous_wrench: np.ndarray, velocity: np.ndarray, period: float
+) -> float:
     """``W_{n} = W_{n−1} + h F_{n−1} · v_n`` [J]."""
     return work + period * float(previous_wrench @ velocity)
 
@@ -27,4 +28,5 @@ def is_passive(work, storage, initial_storage) -> np.ndarray:
     """Element-wise ``H_n − H_0 ≤ W_n + 1e-9 (1 + |W_n|)`` for arrays of a run."""
     work = np.asarray(work, dtype=float)
     return np.asarray(storage) - initial_storage <= work + PASSIVITY_TOLERANCE * (
-        1.0 + np.abs(work))
+        1.0 + np.abs(work)
+    )

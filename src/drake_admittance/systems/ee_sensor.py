@@ -1,6 +1,5 @@
 """``EndEffectorSensor``: measured ``V_WE`` and its backward-difference acceleration."""
 
-import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import LeafSystem
@@ -34,7 +33,8 @@ class EndEffectorSensor(LeafSystem):
         self._h = float(period)
         self._body_index = body_index
         self._velocities = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
+        )
         self._v_index = self.DeclareDiscreteState(6)
         self._a_index = self.DeclareDiscreteState(6)
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)

@@ -60,9 +60,11 @@ class HumanArm(LeafSystem):
         self._p0 = initial_pose.translation().copy()
         self._R0 = initial_pose.rotation().matrix().copy()
         self._poses = self.DeclareAbstractInputPort(
-            "body_poses", AbstractValue.Make([RigidTransform()]))
+            "body_poses", AbstractValue.Make([RigidTransform()])
+        )
         self._velocities = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
+        )
         K0, D0 = self._levels(0.0)
         self._F_index = self.DeclareDiscreteState(6)
         self._K_index = self.DeclareDiscreteState(K0)
@@ -104,8 +106,9 @@ class HumanArm(LeafSystem):
         V = self._velocities.Eval(context)[self._body_index]
         K, D = self._levels(t)
         p_h, R_h, V_h = self.hand(t)
-        F = core.human_wrench(K, D, p_h, R_h, V_h, X.translation(), X.rotation().matrix(),
-                              V.get_coeffs())
+        F = core.human_wrench(
+            K, D, p_h, R_h, V_h, X.translation(), X.rotation().matrix(), V.get_coeffs()
+        )
         discrete_state.set_value(self._F_index, F)
         discrete_state.set_value(self._K_index, K)
         discrete_state.set_value(self._D_index, D)

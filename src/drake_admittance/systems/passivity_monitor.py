@@ -41,15 +41,28 @@ class PassivityMonitor(LeafSystem):
         self._memory = self.DeclareDiscreteState(9)
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
         self._work_port = self.DeclareVectorOutputPort(
-            "port_work", 1, self._calc_work,
-            prerequisites_of_calc={self.xd_ticket(), self._velocity.ticket()})
+            "port_work",
+            1,
+            self._calc_work,
+            prerequisites_of_calc={self.xd_ticket(), self._velocity.ticket()},
+        )
         self._storage_port = self.DeclareVectorOutputPort(
-            "storage", 1, self._calc_storage,
-            prerequisites_of_calc={self._K.ticket(), self._T.ticket()})
+            "storage",
+            1,
+            self._calc_storage,
+            prerequisites_of_calc={self._K.ticket(), self._T.ticket()},
+        )
         self._margin_port = self.DeclareVectorOutputPort(
-            "margin", 1, self._calc_margin,
-            prerequisites_of_calc={self.xd_ticket(), self._velocity.ticket(), self._K.ticket(),
-                                   self._T.ticket()})
+            "margin",
+            1,
+            self._calc_margin,
+            prerequisites_of_calc={
+                self.xd_ticket(),
+                self._velocity.ticket(),
+                self._K.ticket(),
+                self._T.ticket(),
+            },
+        )
 
     def _work(self, context) -> float:
         mem = context.get_discrete_state(self._memory).value()

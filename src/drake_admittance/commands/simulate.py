@@ -1,0 +1,91 @@
+"""``drake-admittance simulate``: run a scenario, write ``run.npz``, ``metrics.json`` and
+``fig2.png``."""
+
+import json
+import logging
+import pathlib
+
+logger = logging.getLogger(__name__)
+
+
+def configure(parser) -> None:
+    parser.add_argument(
+        "--scenario",
+        default="fig2",
+        help="shipped scenario name (fig2, calibration, ...) or a YAML file (default: fig2)",
+    )
+    parser.add_argument("--out", default=None, help="output directory (default: ./runs/<scenario>)")
+    parser.add_argument(
+        "--no-adaptation",
+        action="store_true",
+        help="same diagram with the adapter disabled (constant M, D)",
+    )
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        help="simulated time [s] (default: the scenario's duration)",
+    )
+    parser.add_argument("--seed", type=int, default=None, help="sensor-noise seed")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+    parser.add_argument(
+        "--meshcat",
+        action="store_true",
+        help="open a live Meshcat view on localhost and print its URL",
+    )
+    parser.add_argument(
+        "--html", default=None, help="record the run and save Meshcat's static HTML replay here"
+    )
+
+
+def run(args) -> int:
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    scenario = load_scenario(args.scenario)
+    changes = {}
+    if args.no_adaptation:
+        changes["controller.adaptation"] = False
+    if args.duration is not None:
+        changes["duration"] = args.duration
+    if args.seed is not None:
+        changes["sensor.seed"] = args.seed
+    if changes:
+        scenario = with_overrides(scenario, **changes)
+    out = pathlib.Path(args.out) if args.out else pathlib.Path("runs") / scenario.name
+    try:
+        from drake_admittance import visualization
+    except ImportError:  # pragma: no cover - visualization arrives with issue 8
+        visualization = None
+    if (args.meshcat or args.html) and visualization is None:
+        raise ValueError("--meshcat/--html: visualization is not available in this build")
+    from drake_admittance.plotting import plot_fig2
+    from drake_admittance.simulation import run_scenario
+
+    if visualization is not None and (args.meshcat or args.html):
+        result = visualization.run_with_meshcat(
+            scenario, live=args.meshcat, html=args.html, progress=not args.quiet
+        )
+    else:
+        result = run_scenario(scenario, progress=not args.quiet)
+    result.save(out)
+    plot_fig2(result.arrays, scenario, out / "fig2.png")
+    m = result.metrics
+    if not args.quiet:
+        eps = ", ".join(f"{e['stabilization_time']:.3f}" for e in m.get("episodes", []))
+        print(
+            f"{scenario.name} ({'adaptive' if scenario.controller.adaptation else 'fixed'}): "
+            f"{m['simulated_time_s']:.2f} s simulated in {m['wall_time_s']:.2f} s "
+            f"(real-time factor {m['real_time_factor']:.2f}); stabilization [s]: [{eps}]; "
+            f"peak inertia {m.get('peak_inertia', float('nan')):.2f}"
+        )
+        print(
+            f"energy: port work {m.get('port_work_final', 0):.4f} J, tank min "
+            f"{m.get('tank_min', 0):.4f} J, deficit {m.get('deficit', 0):.3g} J, passivity "
+            f"margin min {m.get('passivity_margin_min', 0):.3g} J "
+            f"({m.get('passivity_violations', 0)} violations)"
+        )
+        if m.get("error"):
+            print(f"simulation stopped early: {m['error']}")
+        print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'}, {out / 'fig2.png'}")
+    logger.debug("metrics: %s", json.dumps(m))
+    return 0

@@ -1,0 +1,74 @@
+"""Figures of a run (matplotlib, Agg backend; no display needed)."""
+
+import numpy as np
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_fig2(arrays: dict, scenario, path, *, title: str | None = None) -> None:
+    """The paper's Fig. 2 for a run: (a) velocity along the active DOF, (b) ψ with ε, the
+    detection flag and the inertia, stiff windows shaded. Written to ``path`` (PNG)."""
+    from drake_admittance.simulation import episode_spans
+
+    plt = _plt()
+    t = arrays["t"]
+    active = np.asarray(arrays["active_dofs"], dtype=bool)
+    j = int(np.flatnonzero(active)[0])
+    axis = ["rx", "ry", "rz", "x", "y", "z"][j]
+    unit = "rad/s" if j < 3 else "m/s"
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, constrained_layout=True)
+    for ax in (ax1, ax2):
+        for b, e in episode_spans(scenario):
+            ax.axvspan(b, e, color="gold", alpha=0.25, lw=0)
+    ax1.plot(t, arrays["ee_velocity"][:, j], lw=0.8, color="k", label="measured ẋ")
+    ax1.plot(
+        t,
+        arrays["reference_velocity"][:, j],
+        lw=0.6,
+        color="tab:green",
+        alpha=0.7,
+        label="admittance reference ẋ̄",
+    )
+    ax1.set_ylabel(f"velocity {axis} [{unit}]")
+    lim = np.nanmax(np.abs(arrays["ee_velocity"][:, j])) * 1.3 + 1e-3
+    ax1.set_ylim(-lim, lim)
+    ax1.legend(loc="upper right", fontsize=8)
+    ax1.set_title(
+        title
+        or f"{scenario.name}: "
+        f"{'adaptive' if scenario.controller.adaptation else 'fixed'} admittance "
+        "(shaded: human arm stiffening)"
+    )
+    ax2.plot(t, arrays["psi"], color="m", lw=0.8, label="ψ (eq. 9)")
+    ax2.axhline(
+        scenario.controller.threshold,
+        color="m",
+        ls="--",
+        lw=0.8,
+        label=f"ε = {scenario.controller.threshold:.3g}",
+    )
+    ax2.plot(
+        t,
+        arrays["detected"] * scenario.controller.threshold * 1.5,
+        color="r",
+        lw=0.8,
+        label="detected (flag)",
+    )
+    ax2.set_ylabel("ψ [-]")
+    ax2.set_yscale("symlog", linthresh=scenario.controller.threshold)
+    ax2.set_xlabel("t [s]")
+    ax3 = ax2.twinx()
+    ax3.plot(t, arrays["inertia"][:, j], color="tab:blue", lw=1.0, label="inertia m")
+    ax3.set_ylabel("inertia [kg]" if j >= 3 else "inertia [kg·m²]", color="tab:blue")
+    h1, l1 = ax2.get_legend_handles_labels()
+    h2, l2 = ax3.get_legend_handles_labels()
+    ax2.legend(h1 + h2, l1 + l2, loc="upper right", fontsize=8)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

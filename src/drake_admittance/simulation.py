@@ -1,0 +1,244 @@
+"""Run a scenario's closed loop in Drake's Simulator and turn the logs into arrays + metrics.
+
+:func:`run_scenario` builds the diagram (:func:`drake_admittance.diagram.MakeAdmittanceDiagram`),
+simulates it (a tqdm progress bar unless ``progress=False``) and returns a :class:`RunResult`:
+the SPEC §6 arrays, one row per control tick (row ``n`` holds the values at ``t_n`` before
+that tick's updates, as ``VectorLogSink`` records them), and :func:`compute_metrics`'s
+figures. A run that stops early (a non-finite input, a DiffIK failure, ...) still returns
+the rows logged so far, with the error in ``metrics["error"]``.
+"""
+
+import dataclasses
+import json
+import logging
+import math
+import pathlib
+import time
+
+import numpy as np
+
+from drake_admittance.core.human import stiff_windows
+from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
+from drake_admittance.scenario import Scenario
+
+logger = logging.getLogger(__name__)
+
+#: Frequency above which velocity counts as oscillation in the metrics [Hz].
+OSCILLATION_BAND_HZ = 3.0
+
+
+@dataclasses.dataclass
+class RunResult:
+    """arrays: SPEC §6 arrays (name → ndarray, first axis = tick); metrics: figures
+    (JSON-serialisable); scenario: what ran."""
+
+    arrays: dict
+    metrics: dict
+    scenario: Scenario
+
+    def save(self, out_dir) -> pathlib.Path:
+        """Write ``run.npz`` and ``metrics.json`` into ``out_dir`` (created); returns it."""
+        out = pathlib.Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        np.savez_compressed(out / "run.npz", **self.arrays)
+        (out / "metrics.json").write_text(json.dumps(self.metrics, indent=2) + "\n")
+        return out
+
+
+def episode_spans(scenario: Scenario) -> list[tuple[float, float]]:
+    """``[(begin, end)]`` [s] of each stiffening episode, ramps included."""
+    return [(e.start, e.start + e.ramp_up + e.hold + e.ramp_down) for e in scenario.human.episodes]
+
+
+def run_scenario(
+    scenario: Scenario,
+    *,
+    progress: bool = True,
+    meshcat=None,
+    chunk: float = 0.1,
+    recording_meshcat=None,
+) -> RunResult:
+    """Simulate ``scenario`` and return its arrays and metrics.
+
+    Args:
+        scenario: what to run (``scenario.duration`` s of simulated time).
+        progress: show a tqdm progress bar on stderr.
+        meshcat: optional ``Meshcat`` to visualize in.
+        chunk: simulated seconds per progress step [s].
+    """
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.diagram import MakeAdmittanceDiagram
+
+    loop = MakeAdmittanceDiagram(scenario, meshcat=meshcat)
+    simulator = Simulator(loop.diagram)
+    context = simulator.get_mutable_context()
+    loop.initialize_context(context)
+    simulator.Initialize()
+    error = None
+    t_end = scenario.duration
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(
+            total=round(t_end, 3),
+            unit="sim s",
+            desc=scenario.name,
+            leave=False,
+            bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
+        )
+    wall0 = time.perf_counter()
+    try:
+        t = 0.0
+        while t < t_end - 1e-12:
+            t = min(t + chunk, t_end)
+            simulator.AdvanceTo(t)
+            if bar is not None:
+                bar.n = round(t, 3)
+                bar.refresh()
+    except Exception as e:  # keep what was logged; report the error
+        error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
+        logger.warning("simulation stopped at t = %.4f s: %s", context.get_time(), error)
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - wall0
+    arrays = collect_arrays(loop, context)
+    metrics = compute_metrics(arrays, scenario)
+    sim_time = float(arrays["t"][-1]) if arrays["t"].size else 0.0
+    metrics.update(
+        {
+            "wall_time_s": wall,
+            "simulated_time_s": sim_time,
+            "real_time_factor": sim_time / wall if wall > 0 else math.nan,
+            "completed": error is None,
+            "error": error,
+        }
+    )
+    return RunResult(arrays, metrics, scenario)
+
+
+def collect_arrays(loop, context) -> dict:
+    """SPEC §6 arrays from the loop's loggers (trimmed to a common length)."""
+    logs = {k: sink.FindLog(context) for k, sink in loop.loggers.items()}
+    n = min(lg.num_samples() for lg in logs.values())
+    a = {"t": logs["psi"].sample_times()[:n].copy()}
+    for k, lg in logs.items():
+        a[k] = lg.data()[:, :n].T.copy()
+    nq = loop.plant.num_positions()
+    state = a.pop("state")
+    a["q"], a["v"] = state[:, :nq], state[:, nq:]
+    for k in (
+        "psi",
+        "detected",
+        "tank_energy",
+        "deficit",
+        "kinetic_energy",
+        "port_work",
+        "passivity_margin",
+    ):
+        a[k] = a[k][:, 0]
+    a["active_dofs"] = np.array(loop.scenario.controller.active_dofs, dtype=bool)
+    a["threshold"] = np.array(loop.scenario.controller.threshold)
+    return a
+
+
+def highpass_velocity(v: np.ndarray, period: float, cutoff: float = OSCILLATION_BAND_HZ):
+    """Zero-phase 4th-order Butterworth high-pass of ``v`` [m/s] above ``cutoff`` Hz."""
+    from scipy.signal import butter, sosfiltfilt
+
+    if v.shape[0] < 30:
+        return np.zeros_like(v)
+    sos = butter(4, cutoff, "highpass", fs=1.0 / period, output="sos")
+    return sosfiltfilt(sos, v, axis=0)
+
+
+def compute_metrics(a: dict, scenario: Scenario) -> dict:
+    """Figures of a run: per-episode stabilization, relaxed false detections, inertia return,
+    oscillation RMS, tank and passivity. Times in s, velocities in m/s (RMS in mm/s where
+    named), energies in J."""
+    c = scenario.controller
+    t = a["t"]
+    h = c.period
+    out: dict = {
+        "scenario": scenario.name,
+        "adaptation": bool(c.adaptation),
+        "threshold": c.threshold,
+        "ticks": int(t.size),
+    }
+    if t.size == 0:
+        return out
+    active = np.array(c.active_dofs, dtype=bool)
+    j = int(np.flatnonzero(active)[0])
+    det = a["detected"] > 0.5
+    m0 = np.array(c.nominal_inertia)
+    m = a["inertia"]
+    hf = highpass_velocity(a["ee_velocity"][:, active], h)
+    spans = episode_spans(scenario)
+    in_episode = np.zeros(t.size, dtype=bool)
+    episodes = []
+    for (b, e), (sb, se) in zip(spans, stiff_windows(scenario.human.episodes), strict=True):
+        win = (t >= b) & (t <= e)
+        in_episode |= win
+        stiff = (t >= sb) & (t <= se)
+        d_times = t[win & det]
+        ep = {
+            "begin": b,
+            "end": e,
+            "stiff_begin": sb,
+            "stiff_end": se,
+            "detections": int(d_times.size),
+            "first_detection": float(d_times[0]) if d_times.size else None,
+            "last_detection": float(d_times[-1]) if d_times.size else None,
+            "stabilization_time": float(d_times[-1] - d_times[0]) if d_times.size else 0.0,
+            "hf_velocity_rms_mm_s": float(np.sqrt(np.mean(hf[win] ** 2)) * 1e3)
+            if win.any()
+            else None,
+            "hf_velocity_rms_stiff_mm_s": float(np.sqrt(np.mean(hf[stiff] ** 2)) * 1e3)
+            if stiff.any()
+            else None,
+            "peak_inertia": float(m[win, j].max()) if win.any() else None,
+        }
+        if d_times.size:
+            # first time after the last detection (and before the next episode) at which m
+            # is back within 5 % of m(0); None if it never is
+            nxt = next((nb for nb, _ in spans if nb > e), math.inf)
+            after = (t > d_times[-1]) & (t < nxt)
+            ok = np.flatnonzero(after & (np.abs(m[:, j] - m0[j]) <= 0.05 * m0[j]))
+            ep["inertia_return_time"] = float(t[ok[0]] - d_times[-1]) if ok.size else None
+        episodes.append(ep)
+    relaxed = ~in_episode
+    W = a["port_work"]
+    margin = a["passivity_margin"]
+    tol = PASSIVITY_TOLERANCE * (1.0 + np.abs(W))
+    out.update(
+        {
+            "episodes": episodes,
+            "max_stabilization_time": max((e["stabilization_time"] for e in episodes), default=0.0),
+            "relaxed_detection_fraction": float(det[relaxed].mean()) if relaxed.any() else 0.0,
+            "relaxed_psi_max": float(a["psi"][relaxed].max()) if relaxed.any() else None,
+            "hf_velocity_rms_stiff_mm_s": float(np.sqrt(np.mean(hf[in_episode] ** 2)) * 1e3)
+            if in_episode.any()
+            else None,
+            "hf_velocity_rms_relaxed_mm_s": float(np.sqrt(np.mean(hf[relaxed] ** 2)) * 1e3)
+            if relaxed.any()
+            else None,
+            "peak_inertia": float(m[:, j].max()),
+            "final_inertia": float(m[-1, j]),
+            "tank_min": float(a["tank_energy"].min()),
+            "tank_max": float(a["tank_energy"].max()),
+            "deficit": float(a["deficit"][-1]),
+            "passivity_margin_min": float(margin.min()),
+            "passivity_violations": int(np.sum(margin < -tol)),
+            "port_work_final": float(W[-1]),
+            "max_abs_tau_ratio": float(np.max(np.abs(a["tau"]) / _tau_limits())),
+        }
+    )
+    return out
+
+
+def _tau_limits():
+    from drake_admittance.robot import TAU_LIMIT_NM
+
+    return TAU_LIMIT_NM
