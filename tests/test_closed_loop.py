@@ -1,0 +1,88 @@
+"""Whole-loop tests of the SPEC §3 diagram on short versions of the shipped scenarios."""
+
+import numpy as np
+import pytest
+
+from drake_admittance.core.passivity import is_passive
+from drake_admittance.scenario import load_scenario, shipped_scenarios, with_overrides
+from drake_admittance.simulation import highpass_velocity, run_scenario
+
+SHORT = 3.2  # s: fig2's first stiffening starts at 2.0 s, its stiff hold at 2.3 s
+
+
+@pytest.fixture(scope="module")
+def adaptive():
+    return run_scenario(with_overrides(load_scenario("fig2"), duration=SHORT), progress=False)
+
+
+@pytest.fixture(scope="module")
+def fixed():
+    s = with_overrides(load_scenario("fig2"), duration=SHORT, **{"controller.adaptation": False})
+    return run_scenario(s, progress=False)
+
+
+def test_shipped_scenarios_load():
+    names = set(shipped_scenarios())
+    assert {"fig2", "calibration"} <= names
+    for name in names:
+        s = load_scenario(name)
+        assert s.duration > 0
+
+
+def test_log_rows_reproduce_the_admittance_recursion(adaptive):
+    """Row n holds the values at t_n before that tick's updates (SPEC §6)."""
+    a = adaptive.arrays
+    h = adaptive.scenario.controller.period
+    F, v, m, d = a["wrench"], a["reference_velocity"], a["inertia"], a["damping"]
+    mask = a["active_dofs"].astype(float)
+    v_next = (m[:-1] * v[:-1] + h * F[:-1]) / (m[:-1] + h * d[:-1]) * mask
+    np.testing.assert_allclose(v[1:], v_next, rtol=1e-9, atol=1e-12)
+    K = 0.5 * np.sum(m[:-1] * v[1:] ** 2, axis=1)
+    np.testing.assert_allclose(a["kinetic_energy"][1:], K, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(np.diff(a["t"]), h, atol=1e-12)
+
+
+def test_port_work_and_passivity_from_the_log(adaptive):
+    a = adaptive.arrays
+    h = adaptive.scenario.controller.period
+    W = np.concatenate([[0.0], np.cumsum(h * np.sum(a["wrench"][:-1] * a["reference_velocity"][1:],
+                                                    axis=1))])
+    np.testing.assert_allclose(a["port_work"], W, rtol=1e-9, atol=1e-12)
+    H = a["kinetic_energy"] + a["tank_energy"]
+    assert is_passive(a["port_work"], H, H[0]).all()
+    assert np.all(a["deficit"] == 0.0)
+    assert np.all(a["tank_energy"] >= adaptive.scenario.controller.min_energy)
+
+
+def test_adaptation_detects_and_damps_the_stiff_arm(adaptive):
+    m = adaptive.metrics
+    ep = m["episodes"][0]
+    assert ep["detections"] > 0, "the stiffening must be detected"
+    assert ep["stabilization_time"] <= 1.0
+    assert m["relaxed_detection_fraction"] <= 1e-3
+    assert m["peak_inertia"] > 2 * adaptive.scenario.controller.nominal_inertia[3]
+    a = adaptive.arrays
+    assert all(np.isfinite(v).all() for v in a.values() if isinstance(v, np.ndarray))
+
+
+def test_fixed_admittance_oscillates_where_adaptive_does_not(adaptive, fixed):
+    """The oscillation the paper is about is really there without adaptation."""
+    s = adaptive.scenario
+    begin = s.human.episodes[0].start + s.human.episodes[0].ramp_up
+    rms = []
+    for run in (adaptive, fixed):
+        t = run.arrays["t"]
+        hf = highpass_velocity(run.arrays["ee_velocity"][:, 3:4], s.controller.period)[:, 0]
+        win = t >= begin
+        rms.append(np.sqrt(np.mean(hf[win] ** 2)))
+    assert rms[1] >= 5 * rms[0], f"fixed {rms[1]:.4f} vs adaptive {rms[0]:.4f} m/s"
+    assert fixed.metrics["peak_inertia"] == pytest.approx(0.5)
+    assert np.all(fixed.arrays["inertia"] == fixed.arrays["inertia"][0])
+
+
+def test_relaxed_arm_is_stable_with_the_nominal_admittance():
+    s = with_overrides(load_scenario("fig2"), duration=1.9, **{"controller.adaptation": False})
+    r = run_scenario(s, progress=False)
+    hf = highpass_velocity(r.arrays["ee_velocity"][:, 3:4], s.controller.period)[:, 0]
+    assert np.sqrt(np.mean(hf[r.arrays["t"] > 0.5] ** 2)) < 0.01  # m/s
+    assert r.metrics["relaxed_detection_fraction"] == 0.0
