@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
@@ -30,3 +31,24 @@ def test_the_check_itself_detects_pydrake():
         [sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True
     )
     assert out.stdout.split()[0] == "True", out.stdout
+
+
+def test_core_benchmark_runs_without_pydrake():
+    """``drake_admittance.benchmarks`` (reused by the CLI's ``bench``) is pure numpy too."""
+    code = (
+        "import sys, json\n"
+        "from drake_admittance.benchmarks import measure_core_tick, format_table\n"
+        "r = measure_core_tick(300, warmup=50)\n"
+        "format_table(r)\n"
+        "print(json.dumps({'pydrake': 'pydrake' in sys.modules, **r}))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True
+    )
+    result = json.loads(out.stdout)
+    assert result["pydrake"] is False
+    assert result["n_ticks"] == 300
+    for case, detections in (("detection_every_tick", 300), ("no_detection", 0)):
+        r = result[case]
+        assert r["detections"] == detections
+        assert 0 < r["min_us"] <= r["median_us"] <= r["p99_us"] <= r["max_us"]

@@ -1,0 +1,139 @@
+"""Speed of one control tick of the pure-numpy core (no pydrake).
+
+:func:`measure_core_tick` runs the four core step functions together, as one 1 kHz control
+tick of SPEC §1 (every block updates from the values held at tick ``i``)::
+
+    admittance_step → tank_step → detection_index → adapter_step
+
+and times every tick separately with :func:`time.perf_counter_ns`. It does so twice: with the
+detector's threshold so low that it flags a detection on every tick (the adapter computes an
+increase every tick, the slow path) and so high that it never does. Used by
+``benchmarks/bench_core_tick.py`` and the CLI's ``bench`` command.
+"""
+
+from __future__ import annotations
+
+import platform
+import sys
+import time
+
+import numpy as np
+
+from drake_admittance import core
+
+#: Parameters of the benchmarked loop: one translational DOF moved, all six computed.
+_H = 1e-3
+_M0 = np.array([0.05, 0.05, 0.05, 0.5, 0.5, 0.5])
+_D0 = np.array([0.5, 0.5, 0.5, 5.0, 5.0, 5.0])
+_X_DOT = np.array([1.0, 1.0, 1.0, 0.5, 0.5, 0.5])
+_X_DDOT = np.array([20.0, 20.0, 20.0, 10.0, 10.0, 10.0])
+
+
+def _signals(n: int, seed: int):
+    """Wrenches within ``|F_j| ≤ d0_j Ẋ_j`` (a 2 Hz sweep with noise) and measured motion."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(n)[:, None] * _H
+    bound = _D0 * _X_DOT
+    F = bound * np.clip(
+        0.8 * np.sin(2 * np.pi * 2.0 * t) + 0.1 * rng.standard_normal((n, 6)), -1, 1
+    )
+    mv = 0.05 * rng.standard_normal((n, 6))
+    ma = 0.5 * rng.standard_normal((n, 6))
+    return F, mv, ma
+
+
+def _run(n: int, warmup: int, threshold: float, seed: int) -> tuple[np.ndarray, int]:
+    pa = core.AdmittanceParams(_H)
+    pt = core.TankParams(initial_energy=5.0, min_energy=0.05, max_energy=10.0, period=_H)
+    pd = core.DetectorParams(threshold, _X_DOT, _X_DDOT, _D0 / _M0, _H)
+    pp = core.AdapterParams(
+        _M0, _D0, (0.02, 0.02, 0.02, 0.5, 0.22, 0.22), _X_DOT,
+        (0.5, 0.5, 0.5, 5.0, 5.0, 5.0), 0.999, 0.05, _H,
+    )  # fmt: skip
+    total = n + warmup
+    F, mv, ma = _signals(total, seed)
+    adm = core.admittance_initial_state()
+    tank = core.tank_initial_state(pt, pp.m0, pp.d0)
+    ada = core.adapter_initial_state(pp)
+    detected = False
+    detections = 0
+    durations = np.empty(n, dtype=np.int64)
+    admittance_step, tank_step = core.admittance_step, core.tank_step
+    detection_index, adapter_step = core.detection_index, core.adapter_step
+    clock = time.perf_counter_ns
+    for i in range(total):
+        Fi, mvi, mai = F[i], mv[i], ma[i]
+        t0 = clock()
+        adm_next = admittance_step(pa, adm, Fi, ada.inertia, ada.damping)
+        tank_next = tank_step(pt, tank, adm.velocity, ada.inertia, ada.damping)
+        _, detected_next = detection_index(pd, adm.velocity, adm.acceleration, mvi, mai)
+        ada = adapter_step(pp, ada, detected, tank.energy, adm.velocity)
+        adm, tank, detected = adm_next, tank_next, detected_next
+        t1 = clock()
+        if i >= warmup:
+            durations[i - warmup] = t1 - t0
+            detections += bool(detected)
+    if tank.deficit != 0.0:  # pragma: no cover - would be a bug in the core
+        raise RuntimeError(f"benchmark loop left a tank deficit of {tank.deficit} J")
+    return durations, detections
+
+
+def _summary(durations_ns: np.ndarray, detections: int) -> dict:
+    us = durations_ns / 1e3
+    return {
+        "median_us": float(np.median(us)),
+        "p99_us": float(np.percentile(us, 99)),
+        "mean_us": float(us.mean()),
+        "min_us": float(us.min()),
+        "max_us": float(us.max()),
+        "detections": int(detections),
+    }
+
+
+def measure_core_tick(n: int = 200_000, warmup: int | None = None, seed: int = 0) -> dict:
+    """Time ``n`` control ticks of the four core functions, with and without detections.
+
+    Args:
+        n: timed ticks per case (after ``warmup`` untimed ticks, default ``min(n, 5000)``).
+        warmup: untimed ticks run first.
+        seed: seed of the synthetic wrench and measured signals.
+
+    Returns:
+        ``{"n_ticks", "warmup", "python", "numpy", "machine", "detection_every_tick": {...},
+        "no_detection": {...}}``; each case holds ``median_us, p99_us, mean_us, min_us, max_us``
+        per tick [µs] and ``detections`` (ticks whose flag was set: ``n`` and 0).
+    """
+    n = int(n)
+    if n < 1:
+        raise ValueError(f"n: must be a positive number of ticks, got {n}")
+    warmup = min(n, 5000) if warmup is None else int(warmup)
+    if warmup < 0:
+        raise ValueError(f"warmup: must be non-negative, got {warmup}")
+    with_detection = _run(n, warmup, threshold=1e-12, seed=seed)
+    without = _run(n, warmup, threshold=1e12, seed=seed)
+    return {
+        "n_ticks": n,
+        "warmup": warmup,
+        "python": sys.version.split()[0],
+        "numpy": np.__version__,
+        "machine": f"{platform.system()} {platform.machine()} {platform.processor()}".strip(),
+        "detection_every_tick": _summary(*with_detection),
+        "no_detection": _summary(*without),
+    }
+
+
+def format_table(result: dict) -> str:
+    """The result of :func:`measure_core_tick` as a small text table."""
+    rows = [("detection every tick", result["detection_every_tick"]),
+            ("no detection", result["no_detection"])]  # fmt: skip
+    lines = [
+        f"one control tick of the core (4 blocks), {result['n_ticks']} ticks, "
+        f"Python {result['python']}, numpy {result['numpy']}",
+        f"{'case':<22}{'median µs':>11}{'p99 µs':>10}{'mean µs':>10}{'max µs':>10}",
+    ]
+    for name, r in rows:
+        lines.append(
+            f"{name:<22}{r['median_us']:>11.2f}{r['p99_us']:>10.2f}{r['mean_us']:>10.2f}"
+            f"{r['max_us']:>10.1f}"
+        )
+    return "\n".join(lines)
