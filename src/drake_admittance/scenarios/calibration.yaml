@@ -1,10 +1,10 @@
-# Step 1 of the paper's tuning procedure (Section III): 60 s of a relaxed arm pushing the
+# Step 1 of the paper's tuning procedure (Section III): 60 s (after a 2 s fade-in) of a relaxed arm pushing the
 # robot persistently along the active DOF over a wide part of its range (x from about
 # 0.41 to 0.69 m), with the nominal m(0), d(0). `drake-admittance tune` turns its psi into the
 # threshold epsilon that fig2 uses. Units: s, m, rad, Hz, N/m, N*s/m, kg, J.
 name: calibration
 description: 60 s relaxed hand guiding along x, multi-sine, for tuning epsilon
-duration: 60.0
+duration: 62.0
 human:
   relaxed_stiffness: [0, 0, 0, 250, 0, 0]
   stiff_stiffness: [0, 0, 0, 250, 0, 0]
