@@ -3,7 +3,8 @@
 :func:`run_scenario` builds the diagram (:func:`drake_admittance.diagram.MakeAdmittanceDiagram`),
 simulates it (a tqdm progress bar unless ``progress=False``) and returns a :class:`RunResult`:
 the SPEC §6 arrays, one row per control tick (row ``n`` holds the values at ``t_n`` before
-that tick's updates, as ``VectorLogSink`` records them), and :func:`compute_metrics`'s
+that tick's updates, as ``VectorLogSink`` records them) plus the plant-side energy balance
+(:func:`drake_admittance.energy.plant_energy_balance`), and :func:`compute_metrics`'s
 figures. A run that stops early (a non-finite input, a DiffIK failure, ...) still returns
 the rows logged so far, with the error in ``metrics["error"]``.
 """
@@ -19,6 +20,7 @@ import numpy as np
 
 from drake_admittance.core.human import stiff_windows
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
+from drake_admittance.energy import plant_balance_metrics, plant_energy_balance
 from drake_admittance.scenario import Scenario
 
 logger = logging.getLogger(__name__)
@@ -57,6 +59,8 @@ def run_scenario(
     meshcat=None,
     chunk: float = 0.1,
     recording_meshcat=None,
+    loop=None,
+    on_chunk=None,
 ) -> RunResult:
     """Simulate ``scenario`` and return its arrays and metrics.
 
@@ -65,12 +69,17 @@ def run_scenario(
         progress: show a tqdm progress bar on stderr.
         meshcat: optional ``Meshcat`` to visualize in.
         chunk: simulated seconds per progress step [s].
+        loop: an already built :class:`drake_admittance.diagram.AdmittanceLoop` of
+            ``scenario`` to run (then ``meshcat`` is ignored); None builds one.
+        on_chunk: optional ``f(context)`` called with the root context after
+            initialization and after each chunk (e.g. to draw in Meshcat).
     """
     from pydrake.systems.analysis import Simulator
 
     from drake_admittance.diagram import MakeAdmittanceDiagram
 
-    loop = MakeAdmittanceDiagram(scenario, meshcat=meshcat)
+    if loop is None:
+        loop = MakeAdmittanceDiagram(scenario, meshcat=meshcat)
     simulator = Simulator(loop.diagram)
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
@@ -90,10 +99,14 @@ def run_scenario(
         )
     wall0 = time.perf_counter()
     try:
+        if on_chunk is not None:
+            on_chunk(context)
         t = 0.0
         while t < t_end - 1e-12:
             t = min(t + chunk, t_end)
             simulator.AdvanceTo(t)
+            if on_chunk is not None:
+                on_chunk(context)
             if bar is not None:
                 bar.n = round(t, 3)
                 bar.refresh()
@@ -105,6 +118,7 @@ def run_scenario(
             bar.close()
     wall = time.perf_counter() - wall0
     arrays = collect_arrays(loop, context)
+    arrays.update(plant_energy_balance(arrays, loop.plant))
     metrics = compute_metrics(arrays, scenario)
     sim_time = float(arrays["t"][-1]) if arrays["t"].size else 0.0
     metrics.update(
@@ -140,8 +154,18 @@ def collect_arrays(loop, context) -> dict:
     ):
         a[k] = a[k][:, 0]
     a["active_dofs"] = np.array(loop.scenario.controller.active_dofs, dtype=bool)
+    # ψ before the hand's motion has faded in is not guidance data (it is exactly 0 at the
+    # first ticks, before the detector has seen any motion): tuning starts here [s].
+    a["tuning_start"] = np.array(float(loop.scenario.human.motion.ramp_in))
     a["threshold"] = np.array(loop.scenario.controller.threshold)
     return a
+
+
+def tuning_samples(arrays: dict) -> np.ndarray:
+    """ψ samples of a run for threshold tuning: those at ``t ≥ tuning_start`` (the end of the
+    hand motion's fade-in, stored in the log)."""
+    start = float(arrays.get("tuning_start", 0.0))
+    return np.asarray(arrays["psi"])[np.asarray(arrays["t"]) >= start - 1e-12]
 
 
 def highpass_velocity(v: np.ndarray, period: float, cutoff: float = OSCILLATION_BAND_HZ):
@@ -235,6 +259,8 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
             "max_abs_tau_ratio": float(np.max(np.abs(a["tau"]) / _tau_limits())),
         }
     )
+    if "plant_balance_residual" in a:  # added by run_scenario (energy.plant_energy_balance)
+        out.update(plant_balance_metrics(a))
     return out
 
 

@@ -84,6 +84,12 @@ def run(args) -> int:
             f"margin min {m.get('passivity_margin_min', 0):.3g} J "
             f"({m.get('passivity_violations', 0)} violations)"
         )
+        if m.get("plant_balance_relative") is not None:
+            print(
+                f"plant energy balance: residual max {m['plant_balance_residual_max_J']:.3g} J "
+                f"of work scale {m['plant_work_scale_J']:.3g} J "
+                f"({100 * m['plant_balance_relative']:.3f} %)"
+            )
         if m.get("error"):
             print(f"simulation stopped early: {m['error']}")
         print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'}, {out / 'fig2.png'}")

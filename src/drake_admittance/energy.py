@@ -1,0 +1,271 @@
+"""Where every joule went: energy accounting of a run from its logged arrays (SPEC §4, §6).
+
+Two balances, both computed post hoc from the rows a run logs (one row per tick ``t_n``, the
+values before that tick's updates), so no extra LeafSystem runs in the 1 kHz loop:
+
+- **Port side** (:func:`port_energy_balance`): the human's work on the admittance port
+  ``W_n = Σ_{k<n} h F_k·v_{k+1}``, the controller's storage ``H_n = K_n + T_n`` and the margin
+  ``W_n − (H_n − H_0)`` — what :class:`drake_admittance.systems.PassivityMonitor` outputs,
+  recomputed from the ``wrench``, ``reference_velocity``, ``kinetic_energy`` and
+  ``tank_energy`` rows. :func:`tank_booking` splits the tank's change into the damping income
+  and the energy the inertia changes cost, i.e. what the adaptation drew from the tank.
+- **Plant side** (:func:`plant_energy_balance`): the MultibodyPlant's kinetic + potential
+  energy against the work of the actuation (``tau``), of the human's force on the handle
+  (``human_force``) and of the joint damping, so that
+  ``plant_energy − plant_energy[0] = actuation_work + human_work − dissipated_work`` up to the
+  discrete integrator's own energy error (``plant_balance_residual``).
+
+Energies and works in J, powers in W, velocities rad/s (joints) or SPEC §1 spatial vectors.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+
+logger = logging.getLogger(__name__)
+
+#: Names of the arrays :func:`plant_energy_balance` returns (each (N,), J).
+PLANT_BALANCE_ARRAYS = (
+    "plant_energy",
+    "actuation_work",
+    "human_work",
+    "dissipated_work",
+    "plant_balance_residual",
+)
+
+
+def _cumulative(power: np.ndarray, h: float) -> np.ndarray:
+    """``[0, h p_0, h (p_0 + p_1), ...]``: the cumulative work [J] of per-step powers [W]."""
+    return np.concatenate([[0.0], np.cumsum(h * power)])
+
+
+def port_energy_balance(arrays: dict, period: float) -> dict:
+    """SPEC §4 from the logged rows: ``{"port_work", "storage", "margin"}`` (each (N,), J).
+
+    ``port_work[n] = Σ_{k<n} h wrench[k]·reference_velocity[k+1]`` (the step ``k → k+1`` is
+    driven by ``F_k`` and produces ``v_{k+1}``), ``storage = kinetic_energy + tank_energy``,
+    ``margin = port_work − (storage − storage[0])``.
+
+    Args:
+        arrays: a run's arrays (``wrench``, ``reference_velocity`` (N, 6), ``kinetic_energy``,
+            ``tank_energy`` (N,)).
+        period: control period ``h`` [s].
+    """
+    F = np.asarray(arrays["wrench"], dtype=float)
+    v = np.asarray(arrays["reference_velocity"], dtype=float)
+    W = _cumulative(np.einsum("ij,ij->i", F[:-1], v[1:]), period) if len(F) else np.zeros(0)
+    H = np.asarray(arrays["kinetic_energy"], dtype=float) + np.asarray(
+        arrays["tank_energy"], dtype=float
+    )
+    margin = W - (H - H[0]) if H.size else np.zeros(0)
+    return {"port_work": W, "storage": H, "margin": margin}
+
+
+def tank_booking(arrays: dict) -> dict:
+    """The tank's bookings per tick (SPEC §2.2) from the logged rows.
+
+    Row ``i`` of each output is what the tank's update at ``t_i`` booked (the last row, whose
+    update was not logged, is 0): ``damping_power`` ``P_D = Σ_j d_{i−1,j} v_{i,j}²`` [W] and
+    ``inertia_cost`` ``Σ_j ½ (m_{i,j} − m_{i−1,j}) v_{i,j}²`` [J] (> 0 an inertia increase the
+    tank pays for, < 0 energy an inertia decrease frees), with ``m_{−1} = m_0``,
+    ``d_{−1} = d_0``; ``adaptation_draw`` is the positive part of each DOF's cost, summed
+    over DOFs [J] — the energy the adaptation drew from the tank at that tick.
+
+    With ``φ_i = 1`` (``T_i ≤ T̄``) and no floor, ``T_{i+1} − T_i = h P_D − inertia_cost``.
+
+    Args:
+        arrays: a run's arrays (``inertia``, ``damping``, ``reference_velocity`` (N, 6)).
+    """
+    m = np.asarray(arrays["inertia"], dtype=float)
+    d = np.asarray(arrays["damping"], dtype=float)
+    v = np.asarray(arrays["reference_velocity"], dtype=float)
+    n = m.shape[0]
+    m_prev = np.vstack([m[:1], m[:-1]]) if n else m
+    d_prev = np.vstack([d[:1], d[:-1]]) if n else d
+    dK = 0.5 * (m - m_prev) * v * v
+    P_D = np.sum(d_prev * v * v, axis=1)
+    cost = dK.sum(axis=1)
+    draw = np.maximum(dK, 0.0).sum(axis=1)
+    if n:
+        P_D[-1] = cost[-1] = draw[-1] = 0.0
+    return {"damping_power": P_D, "inertia_cost": cost, "adaptation_draw": draw}
+
+
+def adaptation_draw_per_episode(arrays: dict, spans) -> list[float]:
+    """Energy [J] the adaptation drew from the tank within each ``(begin, end)`` span [s]
+    (``tank_booking(...)["adaptation_draw"]`` summed over the rows with
+    ``begin ≤ t ≤ end``), e.g. ``spans = simulation.episode_spans(scenario)``."""
+    draw = tank_booking(arrays)["adaptation_draw"]
+    t = np.asarray(arrays["t"], dtype=float)
+    return [float(draw[(t >= b) & (t <= e)].sum()) for b, e in spans]
+
+
+def _joint_damping(plant, context) -> np.ndarray:
+    """Viscous damping per generalized velocity [N·m·s/rad] from the plant's joints."""
+    d = np.zeros(plant.num_velocities())
+    for index in plant.GetJointIndices():
+        joint = plant.get_joint(index)
+        k = joint.num_velocities()
+        if k:
+            start = joint.velocity_start()
+            d[start : start + k] = joint.GetDampingVector(context)
+    return d
+
+
+def plant_energy_balance(arrays: dict, plant, *, frame_name: str | None = None) -> dict:
+    """The plant-side energy balance of a run, from its ``q``, ``v``, ``tau`` and
+    ``human_force`` rows.
+
+    Returns a dict of (N,) arrays [J], one value per row ``n`` (time ``t_n``):
+
+    - ``plant_energy``: ``E_n = KE(q_n, v_n) + PE(q_n)`` (``CalcKineticEnergy`` +
+      ``CalcPotentialEnergy``; gravity is the only potential);
+    - ``actuation_work``, ``human_work``, ``dissipated_work``: cumulative works of the steps
+      ``0 → 1, …, n−1 → n`` (0 at row 0);
+    - ``plant_balance_residual``: ``E_n − E_0 − (actuation_work + human_work −
+      dissipated_work)``.
+
+    **Discretization.** The discrete plant (Drake's SAP solver, no contact) takes the step
+    ``n → n+1`` as ``M(q_n)(v_{n+1} − v_n) = h (τ + J_nᵀF_n + g(q_n) − C(q_n, v_n) −
+    D v_{n+1})`` (joint damping ``D`` implicit) and ``q_{n+1} = q_n + h v_{n+1}``, where ``τ``
+    is the net (effort-clamped) actuation of that step and ``F_n`` the human's wrench held
+    over the step, applied at the origin of E's body (``J_n``: that point's spatial-velocity
+    Jacobian at ``q_n``, in W). Multiplying by the step's **mid-point velocity**
+    ``v̄ = ½ (v_n + v_{n+1})`` makes the kinetic part exact:
+    ``½ v_{n+1}ᵀM_n v_{n+1} − ½ v_nᵀM_n v_n = h (…)·v̄``. So each step books
+
+        actuation:  h τ · v̄        human:  h F_n · (J_n v̄)        damping:  h v̄ᵀ D v̄
+
+    and what is left (the residual) is the integrator's energy error: the potential energy
+    changes along ``q_{n+1} − q_n = h v_{n+1}`` while the momentum equation integrates
+    gravity against ``v̄`` (``h/2 · g·Δv`` per step, a bounded O(h) error, not a drift), plus
+    the ``M(q_n) → M(q_{n+1})`` and Coriolis terms, which cancel to O(h²) per step. (The
+    end-of-step velocity ``v_{n+1}``, natural for the semi-implicit step, leaves an extra
+    ``h/2 Σ (τ + JᵀF)·Δv``, about 1 % of the work in fig2; the mid-point leaves < 0.1 %.)
+    ``h D v_{n+1}·v̄`` would be the exact damping identity; ``h v̄ᵀDv̄`` differs from it by
+    the telescoping ``h/4 D (v_{n+1}² − v_n²)`` and keeps ``dissipated_work`` non-decreasing.
+
+    **Which row holds which step's inputs.** ``human_force[n]`` is the HumanArm's held
+    output at ``t_n``, the force of step ``n → n+1``. ``tau`` is the plant's
+    ``net_actuation`` output: with sampled output ports (Drake's default for discrete plants,
+    ``plant.has_sampled_output_ports()``) the row at ``t_{n+1}`` reports the actuation the
+    step ``n → n+1`` applied, so that step uses ``tau[n+1]``; with live ports it uses
+    ``tau[n]``.
+
+    Args:
+        arrays: a run's arrays: ``t`` (N,), ``q`` (N, nq), ``v`` (N, nv), ``tau`` (N, nv: the
+            plant's net actuation, one actuator per joint in velocity order),
+            ``human_force`` (N, 6: the wrench on the handle at E, in W [N·m, N]).
+        plant: the run's finalized, discrete MultibodyPlant (or a plant with the same model
+            and time step, e.g. ``robot.MakeLwr4PlusPlant(h)``), whose row spacing is its
+            ``time_step()``.
+        frame_name: the frame whose body the human force acts on, at the body origin
+            (default ``robot.EE_FRAME_NAME``, the massless ``handle_E`` link).
+
+    Raises:
+        ValueError: a continuous plant, arrays of inconsistent lengths or widths, or rows not
+            spaced by the plant's time step.
+    """
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    from drake_admittance import robot
+
+    h = float(plant.time_step())
+    if not h > 0:
+        raise ValueError("plant: must be a discrete MultibodyPlant (time_step > 0)")
+    t = np.asarray(arrays["t"], dtype=float)
+    q = np.asarray(arrays["q"], dtype=float)
+    v = np.asarray(arrays["v"], dtype=float)
+    tau = np.asarray(arrays["tau"], dtype=float)
+    F = np.asarray(arrays["human_force"], dtype=float)
+    N = t.size
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    for name, x, width in (("q", q, nq), ("v", v, nv), ("tau", tau, nv), ("human_force", F, 6)):
+        if x.shape != (N, width):
+            raise ValueError(f"{name}: expected shape ({N}, {width}), got {x.shape}")
+    if plant.num_actuated_dofs() != nv:
+        raise ValueError(
+            f"plant: expected one actuator per velocity, got {plant.num_actuated_dofs()} for {nv}"
+        )
+    if N > 1 and not np.allclose(np.diff(t), h, rtol=0.0, atol=1e-9):
+        raise ValueError(f"t: rows must be spaced by the plant's time step {h} s")
+    context = plant.CreateDefaultContext()
+    body_frame = plant.GetFrameByName(frame_name or robot.EE_FRAME_NAME).body().body_frame()
+    W = plant.world_frame()
+    D = _joint_damping(plant, context)
+    energy = np.empty(N)
+    J = np.empty((N, 6, nv))
+    for n in range(N):
+        plant.SetPositions(context, q[n])
+        plant.SetVelocities(context, v[n])
+        energy[n] = plant.CalcKineticEnergy(context) + plant.CalcPotentialEnergy(context)
+        J[n] = plant.CalcJacobianSpatialVelocity(
+            context, JacobianWrtVariable.kV, body_frame, np.zeros(3), W, W
+        )
+    if N < 2:
+        zero = np.zeros(N)
+        return {
+            "plant_energy": energy,
+            "actuation_work": zero,
+            "human_work": zero.copy(),
+            "dissipated_work": zero.copy(),
+            "plant_balance_residual": zero.copy(),
+        }
+    # Actuator order = joint (velocity) order for this robot: map with the actuation matrix.
+    B = plant.MakeActuationMatrix()
+    tau_v = tau @ B.T
+    tau_step = tau_v[1:] if plant.has_sampled_output_ports() else tau_v[:-1]
+    v_mid = 0.5 * (v[:-1] + v[1:])
+    V_mid = np.einsum("nij,nj->ni", J[:-1], v_mid)  # V_WE of the step, at q_n [rad/s, m/s]
+    W_act = _cumulative(np.einsum("ij,ij->i", tau_step, v_mid), h)
+    W_human = _cumulative(np.einsum("ij,ij->i", F[:-1], V_mid), h)
+    W_diss = _cumulative(np.sum(D * v_mid * v_mid, axis=1), h)
+    residual = energy - energy[0] - (W_act + W_human - W_diss)
+    return {
+        "plant_energy": energy,
+        "actuation_work": W_act,
+        "human_work": W_human,
+        "dissipated_work": W_diss,
+        "plant_balance_residual": residual,
+    }
+
+
+def plant_balance_metrics(arrays: dict) -> dict:
+    """Figures of the plant balance [J]: ``plant_balance_residual_max_J`` (max |residual|),
+    ``plant_work_scale_J`` (the largest |cumulative work| or |energy change| of the run:
+    max over rows of ``|ΔE|, |actuation_work|, |human_work|, dissipated_work``) and
+    ``plant_balance_relative`` (their ratio; None when the scale is 0)."""
+    r = np.asarray(arrays["plant_balance_residual"], dtype=float)
+    if r.size == 0:
+        return {
+            "plant_balance_residual_max_J": 0.0,
+            "plant_work_scale_J": 0.0,
+            "plant_balance_relative": None,
+        }
+    E = np.asarray(arrays["plant_energy"], dtype=float)
+    scale = max(
+        float(np.max(np.abs(E - E[0]))),
+        float(np.max(np.abs(arrays["actuation_work"]))),
+        float(np.max(np.abs(arrays["human_work"]))),
+        float(np.max(np.abs(arrays["dissipated_work"]))),
+    )
+    res = float(np.max(np.abs(r)))
+    rel = res / scale if scale > 0 and math.isfinite(scale) else None
+    return {
+        "plant_balance_residual_max_J": res,
+        "plant_work_scale_J": scale,
+        "plant_balance_relative": rel,
+    }
+
+
+__all__ = [
+    "PLANT_BALANCE_ARRAYS",
+    "port_energy_balance",
+    "tank_booking",
+    "adaptation_draw_per_episode",
+    "plant_energy_balance",
+    "plant_balance_metrics",
+]
