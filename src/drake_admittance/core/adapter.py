@@ -27,8 +27,11 @@ unpaid and ``|v_j| ≤ Ẋ_j`` this is eq. (22) to 1e-12.
 ``v_{i+1} = λ v_i + (1 − λ) F_i / d_i`` with ``λ = 1/(1 + h R_d)``, so
 ``|v_{i+1,j}| ≤ V_j`` — and the tank never reaches a ``deficit`` — whenever the wrench obeys
 ``|F_{i,j}| ≤ d_{i,j} Ẋ_j``: the admittance's own steady-state speed stays within the robot's
-bound (Assumption 1 read for the admittance). Beyond ``Ẋ_j`` the margin ``κ`` tolerates
-``|F_j|/d_j`` up to ``Ẋ_j (κ − λ)/(1 − λ)`` (≈ 21 Ẋ_j at h R_d = 0.01). The adapter has no
+bound (Assumption 1 read for the admittance). Once ``|v_{i,j}| > Ẋ_j`` the margin ``κ``
+tolerates ``|F_j|/d_j`` up to ``Ẋ_j (κ − λ)/(1 − λ)`` (≈ 21 Ẋ_j at h R_d = 0.01), but not on
+the tick where ``|v_j|`` crosses ``Ẋ_j`` from below: there eq. (22) applies unchanged (SPEC
+§2.4), so a wrench above ``d_j Ẋ_j`` can leave a ``deficit`` (e.g. ``|F| = 1.5 d Ẋ`` with all
+weight on one DOF and a detection on that tick). The adapter has no
 wrench input (SPEC §2.4 fixes its ports), so this is the strongest guarantee it can give;
 ``deficit`` makes any violation visible.
 
