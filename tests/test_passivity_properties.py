@@ -170,11 +170,19 @@ def test_passive_with_random_detection_flags(setup, pattern, seed, p, n):
     run_loop(setup, forces, flags)
 
 
-@settings(max_examples=60, **SETTINGS)
-@given(setup=setups(), pattern=PATTERNS, seed=SEEDS, n=st.integers(20, 400))
-def test_passive_with_detection_on_every_tick(setup, pattern, seed, n):
-    """Consecutive detections: the case where eq. (22) alone would spend twice."""
-    run_loop(setup, force_sequence(setup, pattern, seed, n), np.ones(n, bool))
+@settings(max_examples=80, **SETTINGS)
+@given(
+    setup=setups(),
+    pattern=PATTERNS,
+    seed=SEEDS,
+    n=st.integers(20, 400),
+    onset=st.floats(0.0, 1.0),
+)
+def test_passive_with_detection_on_every_tick(setup, pattern, seed, n, onset):
+    """Consecutive detections from a random onset on (after the admittance has picked up
+    speed): the case where eq. (22) alone would spend twice."""
+    flags = np.arange(n) >= int(onset * n)
+    run_loop(setup, force_sequence(setup, pattern, seed, n), flags)
 
 
 @settings(max_examples=60, **SETTINGS)
@@ -312,3 +320,47 @@ def test_hypothesis_finds_the_broken_tank():
 
     with pytest.raises(SpecViolationError):
         prop()
+
+
+# --- beyond the assumption |F_j| ≤ d0_j Ẋ_j (core/adapter.py's docstring) -------------------
+
+
+def _crossing_tick(setup, force):
+    """First tick k with v_k ≤ Ẋ < v_{k+1} on DOF 3 under a constant force, no adaptation."""
+    m, d, h, xd = setup["m0"][3], setup["d0"][3], setup["h"], setup["x_dot"][3]
+    v = 0.0
+    for k in range(100_000):
+        v_next = (m * v + h * force) / (m + h * d)
+        if v <= xd < v_next:
+            return k
+        v = v_next
+    raise AssertionError("no crossing")  # pragma: no cover
+
+
+def test_detection_on_the_crossing_tick_above_the_assumption_shows_a_deficit():
+    """The documented limit: eq. (22) is used while |v_i| ≤ Ẋ, so a wrench above d Ẋ can
+    overdraw on the tick where v crosses Ẋ; the deficit makes it visible."""
+    force = 1.5 * WORST["d0"][3] * WORST["x_dot"][3]
+    k = _crossing_tick(WORST, force)
+    n = k + 50
+    forces = np.zeros((n, 6))
+    forces[:, 3] = force
+    flags = np.zeros(n, bool)
+    flags[k] = True
+    with pytest.raises(SpecViolationError, match=f"deficit at tick {k + 2}"):
+        run_loop(WORST, forces, flags)
+    flags[k] = False  # the same run one tick later is covered by the margin κ
+    flags[k + 1] = True
+    run_loop(WORST, forces, flags)
+
+
+@pytest.mark.parametrize("factor", [1.5, 5.0, 20.0])
+def test_velocity_margin_covers_detections_above_the_bound(factor):
+    force = factor * WORST["d0"][3] * WORST["x_dot"][3]
+    k = _crossing_tick(WORST, force)
+    n = k + 2000
+    forces = np.zeros((n, 6))
+    forces[:, 3] = force
+    flags = np.arange(n) > k  # detections on every tick once |v| > Ẋ
+    out = run_loop(WORST, forces, flags)
+    assert out["max_inertia_rise"] > 1.0
