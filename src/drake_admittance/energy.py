@@ -115,6 +115,38 @@ def _joint_damping(plant, context) -> np.ndarray:
     return d
 
 
+def _rows(arrays: dict, plant):
+    """Validated ``(h, t, q, v, tau, F)`` of a run for ``plant`` (see
+    :func:`plant_energy_balance`)."""
+    h = float(plant.time_step())
+    if not h > 0:
+        raise ValueError("plant: must be a discrete MultibodyPlant (time_step > 0)")
+    t = np.asarray(arrays["t"], dtype=float)
+    q = np.asarray(arrays["q"], dtype=float)
+    v = np.asarray(arrays["v"], dtype=float)
+    tau = np.asarray(arrays["tau"], dtype=float)
+    F = np.asarray(arrays["human_force"], dtype=float)
+    N = t.size
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    for name, x, width in (("q", q, nq), ("v", v, nv), ("tau", tau, nv), ("human_force", F, 6)):
+        if x.shape != (N, width):
+            raise ValueError(f"{name}: expected shape ({N}, {width}), got {x.shape}")
+    if plant.num_actuated_dofs() != nv:
+        raise ValueError(
+            f"plant: expected one actuator per velocity, got {plant.num_actuated_dofs()} for {nv}"
+        )
+    if N > 1 and not np.allclose(np.diff(t), h, rtol=0.0, atol=1e-9):
+        raise ValueError(f"t: rows must be spaced by the plant's time step {h} s")
+    return h, t, q, v, tau, F
+
+
+def _step_actuation(plant, tau: np.ndarray) -> np.ndarray:
+    """(N−1, nv) generalized actuation of the steps ``n → n+1`` from the logged net
+    actuation rows: ``tau[n+1]`` with sampled output ports, ``tau[n]`` with live ones."""
+    tau_v = tau @ plant.MakeActuationMatrix().T  # actuator → generalized-velocity order
+    return tau_v[1:] if plant.has_sampled_output_ports() else tau_v[:-1]
+
+
 def plant_energy_balance(arrays: dict, plant, *, frame_name: str | None = None) -> dict:
     """The plant-side energy balance of a run, from its ``q``, ``v``, ``tau`` and
     ``human_force`` rows.
@@ -142,9 +174,11 @@ def plant_energy_balance(arrays: dict, plant, *, frame_name: str | None = None) 
     and what is left (the residual) is the integrator's energy error: the potential energy
     changes along ``q_{n+1} − q_n = h v_{n+1}`` while the momentum equation integrates
     gravity against ``v̄`` (``h/2 · g·Δv`` per step, a bounded O(h) error, not a drift), plus
-    the ``M(q_n) → M(q_{n+1})`` and Coriolis terms, which cancel to O(h²) per step. (The
-    end-of-step velocity ``v_{n+1}``, natural for the semi-implicit step, leaves an extra
-    ``h/2 Σ (τ + JᵀF)·Δv``, about 1 % of the work in fig2; the mid-point leaves < 0.1 %.)
+    the ``M(q_n) → M(q_{n+1})`` and Coriolis terms, which cancel to O(h²) per step;
+    :func:`plant_integrator_error` computes that error, and the residual equals it to
+    round-off (fig2: residual ≈ 0.09 % of the work, its difference to the integrator's
+    error ≈ 1e-13 J). The end-of-step velocity ``v_{n+1}``, natural for the semi-implicit
+    step, would leave an extra ``h/2 Σ (τ + JᵀF)·Δv``: about 1.3 % of the work in fig2.
     ``h D v_{n+1}·v̄`` would be the exact damping identity; ``h v̄ᵀDv̄`` differs from it by
     the telescoping ``h/4 D (v_{n+1}² − v_n²)`` and keeps ``dissipated_work`` non-decreasing.
 
@@ -173,25 +207,9 @@ def plant_energy_balance(arrays: dict, plant, *, frame_name: str | None = None) 
 
     from drake_admittance import robot
 
-    h = float(plant.time_step())
-    if not h > 0:
-        raise ValueError("plant: must be a discrete MultibodyPlant (time_step > 0)")
-    t = np.asarray(arrays["t"], dtype=float)
-    q = np.asarray(arrays["q"], dtype=float)
-    v = np.asarray(arrays["v"], dtype=float)
-    tau = np.asarray(arrays["tau"], dtype=float)
-    F = np.asarray(arrays["human_force"], dtype=float)
+    h, t, q, v, tau, F = _rows(arrays, plant)
     N = t.size
-    nq, nv = plant.num_positions(), plant.num_velocities()
-    for name, x, width in (("q", q, nq), ("v", v, nv), ("tau", tau, nv), ("human_force", F, 6)):
-        if x.shape != (N, width):
-            raise ValueError(f"{name}: expected shape ({N}, {width}), got {x.shape}")
-    if plant.num_actuated_dofs() != nv:
-        raise ValueError(
-            f"plant: expected one actuator per velocity, got {plant.num_actuated_dofs()} for {nv}"
-        )
-    if N > 1 and not np.allclose(np.diff(t), h, rtol=0.0, atol=1e-9):
-        raise ValueError(f"t: rows must be spaced by the plant's time step {h} s")
+    nv = plant.num_velocities()
     context = plant.CreateDefaultContext()
     body_frame = plant.GetFrameByName(frame_name or robot.EE_FRAME_NAME).body().body_frame()
     W = plant.world_frame()
@@ -214,10 +232,7 @@ def plant_energy_balance(arrays: dict, plant, *, frame_name: str | None = None) 
             "dissipated_work": zero.copy(),
             "plant_balance_residual": zero.copy(),
         }
-    # Actuator order = joint (velocity) order for this robot: map with the actuation matrix.
-    B = plant.MakeActuationMatrix()
-    tau_v = tau @ B.T
-    tau_step = tau_v[1:] if plant.has_sampled_output_ports() else tau_v[:-1]
+    tau_step = _step_actuation(plant, tau)
     v_mid = 0.5 * (v[:-1] + v[1:])
     V_mid = np.einsum("nij,nj->ni", J[:-1], v_mid)  # V_WE of the step, at q_n [rad/s, m/s]
     W_act = _cumulative(np.einsum("ij,ij->i", tau_step, v_mid), h)
@@ -231,6 +246,56 @@ def plant_energy_balance(arrays: dict, plant, *, frame_name: str | None = None) 
         "dissipated_work": W_diss,
         "plant_balance_residual": residual,
     }
+
+
+def plant_integrator_error(arrays: dict, plant) -> np.ndarray:
+    """The discrete integrator's cumulative energy error [J] (N,), the term
+    :func:`plant_energy_balance`'s residual should equal when nothing else acts on the plant.
+
+    Per step ``n → n+1`` (see :func:`plant_energy_balance` for the step's equations; ``v̄``
+    the mid-point velocity, ``g`` the generalized gravity force, ``C`` the bias term):
+
+        (PE(q_{n+1}) − PE(q_n) + h g(q_n)·v̄)                 potential along h v_{n+1} vs h v̄
+        + (½ v_{n+1}ᵀ(M(q_{n+1}) − M(q_n)) v_{n+1} − h C(q_n, v_n)·v̄)   mass-matrix change
+        + h (v̄ − v_{n+1})ᵀ D v̄                              implicit vs mid-point damping
+
+    Where ``plant_balance_residual − plant_integrator_error`` is not at round-off level,
+    something the balance does not book acted on the plant (a joint-limit or contact
+    constraint, a force applied elsewhere) or a row convention is off. Evaluates ``M``, ``C``
+    and ``g`` per row: about twice the cost of :func:`plant_energy_balance`.
+
+    Args:
+        arrays, plant: as for :func:`plant_energy_balance` (only ``t``, ``q``, ``v`` used,
+            the others validated).
+    """
+    h, t, q, v, _, _ = _rows(arrays, plant)
+    N = t.size
+    if N < 2:
+        return np.zeros(N)
+    context = plant.CreateDefaultContext()
+    D = _joint_damping(plant, context)
+    PE = np.empty(N)
+    KE_prev_mass = np.empty(N - 1)  # ½ v_{n+1}ᵀ M(q_n) v_{n+1}
+    KE = np.empty(N)
+    gv = np.empty(N - 1)
+    Cv = np.empty(N - 1)
+    v_mid = 0.5 * (v[:-1] + v[1:])
+    for n in range(N):
+        plant.SetPositions(context, q[n])
+        plant.SetVelocities(context, v[n])
+        PE[n] = plant.CalcPotentialEnergy(context)
+        KE[n] = plant.CalcKineticEnergy(context)
+        if n < N - 1:
+            M = plant.CalcMassMatrix(context)
+            KE_prev_mass[n] = 0.5 * v[n + 1] @ M @ v[n + 1]
+            gv[n] = plant.CalcGravityGeneralizedForces(context) @ v_mid[n]
+            Cv[n] = plant.CalcBiasTerm(context) @ v_mid[n]
+    step = (
+        (PE[1:] - PE[:-1] + h * gv)
+        + (KE[1:] - KE_prev_mass - h * Cv)
+        + h * np.sum((v_mid - v[1:]) * D * v_mid, axis=1)
+    )
+    return np.concatenate([[0.0], np.cumsum(step)])
 
 
 def plant_balance_metrics(arrays: dict) -> dict:
@@ -267,5 +332,6 @@ __all__ = [
     "tank_booking",
     "adaptation_draw_per_episode",
     "plant_energy_balance",
+    "plant_integrator_error",
     "plant_balance_metrics",
 ]
