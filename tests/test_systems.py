@@ -20,6 +20,7 @@ from drake_admittance import core
 from drake_admittance.systems import (
     AdmittanceModel,
     EnergyTank,
+    InvalidInputError,
     NonFiniteInputError,
     OscillationDetector,
     ParameterAdapter,
@@ -287,10 +288,10 @@ def test_admittance_rejects_non_positive_inertia_and_negative_damping():
     system = admittance()
     context = system.CreateDefaultContext()
     fix(system, context, wrench=np.ones(6), inertia=np.r_[M0[:5], 0.0], damping=D0)
-    with pytest.raises(NonFiniteInputError, match="inertia"):
+    with pytest.raises(InvalidInputError, match="inertia"):
         system.EvalUniquePeriodicDiscreteUpdate(context)
     fix(system, context, inertia=M0, damping=np.r_[D0[:5], -1.0])
-    with pytest.raises(NonFiniteInputError, match="damping"):
+    with pytest.raises(InvalidInputError, match="damping"):
         system.EvalUniquePeriodicDiscreteUpdate(context)
 
 

@@ -5,10 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 
-class NonFiniteInputError(RuntimeError):
-    """A controller input held NaN or inf; raised from a discrete update to stop the
-    simulation with the last finite state held (returning ``EventStatus.Failed`` from Python
-    crashes pydrake 1.51)."""
+class InvalidInputError(RuntimeError):
+    """A controller input is unusable at run time (e.g. a non-positive inertia); raised from
+    a discrete update to stop the simulation with the last valid state held (returning
+    ``EventStatus.Failed`` from Python crashes pydrake 1.51)."""
+
+
+class NonFiniteInputError(InvalidInputError):
+    """A controller input held NaN or inf (a special :class:`InvalidInputError`)."""
 
 
 def checked(system, port, context) -> np.ndarray:

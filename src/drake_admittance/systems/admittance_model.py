@@ -8,7 +8,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from drake_admittance.core import admittance as core
-from drake_admittance.systems._common import NonFiniteInputError, checked
+from drake_admittance.systems._common import InvalidInputError, checked
 
 
 class AdmittanceModel(LeafSystem):
@@ -29,8 +29,9 @@ class AdmittanceModel(LeafSystem):
         - ``acceleration`` (6): ``a_i`` [rad/s², m/s²].
         - ``kinetic_energy`` (1): ``K_i = ½ Σ m_{i−1} v_i²`` [J].
 
-    A non-finite input (or a non-positive inertia, negative damping) raises
-    :class:`~drake_admittance.systems.NonFiniteInputError` naming the port and the time.
+    A non-finite input raises :class:`~drake_admittance.systems.NonFiniteInputError`, a
+    non-positive inertia or negative damping :class:`~drake_admittance.systems.InvalidInputError`,
+    each naming the port and the time.
 
     Args:
         period: control period ``h`` [s], > 0.
@@ -100,7 +101,7 @@ class AdmittanceModel(LeafSystem):
         m = checked(self, self._inertia, context)
         d = checked(self, self._damping, context)
         if not (m > 0).all() or not (d >= 0).all():
-            raise NonFiniteInputError(
+            raise InvalidInputError(
                 f"{self.get_name() or 'AdmittanceModel'}: inertia must be > 0 and damping ≥ 0 "
                 f"at t = {context.get_time():.6f} s, got m={m.tolist()}, d={d.tolist()}"
             )
