@@ -268,7 +268,6 @@ def test_saved_run_holds_the_balance(fig2_short, tmp_path):
     with np.load(tmp_path / "run.npz") as z:
         for k in energy.PLANT_BALANCE_ARRAYS:
             np.testing.assert_array_equal(z[k], fig2_short.arrays[k])
-
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert m["plant_balance_relative"] == pytest.approx(
         fig2_short.metrics["plant_balance_relative"]
