@@ -32,6 +32,13 @@ class InputError(Exception):
     """Bad user input: printed as one line, exit code 2."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """``argparse`` whose usage errors are one line on stderr (exit 2), like bad input."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def _available() -> dict[str, tuple[str, str]]:
     out = {}
     for name, (module, help_) in SUBCOMMANDS.items():
@@ -41,7 +48,7 @@ def _available() -> dict[str, tuple[str, str]]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="drake-admittance",
         description="Variable admittance control with oscillation detection and an energy "
         "tank, simulated on a KUKA LWR 4+ in Drake.",

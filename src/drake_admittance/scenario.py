@@ -70,6 +70,35 @@ class SensorParams:
     seed: int = 0  # noise seed
 
 
+FAULT_KINDS = ("spike", "nan", "frozen", "bias")
+
+
+@dataclass
+class FaultEvent:
+    """One injected F/T-sensor fault (``SensorFaultInjector``, between the sensor's low-pass
+    and its delay). Active on the ticks ``t_n ∈ [start, start + duration)``, at least one.
+
+    - ``spike``: adds ``magnitude · direction`` (a single tick when ``duration ≤ h``);
+    - ``nan``: every component NaN;
+    - ``frozen``: the sensor repeats the sample of the event's first tick;
+    - ``bias``: adds ``magnitude · direction`` for the whole event (a step, then back).
+    """
+
+    kind: str = "spike"  # spike | nan | frozen | bias
+    start: float = 1.0  # s, first affected sample
+    duration: float = 0.0  # s, how long (≤ h: one sample)
+    magnitude: float = 0.0  # N (N·m along rotational directions): spike height, bias step
+    direction: list[float] = field(default_factory=lambda: _six(0, 0, 0, 1, 0, 0))
+    # ^ -, the 6-vector that ``magnitude`` scales (spike, bias; ignored by nan, frozen)
+
+
+@dataclass
+class SensorFaults:
+    """Injected sensor faults (default none: the sensor is healthy)."""
+
+    events: list[FaultEvent] = field(default_factory=list)
+
+
 @dataclass
 class RobotParams:
     """The LWR 4+ and its low-level position loop (SPEC §3)."""
@@ -114,6 +143,13 @@ class ControllerParams:
     min_energy: float = 0.1  # J, δ
     max_energy: float = 4.0  # J, T̄
     adaptation: bool = True  # False: constant M, D (the adapter is disabled)
+    wrench_limit: list[float] = field(default_factory=lambda: _six(10, 10, 10, 100, 100, 100))
+    # ^ N·m, N: WrenchGuard saturation bound per component of the sensed wrench
+    frozen_ticks: int = 20
+    # ^ periods of bit-identical consecutive wrench samples that mean a frozen sensor
+    # (0 = off; off anyway when the sensor has no noise: then nothing tells frozen from still)
+    fault_recovery_ticks: int = 100
+    # ^ periods of good samples after a non-finite/frozen fault before the wrench passes again
 
 
 @dataclass
@@ -127,6 +163,7 @@ class Scenario:
     human: HumanParams = field(default_factory=HumanParams)
     sensor: SensorParams = field(default_factory=SensorParams)
     controller: ControllerParams = field(default_factory=ControllerParams)
+    faults: SensorFaults = field(default_factory=SensorFaults)
 
 
 def shipped_scenarios() -> dict[str, pathlib.Path]:
@@ -152,12 +189,69 @@ def load_scenario(name_or_path: str | pathlib.Path) -> Scenario:
             f"no scenario {str(name_or_path)!r}: not a shipped one ({', '.join(shipped)}) "
             "and not a file"
         )
+    from pydrake.common.yaml import yaml_load
+
+    try:
+        raw = yaml_load(filename=str(path))
+    except Exception as e:  # a YAML syntax error: keep its "line L, column C"
+        raise ValueError(f"{path.name}: {' '.join(str(e).split())}") from None
+    if not isinstance(raw, dict):
+        raise ValueError(f"{path.name}: expected a mapping of scenario fields, got {raw!r}")
+    _check_fields(raw, Scenario, "", path.name)
     try:
         scenario = yaml_load_typed(schema=Scenario, filename=str(path))
     except Exception as e:  # yaml_load_typed raises RuntimeError/TypeError/ValueError
         raise ValueError(f"{path.name}: {str(e).strip().splitlines()[0]}") from None
     validate_scenario(scenario)
     return scenario
+
+
+def _check_fields(raw, schema, where: str, filename: str) -> None:
+    """Raise ``ValueError("<file>: <dotted.field>: <rule>")`` for the first unknown field or
+    wrongly typed value of the raw YAML tree ``raw`` against the dataclass ``schema``
+    (``yaml_load_typed``'s own messages do not say where the bad value is)."""
+    import typing
+
+    def fail(name, rule, value):
+        raise ValueError(f"{filename}: {name or '<root>'}: {rule}, got {value!r}")
+
+    def check(value, tp, name):
+        origin = typing.get_origin(tp)
+        if dataclasses.is_dataclass(tp):
+            if not isinstance(value, dict):
+                fail(name, f"expected a mapping of {tp.__name__} fields", value)
+            hints = typing.get_type_hints(tp)
+            for key, v in value.items():
+                sub = f"{name}.{key}" if name else str(key)
+                if key not in hints:
+                    known = ", ".join(f.name for f in dataclasses.fields(tp))
+                    fail(sub, f"unknown field (known: {known})", v)
+                check(v, hints[key], sub)
+        elif origin is list:
+            if not isinstance(value, list):
+                fail(name, "expected a list", value)
+            (item,) = typing.get_args(tp)
+            for k, v in enumerate(value):
+                check(v, item, f"{name}[{k}]")
+        elif tp is bool:
+            if not isinstance(value, bool):
+                fail(name, "expected true or false", value)
+        elif tp is int:
+            if isinstance(value, bool) or not isinstance(value, int):
+                fail(name, "expected an integer", value)
+        elif tp is float:
+            if isinstance(value, str):  # YAML 1.1 reads 1e-3 as a string; Drake converts it
+                try:
+                    float(value)
+                except ValueError:
+                    fail(name, "expected a number", value)
+            elif isinstance(value, bool) or not isinstance(value, int | float):
+                fail(name, "expected a number", value)
+        elif tp is str:
+            if not isinstance(value, str):
+                fail(name, "expected a string", value)
+
+    check(raw, schema, where)
 
 
 def with_overrides(scenario: Scenario, **changes) -> Scenario:
@@ -168,6 +262,7 @@ def with_overrides(scenario: Scenario, **changes) -> Scenario:
     s.human = dataclasses.replace(scenario.human)
     s.sensor = dataclasses.replace(scenario.sensor)
     s.controller = dataclasses.replace(scenario.controller)
+    s.faults = dataclasses.replace(scenario.faults, events=list(scenario.faults.events))
     for key, value in changes.items():
         obj = s
         *parents, leaf = key.split(".")
@@ -254,8 +349,30 @@ def validate_scenario(s: Scenario) -> None:
         se.cutoff_frequency,
     )
     need(se.delay_ticks >= 0, "sensor.delay_ticks", "must be ≥ 0", se.delay_ticks)
+    need(
+        isinstance(se.seed, int) and 0 <= se.seed < 2**32,
+        "sensor.seed",
+        "must be an integer in [0, 2³²)",
+        se.seed,
+    )
     c = s.controller
     need(finite(c.period) and c.period > 0, "controller.period", "must be positive", c.period)
+    six("controller.wrench_limit", c.wrench_limit, positive=True)
+    for name in ("frozen_ticks", "fault_recovery_ticks"):
+        v = getattr(c, name)
+        need(isinstance(v, int) and v >= 0, f"controller.{name}", "must be an integer ≥ 0", v)
+    for k, e in enumerate(s.faults.events):
+        name = f"faults.events[{k}]"
+        need(e.kind in FAULT_KINDS, f"{name}.kind", f"must be one of {FAULT_KINDS}", e.kind)
+        need(finite(e.start) and e.start >= 0, f"{name}.start", "must be ≥ 0 [s]", e.start)
+        need(
+            finite(e.duration) and e.duration >= 0,
+            f"{name}.duration",
+            "must be ≥ 0 [s]",
+            e.duration,
+        )
+        need(finite(e.magnitude), f"{name}.magnitude", "must be a finite number [N]", e.magnitude)
+        six(f"{name}.direction", e.direction)
     need(len(c.active_dofs) == 6, "controller.active_dofs", "needs 6 booleans", c.active_dofs)
     need(
         any(c.active_dofs), "controller.active_dofs", "needs at least one active DOF", c.active_dofs
