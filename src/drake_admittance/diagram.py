@@ -45,6 +45,8 @@ from drake_admittance.systems import (
     ParameterAdapter,
     PassivityMonitor,
 )
+from drake_admittance.systems.sensor_faults import SensorFaultInjector
+from drake_admittance.systems.wrench_guard import WrenchGuard
 
 logger = logging.getLogger(__name__)
 
@@ -74,6 +76,8 @@ class AdmittanceLoop:
     q0: np.ndarray
     X_WE0: RigidTransform
     scene_graph: object = None
+    wrench_guard: WrenchGuard | None = None
+    fault_injector: SensorFaultInjector | None = None
 
     def initialize_context(self, context, seed: int | None = None) -> None:
         """Put ``context`` (the diagram's root context) at the scenario's start: plant at
@@ -174,6 +178,10 @@ def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: 
     tank = builder.AddNamedSystem(
         "tank", EnergyTank(c.initial_energy, c.min_energy, c.max_energy, h)
     )
+    if c.strategy in ("heuristic", "observer"):
+        # peers of the paper's detector (``drake-admittance compare``); ``paper``/``fixed``
+        # keep the path below unchanged
+        return _AddPeerStrategy(builder, scenario, adm, tank)
     det = builder.AddNamedSystem(
         "detector",
         OscillationDetector(
@@ -192,7 +200,7 @@ def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: 
             c.min_energy,
             h,
             active,
-            enabled=c.adaptation,
+            enabled=c.adaptation and c.strategy != "fixed",
         ),
     )
     mon = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(h))
@@ -219,9 +227,59 @@ def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: 
     }
 
 
+def _AddPeerStrategy(builder: DiagramBuilder, scenario: Scenario, adm, tank) -> dict:
+    """The ``heuristic`` (eq. 5 detector → the same ParameterAdapter) or ``observer``
+    (StabilityObserver as detector and adapter) controller, wired like
+    :func:`AddAdmittanceController`'s; the ``detector`` also takes the sensed ``wrench``."""
+    from drake_admittance.core.observer import ObserverParams
+    from drake_admittance.systems import HeuristicDetector, StabilityObserver
+
+    c = scenario.controller
+    h = c.period
+    active = tuple(bool(a) for a in c.active_dofs)
+    m0, d0 = np.array(c.nominal_inertia), np.array(c.nominal_damping)
+    C = builder.Connect
+    if c.strategy == "observer":
+        o = c.observer
+        params = ObserverParams(
+            m0, d0, 1.0 / o.sample_rate, o.window, o.crossover_frequency, o.rms_samples,
+            o.force_scale, o.decay, o.damping_gain, o.max_damping_factor, o.threshold, active,
+        )  # fmt: skip
+        det = builder.AddNamedSystem("detector", StabilityObserver(params, c.adaptation))
+        adapt = det
+    else:
+        det = builder.AddNamedSystem(
+            "detector", HeuristicDetector(c.heuristic.threshold, h, active)
+        )
+        adapt = builder.AddNamedSystem(
+            "adapter",
+            ParameterAdapter(
+                m0, d0, c.weights, c.velocity_bounds, c.max_inertia_step, c.forgetting_factor,
+                c.min_energy, h, active, enabled=c.adaptation,
+            ),
+        )  # fmt: skip
+        C(det.get_detected_output_port(), adapt.get_detected_input_port())
+        C(tank.get_energy_output_port(), adapt.get_tank_energy_input_port())
+        C(adm.get_velocity_output_port(), adapt.get_velocity_input_port())
+        C(adapt.get_inertia_output_port(), det.get_inertia_input_port())
+        C(adapt.get_damping_output_port(), det.get_damping_input_port())
+    mon = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(h))
+    C(adapt.get_inertia_output_port(), adm.get_inertia_input_port())
+    C(adapt.get_damping_output_port(), adm.get_damping_input_port())
+    C(adm.get_velocity_output_port(), tank.get_velocity_input_port())
+    C(adapt.get_inertia_output_port(), tank.get_inertia_input_port())
+    C(adapt.get_damping_output_port(), tank.get_damping_input_port())
+    C(adm.get_velocity_output_port(), mon.GetInputPort("velocity"))
+    C(adm.get_kinetic_energy_output_port(), mon.GetInputPort("kinetic_energy"))
+    C(tank.get_energy_output_port(), mon.GetInputPort("tank_energy"))
+    return {"admittance": adm, "tank": tank, "detector": det, "adapter": adapt,
+            "passivity_monitor": mon}  # fmt: skip
+
+
 def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
     """Adds the F/T sensor: ``wrench_output`` + Gaussian noise → first-order low-pass →
-    delay. Returns ``(sensed_output_port, parts)``."""
+    fault injection (only when ``scenario.faults.events`` is not empty) → delay. Returns
+    ``(sensed_output_port, parts)``."""
     se = scenario.sensor
     h = scenario.controller.period
     port = wrench_output
@@ -243,12 +301,41 @@ def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
         )
         builder.Connect(port, filt.get_input_port())
         port = filt.get_output_port()
+    faults = None
+    if scenario.faults.events:
+        faults = builder.AddNamedSystem(
+            "sensor_faults", SensorFaultInjector(scenario.faults.events, h)
+        )
+        builder.Connect(port, faults.get_input_port())
+        port = faults.get_wrench_output_port()
     delay = None
     if se.delay_ticks > 0:
         delay = builder.AddNamedSystem("sensor_delay", DiscreteTimeDelay(h, se.delay_ticks, 6))
         builder.Connect(port, delay.get_input_port())
         port = delay.get_output_port()
-    return port, {"sensor_noise": noise, "sensor_filter": filt, "sensor_delay": delay}
+    return port, {
+        "sensor_noise": noise,
+        "sensor_filter": filt,
+        "sensor_faults": faults,
+        "sensor_delay": delay,
+    }
+
+
+def AddWrenchGuard(builder: DiagramBuilder, scenario: Scenario, sensed_output) -> WrenchGuard:
+    """Adds the :class:`WrenchGuard` (saturation, NaN/frozen → zero wrench + fault code) on
+    ``sensed_output``; connect its ``wrench`` output to everything that uses the sensed
+    wrench. No added delay. The frozen check is off for a noise-free sensor (a still hand
+    then gives identical samples legitimately)."""
+    c = scenario.controller
+    noisy = any(s > 0 for s in scenario.sensor.noise_std)
+    guard = builder.AddNamedSystem(
+        "wrench_guard",
+        WrenchGuard(
+            c.wrench_limit, c.frozen_ticks if noisy else 0, c.fault_recovery_ticks, c.period
+        ),
+    )
+    builder.Connect(sensed_output, guard.get_input_port())
+    return guard
 
 
 def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True) -> AdmittanceLoop:
@@ -297,18 +384,23 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         human.get_applied_force_output_port(), plant.get_applied_spatial_force_input_port()
     )
     sensed, sensor_parts = AddForceSensor(builder, scenario, human.get_wrench_output_port())
+    guard = AddWrenchGuard(builder, scenario, sensed)
+    sensed = guard.get_wrench_output_port()  # the controller only ever sees the guarded wrench
     builder.Connect(sensed, adm.get_wrench_input_port())
     builder.Connect(sensed, mon.GetInputPort("wrench"))
+    if det.HasInputPort("wrench"):  # the heuristic and observer strategies
+        builder.Connect(sensed, det.GetInputPort("wrench"))
 
     sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h))
     builder.Connect(
         plant.get_body_spatial_velocities_output_port(),
         sensor.GetInputPort("body_spatial_velocities"),
     )
-    builder.Connect(sensor.get_velocity_output_port(), det.get_measured_velocity_input_port())
-    builder.Connect(
-        sensor.get_acceleration_output_port(), det.get_measured_acceleration_input_port()
-    )
+    if det.HasInputPort("measured_velocity"):  # not the observer strategy
+        builder.Connect(sensor.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
+        builder.Connect(
+            sensor.get_acceleration_output_port(), det.GetInputPort("measured_acceleration")
+        )
 
     loggers = {}
     if log:
@@ -320,6 +412,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
             "reference_acceleration": adm.get_acceleration_output_port(),
             "ee_acceleration": sensor.get_acceleration_output_port(),
             "wrench": sensed,
+            "fault": guard.get_fault_output_port(),
             "psi": det.get_index_output_port(),
             "detected": det.get_detected_output_port(),
             "inertia": adapt.get_inertia_output_port(),
@@ -369,4 +462,6 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         q0=q0,
         X_WE0=X_WE0,
         scene_graph=scene_graph,
+        wrench_guard=guard,
+        fault_injector=sensor_parts["sensor_faults"],
     )

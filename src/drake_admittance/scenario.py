@@ -115,6 +115,42 @@ class RobotParams:
 
 
 @dataclass
+class HeuristicParams:
+    """The ``heuristic`` strategy: the earlier rule of the paper's eq. (5), ref. [8].
+
+    ``r = F − M ẍ − D ẋ`` on the active DOFs, with the sensed wrench ``F`` and the robot's
+    measured ``ẋ, ẍ`` at E (``ee_sensor``) and the current ``M, D``; detected when
+    ``‖r‖₂ > threshold``. The detection feeds the same ParameterAdapter as ``paper``.
+    """
+
+    threshold: float = 1.54  # N, ε of eq. (5): eq. (10)–(11) on its index over the 60 s
+    # ^ calibration run with M(0), D(0) (``drake_admittance.compare.tune_heuristic``):
+    # μ = −3.598, σ = 1.083 of ln‖r‖, 0.9999 quantile → 1.54 N
+
+
+@dataclass
+class ObserverParams:
+    """The ``observer`` strategy: a frequency-domain instability index (Dimeas &
+    Aspragathos 2016, as in the fzi ``cartesian_controllers`` stability observer) that
+    raises damping only; see :mod:`drake_admittance.core.observer`."""
+
+    sample_rate: float = 500.0  # Hz, the observer's sampling rate (a divisor of 1/h)
+    window: int = 128  # samples in the FFT window (256 ms at 500 Hz)
+    crossover_frequency: float = 20.0  # Hz, above: the "high band" of I_ω
+    rms_samples: int = 25  # samples in the force RMS of I_frms
+    force_scale: float = 100.0  # N, I_frms = RMS(F) / force_scale
+    decay: float = 0.99  # -, I_s ← I_ω I_frms + decay · I_s, per observer sample
+    damping_gain: float = 20.0  # -, d = d(0) (1 + gain · max(0, I_s − threshold)), active DOFs
+    # ^ chosen on fig2's first episode (1, 5, 20, 50 tried: 20 is the least that brings the
+    # stiff-hold > 3 Hz velocity RMS near 50 mm/s)
+    max_damping_factor: float = 20.0  # -, d ≤ max_damping_factor · d(0)
+    threshold: float = 0.5  # -, I_s above which ``detected`` is 1 (metrics only)
+
+
+STRATEGIES = ("fixed", "heuristic", "observer", "paper")
+
+
+@dataclass
 class ControllerParams:
     """The four controller blocks (SPEC §2)."""
 
@@ -150,6 +186,11 @@ class ControllerParams:
     # (0 = off; off anyway when the sensor has no noise: then nothing tells frozen from still)
     fault_recovery_ticks: int = 100
     # ^ periods of good samples after a non-finite/frozen fault before the wrench passes again
+    strategy: str = "paper"
+    # ^ fixed | heuristic | observer | paper: what adapts M, D (``drake-admittance compare``);
+    # ``fixed``, like ``adaptation: false`` with any strategy, keeps M = M(0), D = D(0)
+    heuristic: HeuristicParams = field(default_factory=HeuristicParams)
+    observer: ObserverParams = field(default_factory=ObserverParams)
 
 
 @dataclass
@@ -263,6 +304,8 @@ def with_overrides(scenario: Scenario, **changes) -> Scenario:
     s.sensor = dataclasses.replace(scenario.sensor)
     s.controller = dataclasses.replace(scenario.controller)
     s.faults = dataclasses.replace(scenario.faults, events=list(scenario.faults.events))
+    s.controller.heuristic = dataclasses.replace(scenario.controller.heuristic)
+    s.controller.observer = dataclasses.replace(scenario.controller.observer)
     for key, value in changes.items():
         obj = s
         *parents, leaf = key.split(".")
@@ -395,6 +438,57 @@ def validate_scenario(s: Scenario) -> None:
         "controller.forgetting_factor",
         "must lie in (0, 1]",
         c.forgetting_factor,
+    )
+    need(
+        c.strategy in STRATEGIES, "controller.strategy", f"must be one of {STRATEGIES}", c.strategy
+    )
+    need(
+        finite(c.heuristic.threshold) and c.heuristic.threshold > 0,
+        "controller.heuristic.threshold",
+        "must be positive [N]",
+        c.heuristic.threshold,
+    )
+    o = c.observer
+    for name in ("sample_rate", "crossover_frequency", "force_scale", "damping_gain"):
+        v = getattr(o, name)
+        need(finite(v) and v > 0, f"controller.observer.{name}", "must be positive", v)
+    ticks = 1.0 / (o.sample_rate * c.period)
+    need(
+        abs(ticks - round(ticks)) < 1e-9 and round(ticks) >= 1,
+        "controller.observer.sample_rate",
+        "must divide the control rate 1/h",
+        o.sample_rate,
+    )
+    need(o.window >= 8, "controller.observer.window", "must be ≥ 8 samples", o.window)
+    need(
+        1 <= o.rms_samples <= o.window,
+        "controller.observer.rms_samples",
+        "must lie in [1, window]",
+        o.rms_samples,
+    )
+    need(
+        o.crossover_frequency < o.sample_rate / 2,
+        "controller.observer.crossover_frequency",
+        "must be below the Nyquist frequency sample_rate/2",
+        o.crossover_frequency,
+    )
+    need(
+        finite(o.decay) and 0 <= o.decay < 1,
+        "controller.observer.decay",
+        "must lie in [0, 1)",
+        o.decay,
+    )
+    need(
+        finite(o.max_damping_factor) and o.max_damping_factor >= 1,
+        "controller.observer.max_damping_factor",
+        "must be ≥ 1",
+        o.max_damping_factor,
+    )
+    need(
+        finite(o.threshold) and o.threshold > 0,
+        "controller.observer.threshold",
+        "must be positive",
+        o.threshold,
     )
     for name in ("initial_energy", "min_energy", "max_energy"):
         v = getattr(c, name)
