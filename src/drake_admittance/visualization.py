@@ -24,6 +24,7 @@ static page has no controls).
 import logging
 import math
 import sys
+import time
 
 import numpy as np
 from pydrake.geometry import (
@@ -200,8 +201,8 @@ def run_with_meshcat(
 
     Args:
         scenario: what to run.
-        live: print the view's URL before the run and, if stdin is a terminal, keep serving
-            it after the run until Enter or Ctrl-C.
+        live: print the view's URL before the run, run no faster than real time and, if
+            stdin is a terminal, keep serving the view after the run until Enter or Ctrl-C.
         html: if given, record the run and write Meshcat's self-contained static HTML
             replay (the scene plus the animation; no network needed to open it) to this path.
         progress: tqdm progress bar.
@@ -220,8 +221,23 @@ def run_with_meshcat(
     # Record in both modes: a live view gets the animation (replay, scrub) after the run.
     visualizer.DeleteRecording()
     visualizer.StartRecording(set_transforms_while_recording=True)
+    on_chunk = overlay.update
+    if live:
+        # a live view runs no faster than real time (it may be slower: the machine decides)
+        wall0 = [None]
+
+        def on_chunk(context):
+            overlay.update(context)
+            t = context.get_time()
+            meshcat.SetSimulationTime(t)
+            if wall0[0] is None:
+                wall0[0] = time.perf_counter() - t
+            ahead = t - (time.perf_counter() - wall0[0])
+            if ahead > 0:
+                time.sleep(ahead)
+
     result = run_scenario(
-        scenario, progress=progress, loop=loop, chunk=OVERLAY_PERIOD, on_chunk=overlay.update
+        scenario, progress=progress, loop=loop, chunk=OVERLAY_PERIOD, on_chunk=on_chunk
     )
     visualizer.StopRecording()
     visualizer.PublishRecording()
