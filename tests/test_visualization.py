@@ -96,6 +96,21 @@ def test_meshcat_does_not_change_the_run(replay):
         np.testing.assert_array_equal(result.arrays[key], plain.arrays[key], err_msg=key)
 
 
+def test_simulate_cli_meshcat_and_html(tmp_path, capsys, monkeypatch):
+    import io
+
+    from drake_admittance.cli import main
+
+    monkeypatch.setattr("sys.stdin", io.StringIO(""))  # no TTY (even under pytest -s)
+
+    html = tmp_path / "replay.html"
+    argv = ["simulate", "--duration", "0.3", "--out", str(tmp_path), "--quiet"]
+    assert main([*argv, "--meshcat", "--html", str(html)]) == 0
+    assert re.search(r"^Meshcat: http://localhost:\d+$", capsys.readouterr().out, re.M)
+    assert (tmp_path / "run.npz").is_file() and (tmp_path / "fig2.png").is_file()
+    assert b"/admittance/force" in _commands(html.read_text(encoding="utf-8"))
+
+
 def _browser_or_skip():
     if not pathlib.Path(CHROMIUM).exists():
         pytest.skip(f"no browser: {CHROMIUM} missing (apt-get install chromium)")
