@@ -153,6 +153,8 @@ def collect_arrays(loop, context) -> dict:
         "passivity_margin",
     ):
         a[k] = a[k][:, 0]
+    if "fault" in a:  # WrenchGuard code per tick: 0 ok, 1 saturated, 2 non-finite, 3 frozen
+        a["fault"] = a["fault"][:, 0].astype(np.int8)
     a["active_dofs"] = np.array(loop.scenario.controller.active_dofs, dtype=bool)
     # ψ before the hand's motion has faded in is not guidance data (it is exactly 0 at the
     # first ticks, before the detector has seen any motion): tuning starts here [s].
@@ -259,8 +261,35 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
             "max_abs_tau_ratio": float(np.max(np.abs(a["tau"]) / _tau_limits())),
         }
     )
+    if "fault" in a:
+        out["faults"] = fault_metrics(a["t"], a["fault"])
     if "plant_balance_residual" in a:  # added by run_scenario (energy.plant_energy_balance)
         out.update(plant_balance_metrics(a))
+    return out
+
+
+def fault_metrics(t: np.ndarray, fault: np.ndarray) -> dict:
+    """WrenchGuard figures: ticks per fault code and the fault intervals
+    ``[{code, name, begin, end}]`` [s] (``end`` = last tick with that code)."""
+    from drake_admittance.core.wrench_guard import FAULT_NAMES
+
+    fault = np.asarray(fault).astype(int)
+    out = {f"{name}_ticks": int(np.sum(fault == code)) for code, name in FAULT_NAMES.items()}
+    intervals = []
+    change = np.flatnonzero(np.diff(fault) != 0) + 1
+    for b, e in zip(np.r_[0, change], np.r_[change, fault.size], strict=True):
+        if fault[b] != 0:
+            code = int(fault[b])
+            intervals.append(
+                {
+                    "code": code,
+                    "name": FAULT_NAMES[code],
+                    "begin": float(t[b]),
+                    "end": float(t[e - 1]),
+                }
+            )
+    out["intervals"] = intervals
+    out["first_fault_time"] = intervals[0]["begin"] if intervals else None
     return out
 
 

@@ -1,0 +1,121 @@
+"""The wrench guard: what the controller does with a faulty F/T sample (pure numpy).
+
+Between the F/T sensor and the admittance's ``wrench`` input. Per control tick, for the
+sensed sample ``F_n`` (6, ``[τx, τy, τz, fx, fy, fz]`` in W [N·m, N]) it returns the wrench
+the admittance (and the passivity monitor) gets and a fault code:
+
+====  ============  =========================================================================
+code  name          policy
+====  ============  =========================================================================
+0     ``OK``        ``F_n`` passes unchanged.
+1     ``SATURATED`` some ``|F_n,i| > limit_i``: that component is clipped to ``±limit_i``
+                    (a spike's energy is bounded; the sample is otherwise believed).
+2     ``NON_FINITE`` a NaN/inf component: the whole wrench is **zero** (nothing about the
+                    sample can be trusted, and a held stale value would keep pushing).
+3     ``FROZEN``    ``F_n`` bit-identical to ``F_{n−1}`` for ``frozen_ticks`` consecutive
+                    samples (sensor noise makes a live signal differ every sample): zero.
+====  ============  =========================================================================
+
+After a code-2/3 fault the guard keeps the wrench at zero (and the code raised) until
+``recovery_ticks`` consecutive good samples have arrived, then passes them again (a debounce:
+a flickering sensor does not make the robot jerk). With a zero wrench the admittance
+``M v̇ + D v = 0`` brings the reference to rest with the time constant ``m_i / d_i``
+(0.1 s at ``m(0) = 0.5`` kg, ``d(0) = 5`` N·s/m; the adapter keeps ``d/m`` when it raises
+``m``): a safe stop of the reference without a new port on the admittance.
+
+What the guard cannot do: tell a **bias step** (an offset appearing in the sensor) from a
+real push. A bias within the limits passes; the tank and the passivity check still hold,
+because the monitor sees exactly the guarded wrench the admittance integrates, and
+passivity holds for any input wrench.
+
+State ``(previous, repeats, latched, good)``: last finite sample (6), consecutive repeats of
+it, the latched fault code (0, 2 or 3), good samples since the latched fault ended.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import NamedTuple
+
+import numpy as np
+
+from drake_admittance.core import _validate as v
+
+OK, SATURATED, NON_FINITE, FROZEN = 0, 1, 2, 3
+FAULT_NAMES = {OK: "ok", SATURATED: "saturated", NON_FINITE: "non_finite", FROZEN: "frozen"}
+
+
+@dataclasses.dataclass(frozen=True)
+class WrenchGuardParams:
+    """Attributes:
+    limit: saturation bound per component (6) [N·m, N], positive.
+    frozen_ticks: consecutive bit-identical repeats that mean "frozen" (0 = no check).
+    recovery_ticks: good samples after a non-finite/frozen fault before passing again.
+    """
+
+    limit: tuple
+    frozen_ticks: int = 20
+    recovery_ticks: int = 100
+
+    def __post_init__(self):
+        object.__setattr__(self, "limit", v.vector6("limit", self.limit))
+        for name in ("frozen_ticks", "recovery_ticks"):
+            n = getattr(self, name)
+            if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 0:
+                raise ValueError(f"{name}: must be an integer ≥ 0, got {n!r}")
+            object.__setattr__(self, name, int(n))
+
+
+class WrenchGuardState(NamedTuple):
+    previous: np.ndarray  # last finite sample (6) [N·m, N]
+    repeats: int  # consecutive samples equal to their predecessor
+    latched: int  # latched fault code: OK, NON_FINITE or FROZEN
+    good: int  # good samples since the latched fault's cause went away
+
+
+def guard_initial_state() -> WrenchGuardState:
+    return WrenchGuardState(np.zeros(6), 0, OK, 0)
+
+
+def state_to_vector(s: WrenchGuardState) -> np.ndarray:
+    """``[previous (6), repeats, latched, good]`` (9) for a Drake discrete state."""
+    return np.concatenate([np.asarray(s.previous, dtype=float), [s.repeats, s.latched, s.good]])
+
+
+def state_from_vector(x) -> WrenchGuardState:
+    x = np.asarray(x, dtype=float)
+    return WrenchGuardState(x[:6].copy(), int(x[6]), int(x[7]), int(x[8]))
+
+
+def guard_step(params: WrenchGuardParams, state: WrenchGuardState, sample):
+    """One tick: ``(wrench (6), code, next_state)`` for the sensed ``sample`` (6)."""
+    F = np.asarray(sample, dtype=float).reshape(6)
+    zero = np.zeros(6)
+    if not np.isfinite(F).all():
+        return zero, NON_FINITE, WrenchGuardState(state.previous, 0, NON_FINITE, 0)
+    repeats = state.repeats + 1 if np.array_equal(F, state.previous) else 0
+    if params.frozen_ticks > 0 and repeats >= params.frozen_ticks:
+        return zero, FROZEN, WrenchGuardState(F, repeats, FROZEN, 0)
+    if state.latched != OK:
+        good = state.good + 1
+        if good <= params.recovery_ticks:
+            return zero, state.latched, WrenchGuardState(F, repeats, state.latched, good)
+    limit = np.asarray(params.limit)
+    out = np.clip(F, -limit, limit)
+    code = SATURATED if np.any(out != F) else OK
+    return out, code, WrenchGuardState(F, repeats, OK, 0)
+
+
+__all__ = [
+    "FAULT_NAMES",
+    "FROZEN",
+    "NON_FINITE",
+    "OK",
+    "SATURATED",
+    "WrenchGuardParams",
+    "WrenchGuardState",
+    "guard_initial_state",
+    "guard_step",
+    "state_from_vector",
+    "state_to_vector",
+]
