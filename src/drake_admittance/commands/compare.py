@@ -1,0 +1,69 @@
+"""``drake-admittance compare``: every strategy on fig2 and held-out scenarios, as a table,
+``compare.json`` and ``compare.md``."""
+
+import json
+import logging
+import pathlib
+
+logger = logging.getLogger(__name__)
+
+
+def configure(parser) -> None:
+    parser.add_argument(
+        "--scenario",
+        action="append",
+        default=None,
+        help="shipped scenario name or YAML file; repeat for several "
+        "(default: fig2, unseen, unseen_mild)",
+    )
+    parser.add_argument(
+        "--strategy",
+        action="append",
+        default=None,
+        help="fixed, heuristic, observer or paper; repeat for several (default: all four)",
+    )
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    parser.add_argument(
+        "--out", default="runs/compare", help="output directory (default: ./runs/compare)"
+    )
+    parser.add_argument(
+        "--workers", type=int, default=1, help="parallel processes (default: 1, in-process)"
+    )
+    parser.add_argument("--scheduler", default=None, help="Dask scheduler tcp://HOST:PORT")
+    parser.add_argument(
+        "--duration", type=float, default=None, help="override each scenario's duration [s]"
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--tune-heuristic",
+        action="store_true",
+        help="only re-derive the heuristic's threshold from the calibration scenario (~60 s)",
+    )
+
+
+def run(args) -> int:
+    from drake_admittance import compare
+
+    if args.tune_heuristic:
+        res = compare.tune_heuristic(progress=not args.quiet)
+        print(json.dumps(res.to_dict()) if args.json else res.summary())
+        return 0 if res.valid else 1
+    if args.workers < 1:
+        raise ValueError(f"--workers: must be ≥ 1, got {args.workers}")
+    if args.duration is not None and not args.duration > 0:
+        raise ValueError(f"--duration: must be positive, got {args.duration}")
+    result = compare.run_compare(
+        args.scenario or compare.DEFAULT_SCENARIOS,
+        args.strategy,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        duration=args.duration,
+        progress=not (args.quiet or args.json),
+    )
+    js, md = compare.write_outputs(result, pathlib.Path(args.out))
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(compare.format_table(result))
+        print(f"wrote {js}, {md}")
+    return 0
