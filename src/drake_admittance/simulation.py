@@ -101,9 +101,11 @@ def run_scenario(
     try:
         if on_chunk is not None:
             on_chunk(context)
-        t = 0.0
+        t, k = 0.0, 0
         while t < t_end - 1e-12:
-            t = min(t + chunk, t_end)
+            # multiples of the chunk, not a running sum: no drift of the last tick
+            k += 1
+            t = min(k * chunk, t_end)
             simulator.AdvanceTo(t)
             if on_chunk is not None:
                 on_chunk(context)
