@@ -1,10 +1,12 @@
 """Builder functions for the closed loop of SPEC §3 (Fig. 1 of the paper).
 
-``HumanArm → F/T sensor (noise, low-pass, delay) → AdmittanceModel → X_WE →
+``HumanArm → F/T sensor (noise, low-pass, [fault injection], delay) → WrenchGuard →
+AdmittanceModel → X_WE →
 DifferentialInverseKinematicsIntegrator → q̄ → command delay → reference low-pass (the real
 robot's finite position bandwidth) → InverseDynamicsController → τ → MultibodyPlant (LWR 4+,
 discrete 1 ms) → EndEffectorSensor → OscillationDetector → ParameterAdapter ↔ EnergyTank``,
-plus a :class:`PassivityMonitor` and ``VectorLogSink`` s for every SPEC §6 array.
+plus a :class:`PassivityMonitor` and ``VectorLogSink`` s for every SPEC §6 array. The
+monitor reads the guarded wrench, the same one the admittance integrates.
 
 Use :func:`MakeAdmittanceDiagram` for the whole thing, or the ``Add…`` functions to put the
 pieces into a builder of your own.
