@@ -36,9 +36,10 @@ def make_plant(sampled: bool) -> MultibodyPlant:
 
 
 @functools.cache
-def rig(sampled: bool, duration: float = 0.4):
+def rig(sampled: bool, duration: float = 0.4, goal_offset: tuple = ()):
     """The arm starts 0.2 rad off ``Q_HOME`` and an inverse-dynamics loop (5 Hz) pulls it
-    back while ``PUSH`` acts at E. Returns ``(plant, arrays)`` with the run's log rows."""
+    to ``Q_HOME + goal_offset`` while ``PUSH`` acts at E. Returns ``(plant, arrays)`` with
+    the run's log rows."""
     b = DiagramBuilder()
     plant = b.AddSystem(make_plant(sampled))
     n = plant.num_positions()
@@ -50,7 +51,8 @@ def rig(sampled: bool, duration: float = 0.4):
     )
     b.Connect(plant.get_state_output_port(), idc.get_input_port_estimated_state())
     b.Connect(idc.get_output_port_control(), plant.get_actuation_input_port())
-    goal = b.AddSystem(ConstantVectorSource(np.concatenate([robot.Q_HOME, np.zeros(n)])))
+    q_goal = robot.Q_HOME + (np.array(goal_offset) if goal_offset else 0.0)
+    goal = b.AddSystem(ConstantVectorSource(np.concatenate([q_goal, np.zeros(n)])))
     b.Connect(goal.get_output_port(), idc.get_input_port_desired_state())
     force = ExternallyAppliedSpatialForce()
     force.body_index = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
@@ -100,6 +102,35 @@ def test_rig_residual_is_the_integrators_energy_error(sampled):
     for k in energy.PLANT_BALANCE_ARRAYS:
         assert b[k].shape == a["t"].shape and np.all(np.isfinite(b[k]))
     assert b["actuation_work"][0] == b["human_work"][0] == b["dissipated_work"][0] == 0.0
+    np.testing.assert_array_equal(b["joint_limit_work"], 0.0)  # far from the limits
+
+
+BEYOND_LIMIT = (0.0, 0.0, 0.0, 0.9, 0.0, 0.0, 0.0)  # rad: joint 4's goal 2.4 > 2.09 rad limit
+
+
+def test_rig_joint_limit_constraint_work_is_booked():
+    plant, a = rig(True, 0.6, BEYOND_LIMIT)
+    assert a["q"][:, 3].max() == pytest.approx(robot.Q_LIMIT_RAD[3], abs=1e-3)  # at the stop
+    b = energy.plant_energy_balance(a, plant)
+    err = energy.plant_integrator_error(a, plant)
+    scale = energy.plant_balance_metrics(b)["plant_work_scale_J"]
+    np.testing.assert_allclose(b["plant_balance_residual"], err, rtol=0, atol=1e-10 * scale)
+    assert b["joint_limit_work"][-1] > 1e-3 * scale  # the stop took energy
+    W_damp = H * np.cumsum(
+        np.sum(robot.JOINT_DAMPING_NMS_PER_RAD * (0.5 * (a["v"][1:] + a["v"][:-1])) ** 2, axis=1)
+    )
+    np.testing.assert_allclose(
+        b["dissipated_work"][1:] - b["joint_limit_work"][1:], W_damp, rtol=1e-9, atol=1e-12
+    )
+
+
+def test_rig_joint_limit_left_unbooked_shows_in_the_residual(monkeypatch):
+    plant, a = rig(True, 0.6, BEYOND_LIMIT)
+    monkeypatch.setattr(energy, "LIMIT_WINDOW_RAD", -np.inf)  # never book the stop
+    b = energy.plant_energy_balance(a, plant)
+    np.testing.assert_array_equal(b["joint_limit_work"], 0.0)
+    err = energy.plant_integrator_error(a, plant)
+    assert np.max(np.abs(b["plant_balance_residual"] - err)) > 1e-3
 
 
 def test_rig_with_the_other_port_convention_does_not_close():

@@ -33,8 +33,14 @@ PLANT_BALANCE_ARRAYS = (
     "actuation_work",
     "human_work",
     "dissipated_work",
+    "joint_limit_work",
     "plant_balance_residual",
 )
+
+#: Distance to a joint's position limit [rad] within which a step's unexplained generalized
+#: force on that joint is booked as the joint-limit constraint's (SAP applies it only when
+#: the step would cross the limit: within h·|v| ≲ 5 mrad of it at the arm's speeds).
+LIMIT_WINDOW_RAD = 0.05
 
 
 def _cumulative(power: np.ndarray, h: float) -> np.ndarray:
@@ -155,8 +161,13 @@ def plant_energy_balance(arrays: dict, plant, *, frame_name: str | None = None) 
 
     - ``plant_energy``: ``E_n = KE(q_n, v_n) + PE(q_n)`` (``CalcKineticEnergy`` +
       ``CalcPotentialEnergy``; gravity is the only potential);
-    - ``actuation_work``, ``human_work``, ``dissipated_work``: cumulative works of the steps
-      ``0 → 1, …, n−1 → n`` (0 at row 0);
+    - ``actuation_work``, ``human_work``: cumulative works of the steps ``0 → 1, …, n−1 → n``
+      on the plant (0 at row 0);
+    - ``dissipated_work``: cumulative energy the joint damping and the joint-limit
+      constraints took from the plant;
+    - ``joint_limit_work``: the joint-limit constraints' part of it (0 while no joint comes
+      within :data:`LIMIT_WINDOW_RAD` of its limit; SAP's limit constraint is compliant and
+      dissipative, so it mostly grows);
     - ``plant_balance_residual``: ``E_n − E_0 − (actuation_work + human_work −
       dissipated_work)``.
 
@@ -180,7 +191,15 @@ def plant_energy_balance(arrays: dict, plant, *, frame_name: str | None = None) 
     error ≈ 1e-13 J). The end-of-step velocity ``v_{n+1}``, natural for the semi-implicit
     step, would leave an extra ``h/2 Σ (τ + JᵀF)·Δv``: about 1.3 % of the work in fig2.
     ``h D v_{n+1}·v̄`` would be the exact damping identity; ``h v̄ᵀDv̄`` differs from it by
-    the telescoping ``h/4 D (v_{n+1}² − v_n²)`` and keeps ``dissipated_work`` non-decreasing.
+    the telescoping ``h/4 D (v_{n+1}² − v_n²)`` and is non-decreasing.
+
+    **Joint limits.** When a joint reaches its position limit (the fixed admittance drives
+    joint 4 of the LWR 4+ to +120° in fig2), SAP adds a limit constraint force ``f_c`` to the
+    step's momentum equation. It is not logged, so it is recovered as what the equation above
+    leaves unexplained on that joint, only at steps where the joint is within
+    :data:`LIMIT_WINDOW_RAD` of the limit, and booked as ``h (−f_c)·v̄`` in
+    ``joint_limit_work`` (fig2, fixed admittance: 0.65 J, 1.3 % of the work). Anywhere else
+    an unexplained force is not booked and shows in the residual.
 
     **Which row holds which step's inputs.** ``human_force[n]`` is the HumanArm's held
     output at ``t_n``, the force of step ``n → n+1``. ``tau`` is the plant's
@@ -224,28 +243,56 @@ def plant_energy_balance(arrays: dict, plant, *, frame_name: str | None = None) 
             context, JacobianWrtVariable.kV, body_frame, np.zeros(3), W, W
         )
     if N < 2:
-        zero = np.zeros(N)
-        return {
-            "plant_energy": energy,
-            "actuation_work": zero,
-            "human_work": zero.copy(),
-            "dissipated_work": zero.copy(),
-            "plant_balance_residual": zero.copy(),
-        }
+        out = {k: np.zeros(N) for k in PLANT_BALANCE_ARRAYS}
+        out["plant_energy"] = energy
+        return out
     tau_step = _step_actuation(plant, tau)
     v_mid = 0.5 * (v[:-1] + v[1:])
     V_mid = np.einsum("nij,nj->ni", J[:-1], v_mid)  # V_WE of the step, at q_n [rad/s, m/s]
     W_act = _cumulative(np.einsum("ij,ij->i", tau_step, v_mid), h)
     W_human = _cumulative(np.einsum("ij,ij->i", F[:-1], V_mid), h)
-    W_diss = _cumulative(np.sum(D * v_mid * v_mid, axis=1), h)
+    W_damp = _cumulative(np.sum(D * v_mid * v_mid, axis=1), h)
+    f_limit = _joint_limit_forces(plant, context, q, v, tau_step, F, J, D)
+    W_limit = _cumulative(0.0 - np.einsum("ij,ij->i", f_limit, v_mid), h)
+    W_diss = W_damp + W_limit
     residual = energy - energy[0] - (W_act + W_human - W_diss)
     return {
         "plant_energy": energy,
         "actuation_work": W_act,
         "human_work": W_human,
         "dissipated_work": W_diss,
+        "joint_limit_work": W_limit,
         "plant_balance_residual": residual,
     }
+
+
+def _joint_limit_forces(plant, context, q, v, tau_step, F, J, D) -> np.ndarray:
+    """(N−1, nv) generalized joint-limit constraint forces [N·m] of each step: on a joint
+    within :data:`LIMIT_WINDOW_RAD` of a position limit at ``q_n`` or ``q_{n+1}``, what the
+    step's momentum equation leaves unexplained,
+    ``M_n (v_{n+1} − v_n)/h − (τ + J_nᵀF_n + g_n − C_n − D v_{n+1})``; 0 elsewhere."""
+    h = float(plant.time_step())
+    out = np.zeros((q.shape[0] - 1, v.shape[1]))
+    if plant.num_positions() != plant.num_velocities():
+        return out  # q and v indices differ (e.g. a free body): no per-joint window
+    lo, hi = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+    with np.errstate(invalid="ignore"):
+        dist = np.minimum(q - lo, hi - q)  # [rad], inf for unlimited joints
+    near_joint = np.minimum(dist[:-1], dist[1:]) < LIMIT_WINDOW_RAD
+    for n in np.flatnonzero(near_joint.any(axis=1)):
+        plant.SetPositions(context, q[n])
+        plant.SetVelocities(context, v[n])
+        M = plant.CalcMassMatrix(context)
+        rhs = (
+            tau_step[n]
+            + J[n].T @ F[n]
+            + plant.CalcGravityGeneralizedForces(context)
+            - plant.CalcBiasTerm(context)
+            - D * v[n + 1]
+        )
+        f = M @ (v[n + 1] - v[n]) / h - rhs
+        out[n] = np.where(near_joint[n], f, 0.0)
+    return out
 
 
 def plant_integrator_error(arrays: dict, plant) -> np.ndarray:
@@ -302,13 +349,15 @@ def plant_balance_metrics(arrays: dict) -> dict:
     """Figures of the plant balance [J]: ``plant_balance_residual_max_J`` (max |residual|),
     ``plant_work_scale_J`` (the largest |cumulative work| or |energy change| of the run:
     max over rows of ``|ΔE|, |actuation_work|, |human_work|, dissipated_work``) and
-    ``plant_balance_relative`` (their ratio; None when the scale is 0)."""
+    ``plant_balance_relative`` (their ratio; None when the scale is 0), and
+    ``plant_joint_limit_work_J`` (the energy the joint-limit constraints took over the run)."""
     r = np.asarray(arrays["plant_balance_residual"], dtype=float)
     if r.size == 0:
         return {
             "plant_balance_residual_max_J": 0.0,
             "plant_work_scale_J": 0.0,
             "plant_balance_relative": None,
+            "plant_joint_limit_work_J": 0.0,
         }
     E = np.asarray(arrays["plant_energy"], dtype=float)
     scale = max(
@@ -323,6 +372,9 @@ def plant_balance_metrics(arrays: dict) -> dict:
         "plant_balance_residual_max_J": res,
         "plant_work_scale_J": scale,
         "plant_balance_relative": rel,
+        "plant_joint_limit_work_J": float(arrays["joint_limit_work"][-1])
+        if "joint_limit_work" in arrays
+        else 0.0,
     }
 
 
