@@ -152,3 +152,38 @@ def test_unknown_subcommand_is_one_line(capsys):
         cli.main(["simulat"])
     lines = capsys.readouterr().err.strip().splitlines()
     assert e.value.code == 2 and len(lines) == 1 and "invalid choice" in lines[0]
+
+
+OTHER_SUBCOMMANDS_BAD = [
+    ("compare", ["--duration", "-1"]),
+    ("compare", ["--duration", "nan"]),
+    ("compare", ["--workers", "0"]),
+    ("compare", ["--scenario", "BAD_YAML"]),
+    ("sweep", ["--stiffness", "abc"]),
+    ("sweep", ["--threshold", "nan"]),
+    ("sweep", ["--workers", "0"]),
+    ("bench", ["--ticks", "-5"]),
+    ("bench", ["--ticks", "abc"]),
+]
+
+
+@pytest.mark.parametrize(("name", "argv"), OTHER_SUBCOMMANDS_BAD)
+def test_other_subcommands_reject_bad_arguments_in_one_line(name, argv, tmp_path, capsys):
+    """Every subcommand follows the same contract (skipped where it is not built yet)."""
+    if name not in cli._available():
+        pytest.skip(f"no {name} subcommand in this build")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("human:\n  episodes:\n    - {start: soon}\n")
+    argv = [str(bad) if a == "BAD_YAML" else a for a in argv]
+    out = tmp_path / "out"
+    if name != "bench":
+        argv = [*argv, "--out", str(out)]
+    try:
+        code = cli.main([name, *argv])
+    except SystemExit as e:
+        code = e.code
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert code == 2
+    assert len(lines) == 1 and "error" in lines[0], lines
+    assert "Traceback" not in lines[0]
+    assert not out.exists()
