@@ -137,3 +137,58 @@ def format_table(result: dict) -> str:
             f"{r['max_us']:>10.1f}"
         )
     return "\n".join(lines)
+
+
+def measure_plant_only(scenario=None, duration: float | None = None, chunk: float = 0.1) -> dict:
+    """Wall time of the plant and its C++ position loop alone: the floor of a closed-loop run.
+
+    The same ``MultibodyPlant`` + ``SceneGraph`` and ``q̄ → delay → low-pass →
+    InverseDynamicsController`` as :func:`drake_admittance.diagram.AddLwr4PlusWithPositionControl`
+    builds for ``scenario`` (default ``fig2``), with a constant reference ``q̄ = q(0)``
+    (``ConstantVectorSource``), no Python system and no logger, simulated for ``duration``
+    (default the scenario's) in ``chunk`` s steps like :func:`~drake_admittance.simulation
+    .run_scenario`. Imports pydrake.
+
+    Returns:
+        ``{"simulated_s", "wall_s", "real_time_factor", "final_position_error_rad"}`` (build
+        time excluded; the error is ``max |q − q(0)|`` at the end, a check that the loop
+        holds the pose).
+    """
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    from drake_admittance.diagram import AddLwr4PlusWithPositionControl
+    from drake_admittance.scenario import load_scenario
+
+    scenario = scenario if scenario is not None else load_scenario("fig2")
+    t_end = float(scenario.duration if duration is None else duration)
+    builder = DiagramBuilder()
+    plant, _, _, q_bar_input, parts = AddLwr4PlusWithPositionControl(builder, scenario)
+    q0 = np.array(scenario.robot.initial_positions, dtype=float)
+    source = builder.AddNamedSystem("q_bar", ConstantVectorSource(q0))
+    builder.Connect(source.get_output_port(), q_bar_input)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    plant_ctx = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_ctx, q0)
+    filt = parts["reference_filter"].GetMyMutableContextFromRoot(context)
+    filt.SetDiscreteState(np.concatenate([q0, np.zeros_like(q0)]))
+    if parts["command_delay"] is not None:
+        ctx = parts["command_delay"].GetMyMutableContextFromRoot(context)
+        ctx.SetDiscreteState(np.tile(q0, ctx.get_discrete_state_vector().size() // q0.size))
+    simulator.Initialize()
+    t0 = time.perf_counter()
+    t = 0.0
+    while t < t_end - 1e-12:
+        t = min(t + chunk, t_end)
+        simulator.AdvanceTo(t)
+    wall = time.perf_counter() - t0
+    err = float(np.max(np.abs(plant.GetPositions(plant_ctx) - q0)))
+    return {
+        "simulated_s": t_end,
+        "wall_s": wall,
+        "real_time_factor": t_end / wall,
+        "final_position_error_rad": err,
+    }

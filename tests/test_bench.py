@@ -1,0 +1,44 @@
+"""``drake-admittance bench`` on a short run, and the plant-only floor it compares with."""
+
+import json
+
+import pytest
+
+from drake_admittance.cli import main
+
+
+def test_plant_only_holds_the_constant_reference():
+    from drake_admittance.benchmarks import measure_plant_only
+
+    r = measure_plant_only(duration=0.5)
+    assert r["simulated_s"] == 0.5
+    assert r["wall_s"] > 0
+    assert r["real_time_factor"] == pytest.approx(0.5 / r["wall_s"])
+    # inverse dynamics with gravity: the arm stays at q(0) to well under a milliradian
+    assert r["final_position_error_rad"] < 1e-3
+
+
+def test_bench_json_reports_every_figure(capsys):
+    argv = ["bench", "--json", "--duration", "0.3", "--no-statsmodels"]
+    argv += ["--ticks", "2000", "--tune-samples", "60000"]
+    assert main(argv) == 0
+    fig = json.loads(capsys.readouterr().out)
+    for key in (
+        "rtf_full",
+        "rtf_plant_only",
+        "overhead_ratio",
+        "core_tick_us_median",
+        "core_tick_us_p99",
+        "tune_600k_s",
+    ):
+        assert fig[key] > 0, key
+    assert fig["simulated_s"] == pytest.approx(0.3)
+    assert fig["overhead_ratio"] == pytest.approx(fig["wall_full_s"] / fig["wall_plant_only_s"])
+    assert fig["core_tick_us_p99"] >= fig["core_tick_us_median"]
+    assert fig["tune_600k_statsmodels_s"] is None and fig["tuning_speedup"] is None
+    assert fig["completed"] is True
+
+
+def test_bench_rejects_bad_arguments(capsys):
+    assert main(["bench", "--ticks", "0"]) == 2
+    assert "--ticks" in capsys.readouterr().err
