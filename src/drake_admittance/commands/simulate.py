@@ -88,7 +88,8 @@ def run(args) -> int:
             print(
                 f"plant energy balance: residual max {m['plant_balance_residual_max_J']:.3g} J "
                 f"of work scale {m['plant_work_scale_J']:.3g} J "
-                f"({100 * m['plant_balance_relative']:.3f} %)"
+                f"({100 * m['plant_balance_relative']:.3f} %), joint limits took "
+                f"{m.get('plant_joint_limit_work_J', 0.0):.3g} J"
             )
         if m.get("error"):
             print(f"simulation stopped early: {m['error']}")
