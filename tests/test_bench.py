@@ -42,3 +42,32 @@ def test_bench_json_reports_every_figure(capsys):
 def test_bench_rejects_bad_arguments(capsys):
     assert main(["bench", "--ticks", "0"]) == 2
     assert "--ticks" in capsys.readouterr().err
+
+
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
+@pytest.mark.parametrize(
+    "value, ok",
+    [
+        ([1.0, -2.0, 3.0, 0.0, 5.0, 6.0], True),
+        ([1e200, -1e200, 0, 0, 0, 0], True),  # v·v overflows, entries are finite
+        ([0, 0, 0, float("inf"), 0, 0], False),
+        ([0, 0, 0, float("-inf"), float("inf"), 0], False),
+        ([float("nan"), 0, 0, 0, 0, 0], False),
+    ],
+)
+def test_checked_fast_path_keeps_the_finite_rule(value, ok):
+    """``checked``'s v·v shortcut (a hot-path optimization) accepts exactly finite inputs."""
+    import numpy as np
+    from pydrake.systems.framework import LeafSystem
+
+    from drake_admittance.systems._common import NonFiniteInputError, checked
+
+    s = LeafSystem()
+    port = s.DeclareVectorInputPort("u", 6)
+    ctx = s.CreateDefaultContext()
+    port.FixValue(ctx, np.array(value, dtype=float))
+    if ok:
+        np.testing.assert_array_equal(checked(s, port, ctx), value)
+    else:
+        with pytest.raises(NonFiniteInputError, match="'u'"):
+            checked(s, port, ctx)
