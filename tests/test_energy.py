@@ -234,9 +234,10 @@ def test_tank_booking_on_known_numbers():
     a = {"t": H * np.arange(4), "inertia": m, "damping": d, "reference_velocity": v}
     tb = energy.tank_booking(a)
     # row 2: P_D = d_1 v_2² = 5 · 0.01; ΔK = ½ (1.5 − 0.5) 0.01 = 0.005
-    np.testing.assert_allclose(tb["damping_power"], [0.0, 5 * 0.04, 5 * 0.01, 0.0])
-    np.testing.assert_allclose(tb["inertia_cost"], [0.0, 0.0, 0.005, 0.0])
-    np.testing.assert_allclose(tb["adaptation_draw"], [0.0, 0.0, 0.005, 0.0])
+    # row 3: P_D = d_2 v_3² = 15 · 0.16; ΔK = ½ (1.0 − 1.5) 0.16 = −0.04 (freed, not drawn)
+    np.testing.assert_allclose(tb["damping_power"], [0.0, 5 * 0.04, 5 * 0.01, 15 * 0.16])
+    np.testing.assert_allclose(tb["inertia_cost"], [0.0, 0.0, 0.005, -0.04], atol=1e-15)
+    np.testing.assert_allclose(tb["adaptation_draw"], [0.0, 0.0, 0.005, 0.0], atol=1e-15)
     assert energy.adaptation_draw_per_episode(a, [(0.0, 1e-3), (1.5e-3, 1.0)]) == pytest.approx(
         [0.0, 0.005], abs=1e-15
     )

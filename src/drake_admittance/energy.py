@@ -11,7 +11,7 @@ values before that tick's updates), so no extra LeafSystem runs in the 1 kHz loo
   and the energy the inertia changes cost, i.e. what the adaptation drew from the tank.
 - **Plant side** (:func:`plant_energy_balance`): the MultibodyPlant's kinetic + potential
   energy against the work of the actuation (``tau``), of the human's force on the handle
-  (``human_force``) and of the joint damping, so that
+  (``human_force``), of the joint damping and of the joint-limit constraints, so that
   ``plant_energy − plant_energy[0] = actuation_work + human_work − dissipated_work`` up to the
   discrete integrator's own energy error (``plant_balance_residual``).
 
@@ -73,8 +73,8 @@ def port_energy_balance(arrays: dict, period: float) -> dict:
 def tank_booking(arrays: dict) -> dict:
     """The tank's bookings per tick (SPEC §2.2) from the logged rows.
 
-    Row ``i`` of each output is what the tank's update at ``t_i`` booked (the last row, whose
-    update was not logged, is 0): ``damping_power`` ``P_D = Σ_j d_{i−1,j} v_{i,j}²`` [W] and
+    Row ``i`` of each output is what the tank's update at ``t_i`` (from ``T_i`` to
+    ``T_{i+1}``) books: ``damping_power`` ``P_D = Σ_j d_{i−1,j} v_{i,j}²`` [W] and
     ``inertia_cost`` ``Σ_j ½ (m_{i,j} − m_{i−1,j}) v_{i,j}²`` [J] (> 0 an inertia increase the
     tank pays for, < 0 energy an inertia decrease frees), with ``m_{−1} = m_0``,
     ``d_{−1} = d_0``; ``adaptation_draw`` is the positive part of each DOF's cost, summed
@@ -95,8 +95,6 @@ def tank_booking(arrays: dict) -> dict:
     P_D = np.sum(d_prev * v * v, axis=1)
     cost = dK.sum(axis=1)
     draw = np.maximum(dK, 0.0).sum(axis=1)
-    if n:
-        P_D[-1] = cost[-1] = draw[-1] = 0.0
     return {"damping_power": P_D, "inertia_cost": cost, "adaptation_draw": draw}
 
 
