@@ -182,7 +182,8 @@ def plant_energy_balance(arrays: dict, plant, *, frame_name: str | None = None) 
 
     and what is left (the residual) is the integrator's energy error: the potential energy
     changes along ``q_{n+1} − q_n = h v_{n+1}`` while the momentum equation integrates
-    gravity against ``v̄`` (``h/2 · g·Δv`` per step, a bounded O(h) error, not a drift), plus
+    gravity against ``v̄`` (``h/2 · g·Δv`` per step: an O(h) error that swings with the
+    motion instead of drifting, ≤ 2.4 mJ over fig2's 12 s), plus
     the ``M(q_n) → M(q_{n+1})`` and Coriolis terms, which cancel to O(h²) per step;
     :func:`plant_integrator_error` computes that error, and the residual equals it to
     round-off (fig2: residual ≈ 0.09 % of the work, its difference to the integrator's
