@@ -96,7 +96,7 @@ def test_guard_clips_a_spike_per_component_for_that_tick_only():
     assert [c for _, c in out] == [0, 0, wg.SATURATED, 0, 0]
 
 
-def test_guard_zeroes_non_finite_samples_and_recovers_after_the_debounce():
+def test_guard_zeroes_non_finite_samples_and_fades_back_in():
     rng = np.random.default_rng(0)
     samples = rng.normal(0, 1, (60, 6))
     samples[10:13, 4] = np.nan
@@ -104,10 +104,12 @@ def test_guard_zeroes_non_finite_samples_and_recovers_after_the_debounce():
     out = run_guard(wg.WrenchGuardParams(LIMIT, 20, recovery_ticks=5), samples)
     codes = [c for _, c in out]
     assert codes[:10] == [0] * 10
-    assert codes[10:19] == [wg.NON_FINITE] * 9  # 4 bad samples + 5 good ones held at zero
+    assert codes[10:19] == [wg.NON_FINITE] * 9  # 4 bad samples + 5 good ones fading in
     assert codes[19:] == [0] * (60 - 19)
-    for w, _ in out[10:19]:
+    for w, _ in out[10:14]:
         assert np.array_equal(w, np.zeros(6))
+    for k, (w, _) in enumerate(out[14:19], start=1):
+        np.testing.assert_allclose(w, samples[13 + k] * k / 6, rtol=1e-15)
     assert np.array_equal(out[19][0], samples[19])
 
 
@@ -118,7 +120,7 @@ def test_guard_detects_a_frozen_signal_after_n_repeats_and_only_with_the_check_o
     codes = [c for _, c in run_guard(wg.WrenchGuardParams(LIMIT, 10, 4), samples)]
     assert codes[:30] == [0] * 30  # repeats 1..9 pass
     assert codes[30:50] == [wg.FROZEN] * 20  # 10th repeat on
-    assert codes[50:54] == [wg.FROZEN] * 4  # debounce
+    assert codes[50:54] == [wg.FROZEN] * 4  # fade-in
     assert codes[54:] == [0] * (80 - 54)
     off = [c for _, c in run_guard(wg.WrenchGuardParams(LIMIT, 0, 4), samples)]
     assert off == [0] * 80
@@ -180,11 +182,15 @@ def test_injector_and_guard_in_a_diagram():
     assert code[50] == wg.SATURATED and a["wrench"][50, 3] == 100.0
     assert np.flatnonzero(code == wg.SATURATED).tolist() == [50]
     nonfinite = np.flatnonzero(code == wg.NON_FINITE)
-    assert nonfinite[0] == 100 and nonfinite[-1] == 100 + 10 + 20 - 1  # burst + debounce
+    assert nonfinite[0] == 100 and nonfinite[-1] == 100 + 10 + 20 - 1  # burst + fade-in
     frozen = np.flatnonzero(code == wg.FROZEN)
     assert frozen[0] == 200 + 10  # the 10th repeat of sample 200
     assert frozen[-1] == 250 + 20 - 1
-    np.testing.assert_array_equal(a["wrench"][code >= wg.NON_FINITE], 0.0)
+    np.testing.assert_array_equal(a["wrench"][100:110], 0.0)  # the burst itself
+    np.testing.assert_array_equal(a["wrench"][210:250], 0.0)  # frozen, detected
+    k = np.arange(1, 21)[:, None]  # then 20 samples of fade-in, each time
+    np.testing.assert_allclose(a["wrench"][110:130], a["raw"][110:130] * k / 21, rtol=1e-12)
+    np.testing.assert_allclose(a["wrench"][250:270], a["raw"][250:270] * k / 21, rtol=1e-12)
     # until the 10th repeat the stale sample passes (the price of not flagging a still hand)
     np.testing.assert_array_equal(a["wrench"][201:210], np.tile(a["raw"][200], (9, 1)))
     healthy = code == wg.OK
@@ -236,10 +242,15 @@ def test_sensor_faults_scenario_fault_timeline(faults_run):
     assert fr["begin"] == pytest.approx(ev["frozen"].start + latency + c.frozen_ticks * h, abs=1e-9)
     end = ev["frozen"].start + ev["frozen"].duration + latency + (c.fault_recovery_ticks - 1) * h
     assert fr["end"] == pytest.approx(end, abs=1e-9)
-    # the admittance only ever saw the guarded wrench: clipped at the limit, zero in faults
-    j = 3
+    # the admittance only ever saw the guarded wrench: clipped at the limit, zero while the
+    # sensor is bad, then a linear fade-in over fault_recovery_ticks
+    j, t = 3, a["t"]
     assert np.abs(a["wrench"][:, j]).max() <= c.wrench_limit[j]
-    np.testing.assert_array_equal(a["wrench"][a["fault"] >= wg.NON_FINITE], 0.0)
+    bad = (t >= nan["begin"] - 1e-9) & (t < nan["begin"] + nan_ticks * h - 1e-9)
+    np.testing.assert_array_equal(a["wrench"][bad], 0.0)
+    fade = a["wrench"][(t > fr["end"] - c.fault_recovery_ticks * h + 1e-9) & (t <= fr["end"])]
+    ramp = np.abs(fade[:, j]) / np.abs(a["human_force"][: fade.shape[0], j]).max()
+    assert ramp[0] < ramp[-1] and np.abs(fade[0, j]) < 0.05 * np.abs(fade[-1, j])
 
 
 @pytest.mark.slow
@@ -248,13 +259,14 @@ def test_zero_wrench_stops_the_reference_with_the_damping_time_constant(faults_r
     the reference decays geometrically to rest (time constant m/d)."""
     s, a = faults_run.scenario, faults_run.arrays
     h, j = s.controller.period, 3
-    idx = np.flatnonzero(a["fault"] == wg.FROZEN)
-    v = a["reference_velocity"][idx[0] : idx[-1] + 1, j]
+    idx = np.flatnonzero((a["fault"] == wg.FROZEN) & np.all(a["wrench"] == 0, axis=1))
+    assert np.all(np.diff(idx) == 1)  # one stretch: detection → thaw
+    v = a["reference_velocity"][idx[0] : idx[-1] + 2, j]  # v_{n+1} uses F_n
     m, d = a["inertia"][idx[0], j], a["damping"][idx[0], j]
     assert abs(v[0]) > 0.05  # it was moving when the fault hit
     k = np.arange(v.size)
     np.testing.assert_allclose(v, v[0] * (m / (m + h * d)) ** k, rtol=1e-6, atol=1e-12)
-    assert abs(v[-1]) < 0.1 * abs(v[0])
+    assert idx.size * h >= 0.15 and abs(v[-1]) < 0.25 * abs(v[0])  # ≥ 1.5 time constants
 
 
 @pytest.mark.slow

@@ -185,7 +185,8 @@ class ControllerParams:
     # ^ periods of bit-identical consecutive wrench samples that mean a frozen sensor
     # (0 = off; off anyway when the sensor has no noise: then nothing tells frozen from still)
     fault_recovery_ticks: int = 100
-    # ^ periods of good samples after a non-finite/frozen fault before the wrench passes again
+    # ^ periods of good samples after a non-finite/frozen fault over which the wrench fades
+    # back in linearly from zero (the fault code stays raised meanwhile)
     strategy: str = "paper"
     # ^ fixed | heuristic | observer | paper: what adapts M, D (``drake-admittance compare``);
     # ``fixed``, like ``adaptation: false`` with any strategy, keeps M = M(0), D = D(0)

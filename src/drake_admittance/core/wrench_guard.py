@@ -16,9 +16,12 @@ code  name          policy
                     samples (sensor noise makes a live signal differ every sample): zero.
 ====  ============  =========================================================================
 
-After a code-2/3 fault the guard keeps the wrench at zero (and the code raised) until
-``recovery_ticks`` consecutive good samples have arrived, then passes them again (a debounce:
-a flickering sensor does not make the robot jerk). With a zero wrench the admittance
+After a code-2/3 fault the code stays raised for ``recovery_ticks`` consecutive good
+samples, over which the (clipped) wrench fades back in linearly, ``F · k / (recovery_ticks +
+1)`` for the ``k``-th good sample; then it passes unscaled and the code drops to 0. The fade
+keeps the hand's force — which built up while the reference stood still — from hitting the
+admittance as a step (a jolt, and a spurious oscillation detection); any new bad sample
+zeroes it again at once. With a zero wrench the admittance
 ``M v̇ + D v = 0`` brings the reference to rest with the time constant ``m_i / d_i``
 (0.1 s at ``m(0) = 0.5`` kg, ``d(0) = 5`` N·s/m; the adapter keeps ``d/m`` when it raises
 ``m``): a safe stop of the reference without a new port on the admittance.
@@ -50,7 +53,8 @@ class WrenchGuardParams:
     """Attributes:
     limit: saturation bound per component (6) [N·m, N], positive.
     frozen_ticks: consecutive bit-identical repeats that mean "frozen" (0 = no check).
-    recovery_ticks: good samples after a non-finite/frozen fault before passing again.
+    recovery_ticks: good samples after a non-finite/frozen fault over which the wrench fades
+        back in (0: passes at once).
     """
 
     limit: tuple
@@ -96,12 +100,13 @@ def guard_step(params: WrenchGuardParams, state: WrenchGuardState, sample):
     repeats = state.repeats + 1 if np.array_equal(F, state.previous) else 0
     if params.frozen_ticks > 0 and repeats >= params.frozen_ticks:
         return zero, FROZEN, WrenchGuardState(F, repeats, FROZEN, 0)
+    limit = np.asarray(params.limit)
+    out = np.clip(F, -limit, limit)
     if state.latched != OK:
         good = state.good + 1
         if good <= params.recovery_ticks:
-            return zero, state.latched, WrenchGuardState(F, repeats, state.latched, good)
-    limit = np.asarray(params.limit)
-    out = np.clip(F, -limit, limit)
+            scale = good / (params.recovery_ticks + 1)
+            return scale * out, state.latched, WrenchGuardState(F, repeats, state.latched, good)
     code = SATURATED if np.any(out != F) else OK
     return out, code, WrenchGuardState(F, repeats, OK, 0)
 

@@ -3,9 +3,10 @@
 # after its low-pass and before its 1-tick delay:
 #   0.80 s  spike: one sample +300 N on fx (10x the normal range) -> clipped to the 100 N
 #           wrench_limit (fault 1 for that tick)
-#   1.50 s  nan: 20 ms of NaN samples -> zero wrench (fault 2) until 100 good samples
+#   1.50 s  nan: 20 ms of NaN samples -> zero wrench (fault 2), then the wrench fades back
+#           in over 100 good samples
 #   2.30 s  frozen: the sensor repeats one sample for 200 ms -> detected after 20 identical
-#           repeats, zero wrench (fault 3) until 100 good samples after it thaws
+#           repeats, zero wrench (fault 3) until it thaws, then a 100-sample fade-in
 #   3.00 s  bias: +5 N step on fx for 1 s -> passed through (a bias cannot be told from a
 #           real push); the tank and the passivity check still hold
 # Units: s, m, rad, Hz, N/m, N*s/m, kg, J, N.

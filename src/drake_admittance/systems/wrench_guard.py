@@ -8,7 +8,8 @@ from drake_admittance.core import wrench_guard as core
 class WrenchGuard(LeafSystem):
     """The controller's F/T fault policy (see :mod:`drake_admittance.core.wrench_guard`):
     clip each component to ``±limit`` (code 1), zero the wrench on a non-finite sample
-    (code 2) or a frozen sensor (code 3) until ``recovery_ticks`` good samples arrive.
+    (code 2) or a frozen sensor (code 3), then fade it back in over ``recovery_ticks`` good
+    samples.
 
     The outputs at tick ``n`` are computed from the input ``F_n`` and the state (a Mealy
     machine with narrow ``prerequisites_of_calc``: the input and the state only), so the
@@ -28,7 +29,7 @@ class WrenchGuard(LeafSystem):
     Args:
         limit: saturation bound per component (6) [N·m, N].
         frozen_ticks: consecutive identical samples that mean "frozen" (0 = off).
-        recovery_ticks: good samples before a non-finite/frozen fault clears.
+        recovery_ticks: good samples of fade-in before a non-finite/frozen fault clears.
         period: ``h`` [s].
     """
 
