@@ -162,7 +162,7 @@ class _KernelMatrix:
         Ltot, Rtot = 0, p * q  # ranks [Ltot, Rtot) are the candidates
         rng = np.random.default_rng(seed)
         jm_next = False
-        while True:
+        for _ in range(100_000):  # JM removes >= 1/4 per step: ~100 steps even for n = 1e9
             T = Rtot - Ltot
             if T <= brute_limit:
                 return self._brute(L, R, Ltot, g, need_next)
@@ -207,6 +207,7 @@ class _KernelMatrix:
             if len(pivots) > 1 and (nR - nL) * 2 > T:
                 jm_next = True
             Ltot, Rtot = nL, nR
+        raise RuntimeError("medcouple selection did not converge")  # pragma: no cover
 
     def _count(self, act, t, lo, hi_incl, base, strict):
         """Per-row boundaries of ``t`` in the windows ``[lo, hi_incl]`` and the global count."""
@@ -282,6 +283,21 @@ class _KernelMatrix:
         return value, self._first_after(R + 1)
 
 
+def _float_median(xs: np.ndarray) -> float:
+    """Median of a sorted array; for even n the mean of the middle two, ``(a + b)/2``.
+
+    That float (as in R and statsmodels) always lies in ``[a, b]``; ``0.5 a + 0.5 b`` is used
+    only if ``a + b`` overflows.
+    """
+    n = xs.size
+    b = float(xs[n // 2])
+    if n % 2:
+        return b
+    a = float(xs[n // 2 - 1])
+    m = (a + b) / 2.0
+    return m if math.isfinite(m) else 0.5 * a + 0.5 * b
+
+
 def _medcouple_sorted(
     xs: np.ndarray,
     *,
@@ -294,11 +310,9 @@ def _medcouple_sorted(
     ``brute_limit``, ``sample_size`` and ``seed`` only tune the selection (tests shrink them
     to exercise every code path on small samples); the value does not depend on them.
     """
-    n = xs.size
     if max(-xs[0], xs[-1]) > 2.0**1000:  # keep x − m and u + w finite; exact power-of-2 scaling
         xs = xs * 2.0**-100
-    half = n // 2
-    med = xs[half] if n % 2 else 0.5 * xs[half - 1] + 0.5 * xs[half]
+    med = _float_median(xs)
     z = xs - med
     n_neg = int(np.searchsorted(z, 0.0, side="left"))
     n_nonpos = int(np.searchsorted(z, 0.0, side="right"))
