@@ -1,0 +1,227 @@
+"""``drake-admittance tune``: npz/CSV logs, report, JSON, plot and exit codes 0/1/2."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from drake_admittance.cli import main
+from drake_admittance.tuning import tune_threshold
+
+DT = 0.01  # s: 100 Hz keeps the files small
+N = 7_000  # 70 s
+
+
+def make_log(seed: int = 0, n: int = N) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) * DT
+    psi = rng.lognormal(-2.0, 0.5, size=n)
+    return t, psi
+
+
+def write_npz(path, t, psi, **extra):
+    np.savez(path, t=t, psi=psi, **extra)
+    return str(path)
+
+
+def write_csv(path, t, psi, header="t,psi"):
+    np.savetxt(
+        path, np.column_stack([t, psi]), fmt="%.17g", delimiter=",", header=header, comments=""
+    )
+    return str(path)
+
+
+def one_line_error(capsys) -> str:
+    out, err = capsys.readouterr()
+    assert "Traceback" not in out + err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("drake-admittance tune: error:")
+    return lines[0]
+
+
+# -----------------------------------------------------------------------------------------
+# valid and invalid logs
+# -----------------------------------------------------------------------------------------
+
+
+def test_npz_valid_report_exit_0(tmp_path, capsys):
+    t, psi = make_log()
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    assert main(["tune", log]) == 0
+    out = capsys.readouterr().out
+    r = tune_threshold(psi, DT)
+    for text in ("epsilon", "mu", "sigma", "MC", "Q1", "Q3", "fences", "outliers"):
+        assert text in out
+    assert f"{r.epsilon:.6g}" in out
+    assert "valid for tuning   yes" in out
+
+
+def test_json_output_matches_library(tmp_path, capsys):
+    t, psi = make_log(1)
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    assert main(["tune", log, "--json", "--confidence", "0.999"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    r = tune_threshold(psi, float(np.median(np.diff(t))), confidence=0.999)
+    assert d["epsilon"] == r.epsilon and d["mu"] == r.mu and d["sigma"] == r.sigma
+    assert d["valid"] is True and d["reasons"] == []
+    assert d["confidence"] == 0.999
+    assert d["sample_period"] == pytest.approx(DT)
+    for key in ("medcouple", "q1", "q3", "lower_fence", "upper_fence", "outlier_fraction"):
+        assert key in d
+
+
+def test_csv_and_npz_agree(tmp_path, capsys):
+    t, psi = make_log(2)
+    npz = write_npz(tmp_path / "run.npz", t, psi)
+    csv = write_csv(tmp_path / "run.csv", t, psi)
+    assert main(["tune", npz, "--json"]) == 0
+    a = json.loads(capsys.readouterr().out)
+    assert main(["tune", csv, "--json"]) == 0
+    b = json.loads(capsys.readouterr().out)
+    assert a == b
+
+
+def test_csv_extra_columns_and_sample_period_option(tmp_path, capsys):
+    t, psi = make_log(3)
+    path = tmp_path / "log.csv"
+    data = np.column_stack([t, np.full_like(t, 7.0), psi])
+    np.savetxt(path, data, fmt="%.17g", delimiter=",", header="t, other, psi", comments="")
+    assert main(["tune", str(path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["sample_period"] == pytest.approx(DT)
+    # --sample-period overrides t (here it makes the log 7 s long: bad input)
+    assert main(["tune", str(path), "--sample-period", "0.001"]) == 2
+    assert "too short" in one_line_error(capsys)
+
+
+def test_psi_only_npz_needs_sample_period(tmp_path, capsys):
+    _, psi = make_log(4)
+    path = tmp_path / "psi.npz"
+    np.savez(path, psi=psi)
+    assert main(["tune", str(path)]) == 2
+    assert "--sample-period" in one_line_error(capsys)
+    assert main(["tune", str(path), "--sample-period", str(DT), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["n_samples"] == N
+
+
+def test_invalid_log_exit_1_report_still_printed(tmp_path, capsys):
+    t, psi = make_log(5)
+    psi[2000:2030] = 1e3 * np.median(psi)  # 30 samples = 300 ms from t = 20 s
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    assert main(["tune", log]) == 1
+    out = capsys.readouterr().out
+    assert "valid for tuning   NO" in out
+    assert "t = 20.000 s" in out and "0.300 s" in out
+    assert main(["tune", log, "--json"]) == 1
+    d = json.loads(capsys.readouterr().out)
+    assert d["valid"] is False and len(d["reasons"]) == 1
+    assert d["longest_outlier_run_start"] == pytest.approx(20.0)
+    # a looser rule makes the same log valid
+    assert main(["tune", log, "--max-outlier-run", "0.5"]) == 0
+
+
+def test_plot_writes_png(tmp_path, capsys):
+    t, psi = make_log(6)
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    png = tmp_path / "hist.png"
+    assert main(["tune", log, "--plot", str(png)]) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert png.stat().st_size > 10_000
+    assert str(png) in capsys.readouterr().out
+
+
+# -----------------------------------------------------------------------------------------
+# bad input: exit 2, one line, no traceback
+# -----------------------------------------------------------------------------------------
+
+
+def test_missing_file(tmp_path, capsys):
+    assert main(["tune", str(tmp_path / "nope.npz")]) == 2
+    assert "no such file" in one_line_error(capsys)
+
+
+def test_npz_without_psi(tmp_path, capsys):
+    t, psi = make_log()
+    path = tmp_path / "run.npz"
+    np.savez(path, t=t, index=psi)
+    assert main(["tune", str(path)]) == 2
+    line = one_line_error(capsys)
+    assert "'psi'" in line and "index" in line
+
+
+def test_corrupt_npz(tmp_path, capsys):
+    path = tmp_path / "run.npz"
+    path.write_bytes(b"this is not a zip file at all")
+    assert main(["tune", str(path)]) == 2
+    assert "npz" in one_line_error(capsys)
+
+
+def test_npz_length_mismatch(tmp_path, capsys):
+    t, psi = make_log()
+    log = write_npz(tmp_path / "run.npz", t[:-5], psi)
+    assert main(["tune", log]) == 2
+    assert "shape" in one_line_error(capsys)
+
+
+def test_csv_wrong_columns(tmp_path, capsys):
+    t, psi = make_log()
+    log = write_csv(tmp_path / "run.csv", t, psi, header="time,index")
+    assert main(["tune", log]) == 2
+    assert "t,psi" in one_line_error(capsys)
+
+
+def test_malformed_csv(tmp_path, capsys):
+    t, psi = make_log()
+    path = tmp_path / "run.csv"
+    write_csv(path, t, psi)
+    lines = path.read_text().splitlines()
+    lines[100] = "1.0,oops"
+    path.write_text("\n".join(lines) + "\n")
+    assert main(["tune", str(path)]) == 2
+    assert "malformed CSV" in one_line_error(capsys)
+
+
+@pytest.mark.parametrize(
+    "mutate, match",
+    [
+        (lambda p: p.__setitem__(10, 0.0), "> 0"),
+        (lambda p: p.__setitem__(10, -2.0), "> 0"),
+        (lambda p: p.__setitem__(10, np.nan), "non-finite"),
+        (lambda p: p.__setitem__(10, np.inf), "non-finite"),
+    ],
+)
+@pytest.mark.parametrize("fmt", ["npz", "csv"])
+def test_bad_psi_values(tmp_path, capsys, mutate, match, fmt):
+    t, psi = make_log()
+    mutate(psi)
+    if fmt == "npz":
+        log = write_npz(tmp_path / "run.npz", t, psi)
+    else:
+        log = write_csv(tmp_path / "run.csv", t, psi)
+    assert main(["tune", log]) == 2
+    assert match in one_line_error(capsys)
+
+
+def test_under_60_s(tmp_path, capsys):
+    t, psi = make_log(n=5_999)  # 59.99 s
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    assert main(["tune", log]) == 2
+    assert "too short" in one_line_error(capsys)
+
+
+def test_bad_options(tmp_path, capsys):
+    t, psi = make_log()
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    assert main(["tune", log, "--confidence", "1.5"]) == 2
+    assert "confidence" in one_line_error(capsys)
+    assert main(["tune", log, "--sample-period", "-1"]) == 2
+    assert "sample_period" in one_line_error(capsys)
+
+
+def test_non_increasing_time(tmp_path, capsys):
+    t, psi = make_log()
+    log = write_npz(tmp_path / "run.npz", np.zeros_like(t), psi)
+    assert main(["tune", log]) == 2
+    assert "sample period" in one_line_error(capsys)
