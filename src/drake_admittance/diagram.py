@@ -171,6 +171,11 @@ def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: 
 
     Leaves unconnected: ``admittance.wrench``, ``detector.measured_velocity`` and
     ``detector.measured_acceleration``. Returns a dict of the systems.
+
+    ``scenario.controller.strategy`` picks the detector/adapter pair: ``paper`` and ``fixed``
+    (adapter disabled) as above; ``heuristic`` and ``observer`` via :func:`_AddPeerStrategy`,
+    whose ``detector`` also has a ``wrench`` input (and, for ``observer``, no measured-motion
+    inputs: it is its own adapter).
     """
     c = scenario.controller
     h = c.period
