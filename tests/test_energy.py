@@ -304,3 +304,15 @@ def test_saved_run_holds_the_balance(fig2_short, tmp_path):
     assert m["plant_balance_relative"] == pytest.approx(
         fig2_short.metrics["plant_balance_relative"]
     )
+
+
+def test_simulate_reports_the_plant_balance(tmp_path, capsys):
+    from drake_admittance.cli import main
+
+    assert main(["simulate", "--duration", "0.3", "--out", str(tmp_path)]) == 0
+    line = next(s for s in capsys.readouterr().out.splitlines() if s.startswith("energy:"))
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert "passivity margin" in line and "plant balance residual" in line
+    assert f"({100 * m['plant_balance_relative']:.3f} %)" in line
+    with np.load(tmp_path / "run.npz") as z:
+        assert set(energy.PLANT_BALANCE_ARRAYS) <= set(z.files)

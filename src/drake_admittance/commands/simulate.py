@@ -82,17 +82,21 @@ def run(args) -> int:
             f"energy: port work {m.get('port_work_final', 0):.4f} J, tank min "
             f"{m.get('tank_min', 0):.4f} J, deficit {m.get('deficit', 0):.3g} J, passivity "
             f"margin min {m.get('passivity_margin_min', 0):.3g} J "
-            f"({m.get('passivity_violations', 0)} violations)"
+            f"({m.get('passivity_violations', 0)} violations)" + _plant_balance(m)
         )
-        if m.get("plant_balance_relative") is not None:
-            print(
-                f"plant energy balance: residual max {m['plant_balance_residual_max_J']:.3g} J "
-                f"of work scale {m['plant_work_scale_J']:.3g} J "
-                f"({100 * m['plant_balance_relative']:.3f} %), joint limits took "
-                f"{m.get('plant_joint_limit_work_J', 0.0):.3g} J"
-            )
         if m.get("error"):
             print(f"simulation stopped early: {m['error']}")
         print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'}, {out / 'fig2.png'}")
     logger.debug("metrics: %s", json.dumps(m))
     return 0
+
+
+def _plant_balance(m: dict) -> str:
+    """``"; plant balance …"`` for the energy line, or "" without the figures."""
+    if m.get("plant_balance_relative") is None:
+        return ""
+    return (
+        f"; plant balance residual {m['plant_balance_residual_max_J']:.3g} J of "
+        f"{m['plant_work_scale_J']:.3g} J work ({100 * m['plant_balance_relative']:.3f} %), "
+        f"joint limits took {m.get('plant_joint_limit_work_J', 0.0):.3g} J"
+    )
