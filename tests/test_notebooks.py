@@ -5,6 +5,7 @@ directory, so a notebook that breaks (an API change, a failing check cell) fails
 notebooks are committed with their outputs cleared; that is checked too.
 """
 
+import ast
 import pathlib
 
 import nbformat
@@ -26,6 +27,26 @@ def test_notebook_is_committed_without_outputs(path):
             assert not cell.outputs and cell.execution_count is None, (
                 f"{path.name}: clear the outputs before committing"
             )
+
+
+#: What a notebook may import: the package, numpy, matplotlib (and os for the test flag).
+ALLOWED_IMPORTS = {"drake_admittance", "numpy", "matplotlib", "os"}
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_imports_only_the_package_numpy_and_matplotlib(path):
+    nb = nbformat.read(path, as_version=4)
+    roots = set()
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        for node in ast.walk(ast.parse(cell.source)):
+            if isinstance(node, ast.Import):
+                roots |= {a.name.split(".")[0] for a in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                roots.add((node.module or "").split(".")[0])
+    assert "drake_admittance" in roots
+    assert roots <= ALLOWED_IMPORTS, roots - ALLOWED_IMPORTS
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
