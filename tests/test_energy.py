@@ -316,3 +316,13 @@ def test_simulate_reports_the_plant_balance(tmp_path, capsys):
     assert f"({100 * m['plant_balance_relative']:.3f} %)" in line
     with np.load(tmp_path / "run.npz") as z:
         assert set(energy.PLANT_BALANCE_ARRAYS) <= set(z.files)
+
+
+def test_run_with_a_finer_plant_step_skips_the_balance():
+    """Rows one per control tick skip plant steps when the plant steps faster: no balance
+    arrays or figures then, and the run still completes."""
+    s = with_overrides(load_scenario("fig2"), duration=0.2, **{"robot.time_step": 5e-4})
+    r = run_scenario(s, progress=False)
+    assert r.metrics["completed"], r.metrics["error"]
+    assert not set(energy.PLANT_BALANCE_ARRAYS) & set(r.arrays)
+    assert "plant_balance_relative" not in r.metrics

@@ -120,7 +120,10 @@ def run_scenario(
             bar.close()
     wall = time.perf_counter() - wall0
     arrays = collect_arrays(loop, context)
-    arrays.update(plant_energy_balance(arrays, loop.plant))
+    if math.isclose(scenario.robot.time_step, scenario.controller.period, rel_tol=1e-9):
+        arrays.update(plant_energy_balance(arrays, loop.plant))
+    else:  # the per-tick rows skip plant steps: the balance needs one row per step
+        logger.info("plant energy balance skipped: robot.time_step != controller.period")
     metrics = compute_metrics(arrays, scenario)
     sim_time = float(arrays["t"][-1]) if arrays["t"].size else 0.0
     metrics.update(
