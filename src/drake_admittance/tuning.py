@@ -377,10 +377,12 @@ def medcouple(x) -> float:
     top of ``{x ≥ m}`` down and from the top of ``{x ≤ m}`` down) ``h = sign(k − 1 − i − j)``
     i.e. the paper's ``sign(p − 1 − i − j)``.  The median of an even number of kernel values
     is the mean of the two middle ones, as in R ``robustbase::mc(doReflect=TRUE)`` and
-    statsmodels ≥ 0.15.  Ties are detected by exact equality only (no ``eps`` as in
-    robustbase's C code or statsmodels' fast path, which return ±1 on inputs like
-    ``[..., 4.3e31, 4.3e31]``).  The result is odd under reflection, ``mc(−x) = −mc(x)``, so
-    the ``doReflect`` averaging ``(mc(x) − mc(−x))/2`` changes nothing.
+    statsmodels ≥ 0.15.  Ties are detected by exact equality only, with no ``eps``
+    tolerance (statsmodels' fast path has one and returns 1.0 on ``[1, 2, 3, 6, 6.125, ...,
+    8, 4.3e31, 4.3e31, 4.3e31]``, whose medcouple is 1/30).  The result is odd under
+    reflection, ``mc(−x) = −mc(x)`` (to an ulp), so robustbase's ``doReflect`` averaging
+    ``(mc(x) − mc(−x))/2`` changes nothing.  The median of ``x`` itself is the float
+    ``(a + b)/2`` of the middle two for even n, as in R and statsmodels.
 
     Algorithm: O(n log n) time, O(n) memory — a sort, then Johnson–Mizoguchi selection of
     the middle rank(s) in the sorted kernel matrix (see :class:`_KernelMatrix`), with
@@ -604,9 +606,12 @@ def tune_threshold(
 
     reasons = []
     if frac > max_frac:
+        n_hi = int(np.count_nonzero(a > upper))
+        first = int(np.argmax(outlying)) * dt
         reasons.append(
             f"outlier fraction {100 * frac:.3f} % ({n_out} of {n} samples outside the"
-            f" adjusted-boxplot fences [{lower:.6g}, {upper:.6g}]) exceeds the maximum"
+            f" adjusted-boxplot fences [{lower:.6g}, {upper:.6g}]: {n_hi} above,"
+            f" {n_out - n_hi} below; first at t = {first:.3f} s) exceeds the maximum"
             f" {100 * max_frac:g} % by {100 * (frac - max_frac):.3f} percentage points"
         )
     if run_len and run_s > max_run + _REL_TOL * max(1.0, max_run):
