@@ -24,5 +24,5 @@ human:
 sensor:
   seed: 0
 controller:
-  threshold: 1.88
+  threshold: 1.78
   forgetting_factor: 0.998
