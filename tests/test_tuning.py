@@ -34,7 +34,9 @@ PATHS = [
     {"brute_limit": 1, "sample_size": 0},
     {"brute_limit": 2, "sample_size": 2, "seed": 7},
     {"brute_limit": 5, "sample_size": 3, "seed": 1},
+    {"brute_limit": 16, "sample_size": 24, "seed": 3},  # two-pivot brackets, JM fallback
 ]
+PATH_IDS = ["default", "jm", "sampled", "sampled2", "bracket"]
 
 
 def mc_path(x, **kw) -> float:
@@ -122,7 +124,7 @@ def test_published_robustbase_values(x, expected):
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c["name"] for c in CASES])
-@pytest.mark.parametrize("path", PATHS, ids=["default", "jm", "sampled", "sampled2"])
+@pytest.mark.parametrize("path", PATHS, ids=PATH_IDS)
 def test_json_cases(case, path):
     assert mc_path(case["x"], **path) == pytest.approx(case["medcouple"], abs=1e-12)
 
@@ -222,7 +224,7 @@ def test_rank_property_on_a_large_sample():
 # ---------------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("path", PATHS, ids=["default", "jm", "sampled", "sampled2"])
+@pytest.mark.parametrize("path", PATHS, ids=PATH_IDS)
 def test_symmetric_data_gives_zero(path):
     rng = np.random.default_rng(3)
     for n in (5, 10, 50, 201):
@@ -231,7 +233,7 @@ def test_symmetric_data_gives_zero(path):
             assert abs(mc_path(x + 3.0, **path)) < 1e-12
 
 
-@pytest.mark.parametrize("path", PATHS, ids=["default", "jm", "sampled", "sampled2"])
+@pytest.mark.parametrize("path", PATHS, ids=PATH_IDS)
 def test_mirrored_data_gives_minus_mc(path):
     rng = np.random.default_rng(4)
     for trial in range(60):
