@@ -29,7 +29,7 @@ human:
 sensor:
   seed: 0
 controller:
-  threshold: 1.88
+  threshold: 1.78  # fig2's epsilon
   forgetting_factor: 0.998
   wrench_limit: [10, 10, 10, 100, 100, 100]
   frozen_ticks: 20
