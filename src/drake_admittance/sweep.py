@@ -260,7 +260,11 @@ def plot_chart(result: dict, path) -> pathlib.Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     Ks, ms, strategies = result["stiffness"], result["inertia"], result["strategies"]
     fig, axes = plt.subplots(
-        1, len(strategies), figsize=(4.2 * len(strategies) + 1, 3.8), squeeze=False
+        1,
+        len(strategies),
+        figsize=(3.6 * len(strategies) + 1.5, 3.8),
+        squeeze=False,
+        layout="constrained",
     )
     rms_all = [r["hf_velocity_rms_stiff_mm_s"] or np.nan for r in result["rows"]]
     finite = [v for v in rms_all if np.isfinite(v) and v > 0]
@@ -286,7 +290,8 @@ def plot_chart(result: dict, path) -> pathlib.Path:
         ax.set_xticks(range(len(Ks)), [f"{K:g}" for K in Ks])
         ax.set_yticks(range(len(ms)), [f"{m:g}" for m in ms])
         ax.set_xlabel("stiff human stiffness K [N/m]")
-        ax.set_ylabel("nominal inertia m(0) [kg]")
+        if ax is axes[0][0]:
+            ax.set_ylabel("nominal inertia m(0) [kg]")
         ax.set_title(f"{k}: o stable, x oscillating")
     fig.colorbar(image, ax=axes[0].tolist(), label="> 3 Hz velocity RMS, stiff hold [mm/s]")
     fig.suptitle(
