@@ -90,6 +90,9 @@ class _KernelMatrix:
         self.w = -zneg  # descending, > 0
         self.p = u.size
         self.q = zneg.size
+        # w with two sentinels: wpad[q] = 0 (key +inf: never counted) and wpad[-1] = +inf
+        # (key 0: always counted), so that columns c − 1 and c can be read for any c in [0, q]
+        self.wpad = np.concatenate([self.w, [0.0, np.inf]])
 
     def key(self, rows, cols):
         with np.errstate(over="ignore", under="ignore"):
@@ -101,27 +104,22 @@ class _KernelMatrix:
         return (ui - wj) / (ui + wj)
 
     # -- counting ---------------------------------------------------------------------
-    def boundary(self, rows, t, lo, hi, strict: bool) -> np.ndarray:
+    def boundary(self, ui, t, lo, hi, strict: bool) -> np.ndarray:
         """Per row, ``lo + #{j in [lo, hi): key(i, j) < t}`` (``≤ t`` unless ``strict``).
 
-        The count is a prefix length because keys increase along a row.  A vectorised
-        ``searchsorted`` on ``w_j ≷ u_i / t`` gives it up to rounding; every result is then
-        checked against the exact keys of its two neighbours and the few rows that fail are
-        settled by a vectorised bisection on the exact keys.
+        ``ui`` holds ``u_i`` of the rows, ``[lo, hi)`` their windows.  The count is a prefix
+        length because keys increase along a row.  A vectorised ``searchsorted`` on
+        ``w_j ≷ u_i / t`` gives it up to rounding; every result is then checked against the
+        exact keys of its two neighbours, and the few rows that fail are settled by a
+        vectorised bisection on the exact keys.
         """
-        ui = self.u[rows]
         with np.errstate(divide="ignore", over="ignore", under="ignore"):
-            probe = -(ui / t) if t != 0.0 else np.full(ui.shape, -np.inf)
-        c = np.searchsorted(self.zneg, probe, side="left" if strict else "right")
-        np.clip(c, lo, hi, out=c)
-        w = self.w
-        with np.errstate(over="ignore", under="ignore"):
-            before = ui / w[np.maximum(c - 1, 0)]
-            at = ui / w[np.minimum(c, self.q - 1)]
-        if strict:
-            bad = ((c > lo) & (before >= t)) | ((c < hi) & (at < t))
-        else:
-            bad = ((c > lo) & (before > t)) | ((c < hi) & (at <= t))
+            probe = ui / -t if t != 0.0 else np.full(ui.shape, -np.inf)
+            c = np.searchsorted(self.zneg, probe, side="left" if strict else "right")
+            np.clip(c, lo, hi, out=c)
+            before = ui / self.wpad[c - 1]  # must be counted
+            at = ui / self.wpad[c]  # must not be
+        bad = (before >= t) | (at < t) if strict else (before > t) | (at <= t)
         if bad.any():
             sel = np.flatnonzero(bad)
             c[sel] = self._bisect(ui[sel], t, lo[sel], hi[sel], strict)
@@ -142,12 +140,17 @@ class _KernelMatrix:
             a = np.where(live & counted, mid + 1, a)
             b = np.where(live & ~counted, mid, b)
 
+    def _count(self, ui, t, lo, hi, base, strict):
+        """Boundaries of ``t`` in the windows ``[lo, hi)`` and the overall count below them."""
+        c = self.boundary(ui, t, lo, hi, strict=strict)
+        return c, base + int((c - lo).sum())
+
     # -- selection --------------------------------------------------------------------
     def select(self, g: int, need_next: bool, *, brute_limit: int, sample_size: int, seed: int):
         """Kernel value of rank ``g`` (0-based, ascending) and, if asked, of rank ``g + 1``.
 
         Johnson–Mizoguchi selection in a sorted matrix: every row keeps a window
-        ``[L_i, R_i]`` of candidate columns; a pivot ``t`` is counted row by row (vectorised
+        ``[lo_i, hi_i)`` of candidate columns; a pivot ``t`` is counted row by row (vectorised
         search, :meth:`boundary`) and the windows shrink to the side holding rank ``g``, until
         few enough candidates remain to be partitioned directly.  The pivot is the weighted
         median of the window medians (weights = window widths), which removes at least a
@@ -157,102 +160,98 @@ class _KernelMatrix:
         sample, only the speed does.
         """
         p, q = self.p, self.q
-        L = np.zeros(p, dtype=np.int64)
-        R = np.full(p, q - 1, dtype=np.int64)
+        rows = np.arange(p)  # rows whose window is not empty ...
+        ui = self.u  # ... their u_i ...
+        lo = np.zeros(p, dtype=np.int64)  # ... and windows [lo, hi)
+        hi = np.full(p, q, dtype=np.int64)
+        settled = np.zeros(p, dtype=np.int64)  # where the window of an emptied row closed
         Ltot, Rtot = 0, p * q  # ranks [Ltot, Rtot) are the candidates
         rng = np.random.default_rng(seed)
         jm_next = False
         for _ in range(100_000):  # JM removes >= 1/4 per step: ~100 steps even for n = 1e9
             T = Rtot - Ltot
             if T <= brute_limit:
-                return self._brute(L, R, Ltot, g, need_next)
-            act = np.flatnonzero(L <= R)
-            lo = L[act]
-            hi = R[act] + 1
-            if jm_next or sample_size <= 0 or T < 4 * sample_size:
-                jm_next = False
-                pivots = [(*self._weighted_median_pivot(act, lo, hi), False)]
-            else:
-                pivots = self._sampled_pivots(act, lo, hi, T, g - Ltot, sample_size, rng)
-                if not pivots:  # bracket covers the whole window: fall back to a JM step
-                    pivots = [(*self._weighted_median_pivot(act, lo, hi), False)]
+                return self._brute(rows, ui, lo, hi, settled, Ltot, g, need_next)
+            pivots = []
+            if not (jm_next or sample_size <= 0 or T < 4 * sample_size):
+                pivots = self._sampled_pivots(rows, ui, lo, hi, T, g - Ltot, sample_size, rng)
+            if not pivots:  # JM step (also when the bracket would cover the whole window)
+                pivots = [(*self._weighted_median_pivot(rows, ui, lo, hi), False)]
+            jm_next = False
             # Pivots are ascending; find the interval holding rank g.  ``below`` says the
             # target is expected under the pivot, so count "< t" first (usually the only count
             # needed), else count "<= t" first.
-            new_lo, new_hi = lo, hi - 1  # per active row, inclusive window
-            nL, nR = Ltot, Rtot
+            nlo, nhi, nL, nR = lo, hi, Ltot, Rtot
             done = None
             for t, ti, tj, below in pivots:
                 if below:
-                    c_lt, s_lt = self._count(act, t, new_lo, new_hi, nL, strict=True)
+                    c_lt, s_lt = self._count(ui, t, nlo, nhi, nL, strict=True)
                     if g < s_lt:  # rank g is below t
-                        new_hi, nR = c_lt - 1, s_lt
+                        nhi, nR = c_lt, s_lt
                         break
-                c_le, s_le = self._count(act, t, new_lo, new_hi, nL, strict=False)
+                c_le, s_le = self._count(ui, t, nlo, nhi, nL, strict=False)
                 if g >= s_le:  # rank g is above t
-                    new_lo, nL = c_le, s_le
+                    nlo, nL = c_le, s_le
                     continue
                 if not below:
-                    c_lt, s_lt = self._count(act, t, new_lo, new_hi, nL, strict=True)
+                    c_lt, s_lt = self._count(ui, t, nlo, nhi, nL, strict=True)
                     if g < s_lt:
-                        new_hi, nR = c_lt - 1, s_lt
+                        nhi, nR = c_lt, s_lt
                         break
                 done = (t, ti, tj, c_le, s_le)  # rank g has the value t
                 break
             if done is not None:
-                L[act] = new_lo
-                return self._answer(done, L, act, g, need_next)
-            L[act] = new_lo
-            R[act] = new_hi
+                return self._answer(done, rows, settled, g, need_next)
             if len(pivots) > 1 and (nR - nL) * 2 > T:
                 jm_next = True
-            Ltot, Rtot = nL, nR
+            lo, hi, Ltot, Rtot = nlo, nhi, nL, nR
+            keep = lo < hi
+            if not keep.all():
+                gone = ~keep
+                settled[rows[gone]] = lo[gone]
+                rows, ui, lo, hi = rows[keep], ui[keep], lo[keep], hi[keep]
         raise RuntimeError("medcouple selection did not converge")  # pragma: no cover
 
-    def _count(self, act, t, lo, hi_incl, base, strict):
-        """Per-row boundaries of ``t`` in the windows ``[lo, hi_incl]`` and the global count."""
-        c = self.boundary(act, t, lo, hi_incl + 1, strict=strict)
-        return c, base + int((c - lo).sum())
-
-    def _weighted_median_pivot(self, act, lo, hi):
+    def _weighted_median_pivot(self, rows, ui, lo, hi):
         mid = (lo + hi - 1) // 2
-        A = self.key(act, mid)
+        with np.errstate(over="ignore", under="ignore"):
+            A = ui / self.w[mid]
         W = hi - lo
         order = np.argsort(A)
         cw = np.cumsum(W[order])
         m = order[int(np.searchsorted(cw, cw[-1] / 2.0, side="left"))]
-        return float(A[m]), int(act[m]), int(mid[m])
+        return float(A[m]), int(rows[m]), int(mid[m])
 
-    def _sampled_pivots(self, act, lo, hi, T, rank, s, rng):
+    def _sampled_pivots(self, rows, ui, lo, hi, T, rank, s, rng):
         widths = hi - lo
         cum = np.cumsum(widths)
         draws = rng.integers(0, T, size=s)
         draws.sort()
         r = np.searchsorted(cum, draws, side="right")
         cols = lo[r] + (draws - (cum[r] - widths[r]))
-        rows = act[r]
-        keys = self.key(rows, cols)
+        with np.errstate(over="ignore", under="ignore"):
+            keys = ui[r] / self.w[cols]
         f = (rank + 0.5) / T
         centre = f * s
         margin = _BRACKET_Z * math.sqrt(s * f * (1.0 - f)) + 1.0
-        kth = [k for k in (math.floor(centre - margin), math.ceil(centre + margin)) if 0 <= k < s]
+        lower, upper = math.floor(centre - margin), math.ceil(centre + margin)
+        kth = [k for k in (lower, upper) if 0 <= k < s]
         if not kth:
             return []
         idx = np.argpartition(keys, kth)
-        upper = math.ceil(centre + margin)
         return [
-            (float(keys[idx[k]]), int(rows[idx[k]]), int(cols[idx[k]]), k == upper) for k in kth
+            (float(keys[idx[k]]), int(rows[r[idx[k]]]), int(cols[idx[k]]), k == upper) for k in kth
         ]
 
-    def _answer(self, done, L, act, g, need_next):
+    def _answer(self, done, rows, settled, g, need_next):
         t, ti, tj, c_le, s_le = done
         value = self.h(ti, tj)
         if not need_next:
             return value, None
         if g + 1 < s_le:
             return value, value
-        C = L.copy()
-        C[act] = c_le
+        C = settled.copy()
+        C[rows] = c_le
         return value, self._first_after(C)
 
     def _first_after(self, C):
@@ -262,25 +261,26 @@ class _KernelMatrix:
         m = int(np.argmin(keys))
         return self.h(rows[m], C[rows[m]])
 
-    def _brute(self, L, R, Ltot, g, need_next):
-        widths = R - L + 1
-        act = np.flatnonzero(widths > 0)
-        wa = widths[act]
-        T = int(wa.sum())
-        rows = np.repeat(act, wa)
-        starts = np.cumsum(wa) - wa
-        cols = np.arange(T, dtype=np.int64) - np.repeat(starts - L[act], wa)
-        keys = self.key(rows, cols)
+    def _brute(self, rows, ui, lo, hi, settled, Ltot, g, need_next):
+        widths = hi - lo
+        T = int(widths.sum())
+        r = np.repeat(np.arange(rows.size), widths)
+        starts = np.cumsum(widths) - widths
+        cols = np.arange(T, dtype=np.int64) - np.repeat(starts - lo, widths)
+        with np.errstate(over="ignore", under="ignore"):
+            keys = ui[r] / self.w[cols]
         rr = g - Ltot
         if need_next and rr + 1 < T:
             idx = np.argpartition(keys, [rr, rr + 1])
             a, b = idx[rr], idx[rr + 1]
-            return self.h(rows[a], cols[a]), self.h(rows[b], cols[b])
+            return self.h(rows[r[a]], cols[a]), self.h(rows[r[b]], cols[b])
         a = np.argpartition(keys, rr)[rr]
-        value = self.h(rows[a], cols[a])
+        value = self.h(rows[r[a]], cols[a])
         if not need_next:
             return value, None
-        return value, self._first_after(R + 1)
+        C = settled.copy()
+        C[rows] = hi
+        return value, self._first_after(C)
 
 
 def _float_median(xs: np.ndarray) -> float:
