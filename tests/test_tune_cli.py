@@ -106,6 +106,24 @@ def test_psi_only_npz_needs_sample_period(tmp_path, capsys):
     assert json.loads(capsys.readouterr().out)["n_samples"] == N
 
 
+def test_simulate_log_tuning_start_drops_the_fade_in(tmp_path, capsys):
+    """run.npz from ``simulate`` holds ``tuning_start``; ψ is 0 before it."""
+    t, psi = make_log(7, n=N + 200)
+    psi[:200] = 0.0  # the first 2 s
+    log = write_npz(tmp_path / "run.npz", t, psi, tuning_start=np.array(2.0))
+    assert main(["tune", log, "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["n_samples"] == N and d["n_dropped"] == 200
+    assert d["t_first"] == pytest.approx(2.0)
+    assert d["epsilon"] == tune_threshold(psi[200:], DT).epsilon
+    assert main(["tune", log]) == 0
+    assert "200 samples before tuning_start dropped" in capsys.readouterr().out
+    # without tuning_start the zeros are bad input
+    log2 = write_npz(tmp_path / "raw.npz", t, psi)
+    assert main(["tune", log2]) == 2
+    assert "> 0" in one_line_error(capsys)
+
+
 def test_invalid_log_exit_1_report_still_printed(tmp_path, capsys):
     t, psi = make_log(5)
     psi[2000:2030] = 1e3 * np.median(psi)  # 30 samples = 300 ms from t = 20 s

@@ -2,7 +2,11 @@
 
 LOG is a ``run.npz`` (arrays ``t`` [s] and ``psi``) or a CSV file with a header holding the
 columns ``t`` and ``psi`` (others are ignored).  The sample period is the median of
-``diff(t)`` unless ``--sample-period`` is given (then ``t`` may be absent).
+``diff(t)`` unless ``--sample-period`` is given (then ``t`` may be absent).  A ``run.npz``
+written by ``simulate`` also holds ``tuning_start`` [s], the end of the hand motion's fade-in
+(ψ is 0 before it): only the samples at ``t ≥ tuning_start`` are used, as in
+:func:`drake_admittance.simulation.tuning_samples`.  Times in the report (the start of the
+longest outlier run) count from the first sample used; its time in the log is printed too.
 
 Prints the report of :func:`drake_admittance.tuning.tune_threshold` (or JSON with
 ``--json``); ``--plot FILE`` draws the histogram of ψ with the fitted lognormal, the
@@ -61,7 +65,7 @@ def configure(parser) -> None:
 # -----------------------------------------------------------------------------------------
 
 
-def _load_npz(path: pathlib.Path) -> tuple[np.ndarray | None, np.ndarray]:
+def _load_npz(path: pathlib.Path):
     try:
         with np.load(path, allow_pickle=False) as data:
             names = set(data.files)
@@ -70,14 +74,21 @@ def _load_npz(path: pathlib.Path) -> tuple[np.ndarray | None, np.ndarray]:
                 raise InputError(f"{path}: no array 'psi' in the npz (found: {found})")
             psi = np.asarray(data["psi"])
             t = np.asarray(data["t"]) if "t" in names else None
+            start = np.asarray(data["tuning_start"]) if "tuning_start" in names else None
     except InputError:
         raise
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as e:
         raise InputError(f"{path}: not a readable .npz file ({type(e).__name__}: {e})") from None
-    return t, psi
+    if start is not None:
+        if start.size != 1 or not np.issubdtype(start.dtype, np.number):
+            raise InputError(f"{path}: 'tuning_start' must be a number of seconds")
+        start = float(start.reshape(()))
+        if not math.isfinite(start):
+            raise InputError(f"{path}: 'tuning_start' is not finite")
+    return t, psi, start
 
 
-def _load_csv(path: pathlib.Path) -> tuple[np.ndarray | None, np.ndarray]:
+def _load_csv(path: pathlib.Path):
     try:
         with open(path, encoding="utf-8") as f:
             header = f.readline()
@@ -96,43 +107,58 @@ def _load_csv(path: pathlib.Path) -> tuple[np.ndarray | None, np.ndarray]:
         raise InputError(f"{path}: malformed CSV ({msg})") from None
     psi = data[:, 0]
     t = data[:, 1] if len(use) > 1 else None
-    return t, psi
+    return t, psi, None
 
 
-def load_log(path, sample_period: float | None = None) -> tuple[np.ndarray, float]:
-    """ψ samples and sample period [s] of a ``run.npz`` or ``t,psi`` CSV log.
+def load_log(path, sample_period: float | None = None) -> dict:
+    """Samples of a ``run.npz`` or ``t,psi`` CSV log, ready for ``tune_threshold``.
 
-    Raises :class:`~drake_admittance.cli.InputError` with a one-line message on a missing or
-    unreadable file, missing ``psi``/``t``, mismatched lengths or an unusable time base.
+    Returns a dict: ``psi`` (the samples used), ``sample_period`` [s], ``t_first`` (log time
+    of the first sample used, s; 0 without ``t``) and ``n_dropped`` (samples before the npz's
+    ``tuning_start``).  Raises :class:`~drake_admittance.cli.InputError` with a one-line
+    message on a missing or unreadable file, missing ``psi``/``t``, mismatched lengths or an
+    unusable time base.
     """
     path = pathlib.Path(path)
     if not path.exists():
         raise InputError(f"{path}: no such file")
     if not path.is_file():
         raise InputError(f"{path}: not a file")
-    t, psi = _load_npz(path) if path.suffix.lower() == ".npz" else _load_csv(path)
+    t, psi, start = _load_npz(path) if path.suffix.lower() == ".npz" else _load_csv(path)
     if psi.ndim != 1:
         raise InputError(f"{path}: 'psi' must be 1-D, got shape {psi.shape}")
     if not np.issubdtype(psi.dtype, np.number) or np.issubdtype(psi.dtype, np.complexfloating):
         raise InputError(f"{path}: 'psi' must be real numbers, got dtype {psi.dtype}")
     psi = psi.astype(np.float64, copy=False)
-    if sample_period is not None:
-        return psi, float(sample_period)
     if t is None:
-        raise InputError(f"{path}: no time column/array 't'; give --sample-period")
+        if sample_period is None:
+            raise InputError(f"{path}: no time column/array 't'; give --sample-period")
+        if start is not None:
+            raise InputError(f"{path}: 'tuning_start' needs the time array 't'")
+        return {"psi": psi, "sample_period": float(sample_period), "t_first": 0.0, "n_dropped": 0}
     if t.ndim != 1 or t.shape != psi.shape:
         raise InputError(f"{path}: 't' has shape {t.shape} but 'psi' has shape {psi.shape}")
     if not np.issubdtype(t.dtype, np.number) or np.issubdtype(t.dtype, np.complexfloating):
         raise InputError(f"{path}: 't' must be real numbers, got dtype {t.dtype}")
     t = t.astype(np.float64, copy=False)
-    if t.size < 2:
-        raise InputError(f"{path}: need at least two samples to infer the sample period")
     if not np.all(np.isfinite(t)):
         raise InputError(f"{path}: 't' holds non-finite values")
+    n_dropped = 0
+    if start is not None:
+        keep = t >= start - 1e-12
+        n_dropped = int(psi.size - np.count_nonzero(keep))
+        t, psi = t[keep], psi[keep]
+    if t.size == 0:
+        raise InputError(f"{path}: no samples at t >= tuning_start = {start:g} s")
+    info = {"psi": psi, "t_first": float(t[0]), "n_dropped": n_dropped}
+    if sample_period is not None:
+        return {**info, "sample_period": float(sample_period)}
+    if t.size < 2:
+        raise InputError(f"{path}: need at least two samples to infer the sample period")
     dt = float(np.median(np.diff(t)))
     if not dt > 0:
         raise InputError(f"{path}: cannot infer a positive sample period from 't' (got {dt})")
-    return psi, dt
+    return {**info, "sample_period": dt}
 
 
 # -----------------------------------------------------------------------------------------
@@ -194,11 +220,12 @@ def plot_tuning(psi: np.ndarray, result, path) -> None:
 def run(args) -> int:
     from drake_admittance.tuning import tune_threshold
 
-    psi, dt = load_log(args.log, args.sample_period)
+    log = load_log(args.log, args.sample_period)
+    psi = log["psi"]
     try:
         result = tune_threshold(
             psi,
-            dt,
+            log["sample_period"],
             confidence=args.confidence,
             max_outlier_fraction=args.max_outlier_fraction,
             max_outlier_run=args.max_outlier_run,
@@ -206,9 +233,15 @@ def run(args) -> int:
     except ValueError as e:
         raise InputError(f"{args.log}: {e}") from None
     if args.json:
-        print(json.dumps(result.to_dict(), indent=2))
+        d = result.to_dict()
+        d["t_first"] = log["t_first"]
+        d["n_dropped"] = log["n_dropped"]
+        print(json.dumps(d, indent=2))
     else:
-        print(f"{args.log}")
+        head = f"{args.log}: times below count from t = {log['t_first']:g} s of the log"
+        if log["n_dropped"]:
+            head += f" ({log['n_dropped']} samples before tuning_start dropped)"
+        print(head)
         print(result.summary())
     if args.plot:
         plot_tuning(psi, result, args.plot)
