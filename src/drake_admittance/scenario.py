@@ -125,7 +125,8 @@ class HeuristicParams:
 
     threshold: float = 1.54  # N, ε of eq. (5): eq. (10)–(11) on its index over the 60 s
     # ^ calibration run with M(0), D(0) (``drake_admittance.compare.tune_heuristic``):
-    # μ = −3.598, σ = 1.083 of ln‖r‖, 0.9999 quantile → 1.54 N
+    # μ = −3.60, σ = 1.08–1.09 of ln‖r‖, 0.9999 quantile → 1.54 N (1.546 N on the 62 s run;
+    # the log is valid: no outliers)
 
 
 @dataclass

@@ -21,5 +21,5 @@ human:
 sensor:
   seed: 0
 controller:
-  threshold: 1.88
+  threshold: 1.78  # the paper's epsilon, as fig2 (from the calibration run)
   forgetting_factor: 0.998

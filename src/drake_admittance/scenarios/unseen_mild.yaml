@@ -25,5 +25,5 @@ human:
 sensor:
   seed: 4
 controller:
-  threshold: 1.88
+  threshold: 1.78  # the paper's epsilon, as fig2 (from the calibration run)
   forgetting_factor: 0.998
