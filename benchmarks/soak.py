@@ -3,10 +3,10 @@
 fig2's two stiffening episodes (at 2 s and 7 s of its 12 s) are repeated every 12 s for
 ``--minutes`` simulated minutes in one generated scenario, and the closed loop is built
 without loggers (``MakeAdmittanceDiagram(scenario, log=False)``: the ``VectorLogSink`` s grow
-by design, ~``LOG_BYTES_PER_S`` per simulated second, reported separately below). The
-simulator advances in 0.1 s steps; after each step the passivity margin, the tank deficit
-and the reference velocity are read from the loop's output ports, and at every simulated
-minute the script prints and records:
+by design, ``log_bytes_per_simulated_s`` in the results; ``--log`` builds them too, to see
+their share). The simulator advances in 0.1 s steps; after each step the passivity margin,
+the tank deficit and the reference velocity are read from the loop's output ports, and at
+every simulated minute the script prints and records:
 
 - ``rss_mb``: resident set size of this process [MiB] (psutil, else ``/proc/self/status``);
 - ``rtf``: real-time factor of that minute (simulated s / wall s), and ``cpu_rtf``
@@ -85,15 +85,16 @@ def log_bytes_per_second(scenario) -> float:
     return 8.0 * width / scenario.controller.period
 
 
-def run_soak(minutes: float, step: float = 0.1, progress: bool = True) -> dict:
-    """Run the soak scenario and return the per-minute figures (see the module doc)."""
+def run_soak(minutes: float, step: float = 0.1, progress: bool = True, log: bool = False) -> dict:
+    """Run the soak scenario and return the per-minute figures (see the module doc); with
+    ``log`` the loggers are built too, so ``rss_mb`` shows their growth."""
     from pydrake.systems.analysis import Simulator
 
     from drake_admittance.diagram import MakeAdmittanceDiagram
 
     scenario = soak_scenario(minutes)
     rss_before_build = rss_mib()
-    loop = MakeAdmittanceDiagram(scenario, log=False)
+    loop = MakeAdmittanceDiagram(scenario, log=log)
     simulator = Simulator(loop.diagram)
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
@@ -182,6 +183,7 @@ def run_soak(minutes: float, step: float = 0.1, progress: bool = True) -> dict:
     rss_slope = float(np.polyfit(minutes_idx, rss, 1)[0]) if rss.size > 2 else math.nan
     return {
         "scenario": scenario.name,
+        "logging": log,
         "simulated_s": scenario.duration,
         "episodes": len(scenario.human.episodes),
         "wall_s": wall,
@@ -206,12 +208,13 @@ def main(argv=None) -> int:
     p.add_argument("--minutes", type=float, default=10.0, help="simulated minutes (default 10)")
     p.add_argument("--out", default=None, help="write the figures here as JSON")
     p.add_argument("--no-progress", action="store_true", help="no tqdm bar")
+    p.add_argument("--log", action="store_true", help="build the loggers too (memory grows)")
     args = p.parse_args(argv)
     if not (math.isfinite(args.minutes) and args.minutes > 0):
         print(f"soak: error: --minutes: must be positive, got {args.minutes}", file=sys.stderr)
         return 2
     logging.basicConfig(level=logging.WARNING)
-    res = run_soak(args.minutes, progress=not args.no_progress)
+    res = run_soak(args.minutes, progress=not args.no_progress, log=args.log)
     summary = {k: v for k, v in res.items() if k != "per_minute"}
     print(json.dumps(summary, indent=2))
     if args.out:
