@@ -280,3 +280,20 @@ def test_bias_step_passes_through(faults_run):
     # sensed − true hand force: the bias plus filter lag/noise (a few ms of a slow signal)
     offset = np.mean(a["wrench"][win, j] - a["human_force"][win, j])
     assert offset == pytest.approx(b.magnitude * b.direction[j], abs=0.3)
+
+
+def test_wiring_no_injector_without_faults_and_no_frozen_check_without_noise():
+    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.scenario import FaultEvent, SensorFaults, load_scenario, with_overrides
+
+    s = with_overrides(load_scenario("fig2"), duration=0.5)
+    loop = MakeAdmittanceDiagram(s, log=False)
+    assert loop.fault_injector is None  # a healthy sensor is the pre-issue-7 chain
+    assert loop.wrench_delay is not None  # delay_ticks kept: the guard adds no delay
+    assert loop.wrench_guard.params.frozen_ticks == s.controller.frozen_ticks > 0
+    quiet = with_overrides(s, **{"sensor.noise_std": [0.0] * 6})
+    assert MakeAdmittanceDiagram(quiet, log=False).wrench_guard.params.frozen_ticks == 0
+    faults = SensorFaults(events=[FaultEvent(kind="nan", start=0.1, duration=0.01)])
+    faulty = with_overrides(s, faults=faults)
+    assert MakeAdmittanceDiagram(faulty, log=False).fault_injector is not None
+    assert s.faults.events == []  # with_overrides copied, did not alias
