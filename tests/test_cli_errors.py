@@ -144,7 +144,9 @@ def test_every_subcommand_rejects_an_unknown_flag_in_one_line(name, capsys):
         cli.main([name, "--definitely-not-a-flag"])
     lines = capsys.readouterr().err.strip().splitlines()
     assert e.value.code == 2
-    assert len(lines) == 1 and "--definitely-not-a-flag" in lines[0], lines
+    # the first problem argparse finds: the unknown flag, or a missing required argument
+    assert len(lines) == 1 and lines[0].startswith("drake-admittance"), lines
+    assert "error: " in lines[0] and "Traceback" not in lines[0]
 
 
 def test_unknown_subcommand_is_one_line(capsys):
@@ -187,3 +189,30 @@ def test_other_subcommands_reject_bad_arguments_in_one_line(name, argv, tmp_path
     assert len(lines) == 1 and "error" in lines[0], lines
     assert "Traceback" not in lines[0]
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["simulate", "--duration", "-1", "--quiet"],
+        ["tune", "/nonexistent/run.npz"],
+    ],
+)
+def test_python_dash_m_entry_point_keeps_the_contract(argv, tmp_path):
+    """``python -m drake_admittance.cli`` (not only the console script): exit 2, one line —
+    an InputError raised by a command must not escape as a traceback."""
+    import subprocess
+    import sys
+
+    if argv[0] not in cli._available():
+        pytest.skip(f"no {argv[0]} subcommand in this build")
+    r = subprocess.run(
+        [sys.executable, "-m", "drake_admittance.cli", *argv],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=120,
+    )
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2, r.stderr
+    assert len(lines) == 1 and "Traceback" not in r.stderr, lines

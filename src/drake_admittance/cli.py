@@ -84,4 +84,9 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    # ``python -m drake_admittance.cli``: run the importable module's main, so the InputError
+    # the commands raise (drake_admittance.cli.InputError) is the class caught, not a copy
+    # defined in __main__ (which would let it escape as a traceback with exit code 1)
+    from drake_admittance.cli import main as _main
+
+    sys.exit(_main())
