@@ -166,6 +166,9 @@ OTHER_SUBCOMMANDS_BAD = [
     ("sweep", ["--workers", "0"]),
     ("bench", ["--ticks", "-5"]),
     ("bench", ["--ticks", "abc"]),
+    ("tune", ["MISSING_FILE"]),
+    ("tune", ["GARBAGE_NPZ"]),
+    ("tune", ["BAD_YAML"]),
 ]
 
 
@@ -176,9 +179,12 @@ def test_other_subcommands_reject_bad_arguments_in_one_line(name, argv, tmp_path
         pytest.skip(f"no {name} subcommand in this build")
     bad = tmp_path / "bad.yaml"
     bad.write_text("human:\n  episodes:\n    - {start: soon}\n")
-    argv = [str(bad) if a == "BAD_YAML" else a for a in argv]
+    garbage = tmp_path / "run.npz"
+    garbage.write_bytes(b"not a zip archive")
+    files = {"BAD_YAML": bad, "GARBAGE_NPZ": garbage, "MISSING_FILE": tmp_path / "none.npz"}
+    argv = [str(files.get(a, a)) for a in argv]
     out = tmp_path / "out"
-    if name != "bench":
+    if name not in ("bench", "tune"):
         argv = [*argv, "--out", str(out)]
     try:
         code = cli.main([name, *argv])
@@ -216,3 +222,11 @@ def test_python_dash_m_entry_point_keeps_the_contract(argv, tmp_path):
     lines = r.stderr.strip().splitlines()
     assert r.returncode == 2, r.stderr
     assert len(lines) == 1 and "Traceback" not in r.stderr, lines
+
+
+def test_simulate_out_that_is_a_file_is_one_line(tmp_path, capsys):
+    """An unusable ``--out`` (an existing file) is bad input too, not a traceback."""
+    out = tmp_path / "a_file"
+    out.write_text("")
+    code, lines = _simulate(["--duration", "0.02", "--out", str(out)], capsys)
+    assert code == 2 and len(lines) == 1 and "a_file" in lines[0], lines
