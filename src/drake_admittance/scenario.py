@@ -166,7 +166,7 @@ class ControllerParams:
     # ^ m(0): kg·m² (rotational), kg (translational)
     nominal_damping: list[float] = field(default_factory=lambda: _six(0.5, 0.5, 0.5, 5, 5, 5))
     # ^ d(0): N·m·s/rad, N·s/m
-    threshold: float = 0.6  # -, ε of eq. (9) (tuned from the calibration scenario)
+    threshold: float = 1.78  # -, ε of eq. (9), tuned from the calibration scenario (Section III)
     velocity_bounds: list[float] = field(default_factory=lambda: _six(3, 3, 3, 1.5, 1.5, 1.5))
     # ^ Ẋ: rad/s, m/s (Assumption 1)
     acceleration_bounds: list[float] = field(default_factory=lambda: _six(30, 30, 30, 15, 15, 15))
