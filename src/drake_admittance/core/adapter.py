@@ -84,6 +84,7 @@ class AdapterParams:
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
     spend_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    spend_gain_at_bound: np.ndarray = field(init=False, repr=False, compare=False)
     m_bar: np.ndarray = field(init=False, repr=False, compare=False)
     x_dot_bound: np.ndarray = field(init=False, repr=False, compare=False)
 
@@ -111,6 +112,7 @@ class AdapterParams:
             "d0": d0,
             "damping_ratio": d0 / m0,  # R_d, eq. (8)
             "spend_gain": 2.0 * mask * np.array(self.weights),  # 2 α_j, 0 where inactive
+            "spend_gain_at_bound": 2.0 * mask * np.array(self.weights) / (Xd * Xd),  # 2α_j/Ẋ_j²
             "m_bar": np.array(self.max_inertia_step),
             "x_dot_bound": Xd,
         }
@@ -144,15 +146,21 @@ def inertia_increment(
     """``s`` of eq. (22) with the guards of the module docstring [kg·m², kg] (6,)."""
     if not detected:
         return np.zeros(6)
-    v2 = velocity * velocity
-    unpaid = 0.5 * float(np.maximum(state.inertia - state.previous_inertia, 0.0) @ v2)
+    rise = state.inertia - state.previous_inertia
+    np.maximum(rise, 0.0, out=rise)
+    unpaid = 0.5 * float(rise @ (velocity * velocity))
     energy = tank_energy - params.min_energy - unpaid
     energy -= SAFETY * (abs(tank_energy) + params.min_energy)
     if energy <= 0.0:
         return np.zeros(6)
     speed = np.abs(velocity)
-    bound = np.where(speed <= params.x_dot_bound, params.x_dot_bound, VELOCITY_MARGIN * speed)
-    return np.minimum(params.spend_gain * energy / (bound * bound), params.m_bar)
+    fast = speed > params.x_dot_bound
+    if not fast.any():  # the common case: V = Ẋ on every DOF, eq. (22)
+        s = params.spend_gain_at_bound * energy
+    else:
+        bound = np.where(fast, VELOCITY_MARGIN * speed, params.x_dot_bound)
+        s = params.spend_gain * energy / (bound * bound)
+    return np.minimum(s, params.m_bar, out=s)
 
 
 def adapter_step(

@@ -104,9 +104,13 @@ def admittance_step(
     """
     h = params.period
     v = state.velocity
-    v_next = (inertia * v + h * wrench) / (inertia + h * damping)
+    # In-place arithmetic: every numpy call on a 6-vector costs ~0.3 µs, allocations as much.
+    v_next = inertia * v
+    v_next += h * wrench
+    v_next /= inertia + h * damping
     v_next *= params.mask
-    a_next = (v_next - v) / h
+    a_next = v_next - v
+    a_next *= 1.0 / h
     p_next = state.p_WE + h * v_next[3:]
     w = v_next[:3]
     R_next = state.R_WE if not w.any() else rotation_exp(h * w) @ state.R_WE
