@@ -171,7 +171,7 @@ def run_compare(
         if progress:
             from tqdm import tqdm
 
-            bar = tqdm(cases, desc="compare", unit="run", leave=False)
+            bar = tqdm(cases, desc="compare", unit="run", leave=False, disable=None)
         for case in bar if bar is not None else cases:
             rows.append(run_case(case))
     else:

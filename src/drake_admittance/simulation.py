@@ -95,6 +95,7 @@ def run_scenario(
             unit="sim s",
             desc=scenario.name,
             leave=False,
+            disable=None,  # no bar when stderr is not a terminal (logs, CI)
             bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
         )
     wall0 = time.perf_counter()

@@ -135,7 +135,7 @@ def map_points(fn, points: list, executor, progress: bool = True, desc: str = "r
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=len(points), desc=desc, unit="run", leave=False)
+        bar = tqdm(total=len(points), desc=desc, unit="run", leave=False, disable=None)
     try:
         for f in concurrent.futures.as_completed(futures):
             out[futures[f]] = f.result()
