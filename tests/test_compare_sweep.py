@@ -122,3 +122,13 @@ def test_sweep_runs_a_tiny_grid_on_a_local_dask_cluster(tmp_path):
     assert (out / "stability.png").stat().st_size > 1000
     result = json.loads((out / "stability.json").read_text())
     assert result["scheduler"] == cluster.scheduler_address
+
+
+def test_a_sweep_cell_reports_passivity():
+    """Every cell carries its passivity figures, so a chart can show none was violated."""
+    row = sweep.run_point({"scenario": sweep.sweep_scenario(quick=True), "strategy": "paper",
+                           "stiffness": 2500.0, "inertia": 0.5, "threshold_mm_s": 50.0})
+    assert row["completed"]
+    assert row["passivity_violations"] == 0
+    assert row["passivity_margin_min"] >= -1e-9
+    assert row["deficit"] == 0.0

@@ -101,6 +101,8 @@ def run_point(point: dict) -> dict:
         "oscillating": bool(oscillating),
         "peak_inertia": m.get("peak_inertia"),
         "deficit": m.get("deficit"),
+        "passivity_margin_min": m.get("passivity_margin_min"),
+        "passivity_violations": m.get("passivity_violations"),
         "completed": bool(m["completed"]),
         "wall_s": time.perf_counter() - t0,
     }
@@ -229,6 +231,8 @@ CSV_FIELDS = [
     "oscillating",
     "peak_inertia",
     "deficit",
+    "passivity_margin_min",
+    "passivity_violations",
     "completed",
     "wall_s",
 ]
