@@ -37,6 +37,8 @@ class AdmittanceParams:
     period: float = 1e-3
     active_dofs: tuple = (True,) * 6
     mask: np.ndarray = field(init=False, repr=False, compare=False)
+    partial: bool = field(init=False, repr=False, compare=False)  # some DOF is inactive
+    rotates: bool = field(init=False, repr=False, compare=False)  # some rotational DOF active
 
     def __post_init__(self):
         object.__setattr__(self, "period", _validate.scalar("period", self.period))
@@ -44,6 +46,8 @@ class AdmittanceParams:
         mask = np.array(self.active_dofs, dtype=float)
         mask.setflags(write=False)
         object.__setattr__(self, "mask", mask)
+        object.__setattr__(self, "partial", not all(self.active_dofs))
+        object.__setattr__(self, "rotates", any(self.active_dofs[:3]))
 
 
 class AdmittanceState(NamedTuple):
@@ -69,21 +73,23 @@ def admittance_initial_state(p_WE=(0.0, 0.0, 0.0), R_WE=None) -> AdmittanceState
 
 def rotation_exp(w: np.ndarray) -> np.ndarray:
     """``exp([w]×)`` for a rotation vector ``w`` [rad] (Rodrigues' formula)."""
-    wx, wy, wz = float(w[0]), float(w[1]), float(w[2])
+    wx, wy, wz = w.tolist()
     th2 = wx * wx + wy * wy + wz * wz
     if th2 < 1e-24:
         # Second-order series; exact to rounding for |w| < 1e-12.
-        return np.array([[1.0, -wz, wy], [wz, 1.0, -wx], [-wy, wx, 1.0]])
+        return np.array((1.0, -wz, wy, wz, 1.0, -wx, -wy, wx, 1.0)).reshape(3, 3)
     th = math.sqrt(th2)
     a = math.sin(th) / th
     b = (1.0 - math.cos(th)) / th2
+    bxy, bxz, byz = b * wx * wy, b * wx * wz, b * wy * wz
+    ax, ay, az = a * wx, a * wy, a * wz
     return np.array(
-        [
-            [1.0 - b * (wy * wy + wz * wz), b * wx * wy - a * wz, b * wx * wz + a * wy],
-            [b * wx * wy + a * wz, 1.0 - b * (wx * wx + wz * wz), b * wy * wz - a * wx],
-            [b * wx * wz - a * wy, b * wy * wz + a * wx, 1.0 - b * (wx * wx + wy * wy)],
-        ]
-    )
+        (
+            1.0 - b * (wy * wy + wz * wz), bxy - az, bxz + ay,
+            bxy + az, 1.0 - b * (wx * wx + wz * wz), byz - ax,
+            bxz - ay, byz + ax, 1.0 - b * (wx * wx + wy * wy),
+        )
+    ).reshape(3, 3)  # fmt: skip
 
 
 def admittance_step(
@@ -108,11 +114,11 @@ def admittance_step(
     v_next = inertia * v
     v_next += h * wrench
     v_next /= inertia + h * damping
-    v_next *= params.mask
+    if params.partial:
+        v_next *= params.mask
     a_next = v_next - v
     a_next *= 1.0 / h
     p_next = state.p_WE + h * v_next[3:]
-    w = v_next[:3]
-    R_next = state.R_WE if not w.any() else rotation_exp(h * w) @ state.R_WE
+    R_next = rotation_exp(h * v_next[:3]) @ state.R_WE if params.rotates else state.R_WE
     K_next = 0.5 * float(inertia @ (v_next * v_next))
     return AdmittanceState(v_next, a_next, p_next, R_next, K_next)

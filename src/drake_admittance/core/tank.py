@@ -95,10 +95,12 @@ def tank_step(
     phi = 1.0 if T <= params.max_energy else 0.0
     v2 = velocity * velocity
     P_D = float(state.previous_damping @ v2)
-    dK = 0.5 * (inertia - state.previous_inertia) * v2
+    dm = inertia - state.previous_inertia
     # γ = 1 where the inertia grows (extraction is always booked), φ elsewhere. ΔK_j > 0
     # exactly where m grows (and v_j ≠ 0), so with φ = 0 only the positive part is booked.
-    booked = float(dK.sum()) if phi else float(np.maximum(dK, 0.0).sum())
+    if not phi:
+        np.maximum(dm, 0.0, out=dm)
+    booked = 0.5 * float(dm @ v2)
     T_next = T + phi * params.period * P_D - booked
     deficit = state.deficit
     if T_next < params.min_energy:
