@@ -86,3 +86,18 @@ def test_relaxed_arm_is_stable_with_the_nominal_admittance():
     hf = highpass_velocity(r.arrays["ee_velocity"][:, 3:4], s.controller.period)[:, 0]
     assert np.sqrt(np.mean(hf[r.arrays["t"] > 0.5] ** 2)) < 0.01  # m/s
     assert r.metrics["relaxed_detection_fraction"] == 0.0
+
+
+@pytest.mark.parametrize("adaptation", [True, False], ids=["adaptive", "fixed"])
+@pytest.mark.parametrize("name", sorted(shipped_scenarios()))
+def test_every_shipped_scenario_is_passive(name, adaptation):
+    """Issue 5: the margin is ≥ 0 at every tick of every shipped scenario, with and without
+    adaptation (first 2.5 s of each, which covers the first stiffening where there is one)."""
+    s = load_scenario(name)
+    s = with_overrides(s, duration=min(s.duration, 2.5), **{"controller.adaptation": adaptation})
+    r = run_scenario(s, progress=False)
+    a = r.arrays
+    H = a["kinetic_energy"] + a["tank_energy"]
+    assert is_passive(a["port_work"], H, H[0]).all()
+    assert r.metrics["passivity_violations"] == 0
+    assert np.all(a["deficit"] == 0.0)
