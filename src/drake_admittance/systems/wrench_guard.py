@@ -1,6 +1,7 @@
 """``WrenchGuard``: saturation and fault handling of the sensed wrench."""
 
-from pydrake.systems.framework import LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from drake_admittance.core import wrench_guard as core
 
@@ -43,6 +44,15 @@ class WrenchGuard(LeafSystem):
         self._x = self.DeclareDiscreteState(core.state_to_vector(core.guard_initial_state()))
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
         prereq = {self._in.ticket(), self.xd_ticket()}
+        # One guard step per tick, shared by both outputs and the update (a cache entry with
+        # the same narrow prerequisites), instead of one per consumer.
+        self._step_cache = self.DeclareCacheEntry(
+            description="guard step",
+            value_producer=ValueProducer(
+                allocate=lambda: AbstractValue.Make(object()), calc=self._calc_step
+            ),
+            prerequisites_of_calc=prereq,
+        )
         self._wrench_out = self.DeclareVectorOutputPort(
             "wrench", 6, self._calc_wrench, prerequisites_of_calc=prereq
         )
@@ -54,9 +64,12 @@ class WrenchGuard(LeafSystem):
     def params(self) -> core.WrenchGuardParams:
         return self._params
 
-    def _step(self, context):
+    def _calc_step(self, context, value):
         state = core.state_from_vector(context.get_discrete_state(self._x).value())
-        return core.guard_step(self._params, state, self._in.Eval(context))
+        value.set_value(core.guard_step(self._params, state, self._in.Eval(context)))
+
+    def _step(self, context):
+        return self._step_cache.Eval(context)
 
     def _calc_wrench(self, context, output):
         output.SetFromVector(self._step(context)[0])
