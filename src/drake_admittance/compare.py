@@ -61,27 +61,11 @@ def strategy_scenario(scenario, strategy: str):
 
 def back_to_nominal_times(arrays: dict, scenario, tol: float = 0.05) -> list:
     """Per episode: time [s] from its last detection until ``|m − m(0)| ≤ tol m(0)`` and
-    ``|d − d(0)| ≤ tol d(0)`` on the first active DOF, before the next episode begins."""
-    from drake_admittance.simulation import episode_spans
+    ``|d − d(0)| ≤ tol d(0)`` on the first active DOF, before the next episode begins (the
+    observer changes only d, so both count)."""
+    from drake_admittance.simulation import return_to_nominal_times
 
-    c = scenario.controller
-    j = int(np.flatnonzero(c.active_dofs)[0])
-    t = arrays["t"]
-    m, d = arrays["inertia"][:, j], arrays["damping"][:, j]
-    m0, d0 = c.nominal_inertia[j], c.nominal_damping[j]
-    ok = (np.abs(m - m0) <= tol * m0) & (np.abs(d - d0) <= tol * d0)
-    det = arrays["detected"] > 0.5
-    spans = episode_spans(scenario)
-    out = []
-    for b, e in spans:
-        hits = t[(t >= b) & (t <= e) & det]
-        if not hits.size:
-            out.append(None)
-            continue
-        nxt = next((nb for nb, _ in spans if nb > e), math.inf)
-        k = np.flatnonzero((t > hits[-1]) & (t < nxt) & ok)
-        out.append(float(t[k[0]] - hits[-1]) if k.size else None)
-    return out
+    return return_to_nominal_times(arrays, scenario, tol, damping=True)
 
 
 def _max(values):

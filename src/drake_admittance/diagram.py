@@ -412,7 +412,6 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     loggers = {}
     if log:
         tank, adapt = ctl["tank"], ctl["adapter"]
-        n = plant.num_positions()
         sources = {
             "ee_velocity": sensor.get_velocity_output_port(),
             "reference_velocity": adm.get_velocity_output_port(),
@@ -438,7 +437,6 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
             sink = LogVectorOutput(port, builder, h)
             sink.set_name(f"log_{key}")
             loggers[key] = sink
-        del n
 
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer

@@ -58,7 +58,6 @@ def run_scenario(
     progress: bool = True,
     meshcat=None,
     chunk: float = 0.1,
-    recording_meshcat=None,
     loop=None,
     on_chunk=None,
 ) -> RunResult:
@@ -186,6 +185,33 @@ def highpass_velocity(v: np.ndarray, period: float, cutoff: float = OSCILLATION_
     return sosfiltfilt(sos, v, axis=0)
 
 
+def return_to_nominal_times(
+    a: dict, scenario: Scenario, tol: float = 0.05, *, damping: bool = False
+) -> list:
+    """Per episode: time [s] from its last detection until the inertia of the first active
+    DOF is back within ``tol`` of ``m(0)`` (and, with ``damping``, the damping within ``tol`` of
+    ``d(0)``), before the next episode begins; None without detection or if it never is."""
+    c = scenario.controller
+    j = int(np.flatnonzero(c.active_dofs)[0])
+    t = a["t"]
+    m0, d0 = c.nominal_inertia[j], c.nominal_damping[j]
+    ok = np.abs(a["inertia"][:, j] - m0) <= tol * m0
+    if damping:
+        ok &= np.abs(a["damping"][:, j] - d0) <= tol * d0
+    det = a["detected"] > 0.5
+    spans = episode_spans(scenario)
+    out = []
+    for b, e in spans:
+        hits = t[(t >= b) & (t <= e) & det]
+        if not hits.size:
+            out.append(None)
+            continue
+        nxt = next((nb for nb, _ in spans if nb > e), math.inf)
+        k = np.flatnonzero((t > hits[-1]) & (t < nxt) & ok)
+        out.append(float(t[k[0]] - hits[-1]) if k.size else None)
+    return out
+
+
 def compute_metrics(a: dict, scenario: Scenario) -> dict:
     """Figures of a run: per-episode stabilization, relaxed false detections, inertia return,
     oscillation RMS, tank and passivity. Times in s, velocities in m/s (RMS in mm/s where
@@ -204,11 +230,11 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
     active = np.array(c.active_dofs, dtype=bool)
     j = int(np.flatnonzero(active)[0])
     det = a["detected"] > 0.5
-    m0 = np.array(c.nominal_inertia)
     m = a["inertia"]
     hf = highpass_velocity(a["ee_velocity"][:, active], h)
     spans = episode_spans(scenario)
     in_episode = np.zeros(t.size, dtype=bool)
+    returns = return_to_nominal_times(a, scenario)
     episodes = []
     for (b, e), (sb, se) in zip(spans, stiff_windows(scenario.human.episodes), strict=True):
         win = (t >= b) & (t <= e)
@@ -233,12 +259,7 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
             "peak_inertia": float(m[win, j].max()) if win.any() else None,
         }
         if d_times.size:
-            # first time after the last detection (and before the next episode) at which m
-            # is back within 5 % of m(0); None if it never is
-            nxt = next((nb for nb, _ in spans if nb > e), math.inf)
-            after = (t > d_times[-1]) & (t < nxt)
-            ok = np.flatnonzero(after & (np.abs(m[:, j] - m0[j]) <= 0.05 * m0[j]))
-            ep["inertia_return_time"] = float(t[ok[0]] - d_times[-1]) if ok.size else None
+            ep["inertia_return_time"] = returns[len(episodes)]
         episodes.append(ep)
     relaxed = ~in_episode
     W = a["port_work"]

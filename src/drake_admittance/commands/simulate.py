@@ -52,20 +52,17 @@ def run(args) -> int:
     if changes:
         scenario = with_overrides(scenario, **changes)
     out = pathlib.Path(args.out) if args.out else pathlib.Path("runs") / scenario.name
-    try:
-        from drake_admittance import visualization
-    except ImportError:  # pragma: no cover - visualization arrives with issue 8
-        visualization = None
-    if (args.meshcat or args.html) and visualization is None:
-        raise ValueError("--meshcat/--html: visualization is not available in this build")
     from drake_admittance.plotting import plot_fig2
-    from drake_admittance.simulation import run_scenario
 
-    if visualization is not None and (args.meshcat or args.html):
-        result = visualization.run_with_meshcat(
+    if args.meshcat or args.html:
+        from drake_admittance.visualization import run_with_meshcat
+
+        result = run_with_meshcat(
             scenario, live=args.meshcat, html=args.html, progress=not args.quiet
         )
     else:
+        from drake_admittance.simulation import run_scenario
+
         result = run_scenario(scenario, progress=not args.quiet)
     result.save(out)
     plot_fig2(result.arrays, scenario, out / "fig2.png")

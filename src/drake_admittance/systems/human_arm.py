@@ -2,12 +2,13 @@
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialForce, SpatialVelocity
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.framework import LeafSystem
 
 from drake_admittance.core import human as core
+from drake_admittance.core.admittance import rotation_exp
 
 
 class HumanArm(LeafSystem):
@@ -95,8 +96,6 @@ class HumanArm(LeafSystem):
     def hand(self, t):
         """The hand's intended ``(p_WH [m], R_WH, V_WH [rad/s, m/s])`` at ``t`` [s]."""
         dx, V = core.hand_motion(self._A, self._f, self._phi, self._ramp_in, t)
-        from drake_admittance.core.admittance import rotation_exp
-
         R = rotation_exp(dx[:3]) @ self._R0 if dx[:3].any() else self._R0
         return self._p0 + dx[3:], R, V
 
@@ -122,8 +121,6 @@ class HumanArm(LeafSystem):
         output.set_value([force])
 
     def _calc_hand_pose(self, context, output):
-        from pydrake.math import RotationMatrix
-
         p, R, _ = self.hand(context.get_time())
         output.set_value(RigidTransform(RotationMatrix(R), p))
 
