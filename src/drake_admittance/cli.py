@@ -17,6 +17,7 @@ import logging
 import sys
 
 from drake_admittance import __version__
+from drake_admittance.errors import InputError
 
 #: subcommand name -> (module, one-line help)
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
@@ -26,10 +27,6 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "sweep": ("drake_admittance.commands.sweep", "stability chart: human stiffness x inertia"),
     "bench": ("drake_admittance.commands.bench", "measure speed figures in one run"),
 }
-
-
-class InputError(Exception):
-    """Bad user input: printed as one line, exit code 2."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -85,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
 
 if __name__ == "__main__":  # pragma: no cover
     # ``python -m drake_admittance.cli``: run the importable module's main, so the InputError
-    # the commands raise (drake_admittance.cli.InputError) is the class caught, not a copy
+    # the commands raise (drake_admittance.errors.InputError) is the class caught, not a copy
     # defined in __main__ (which would let it escape as a traceback with exit code 1)
     from drake_admittance.cli import main as _main
 

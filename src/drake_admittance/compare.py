@@ -63,7 +63,7 @@ def back_to_nominal_times(arrays: dict, scenario, tol: float = 0.05) -> list:
     """Per episode: time [s] from its last detection until ``|m − m(0)| ≤ tol m(0)`` and
     ``|d − d(0)| ≤ tol d(0)`` on the first active DOF, before the next episode begins (the
     observer changes only d, so both count)."""
-    from drake_admittance.simulation import return_to_nominal_times
+    from drake_admittance.metrics import return_to_nominal_times
 
     return return_to_nominal_times(arrays, scenario, tol, damping=True)
 
@@ -135,8 +135,8 @@ def run_compare(
     Returns:
         ``{"rows": [...], "scenarios": [...], "strategies": [...]}``.
     """
+    from drake_admittance.executors import make_executor, map_points
     from drake_admittance.scenario import STRATEGIES, Scenario, load_scenario, with_overrides
-    from drake_admittance.sweep import make_executor, map_points
 
     strategies = list(strategies or STRATEGIES)
     for k in strategies:

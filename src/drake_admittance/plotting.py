@@ -15,7 +15,7 @@ def _plt():
 def plot_fig2(arrays: dict, scenario, path, *, title: str | None = None) -> None:
     """The paper's Fig. 2 for a run: (a) velocity along the active DOF, (b) ψ with ε, the
     detection flag and the inertia, stiff windows shaded. Written to ``path`` (PNG)."""
-    from drake_admittance.simulation import episode_spans
+    from drake_admittance.metrics import episode_spans
 
     plt = _plt()
     t = arrays["t"]

@@ -18,14 +18,14 @@ Dask distributed cluster's executor with ``scheduler="tcp://HOST:PORT"``
 
 from __future__ import annotations
 
-import concurrent.futures
-import contextlib
 import csv
 import dataclasses
 import logging
 import math
 import pathlib
 import time
+
+from drake_admittance.executors import make_executor, map_points
 
 logger = logging.getLogger(__name__)
 
@@ -106,47 +106,6 @@ def run_point(point: dict) -> dict:
         "completed": bool(m["completed"]),
         "wall_s": time.perf_counter() - t0,
     }
-
-
-@contextlib.contextmanager
-def make_executor(workers: int | None = None, scheduler: str | None = None):
-    """A ``concurrent.futures.Executor``: Dask's when ``scheduler`` (``tcp://HOST:PORT``)
-    is given, else a ``ProcessPoolExecutor`` of ``workers`` processes (default: CPU count)."""
-    if scheduler:
-        try:
-            from distributed import Client
-        except ImportError as e:  # pragma: no cover - the extra is installed in dev
-            raise ValueError(
-                "--scheduler needs Dask distributed: pip install 'drake_admittance[distributed]'"
-            ) from e
-        client = Client(scheduler, timeout=30)
-        try:
-            yield client.get_executor()
-        finally:
-            client.close()
-    else:
-        with concurrent.futures.ProcessPoolExecutor(max_workers=workers) as ex:
-            yield ex
-
-
-def map_points(fn, points: list, executor, progress: bool = True, desc: str = "runs") -> list:
-    """``[fn(p) for p in points]`` through ``executor``, in input order, with a tqdm bar."""
-    futures = {executor.submit(fn, p): k for k, p in enumerate(points)}
-    out = [None] * len(points)
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(points), desc=desc, unit="run", leave=False, disable=None)
-    try:
-        for f in concurrent.futures.as_completed(futures):
-            out[futures[f]] = f.result()
-            if bar is not None:
-                bar.update(1)
-    finally:
-        if bar is not None:
-            bar.close()
-    return out
 
 
 def run_sweep(

@@ -23,7 +23,7 @@ import zipfile
 
 import numpy as np
 
-from drake_admittance.cli import InputError
+from drake_admittance.errors import InputError
 
 
 def configure(parser) -> None:
@@ -115,7 +115,7 @@ def load_log(path, sample_period: float | None = None) -> dict:
 
     Returns a dict: ``psi`` (the samples used), ``sample_period`` [s], ``t_first`` (log time
     of the first sample used, s; 0 without ``t``) and ``n_dropped`` (samples before the npz's
-    ``tuning_start``).  Raises :class:`~drake_admittance.cli.InputError` with a one-line
+    ``tuning_start``).  Raises :class:`~drake_admittance.errors.InputError` with a one-line
     message on a missing or unreadable file, missing ``psi``/``t``, mismatched lengths or an
     unusable time base.
     """
