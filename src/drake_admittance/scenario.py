@@ -9,6 +9,7 @@ Every 6-vector is rotational part first, ``[rx, ry, rz, x, y, z]`` (SPEC §1). U
 each field's comment. This module does not import pydrake at import time.
 """
 
+import copy
 import dataclasses
 import importlib.resources
 import math
@@ -299,15 +300,11 @@ def _check_fields(raw, schema, where: str, filename: str) -> None:
 
 def with_overrides(scenario: Scenario, **changes) -> Scenario:
     """A copy of ``scenario`` with dotted-path fields replaced, e.g.
-    ``with_overrides(s, **{"controller.adaptation": False, "duration": 2.0})``."""
-    s = dataclasses.replace(scenario)
-    s.robot = dataclasses.replace(scenario.robot)
-    s.human = dataclasses.replace(scenario.human)
-    s.sensor = dataclasses.replace(scenario.sensor)
-    s.controller = dataclasses.replace(scenario.controller)
-    s.faults = dataclasses.replace(scenario.faults, events=list(scenario.faults.events))
-    s.controller.heuristic = dataclasses.replace(scenario.controller.heuristic)
-    s.controller.observer = dataclasses.replace(scenario.controller.observer)
+    ``with_overrides(s, **{"controller.adaptation": False, "duration": 2.0})``.
+
+    The copy is deep: it shares no list or nested dataclass with ``scenario`` nor with
+    the values passed in, so changing one never changes the other."""
+    s = copy.deepcopy(scenario)  # every nested dataclass and list: nothing shared
     for key, value in changes.items():
         obj = s
         *parents, leaf = key.split(".")
@@ -315,7 +312,7 @@ def with_overrides(scenario: Scenario, **changes) -> Scenario:
             obj = getattr(obj, p)
         if not hasattr(obj, leaf):
             raise ValueError(f"{key}: no such scenario field")
-        setattr(obj, leaf, value)
+        setattr(obj, leaf, copy.deepcopy(value))
     validate_scenario(s)
     return s
 
