@@ -1,4 +1,5 @@
-"""Whole-loop tests of the SPEC §3 diagram on short versions of the shipped scenarios."""
+"""Whole-loop tests of the docs/design.md §Closed loop diagram on short versions of the shipped
+scenarios."""
 
 import numpy as np
 import pytest
@@ -30,7 +31,7 @@ def test_shipped_scenarios_load():
 
 
 def test_log_rows_reproduce_the_admittance_recursion(adaptive):
-    """Row n holds the values at t_n before that tick's updates (SPEC §6)."""
+    """Row n holds the values at t_n before that tick's updates (docs/design.md §Logs)."""
     a = adaptive.arrays
     h = adaptive.scenario.controller.period
     F, v, m, d = a["wrench"], a["reference_velocity"], a["inertia"], a["damping"]

@@ -1,4 +1,5 @@
-"""Core parameter adapter, eq. (20)–(25) and SPEC §2.4's rule, against a plain-Python version.
+"""Core parameter adapter, eq. (20)–(25) and docs/design.md §Adapter's rule, against a plain-Python
+version.
 
 The documented rule beyond eq. (22) (``core/adapter.py``): the increase is paid from
 ``E_i = T_i − δ − ½ Σ_j max(0, m_{i,j} − m_{i−1,j}) v_{i,j}²`` (less a relative safety of
@@ -280,7 +281,7 @@ def test_random_sequence_matches_reference_recursion():
         assert np.all(s.inertia >= np.array(M0))
 
 
-# --- validation (SPEC §2) ---------------------------------------------------------------
+# --- validation (docs/design.md §Controller blocks) -----------------------------------------------
 
 
 def _bad(vec, j, value):

@@ -1,4 +1,5 @@
-"""Core admittance step, eq. (4) as SPEC §2.1: checked against a plain-Python re-implementation."""
+"""Core admittance step, eq. (4) as docs/design.md §Admittance: checked against a plain-Python
+re-implementation."""
 
 from __future__ import annotations
 
@@ -21,7 +22,8 @@ D = np.array([0.4, 0.5, 0.6, 5.0, 7.0, 9.0])
 
 
 def ref_velocity(v, F, m, d, h, active):
-    """SPEC §2.1 component by component: v' = (m v + h F) / (m + h d), 0 if inactive."""
+    """docs/design.md §Admittance component by component: v' = (m v + h F) / (m + h d), 0 if
+    inactive."""
     return [(m[j] * v[j] + h * F[j]) / (m[j] + h * d[j]) if active[j] else 0.0 for j in range(6)]
 
 
@@ -155,7 +157,7 @@ def test_state_inputs_are_not_mutated():
     assert np.array_equal(m, M) and np.array_equal(d, D) and np.array_equal(F, np.ones(6))
 
 
-# --- validation (SPEC §2) ---------------------------------------------------------------
+# --- validation (docs/design.md §Controller blocks) -----------------------------------------------
 
 
 @pytest.mark.parametrize("period", [0.0, -1e-3, float("nan"), float("inf"), "fast"])

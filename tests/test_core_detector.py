@@ -1,4 +1,5 @@
-"""Core detection index, eq. (6)–(9) as SPEC §2.3, checked against a plain-Python formula."""
+"""Core detection index, eq. (6)–(9) as docs/design.md §Detector, checked against a plain-Python
+formula."""
 
 from __future__ import annotations
 
@@ -103,7 +104,7 @@ def test_perfect_tracking_gives_zero():
     assert psi == 0.0 and not det
 
 
-# --- validation (SPEC §2) ---------------------------------------------------------------
+# --- validation (docs/design.md §Controller blocks) -----------------------------------------------
 
 GOOD = {
     "threshold": 1.0,

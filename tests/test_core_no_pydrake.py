@@ -1,4 +1,5 @@
-"""``import drake_admittance.core`` must not import pydrake (SPEC §2): usable in any 1 kHz loop."""
+"""``import drake_admittance.core`` must not import pydrake (docs/design.md §Controller blocks):
+usable in any 1 kHz loop."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Core energy tank, eq. (12)–(16) as SPEC §2.2, against a plain-Python re-implementation."""
+"""Core energy tank, eq. (12)–(16) as docs/design.md §Tank, against a plain-Python
+re-implementation."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ D0 = [0.4, 0.5, 0.6, 5.0, 7.0, 9.0]
 
 
 def ref_tank(T, deficit, m_prev, d_prev, v, m, d, h, delta, T_bar):
-    """SPEC §2.2, one DOF at a time."""
+    """docs/design.md §Tank, one DOF at a time."""
     phi = 1.0 if T <= T_bar else 0.0
     P_D = sum(d_prev[j] * v[j] ** 2 for j in range(6))
     booked = 0.0
@@ -156,7 +157,7 @@ def test_zero_velocity_books_nothing():
     assert s1.energy == 1.0 and s1.deficit == 0.0
 
 
-# --- validation (SPEC §2) ---------------------------------------------------------------
+# --- validation (docs/design.md §Controller blocks) -----------------------------------------------
 
 
 @pytest.mark.parametrize(

@@ -1,10 +1,12 @@
-"""PassivityMonitor (SPEC §4): device under test with fixed inputs, then the whole loop.
+"""PassivityMonitor (docs/design.md §Energy): device under test with fixed inputs, then the whole
+loop.
 
 Device under test: a default context, ``FixValue`` sequences on the four inputs and
 ``EvalUniquePeriodicDiscreteUpdate`` ticks; the outputs must be ``W_n = Σ_{k<n} h F_k·v_{k+1}``,
 ``H_n = K_n + T_n`` and ``W_n − (H_n − H_0)`` with ``H_0`` latched at the first update.
 Whole loop: short runs of every shipped scenario, with and without adaptation, whose logged
-arrays must reproduce SPEC §4 from the other arrays and stay passive at every tick; and a
+arrays must reproduce docs/design.md §Energy from the other arrays and stay passive at every tick;
+and a
 deliberately broken tank that the monitor must catch.
 """
 
@@ -205,7 +207,7 @@ def test_monitor_catches_a_tank_that_books_no_inertia_change(monkeypatch):
     assert m["passivity_violations"] > 0
     assert m["passivity_margin_min"] < -1e-3  # ~0.1 J of kinetic energy created from nothing
     assert np.any(a["passivity_margin"] < -tol)
-    # the monitor's figure is still exactly SPEC §4 of the logged rows
+    # the monitor's figure is still exactly docs/design.md §Energy of the logged rows
     ref = port_energy_balance(a, r.scenario.controller.period)
     np.testing.assert_allclose(a["passivity_margin"], ref["margin"], rtol=1e-12, atol=1e-13)
     # before the first inertia change nothing is wrong

@@ -1,6 +1,7 @@
-"""Passivity of admittance + tank + adapter (SPEC §4), as hypothesis properties.
+"""Passivity of admittance + tank + adapter (docs/design.md §Energy), as hypothesis properties.
 
-The core steps are wired in a Python loop exactly as SPEC §1 orders them (every block updates
+The core steps are wired in a Python loop exactly as docs/design.md §Conventions orders them (every
+block updates
 at tick ``i`` from the values held at tick ``i``) and stiffness-free: the wrench is a random
 sequence obeying the adapter's documented assumption ``|F_j| ≤ d0_j Ẋ_j`` on active DOFs
 (inactive DOFs get arbitrary, even huge, forces). At every tick ``n``::
@@ -31,7 +32,7 @@ class SpecViolationError(AssertionError):
 
 
 def run_loop(setup, forces, flags=None, detector=None, *, tank_step=None, adapter_step=None):
-    """Run the closed loop and check SPEC §4 at every tick; raise on the first miss.
+    """Run the closed loop and check docs/design.md §Energy at every tick; raise on the first miss.
 
     ``flags[i]`` is the detector's flag held at tick ``i`` (or, with ``detector=(params,
     measured_v, measured_a)``, the real detector runs and its flag at tick ``i`` is used).

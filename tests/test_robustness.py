@@ -1,6 +1,7 @@
 """Randomized whole-loop robustness (issue 7): short random stiffness schedules, hand motions,
 noise seeds and (sometimes) one sensor fault. Whatever the human does, the controller's port
-stays passive (SPEC §4: margin ≥ −1e-9 (1 + |W|)), the tank never runs a deficit, and no
+stays passive (docs/design.md §Energy: margin ≥ −1e-9 (1 + |W|)), the tank never runs a deficit,
+and no
 logged array holds a non-finite value.
 
 Budget for CI: 5 examples, each ≤ 2 s simulated (≈ 2–4 s wall each), no deadline.

@@ -1,4 +1,5 @@
-"""The four controller LeafSystems, device-under-test style (SPEC §1–2).
+"""The four controller LeafSystems, device-under-test style (docs/design.md §Conventions,
+§Controller blocks).
 
 Each system gets a default context, fixed input values and ``EvalUniquePeriodicDiscreteUpdate``;
 the result is written back with ``SetDiscreteState`` and read through the output ports, then
@@ -465,7 +466,7 @@ def test_adapter_rejects_non_finite_inputs(port):
         system.EvalUniquePeriodicDiscreteUpdate(context)
 
 
-# --- constructor validation (SPEC §2) -------------------------------------------------
+# --- constructor validation (docs/design.md §Controller blocks) -----------------------------------
 
 
 def _bad(vec, j, value):
@@ -573,7 +574,8 @@ def build_loop(wrench_rows, meas_v_rows, meas_a_rows, threshold):
 
 
 def core_loop(wrench_rows, meas_v_rows, meas_a_rows, threshold, n):
-    """The SPEC's loop: at tick i all four blocks update from the values held at tick i."""
+    """The loop of docs/design.md §Conventions: at tick i all four blocks update from the values
+    held at tick i."""
     pa = core.AdmittanceParams(H)
     pt = core.TankParams(T0, DELTA, TBAR, H)
     pd = core.DetectorParams(threshold, XD, XDD, RD, H)

@@ -1,7 +1,7 @@
 """Speed of one control tick of the pure-numpy core (no pydrake).
 
 :func:`measure_core_tick` runs the four core step functions together, as one 1 kHz control
-tick of SPEC §1 (every block updates from the values held at tick ``i``)::
+tick of docs/design.md §Conventions (every block updates from the values held at tick ``i``)::
 
     admittance_step → tank_step → detection_index → adapter_step
 

@@ -22,7 +22,8 @@ Each row of the table, per scenario and strategy (worst stiffening episode):
 - ``back_to_nominal_s``: after an episode's last detection, the time until both ``m`` and
   ``d`` are within 5 % of ``m(0), d(0)`` again (None: no detection, or never before the next
   episode / the end);
-- ``passivity_margin_min`` [J] and tank ``deficit`` [J] (SPEC §4; 0 for a correct loop).
+- ``passivity_margin_min`` [J] and tank ``deficit`` [J] (docs/design.md §Energy; 0 for a correct
+loop).
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ import logging
 import math
 import pathlib
 
-import numpy as np
+from drake_admittance.scenario import first_active_dof
 
 logger = logging.getLogger(__name__)
 
@@ -81,7 +82,7 @@ def run_case(case: dict) -> dict:
     s = strategy_scenario(case["scenario"], case["strategy"])
     r = run_scenario(s, progress=False)
     m, a = r.metrics, r.arrays
-    j = int(np.flatnonzero(s.controller.active_dofs)[0])
+    j = first_active_dof(s.controller.active_dofs)
     back = back_to_nominal_times(a, s)
     eps = m.get("episodes", [])
     episodes = [

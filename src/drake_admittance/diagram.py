@@ -1,11 +1,11 @@
-"""Builder functions for the closed loop of SPEC §3 (Fig. 1 of the paper).
+"""Builder functions for the closed loop of docs/design.md §Closed loop (Fig. 1 of the paper).
 
 ``HumanArm → F/T sensor (noise, low-pass, [fault injection], delay) → WrenchGuard →
 AdmittanceModel → X_WE →
 DifferentialInverseKinematicsIntegrator → q̄ → command delay → reference low-pass (the real
 robot's finite position bandwidth) → InverseDynamicsController → τ → MultibodyPlant (LWR 4+,
 discrete 1 ms) → EndEffectorSensor → OscillationDetector → ParameterAdapter ↔ EnergyTank``,
-plus a :class:`PassivityMonitor` and ``VectorLogSink`` s for every SPEC §6 array. The
+plus a :class:`PassivityMonitor` and ``VectorLogSink`` s for every docs/design.md §Logs array. The
 monitor reads the guarded wrench, the same one the admittance integrates.
 
 Use :func:`MakeAdmittanceDiagram` for the whole thing, or the ``Add…`` functions to put the
@@ -346,12 +346,13 @@ def AddWrenchGuard(builder: DiagramBuilder, scenario: Scenario, sensed_output) -
 
 
 def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True) -> AdmittanceLoop:
-    """The whole closed loop of SPEC §3 for ``scenario``, with loggers (SPEC §6).
+    """The whole closed loop of docs/design.md §Closed loop for ``scenario``, with loggers
+    (docs/design.md §Logs).
 
     Args:
         scenario: what to build.
         meshcat: a ``pydrake.geometry.Meshcat`` to visualize in, or None.
-        log: add a ``VectorLogSink`` (period ``h``) for every SPEC §6 array.
+        log: add a ``VectorLogSink`` (period ``h``) for every docs/design.md §Logs array.
     """
     builder = DiagramBuilder()
     c = scenario.controller

@@ -1,4 +1,5 @@
-"""Where every joule went: energy accounting of a run from its logged arrays (SPEC §4, §6).
+"""Where every joule went: energy accounting of a run from its logged arrays (docs/design.md
+§Energy, §Logs).
 
 Two balances, both computed post hoc from the rows a run logs (one row per tick ``t_n``, the
 values before that tick's updates), so no extra LeafSystem runs in the 1 kHz loop:
@@ -15,7 +16,8 @@ values before that tick's updates), so no extra LeafSystem runs in the 1 kHz loo
   ``plant_energy − plant_energy[0] = actuation_work + human_work − dissipated_work`` up to the
   discrete integrator's own energy error (``plant_balance_residual``).
 
-Energies and works in J, powers in W, velocities rad/s (joints) or SPEC §1 spatial vectors.
+Energies and works in J, powers in W, velocities rad/s (joints) or docs/design.md §Conventions
+spatial vectors.
 """
 
 from __future__ import annotations
@@ -49,7 +51,8 @@ def _cumulative(power: np.ndarray, h: float) -> np.ndarray:
 
 
 def port_energy_balance(arrays: dict, period: float) -> dict:
-    """SPEC §4 from the logged rows: ``{"port_work", "storage", "margin"}`` (each (N,), J).
+    """docs/design.md §Energy from the logged rows: ``{"port_work", "storage", "margin"}`` (each
+    (N,), J).
 
     ``port_work[n] = Σ_{k<n} h wrench[k]·reference_velocity[k+1]`` (the step ``k → k+1`` is
     driven by ``F_k`` and produces ``v_{k+1}``), ``storage = kinetic_energy + tank_energy``,
@@ -71,7 +74,7 @@ def port_energy_balance(arrays: dict, period: float) -> dict:
 
 
 def tank_booking(arrays: dict) -> dict:
-    """The tank's bookings per tick (SPEC §2.2) from the logged rows.
+    """The tank's bookings per tick (docs/design.md §Tank) from the logged rows.
 
     Row ``i`` of each output is what the tank's update at ``t_i`` (from ``T_i`` to
     ``T_{i+1}``) books: ``damping_power`` ``P_D = Σ_j d_{i−1,j} v_{i,j}²`` [W] and

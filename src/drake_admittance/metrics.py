@@ -13,7 +13,7 @@ import numpy as np
 from drake_admittance.core.human import stiff_windows
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
 from drake_admittance.energy import plant_balance_metrics
-from drake_admittance.scenario import Scenario
+from drake_admittance.scenario import Scenario, first_active_dof
 
 #: Frequency above which velocity counts as oscillation in the metrics [Hz].
 OSCILLATION_BAND_HZ = 3.0
@@ -41,7 +41,7 @@ def return_to_nominal_times(
     DOF is back within ``tol`` of ``m(0)`` (and, with ``damping``, the damping within ``tol`` of
     ``d(0)``), before the next episode begins; None without detection or if it never is."""
     c = scenario.controller
-    j = int(np.flatnonzero(c.active_dofs)[0])
+    j = first_active_dof(c.active_dofs)
     t = a["t"]
     m0, d0 = c.nominal_inertia[j], c.nominal_damping[j]
     ok = np.abs(a["inertia"][:, j] - m0) <= tol * m0
@@ -77,7 +77,7 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
     if t.size == 0:
         return out
     active = np.array(c.active_dofs, dtype=bool)
-    j = int(np.flatnonzero(active)[0])
+    j = first_active_dof(active)
     det = a["detected"] > 0.5
     m = a["inertia"]
     hf = highpass_velocity(a["ee_velocity"][:, active], h)

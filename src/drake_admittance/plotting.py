@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from drake_admittance.scenario import DOF_NAMES, first_active_dof
+
 
 def _plt():
     import matplotlib
@@ -20,8 +22,8 @@ def plot_fig2(arrays: dict, scenario, path, *, title: str | None = None) -> None
     plt = _plt()
     t = arrays["t"]
     active = np.asarray(arrays["active_dofs"], dtype=bool)
-    j = int(np.flatnonzero(active)[0])
-    axis = ["rx", "ry", "rz", "x", "y", "z"][j]
+    j = first_active_dof(active)
+    axis = DOF_NAMES[j]
     unit = "rad/s" if j < 3 else "m/s"
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, constrained_layout=True)
     for ax in (ax1, ax2):

@@ -6,7 +6,7 @@ available here, so the project ships its own description as the package data
 registers that package with the parser, so :data:`LWR_URDF_URL` resolves in editable and in
 regular (wheel) installs alike.
 
-Frames (monogram notation, SPEC §1):
+Frames (monogram notation, docs/design.md §Conventions):
 
 - ``W`` world; ``B`` = :data:`BASE_FRAME_NAME`, welded to ``W`` at the origin by
   :func:`AddLwr4Plus` (``X_WB = I``); the arm stands straight up along ``+Bz`` at ``q = 0``.

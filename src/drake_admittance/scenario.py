@@ -5,7 +5,8 @@ A scenario file is loaded with ``pydrake.common.yaml.yaml_load_typed`` against
 error. Shipped scenarios live in ``drake_admittance/scenarios/*.yaml`` (``fig2``,
 ``calibration``, ...); :func:`load_scenario` takes a shipped name or a file path.
 
-Every 6-vector is rotational part first, ``[rx, ry, rz, x, y, z]`` (SPEC §1). Units are in
+Every 6-vector is rotational part first, ``[rx, ry, rz, x, y, z]`` (docs/design.md §Conventions).
+Units are in
 each field's comment. This module does not import pydrake at import time.
 """
 
@@ -21,6 +22,19 @@ SIX_ZERO = [0.0] * 6
 
 def _six(*values) -> list[float]:
     return [float(v) for v in values]
+
+
+DOF_NAMES = ("rx", "ry", "rz", "x", "y", "z")  # the 6-vector order (docs/design.md §Conventions)
+
+
+def first_active_dof(active_dofs) -> int:
+    """Index in ``[rx, ry, rz, x, y, z]`` of the first true entry of ``active_dofs`` (six
+    booleans, e.g. ``controller.active_dofs`` or a log's ``active_dofs`` array): the DOF
+    that metrics, plots and sweeps report. Raises ``ValueError`` when none is active."""
+    for k, active in enumerate(active_dofs):
+        if active:
+            return k
+    raise ValueError(f"active_dofs: needs at least one active DOF, got {list(active_dofs)!r}")
 
 
 @dataclass
@@ -46,7 +60,8 @@ class HandMotion:
 
 @dataclass
 class HumanParams:
-    """Spring-damper hand F = K_h(t)(x_h(t) − x) + D_h(t)(ẋ_h(t) − ẋ) (SPEC §3)."""
+    """Spring-damper hand F = K_h(t)(x_h(t) − x) + D_h(t)(ẋ_h(t) − ẋ) (docs/design.md §Closed
+    loop)."""
 
     relaxed_stiffness: list[float] = field(default_factory=lambda: _six(0, 0, 0, 250, 0, 0))
     # ^ N·m/rad (rotational), N/m (translational)
@@ -102,7 +117,7 @@ class SensorFaults:
 
 @dataclass
 class RobotParams:
-    """The LWR 4+ and its low-level position loop (SPEC §3)."""
+    """The LWR 4+ and its low-level position loop (docs/design.md §Closed loop)."""
 
     time_step: float = 1e-3  # s, discrete MultibodyPlant period (LWR 4+ FRI: 1 kHz)
     initial_positions: list[float] = field(
@@ -154,7 +169,7 @@ STRATEGIES = ("fixed", "heuristic", "observer", "paper")
 
 @dataclass
 class ControllerParams:
-    """The four controller blocks (SPEC §2)."""
+    """The four controller blocks (docs/design.md §Controller blocks)."""
 
     period: float = 1e-3  # s, h: control period of all four blocks
     active_dofs: list[bool] = field(

@@ -2,7 +2,8 @@
 
 :func:`run_scenario` builds the diagram (:func:`drake_admittance.diagram.MakeAdmittanceDiagram`),
 simulates it (a tqdm progress bar unless ``progress=False``) and returns a :class:`RunResult`:
-the SPEC §6 arrays, one row per control tick (row ``n`` holds the values at ``t_n`` before
+the docs/design.md §Logs arrays, one row per control tick (row ``n`` holds the values at ``t_n``
+before
 that tick's updates, as ``VectorLogSink`` records them) plus the plant-side energy balance
 (:func:`drake_admittance.energy.plant_energy_balance`), and :func:`compute_metrics`'s
 figures. A run that stops early (a non-finite input, a DiffIK failure, ...) still returns
@@ -33,7 +34,7 @@ logger = logging.getLogger(__name__)
 
 @dataclasses.dataclass
 class RunResult:
-    """arrays: SPEC §6 arrays (name → ndarray, first axis = tick); metrics: figures
+    """arrays: docs/design.md §Logs arrays (name → ndarray, first axis = tick); metrics: figures
     (JSON-serialisable); scenario: what ran."""
 
     arrays: dict
@@ -136,7 +137,7 @@ def run_scenario(
 
 
 def collect_arrays(loop, context) -> dict:
-    """SPEC §6 arrays from the loop's loggers (trimmed to a common length)."""
+    """docs/design.md §Logs arrays from the loop's loggers (trimmed to a common length)."""
     logs = {k: sink.FindLog(context) for k, sink in loop.loggers.items()}
     n = min(lg.num_samples() for lg in logs.values())
     a = {"t": logs["psi"].sample_times()[:n].copy()}

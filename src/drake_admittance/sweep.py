@@ -26,6 +26,7 @@ import pathlib
 import time
 
 from drake_admittance.executors import make_executor, map_points
+from drake_admittance.scenario import first_active_dof
 
 logger = logging.getLogger(__name__)
 
@@ -89,7 +90,7 @@ def run_point(point: dict) -> dict:
     m = r.metrics
     ep = m["episodes"][0] if m.get("episodes") else {}
     rms = ep.get("hf_velocity_rms_stiff_mm_s")
-    j = [k for k, a in enumerate(s.controller.active_dofs) if a][0]
+    j = first_active_dof(s.controller.active_dofs)
     oscillating = (not m["completed"]) or rms is None or not math.isfinite(rms)
     oscillating = oscillating or rms > point["threshold_mm_s"]
     return {
@@ -177,7 +178,7 @@ def run_sweep(
 
 def _ratio(base) -> float:
     c = base.controller
-    j = [k for k, a in enumerate(c.active_dofs) if a][0]
+    j = first_active_dof(c.active_dofs)
     return c.nominal_damping[j] / c.nominal_inertia[j]
 
 

@@ -40,7 +40,7 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_admittance import robot
-from drake_admittance.scenario import Scenario
+from drake_admittance.scenario import Scenario, first_active_dof
 from drake_admittance.simulation import RunResult, run_scenario
 
 logger = logging.getLogger(__name__)
@@ -101,7 +101,7 @@ class AdmittanceOverlay:
         self._meshcat = meshcat
         self._loop = loop
         c = loop.scenario.controller
-        self._j = int(np.flatnonzero(np.array(c.active_dofs, dtype=bool))[0])
+        self._j = first_active_dof(c.active_dofs)
         self._m0 = float(c.nominal_inertia[self._j])
         self._T_max = float(c.max_energy)
         self._E = loop.plant.GetFrameByName(robot.EE_FRAME_NAME)

@@ -1,4 +1,5 @@
-"""Passivity-preserving inertia/damping adaptation, eq. (20)–(25), with SPEC §2.4's rule.
+"""Passivity-preserving inertia/damping adaptation, eq. (20)–(25), with docs/design.md §Adapter's
+rule.
 
 On a detection at tick ``i`` the inertia of every DOF rises by ``s_j`` and then decays back by
 the forgetting factor ``β`` per period; damping follows with the constant ratio ``R_d``::
@@ -29,13 +30,13 @@ unpaid and ``|v_j| ≤ Ẋ_j`` this is eq. (22) to 1e-12.
 ``|F_{i,j}| ≤ d_{i,j} Ẋ_j``: the admittance's own steady-state speed stays within the robot's
 bound (Assumption 1 read for the admittance). Once ``|v_{i,j}| > Ẋ_j`` the margin ``κ``
 tolerates ``|F_j|/d_j`` up to ``Ẋ_j (κ − λ)/(1 − λ)`` (≈ 21 Ẋ_j at h R_d = 0.01), but not on
-the tick where ``|v_j|`` crosses ``Ẋ_j`` from below: there eq. (22) applies unchanged (SPEC
-§2.4), so a wrench above ``d_j Ẋ_j`` can leave a ``deficit`` (e.g. ``|F| = 1.5 d Ẋ`` with all
-weight on one DOF and a detection on that tick). The adapter has no
-wrench input (SPEC §2.4 fixes its ports), so this is the strongest guarantee it can give;
-``deficit`` makes any violation visible.
+the tick where ``|v_j|`` crosses ``Ẋ_j`` from below: there eq. (22) applies unchanged
+(docs/design.md §Adapter), so a wrench above ``d_j Ẋ_j`` can leave a ``deficit``
+(e.g. ``|F| = 1.5 d Ẋ`` with all weight on one DOF and a detection on that tick). The
+adapter has no wrench input (docs/design.md §Adapter fixes its ports), so this is the
+strongest guarantee it can give; ``deficit`` makes any violation visible.
 
-Inactive DOFs (``active_dofs``, an addition to the SPEC's arguments, default all active) get
+Inactive DOFs (``active_dofs``, beyond the paper's arguments, default all active) get
 ``s_j = 0``: the paper's experiments adapt only the DOF they move.
 Units: inertia kg·m² or kg, damping N·m·s/rad or N·s/m, energy J, velocity rad/s or m/s.
 """

@@ -1,6 +1,6 @@
 """Admittance model, eq. (4): ``M(t) ẍ + D(t) ẋ = F(t)`` with diagonal M, D.
 
-Discretised semi-implicitly in the damping, component-wise (SPEC §2.1)::
+Discretised semi-implicitly in the damping, component-wise (docs/design.md §Admittance)::
 
     v_{i+1} = (m_i ⊙ v_i + h F_i) ⊘ (m_i + h d_i)     (inactive DOFs: 0)
     a_{i+1} = (v_{i+1} − v_i) / h

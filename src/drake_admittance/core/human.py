@@ -1,4 +1,4 @@
-"""The human hand as a scheduled spring-damper (SPEC §3), pure numpy.
+"""The human hand as a scheduled spring-damper (docs/design.md §Closed loop), pure numpy.
 
 ``F = K_h(t) (x_h(t) − x) + D_h(t) (ẋ_h(t) − ẋ)`` at the handle frame E, expressed in W: the
 wrench the hand applies **on the robot** [N·m, N]. Rotational errors are the rotation vector

@@ -1,4 +1,4 @@
-"""Port-side passivity bookkeeping (SPEC §4), pure numpy.
+"""Port-side passivity bookkeeping (docs/design.md §Energy), pure numpy.
 
 ``W_n = Σ_{k<n} h F_k · v_{k+1}`` is the work the human did on the admittance port [J],
 ``H_n = K_n + T_n`` the controller's storage (admittance kinetic energy + tank) [J]; the loop
@@ -8,7 +8,7 @@ is passive at the port when ``H_n − H_0 ≤ W_n``, checked with the tolerance
 
 import numpy as np
 
-#: Relative/absolute tolerance of the passivity check (SPEC §4).
+#: Relative/absolute tolerance of the passivity check (docs/design.md §Energy).
 PASSIVITY_TOLERANCE = 1e-9
 
 

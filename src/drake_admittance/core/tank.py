@@ -1,4 +1,4 @@
-"""Energy tank, eq. (12)–(16), discretised as SPEC §2.2.
+"""Energy tank, eq. (12)–(16), discretised as docs/design.md §Tank.
 
 The tank stores the energy the admittance's damping dissipates and pays for inertia
 increases. With ``m_{i−1}, d_{i−1}`` the parameters of the previous tick::

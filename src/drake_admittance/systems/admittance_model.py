@@ -12,7 +12,7 @@ from drake_admittance.systems._common import InvalidInputError, checked
 
 
 class AdmittanceModel(LeafSystem):
-    """Variable admittance ``M(t) ẍ + D(t) ẋ = F(t)`` (eq. 4), SPEC §2.1.
+    """Variable admittance ``M(t) ẍ + D(t) ẋ = F(t)`` (eq. 4), docs/design.md §Admittance.
 
     Periodic discrete update every ``period`` s (offset 0) calling
     :func:`drake_admittance.core.admittance.admittance_step`; every output is a state output.

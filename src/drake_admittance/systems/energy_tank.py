@@ -9,7 +9,8 @@ from drake_admittance.systems._common import checked
 
 
 class EnergyTank(LeafSystem):
-    """Energy tank ``T = ½ z²`` fed by damping and paying for inertia increases, SPEC §2.2.
+    """Energy tank ``T = ½ z²`` fed by damping and paying for inertia increases, docs/design.md
+    §Tank.
 
     Periodic discrete update every ``period`` s (offset 0) calling
     :func:`drake_admittance.core.tank.tank_step`; outputs are state outputs.

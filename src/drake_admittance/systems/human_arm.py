@@ -1,4 +1,5 @@
-"""``HumanArm``: the human contact system (SPEC §3) as a discrete Drake LeafSystem."""
+"""``HumanArm``: the human contact system (docs/design.md §Closed loop) as a discrete Drake
+LeafSystem."""
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -22,7 +23,8 @@ class HumanArm(LeafSystem):
     The system is discrete (period ``h``): at tick ``n`` it reads the handle's pose and
     velocity from the plant (which has already stepped to ``x_{n+1}``), computes ``F`` for
     ``t_{n+1}`` and holds it. So the plant and every controller block see the same force, the
-    one computed from the plant state of the same instant (SPEC §3; feasibility notes: a
+    one computed from the plant state of the same instant (docs/design.md §Closed loop; feasibility
+    notes: a
     computed output would be evaluated at ``x_n`` by the plant and at ``x_{n+1}`` by the rest).
 
     Input ports:

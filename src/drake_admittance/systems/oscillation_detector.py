@@ -9,7 +9,7 @@ from drake_admittance.systems._common import checked
 
 
 class OscillationDetector(LeafSystem):
-    """``ψ = ‖ë + R_d ė‖`` and the flag ``ψ > ε`` (eq. 9), SPEC §2.3.
+    """``ψ = ‖ë + R_d ė‖`` and the flag ``ψ > ε`` (eq. 9), docs/design.md §Detector.
 
     Periodic discrete update every ``period`` s (offset 0) calling
     :func:`drake_admittance.core.detector.detection_index`; outputs are state outputs, so

@@ -9,7 +9,8 @@ from drake_admittance.systems._common import checked
 
 
 class ParameterAdapter(LeafSystem):
-    """Raise inertia on detection, decay it by ``β``, keep ``D = R_d M`` (eq. 22–25), SPEC §2.4.
+    """Raise inertia on detection, decay it by ``β``, keep ``D = R_d M`` (eq. 22–25),
+    docs/design.md §Adapter.
 
     Periodic discrete update every ``period`` s (offset 0) calling
     :func:`drake_admittance.core.adapter.adapter_step`; outputs are state outputs.
@@ -39,7 +40,7 @@ class ParameterAdapter(LeafSystem):
         forgetting_factor: ``β ∈ (0, 1]`` per period (eq. 24).
         min_energy: tank floor ``δ`` [J], > 0.
         period: control period ``h`` [s].
-        active_dofs: six booleans (addition to the SPEC): inactive DOFs never adapt.
+        active_dofs: six booleans (beyond the paper's arguments): inactive DOFs never adapt.
         enabled: when False the update holds ``m = m(0), d = d(0)`` (the ``fixed`` strategy
             and ``--no-adaptation``), keeping the same diagram.
     """

@@ -1,4 +1,4 @@
-"""``PassivityMonitor``: port work, storage and passivity margin (SPEC §4)."""
+"""``PassivityMonitor``: port work, storage and passivity margin (docs/design.md §Energy)."""
 
 from pydrake.systems.framework import LeafSystem
 
