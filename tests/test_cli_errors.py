@@ -55,7 +55,7 @@ BAD_SCENARIOS = {
     ),
     "negative fault duration": (
         "faults:\n  events:\n    - {kind: nan, start: 1.0, duration: -0.1}\n",
-        ["faults.events[0].duration", "≥ 0"],
+        ["faults.events[0].duration", "non-negative"],
     ),
     "YAML syntax error": ("duration: [1\n", ["line", "column"]),
     "not a mapping": ("- 1\n- 2\n", ["mapping"]),

@@ -58,3 +58,58 @@ def test_with_overrides_rejects_unknown_fields_and_bad_values():
     with pytest.raises(ValueError, match="duration"):
         with_overrides(s, duration=-1.0)
     assert s.duration == 12.0
+
+
+# --- one home for validation: the core's rules, named by the scenario field ---------------
+
+BAD_FIELDS = [
+    ({"controller.period": 0.0}, "controller.period: must be positive"),
+    ({"controller.active_dofs": [False] * 6}, "controller.active_dofs: at least one"),
+    ({"controller.nominal_inertia": [0.05] * 3 + [0.0, 0.5, 0.5]},
+     "controller.nominal_inertia: every component must be positive"),
+    ({"controller.weights": [0, 0, 0, 0.5, 0, 0]}, "controller.weights: must sum to 1"),
+    ({"controller.forgetting_factor": 1.5}, "controller.forgetting_factor: β must lie in (0, 1]"),
+    ({"controller.acceleration_bounds": [1, 1, 1, 1, 1, -1]},
+     "controller.acceleration_bounds: every component must be positive"),
+    ({"controller.initial_energy": 5.0}, "controller.initial_energy: must lie in (δ, T̄]"),
+    ({"controller.heuristic.threshold": 0.0}, "controller.heuristic.threshold: must be positive"),
+    ({"controller.observer.decay": 1.0}, "controller.observer.decay: must lie in [0, 1)"),
+    ({"controller.observer.window": 4}, "controller.observer.window: must be an integer ≥ 8"),
+    ({"controller.observer.sample_rate": 300.0}, "controller.observer.sample_rate: must be"),
+    ({"controller.observer.sample_rate": 0.0}, "controller.observer.sample_rate: must be"),
+    ({"controller.wrench_limit": [10, 10, 10, 0, 100, 100]},
+     "controller.wrench_limit: every component must be positive"),
+    ({"controller.fault_recovery_ticks": -1},
+     "controller.fault_recovery_ticks: must be an integer ≥ 0"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("changes", "message"), BAD_FIELDS, ids=lambda x: str(x)[:40])
+def test_core_rules_are_reported_with_the_dotted_scenario_field(changes, message):
+    s = load_scenario("fig2")
+    with pytest.raises(ValueError) as e:
+        with_overrides(s, **changes)
+    assert str(e.value).startswith(message), str(e.value)
+
+
+def test_fault_event_rules_name_the_event():
+    from drake_admittance.scenario import FaultEvent
+
+    s = load_scenario("fig2")
+    bad = [FaultEvent(kind="bias", start=1.0, direction=[0, 0, 0, 1, 0])]
+    with pytest.raises(ValueError, match=r"^faults\.events\[0\]\.direction: expected 6"):
+        with_overrides(s, **{"faults.events": bad})
+
+
+def test_core_params_are_the_scenarios_values():
+    from drake_admittance.params import core_params
+
+    s = load_scenario("fig2")
+    c = s.controller
+    p = core_params(s)
+    assert p.admittance.period == c.period and p.tank.max_energy == c.max_energy
+    assert p.detector.threshold == c.threshold
+    ratio = [d / m for d, m in zip(c.nominal_damping, c.nominal_inertia, strict=True)]
+    assert list(p.detector.damping_ratio) == ratio
+    assert p.observer.sample_period == 1 / c.observer.sample_rate
+    assert p.guard.recovery_ticks == c.fault_recovery_ticks

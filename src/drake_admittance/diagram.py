@@ -37,6 +37,7 @@ from pydrake.systems.primitives import (
 from scipy.signal import cont2discrete
 
 from drake_admittance import robot
+from drake_admittance.params import CoreParams, core_params
 from drake_admittance.scenario import Scenario
 from drake_admittance.systems import (
     AdmittanceModel,
@@ -172,59 +173,23 @@ def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: 
     Leaves unconnected: ``admittance.wrench``, ``detector.measured_velocity`` and
     ``detector.measured_acceleration``. Returns a dict of the systems.
 
-    ``scenario.controller.strategy`` picks the detector/adapter pair: ``paper`` and ``fixed``
-    (adapter disabled) as above; ``heuristic`` and ``observer`` via :func:`_AddPeerStrategy`,
-    whose ``detector`` also has a ``wrench`` input (and, for ``observer``, no measured-motion
-    inputs: it is its own adapter).
+    ``scenario.controller.strategy`` picks the detector/adapter pair (see
+    :func:`_AddDetectorAndAdapter`): ``paper`` and ``fixed`` (adapter disabled) as above;
+    with ``heuristic`` and ``observer`` the ``detector`` also has a ``wrench`` input (and, for
+    ``observer``, no measured-motion inputs: it is its own adapter). Every block is built from
+    :func:`drake_admittance.params.core_params` (raises ``ValueError`` naming the field).
     """
-    c = scenario.controller
-    h = c.period
-    active = tuple(bool(a) for a in c.active_dofs)
-    m0, d0 = np.array(c.nominal_inertia), np.array(c.nominal_damping)
-    adm = builder.AddNamedSystem("admittance", AdmittanceModel(h, active, X_WE0))
+    p = core_params(scenario)
+    adm = builder.AddNamedSystem(
+        "admittance", AdmittanceModel(p.admittance.period, p.admittance.active_dofs, X_WE0)
+    )
+    t = p.tank
     tank = builder.AddNamedSystem(
-        "tank", EnergyTank(c.initial_energy, c.min_energy, c.max_energy, h)
+        "tank", EnergyTank(t.initial_energy, t.min_energy, t.max_energy, t.period)
     )
-    if c.strategy in ("heuristic", "observer"):
-        # peers of the paper's detector (``drake-admittance compare``); ``paper``/``fixed``
-        # keep the path below unchanged
-        return _AddPeerStrategy(builder, scenario, adm, tank)
-    det = builder.AddNamedSystem(
-        "detector",
-        OscillationDetector(
-            c.threshold, c.velocity_bounds, c.acceleration_bounds, d0 / m0, h, active
-        ),
-    )
-    adapt = builder.AddNamedSystem(
-        "adapter",
-        ParameterAdapter(
-            m0,
-            d0,
-            c.weights,
-            c.velocity_bounds,
-            c.max_inertia_step,
-            c.forgetting_factor,
-            c.min_energy,
-            h,
-            active,
-            enabled=c.adaptation and c.strategy != "fixed",
-        ),
-    )
-    mon = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(h))
-    C = builder.Connect
-    C(adapt.get_inertia_output_port(), adm.get_inertia_input_port())
-    C(adapt.get_damping_output_port(), adm.get_damping_input_port())
-    C(adm.get_velocity_output_port(), tank.get_velocity_input_port())
-    C(adapt.get_inertia_output_port(), tank.get_inertia_input_port())
-    C(adapt.get_damping_output_port(), tank.get_damping_input_port())
-    C(adm.get_velocity_output_port(), det.get_reference_velocity_input_port())
-    C(adm.get_acceleration_output_port(), det.get_reference_acceleration_input_port())
-    C(det.get_detected_output_port(), adapt.get_detected_input_port())
-    C(tank.get_energy_output_port(), adapt.get_tank_energy_input_port())
-    C(adm.get_velocity_output_port(), adapt.get_velocity_input_port())
-    C(adm.get_velocity_output_port(), mon.GetInputPort("velocity"))
-    C(adm.get_kinetic_energy_output_port(), mon.GetInputPort("kinetic_energy"))
-    C(tank.get_energy_output_port(), mon.GetInputPort("tank_energy"))
+    det, adapt = _AddDetectorAndAdapter(builder, scenario, p)
+    mon = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(p.admittance.period))
+    _ConnectController(builder, adm, tank, det, adapt, mon)
     return {
         "admittance": adm,
         "tank": tank,
@@ -234,53 +199,62 @@ def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: 
     }
 
 
-def _AddPeerStrategy(builder: DiagramBuilder, scenario: Scenario, adm, tank) -> dict:
-    """The ``heuristic`` (eq. 5 detector → the same ParameterAdapter) or ``observer``
-    (StabilityObserver as detector and adapter) controller, wired like
-    :func:`AddAdmittanceController`'s; the ``detector`` also takes the sensed ``wrench``."""
-    from drake_admittance.core.observer import ObserverParams
+def _AddDetectorAndAdapter(builder: DiagramBuilder, scenario: Scenario, p: CoreParams):
+    """The strategy's ``(detector, adapter)``: ``paper``/``fixed``: OscillationDetector (eq. 9)
+    → ParameterAdapter (disabled for ``fixed`` or ``adaptation: false``); ``heuristic``:
+    HeuristicDetector (eq. 5) → the same ParameterAdapter; ``observer``: one
+    StabilityObserver that is both."""
     from drake_admittance.systems import HeuristicDetector, StabilityObserver
 
     c = scenario.controller
-    h = c.period
-    active = tuple(bool(a) for a in c.active_dofs)
-    m0, d0 = np.array(c.nominal_inertia), np.array(c.nominal_damping)
-    C = builder.Connect
     if c.strategy == "observer":
-        o = c.observer
-        params = ObserverParams(
-            m0, d0, 1.0 / o.sample_rate, o.window, o.crossover_frequency, o.rms_samples,
-            o.force_scale, o.decay, o.damping_gain, o.max_damping_factor, o.threshold, active,
-        )  # fmt: skip
-        det = builder.AddNamedSystem("detector", StabilityObserver(params, c.adaptation))
-        adapt = det
+        det = builder.AddNamedSystem("detector", StabilityObserver(p.observer, c.adaptation))
+        return det, det
+    if c.strategy == "heuristic":
+        det = HeuristicDetector(p.heuristic.threshold, p.admittance.period, p.heuristic.active_dofs)
     else:
-        det = builder.AddNamedSystem(
-            "detector", HeuristicDetector(c.heuristic.threshold, h, active)
-        )
-        adapt = builder.AddNamedSystem(
-            "adapter",
-            ParameterAdapter(
-                m0, d0, c.weights, c.velocity_bounds, c.max_inertia_step, c.forgetting_factor,
-                c.min_energy, h, active, enabled=c.adaptation,
-            ),
+        d = p.detector
+        det = OscillationDetector(
+            d.threshold, d.velocity_bounds, d.acceleration_bounds, d.damping_ratio, d.period,
+            d.active_dofs,
         )  # fmt: skip
-        C(det.get_detected_output_port(), adapt.get_detected_input_port())
-        C(tank.get_energy_output_port(), adapt.get_tank_energy_input_port())
-        C(adm.get_velocity_output_port(), adapt.get_velocity_input_port())
-        C(adapt.get_inertia_output_port(), det.get_inertia_input_port())
-        C(adapt.get_damping_output_port(), det.get_damping_input_port())
-    mon = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(h))
+    det = builder.AddNamedSystem("detector", det)
+    a = p.adapter
+    adapt = builder.AddNamedSystem(
+        "adapter",
+        ParameterAdapter(
+            a.nominal_inertia, a.nominal_damping, a.weights, a.velocity_bounds,
+            a.max_inertia_step, a.forgetting_factor, a.min_energy, a.period, a.active_dofs,
+            enabled=c.adaptation and c.strategy != "fixed",
+        ),
+    )  # fmt: skip
+    return det, adapt
+
+
+def _ConnectController(builder: DiagramBuilder, adm, tank, det, adapt, mon) -> None:
+    """Wire detector → adapter → admittance and tank, and the passivity monitor, for every
+    strategy: the detector's optional inputs (reference motion for ``paper``, the current
+    ``M, D`` for ``heuristic``) are connected when it has them, the adapter's inputs when it
+    is a block of its own (not the ``observer``)."""
+    C = builder.Connect
     C(adapt.get_inertia_output_port(), adm.get_inertia_input_port())
     C(adapt.get_damping_output_port(), adm.get_damping_input_port())
     C(adm.get_velocity_output_port(), tank.get_velocity_input_port())
     C(adapt.get_inertia_output_port(), tank.get_inertia_input_port())
     C(adapt.get_damping_output_port(), tank.get_damping_input_port())
+    if det.HasInputPort("reference_velocity"):
+        C(adm.get_velocity_output_port(), det.GetInputPort("reference_velocity"))
+        C(adm.get_acceleration_output_port(), det.GetInputPort("reference_acceleration"))
+    if det.HasInputPort("inertia"):
+        C(adapt.get_inertia_output_port(), det.GetInputPort("inertia"))
+        C(adapt.get_damping_output_port(), det.GetInputPort("damping"))
+    if adapt is not det:
+        C(det.get_detected_output_port(), adapt.get_detected_input_port())
+        C(tank.get_energy_output_port(), adapt.get_tank_energy_input_port())
+        C(adm.get_velocity_output_port(), adapt.get_velocity_input_port())
     C(adm.get_velocity_output_port(), mon.GetInputPort("velocity"))
     C(adm.get_kinetic_energy_output_port(), mon.GetInputPort("kinetic_energy"))
     C(tank.get_energy_output_port(), mon.GetInputPort("tank_energy"))
-    return {"admittance": adm, "tank": tank, "detector": det, "adapter": adapt,
-            "passivity_monitor": mon}  # fmt: skip
 
 
 def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
@@ -333,12 +307,12 @@ def AddWrenchGuard(builder: DiagramBuilder, scenario: Scenario, sensed_output) -
     ``sensed_output``; connect its ``wrench`` output to everything that uses the sensed
     wrench. No added delay. The frozen check is off for a noise-free sensor (a still hand
     then gives identical samples legitimately)."""
-    c = scenario.controller
+    g = core_params(scenario).guard
     noisy = any(s > 0 for s in scenario.sensor.noise_std)
     guard = builder.AddNamedSystem(
         "wrench_guard",
         WrenchGuard(
-            c.wrench_limit, c.frozen_ticks if noisy else 0, c.fault_recovery_ticks, c.period
+            g.limit, g.frozen_ticks if noisy else 0, g.recovery_ticks, scenario.controller.period
         ),
     )
     builder.Connect(sensed_output, guard.get_input_port())

@@ -17,6 +17,8 @@ import math
 import pathlib
 from dataclasses import dataclass, field
 
+from drake_admittance.params import core_params
+
 SIX_ZERO = [0.0] * 6
 
 
@@ -84,9 +86,6 @@ class SensorParams:
     cutoff_frequency: float = 200.0  # Hz, first-order low-pass of the sensed wrench (0 = none)
     delay_ticks: int = 1  # control periods of extra delay on the sensed wrench (≥ 0)
     seed: int = 0  # noise seed
-
-
-FAULT_KINDS = ("spike", "nan", "frozen", "bias")
 
 
 @dataclass
@@ -334,7 +333,12 @@ def with_overrides(scenario: Scenario, **changes) -> Scenario:
 
 def validate_scenario(s: Scenario) -> None:
     """Check the rules the dataclass types cannot express; raise ``ValueError`` naming the
-    field and the rule."""
+    field and the rule.
+
+    The controller's and the fault schedule's rules are the core blocks' own: they are
+    checked by building the core parameters (:func:`drake_admittance.params.core_params`),
+    whose errors carry the dotted field name. Only the rest (duration, robot, human, sensor,
+    strategy) is checked here."""
 
     def need(ok: bool, name: str, rule: str, value) -> None:
         if not ok:
@@ -343,12 +347,10 @@ def validate_scenario(s: Scenario) -> None:
     def finite(x) -> bool:
         return isinstance(x, int | float) and math.isfinite(x)
 
-    def six(name, vec, *, positive=False, nonneg=False):
+    def six(name, vec, *, nonneg=False):
         need(len(vec) == 6, name, "must have 6 values [rx, ry, rz, x, y, z]", vec)
         for v in vec:
             need(finite(v), name, "must be finite numbers", vec)
-            if positive:
-                need(v > 0, name, "must be positive", vec)
             if nonneg:
                 need(v >= 0, name, "must be non-negative", vec)
 
@@ -413,109 +415,7 @@ def validate_scenario(s: Scenario) -> None:
         se.seed,
     )
     c = s.controller
-    need(finite(c.period) and c.period > 0, "controller.period", "must be positive", c.period)
-    six("controller.wrench_limit", c.wrench_limit, positive=True)
-    for name in ("frozen_ticks", "fault_recovery_ticks"):
-        v = getattr(c, name)
-        need(isinstance(v, int) and v >= 0, f"controller.{name}", "must be an integer ≥ 0", v)
-    for k, e in enumerate(s.faults.events):
-        name = f"faults.events[{k}]"
-        need(e.kind in FAULT_KINDS, f"{name}.kind", f"must be one of {FAULT_KINDS}", e.kind)
-        need(finite(e.start) and e.start >= 0, f"{name}.start", "must be ≥ 0 [s]", e.start)
-        need(
-            finite(e.duration) and e.duration >= 0,
-            f"{name}.duration",
-            "must be ≥ 0 [s]",
-            e.duration,
-        )
-        need(finite(e.magnitude), f"{name}.magnitude", "must be a finite number [N]", e.magnitude)
-        six(f"{name}.direction", e.direction)
-    need(len(c.active_dofs) == 6, "controller.active_dofs", "needs 6 booleans", c.active_dofs)
-    need(
-        any(c.active_dofs), "controller.active_dofs", "needs at least one active DOF", c.active_dofs
-    )
-    six("controller.nominal_inertia", c.nominal_inertia, positive=True)
-    six("controller.nominal_damping", c.nominal_damping, positive=True)
-    six("controller.velocity_bounds", c.velocity_bounds, positive=True)
-    six("controller.acceleration_bounds", c.acceleration_bounds, positive=True)
-    six("controller.max_inertia_step", c.max_inertia_step, positive=True)
-    six("controller.weights", c.weights, nonneg=True)
-    need(abs(math.fsum(c.weights) - 1) <= 1e-9, "controller.weights", "must sum to 1", c.weights)
-    need(
-        finite(c.threshold) and c.threshold > 0,
-        "controller.threshold",
-        "must be positive",
-        c.threshold,
-    )
-    need(
-        finite(c.forgetting_factor) and 0 < c.forgetting_factor <= 1,
-        "controller.forgetting_factor",
-        "must lie in (0, 1]",
-        c.forgetting_factor,
-    )
     need(
         c.strategy in STRATEGIES, "controller.strategy", f"must be one of {STRATEGIES}", c.strategy
     )
-    need(
-        finite(c.heuristic.threshold) and c.heuristic.threshold > 0,
-        "controller.heuristic.threshold",
-        "must be positive [N]",
-        c.heuristic.threshold,
-    )
-    o = c.observer
-    for name in ("sample_rate", "crossover_frequency", "force_scale", "damping_gain"):
-        v = getattr(o, name)
-        need(finite(v) and v > 0, f"controller.observer.{name}", "must be positive", v)
-    ticks = 1.0 / (o.sample_rate * c.period)
-    need(
-        abs(ticks - round(ticks)) < 1e-9 and round(ticks) >= 1,
-        "controller.observer.sample_rate",
-        "must divide the control rate 1/h",
-        o.sample_rate,
-    )
-    need(o.window >= 8, "controller.observer.window", "must be ≥ 8 samples", o.window)
-    need(
-        1 <= o.rms_samples <= o.window,
-        "controller.observer.rms_samples",
-        "must lie in [1, window]",
-        o.rms_samples,
-    )
-    need(
-        o.crossover_frequency < o.sample_rate / 2,
-        "controller.observer.crossover_frequency",
-        "must be below the Nyquist frequency sample_rate/2",
-        o.crossover_frequency,
-    )
-    need(
-        finite(o.decay) and 0 <= o.decay < 1,
-        "controller.observer.decay",
-        "must lie in [0, 1)",
-        o.decay,
-    )
-    need(
-        finite(o.max_damping_factor) and o.max_damping_factor >= 1,
-        "controller.observer.max_damping_factor",
-        "must be ≥ 1",
-        o.max_damping_factor,
-    )
-    need(
-        finite(o.threshold) and o.threshold > 0,
-        "controller.observer.threshold",
-        "must be positive",
-        o.threshold,
-    )
-    for name in ("initial_energy", "min_energy", "max_energy"):
-        v = getattr(c, name)
-        need(finite(v) and v > 0, f"controller.{name}", "must be positive [J]", v)
-    need(
-        c.min_energy < c.max_energy,
-        "controller.min_energy",
-        "δ must be below max_energy T̄",
-        c.min_energy,
-    )
-    need(
-        c.min_energy < c.initial_energy <= c.max_energy,
-        "controller.initial_energy",
-        "must lie in (min_energy, max_energy]",
-        c.initial_energy,
-    )
+    core_params(s)  # every rule of the core blocks, named by the scenario field
