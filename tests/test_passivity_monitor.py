@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import fix, out1, tick
 
 from drake_admittance.core import tank as tank_core
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
@@ -26,20 +27,6 @@ from drake_admittance.systems import PassivityMonitor
 H = 1e-3
 SHORT = {"fig2": 3.0}  # s: fig2's first stiff hold starts at 2.3 s, the adapter draws at 2.31 s
 DEFAULT_SHORT = 2.0  # s, for the other shipped scenarios (calibration: relaxed throughout)
-
-
-def fix(system, context, **values):
-    for name, value in values.items():
-        system.GetInputPort(name).FixValue(context, np.atleast_1d(np.asarray(value, float)))
-
-
-def tick(system, context):
-    context.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(context))
-    context.SetTime(context.get_time() + H)
-
-
-def out(system, context, name) -> float:
-    return float(system.GetOutputPort(name).Eval(context)[0])
 
 
 # --- device under test ------------------------------------------------------------------
@@ -70,9 +57,9 @@ def test_before_the_first_update_work_and_margin_are_zero():
     mon = PassivityMonitor(H)
     ctx = mon.CreateDefaultContext()
     fix(mon, ctx, wrench=np.ones(6), velocity=np.full(6, 2.0), kinetic_energy=0.3, tank_energy=2)
-    assert out(mon, ctx, "port_work") == 0.0  # W_0 = 0 (F_{−1} = 0)
-    assert out(mon, ctx, "storage") == pytest.approx(2.3, abs=1e-15)
-    assert out(mon, ctx, "margin") == 0.0  # H_0 is the storage now
+    assert out1(mon, ctx, "port_work") == 0.0  # W_0 = 0 (F_{−1} = 0)
+    assert out1(mon, ctx, "storage") == pytest.approx(2.3, abs=1e-15)
+    assert out1(mon, ctx, "margin") == 0.0  # H_0 is the storage now
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -90,13 +77,13 @@ def test_fixed_value_sequence_reproduces_spec_section_4(seed):
         fix(mon, ctx, wrench=F[n], velocity=v[n], kinetic_energy=K[n], tank_energy=T[n])
         if n > 0:
             W_ref = math.fsum(H * float(np.dot(F[k], v[k + 1])) for k in range(n))
-        W = out(mon, ctx, "port_work")
+        W = out1(mon, ctx, "port_work")
         assert W == pytest.approx(W_ref, rel=1e-12, abs=1e-15), n
-        storage = out(mon, ctx, "storage")
+        storage = out1(mon, ctx, "storage")
         assert storage == pytest.approx(K[n] + T[n], rel=1e-15)
         # H_0 = K_0 + T_0, latched by the first update: later inputs do not move it
         H0 = K[0] + T[0]
-        assert out(mon, ctx, "margin") == pytest.approx(W - (storage - H0), rel=1e-12, abs=1e-14)
+        assert out1(mon, ctx, "margin") == pytest.approx(W - (storage - H0), rel=1e-12, abs=1e-14)
         tick(mon, ctx)
 
 
@@ -108,9 +95,9 @@ def test_port_work_reads_the_velocity_of_the_current_tick():
     fix(mon, ctx, wrench=F0, velocity=np.zeros(6), kinetic_energy=0, tank_energy=1)
     tick(mon, ctx)
     fix(mon, ctx, wrench=np.zeros(6), velocity=[0, 0, 0, 0.5, 0, 0])
-    assert out(mon, ctx, "port_work") == pytest.approx(H * 4.0 * 0.5, rel=1e-15)
+    assert out1(mon, ctx, "port_work") == pytest.approx(H * 4.0 * 0.5, rel=1e-15)
     fix(mon, ctx, velocity=[0, 0, 0, -0.25, 0, 0])  # same tick, other v_1
-    assert out(mon, ctx, "port_work") == pytest.approx(-H * 4.0 * 0.25, rel=1e-15)
+    assert out1(mon, ctx, "port_work") == pytest.approx(-H * 4.0 * 0.25, rel=1e-15)
 
 
 def test_initial_storage_is_latched_at_the_first_update():
@@ -119,11 +106,11 @@ def test_initial_storage_is_latched_at_the_first_update():
     fix(mon, ctx, wrench=np.zeros(6), velocity=np.zeros(6), kinetic_energy=0.0, tank_energy=2.0)
     tick(mon, ctx)
     fix(mon, ctx, tank_energy=3.5)  # storage grew by 1.5 J with no work: a violation
-    assert out(mon, ctx, "storage") == 3.5
-    assert out(mon, ctx, "margin") == pytest.approx(-1.5, abs=1e-15)
+    assert out1(mon, ctx, "storage") == 3.5
+    assert out1(mon, ctx, "margin") == pytest.approx(-1.5, abs=1e-15)
     tick(mon, ctx)
     fix(mon, ctx, tank_energy=1.0)  # the latch stays at 2 J
-    assert out(mon, ctx, "margin") == pytest.approx(1.0, abs=1e-15)
+    assert out1(mon, ctx, "margin") == pytest.approx(1.0, abs=1e-15)
 
 
 def test_period_scales_the_work():
@@ -133,7 +120,7 @@ def test_period_scales_the_work():
         fix(mon, ctx, wrench=np.full(6, 1.0), velocity=np.zeros(6), kinetic_energy=0, tank_energy=1)
         ctx.SetDiscreteState(mon.EvalUniquePeriodicDiscreteUpdate(ctx))
         fix(mon, ctx, velocity=np.full(6, 1.0))
-        assert out(mon, ctx, "port_work") == pytest.approx(6.0 * h, rel=1e-15)
+        assert out1(mon, ctx, "port_work") == pytest.approx(6.0 * h, rel=1e-15)
 
 
 # --- whole loop ---------------------------------------------------------------------------

@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import fix
 
 from drake_admittance.core import heuristic, observer
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
@@ -165,11 +166,6 @@ def test_observer_params_validate(kw, name):
 
 
 # --- LeafSystems --------------------------------------------------------------------------
-
-
-def fix(system, context, **values):
-    for name, value in values.items():
-        system.GetInputPort(name).FixValue(context, np.atleast_1d(np.asarray(value, float)))
 
 
 def test_heuristic_detector_system_matches_core_and_has_no_feedthrough():

@@ -1,0 +1,100 @@
+"""Shared test helpers: the device-under-test steps and the controller-block factories.
+
+Device under test (Drake's style): a default context, ``fix`` the inputs, ``tick`` one
+``EvalUniquePeriodicDiscreteUpdate`` written back into the context, read outputs with ``out``.
+The factories build each controller LeafSystem with the constants below (any argument can be
+overridden by keyword). Test modules import them: ``from conftest import fix, tick, out``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drake_admittance.systems import (
+    AdmittanceModel,
+    EnergyTank,
+    OscillationDetector,
+    ParameterAdapter,
+)
+
+H = 1e-3  # s, control period of the device-under-test helpers
+M0 = np.array([0.05, 0.06, 0.07, 0.5, 0.8, 1.2])  # kg·m², kg
+D0 = np.array([0.4, 0.5, 0.6, 5.0, 7.0, 9.0])  # N·m·s/rad, N·s/m
+RD = D0 / M0  # 1/s
+ALPHA = [0.02, 0.03, 0.05, 0.5, 0.2, 0.2]  # -, weights summing to 1
+XD = np.array([1.0, 1.2, 1.4, 0.5, 0.6, 0.7])  # rad/s, m/s
+XDD = np.array([10.0, 12.0, 14.0, 5.0, 6.0, 7.0])  # rad/s², m/s²
+MBAR = [1.0, 1.0, 1.0, 5.0, 5.0, 5.0]  # kg·m², kg per period
+T0, DELTA, TBAR = 1.0, 0.1, 2.0  # J
+NAN6 = np.full(6, np.nan)
+
+
+# --- device under test -------------------------------------------------------------------
+
+
+def fix(system, context, **values):
+    """``FixValue`` each named input port (scalars become 1-vectors)."""
+    for name, value in values.items():
+        system.GetInputPort(name).FixValue(context, np.atleast_1d(np.asarray(value, float)))
+
+
+def fix_random(system, context, rng):
+    """Fix every input port to uniform values in [0.5, 1.5)."""
+    for i in range(system.num_input_ports()):
+        port = system.get_input_port(i)
+        port.FixValue(context, rng.uniform(0.5, 1.5, port.size()))
+
+
+def tick(system, context, period: float = H):
+    """One periodic update, written back into ``context``; time advances by ``period`` s."""
+    context.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(context))
+    context.SetTime(context.get_time() + period)
+
+
+def out(system, context, name):
+    """The named output port's value (an array, or the abstract value)."""
+    return system.GetOutputPort(name).Eval(context)
+
+
+def out1(system, context, name) -> float:
+    """A one-element output port's value as a float."""
+    return float(system.GetOutputPort(name).Eval(context)[0])
+
+
+# --- parameter factories -----------------------------------------------------------------
+
+
+def admittance(**kw):
+    return AdmittanceModel(**{"period": H, **kw})
+
+
+def tank(**kw):
+    return EnergyTank(
+        **{"initial_energy": T0, "min_energy": DELTA, "max_energy": TBAR, "period": H, **kw}
+    )
+
+
+def detector(**kw):
+    args = {
+        "threshold": 0.5,
+        "velocity_bounds": XD,
+        "acceleration_bounds": XDD,
+        "damping_ratio": RD,
+        "period": H,
+    }
+    return OscillationDetector(**{**args, **kw})
+
+
+def adapter(**kw):
+    args = {
+        "nominal_inertia": M0,
+        "nominal_damping": D0,
+        "weights": ALPHA,
+        "velocity_bounds": XD,
+        "max_inertia_step": MBAR,
+        "forgetting_factor": 0.99,
+        "min_energy": DELTA,
+        "period": H,
+    }
+    return ParameterAdapter(**{**args, **kw})
+
