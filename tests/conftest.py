@@ -98,3 +98,38 @@ def adapter(**kw):
     }
     return ParameterAdapter(**{**args, **kw})
 
+
+
+# --- every closed-loop test is marked slow -----------------------------------------------
+
+_running = {"item": None}
+
+
+def pytest_runtest_setup(item):
+    _running["item"] = item
+
+
+def pytest_runtest_teardown(item):
+    _running["item"] = None
+
+
+def pytest_configure(config):
+    """Make building the whole closed loop (robot plant + position loop, what
+    ``MakeAdmittanceDiagram`` and every run of a scenario do) fail in a test, or a fixture
+    it uses, that is not marked ``@pytest.mark.slow``: ``pytest -m "not slow"`` stays fast."""
+    import functools
+
+    from drake_admittance import diagram
+
+    original = diagram.AddLwr4PlusWithPositionControl
+
+    @functools.wraps(original)
+    def guarded(*args, **kwargs):
+        item = _running["item"]
+        if item is not None and item.get_closest_marker("slow") is None:
+            raise AssertionError(
+                f"{item.nodeid} builds the closed loop: mark it @pytest.mark.slow"
+            )
+        return original(*args, **kwargs)
+
+    diagram.AddLwr4PlusWithPositionControl = guarded

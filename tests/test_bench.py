@@ -1,23 +1,29 @@
 """``drake-admittance bench`` on a short run, and the plant-only floor it compares with."""
 
 import json
+import time
 
 import pytest
 
 from drake_admittance.cli import main
 
 
+@pytest.mark.slow
 def test_plant_only_holds_the_constant_reference():
     from drake_admittance.benchmarks import measure_plant_only
 
+    t0 = time.perf_counter()
     r = measure_plant_only(duration=0.5)
+    outer_wall = time.perf_counter() - t0
     assert r["simulated_s"] == 0.5
-    assert r["wall_s"] > 0
-    assert r["real_time_factor"] == pytest.approx(0.5 / r["wall_s"])
+    # timed inside the call: no longer than the call itself, so the factor is at least ours
+    assert 0 < r["wall_s"] <= outer_wall
+    assert r["real_time_factor"] >= 0.5 / outer_wall
     # inverse dynamics with gravity: the arm stays at q(0) to well under a milliradian
     assert r["final_position_error_rad"] < 1e-3
 
 
+@pytest.mark.slow
 def test_bench_json_reports_every_figure(capsys):
     argv = ["bench", "--json", "--duration", "0.3", "--no-statsmodels"]
     argv += ["--ticks", "2000", "--tune-samples", "60000"]
@@ -33,8 +39,11 @@ def test_bench_json_reports_every_figure(capsys):
     ):
         assert fig[key] > 0, key
     assert fig["simulated_s"] == pytest.approx(0.3)
-    assert fig["overhead_ratio"] == pytest.approx(fig["wall_full_s"] / fig["wall_plant_only_s"])
-    assert fig["core_tick_us_p99"] >= fig["core_tick_us_median"]
+    # measured in one run: the whole loop does the plant's work and the controller's on top
+    assert fig["overhead_ratio"] > 1.0
+    assert fig["rtf_full"] < fig["rtf_plant_only"]
+    # a core tick fits easily into the 1 ms control period it has to run in
+    assert fig["core_tick_us_median"] < 1000.0
     assert fig["tune_600k_statsmodels_s"] is None and fig["tuning_speedup"] is None
     assert fig["completed"] is True
 

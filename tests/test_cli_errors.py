@@ -138,7 +138,13 @@ def test_bad_simulate_arguments_exit_2_with_one_line(argv, words, tmp_path, caps
     assert not out.exists()
 
 
-@pytest.mark.parametrize("name", sorted(cli._available()))
+def test_every_subcommand_is_built():
+    """A subcommand whose module is missing is a broken build, not a reason to skip."""
+    assert sorted(cli._available()) == sorted(cli.SUBCOMMANDS)
+    assert {"simulate", "tune", "compare", "sweep", "bench"} <= set(cli.SUBCOMMANDS)
+
+
+@pytest.mark.parametrize("name", sorted(cli.SUBCOMMANDS))
 def test_every_subcommand_rejects_an_unknown_flag_in_one_line(name, capsys):
     with pytest.raises(SystemExit) as e:
         cli.main([name, "--definitely-not-a-flag"])
@@ -174,9 +180,8 @@ OTHER_SUBCOMMANDS_BAD = [
 
 @pytest.mark.parametrize(("name", "argv"), OTHER_SUBCOMMANDS_BAD)
 def test_other_subcommands_reject_bad_arguments_in_one_line(name, argv, tmp_path, capsys):
-    """Every subcommand follows the same contract (skipped where it is not built yet)."""
-    if name not in cli._available():
-        pytest.skip(f"no {name} subcommand in this build")
+    """Every subcommand follows the same contract."""
+    assert name in cli._available(), f"no {name} subcommand in this build"
     bad = tmp_path / "bad.yaml"
     bad.write_text("human:\n  episodes:\n    - {start: soon}\n")
     garbage = tmp_path / "run.npz"
@@ -197,6 +202,7 @@ def test_other_subcommands_reject_bad_arguments_in_one_line(name, argv, tmp_path
     assert not out.exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "argv",
     [
@@ -210,8 +216,7 @@ def test_python_dash_m_entry_point_keeps_the_contract(argv, tmp_path):
     import subprocess
     import sys
 
-    if argv[0] not in cli._available():
-        pytest.skip(f"no {argv[0]} subcommand in this build")
+    assert argv[0] in cli._available(), f"no {argv[0]} subcommand in this build"
     r = subprocess.run(
         [sys.executable, "-m", "drake_admittance.cli", *argv],
         capture_output=True,
@@ -224,6 +229,7 @@ def test_python_dash_m_entry_point_keeps_the_contract(argv, tmp_path):
     assert len(lines) == 1 and "Traceback" not in r.stderr, lines
 
 
+@pytest.mark.slow
 def test_simulate_out_that_is_a_file_is_one_line(tmp_path, capsys):
     """An unusable ``--out`` (an existing file) is bad input too, not a traceback."""
     out = tmp_path / "a_file"

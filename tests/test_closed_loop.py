@@ -30,6 +30,7 @@ def test_shipped_scenarios_load():
         assert s.duration > 0
 
 
+@pytest.mark.slow
 def test_log_rows_reproduce_the_admittance_recursion(adaptive):
     """Row n holds the values at t_n before that tick's updates (docs/design.md §Logs)."""
     a = adaptive.arrays
@@ -43,6 +44,7 @@ def test_log_rows_reproduce_the_admittance_recursion(adaptive):
     np.testing.assert_allclose(np.diff(a["t"]), h, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_port_work_and_passivity_from_the_log(adaptive):
     a = adaptive.arrays
     h = adaptive.scenario.controller.period
@@ -55,6 +57,7 @@ def test_port_work_and_passivity_from_the_log(adaptive):
     assert np.all(a["tank_energy"] >= adaptive.scenario.controller.min_energy)
 
 
+@pytest.mark.slow
 def test_adaptation_detects_and_damps_the_stiff_arm(adaptive):
     m = adaptive.metrics
     ep = m["episodes"][0]
@@ -66,6 +69,7 @@ def test_adaptation_detects_and_damps_the_stiff_arm(adaptive):
     assert all(np.isfinite(v).all() for v in a.values() if isinstance(v, np.ndarray))
 
 
+@pytest.mark.slow
 def test_fixed_admittance_oscillates_where_adaptive_does_not(adaptive, fixed):
     """The oscillation the paper is about is really there without adaptation."""
     s = adaptive.scenario
@@ -81,6 +85,7 @@ def test_fixed_admittance_oscillates_where_adaptive_does_not(adaptive, fixed):
     assert np.all(fixed.arrays["inertia"] == fixed.arrays["inertia"][0])
 
 
+@pytest.mark.slow
 def test_relaxed_arm_is_stable_with_the_nominal_admittance():
     s = with_overrides(load_scenario("fig2"), duration=1.9, **{"controller.adaptation": False})
     r = run_scenario(s, progress=False)
@@ -89,6 +94,7 @@ def test_relaxed_arm_is_stable_with_the_nominal_admittance():
     assert r.metrics["relaxed_detection_fraction"] == 0.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("adaptation", [True, False], ids=["adaptive", "fixed"])
 @pytest.mark.parametrize("name", sorted(shipped_scenarios()))
 def test_every_shipped_scenario_is_passive(name, adaptation):

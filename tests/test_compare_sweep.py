@@ -48,6 +48,7 @@ def test_back_to_nominal_measures_from_the_last_detection():
     assert compare.back_to_nominal_times(arrays, s) == [None]
 
 
+@pytest.mark.slow
 def test_compare_runs_strategies_and_writes_json_and_markdown(tmp_path):
     result = compare.run_compare(["fig2"], ["fixed", "paper"], duration=2.8, progress=False)
     rows = {r["strategy"]: r for r in result["rows"]}
@@ -87,6 +88,7 @@ def test_sweep_cli_bad_input_exits_2(argv, word, capsys):
     assert word in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_sweep_runs_a_tiny_grid_on_a_local_dask_cluster(tmp_path):
     distributed = pytest.importorskip("distributed")
     cluster = distributed.LocalCluster(
@@ -124,6 +126,7 @@ def test_sweep_runs_a_tiny_grid_on_a_local_dask_cluster(tmp_path):
     assert result["scheduler"] == cluster.scheduler_address
 
 
+@pytest.mark.slow
 def test_a_sweep_cell_reports_passivity():
     """Every cell carries its passivity figures, so a chart can show none was violated."""
     row = sweep.run_point({"scenario": sweep.sweep_scenario(quick=True), "strategy": "paper",

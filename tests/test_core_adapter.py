@@ -139,6 +139,7 @@ def test_increment_takes_effect_one_period_after_detection():
     assert np.allclose(history[11] - M0, eq22(2.0), rtol=1e-9, atol=0)
 
 
+@pytest.mark.slow
 def test_decay_by_beta_per_period_and_return_to_nominal():
     beta = math.exp(-1.0 / 100.0)  # time constant −h/ln β = 100 h = 0.1 s
     p = make(forgetting_factor=beta)
@@ -256,6 +257,7 @@ def test_inactive_and_zero_weight_dofs_do_not_adapt():
     )
 
 
+@pytest.mark.slow
 def test_random_sequence_matches_reference_recursion():
     rng = np.random.default_rng(7)
     beta = 0.98

@@ -79,6 +79,7 @@ def test_constant_force_converges_to_F_over_d():
     assert close(state.acceleration, np.zeros(6), 1e-6)
 
 
+@pytest.mark.slow
 def test_rotation_matches_scipy_rotvec_and_stays_orthonormal():
     rng = np.random.default_rng(2)
     params = AdmittanceParams(period=H)

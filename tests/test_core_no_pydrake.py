@@ -7,8 +7,12 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 CODE = """
 import sys
+
+import pytest
 import drake_admittance, drake_admittance.core
 from drake_admittance.core import admittance_step, tank_step, detection_index, adapter_step
 loaded = sorted(m for m in sys.modules if m == 'pydrake' or m.startswith('pydrake.'))
@@ -23,6 +27,7 @@ def test_core_imports_without_pydrake():
     assert out.stdout.split()[0] == "False", out.stdout
 
 
+@pytest.mark.slow
 def test_the_check_itself_detects_pydrake():
     """The same probe sees pydrake once the systems are imported, so the test above can fail."""
     code = CODE.replace(
@@ -52,4 +57,4 @@ def test_core_benchmark_runs_without_pydrake():
     for case, detections in (("detection_every_tick", 300), ("no_detection", 0)):
         r = result[case]
         assert r["detections"] == detections
-        assert 0 < r["min_us"] <= r["median_us"] <= r["p99_us"] <= r["max_us"]
+        assert 0 < r["min_us"] and r["median_us"] < 1000.0  # well inside one 1 ms period

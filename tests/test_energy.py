@@ -251,6 +251,7 @@ def fig2_short():
     return run_scenario(with_overrides(load_scenario("fig2"), duration=3.0), progress=False)
 
 
+@pytest.mark.slow
 def test_fig2_plant_balance_closes_within_one_percent(fig2_short):
     a, m = fig2_short.arrays, fig2_short.metrics
     for k in energy.PLANT_BALANCE_ARRAYS:
@@ -267,6 +268,7 @@ def test_fig2_plant_balance_closes_within_one_percent(fig2_short):
     assert np.all(np.diff(a["dissipated_work"]) >= 0.0) and a["dissipated_work"][-1] > 0
 
 
+@pytest.mark.slow
 def test_fig2_residual_is_the_integrators_energy_error(fig2_short):
     """Also pins the loop's row conventions: ``tau[n+1]`` and ``human_force[n]`` drive the
     plant's step ``n → n+1``; anything else leaves a residual above round-off."""
@@ -281,6 +283,7 @@ def test_fig2_residual_is_the_integrators_energy_error(fig2_short):
     assert np.max(np.abs(b["plant_balance_residual"] - err)) > 1e3 * 1e-9 * scale
 
 
+@pytest.mark.slow
 def test_fig2_tank_booking_reproduces_the_tank(fig2_short):
     a = fig2_short.arrays
     c = fig2_short.scenario.controller
@@ -295,6 +298,7 @@ def test_fig2_tank_booking_reproduces_the_tank(fig2_short):
     assert draws[1] == 0.0  # not reached in 3 s
 
 
+@pytest.mark.slow
 def test_saved_run_holds_the_balance(fig2_short, tmp_path):
     fig2_short.save(tmp_path)
     with np.load(tmp_path / "run.npz") as z:
@@ -306,6 +310,7 @@ def test_saved_run_holds_the_balance(fig2_short, tmp_path):
     )
 
 
+@pytest.mark.slow
 def test_simulate_reports_the_plant_balance(tmp_path, capsys):
     from drake_admittance.cli import main
 
@@ -318,6 +323,7 @@ def test_simulate_reports_the_plant_balance(tmp_path, capsys):
         assert set(energy.PLANT_BALANCE_ARRAYS) <= set(z.files)
 
 
+@pytest.mark.slow
 def test_run_with_a_finer_plant_step_skips_the_balance():
     """Rows one per control tick skip plant steps when the plant steps faster: no balance
     arrays or figures then, and the run still completes."""

@@ -49,6 +49,7 @@ def test_notebook_imports_only_the_package_numpy_and_matplotlib(path):
     assert roots <= ALLOWED_IMPORTS, roots - ALLOWED_IMPORTS
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
 def test_notebook_executes(path, tmp_path, monkeypatch):
     monkeypatch.setenv("DRAKE_ADMITTANCE_TEST", "1")  # the kernel inherits it: short runs

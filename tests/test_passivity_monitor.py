@@ -140,6 +140,7 @@ def short_run(name: str, adaptation: bool):
 CASES = [(name, adapt) for name in sorted(shipped_scenarios()) for adapt in (True, False)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "adaptation"), CASES)
 def test_logged_arrays_reproduce_spec_section_4(name, adaptation):
     r = short_run(name, adaptation)
@@ -153,6 +154,7 @@ def test_logged_arrays_reproduce_spec_section_4(name, adaptation):
     assert a["port_work"][-1] > 0.0, "the human must have done work on the port"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "adaptation"), CASES)
 def test_margin_is_non_negative_at_every_tick(name, adaptation):
     r = short_run(name, adaptation)
@@ -166,6 +168,7 @@ def test_margin_is_non_negative_at_every_tick(name, adaptation):
     assert m["tank_min"] >= r.scenario.controller.min_energy
 
 
+@pytest.mark.slow
 def test_adaptation_is_paid_by_the_tank_in_fig2():
     """The adaptive fig2 run does raise the inertia (so the passivity check above covers
     inertia changes); the fixed run keeps m(0)."""
@@ -176,6 +179,7 @@ def test_adaptation_is_paid_by_the_tank_in_fig2():
     assert np.all(fixed["inertia"] == fixed["inertia"][0])
 
 
+@pytest.mark.slow
 def test_monitor_catches_a_tank_that_books_no_inertia_change(monkeypatch):
     """A tank that never pays for the adapter's inertia increases lets the admittance's
     kinetic energy grow from nothing: the monitor must report it."""

@@ -163,6 +163,7 @@ SEEDS = st.integers(0, 2**32 - 1)
 # --- the properties ---------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @settings(max_examples=120, **SETTINGS)
 @given(setup=setups(), pattern=PATTERNS, seed=SEEDS, p=st.floats(0.0, 1.0), n=st.integers(20, 400))
 def test_passive_with_random_detection_flags(setup, pattern, seed, p, n):
@@ -171,6 +172,7 @@ def test_passive_with_random_detection_flags(setup, pattern, seed, p, n):
     run_loop(setup, forces, flags)
 
 
+@pytest.mark.slow
 @settings(max_examples=80, **SETTINGS)
 @given(
     setup=setups(),
@@ -186,6 +188,7 @@ def test_passive_with_detection_on_every_tick(setup, pattern, seed, n, onset):
     run_loop(setup, force_sequence(setup, pattern, seed, n), flags)
 
 
+@pytest.mark.slow
 @settings(max_examples=60, **SETTINGS)
 @given(
     setup=setups(),
@@ -206,6 +209,7 @@ def test_passive_with_the_real_detector(setup, pattern, seed, log_eps, noise, n)
     run_loop(setup, force_sequence(setup, pattern, seed, n), detector=(det, mv, ma))
 
 
+@pytest.mark.slow
 @settings(max_examples=80, **SETTINGS)
 @given(
     setup=setups(),

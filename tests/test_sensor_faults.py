@@ -282,6 +282,7 @@ def test_bias_step_passes_through(faults_run):
     assert offset == pytest.approx(b.magnitude * b.direction[j], abs=0.3)
 
 
+@pytest.mark.slow
 def test_wiring_no_injector_without_faults_and_no_frozen_check_without_noise():
     from drake_admittance.diagram import MakeAdmittanceDiagram
     from drake_admittance.scenario import FaultEvent, SensorFaults, load_scenario, with_overrides

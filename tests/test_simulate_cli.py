@@ -12,6 +12,7 @@ SPEC6 = ["t", "ee_velocity", "reference_velocity", "wrench", "psi", "detected", 
          "q", "tau", "human_force"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("extra", [[], ["--no-adaptation"]])
 def test_simulate_writes_log_metrics_and_figure(tmp_path, extra):
     out = tmp_path / "run"
@@ -31,6 +32,7 @@ def test_simulate_writes_log_metrics_and_figure(tmp_path, extra):
     assert (out / "fig2.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_simulate_prints_summary(tmp_path, capsys):
     rc = main(["simulate", "--duration", "0.3", "--out", str(tmp_path), "--quiet"])
     assert rc == 0
@@ -40,6 +42,7 @@ def test_simulate_prints_summary(tmp_path, capsys):
     assert "real-time factor" in out and "passivity margin" in out
 
 
+@pytest.mark.slow
 def test_fixed_admittance_at_the_torque_limits_still_writes_its_log(tmp_path):
     """A very stiff, undamped hand destabilises the fixed admittance until the joint torques
     saturate at the URDF effort limits; the run still writes a complete, finite log."""

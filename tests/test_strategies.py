@@ -237,12 +237,14 @@ def short_runs():
     }
 
 
+@pytest.mark.slow
 def test_fixed_strategy_keeps_nominal_parameters(short_runs):
     a = short_runs["fixed"].arrays
     np.testing.assert_array_equal(a["inertia"], np.tile(M0, (a["t"].size, 1)))
     np.testing.assert_array_equal(a["damping"], np.tile(D0, (a["t"].size, 1)))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("strategy", ["heuristic", "observer"])
 def test_peer_strategies_adapt_passively_in_the_stiff_window(short_runs, strategy):
     r = short_runs[strategy]

@@ -140,6 +140,7 @@ def test_invalid_log_exit_1_report_still_printed(tmp_path, capsys):
     assert main(["tune", log, "--max-outlier-run", "0.5"]) == 0
 
 
+@pytest.mark.slow
 def test_plot_writes_png(tmp_path, capsys):
     t, psi = make_log(6)
     log = write_npz(tmp_path / "run.npz", t, psi)

@@ -147,6 +147,7 @@ def test_huge_values_do_not_overflow():
 # ---------------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_matches_exact_rational_reference_small_samples_with_ties():
     rng = np.random.default_rng(12345)
     for trial in range(400):
@@ -157,6 +158,7 @@ def test_matches_exact_rational_reference_small_samples_with_ties():
             assert mc_path(x, **path) == pytest.approx(ref, abs=1e-12), (x.tolist(), path)
 
 
+@pytest.mark.slow
 def test_matches_naive_float_reference_odd_and_even_n():
     rng = np.random.default_rng(2024)
     seen_parity = set()
@@ -170,6 +172,7 @@ def test_matches_naive_float_reference_odd_and_even_n():
     assert seen_parity == {0, 1}
 
 
+@pytest.mark.slow
 def test_values_a_few_ulps_apart_and_subnormals():
     """Adversarial rounding: kernels that differ in the last bits, ties, subnormal data."""
     rng = np.random.default_rng(31)
@@ -198,6 +201,7 @@ def test_matches_naive_on_samples_large_enough_for_the_bracketing_path(n, kind):
     assert medcouple(x) == pytest.approx(naive_mc_float(x), abs=1e-12)
 
 
+@pytest.mark.slow
 def test_rank_property_on_a_large_sample():
     """n = 12 001 (3.6·10⁷ kernels): check the defining rank property by chunked counting."""
     rng = np.random.default_rng(5)
@@ -265,6 +269,7 @@ small_floats = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
 small_ints = st.integers(-6, 6).map(float)
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(st.lists(st.one_of(small_ints, small_floats), min_size=1, max_size=40))
 def test_property_matches_naive(xs):
@@ -274,6 +279,7 @@ def test_property_matches_naive(xs):
     assert mc_path(xs, brute_limit=1, sample_size=0) == pytest.approx(ref, abs=1e-12)
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(st.lists(st.one_of(small_ints, small_floats), min_size=1, max_size=40))
 def test_property_reflection_and_bounds(xs):
@@ -292,6 +298,7 @@ def test_property_symmetric_and_affine(xs, shift):
     assert medcouple(4.0 * a + shift) == pytest.approx(medcouple(a), abs=1e-12)
 
 
+@pytest.mark.slow
 def test_against_statsmodels():
     stattools = pytest.importorskip("statsmodels.stats.stattools")
     rng = np.random.default_rng(77)
@@ -307,6 +314,7 @@ def test_against_statsmodels():
             assert medcouple(x) == pytest.approx(ref, abs=1e-12)
 
 
+@pytest.mark.slow
 def test_600k_is_fast_and_linear_memory():
     rng = np.random.default_rng(8)
     x = rng.lognormal(size=600_000)
@@ -489,6 +497,7 @@ def test_exactly_60_s_is_accepted():
     assert tune_threshold(lognormal_log(60.0), DT).duration == pytest.approx(60.0)
 
 
+@pytest.mark.slow
 def test_tune_600k_speed():
     psi = np.random.default_rng(12).lognormal(MU, SIGMA, size=600_000)
     best = math.inf

@@ -69,6 +69,7 @@ def test_gauge_levels():
     assert gauge_levels(9.0, 0.1, 4.0, 0.5) == (1.0, 0.0)
 
 
+@pytest.mark.slow
 def test_replay_is_self_contained_and_holds_the_scene(replay):
     scenario, result, path = replay
     assert result.metrics["completed"], result.metrics["error"]
@@ -88,6 +89,7 @@ def test_replay_is_self_contained_and_holds_the_scene(replay):
     assert b"set_animation" in cmds
 
 
+@pytest.mark.slow
 def test_meshcat_does_not_change_the_run(replay):
     scenario, result, _ = replay
     # same chunks (the chunk length decides whether the log ends at t = duration exactly)
@@ -96,6 +98,7 @@ def test_meshcat_does_not_change_the_run(replay):
         np.testing.assert_array_equal(result.arrays[key], plain.arrays[key], err_msg=key)
 
 
+@pytest.mark.slow
 def test_simulate_cli_meshcat_and_html(tmp_path, capsys, monkeypatch):
     import io
 
@@ -148,6 +151,7 @@ def _fk(q, frame: str) -> np.ndarray:
     return plant.GetFrameByName(frame).CalcPoseInWorld(ctx).translation()
 
 
+@pytest.mark.slow
 def test_replay_renders_in_headless_chromium(replay):
     sync_playwright = _browser_or_skip()
     scenario, result, path = replay
