@@ -1,0 +1,48 @@
+"""The documentation stands alone: a short README with a two-command Quick start, and no
+reference to anything outside the repository (no "SPEC", no absolute paths, relative links
+that resolve inside the tree)."""
+
+import pathlib
+import re
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+SHIPPED_TEXT = [
+    *DOCS,
+    *sorted((ROOT / "src").rglob("*.py")),
+    *sorted((ROOT / "notebooks").glob("*.ipynb")),
+]
+# pages other issues write; drop an entry once its page is in the tree
+PENDING = {ROOT / "docs" / "metrics.md"}
+
+
+def test_readme_is_at_most_8_kb():
+    assert (ROOT / "README.md").stat().st_size <= 8 * 1024
+
+
+def test_quick_start_is_one_block_of_exactly_two_commands():
+    text = (ROOT / "README.md").read_text()
+    section = text.split("## Quick start", 1)[1].split("\n## ", 1)[0]
+    blocks = re.findall(r"```[^\n]*\n(.*?)```", section, flags=re.S)
+    assert len(blocks) == 1
+    commands = [line for line in blocks[0].splitlines() if line.strip()]
+    assert len(commands) == 2, commands
+    assert "drake-admittance simulate" in commands[0] and "pytest" in commands[1]
+
+
+@pytest.mark.parametrize("path", SHIPPED_TEXT, ids=lambda p: str(p.relative_to(ROOT)))
+def test_nothing_shipped_cites_the_internal_spec_or_outside_files(path):
+    text = path.read_text()
+    assert not re.search(r"\bSPEC\b", text), "cite docs/design.md instead"
+    assert "/work/" not in text
+
+
+@pytest.mark.parametrize("path", DOCS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_relative_links_resolve_inside_the_repository(path):
+    for target in re.findall(r"\]\(([^)\s#]+)(?:#[^)]*)?\)", path.read_text()):
+        assert not target.startswith(("http:", "https:", "file:", "/")), target
+        resolved = (path.parent / target).resolve()
+        assert resolved.is_relative_to(ROOT), target
+        assert resolved.exists() or resolved in PENDING, target
