@@ -319,6 +319,100 @@ def AddWrenchGuard(builder: DiagramBuilder, scenario: Scenario, sensed_output) -
     return guard
 
 
+def AddDifferentialIK(builder: DiagramBuilder, control_plant, q0: np.ndarray, h: float):
+    """Adds the ``DifferentialInverseKinematicsIntegrator`` (period ``h`` [s]) on
+    ``control_plant``'s frame E, with the URDF's joint position and velocity limits and ``q0``
+    [rad] as the nominal posture. Returns ``(diffik, X_WE0)``, ``X_WE0`` the pose of E at
+    ``q0`` (the admittance's start pose)."""
+    ctrl_ctx = control_plant.CreateDefaultContext()
+    control_plant.SetPositions(ctrl_ctx, q0)
+    E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
+    X_WE0 = E_ctrl.CalcPoseInWorld(ctrl_ctx)
+    params = DifferentialInverseKinematicsParameters(
+        control_plant.num_positions(), control_plant.num_velocities()
+    )
+    params.set_joint_position_limits((-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD))
+    params.set_joint_velocity_limits((-robot.QDOT_LIMIT_RAD_S, robot.QDOT_LIMIT_RAD_S))
+    params.set_nominal_joint_position(q0)
+    diffik = builder.AddNamedSystem(
+        "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
+    )
+    return diffik, X_WE0
+
+
+def AddHumanArm(builder: DiagramBuilder, scenario: Scenario, plant, E_body, X_WE0) -> HumanArm:
+    """Adds the :class:`HumanArm` holding body ``E_body`` of ``plant`` (the handle, at pose
+    ``X_WE0`` at the start), reading the plant's body poses and velocities and applying its
+    force to the plant; its ``wrench`` output is left for the F/T sensor."""
+    human = builder.AddNamedSystem(
+        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.controller.period)
+    )
+    builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
+    builder.Connect(
+        plant.get_body_spatial_velocities_output_port(),
+        human.GetInputPort("body_spatial_velocities"),
+    )
+    builder.Connect(
+        human.get_applied_force_output_port(), plant.get_applied_spatial_force_input_port()
+    )
+    return human
+
+
+def AddEndEffectorSensor(builder: DiagramBuilder, plant, E_body, det, h: float):
+    """Adds the :class:`EndEffectorSensor` (measured ``V_WE`` and its backward difference,
+    period ``h`` [s]) on body ``E_body`` of ``plant`` and feeds the detector ``det`` when it
+    takes measured motion (every strategy but ``observer``)."""
+    sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h))
+    builder.Connect(
+        plant.get_body_spatial_velocities_output_port(),
+        sensor.GetInputPort("body_spatial_velocities"),
+    )
+    if det.HasInputPort("measured_velocity"):  # not the observer strategy
+        builder.Connect(sensor.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
+        builder.Connect(
+            sensor.get_acceleration_output_port(), det.GetInputPort("measured_acceleration")
+        )
+    return sensor
+
+
+def _log_sources(plant, ctl: dict, human, sensor, guard) -> dict:
+    """Log array name → output port, for every array of docs/design.md §Logs (``state`` is
+    split into ``q`` and ``v`` when the arrays are collected)."""
+    adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]
+    return {
+        "ee_velocity": sensor.get_velocity_output_port(),
+        "reference_velocity": adm.get_velocity_output_port(),
+        "reference_acceleration": adm.get_acceleration_output_port(),
+        "ee_acceleration": sensor.get_acceleration_output_port(),
+        "wrench": guard.get_wrench_output_port(),
+        "fault": guard.get_fault_output_port(),
+        "psi": det.get_index_output_port(),
+        "detected": det.get_detected_output_port(),
+        "inertia": ctl["adapter"].get_inertia_output_port(),
+        "damping": ctl["adapter"].get_damping_output_port(),
+        "tank_energy": ctl["tank"].get_energy_output_port(),
+        "deficit": ctl["tank"].get_deficit_output_port(),
+        "kinetic_energy": adm.get_kinetic_energy_output_port(),
+        "port_work": mon.get_port_work_output_port(),
+        "passivity_margin": mon.get_margin_output_port(),
+        "human_stiffness": human.get_stiffness_output_port(),
+        "human_force": human.get_wrench_output_port(),
+        "state": plant.get_state_output_port(),
+        "tau": plant.get_net_actuation_output_port(),
+    }
+
+
+def AddLoggers(builder: DiagramBuilder, sources: dict, h: float) -> dict:
+    """Adds one ``VectorLogSink`` (period ``h`` [s]) named ``log_<key>`` per output port of
+    ``sources`` (key → port), in the dict's order; returns key → sink."""
+    loggers = {}
+    for key, port in sources.items():
+        sink = LogVectorOutput(port, builder, h)
+        sink.set_name(f"log_{key}")
+        loggers[key] = sink
+    return loggers
+
+
 def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True) -> AdmittanceLoop:
     """The whole closed loop of docs/design.md §Closed loop for ``scenario``, with loggers
     (docs/design.md §Logs).
@@ -335,20 +429,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         builder, scenario
     )
     q0 = np.array(scenario.robot.initial_positions, dtype=float)
-    ctrl_ctx = control_plant.CreateDefaultContext()
-    control_plant.SetPositions(ctrl_ctx, q0)
-    E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
-    X_WE0 = E_ctrl.CalcPoseInWorld(ctrl_ctx)
-
-    params = DifferentialInverseKinematicsParameters(
-        control_plant.num_positions(), control_plant.num_velocities()
-    )
-    params.set_joint_position_limits((-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD))
-    params.set_joint_velocity_limits((-robot.QDOT_LIMIT_RAD_S, robot.QDOT_LIMIT_RAD_S))
-    params.set_nominal_joint_position(q0)
-    diffik = builder.AddNamedSystem(
-        "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
-    )
+    diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h)
     builder.Connect(diffik.GetOutputPort("joint_positions"), q_bar_input)
 
     ctl = AddAdmittanceController(builder, scenario, X_WE0)
@@ -356,15 +437,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
 
     E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
-    human = builder.AddNamedSystem("human", HumanArm(scenario.human, E_body, X_WE0, h))
-    builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
-    builder.Connect(
-        plant.get_body_spatial_velocities_output_port(),
-        human.GetInputPort("body_spatial_velocities"),
-    )
-    builder.Connect(
-        human.get_applied_force_output_port(), plant.get_applied_spatial_force_input_port()
-    )
+    human = AddHumanArm(builder, scenario, plant, E_body, X_WE0)
     sensed, sensor_parts = AddForceSensor(builder, scenario, human.get_wrench_output_port())
     guard = AddWrenchGuard(builder, scenario, sensed)
     sensed = guard.get_wrench_output_port()  # the controller only ever sees the guarded wrench
@@ -373,45 +446,12 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     if det.HasInputPort("wrench"):  # the heuristic and observer strategies
         builder.Connect(sensed, det.GetInputPort("wrench"))
 
-    sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h))
-    builder.Connect(
-        plant.get_body_spatial_velocities_output_port(),
-        sensor.GetInputPort("body_spatial_velocities"),
-    )
-    if det.HasInputPort("measured_velocity"):  # not the observer strategy
-        builder.Connect(sensor.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
-        builder.Connect(
-            sensor.get_acceleration_output_port(), det.GetInputPort("measured_acceleration")
-        )
+    sensor = AddEndEffectorSensor(builder, plant, E_body, det, h)
 
     loggers = {}
     if log:
-        tank, adapt = ctl["tank"], ctl["adapter"]
-        sources = {
-            "ee_velocity": sensor.get_velocity_output_port(),
-            "reference_velocity": adm.get_velocity_output_port(),
-            "reference_acceleration": adm.get_acceleration_output_port(),
-            "ee_acceleration": sensor.get_acceleration_output_port(),
-            "wrench": sensed,
-            "fault": guard.get_fault_output_port(),
-            "psi": det.get_index_output_port(),
-            "detected": det.get_detected_output_port(),
-            "inertia": adapt.get_inertia_output_port(),
-            "damping": adapt.get_damping_output_port(),
-            "tank_energy": tank.get_energy_output_port(),
-            "deficit": tank.get_deficit_output_port(),
-            "kinetic_energy": adm.get_kinetic_energy_output_port(),
-            "port_work": mon.get_port_work_output_port(),
-            "passivity_margin": mon.get_margin_output_port(),
-            "human_stiffness": human.get_stiffness_output_port(),
-            "human_force": human.get_wrench_output_port(),
-            "state": plant.get_state_output_port(),
-            "tau": plant.get_net_actuation_output_port(),
-        }
-        for key, port in sources.items():
-            sink = LogVectorOutput(port, builder, h)
-            sink.set_name(f"log_{key}")
-            loggers[key] = sink
+        sources = _log_sources(plant, ctl, human, sensor, guard)
+        loggers = AddLoggers(builder, sources, h)
 
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer

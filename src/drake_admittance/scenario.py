@@ -331,6 +331,23 @@ def with_overrides(scenario: Scenario, **changes) -> Scenario:
     return s
 
 
+def _need(ok: bool, name: str, rule: str, value) -> None:
+    if not ok:
+        raise ValueError(f"{name}: {rule}, got {value!r}")
+
+
+def _finite(x) -> bool:
+    return isinstance(x, int | float) and math.isfinite(x)
+
+
+def _check_six(name: str, vec, *, nonneg: bool = False) -> None:
+    _need(len(vec) == 6, name, "must have 6 values [rx, ry, rz, x, y, z]", vec)
+    for v in vec:
+        _need(_finite(v), name, "must be finite numbers", vec)
+        if nonneg:
+            _need(v >= 0, name, "must be non-negative", vec)
+
+
 def validate_scenario(s: Scenario) -> None:
     """Check the rules the dataclass types cannot express; raise ``ValueError`` naming the
     field and the rule.
@@ -339,27 +356,25 @@ def validate_scenario(s: Scenario) -> None:
     checked by building the core parameters (:func:`drake_admittance.params.core_params`),
     whose errors carry the dotted field name. Only the rest (duration, robot, human, sensor,
     strategy) is checked here."""
-
-    def need(ok: bool, name: str, rule: str, value) -> None:
-        if not ok:
-            raise ValueError(f"{name}: {rule}, got {value!r}")
-
-    def finite(x) -> bool:
-        return isinstance(x, int | float) and math.isfinite(x)
-
-    def six(name, vec, *, nonneg=False):
-        need(len(vec) == 6, name, "must have 6 values [rx, ry, rz, x, y, z]", vec)
-        for v in vec:
-            need(finite(v), name, "must be finite numbers", vec)
-            if nonneg:
-                need(v >= 0, name, "must be non-negative", vec)
-
-    need(finite(s.duration) and s.duration > 0, "duration", "must be positive [s]", s.duration)
-    r = s.robot
-    need(
-        finite(r.time_step) and r.time_step > 0, "robot.time_step", "must be positive", r.time_step
+    _need(_finite(s.duration) and s.duration > 0, "duration", "must be positive [s]", s.duration)
+    _check_robot(s.robot)
+    _check_human(s.human)
+    _check_sensor(s.sensor)
+    c = s.controller
+    _need(
+        c.strategy in STRATEGIES, "controller.strategy", f"must be one of {STRATEGIES}", c.strategy
     )
-    need(
+    core_params(s)  # every rule of the core blocks, named by the scenario field
+
+
+def _check_robot(r: RobotParams) -> None:
+    _need(
+        _finite(r.time_step) and r.time_step > 0,
+        "robot.time_step",
+        "must be positive",
+        r.time_step,
+    )
+    _need(
         len(r.initial_positions) == 7,
         "robot.initial_positions",
         "needs 7 joint angles",
@@ -372,50 +387,49 @@ def validate_scenario(s: Scenario) -> None:
         "reference_damping_ratio",
     ):
         v = getattr(r, name)
-        need(finite(v) and v > 0, f"robot.{name}", "must be positive", v)
-    need(
+        _need(_finite(v) and v > 0, f"robot.{name}", "must be positive", v)
+    _need(
         r.command_delay_ticks >= 0,
         "robot.command_delay_ticks",
         "must be ≥ 0",
         r.command_delay_ticks,
     )
-    h = s.human
+
+
+def _check_human(h: HumanParams) -> None:
     for name in ("relaxed_stiffness", "stiff_stiffness", "relaxed_damping", "stiff_damping"):
-        six(f"human.{name}", getattr(h, name), nonneg=True)
+        _check_six(f"human.{name}", getattr(h, name), nonneg=True)
     for k, e in enumerate(h.episodes):
         for name in ("start", "ramp_up", "hold", "ramp_down"):
             v = getattr(e, name)
-            need(finite(v) and v >= 0, f"human.episodes[{k}].{name}", "must be ≥ 0 [s]", v)
+            _need(_finite(v) and v >= 0, f"human.episodes[{k}].{name}", "must be ≥ 0 [s]", v)
     m = h.motion
     n = len(m.frequencies)
-    need(
+    _need(
         len(m.amplitudes) == n and len(m.phases) == n,
         "human.motion",
         "amplitudes, frequencies and phases need one entry per sine",
         (len(m.amplitudes), n, len(m.phases)),
     )
     for k, a in enumerate(m.amplitudes):
-        six(f"human.motion.amplitudes[{k}]", a)
+        _check_six(f"human.motion.amplitudes[{k}]", a)
     for f in m.frequencies:
-        need(finite(f) and f >= 0, "human.motion.frequencies", "must be ≥ 0 [Hz]", m.frequencies)
-    need(finite(m.ramp_in) and m.ramp_in >= 0, "human.motion.ramp_in", "must be ≥ 0", m.ramp_in)
-    se = s.sensor
-    six("sensor.noise_std", se.noise_std, nonneg=True)
-    need(
-        finite(se.cutoff_frequency) and se.cutoff_frequency >= 0,
+        _need(_finite(f) and f >= 0, "human.motion.frequencies", "must be ≥ 0 [Hz]", m.frequencies)
+    _need(_finite(m.ramp_in) and m.ramp_in >= 0, "human.motion.ramp_in", "must be ≥ 0", m.ramp_in)
+
+
+def _check_sensor(se: SensorParams) -> None:
+    _check_six("sensor.noise_std", se.noise_std, nonneg=True)
+    _need(
+        _finite(se.cutoff_frequency) and se.cutoff_frequency >= 0,
         "sensor.cutoff_frequency",
         "must be ≥ 0 [Hz]",
         se.cutoff_frequency,
     )
-    need(se.delay_ticks >= 0, "sensor.delay_ticks", "must be ≥ 0", se.delay_ticks)
-    need(
+    _need(se.delay_ticks >= 0, "sensor.delay_ticks", "must be ≥ 0", se.delay_ticks)
+    _need(
         isinstance(se.seed, int) and 0 <= se.seed < 2**32,
         "sensor.seed",
         "must be an integer in [0, 2³²)",
         se.seed,
     )
-    c = s.controller
-    need(
-        c.strategy in STRATEGIES, "controller.strategy", f"must be one of {STRATEGIES}", c.strategy
-    )
-    core_params(s)  # every rule of the core blocks, named by the scenario field

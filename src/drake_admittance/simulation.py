@@ -83,18 +83,7 @@ def run_scenario(
     simulator.Initialize()
     error = None
     t_end = scenario.duration
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(
-            total=round(t_end, 3),
-            unit="sim s",
-            desc=scenario.name,
-            leave=False,
-            disable=None,  # no bar when stderr is not a terminal (logs, CI)
-            bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
-        )
+    bar = _progress_bar(scenario.name, t_end) if progress else None
     wall0 = time.perf_counter()
     try:
         if on_chunk is not None:
@@ -134,6 +123,20 @@ def run_scenario(
         }
     )
     return RunResult(arrays, metrics, scenario)
+
+
+def _progress_bar(name: str, t_end: float):
+    """A tqdm bar over ``t_end`` simulated seconds (none when stderr is not a terminal)."""
+    from tqdm import tqdm
+
+    return tqdm(
+        total=round(t_end, 3),
+        unit="sim s",
+        desc=name,
+        leave=False,
+        disable=None,  # no bar when stderr is not a terminal (logs, CI)
+        bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
+    )
 
 
 def collect_arrays(loop, context) -> dict:

@@ -549,6 +549,9 @@ def tune_threshold(
        ``Φ⁻¹ = scipy.special.ndtri`` (``Φ⁻¹(0.9999) = 3.719016485455709``).  ε is computed
        even for an invalid log, but should not be used then.
 
+    long: the input checks and the three steps share their arrays; split, each piece
+    would re-validate them.
+
     Parameters
     ----------
     psi : array_like, 1-D
