@@ -85,7 +85,8 @@ def detector(**kw):
     return OscillationDetector(**{**args, **kw})
 
 
-def adapter(**kw):
+def adapter_args(**kw) -> dict:
+    """Keyword arguments of ``ParameterAdapter`` / ``core.AdapterParams`` (overridable)."""
     args = {
         "nominal_inertia": M0,
         "nominal_damping": D0,
@@ -96,7 +97,11 @@ def adapter(**kw):
         "min_energy": DELTA,
         "period": H,
     }
-    return ParameterAdapter(**{**args, **kw})
+    return {**args, **kw}
+
+
+def adapter(**kw):
+    return ParameterAdapter(**adapter_args(**kw))
 
 
 

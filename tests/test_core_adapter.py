@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import adapter_args
 
 from drake_admittance.core import (
     SAFETY,
@@ -32,18 +33,8 @@ DELTA = 0.1
 
 
 def make(**kw):
-    args = {
-        "nominal_inertia": M0,
-        "nominal_damping": D0,
-        "weights": ALPHA,
-        "velocity_bounds": XD,
-        "max_inertia_step": MBAR,
-        "forgetting_factor": 0.995,
-        "min_energy": DELTA,
-        "period": H,
-    }
-    args.update(kw)
-    return AdapterParams(**args)
+    args = {"max_inertia_step": MBAR, "forgetting_factor": 0.995, **kw}
+    return AdapterParams(**adapter_args(**args))
 
 
 def eq22(T, alpha=ALPHA, xd=XD, mbar=MBAR, delta=DELTA, active=(True,) * 6):
