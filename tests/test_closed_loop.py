@@ -56,9 +56,11 @@ def test_port_work_and_passivity_from_the_log(adaptive):
 
 def test_adaptation_detects_and_damps_the_stiff_arm(adaptive):
     m = adaptive.metrics
-    ep = m["episodes"][0]
-    assert ep["detections"] > 0, "the stiffening must be detected"
-    assert ep["stabilization_time"] <= 1.0
+    w = m["windows"][0]
+    assert w["detections"] > 0, "the stiffening must be detected"
+    # settled within 1 s of the oscillation's onset, and quiet at the end of the stiff hold
+    assert not w["still_oscillating"] and w["settle_time"] <= 1.0
+    assert w["residual_mm_s"] <= 5.0
     assert m["relaxed_detection_fraction"] <= 1e-3
     assert m["peak_inertia"] > 2 * adaptive.scenario.controller.nominal_inertia[3]
     a = adaptive.arrays

@@ -56,13 +56,84 @@ def test_compare_runs_strategies_and_writes_json_and_markdown(tmp_path):
     assert rows["paper"]["peak_inertia"] > 0.5  # fig2's first stiff hold starts at 2.3 s
     for r in rows.values():
         assert r["completed"] and r["deficit"] == 0.0
-        assert r["hf_rms_stiff_mm_s"] > 0
-    assert rows["paper"]["hf_rms_stiff_mm_s"] < rows["fixed"]["hf_rms_stiff_mm_s"]
+        (w,) = r["windows"]  # the 2.8 s run holds fig2's first stiff window (cut short)
+        assert w["onset"] is not None and w["residual_mm_s"] > 0
+        assert r["protective_stop_time"] is None
+    # the adaptive loop has settled by the end of the (truncated) hold, the fixed one has not
+    assert not rows["paper"]["windows"][0]["still_oscillating"]
+    assert rows["fixed"]["windows"][0]["still_oscillating"]
+    assert (
+        rows["paper"]["windows"][0]["residual_mm_s"] < rows["fixed"]["windows"][0]["residual_mm_s"]
+    )
     js, md = compare.write_outputs(result, tmp_path)
     assert json.loads(js.read_text())["rows"][0]["scenario"] == "fig2"
     text = md.read_text()
     assert "| paper |" in text and "| fixed |" in text
-    assert "stab. time [s]" in compare.format_table(result)
+    table = compare.format_table(result)
+    assert "settle [s]" in table and "protective stop" in table
+    assert "stab" not in table.lower()
+
+
+def _row(**windows_and_run):
+    w = {
+        "detection_latency": 0.2,
+        "peak_envelope_mm_s": 80.0,
+        "settle_time": 0.5,
+        "residual_mm_s": 2.0,
+        "still_oscillating": False,
+        "undetected_oscillation": False,
+    }
+    return {"strategy": "x", "windows": [w, dict(w)], **windows_and_run}
+
+
+def test_compare_cells_say_never_and_still_oscillating_and_show_the_protective_stop():
+    row = _row(protective_stop_time=3.25, relaxed_false_detections=4)
+    row["windows"][1].update(
+        detection_latency=None,
+        undetected_oscillation=True,
+        settle_time=None,
+        still_oscillating=True,
+        residual_mm_s=80.0,
+    )
+    cells = dict(
+        zip(
+            [c[1] for c in compare.WINDOW_COLUMNS + compare.COLUMNS],
+            compare.table_cells(row),
+            strict=True,
+        )
+    )
+    assert cells["latency [s]"] == "0.200 / never"
+    assert cells["settle [s]"] == "0.50 / osc."
+    assert cells["still osc."] == "no / yes"
+    assert cells["residual [mm/s]"] == "2.0 / 80.0"
+    assert cells["protective stop"] == "3.250"
+    assert cells["relaxed false det."] == "4"
+    del row["protective_stop_time"]  # a run without the key: "—"
+    assert compare.table_cells(row)[-1] == "—"
+
+
+def test_sweep_classifies_by_residual_still_oscillating_and_early_stop():
+    stable = {"completed": True, "still_oscillating": False, "residual_max_mm_s": 2.9}
+    assert sweep.classify(stable) == (False, "stable")
+    assert sweep.classify({**stable, "residual_max_mm_s": 5.1}) == (True, "residual")
+    assert sweep.classify({**stable, "still_oscillating": True}) == (True, "still oscillating")
+    assert sweep.classify({**stable, "completed": False}) == (True, "stopped early")
+    assert sweep.classify({**stable, "protective_stop_time": 1.2}) == (True, "protective stop")
+    assert sweep.classify({**stable, "residual_max_mm_s": 5.1}, threshold_mm_s=10.0)[0] is False
+
+
+def test_point_scenario_activates_the_requested_dofs():
+    base = sweep.sweep_scenario()
+    s = sweep.point_scenario(base, "paper", 2000.0, 1.0, dofs="x,y,rz")
+    assert s.controller.active_dofs == [False, False, True, True, True, False]
+    for k in (2, 3, 4):
+        assert s.human.stiff_stiffness[k] == 2000.0
+        assert s.controller.nominal_inertia[k] == 1.0
+        assert s.controller.nominal_damping[k] == pytest.approx(10.0)
+        assert s.human.relaxed_stiffness[k] == base.human.relaxed_stiffness[3]
+    assert s.human.stiff_stiffness[5] == base.human.stiff_stiffness[5]
+    with pytest.raises(ValueError, match="dofs"):
+        sweep.parse_dofs("x,w")
 
 
 def test_compare_cli_rejects_an_unknown_strategy(capsys):
@@ -77,6 +148,7 @@ def test_compare_cli_rejects_an_unknown_strategy(capsys):
         (["sweep", "--workers", "0"], "workers"),
         (["sweep", "--inertia", "-1"], "inertia"),
         (["sweep", "--scheduler", "localhost:1"], "scheduler"),
+        (["sweep", "--dofs", "x,q"], "dofs"),
     ],
 )
 def test_sweep_cli_bad_input_exits_2(argv, word, capsys):
@@ -117,8 +189,9 @@ def test_sweep_runs_a_tiny_grid_on_a_local_dask_cluster(tmp_path):
     for r in rows:
         assert r["completed"] == "True"
         assert float(r["damping"]) == pytest.approx(10.0 * float(r["inertia"]))
-        assert float(r["hf_velocity_rms_stiff_mm_s"]) > 0
+        assert float(r["residual_mm_s"]) > 0
         assert r["oscillating"] in ("True", "False")
+        assert r["dofs"] == "x"
     assert (out / "stability.png").stat().st_size > 1000
     result = json.loads((out / "stability.json").read_text())
     assert result["scheduler"] == cluster.scheduler_address
@@ -126,8 +199,15 @@ def test_sweep_runs_a_tiny_grid_on_a_local_dask_cluster(tmp_path):
 
 def test_a_sweep_cell_reports_passivity():
     """Every cell carries its passivity figures, so a chart can show none was violated."""
-    row = sweep.run_point({"scenario": sweep.sweep_scenario(quick=True), "strategy": "paper",
-                           "stiffness": 2500.0, "inertia": 0.5, "threshold_mm_s": 50.0})
+    row = sweep.run_point(
+        {
+            "scenario": sweep.sweep_scenario(quick=True),
+            "strategy": "paper",
+            "stiffness": 2500.0,
+            "inertia": 0.5,
+            "threshold_mm_s": 5.0,
+        }
+    )
     assert row["completed"]
     assert row["passivity_violations"] == 0
     assert row["passivity_margin_min"] >= -1e-9

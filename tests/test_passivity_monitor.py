@@ -172,7 +172,12 @@ def test_margin_is_non_negative_at_every_tick(name, adaptation):
     bad = np.flatnonzero(a["passivity_margin"] < -tol)
     assert bad.size == 0, f"margin < −tol at t = {a['t'][bad[:5]]}"
     assert m["passivity_violations"] == 0
-    assert m["passivity_margin_min"] == pytest.approx(float(a["passivity_margin"].min()))
+    # the minimum leaves out n = 0 (0 by definition) and the untouched ticks before the
+    # delayed wrench arrives (W_n = 0, H_n = H_0: 0 too)
+    H = a["kinetic_energy"] + a["tank_energy"]
+    touched = (a["port_work"] != 0) | (H != H[0])
+    touched[0] = False
+    assert m["passivity_margin_min"] == pytest.approx(float(a["passivity_margin"][touched].min()))
     assert m["deficit"] == 0.0
     assert m["tank_min"] >= r.scenario.controller.min_energy
 

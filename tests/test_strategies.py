@@ -262,5 +262,5 @@ def test_peer_strategies_adapt_passively_in_the_stiff_window(short_runs, strateg
     else:
         assert a["inertia"][:, 3].max() > M0[3]
         np.testing.assert_allclose(a["damping"][:, 3], 10.0 * a["inertia"][:, 3], rtol=1e-12)
-    fixed = short_runs["fixed"].metrics["episodes"][0]["hf_velocity_rms_stiff_mm_s"]
-    assert m["episodes"][0]["hf_velocity_rms_stiff_mm_s"] < fixed
+    fixed = short_runs["fixed"].metrics["windows"][0]["residual_mm_s"]
+    assert m["windows"][0]["residual_mm_s"] < fixed

@@ -13,16 +13,25 @@ Strategies (``scenario.controller.strategy``), all in the same diagram:
   damping power. Its gain was chosen on fig2's first episode.
 - ``paper``: eq. (6)–(9) detection, eq. (20)–(25) adaptation with the tank.
 
-Each row of the table, per scenario and strategy (worst stiffening episode):
+Each row of the table, per scenario and strategy (the figures of
+:func:`drake_admittance.metrics.compute_metrics`, see ``docs/metrics.md``; per stiff window,
+joined by " / "):
 
-- ``stabilization_time`` [s]: last − first detection in an episode, by the strategy's own
-  flag (so not comparable across detectors; ``fixed`` uses the paper's flag);
-- ``hf_rms_stiff_mm_s``: > 3 Hz velocity RMS over the stiff hold [mm/s] — the objective one;
-- ``peak_inertia`` [kg], ``peak_damping`` [N·s/m] on the active DOF;
-- ``back_to_nominal_s``: after an episode's last detection, the time until both ``m`` and
-  ``d`` are within 5 % of ``m(0), d(0)`` again (None: no detection, or never before the next
-  episode / the end);
-- ``passivity_margin_min`` [J] and tank ``deficit`` [J] (SPEC §4; 0 for a correct loop).
+- ``latency`` [s]: first detection − oscillation onset, by the strategy's own flag (``fixed``
+  uses the paper's detector, which still runs); "never" when the velocity oscillated
+  (envelope > 10 mm/s) and nothing fired, "—" when it never oscillated;
+- ``peak env`` [mm/s]: the oscillation envelope's maximum in the window;
+- ``settle`` [s]: onset → the last tick above 10 mm/s; "osc." when the window ends still
+  oscillating (no settle time);
+- ``residual`` [mm/s]: > 3 Hz velocity RMS over the last 40 % of the stiff hold;
+- ``still osc.``: the window ended above 10 mm/s;
+- run-level: relaxed false detections (detection ticks more than 1 s from every stiff tick),
+  peak inertia and damping over the active DOFs, passivity violations, the margin's minimum
+  over ticks n ≥ 1 [J], the tank deficit [J], and the protective stop time [s] when the run
+  has one (``metrics["protective_stop_time"]``; "—" otherwise).
+
+The detection span (last − first detection) is in the JSON under that name; it is not a
+stabilization time.
 """
 
 from __future__ import annotations
@@ -37,16 +46,64 @@ import numpy as np
 logger = logging.getLogger(__name__)
 
 DEFAULT_SCENARIOS = ("fig2", "unseen", "unseen_mild")
+#: Per-window columns: (key in a row's ``windows``, heading, format).
+WINDOW_COLUMNS = [
+    ("detection_latency", "latency [s]", "{:.3f}"),
+    ("peak_envelope_mm_s", "peak env [mm/s]", "{:.0f}"),
+    ("settle_time", "settle [s]", "{:.2f}"),
+    ("residual_mm_s", "residual [mm/s]", "{:.1f}"),
+    ("still_oscillating", "still osc.", "{}"),
+]
+#: Run-level columns: (key in a row, heading, format).
 COLUMNS = [
-    ("max_stabilization_time", "stab. time [s]", "{:.3f}"),
-    ("hf_rms_stiff_mm_s", ">3 Hz RMS stiff [mm/s]", "{:.1f}"),
+    ("relaxed_false_detections", "relaxed false det.", "{:d}"),
     ("peak_inertia", "peak m [kg]", "{:.2f}"),
     ("peak_damping", "peak d [N·s/m]", "{:.1f}"),
-    ("back_to_nominal_s", "back to nominal [s]", "{:.2f}"),
-    ("relaxed_detection_fraction", "relaxed detections", "{:.3f}"),
-    ("passivity_margin_min", "passivity margin min [J]", "{:.2e}"),
-    ("deficit", "tank deficit [J]", "{:.2e}"),
+    ("passivity_violations", "violations", "{:d}"),
+    ("passivity_margin_min", "margin min [J]", "{:.2e}"),
+    ("deficit", "deficit [J]", "{:.1e}"),
+    ("protective_stop_time", "protective stop", "{:.3f}"),
 ]
+#: Per-window figures copied from the metrics into a row's ``windows``.
+WINDOW_KEYS = (
+    "stiff_begin",
+    "stiff_end",
+    "end",
+    "onset",
+    "first_detection",
+    "detection_latency",
+    "envelope_at_detection_mm_s",
+    "peak_envelope_mm_s",
+    "settle_time",
+    "still_oscillating",
+    "residual_mm_s",
+    "detection_span",
+    "detections",
+    "undetected_oscillation",
+    "peak_inertia",
+    "inertia_return_time",
+)
+#: Run-level figures copied from the metrics into a row.
+RUN_KEYS = (
+    "settle_time_max",
+    "still_oscillating",
+    "residual_max_mm_s",
+    "peak_envelope_max_mm_s",
+    "detection_latency_max",
+    "undetected_windows",
+    "detection_span_max",
+    "relaxed_false_detections",
+    "relaxed_false_detection_events",
+    "relaxed_psi_max",
+    "peak_inertia",
+    "tank_min",
+    "passivity_margin_min",
+    "passivity_violations",
+    "deficit",
+    "completed",
+    "error",
+    "wall_time_s",
+)
 
 
 def strategy_scenario(scenario, strategy: str):
@@ -68,50 +125,33 @@ def back_to_nominal_times(arrays: dict, scenario, tol: float = 0.05) -> list:
     return return_to_nominal_times(arrays, scenario, tol, damping=True)
 
 
-def _max(values):
-    vals = [v for v in values if v is not None]
-    return max(vals) if vals else None
-
-
 def run_case(case: dict) -> dict:
-    """Worker: run ``case["scenario"]`` with ``case["strategy"]``; returns one table row
-    plus the per-episode figures (plain JSON)."""
+    """Worker: run ``case["scenario"]`` with ``case["strategy"]``; returns one table row:
+    the run-level figures (:data:`RUN_KEYS`), ``peak_damping``, ``protective_stop_time`` and
+    per stiff window ``windows`` (:data:`WINDOW_KEYS` plus ``back_to_nominal_s``), plain
+    JSON."""
     from drake_admittance.simulation import run_scenario
 
     s = strategy_scenario(case["scenario"], case["strategy"])
     r = run_scenario(s, progress=False)
-    m, a = r.metrics, r.arrays
-    j = int(np.flatnonzero(s.controller.active_dofs)[0])
-    back = back_to_nominal_times(a, s)
-    eps = m.get("episodes", [])
-    episodes = [
-        {
-            "stabilization_time": e["stabilization_time"],
-            "hf_rms_stiff_mm_s": e["hf_velocity_rms_stiff_mm_s"],
-            "peak_inertia": e["peak_inertia"],
-            "inertia_return_time": e.get("inertia_return_time"),
-            "back_to_nominal_s": b,
-            "detections": e["detections"],
-        }
-        for e, b in zip(eps, back, strict=True)
-    ]
-    return {
-        "scenario": s.name,
-        "strategy": case["strategy"],
-        "max_stabilization_time": m.get("max_stabilization_time"),
-        "hf_rms_stiff_mm_s": _max(e["hf_rms_stiff_mm_s"] for e in episodes),
-        "peak_inertia": m.get("peak_inertia"),
-        "peak_damping": float(a["damping"][:, j].max()) if a["t"].size else None,
-        "back_to_nominal_s": _max(back) if all(b is not None for b in back) else None,
-        "relaxed_detection_fraction": m.get("relaxed_detection_fraction"),
-        "passivity_margin_min": m.get("passivity_margin_min"),
-        "passivity_violations": m.get("passivity_violations"),
-        "deficit": m.get("deficit"),
-        "completed": m.get("completed"),
-        "error": m.get("error"),
-        "wall_time_s": m.get("wall_time_s"),
-        "episodes": episodes,
-    }
+    return row_from_run(r.metrics, r.arrays, s, case["strategy"])
+
+
+def row_from_run(m: dict, a: dict, s, strategy: str) -> dict:
+    """One comparison row from a run's metrics ``m`` and arrays ``a`` (see :func:`run_case`)."""
+    active = np.asarray(s.controller.active_dofs, dtype=bool)
+    back = back_to_nominal_times(a, s) if a["t"].size else []
+    windows = []
+    for w, b in zip(m.get("windows", []), back, strict=True):
+        row = {k: w.get(k) for k in WINDOW_KEYS}
+        row["back_to_nominal_s"] = b
+        windows.append(row)
+    row = {"scenario": s.name, "strategy": strategy}
+    row.update({k: m.get(k) for k in RUN_KEYS})
+    row["peak_damping"] = float(a["damping"][:, active].max()) if a["t"].size else None
+    row["protective_stop_time"] = m.get("protective_stop_time")
+    row["windows"] = windows
+    return row
 
 
 def run_compare(
@@ -167,9 +207,29 @@ def run_compare(
 def _fmt(value, spec: str) -> str:
     if value is None:
         return "—"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
     if isinstance(value, float) and not math.isfinite(value):
         return str(value)
     return spec.format(value)
+
+
+def _window_cell(w: dict, key: str, spec: str) -> str:
+    if key == "detection_latency" and w.get("undetected_oscillation"):
+        return "never"
+    if key == "settle_time" and w.get("still_oscillating"):
+        return "osc."
+    return _fmt(w.get(key), spec)
+
+
+def table_cells(row: dict) -> list[str]:
+    """A row's cells: the per-window ones (joined by " / ") and the run-level ones."""
+    wins = row.get("windows") or []
+    cells = [
+        " / ".join(_window_cell(w, k, f) for w in wins) if wins else "—"
+        for k, _, f in WINDOW_COLUMNS
+    ]
+    return cells + [_fmt(row.get(k), f) for k, _, f in COLUMNS]
 
 
 def format_table(result: dict, markdown: bool = False) -> str:
@@ -177,16 +237,18 @@ def format_table(result: dict, markdown: bool = False) -> str:
     lines = []
     for name in result["scenarios"]:
         rows = [r for r in result["rows"] if r["scenario"] == name]
-        head = ["strategy"] + [c[1] for c in COLUMNS]
-        body = [[r["strategy"]] + [_fmt(r.get(k), f) for k, _, f in COLUMNS] for r in rows]
+        head = ["strategy"] + [c[1] for c in WINDOW_COLUMNS] + [c[1] for c in COLUMNS]
+        body = [[r["strategy"]] + table_cells(r) for r in rows]
+        n_win = max((len(r.get("windows") or []) for r in rows), default=0)
         if markdown:
             lines.append(f"### {name}\n")
+            lines.append(f"{n_win} stiff window(s); per-window cells are window 1 / 2 / ….\n")
             lines.append("| " + " | ".join(head) + " |")
             lines.append("|" + "|".join("---" for _ in head) + "|")
             lines += ["| " + " | ".join(b) + " |" for b in body]
         else:
             widths = [max(len(x) for x in col) for col in zip(head, *body, strict=True)]
-            lines.append(f"{name}:")
+            lines.append(f"{name} ({n_win} stiff window(s), cells: window 1 / 2 / …):")
             lines.append("  ".join(h.ljust(w) for h, w in zip(head, widths, strict=True)).rstrip())
             lines += [
                 "  ".join(x.ljust(w) for x, w in zip(b, widths, strict=True)).rstrip() for b in body
@@ -206,8 +268,11 @@ def write_outputs(result: dict, out_dir) -> tuple[pathlib.Path, pathlib.Path]:
     js.write_text(json.dumps(result, indent=2) + "\n")
     md = out / "compare.md"
     md.write_text(
-        "# Strategies side by side\n\nWorst stiffening episode per scenario; see "
-        "`drake_admittance.compare` for the definitions.\n\n" + format_table(result, True)
+        "# Strategies side by side\n\nWritten by `drake-admittance compare --out docs/compare`. "
+        "Per stiff window: detection latency after the oscillation's onset, peak oscillation "
+        'envelope, onset → settled time ("osc.": still oscillating when the window ended), '
+        "residual > 3 Hz velocity RMS at the end of the stiff hold; definitions in "
+        "`docs/metrics.md`.\n\n" + format_table(result, True)
     )
     return js, md
 

@@ -1,72 +1,280 @@
 """The figures of a run, computed from its logged arrays (one row per control tick).
 
-:func:`compute_metrics` is what ``metrics.json``, ``compare`` and ``sweep`` report; the helpers
-(:func:`highpass_velocity`, :func:`return_to_nominal_times`, :func:`episode_spans`,
-:func:`fault_metrics`) are its building blocks. Times in s, velocities in m/s (mm/s where a
-name says so), energies in J.
+:func:`compute_metrics` is what ``metrics.json``, ``compare`` and ``sweep`` report. How an
+oscillation is measured (see ``docs/metrics.md``):
+
+- the **oscillation envelope** ``e(t)`` [mm/s] (:func:`oscillation_envelope`): the EE velocity
+  of the active DOFs (a rotational component counts as ``ω × 0.1 m``, the speed it gives a
+  point on the grip), high-passed above 3 Hz (zero-phase 4th-order Butterworth), its Euclidean
+  norm squared averaged over a centred 50 ms window, square-rooted;
+- **stiff windows** (:func:`stiff_windows_of_run`): the ticks where the human's stiffness on
+  some active DOF exceeds 1.5× its minimum over the run, each extended by 0.5 s after the arm
+  relaxes;
+- per window: **onset** (first tick with ``e > 10 mm/s``), **detection latency** (first
+  detection − onset), **envelope at detection**, **peak envelope**, **settled** (last tick
+  with ``e > 10 mm/s``), **settle time** (settled − onset; None and ``still_oscillating`` when
+  the window ends above 10 mm/s), **residual** (RMS of the high-passed velocity over the last
+  40 % of the stiff hold), **detection span** (last − first detection: *not* a stabilization
+  time), detections, peak inertia, inertia return;
+- per run: **relaxed false detections** (detection ticks more than 1 s from every stiff
+  tick), passivity violations and the margin's minimum over ticks ``n ≥ 1`` (at ``n = 0`` it
+  is 0 by construction), tank minimum and deficit.
+
+Times in s, velocities in m/s (mm/s where a name says so), energies in J.
 """
 
 import math
 
 import numpy as np
 
-from drake_admittance.core.human import stiff_windows
+from drake_admittance.core.human import stiffening_level
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
 from drake_admittance.energy import plant_balance_metrics
 from drake_admittance.scenario import Scenario
 
-#: Frequency above which velocity counts as oscillation in the metrics [Hz].
+#: Frequency above which velocity counts as oscillation [Hz].
 OSCILLATION_BAND_HZ = 3.0
-
-
-def episode_spans(scenario: Scenario) -> list[tuple[float, float]]:
-    """``[(begin, end)]`` [s] of each stiffening episode, ramps included."""
-    return [(e.start, e.start + e.ramp_up + e.hold + e.ramp_down) for e in scenario.human.episodes]
+#: Radius at which a rotational velocity counts as a speed, ``ω × r`` (a hand on the grip) [m].
+GRIP_RADIUS_M = 0.1
+#: Length of the centred moving average of the envelope [s].
+ENVELOPE_WINDOW_S = 0.05
+#: Envelope above which the velocity oscillates (onset, settled) [mm/s].
+OSCILLATION_ONSET_MM_S = 10.0
+#: A tick is stiff when the human's stiffness exceeds this factor × its run minimum [-].
+STIFF_FACTOR = 1.5
+#: How long a stiff window lasts after the arm relaxes [s].
+WINDOW_EXTENSION_S = 0.5
+#: Fraction of the stiff hold, at its end, over which the residual is taken [-].
+RESIDUAL_FRACTION = 0.4
+#: Detections farther than this from every stiff tick are false detections [s].
+FALSE_DETECTION_GAP_S = 1.0
+#: Tolerance on ``|m − m(0)|`` (relative) for the inertia to count as back to nominal [-].
+RETURN_TOLERANCE = 0.05
 
 
 def highpass_velocity(v: np.ndarray, period: float, cutoff: float = OSCILLATION_BAND_HZ):
-    """Zero-phase 4th-order Butterworth high-pass of ``v`` [m/s] above ``cutoff`` Hz."""
+    """Zero-phase 4th-order Butterworth high-pass of ``v`` [m/s] (along axis 0) above
+    ``cutoff`` Hz (``scipy.signal.sosfiltfilt``); zeros for fewer than 30 samples."""
     from scipy.signal import butter, sosfiltfilt
 
+    v = np.asarray(v, dtype=float)
     if v.shape[0] < 30:
         return np.zeros_like(v)
     sos = butter(4, cutoff, "highpass", fs=1.0 / period, output="sos")
     return sosfiltfilt(sos, v, axis=0)
 
 
-def return_to_nominal_times(
-    a: dict, scenario: Scenario, tol: float = 0.05, *, damping: bool = False
-) -> list:
-    """Per episode: time [s] from its last detection until the inertia of the first active
-    DOF is back within ``tol`` of ``m(0)`` (and, with ``damping``, the damping within ``tol`` of
-    ``d(0)``), before the next episode begins; None without detection or if it never is."""
-    c = scenario.controller
-    j = int(np.flatnonzero(c.active_dofs)[0])
-    t = a["t"]
-    m0, d0 = c.nominal_inertia[j], c.nominal_damping[j]
-    ok = np.abs(a["inertia"][:, j] - m0) <= tol * m0
-    if damping:
-        ok &= np.abs(a["damping"][:, j] - d0) <= tol * d0
-    det = a["detected"] > 0.5
-    spans = episode_spans(scenario)
+def active_velocity(v: np.ndarray, active, grip_radius: float = GRIP_RADIUS_M) -> np.ndarray:
+    """The active columns of a spatial velocity ``v`` (N×6, ``[ω, v]`` [rad/s, m/s]) as speeds
+    [m/s] (N×k): rotational components times ``grip_radius`` [m]."""
+    v = np.asarray(v, dtype=float)
+    active = np.ones(6, dtype=bool) if active is None else np.asarray(active, dtype=bool)
+    scale = np.where(np.arange(6) < 3, grip_radius, 1.0)
+    return v[:, active] * scale[active]
+
+
+def _period(t_or_period) -> float:
+    tp = np.asarray(t_or_period, dtype=float)
+    if tp.ndim == 0:
+        return float(tp)
+    if tp.size < 2:
+        raise ValueError("t: needs at least 2 samples to give a period")
+    return float(np.median(np.diff(tp)))
+
+
+def centred_mean(x: np.ndarray, n: int) -> np.ndarray:
+    """Mean of ``x`` (1-D) over a centred window of ``n`` samples (``n`` odd; near the ends
+    over the samples that exist)."""
+    x = np.asarray(x, dtype=float)
+    if x.size == 0:
+        return x.copy()
+    k = np.ones(n)
+    return np.convolve(x, k, "same") / np.convolve(np.ones_like(x), k, "same")
+
+
+def oscillation_envelope(
+    t_or_period,
+    v: np.ndarray,
+    active=None,
+    *,
+    cutoff: float = OSCILLATION_BAND_HZ,
+    window: float = ENVELOPE_WINDOW_S,
+    grip_radius: float = GRIP_RADIUS_M,
+) -> np.ndarray:
+    """The oscillation envelope ``e`` [mm/s] (N,) of a measured EE velocity.
+
+    Args:
+        t_or_period: the tick times ``t`` [s] (N,) or the sample period [s].
+        v: spatial velocity (N×6, ``[ω, v]`` [rad/s, m/s]), or already the k active speeds
+            [m/s] (N×k, then ``active`` must be None and nothing is scaled).
+        active: which of the 6 DOFs count (6 bools); None: all of ``v``'s columns.
+        cutoff: high-pass corner [Hz]; window: centred moving-average length [s];
+        grip_radius: rotational components count as ``ω × grip_radius`` [m].
+    """
+    h = _period(t_or_period)
+    v = np.asarray(v, dtype=float)
+    if v.ndim == 1:
+        v = v[:, None]
+    if active is not None or v.shape[1] == 6:
+        v = active_velocity(v, active, grip_radius)
+    hf = highpass_velocity(v, h, cutoff)
+    n = max(1, int(round(window / h)))
+    n += 1 - n % 2  # odd: centred
+    return np.sqrt(centred_mean(np.sum(hf**2, axis=1), n)) * 1e3
+
+
+def episode_spans(scenario: Scenario) -> list[tuple[float, float]]:
+    """``[(begin, end)]`` [s] of each scheduled stiffening episode, ramps included."""
+    return [(e.start, e.start + e.ramp_up + e.hold + e.ramp_down) for e in scenario.human.episodes]
+
+
+def human_stiffness(a: dict, scenario: Scenario) -> np.ndarray:
+    """The human's stiffness ``K_h`` [N·m/rad, N/m] (N×6) at each tick: the logged
+    ``human_stiffness`` if there is one, else the scenario's schedule (relaxed → stiff by the
+    stiffening level of its episodes, as the hand model blends them)."""
+    if "human_stiffness" in a:
+        return np.asarray(a["human_stiffness"], dtype=float)
+    hp = scenario.human
+    K0, K1 = np.asarray(hp.relaxed_stiffness, float), np.asarray(hp.stiff_stiffness, float)
+    s = np.array([stiffening_level(hp.episodes, float(x)) for x in np.asarray(a["t"])])
+    return K0 + s[:, None] * (K1 - K0)
+
+
+def stiff_spans(t: np.ndarray, stiffness: np.ndarray, active, factor: float = STIFF_FACTOR):
+    """``[(first, last)]`` [s]: the runs of consecutive ticks where the stiffness (N×6) of
+    some active DOF exceeds ``factor`` × that DOF's minimum over the run."""
+    t = np.asarray(t, dtype=float)
+    K = np.asarray(stiffness, dtype=float)[:, np.asarray(active, dtype=bool)]
+    if t.size == 0 or K.shape[1] == 0:
+        return []
+    stiff = np.any(K > factor * K.min(axis=0), axis=1)
+    edges = np.diff(np.r_[0, stiff.astype(np.int8), 0])
+    begins, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    return [(float(t[b]), float(t[e])) for b, e in zip(begins, ends, strict=True)]
+
+
+def stiff_windows_of_run(
+    a: dict, scenario: Scenario, extension: float = WINDOW_EXTENSION_S
+) -> list[dict]:
+    """The run's stiff windows: ``[{stiff_begin, stiff_end, begin, end, truncated}]`` [s].
+
+    ``stiff_begin..stiff_end`` is the stiff hold (:func:`stiff_spans`); the window runs from
+    ``begin = stiff_begin`` to ``end = stiff_end + extension``, cut at the tick before the
+    next window and at the last logged tick (``truncated`` when the log ends first)."""
+    t = np.asarray(a["t"], dtype=float)
+    spans = stiff_spans(t, human_stiffness(a, scenario), scenario.controller.active_dofs)
     out = []
-    for b, e in spans:
-        hits = t[(t >= b) & (t <= e) & det]
+    for i, (b, e) in enumerate(spans):
+        end = e + extension
+        if i + 1 < len(spans):
+            nb = spans[i + 1][0]
+            before = t[t < nb]
+            end = min(end, float(before[-1]) if before.size else e)
+        truncated = bool(t[-1] < end - 1e-9)
+        out.append(
+            {
+                "stiff_begin": b,
+                "stiff_end": e,
+                "begin": b,
+                "end": min(end, float(t[-1])),
+                "truncated": truncated,
+            }
+        )
+    return out
+
+
+def return_to_nominal_times(
+    a: dict, scenario: Scenario, tol: float = RETURN_TOLERANCE, *, damping: bool = False
+) -> list:
+    """Per stiff window (:func:`stiff_windows_of_run`): time [s] from its last detection until
+    the inertia of every active DOF is back within ``tol`` of ``m(0)`` (and, with ``damping``,
+    the damping within ``tol`` of ``d(0)``), before the next window begins; None without
+    detection in the window or if it never is."""
+    c = scenario.controller
+    active = np.asarray(c.active_dofs, dtype=bool)
+    t = np.asarray(a["t"], dtype=float)
+    m0 = np.asarray(c.nominal_inertia, float)[active]
+    d0 = np.asarray(c.nominal_damping, float)[active]
+    ok = np.all(np.abs(a["inertia"][:, active] - m0) <= tol * m0, axis=1)
+    if damping:
+        ok &= np.all(np.abs(a["damping"][:, active] - d0) <= tol * d0, axis=1)
+    det = np.asarray(a["detected"]) > 0.5
+    windows = stiff_windows_of_run(a, scenario)
+    out = []
+    for i, w in enumerate(windows):
+        hits = t[(t >= w["begin"]) & (t <= w["end"]) & det]
         if not hits.size:
             out.append(None)
             continue
-        nxt = next((nb for nb, _ in spans if nb > e), math.inf)
+        nxt = windows[i + 1]["begin"] if i + 1 < len(windows) else math.inf
         k = np.flatnonzero((t > hits[-1]) & (t < nxt) & ok)
         out.append(float(t[k[0]] - hits[-1]) if k.size else None)
     return out
 
 
+def window_metrics(
+    t: np.ndarray,
+    envelope: np.ndarray,
+    hf_norm: np.ndarray,
+    detected: np.ndarray,
+    window: dict,
+    *,
+    onset_mm_s: float = OSCILLATION_ONSET_MM_S,
+    residual_fraction: float = RESIDUAL_FRACTION,
+) -> dict:
+    """The oscillation figures of one stiff window.
+
+    Args:
+        t: tick times [s] (N,); envelope: ``e`` [mm/s] (N,); hf_norm: Euclidean norm of the
+            high-passed active velocity [m/s] (N,); detected: detection flag (N,);
+        window: one of :func:`stiff_windows_of_run`'s dicts.
+
+    Returns ``onset, first_detection, last_detection, detection_latency, settled,
+    settle_time, detection_span`` [s] (None where there is none; ``settle_time`` None when
+    ``still_oscillating``), ``envelope_at_detection_mm_s, peak_envelope_mm_s,
+    residual_mm_s`` [mm/s], ``still_oscillating``, ``detections`` (ticks flagged)."""
+    win = (t >= window["begin"] - 1e-12) & (t <= window["end"] + 1e-12)
+    out = dict(window)
+    idx = np.flatnonzero(win)
+    det = idx[np.asarray(detected)[idx] > 0.5]
+    above = idx[envelope[idx] > onset_mm_s]
+    onset = float(t[above[0]]) if above.size else None
+    settled = float(t[above[-1]]) if above.size else None
+    still = bool(above.size and idx.size and above[-1] == idx[-1])
+    first = float(t[det[0]]) if det.size else None
+    last = float(t[det[-1]]) if det.size else None
+    b, e = window["stiff_begin"], window["stiff_end"]
+    tail = (t >= e - residual_fraction * (e - b) - 1e-12) & (t <= e + 1e-12)
+    out.update(
+        {
+            "onset": onset,
+            "first_detection": first,
+            "last_detection": last,
+            "detection_latency": first - onset if first is not None and onset is not None else None,
+            "envelope_at_detection_mm_s": float(envelope[det[0]]) if det.size else None,
+            "peak_envelope_mm_s": float(envelope[idx].max()) if idx.size else None,
+            "settled": settled,
+            "settle_time": None if still or onset is None else settled - onset,
+            "still_oscillating": still,
+            "residual_mm_s": float(np.sqrt(np.mean(hf_norm[tail] ** 2)) * 1e3)
+            if tail.any()
+            else None,
+            "detection_span": last - first if det.size else None,
+            "detections": int(det.size),
+            "undetected_oscillation": bool(onset is not None and not det.size),
+        }
+    )
+    if onset is None:  # never above the onset level: nothing to settle
+        out["settle_time"] = 0.0
+    return out
+
+
 def compute_metrics(a: dict, scenario: Scenario) -> dict:
-    """Figures of a run: per-episode stabilization, relaxed false detections, inertia return,
-    oscillation RMS, tank and passivity. Times in s, velocities in m/s (RMS in mm/s where
-    named), energies in J."""
+    """Figures of a run (module docstring; ``docs/metrics.md``): per stiff window
+    (``windows``) and for the run. Times in s, velocities in mm/s where named, inertia in
+    kg (kg·m² for a rotational DOF), energies in J."""
     c = scenario.controller
-    t = a["t"]
+    t = np.asarray(a["t"], dtype=float)
     h = c.period
     out: dict = {
         "scenario": scenario.name,
@@ -76,72 +284,89 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
     }
     if t.size == 0:
         return out
-    active = np.array(c.active_dofs, dtype=bool)
-    j = int(np.flatnonzero(active)[0])
-    det = a["detected"] > 0.5
-    m = a["inertia"]
-    hf = highpass_velocity(a["ee_velocity"][:, active], h)
-    spans = episode_spans(scenario)
-    in_episode = np.zeros(t.size, dtype=bool)
+    active = np.asarray(c.active_dofs, dtype=bool)
+    det = np.asarray(a["detected"]) > 0.5
+    m = np.asarray(a["inertia"])[:, active]
+    speeds = active_velocity(a["ee_velocity"], active)
+    hf_norm = np.linalg.norm(highpass_velocity(speeds, h), axis=1)
+    env = oscillation_envelope(h, speeds)
+    windows = stiff_windows_of_run(a, scenario)
     returns = return_to_nominal_times(a, scenario)
-    episodes = []
-    for (b, e), (sb, se) in zip(spans, stiff_windows(scenario.human.episodes), strict=True):
-        win = (t >= b) & (t <= e)
-        in_episode |= win
-        stiff = (t >= sb) & (t <= se)
-        d_times = t[win & det]
-        ep = {
-            "begin": b,
-            "end": e,
-            "stiff_begin": sb,
-            "stiff_end": se,
-            "detections": int(d_times.size),
-            "first_detection": float(d_times[0]) if d_times.size else None,
-            "last_detection": float(d_times[-1]) if d_times.size else None,
-            "stabilization_time": float(d_times[-1] - d_times[0]) if d_times.size else 0.0,
-            "hf_velocity_rms_mm_s": float(np.sqrt(np.mean(hf[win] ** 2)) * 1e3)
-            if win.any()
-            else None,
-            "hf_velocity_rms_stiff_mm_s": float(np.sqrt(np.mean(hf[stiff] ** 2)) * 1e3)
-            if stiff.any()
-            else None,
-            "peak_inertia": float(m[win, j].max()) if win.any() else None,
-        }
-        if d_times.size:
-            ep["inertia_return_time"] = returns[len(episodes)]
-        episodes.append(ep)
-    relaxed = ~in_episode
-    W = a["port_work"]
-    margin = a["passivity_margin"]
+    near_stiff = np.zeros(t.size, dtype=bool)
+    rows = []
+    for w, back in zip(windows, returns, strict=True):
+        r = window_metrics(t, env, hf_norm, det, w)
+        win = (t >= w["begin"]) & (t <= w["end"])
+        r["peak_inertia"] = float(m[win].max()) if win.any() and m.size else None
+        r["inertia_return_time"] = back
+        rows.append(r)
+        near_stiff |= (t >= w["stiff_begin"] - FALSE_DETECTION_GAP_S) & (
+            t <= w["stiff_end"] + FALSE_DETECTION_GAP_S
+        )
+    relaxed = ~near_stiff
+    false_ticks = det & relaxed
+    margin = np.asarray(a["passivity_margin"])
+    W = np.asarray(a["port_work"])
     tol = PASSIVITY_TOLERANCE * (1.0 + np.abs(W))
+    settle = [r["settle_time"] for r in rows]
+    latency = [r["detection_latency"] for r in rows if r["onset"] is not None]
     out.update(
         {
-            "episodes": episodes,
-            "max_stabilization_time": max((e["stabilization_time"] for e in episodes), default=0.0),
-            "relaxed_detection_fraction": float(det[relaxed].mean()) if relaxed.any() else 0.0,
-            "relaxed_psi_max": float(a["psi"][relaxed].max()) if relaxed.any() else None,
-            "hf_velocity_rms_stiff_mm_s": float(np.sqrt(np.mean(hf[in_episode] ** 2)) * 1e3)
-            if in_episode.any()
-            else None,
-            "hf_velocity_rms_relaxed_mm_s": float(np.sqrt(np.mean(hf[relaxed] ** 2)) * 1e3)
+            "windows": rows,
+            "still_oscillating": any(r["still_oscillating"] for r in rows),
+            "settle_time_max": None if any(s is None for s in settle) else max(settle, default=0.0),
+            "residual_max_mm_s": _max(r["residual_mm_s"] for r in rows),
+            "peak_envelope_max_mm_s": _max(r["peak_envelope_mm_s"] for r in rows),
+            "detection_latency_max": None if any(x is None for x in latency) else _max(latency),
+            "undetected_windows": sum(r["undetected_oscillation"] for r in rows),
+            "detection_span_max": _max(r["detection_span"] for r in rows),
+            "relaxed_false_detections": int(false_ticks.sum()),
+            "relaxed_false_detection_events": int(
+                np.sum(false_ticks & ~np.r_[False, false_ticks[:-1]])
+            ),
+            "relaxed_detection_fraction": float(false_ticks[relaxed].mean())
+            if relaxed.any()
+            else 0.0,
+            "relaxed_psi_max": float(np.asarray(a["psi"])[relaxed].max())
             if relaxed.any()
             else None,
-            "peak_inertia": float(m[:, j].max()),
-            "final_inertia": float(m[-1, j]),
-            "tank_min": float(a["tank_energy"].min()),
-            "tank_max": float(a["tank_energy"].max()),
+            "peak_inertia": float(m.max()) if m.size else None,
+            "final_inertia": float(m[-1].max()) if m.size else None,
+            "tank_min": float(np.min(a["tank_energy"])),
+            "tank_max": float(np.max(a["tank_energy"])),
             "deficit": float(a["deficit"][-1]),
-            "passivity_margin_min": float(margin.min()),
+            "passivity_margin_min": _margin_min(a),
             "passivity_violations": int(np.sum(margin < -tol)),
             "port_work_final": float(W[-1]),
-            "max_abs_tau_ratio": float(np.max(np.abs(a["tau"]) / _tau_limits())),
         }
     )
+    if "tau" in a:
+        out["max_abs_tau_ratio"] = float(np.max(np.abs(a["tau"]) / _tau_limits()))
     if "fault" in a:
         out["faults"] = fault_metrics(a["t"], a["fault"])
     if "plant_balance_residual" in a:  # added by run_scenario (energy.plant_energy_balance)
         out.update(plant_balance_metrics(a))
     return out
+
+
+def _margin_min(a: dict):
+    """The passivity margin's minimum [J] over ticks ``n ≥ 1`` at which something has
+    happened at the port (``W_n ≠ 0`` or ``H_n ≠ H_0``): at ``n = 0``, and while the delayed
+    wrench has not reached the admittance yet, it is exactly 0 by construction. None if
+    there is no such tick. A violation (``H_n − H_0 > W_n``) is never among the ticks left
+    out."""
+    margin = np.asarray(a["passivity_margin"], dtype=float)
+    W = np.asarray(a["port_work"], dtype=float)
+    keep = np.arange(margin.size) >= 1
+    if "kinetic_energy" in a and "tank_energy" in a:
+        H = np.asarray(a["kinetic_energy"], float) + np.asarray(a["tank_energy"], float)
+        keep &= (W != 0.0) | (H != H[0])
+    return float(margin[keep].min()) if keep.any() else None
+
+
+def _max(values):
+    vals = [v for v in values if v is not None]
+    return max(vals) if vals else None
 
 
 def fault_metrics(t: np.ndarray, fault: np.ndarray) -> dict:

@@ -12,10 +12,15 @@ def _plt():
     return plt
 
 
-def plot_fig2(arrays: dict, scenario, path, *, title: str | None = None) -> None:
-    """The paper's Fig. 2 for a run: (a) velocity along the active DOF, (b) ψ with ε, the
-    detection flag and the inertia, stiff windows shaded. Written to ``path`` (PNG)."""
-    from drake_admittance.metrics import episode_spans
+def plot_fig2(
+    arrays: dict, scenario, path, *, title: str | None = None, metrics: dict | None = None
+) -> None:
+    """The paper's Fig. 2 for a run: (a) velocity along the first active DOF with the
+    oscillation envelope of all active DOFs, onset and settled marked per stiff window,
+    (b) ψ with ε, the detection flag and the inertia; stiff windows shaded (light: the
+    0.5 s after the arm relaxes). Written to ``path`` (PNG). ``metrics``: the run's
+    :func:`drake_admittance.metrics.compute_metrics` (recomputed when None)."""
+    from drake_admittance.metrics import oscillation_envelope, stiff_windows_of_run
 
     plt = _plt()
     t = arrays["t"]
@@ -24,9 +29,11 @@ def plot_fig2(arrays: dict, scenario, path, *, title: str | None = None) -> None
     axis = ["rx", "ry", "rz", "x", "y", "z"][j]
     unit = "rad/s" if j < 3 else "m/s"
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, constrained_layout=True)
+    windows = stiff_windows_of_run(arrays, scenario) if t.size else []
     for ax in (ax1, ax2):
-        for b, e in episode_spans(scenario):
-            ax.axvspan(b, e, color="gold", alpha=0.25, lw=0)
+        for w in windows:
+            ax.axvspan(w["stiff_begin"], w["stiff_end"], color="gold", alpha=0.25, lw=0)
+            ax.axvspan(w["stiff_end"], w["end"], color="gold", alpha=0.1, lw=0)
     ax1.plot(t, arrays["ee_velocity"][:, j], lw=0.8, color="k", label="measured ẋ")
     ax1.plot(
         t,
@@ -36,6 +43,27 @@ def plot_fig2(arrays: dict, scenario, path, *, title: str | None = None) -> None
         alpha=0.7,
         label="admittance reference ẋ̄",
     )
+    if t.size > 1:
+        env = oscillation_envelope(t, arrays["ee_velocity"], active) * 1e-3
+        ax1.plot(t, env, lw=0.8, color="tab:red", label="oscillation envelope [m/s]")
+    figures = metrics["windows"] if metrics and "windows" in metrics else None
+    for w in figures if figures is not None else _window_figures(arrays, scenario):
+        if w["onset"] is not None:
+            ax1.axvline(w["onset"], color="tab:red", ls=":", lw=0.8)
+            if not w["still_oscillating"]:
+                ax1.axvline(w["settled"], color="tab:red", ls="--", lw=0.8)
+            label = (
+                "still oscillating"
+                if w["still_oscillating"]
+                else f"onset → settled {w['settle_time']:.2f} s"
+            )
+            ax1.annotate(
+                label,
+                (w["onset"], 0.92),
+                xycoords=("data", "axes fraction"),
+                fontsize=7,
+                color="tab:red",
+            )
     ax1.set_ylabel(f"velocity {axis} [{unit}]")
     lim = np.nanmax(np.abs(arrays["ee_velocity"][:, j])) * 1.3 + 1e-3
     ax1.set_ylim(-lim, lim)
@@ -72,3 +100,24 @@ def plot_fig2(arrays: dict, scenario, path, *, title: str | None = None) -> None
     ax2.legend(h1 + h2, l1 + l2, loc="upper right", fontsize=8)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _window_figures(arrays: dict, scenario) -> list:
+    """The run's per-window figures (metrics.json's ``windows``), recomputed from the arrays."""
+    from drake_admittance.metrics import compute_metrics
+
+    needed = (
+        "t",
+        "ee_velocity",
+        "detected",
+        "inertia",
+        "damping",
+        "psi",
+        "tank_energy",
+        "deficit",
+        "port_work",
+        "passivity_margin",
+    )
+    if not all(k in arrays for k in needed) or arrays["t"].size == 0:
+        return []
+    return compute_metrics(arrays, scenario).get("windows", [])

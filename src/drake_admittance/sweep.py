@@ -2,13 +2,18 @@
 nominal inertia, each classified stable or oscillating (``drake-admittance sweep``).
 
 Each grid point takes the sweep scenario (shipped ``sweep``: 3 s, one stiffening episode
-along x; ``quick``: 2 s), sets the stiff stiffness ``K`` [N/m] of the active DOF and the
-nominal inertia ``m(0)`` [kg], and keeps the damping-to-inertia ratio ``d(0)/m(0)`` of the
-scenario (10 /s in the shipped ones, so ``R_d`` of eq. 8, the detector's ε and the
-inertia-to-damping time constant stay those the threshold was tuned with). A point is
-**oscillating** when the > 3 Hz velocity RMS over the stiff hold
-(``metrics['episodes'][0]['hf_velocity_rms_stiff_mm_s']``) exceeds
-:data:`OSCILLATION_RMS_MM_S`, or the run stopped early.
+along x; ``quick``: 2 s), sets the stiff stiffness ``K`` [N/m; N·m/rad on a rotational DOF]
+of every active DOF and the nominal inertia ``m(0)`` [kg], and keeps the damping-to-inertia
+ratio ``d(0)/m(0)`` of the scenario (10 /s in the shipped ones, so ``R_d`` of eq. 8, the
+detector's ε and the inertia-to-damping time constant stay those the threshold was tuned
+with). ``dofs`` (e.g. ``("x", "y", "z")``) chooses the active DOFs; a DOF the base scenario
+leaves passive gets the base's relaxed arm and stiff damping of its first active DOF.
+
+A point is **oscillating** (see ``docs/metrics.md`` for the figures) when, in any stiff
+window, the residual (> 3 Hz velocity RMS over the last 40 % of the stiff hold) exceeds
+:data:`RESIDUAL_THRESHOLD_MM_S`, or the window ended still oscillating (envelope above
+10 mm/s), or the run stopped early (an error, or a protective stop). The whole-window RMS
+is not used: it counts the transient the adaptation is there to end.
 
 Runs go through a ``concurrent.futures.Executor``: a ``ProcessPoolExecutor`` by default, or a
 Dask distributed cluster's executor with ``scheduler="tcp://HOST:PORT"``
@@ -29,10 +34,14 @@ from drake_admittance.executors import make_executor, map_points
 
 logger = logging.getLogger(__name__)
 
-#: > 3 Hz velocity RMS over the stiff hold above which a run counts as oscillating [mm/s].
-#: fig2's stable adaptive runs stay near 20 mm/s (sensor noise and the motion's own > 3 Hz
-#: content); its fixed oscillation reaches 250 mm/s.
-OSCILLATION_RMS_MM_S = 50.0
+#: Residual above which a grid point counts as oscillating [mm/s]. On fig2 the adaptive
+#: loop's residuals are 2.9 and 0.5 mm/s (sensor noise and the motion's own > 3 Hz content),
+#: the fixed loop's 103 and 52 mm/s: 5 mm/s sits above every settled run and an order of
+#: magnitude below a sustained oscillation.
+RESIDUAL_THRESHOLD_MM_S = 5.0
+
+#: Names of the six DOFs of a spatial vector, rotational first (``--dofs``).
+DOF_NAMES = ("rx", "ry", "rz", "x", "y", "z")
 
 DEFAULT_STIFFNESS = [500.0, 1000.0, 1500.0, 2000.0, 2500.0, 3000.0]  # N/m
 DEFAULT_INERTIA = [0.25, 0.5, 1.0, 2.0, 4.0]  # kg
@@ -52,23 +61,50 @@ def sweep_scenario(quick: bool = False):
     return s
 
 
-def point_scenario(base, strategy: str, stiffness: float, inertia: float):
-    """``base`` with the active DOF's stiff stiffness ``K`` [N/m], ``m(0)`` [kg] and
-    ``d(0) = m(0) · d_base/m_base`` [N·s/m], run with ``strategy``."""
+def parse_dofs(dofs) -> list[int]:
+    """DOF names (``"x,y,z"`` or ``["x", "rz"]``, see :data:`DOF_NAMES`) → column indices."""
+    names = dofs.split(",") if isinstance(dofs, str) else list(dofs)
+    names = [n.strip().lower() for n in names if n.strip()]
+    bad = [n for n in names if n not in DOF_NAMES]
+    if not names or bad:
+        raise ValueError(f"dofs: must be names among {','.join(DOF_NAMES)}, got {dofs!r}")
+    return sorted({DOF_NAMES.index(n) for n in names})
+
+
+def point_scenario(base, strategy: str, stiffness: float, inertia: float, dofs=None):
+    """``base`` with each active DOF's stiff stiffness ``K`` [N/m or N·m/rad], ``m(0)`` [kg]
+    and ``d(0) = m(0) · d_base/m_base`` [N·s/m], run with ``strategy``; ``dofs`` (names or
+    indices) replaces the base's active DOFs."""
     from drake_admittance.scenario import with_overrides
 
-    c = base.controller
-    j = [k for k, a in enumerate(c.active_dofs) if a]
-    K = list(base.human.stiff_stiffness)
+    c, hp = base.controller, base.human
+    ref = [k for k, a in enumerate(c.active_dofs) if a][0]
+    if dofs is None:
+        j = [k for k, a in enumerate(c.active_dofs) if a]
+    else:
+        j = [int(k) for k in dofs] if all(isinstance(k, int) for k in dofs) else parse_dofs(dofs)
+    active = [k in j for k in range(6)]
+    K = list(hp.stiff_stiffness)
+    K0, D0, D1 = list(hp.relaxed_stiffness), list(hp.relaxed_damping), list(hp.stiff_damping)
     m = list(c.nominal_inertia)
     d = list(c.nominal_damping)
+    ratio = c.nominal_damping[ref] / c.nominal_inertia[ref]
     for k in j:
-        ratio = d[k] / m[k]
+        if not c.active_dofs[k]:  # a DOF the base leaves passive: the base's relaxed arm
+            K0[k], D0[k], D1[k] = (
+                hp.relaxed_stiffness[ref],
+                hp.relaxed_damping[ref],
+                hp.stiff_damping[ref],
+            )
         K[k], m[k], d[k] = float(stiffness), float(inertia), float(inertia) * ratio
     return with_overrides(
         base,
         **{
             "human.stiff_stiffness": K,
+            "human.relaxed_stiffness": K0,
+            "human.relaxed_damping": D0,
+            "human.stiff_damping": D1,
+            "controller.active_dofs": active,
             "controller.nominal_inertia": m,
             "controller.nominal_damping": d,
             "controller.strategy": strategy,
@@ -77,33 +113,63 @@ def point_scenario(base, strategy: str, stiffness: float, inertia: float):
     )
 
 
+def classify(m: dict, threshold_mm_s: float = RESIDUAL_THRESHOLD_MM_S) -> tuple[bool, str]:
+    """``(oscillating, why)`` of a run's metrics: stopped early, still oscillating at the end
+    of a stiff window, or a residual above ``threshold_mm_s`` [mm/s]; else stable."""
+    if not m.get("completed", True):
+        return True, "stopped early"
+    if m.get("protective_stop_time") is not None:
+        return True, "protective stop"
+    if m.get("still_oscillating"):
+        return True, "still oscillating"
+    res = m.get("residual_max_mm_s")
+    if res is not None and not (math.isfinite(res) and res <= threshold_mm_s):
+        return True, "residual"
+    return False, "stable"
+
+
 def run_point(point: dict) -> dict:
     """Worker: one grid point. ``point`` holds ``scenario`` (a Scenario), ``strategy``,
-    ``stiffness`` [N/m], ``inertia`` [kg] and ``threshold_mm_s``; returns a flat dict (one CSV
-    row)."""
+    ``stiffness`` [N/m], ``inertia`` [kg], ``threshold_mm_s`` and optionally ``dofs``;
+    returns a flat dict (one CSV row)."""
     from drake_admittance.simulation import run_scenario
 
-    s = point_scenario(point["scenario"], point["strategy"], point["stiffness"], point["inertia"])
+    s = point_scenario(
+        point["scenario"],
+        point["strategy"],
+        point["stiffness"],
+        point["inertia"],
+        point.get("dofs"),
+    )
     t0 = time.perf_counter()
     r = run_scenario(s, progress=False)
     m = r.metrics
-    ep = m["episodes"][0] if m.get("episodes") else {}
-    rms = ep.get("hf_velocity_rms_stiff_mm_s")
+    osc, why = classify(m, point["threshold_mm_s"])
     j = [k for k, a in enumerate(s.controller.active_dofs) if a][0]
-    oscillating = (not m["completed"]) or rms is None or not math.isfinite(rms)
-    oscillating = oscillating or rms > point["threshold_mm_s"]
+    w0 = (m.get("windows") or [{}])[0]
     return {
         "strategy": point["strategy"],
         "stiffness": float(point["stiffness"]),
         "inertia": float(point["inertia"]),
         "damping": float(s.controller.nominal_damping[j]),
-        "hf_velocity_rms_stiff_mm_s": rms,
-        "oscillating": bool(oscillating),
+        "dofs": ",".join(DOF_NAMES[k] for k, a in enumerate(s.controller.active_dofs) if a),
+        "oscillating": bool(osc),
+        "classification": why,
+        "residual_mm_s": m.get("residual_max_mm_s"),
+        "still_oscillating": bool(m.get("still_oscillating")),
+        "settle_time": m.get("settle_time_max"),
+        "peak_envelope_mm_s": m.get("peak_envelope_max_mm_s"),
+        "onset": w0.get("onset"),
+        "detection_latency": m.get("detection_latency_max"),
+        "undetected_windows": m.get("undetected_windows"),
+        "detection_span": m.get("detection_span_max"),
+        "relaxed_false_detections": m.get("relaxed_false_detections"),
         "peak_inertia": m.get("peak_inertia"),
         "deficit": m.get("deficit"),
         "passivity_margin_min": m.get("passivity_margin_min"),
         "passivity_violations": m.get("passivity_violations"),
-        "completed": bool(m["completed"]),
+        "protective_stop_time": m.get("protective_stop_time"),
+        "completed": bool(m.get("completed", True)),
         "wall_s": time.perf_counter() - t0,
     }
 
@@ -116,9 +182,10 @@ def run_sweep(
     quick: bool = False,
     workers: int | None = None,
     scheduler: str | None = None,
-    threshold_mm_s: float = OSCILLATION_RMS_MM_S,
+    threshold_mm_s: float = RESIDUAL_THRESHOLD_MM_S,
     progress: bool = True,
     base=None,
+    dofs=None,
 ) -> dict:
     """Run the grid; returns ``{"rows": [...], "wall_s", "workers", "scheduler", ...}``.
 
@@ -131,8 +198,9 @@ def run_sweep(
         quick: 2 s runs (and the small default grid).
         workers: processes of the ``ProcessPoolExecutor`` (ignored with ``scheduler``).
         scheduler: Dask scheduler address ``tcp://HOST:PORT``.
-        threshold_mm_s: classification threshold [mm/s].
+        threshold_mm_s: residual above which a point is oscillating [mm/s].
         base: the base scenario (default :func:`sweep_scenario`).
+        dofs: active DOFs, names (``"x,y,z"``) or indices (default: the base's).
     """
     from drake_admittance.scenario import STRATEGIES
 
@@ -145,6 +213,13 @@ def run_sweep(
         if k not in STRATEGIES:
             raise ValueError(f"strategy: must be one of {STRATEGIES}, got {k!r}")
     base = base if base is not None else sweep_scenario(quick)
+    dof_idx = (
+        None
+        if dofs is None
+        else parse_dofs(dofs)
+        if not all(isinstance(k, int) for k in dofs)
+        else [int(k) for k in dofs]
+    )
     points = [
         {
             "scenario": base,
@@ -152,6 +227,7 @@ def run_sweep(
             "stiffness": float(K),
             "inertia": float(m),
             "threshold_mm_s": float(threshold_mm_s),
+            "dofs": dof_idx,
         }
         for k in strategies
         for m in inertia
@@ -167,6 +243,7 @@ def run_sweep(
         "inertia": inertia,
         "strategies": list(strategies),
         "threshold_mm_s": float(threshold_mm_s),
+        "dofs": rows[0]["dofs"] if rows else None,
         "damping_ratio_per_s": _ratio(base),
         "duration_s": base.duration,
         "wall_s": wall,
@@ -186,12 +263,23 @@ CSV_FIELDS = [
     "stiffness",
     "inertia",
     "damping",
-    "hf_velocity_rms_stiff_mm_s",
+    "dofs",
     "oscillating",
+    "classification",
+    "residual_mm_s",
+    "still_oscillating",
+    "settle_time",
+    "peak_envelope_mm_s",
+    "onset",
+    "detection_latency",
+    "undetected_windows",
+    "detection_span",
+    "relaxed_false_detections",
     "peak_inertia",
     "deficit",
     "passivity_margin_min",
     "passivity_violations",
+    "protective_stop_time",
     "completed",
     "wall_s",
 ]
@@ -205,13 +293,15 @@ def write_csv(result: dict, path) -> pathlib.Path:
         w = csv.DictWriter(f, fieldnames=CSV_FIELDS)
         w.writeheader()
         for row in result["rows"]:
-            w.writerow({k: row[k] for k in CSV_FIELDS})
+            w.writerow({k: row.get(k) for k in CSV_FIELDS})
     return path
 
 
 def plot_chart(result: dict, path) -> pathlib.Path:
-    """Stability chart PNG: per strategy, the > 3 Hz stiff-window velocity RMS [mm/s] over
-    (stiffness, inertia) as colour, each point marked stable (o) or oscillating (x)."""
+    """Stability chart PNG: per strategy, the residual [mm/s] (> 3 Hz velocity RMS over the
+    last 40 % of the stiff hold, worst window) over (stiffness, inertia) as colour, each
+    point marked stable (o) or oscillating (x: residual above the threshold, still
+    oscillating at a window's end, or stopped early; see :func:`classify`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -229,7 +319,7 @@ def plot_chart(result: dict, path) -> pathlib.Path:
         squeeze=False,
         layout="constrained",
     )
-    rms_all = [r["hf_velocity_rms_stiff_mm_s"] or np.nan for r in result["rows"]]
+    rms_all = [r.get("residual_mm_s") or np.nan for r in result["rows"]]
     finite = [v for v in rms_all if np.isfinite(v) and v > 0]
     norm = LogNorm(vmin=min(finite, default=1.0), vmax=max(finite, default=10.0))
     image = None
@@ -239,7 +329,7 @@ def plot_chart(result: dict, path) -> pathlib.Path:
             if r["strategy"] != k:
                 continue
             i, j = ms.index(r["inertia"]), Ks.index(r["stiffness"])
-            v = r["hf_velocity_rms_stiff_mm_s"]
+            v = r.get("residual_mm_s")
             grid[i, j] = v if v is not None else np.nan
             ax.plot(
                 j,
@@ -256,10 +346,11 @@ def plot_chart(result: dict, path) -> pathlib.Path:
         if ax is axes[0][0]:
             ax.set_ylabel("nominal inertia m(0) [kg]")
         ax.set_title(f"{k}: o stable, x oscillating")
-    fig.colorbar(image, ax=axes[0].tolist(), label="> 3 Hz velocity RMS, stiff hold [mm/s]")
+    fig.colorbar(image, ax=axes[0].tolist(), label="residual, end of stiff hold [mm/s]")
     fig.suptitle(
-        f"stability chart: d(0)/m(0) = {result['damping_ratio_per_s']:g} /s, "
-        f"{result['duration_s']:g} s runs, oscillating if RMS > {result['threshold_mm_s']:g} mm/s",
+        f"stability chart ({result.get('dofs') or 'x'}): d(0)/m(0) = "
+        f"{result['damping_ratio_per_s']:g} /s, {result['duration_s']:g} s runs; x: residual > "
+        f"{result['threshold_mm_s']:g} mm/s, still oscillating or stopped",
         fontsize=9,
     )
     fig.savefig(path, dpi=110)

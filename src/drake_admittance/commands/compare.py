@@ -20,7 +20,8 @@ def configure(parser) -> None:
         "--strategy",
         action="append",
         default=None,
-        help="fixed, heuristic, observer or paper; repeat for several (default: all four)",
+        help="a controller strategy (drake_admittance.scenario.STRATEGIES); repeat for "
+        "several (default: all of them)",
     )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.add_argument(

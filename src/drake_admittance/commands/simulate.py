@@ -65,20 +65,22 @@ def run(args) -> int:
 
         result = run_scenario(scenario, progress=not args.quiet)
     result.save(out)
-    plot_fig2(result.arrays, scenario, out / "fig2.png")
+    plot_fig2(result.arrays, scenario, out / "fig2.png", metrics=result.metrics)
     m = result.metrics
     if not args.quiet:
-        eps = ", ".join(f"{e['stabilization_time']:.3f}" for e in m.get("episodes", []))
         print(
             f"{scenario.name} ({'adaptive' if scenario.controller.adaptation else 'fixed'}): "
             f"{m['simulated_time_s']:.2f} s simulated in {m['wall_time_s']:.2f} s "
-            f"(real-time factor {m['real_time_factor']:.2f}); stabilization [s]: [{eps}]; "
-            f"peak inertia {m.get('peak_inertia', float('nan')):.2f}"
+            f"(real-time factor {m['real_time_factor']:.2f}); peak inertia "
+            f"{_num(m.get('peak_inertia'), '.2f')}; relaxed false detections "
+            f"{m.get('relaxed_false_detections', 0)}"
         )
+        for k, w in enumerate(m.get("windows", []), 1):
+            print(window_summary(k, w))
         print(
             f"energy: port work {m.get('port_work_final', 0):.4f} J, tank min "
             f"{m.get('tank_min', 0):.4f} J, deficit {m.get('deficit', 0):.3g} J, passivity "
-            f"margin min {m.get('passivity_margin_min', 0):.3g} J "
+            f"margin min (n ≥ 1) {_num(m.get('passivity_margin_min'), '.3g')} J "
             f"({m.get('passivity_violations', 0)} violations)" + _plant_balance(m)
         )
         if m.get("error"):
@@ -86,6 +88,33 @@ def run(args) -> int:
         print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'}, {out / 'fig2.png'}")
     logger.debug("metrics: %s", json.dumps(m))
     return 0
+
+
+def _num(x, spec: str) -> str:
+    return "—" if x is None else format(x, spec)
+
+
+def window_summary(k: int, w: dict) -> str:
+    """One line of a stiff window's oscillation figures (times in s, envelope in mm/s)."""
+    if w.get("onset") is None:
+        osc = "no oscillation above 10 mm/s"
+    else:
+        settle = "STILL OSCILLATING" if w["still_oscillating"] else f"{w['settle_time']:.3f} s"
+        latency = (
+            "never detected"
+            if w["detection_latency"] is None
+            else f"detected {w['detection_latency']:+.3f} s after onset at "
+            f"{w['envelope_at_detection_mm_s']:.0f} mm/s"
+        )
+        osc = (
+            f"onset {w['onset']:.3f} s, {latency}, peak {w['peak_envelope_mm_s']:.0f} mm/s, "
+            f"onset → settled {settle}"
+        )
+    return (
+        f"  stiff window {k} ({w['stiff_begin']:.2f}–{w['end']:.2f} s): {osc}; residual "
+        f"{_num(w.get('residual_mm_s'), '.1f')} mm/s; detection span "
+        f"{_num(w.get('detection_span'), '.3f')} s ({w['detections']} ticks)"
+    )
 
 
 def _plant_balance(m: dict) -> str:

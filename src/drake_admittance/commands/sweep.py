@@ -34,7 +34,14 @@ def configure(parser) -> None:
         "--strategy",
         action="append",
         default=None,
-        help="fixed, heuristic, observer or paper; repeat for several (default: fixed and paper)",
+        help="a controller strategy (drake_admittance.scenario.STRATEGIES); repeat for several "
+        "(default: fixed and paper)",
+    )
+    parser.add_argument(
+        "--dofs",
+        default=None,
+        help="active DOFs, comma-separated names among rx,ry,rz,x,y,z (default: the sweep "
+        "scenario's, x); each gets the grid's stiffness and inertia",
     )
     parser.add_argument("--workers", type=int, default=None, help="processes (default: CPU count)")
     parser.add_argument(
@@ -45,7 +52,8 @@ def configure(parser) -> None:
         "--threshold",
         type=float,
         default=None,
-        help="oscillating above this > 3 Hz velocity RMS in the stiff hold [mm/s] (default 50)",
+        help="oscillating above this residual, the > 3 Hz velocity RMS over the last 40 %% of "
+        "the stiff hold [mm/s] (default 5); also when still oscillating or stopped early",
     )
     parser.add_argument(
         "--out", default="runs/sweep", help="output directory (default ./runs/sweep)"
@@ -61,9 +69,15 @@ def run(args) -> int:
         raise ValueError(f"--workers: must be ≥ 1, got {args.workers}")
     if args.scheduler and not args.scheduler.startswith(("tcp://", "tls://", "inproc://")):
         raise ValueError(f"--scheduler: expected tcp://HOST:PORT, got {args.scheduler!r}")
-    threshold = sweep.OSCILLATION_RMS_MM_S if args.threshold is None else args.threshold
+    threshold = sweep.RESIDUAL_THRESHOLD_MM_S if args.threshold is None else args.threshold
     if not threshold > 0:
         raise ValueError(f"--threshold: must be positive, got {threshold}")
+    dofs = None
+    if args.dofs is not None:
+        try:
+            dofs = sweep.parse_dofs(args.dofs)
+        except ValueError as e:
+            raise ValueError(f"--{e}") from None
     result = sweep.run_sweep(
         args.stiffness,
         args.inertia,
@@ -73,6 +87,7 @@ def run(args) -> int:
         scheduler=args.scheduler,
         threshold_mm_s=threshold,
         progress=not (args.quiet or args.json),
+        dofs=dofs,
     )
     out = pathlib.Path(args.out)
     csv_path = sweep.write_csv(result, out / "stability.csv")
@@ -82,11 +97,11 @@ def run(args) -> int:
         print(json.dumps(result, indent=2))
         return 0
     for r in result["rows"]:
-        rms = r["hf_velocity_rms_stiff_mm_s"]
+        res = r["residual_mm_s"]
         print(
-            f"{r['strategy']:9s} K={r['stiffness']:7.0f} N/m  m(0)={r['inertia']:5.2f} kg  "
-            f"RMS={'—' if rms is None else f'{rms:7.1f}'} mm/s  "
-            f"{'OSCILLATING' if r['oscillating'] else 'stable'}"
+            f"{r['strategy']:9s} K={r['stiffness']:7.0f}  m(0)={r['inertia']:5.2f} kg  "
+            f"residual={'—' if res is None else f'{res:7.1f}'} mm/s  "
+            f"{'OSCILLATING (' + r['classification'] + ')' if r['oscillating'] else 'stable'}"
         )
     print(
         f"{len(result['rows'])} runs in {result['wall_s']:.1f} s wall; wrote {csv_path}, {png_path}"
