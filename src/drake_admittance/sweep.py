@@ -31,6 +31,7 @@ import pathlib
 import time
 
 from drake_admittance.executors import make_executor, map_points
+from drake_admittance.scenario import DOF_NAMES, first_active_dof
 
 logger = logging.getLogger(__name__)
 
@@ -39,9 +40,6 @@ logger = logging.getLogger(__name__)
 #: the fixed loop's 103 and 52 mm/s: 5 mm/s sits above every settled run and an order of
 #: magnitude below a sustained oscillation.
 RESIDUAL_THRESHOLD_MM_S = 5.0
-
-#: Names of the six DOFs of a spatial vector, rotational first (``--dofs``).
-DOF_NAMES = ("rx", "ry", "rz", "x", "y", "z")
 
 DEFAULT_STIFFNESS = [500.0, 1000.0, 1500.0, 2000.0, 2500.0, 3000.0]  # N/m
 DEFAULT_INERTIA = [0.25, 0.5, 1.0, 2.0, 4.0]  # kg
@@ -78,7 +76,7 @@ def point_scenario(base, strategy: str, stiffness: float, inertia: float, dofs=N
     from drake_admittance.scenario import with_overrides
 
     c, hp = base.controller, base.human
-    ref = [k for k, a in enumerate(c.active_dofs) if a][0]
+    ref = first_active_dof(c.active_dofs)
     if dofs is None:
         j = [k for k, a in enumerate(c.active_dofs) if a]
     else:
@@ -145,7 +143,7 @@ def run_point(point: dict) -> dict:
     r = run_scenario(s, progress=False)
     m = r.metrics
     osc, why = classify(m, point["threshold_mm_s"])
-    j = [k for k, a in enumerate(s.controller.active_dofs) if a][0]
+    j = first_active_dof(s.controller.active_dofs)
     w0 = (m.get("windows") or [{}])[0]
     return {
         "strategy": point["strategy"],
@@ -254,7 +252,7 @@ def run_sweep(
 
 def _ratio(base) -> float:
     c = base.controller
-    j = [k for k, a in enumerate(c.active_dofs) if a][0]
+    j = first_active_dof(c.active_dofs)
     return c.nominal_damping[j] / c.nominal_inertia[j]
 
 
