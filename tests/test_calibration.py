@@ -14,7 +14,7 @@ def test_calibration_run_rederives_the_shipped_threshold():
     run = run_scenario(scenario, progress=False)
     assert run.metrics["completed"]
     psi = tuning_samples(run.arrays)
-    result = tune_threshold(psi, scenario.controller.period)
+    result = tune_threshold(psi, scenario.controller.period, model="lognormal")
     assert result.valid, result.reasons
     shipped = load_scenario("fig2").controller.threshold
     assert result.epsilon == pytest.approx(shipped, rel=0.01)

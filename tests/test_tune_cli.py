@@ -11,7 +11,7 @@ from drake_admittance.cli import main
 from drake_admittance.tuning import tune_threshold
 
 DT = 0.01  # s: 100 Hz keeps the files small
-N = 7_000  # 70 s
+N = 12_000  # 120 s: the tail model needs ≥ 100 samples above the 0.99 quantile
 
 
 def make_log(seed: int = 0, n: int = N) -> tuple[np.ndarray, np.ndarray]:
@@ -243,3 +243,107 @@ def test_non_increasing_time(tmp_path, capsys):
     log = write_npz(tmp_path / "run.npz", np.zeros_like(t), psi)
     assert main(["tune", log]) == 2
     assert "sample period" in one_line_error(capsys)
+
+
+# -----------------------------------------------------------------------------------------
+# issue 12: --model, --false-alarms-per-minute, --start/--end
+# -----------------------------------------------------------------------------------------
+
+
+def test_model_option_selects_the_threshold(tmp_path, capsys):
+    t, psi = make_log(8)
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    for model in ("tail", "lognormal"):
+        assert main(["tune", log, "--json", "--model", model]) == 0
+        d = json.loads(capsys.readouterr().out)
+        assert d["model"] == model
+        assert d["epsilon"] == tune_threshold(psi, DT, model=model).epsilon
+        assert {f["model"] for f in d["fits"]} == {"tail", "lognormal"}
+    assert main(["tune", log]) == 0  # default: the tail model
+    out = capsys.readouterr().out
+    assert "model tail" in out and "tail fit" in out and "GPD" in out
+
+
+def test_false_alarms_per_minute_uses_the_log_period(tmp_path, capsys):
+    t, psi = make_log(9)  # 100 Hz: 6 per minute is 1e-3 of the samples
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    assert main(["tune", log, "--json", "--false-alarms-per-minute", "6"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["confidence"] == pytest.approx(0.999, rel=1e-12)
+    assert d["false_alarms_per_minute"] == pytest.approx(6.0)
+    assert d["epsilon"] == pytest.approx(tune_threshold(psi, DT, confidence=0.999).epsilon)
+
+
+def test_window_tunes_on_a_stretch(tmp_path, capsys):
+    t, psi = make_log(10, n=30_000)  # 300 s at 100 Hz
+    psi[:10_000] *= 5.0  # a livelier first 100 s
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    assert main(["tune", log, "--json", "--start", "120", "--end", "240"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    keep = (t >= 120) & (t < 240)
+    assert d["n_samples"] == 12_000 and d["n_outside_window"] == 18_000
+    assert d["t_first"] == pytest.approx(120.0)
+    assert d["epsilon"] == tune_threshold(psi[keep], DT).epsilon
+    # the open-ended windows
+    assert main(["tune", log, "--json", "--start", "150"]) == 0
+    assert json.loads(capsys.readouterr().out)["n_samples"] == 15_000
+    assert main(["tune", log, "--json", "--end", "120"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["n_samples"] == 12_000
+    assert d["epsilon"] > 3 * tune_threshold(psi[keep], DT).epsilon  # the lively stretch
+    # a window on top of tuning_start
+    log2 = write_npz(tmp_path / "run2.npz", t, psi, tuning_start=np.array(200.0))
+    assert main(["tune", log2, "--json", "--start", "100"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["n_samples"] == 10_000 and d["n_dropped"] == 20_000
+
+
+@pytest.mark.parametrize(
+    "extra, match",
+    [
+        (["--model", "gaussian"], "--model"),
+        (["--confidence", "0"], "--confidence"),
+        (["--confidence", "1"], "--confidence"),
+        (["--confidence", "-0.5"], "--confidence"),
+        (["--confidence", "nan"], "--confidence"),
+        (["--false-alarms-per-minute", "0"], "--false-alarms-per-minute must be > 0"),
+        (["--false-alarms-per-minute", "-6"], "--false-alarms-per-minute must be > 0"),
+        (["--false-alarms-per-minute", "7000"], "--false-alarms-per-minute must be < 6000"),
+        (["--start", "500"], "--start/--end"),
+        (["--end", "0"], "--start/--end"),
+        (["--start", "50", "--end", "40"], "--end"),
+        (["--start", "20", "--end", "60"], "too short"),
+        (["--start", "nan"], "--start"),
+    ],
+)
+def test_bad_options_exit_2_and_write_nothing(tmp_path, capsys, extra, match):
+    t, psi = make_log(11)
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    png = tmp_path / "out.png"
+    assert main(["tune", log, "--plot", str(png), *extra]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and "Traceback" not in err
+    (line,) = err.strip().splitlines()
+    assert match in line, line
+    assert not png.exists()
+
+
+def test_confidence_and_rate_are_exclusive(tmp_path, capsys):
+    t, psi = make_log(11)
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    with pytest.raises(SystemExit) as e:
+        main(["tune", log, "--confidence", "0.99", "--false-alarms-per-minute", "6"])
+    assert e.value.code == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "--false-alarms-per-minute" in line and "not allowed with" in line
+
+
+def test_too_few_samples_above_the_tail_threshold(tmp_path, capsys):
+    t, psi = make_log(12, n=7_000)  # 70 s at 100 Hz: 70 samples above the 0.99 quantile
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    png = tmp_path / "out.png"
+    assert main(["tune", log, "--plot", str(png)]) == 2
+    line = one_line_error(capsys)
+    assert "--model tail" in line and "at least 100 samples" in line and "70" in line
+    assert not png.exists()
+    assert main(["tune", log, "--model", "lognormal"]) == 0  # eq. 11 needs no tail

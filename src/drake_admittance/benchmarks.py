@@ -192,3 +192,60 @@ def measure_plant_only(scenario=None, duration: float | None = None, chunk: floa
         "real_time_factor": t_end / wall,
         "final_position_error_rad": err,
     }
+
+
+# =========================================================================================
+# Threshold tuning (moved here from drake_admittance.tuning)
+# =========================================================================================
+
+
+def benchmark_tuning(n: int = 600_000, with_statsmodels: bool = True, repeats: int = 5) -> dict:
+    """Time :func:`tune_threshold` and :func:`medcouple` on ``n`` lognormal samples.
+
+    Median wall time of ``repeats`` runs each; statsmodels' ``medcouple`` (imported lazily,
+    skipped when missing or ``with_statsmodels`` is False) is timed once on the same data —
+    expect ~20 s for 600 000 samples.  Sample period 1 ms.
+
+    Returns
+    -------
+    dict with ``tune_600k_s``, ``medcouple_600k_s``, ``statsmodels_600k_s`` (None when not
+    run), ``speedup`` (statsmodels / ours, None when not run), plus ``n``, ``repeats``,
+    ``medcouple`` and ``statsmodels_medcouple`` (the two values).  The ``600k`` keys keep
+    their names whatever ``n`` is.
+    """
+    from drake_admittance.tuning import MIN_DURATION_S, medcouple, tune_threshold
+
+    rng = np.random.default_rng(20240607)
+    psi = rng.lognormal(mean=-3.0, sigma=0.6, size=int(n))
+    dt = max(1e-3, MIN_DURATION_S / n)
+
+    def median_time(fn) -> tuple[float, object]:
+        times, out = [], None
+        for _ in range(max(int(repeats), 1)):
+            t0 = time.perf_counter()
+            out = fn()
+            times.append(time.perf_counter() - t0)
+        return float(np.median(times)), out
+
+    t_tune, _ = median_time(lambda: tune_threshold(psi, dt, model="lognormal"))
+    t_mc, mc = median_time(lambda: medcouple(psi))
+    t_sm = sm_value = None
+    if with_statsmodels:
+        try:
+            from statsmodels.stats.stattools import medcouple as sm_medcouple
+        except ImportError:
+            sm_medcouple = None
+        if sm_medcouple is not None:
+            t0 = time.perf_counter()
+            sm_value = float(sm_medcouple(psi))
+            t_sm = time.perf_counter() - t0
+    return {
+        "n": int(n),
+        "repeats": max(int(repeats), 1),
+        "tune_600k_s": t_tune,
+        "medcouple_600k_s": t_mc,
+        "statsmodels_600k_s": t_sm,
+        "speedup": (t_sm / t_mc) if t_sm is not None else None,
+        "medcouple": float(mc),
+        "statsmodels_medcouple": sm_value,
+    }

@@ -230,4 +230,6 @@ def tune_heuristic(progress: bool = True, confidence: float = 0.9999):
     )
     r = run_scenario(s, progress=progress)
     psi = r.arrays["psi"]
-    return tune_threshold(psi[psi > 0], s.controller.period, confidence=confidence)
+    return tune_threshold(
+        psi[psi > 0], s.controller.period, confidence=confidence, model="lognormal"
+    )

@@ -8,22 +8,31 @@ written by ``simulate`` also holds ``tuning_start`` [s], the end of the hand mot
 :func:`drake_admittance.simulation.tuning_samples`.  Times in the report (the start of the
 longest outlier run) count from the first sample used; its time in the log is printed too.
 
+``--start``/``--end`` [s, log time] tune on a window of the log only.
+
+``--model`` picks the threshold model (``tail``, the default: a generalized Pareto fit of the
+upper tail; ``lognormal``: the paper's eq. 11); the report lists every model's ε, the share of
+the samples above it and its upper-tail fit.  The requested exceedance is ``--confidence C``
+(per sample, default 0.9999) or ``--false-alarms-per-minute R`` of relaxed guiding
+(``1 − C = R · sample_period / 60``).
+
 Prints the report of :func:`drake_admittance.tuning.tune_threshold` (or JSON with
-``--json``); ``--plot FILE`` draws the histogram of ψ with the fitted lognormal, the
-adjusted-boxplot fences and ε.  Exit code 0 if the log is valid for tuning, 1 if not (the
-report is still printed), 2 on bad input.  No pydrake import.
+``--json``); ``--plot FILE`` draws the histogram of ψ with the model fits, the
+adjusted-boxplot fences and each ε.  Exit code 0 if the log is valid for tuning, 1 if not (the
+report is still printed), 2 on bad input (one line naming the option and the rule, nothing
+written).  No pydrake import.  See docs/tuning.md.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import pathlib
-import zipfile
-
-import numpy as np
 
 from drake_admittance.errors import InputError
+from drake_admittance.tuning.io import load_log, plot_tuning
+from drake_admittance.tuning.models import DEFAULT_MODEL, MODELS
+
+__all__ = ["configure", "load_log", "plot_tuning", "run"]
 
 
 def configure(parser) -> None:
@@ -36,11 +45,33 @@ def configure(parser) -> None:
         help="sample period [s] (default: median of diff(t))",
     )
     parser.add_argument(
+        "--model",
+        default=DEFAULT_MODEL,
+        metavar="{" + ",".join(MODELS) + "}",
+        help=f"threshold model (default {DEFAULT_MODEL}: generalized Pareto fit of the upper"
+        " tail; lognormal: the paper's eq. 11)",
+    )
+    rate = parser.add_mutually_exclusive_group()
+    rate.add_argument(
         "--confidence",
         type=float,
-        default=0.9999,
+        default=None,
         metavar="C",
-        help="quantile of the fitted lognormal used as epsilon (default 0.9999)",
+        help="per-sample quantile level used as epsilon, in (0, 1) (default 0.9999)",
+    )
+    rate.add_argument(
+        "--false-alarms-per-minute",
+        type=float,
+        default=None,
+        metavar="R",
+        help="requested exceedances per minute of relaxed guiding instead of --confidence"
+        " (1 - C = R * sample_period / 60; 6 at 1 kHz is 0.9999)",
+    )
+    parser.add_argument(
+        "--start", type=float, default=None, metavar="S", help="tune on t >= S [s] only"
+    )
+    parser.add_argument(
+        "--end", type=float, default=None, metavar="S", help="tune on t < S [s] only"
     )
     parser.add_argument(
         "--max-outlier-fraction",
@@ -61,186 +92,71 @@ def configure(parser) -> None:
 
 
 # -----------------------------------------------------------------------------------------
-# loading
-# -----------------------------------------------------------------------------------------
-
-
-def _load_npz(path: pathlib.Path):
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            names = set(data.files)
-            if "psi" not in names:
-                found = ", ".join(sorted(names)) or "none"
-                raise InputError(f"{path}: no array 'psi' in the npz (found: {found})")
-            psi = np.asarray(data["psi"])
-            t = np.asarray(data["t"]) if "t" in names else None
-            start = np.asarray(data["tuning_start"]) if "tuning_start" in names else None
-    except InputError:
-        raise
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as e:
-        raise InputError(f"{path}: not a readable .npz file ({type(e).__name__}: {e})") from None
-    if start is not None:
-        if start.size != 1 or not np.issubdtype(start.dtype, np.number):
-            raise InputError(f"{path}: 'tuning_start' must be a number of seconds")
-        start = float(start.reshape(()))
-        if not math.isfinite(start):
-            raise InputError(f"{path}: 'tuning_start' is not finite")
-    return t, psi, start
-
-
-def _load_csv(path: pathlib.Path):
-    try:
-        with open(path, encoding="utf-8") as f:
-            header = f.readline()
-    except UnicodeDecodeError:
-        raise InputError(f"{path}: not a text CSV file") from None
-    cols = [c.strip().strip('"').strip("'").lower() for c in header.strip().split(",")]
-    if "psi" not in cols:
-        raise InputError(
-            f"{path}: the CSV header must hold the columns 't,psi' (found: {header.strip()!r})"
-        )
-    use = [cols.index("psi")] + ([cols.index("t")] if "t" in cols else [])
-    try:
-        data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=use, ndmin=2, dtype=np.float64)
-    except (ValueError, IndexError) as e:
-        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise InputError(f"{path}: malformed CSV ({msg})") from None
-    psi = data[:, 0]
-    t = data[:, 1] if len(use) > 1 else None
-    return t, psi, None
-
-
-def load_log(path, sample_period: float | None = None) -> dict:
-    """Samples of a ``run.npz`` or ``t,psi`` CSV log, ready for ``tune_threshold``.
-
-    Returns a dict: ``psi`` (the samples used), ``sample_period`` [s], ``t_first`` (log time
-    of the first sample used, s; 0 without ``t``) and ``n_dropped`` (samples before the npz's
-    ``tuning_start``).  Raises :class:`~drake_admittance.errors.InputError` with a one-line
-    message on a missing or unreadable file, missing ``psi``/``t``, mismatched lengths or an
-    unusable time base.
-    """
-    path = pathlib.Path(path)
-    if not path.exists():
-        raise InputError(f"{path}: no such file")
-    if not path.is_file():
-        raise InputError(f"{path}: not a file")
-    t, psi, start = _load_npz(path) if path.suffix.lower() == ".npz" else _load_csv(path)
-    if psi.ndim != 1:
-        raise InputError(f"{path}: 'psi' must be 1-D, got shape {psi.shape}")
-    if not np.issubdtype(psi.dtype, np.number) or np.issubdtype(psi.dtype, np.complexfloating):
-        raise InputError(f"{path}: 'psi' must be real numbers, got dtype {psi.dtype}")
-    psi = psi.astype(np.float64, copy=False)
-    if t is None:
-        if sample_period is None:
-            raise InputError(f"{path}: no time column/array 't'; give --sample-period")
-        if start is not None:
-            raise InputError(f"{path}: 'tuning_start' needs the time array 't'")
-        return {"psi": psi, "sample_period": float(sample_period), "t_first": 0.0, "n_dropped": 0}
-    if t.ndim != 1 or t.shape != psi.shape:
-        raise InputError(f"{path}: 't' has shape {t.shape} but 'psi' has shape {psi.shape}")
-    if not np.issubdtype(t.dtype, np.number) or np.issubdtype(t.dtype, np.complexfloating):
-        raise InputError(f"{path}: 't' must be real numbers, got dtype {t.dtype}")
-    t = t.astype(np.float64, copy=False)
-    if not np.all(np.isfinite(t)):
-        raise InputError(f"{path}: 't' holds non-finite values")
-    n_dropped = 0
-    if start is not None:
-        keep = t >= start - 1e-12
-        n_dropped = int(psi.size - np.count_nonzero(keep))
-        t, psi = t[keep], psi[keep]
-    if t.size == 0:
-        raise InputError(f"{path}: no samples at t >= tuning_start = {start:g} s")
-    info = {"psi": psi, "t_first": float(t[0]), "n_dropped": n_dropped}
-    if sample_period is not None:
-        return {**info, "sample_period": float(sample_period)}
-    if t.size < 2:
-        raise InputError(f"{path}: need at least two samples to infer the sample period")
-    dt = float(np.median(np.diff(t)))
-    if not dt > 0:
-        raise InputError(f"{path}: cannot infer a positive sample period from 't' (got {dt})")
-    return {**info, "sample_period": dt}
-
-
-# -----------------------------------------------------------------------------------------
-# plot
-# -----------------------------------------------------------------------------------------
-
-
-def plot_tuning(psi: np.ndarray, result, path) -> None:
-    """Histogram of ψ (log-spaced bins, log x) with the lognormal fit, the fences and ε.
-
-    The y axis is the density per unit of ln ψ, in which the fit of eq. 11 is N(μ, σ²).
-    """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(7.5, 4.5), layout="constrained")
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
-    lo = float(psi.min())
-    hi = float(max(psi.max(), result.epsilon, result.upper_fence))
-    if hi <= lo * (1 + 1e-12):
-        lo, hi = lo / 1.5, hi * 1.5
-    # density per unit of ln ψ, so that the lognormal fit is a Gaussian bell on the log axis
-    edges = np.geomspace(lo, hi, 81)
-    counts, _ = np.histogram(psi, bins=edges)
-    ax.stairs(
-        counts / (psi.size * np.diff(np.log(edges))),
-        edges,
-        fill=True,
-        color="0.75",
-        label=f"ψ, N = {psi.size}",
-    )
-    if result.sigma > 0:
-        x = np.geomspace(lo, hi, 400)
-        s, mu = result.sigma, result.mu
-        pdf = np.exp(-((np.log(x) - mu) ** 2) / (2 * s * s)) / (s * math.sqrt(2 * math.pi))
-        ax.plot(x, pdf, "C0", label=f"lognormal fit (μ = {mu:.3g}, σ = {s:.3g})")
-    for v, name in ((result.lower_fence, "lower fence"), (result.upper_fence, "upper fence")):
-        if v > 0:
-            ax.axvline(v, color="C1", ls="--", label=f"{name} {v:.3g}")
-    ax.axvline(result.epsilon, color="C3", lw=2, label=f"ε = {result.epsilon:.4g}")
-    ax.set_xscale("log")
-    ax.set_xlabel("detection index ψ")
-    ax.set_ylabel("density of ln ψ")
-    verdict = "valid" if result.valid else "NOT valid"
-    ax.set_title(
-        f"threshold tuning: MC = {result.medcouple:.3f}, outliers "
-        f"{100 * result.outlier_fraction:.2f} % — {verdict}"
-    )
-    ax.legend(fontsize="small")
-    fig.savefig(path, dpi=110)
-
-
-# -----------------------------------------------------------------------------------------
 # command
 # -----------------------------------------------------------------------------------------
 
 
-def run(args) -> int:
-    from drake_admittance.tuning import tune_threshold
+def check_options(args) -> None:
+    """The option rules that need no log; InputError naming the option otherwise."""
+    if args.model not in MODELS:
+        raise InputError(f"--model must be one of {', '.join(MODELS)}; got {args.model!r}")
+    if args.confidence is not None and not (
+        math.isfinite(args.confidence) and 0.0 < args.confidence < 1.0
+    ):
+        raise InputError(f"--confidence must lie in (0, 1), got {args.confidence:g}")
+    r = args.false_alarms_per_minute
+    if r is not None and not (math.isfinite(r) and r > 0):
+        raise InputError(f"--false-alarms-per-minute must be > 0, got {r:g}")
 
-    log = load_log(args.log, args.sample_period)
+
+def rate_confidence(args, sample_period: float) -> float | None:
+    """The per-sample level the options ask for (None: the default)."""
+    from drake_admittance.tuning import confidence_from_rate
+
+    if args.false_alarms_per_minute is None:
+        return args.confidence
+    try:
+        return confidence_from_rate(args.false_alarms_per_minute, sample_period)
+    except ValueError:
+        per_minute = 60.0 / sample_period
+        raise InputError(
+            f"--false-alarms-per-minute must be < {per_minute:g} (the samples per minute at"
+            f" {sample_period:g} s), got {args.false_alarms_per_minute:g}"
+        ) from None
+
+
+def run(args) -> int:
+    from drake_admittance.tuning import TailFitError, tune_threshold
+
+    check_options(args)
+    log = load_log(args.log, args.sample_period, start=args.start, end=args.end)
     psi = log["psi"]
+    confidence = rate_confidence(args, log["sample_period"])
     try:
         result = tune_threshold(
             psi,
             log["sample_period"],
-            confidence=args.confidence,
+            confidence=confidence,
             max_outlier_fraction=args.max_outlier_fraction,
             max_outlier_run=args.max_outlier_run,
+            model=args.model,
         )
+    except TailFitError as e:
+        raise InputError(f"--model tail: {e}") from None
     except ValueError as e:
         raise InputError(f"{args.log}: {e}") from None
     if args.json:
         d = result.to_dict()
         d["t_first"] = log["t_first"]
         d["n_dropped"] = log["n_dropped"]
+        d["n_outside_window"] = log["n_outside_window"]
         print(json.dumps(d, indent=2))
     else:
         head = f"{args.log}: times below count from t = {log['t_first']:g} s of the log"
         if log["n_dropped"]:
             head += f" ({log['n_dropped']} samples before tuning_start dropped)"
+        if log["n_outside_window"]:
+            head += f" ({log['n_outside_window']} samples outside --start/--end dropped)"
         print(head)
         print(result.summary())
     if args.plot:

@@ -1,0 +1,27 @@
+# Ninety seconds (after a 2 s fade-in) of relaxed guiding like the calibration run's, but a
+# gentler hand: the same four sines along x, every frequency 0.8x (accelerations about 0.64x).
+# Tuned on the calibration-like motion and counted on this one, it measures how far the
+# false-alarm rate moves when the use differs from the calibration; see docs/tuning.md.
+# Units: s, m, rad, Hz, N/m, N*s/m, kg, J.
+name: relaxed-gentle
+description: 90 s relaxed guiding, the calibration motion 0.8x slower, for the sensitivity of epsilon
+duration: 92.0
+human:
+  relaxed_stiffness: [0, 0, 0, 250, 0, 0]
+  stiff_stiffness: [0, 0, 0, 250, 0, 0]
+  relaxed_damping: [0, 0, 0, 15, 0, 0]
+  stiff_damping: [0, 0, 0, 15, 0, 0]
+  episodes: []
+  motion:
+    amplitudes:
+      - [0, 0, 0, 0.060, 0, 0]
+      - [0, 0, 0, 0.040, 0, 0]
+      - [0, 0, 0, 0.025, 0, 0]
+      - [0, 0, 0, 0.015, 0, 0]
+    frequencies: [0.104, 0.232, 0.424, 0.664]
+    phases: [0.0, 1.3, 2.9, 4.1]
+    ramp_in: 2.0
+sensor:
+  seed: 3
+controller:
+  adaptation: true

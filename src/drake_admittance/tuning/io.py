@@ -1,0 +1,212 @@
+"""Reading tuning logs (``run.npz`` or a ``t,psi`` CSV, optionally a time window of them) and
+drawing the tuning plot.  No pydrake; matplotlib is imported only by :func:`plot_tuning`."""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import zipfile
+
+import numpy as np
+
+from drake_admittance.errors import InputError
+
+
+def _load_npz(path: pathlib.Path):
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            names = set(data.files)
+            if "psi" not in names:
+                found = ", ".join(sorted(names)) or "none"
+                raise InputError(f"{path}: no array 'psi' in the npz (found: {found})")
+            psi = np.asarray(data["psi"])
+            t = np.asarray(data["t"]) if "t" in names else None
+            start = np.asarray(data["tuning_start"]) if "tuning_start" in names else None
+    except InputError:
+        raise
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as e:
+        raise InputError(f"{path}: not a readable .npz file ({type(e).__name__}: {e})") from None
+    if start is not None:
+        if start.size != 1 or not np.issubdtype(start.dtype, np.number):
+            raise InputError(f"{path}: 'tuning_start' must be a number of seconds")
+        start = float(start.reshape(()))
+        if not math.isfinite(start):
+            raise InputError(f"{path}: 'tuning_start' is not finite")
+    return t, psi, start
+
+
+def _load_csv(path: pathlib.Path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            header = f.readline()
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text CSV file") from None
+    cols = [c.strip().strip('"').strip("'").lower() for c in header.strip().split(",")]
+    if "psi" not in cols:
+        raise InputError(
+            f"{path}: the CSV header must hold the columns 't,psi' (found: {header.strip()!r})"
+        )
+    use = [cols.index("psi")] + ([cols.index("t")] if "t" in cols else [])
+    try:
+        data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=use, ndmin=2, dtype=np.float64)
+    except (ValueError, IndexError) as e:
+        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise InputError(f"{path}: malformed CSV ({msg})") from None
+    psi = data[:, 0]
+    t = data[:, 1] if len(use) > 1 else None
+    return t, psi, None
+
+
+def load_log(
+    path,
+    sample_period: float | None = None,
+    start: float | None = None,
+    end: float | None = None,
+) -> dict:
+    """Samples of a ``run.npz`` or ``t,psi`` CSV log, ready for ``tune_threshold``.
+
+    Returns a dict: ``psi`` (the samples used), ``t`` (their log times, s), ``sample_period``
+    [s], ``t_first`` (log time of the first sample used, s; 0 without ``t``), ``n_dropped``
+    (samples before the npz's ``tuning_start``) and ``n_outside_window``.  ``start`` and
+    ``end`` [s, log time] keep only the samples with ``start ≤ t < end`` (``t = index ·
+    sample_period`` for a log without ``t``), on top of ``tuning_start``.  Raises
+    :class:`~drake_admittance.errors.InputError` with a one-line message on a missing or
+    unreadable file, missing ``psi``/``t``, mismatched lengths, an unusable time base, a
+    window with ``end ≤ start`` or no samples in it.
+    """
+    for name, v in (("--start", start), ("--end", end)):
+        if v is not None and not math.isfinite(v):
+            raise InputError(f"{name} must be a finite time in seconds, got {v}")
+    if start is not None and end is not None and not end > start:
+        raise InputError(f"--end ({end:g} s) must be greater than --start ({start:g} s)")
+    path = pathlib.Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: no such file")
+    if not path.is_file():
+        raise InputError(f"{path}: not a file")
+    t, psi, tstart = _load_npz(path) if path.suffix.lower() == ".npz" else _load_csv(path)
+    if psi.ndim != 1:
+        raise InputError(f"{path}: 'psi' must be 1-D, got shape {psi.shape}")
+    if not np.issubdtype(psi.dtype, np.number) or np.issubdtype(psi.dtype, np.complexfloating):
+        raise InputError(f"{path}: 'psi' must be real numbers, got dtype {psi.dtype}")
+    psi = psi.astype(np.float64, copy=False)
+    if t is None:
+        if sample_period is None:
+            raise InputError(f"{path}: no time column/array 't'; give --sample-period")
+        if tstart is not None:
+            raise InputError(f"{path}: 'tuning_start' needs the time array 't'")
+        t = np.arange(psi.size) * float(sample_period)
+    if t.ndim != 1 or t.shape != psi.shape:
+        raise InputError(f"{path}: 't' has shape {t.shape} but 'psi' has shape {psi.shape}")
+    if not np.issubdtype(t.dtype, np.number) or np.issubdtype(t.dtype, np.complexfloating):
+        raise InputError(f"{path}: 't' must be real numbers, got dtype {t.dtype}")
+    t = t.astype(np.float64, copy=False)
+    if not np.all(np.isfinite(t)):
+        raise InputError(f"{path}: 't' holds non-finite values")
+    n_dropped = n_outside = 0
+    if tstart is not None:
+        keep = t >= tstart - 1e-12
+        n_dropped = int(psi.size - np.count_nonzero(keep))
+        t, psi = t[keep], psi[keep]
+    if t.size == 0:
+        raise InputError(f"{path}: no samples at t >= tuning_start = {tstart:g} s")
+    if start is not None or end is not None:
+        t_lo, t_hi = float(t[0]), float(t[-1])
+        keep = np.ones(t.size, dtype=bool)
+        if start is not None:
+            keep &= t >= start - 1e-9
+        if end is not None:
+            keep &= t < end - 1e-9
+        if not keep.any():
+            lo = "-inf" if start is None else f"{start:g}"
+            hi = "inf" if end is None else f"{end:g}"
+            raise InputError(
+                f"--start/--end: the window [{lo}, {hi}) s holds no samples of {path}"
+                f" (its usable samples span t = {t_lo:g} .. {t_hi:g} s)"
+            )
+        n_outside = int(t.size - np.count_nonzero(keep))
+        t, psi = t[keep], psi[keep]
+    info = {"psi": psi, "t": t, "t_first": float(t[0]), "n_dropped": n_dropped}
+    info["n_outside_window"] = n_outside
+    if sample_period is not None:
+        return {**info, "sample_period": float(sample_period)}
+    if t.size < 2:
+        raise InputError(f"{path}: need at least two samples to infer the sample period")
+    dt = float(np.median(np.diff(t)))
+    if not dt > 0:
+        raise InputError(f"{path}: cannot infer a positive sample period from 't' (got {dt})")
+    return {**info, "sample_period": dt}
+
+
+# -----------------------------------------------------------------------------------------
+# plot
+# -----------------------------------------------------------------------------------------
+
+
+def plot_tuning(psi: np.ndarray, result, path) -> None:
+    """Histogram of ψ (log-spaced bins, log x) with the model fits, the fences and each ε.
+
+    The y axis is the density per unit of ln ψ, in which the fit of eq. 11 is N(μ, σ²); the
+    tail model's density ``ψ ζ f_GPD(ψ − u)`` is drawn above its threshold u.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from drake_admittance.tuning.models import _gpd_sf
+
+    fig = Figure(figsize=(7.5, 4.5), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    eps_all = [f.epsilon for f in result.fits] or [result.epsilon]
+    lo = float(psi.min())
+    hi = float(max(psi.max(), *eps_all, result.upper_fence))
+    if hi <= lo * (1 + 1e-12):
+        lo, hi = lo / 1.5, hi * 1.5
+    # density per unit of ln ψ, so that the lognormal fit is a Gaussian bell on the log axis
+    edges = np.geomspace(lo, hi, 81)
+    counts, _ = np.histogram(psi, bins=edges)
+    ax.stairs(
+        counts / (psi.size * np.diff(np.log(edges))),
+        edges,
+        fill=True,
+        color="0.75",
+        label=f"ψ, N = {psi.size}",
+    )
+    if result.sigma > 0:
+        x = np.geomspace(lo, hi, 400)
+        s, mu = result.sigma, result.mu
+        pdf = np.exp(-((np.log(x) - mu) ** 2) / (2 * s * s)) / (s * math.sqrt(2 * math.pi))
+        ax.plot(x, pdf, "C0", label=f"lognormal fit (μ = {mu:.3g}, σ = {s:.3g})")
+    colors = {"tail": "C3", "lognormal": "C0"}
+    for f in result.fits:
+        if f.model == "tail":
+            p = f.params
+            x = np.geomspace(p["u"], hi, 300)
+            zeta = p["n_exceedances"] / psi.size
+            # density of ln ψ: ψ · ζ · f(ψ − u), f = −d sf / dx (numerically, on the grid)
+            sf = zeta * _gpd_sf(x - p["u"], p["xi"], p["scale"])
+            dens = -np.gradient(sf, np.log(x))
+            ax.plot(x, dens, "C3", label=f"tail fit above u = {p['u']:.3g} (ξ = {p['xi']:.2f})")
+        style = "-" if f.model == result.model else ":"
+        ax.axvline(
+            f.epsilon,
+            color=colors.get(f.model, "k"),
+            lw=2,
+            ls=style,
+            label=f"ε {f.model} = {f.epsilon:.4g}",
+        )
+    for v, name in ((result.lower_fence, "lower fence"), (result.upper_fence, "upper fence")):
+        if v > 0:
+            ax.axvline(v, color="C1", ls="--", label=f"{name} {v:.3g}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_ylim(bottom=0.3 / psi.size)
+    ax.set_xlabel("detection index ψ")
+    ax.set_ylabel("density of ln ψ")
+    verdict = "valid" if result.valid else "NOT valid"
+    ax.set_title(
+        f"threshold tuning ({result.model}, 1 − c = {1 - result.confidence:.2g}): "
+        f"MC = {result.medcouple:.3f}, outliers {100 * result.outlier_fraction:.2f} % — {verdict}"
+    )
+    ax.legend(fontsize="small")
+    fig.savefig(path, dpi=110)
