@@ -23,6 +23,10 @@ from drake_admittance.errors import InputError
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "simulate": ("drake_admittance.commands.simulate", "run a scenario's closed loop in Drake"),
     "tune": ("drake_admittance.commands.tune", "tune the detection threshold from a log"),
+    "tune-check": (
+        "drake_admittance.commands.tune_check",
+        "measure whether a tuned threshold keeps its false-alarm rate",
+    ),
     "compare": ("drake_admittance.commands.compare", "run every strategy side by side"),
     "sweep": ("drake_admittance.commands.sweep", "stability chart: human stiffness x inertia"),
     "bench": ("drake_admittance.commands.bench", "measure speed figures in one run"),

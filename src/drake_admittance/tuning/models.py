@@ -52,7 +52,7 @@ STABILITY_LEVELS = (0.98, 0.99, 0.995)
 #: a tail fit needs at least this many samples above u ...
 MIN_EXCEEDANCES = 100
 #: ... forming at least this many clusters
-MIN_CLUSTERS = 10
+MIN_CLUSTERS = 5
 #: runs method: exceedances separated by less than this (s) below u are one cluster
 CLUSTER_GAP_S = 0.1
 #: tail probabilities at which the QQ error compares model and empirical quantiles (those

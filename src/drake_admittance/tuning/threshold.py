@@ -197,7 +197,7 @@ def tune_threshold(
          ``Φ⁻¹ = scipy.special.ndtri`` (``Φ⁻¹(0.9999) = 3.719016485455709``);
        * ``tail`` (default): generalized Pareto fit to the excesses over u, the empirical
          ``tail_level`` quantile, extrapolated to ``1 − confidence``; needs ≥ 100 samples in
-         ≥ 10 clusters above u (≥ 10 000 samples at the default level).
+         ≥ 5 clusters above u (≥ 10 000 samples at the default level).
 
        ε is computed even for an invalid log, but should not be used then.  ``mu`` and
        ``sigma`` are always the lognormal's; models other than ``model`` that cannot be
