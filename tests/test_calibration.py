@@ -17,7 +17,7 @@ def test_calibration_run_tunes_the_lognormal_quantile():
     run = run_scenario(scenario, progress=False)
     assert run.metrics["completed"]
     psi = tuning_samples(run.arrays)
-    result = tune_threshold(psi, scenario.controller.period)
+    result = tune_threshold(psi, scenario.controller.period, model="lognormal")
     assert result.valid, result.reasons
     # independent of the tuning code: scipy's lognormal MLE with the location fixed at 0
     shape, _, scale = stats.lognorm.fit(psi, floc=0)
