@@ -47,6 +47,7 @@ from drake_admittance.systems import (
     ParameterAdapter,
     PassivityMonitor,
 )
+from drake_admittance.systems.human_arm import AddHumanHand
 from drake_admittance.systems.sensor_faults import SensorFaultInjector
 from drake_admittance.systems.wrench_guard import WrenchGuard
 
@@ -136,6 +137,7 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, r.time_step)
     plant.set_name("plant")
     robot.AddLwr4Plus(plant)
+    AddHumanHand(plant, scenario.human)  # the hand's own inertia, welded at E
     plant.Finalize()
     control_plant = robot.MakeLwr4PlusPlant(0.0)
     n = plant.num_positions()

@@ -57,6 +57,13 @@ class HumanParams:
     # ^ N·m·s/rad, N·s/m
     episodes: list[Episode] = field(default_factory=list)  # stiffening episodes
     motion: HandMotion = field(default_factory=HandMotion)
+    hand_mass: float = 0.0
+    # ^ kg, mass of the hand gripping the handle, its centre of mass at E (moves with the
+    # handle; the human carries its weight). 0 = the massless hand of the calibrated loop
+    hand_inertia: list[float] = field(default_factory=lambda: [2e-3, 2e-3, 2e-3])
+    # ^ kg·m², the hand's principal moments of inertia about E's axes x, y, z: it adds to the
+    # handle's 1.35e-4 kg·m² about the handle axis, which alone makes a rotational
+    # spring-damper on link 7 explode at h = 1 ms (see docs/safety.md)
 
 
 @dataclass
@@ -368,6 +375,22 @@ def validate_scenario(s: Scenario) -> None:
     h = s.human
     for name in ("relaxed_stiffness", "stiff_stiffness", "relaxed_damping", "stiff_damping"):
         six(f"human.{name}", getattr(h, name), nonneg=True)
+    need(
+        finite(h.hand_mass) and h.hand_mass >= 0, "human.hand_mass", "must be ≥ 0 [kg]", h.hand_mass
+    )
+    need(
+        len(h.hand_inertia) == 3 and all(finite(v) and v >= 0 for v in h.hand_inertia),
+        "human.hand_inertia",
+        "needs 3 non-negative moments [kg·m²] about E's x, y, z",
+        h.hand_inertia,
+    )
+    Ix, Iy, Iz = h.hand_inertia
+    need(
+        Ix + Iy >= Iz and Iy + Iz >= Ix and Iz + Ix >= Iy,
+        "human.hand_inertia",
+        "must satisfy the triangle inequality of principal moments",
+        h.hand_inertia,
+    )
     for k, e in enumerate(h.episodes):
         for name in ("start", "ramp_up", "hold", "ramp_down"):
             v = getattr(e, name)

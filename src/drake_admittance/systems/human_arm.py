@@ -132,3 +132,63 @@ class HumanArm(LeafSystem):
 
     def get_stiffness_output_port(self):
         return self._stiffness
+
+
+#: Name of the model instance (and its body) that holds the hand's own inertia.
+HAND_MODEL_INSTANCE_NAME = "human_hand"
+
+#: Mass [kg] of the hand body when ``hand_mass`` is 0 but ``hand_inertia`` is not: Drake
+#: stores a body's rotational inertia per unit mass, so a body with rotational inertia needs
+#: a positive mass. 1 g is 0.4 % of the arm's smallest apparent mass at E (0.28 kg along x).
+PLACEHOLDER_MASS_KG = 1e-3
+
+
+def AddHumanHand(plant, params, frame_name: str | None = None):
+    """Adds the hand's own inertia to ``plant`` (not finalized): a body ``human_hand`` in its
+    own model instance, welded to the handle frame E (the grip), its centre of mass at E,
+    with ``params.hand_mass`` [kg] and principal moments ``params.hand_inertia`` [kg·m²]
+    about E's axes. Gravity is disabled for it: the human carries the weight of their own
+    hand, the robot only feels its inertia.
+
+    Why: :class:`HumanArm` computes its spring-damper from the plant state of the previous
+    step (explicitly). Applied to a body without inertia of its own, that is stable only while
+    ``h D_h / I < 2`` for the apparent inertia ``I`` it acts on; about the handle axis the arm
+    alone has ``I = 2.2e-4 kg·m²`` (link 7 and the handle), so a wrist damping of
+    ``1 N·m·s/rad`` at ``h = 1 ms`` flips the sign of joint 7's velocity every step and
+    doubles it. A real hand around the handle adds its own ``≈ 2e-3 kg·m²``, and then
+    ``h D_h / I ≈ 0.45``. See docs/safety.md.
+
+    The default ``hand_mass`` is 0: the translational impedance ``K_h, D_h`` of the calibrated
+    loop was fitted with a massless hand (a 0.4 kg hand raises fig2's peak oscillation
+    envelope from 77 to 113 mm/s), and the arm's apparent mass at E is large enough for the
+    explicit coupling: ``h D_h μ`` with the largest translational mobility ``μ = 3.5 1/kg``
+    (along x at the home pose) is 0.18 for fig2's 50 N·s/m and stays below 2 up to
+    ``D_h ≈ 570 N·s/m`` (docs/safety.md). A zero mass with a
+    non-zero inertia is realised as :data:`PLACEHOLDER_MASS_KG`.
+
+    Returns the model instance, or None when the hand has neither mass nor inertia (nothing
+    is added, the plant is unchanged).
+
+    Args:
+        plant: the MultibodyPlant holding the LWR 4+ (before ``Finalize``).
+        params: a :class:`drake_admittance.scenario.HumanParams`.
+        frame_name: the grip frame (default ``robot.EE_FRAME_NAME``).
+    """
+    from pydrake.multibody.tree import RotationalInertia, SpatialInertia
+
+    from drake_admittance import robot
+
+    m = float(params.hand_mass)
+    Ix, Iy, Iz = (float(v) for v in params.hand_inertia)
+    if m == 0.0 and Ix == Iy == Iz == 0.0:
+        return None
+    m = m if m > 0.0 else PLACEHOLDER_MASS_KG
+    instance = plant.AddModelInstance(HAND_MODEL_INSTANCE_NAME)
+    inertia = SpatialInertia.MakeFromCentralInertia(
+        m, np.zeros(3), RotationalInertia(Ix, Iy, Iz)
+    )
+    body = plant.AddRigidBody(HAND_MODEL_INSTANCE_NAME, instance, inertia)
+    E = plant.GetFrameByName(frame_name or robot.EE_FRAME_NAME)
+    plant.WeldFrames(E, body.body_frame(), RigidTransform())
+    plant.gravity_field().set_enabled(instance, False)
+    return instance
