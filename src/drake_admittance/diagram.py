@@ -81,6 +81,7 @@ class AdmittanceLoop:
     scene_graph: object = None
     wrench_guard: WrenchGuard | None = None
     fault_injector: SensorFaultInjector | None = None
+    protective_stop: object = None  # a ProtectiveStop, or None when robot.protective_stop is off
 
     def initialize_context(self, context, seed: int | None = None) -> None:
         """Put ``context`` (the diagram's root context) at the scenario's start: plant at
@@ -166,6 +167,37 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
         q_bar_input = delay.get_input_port()
     parts = {"position_controller": idc, "reference_filter": filt, "command_delay": delay}
     return plant, scene_graph, control_plant, q_bar_input, parts
+
+
+def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts: dict):
+    """Inserts a :class:`ProtectiveStop` on the position loop's desired state, between the
+    reference low-pass (``parts["reference_filter"]``, the smoothed IK reference) and the
+    inverse-dynamics controller (``parts["position_controller"]``), with the URDF limits of
+    ``plant`` and the scenario's margins (``robot.stop_*``). Returns the stop, or None when
+    ``scenario.robot.protective_stop`` is off (nothing changes)."""
+    from drake_admittance.core.protective_stop import ProtectiveStopParams
+    from drake_admittance.systems.protective_stop import ProtectiveStop
+
+    r = scenario.robot
+    if not r.protective_stop:
+        return None
+    idc, filt = parts["position_controller"], parts["reference_filter"]
+    params = ProtectiveStopParams(
+        plant.GetVelocityUpperLimits(),
+        plant.GetEffortUpperLimits(),
+        r.stop_velocity_fraction,
+        r.stop_torque_fraction,
+        r.stop_torque_ticks,
+    )
+    stop = builder.AddNamedSystem(
+        "protective_stop", ProtectiveStop(params, scenario.controller.period)
+    )
+    builder.Disconnect(filt.get_output_port(), idc.get_input_port_desired_state())
+    builder.Connect(filt.get_output_port(), stop.get_desired_state_input_port())
+    builder.Connect(stop.get_desired_state_output_port(), idc.get_input_port_desired_state())
+    builder.Connect(plant.get_state_output_port(), stop.get_estimated_state_input_port())
+    builder.Connect(plant.get_net_actuation_output_port(), stop.get_actuation_input_port())
+    return stop
 
 
 def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: RigidTransform):
@@ -377,6 +409,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
     )
     builder.Connect(diffik.GetOutputPort("joint_positions"), q_bar_input)
+    stop = AddProtectiveStop(builder, scenario, plant, pos)
 
     ctl = AddAdmittanceController(builder, scenario, X_WE0)
     adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]
@@ -435,6 +468,8 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
             "state": plant.get_state_output_port(),
             "tau": plant.get_net_actuation_output_port(),
         }
+        if stop is not None:
+            sources["protective_stop"] = stop.get_protective_stop_output_port()
         for key, port in sources.items():
             sink = LogVectorOutput(port, builder, h)
             sink.set_name(f"log_{key}")
@@ -471,4 +506,5 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         scene_graph=scene_graph,
         wrench_guard=guard,
         fault_injector=sensor_parts["sensor_faults"],
+        protective_stop=stop,
     )

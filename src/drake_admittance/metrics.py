@@ -13,6 +13,7 @@ import numpy as np
 from drake_admittance.core.human import stiff_windows
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
 from drake_admittance.energy import plant_balance_metrics
+from drake_admittance.safety import safety_metrics
 from drake_admittance.scenario import Scenario
 
 #: Frequency above which velocity counts as oscillation in the metrics [Hz].
@@ -141,6 +142,7 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
         out["faults"] = fault_metrics(a["t"], a["fault"])
     if "plant_balance_residual" in a:  # added by run_scenario (energy.plant_energy_balance)
         out.update(plant_balance_metrics(a))
+    out.update(safety_metrics(a, scenario))  # plant-side plausibility, protective stop
     return out
 
 

@@ -119,6 +119,15 @@ class RobotParams:
     reference_bandwidth: float = 12.0  # Hz, 2nd-order low-pass on q̄ (the real robot's bandwidth)
     reference_damping_ratio: float = 0.7  # -, ζ of that low-pass
     command_delay_ticks: int = 1  # control periods of delay on the joint command (≥ 0)
+    protective_stop: bool = True
+    # ^ -, the controller's protective stop: trip on a joint velocity/torque limit, then
+    # brake and hold the measured position (latched; docs/safety.md)
+    stop_velocity_fraction: float = 0.95
+    # ^ -, trip when a joint's |q̇| exceeds this fraction of its URDF velocity limit
+    stop_torque_fraction: float = 0.99
+    # ^ -, a joint's |τ| at or above this fraction of its URDF effort limit is "at the limit"
+    stop_torque_ticks: int = 20
+    # ^ control periods of consecutive torque at the limit that trip (20 ms at 1 kHz)
 
 
 @dataclass
@@ -371,6 +380,15 @@ def validate_scenario(s: Scenario) -> None:
         "robot.command_delay_ticks",
         "must be ≥ 0",
         r.command_delay_ticks,
+    )
+    for name in ("stop_velocity_fraction", "stop_torque_fraction"):
+        v = getattr(r, name)
+        need(finite(v) and 0 < v <= 1, f"robot.{name}", "must lie in (0, 1]", v)
+    need(
+        isinstance(r.stop_torque_ticks, int) and r.stop_torque_ticks >= 1,
+        "robot.stop_torque_ticks",
+        "must be an integer ≥ 1",
+        r.stop_torque_ticks,
     )
     h = s.human
     for name in ("relaxed_stiffness", "stiff_stiffness", "relaxed_damping", "stiff_damping"):

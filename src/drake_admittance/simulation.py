@@ -157,6 +157,8 @@ def collect_arrays(loop, context) -> dict:
         a[k] = a[k][:, 0]
     if "fault" in a:  # WrenchGuard code per tick: 0 ok, 1 saturated, 2 non-finite, 3 frozen
         a["fault"] = a["fault"][:, 0].astype(np.int8)
+    if "protective_stop" in a:  # ProtectiveStop code per tick: 0 running, 1 velocity, 2 torque
+        a["protective_stop"] = a["protective_stop"][:, 0].astype(np.int8)
     a["active_dofs"] = np.array(loop.scenario.controller.active_dofs, dtype=bool)
     # ψ before the hand's motion has faded in is not guidance data (it is exactly 0 at the
     # first ticks, before the detector has seen any motion): tuning starts here [s].

@@ -184,9 +184,7 @@ def AddHumanHand(plant, params, frame_name: str | None = None):
         return None
     m = m if m > 0.0 else PLACEHOLDER_MASS_KG
     instance = plant.AddModelInstance(HAND_MODEL_INSTANCE_NAME)
-    inertia = SpatialInertia.MakeFromCentralInertia(
-        m, np.zeros(3), RotationalInertia(Ix, Iy, Iz)
-    )
+    inertia = SpatialInertia.MakeFromCentralInertia(m, np.zeros(3), RotationalInertia(Ix, Iy, Iz))
     body = plant.AddRigidBody(HAND_MODEL_INSTANCE_NAME, instance, inertia)
     E = plant.GetFrameByName(frame_name or robot.EE_FRAME_NAME)
     plant.WeldFrames(E, body.body_frame(), RigidTransform())

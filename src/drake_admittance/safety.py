@@ -1,0 +1,185 @@
+"""The physical side of a run: could a real arm have done it? Pure numpy, from the log arrays.
+
+The passivity monitor watches the admittance port only: a run whose plant blows up (a joint
+chattering at 2000 rad/s, the hand model pushing 2000 N·m) can keep that port passive and
+the tank deficit-free. These checks look at the plant instead (see docs/safety.md):
+
+- joint velocities against the URDF velocity limits (``max |q̇_i| / q̇_max,i`` per joint);
+- joint torques against the effort limits (the plant clamps the actuation there, so a ratio
+  of 1 means saturated; the longest saturation is reported);
+- the plant's energy balance residual relative to its work scale
+  (:func:`drake_admittance.energy.plant_balance_metrics`): a run that breaks the discrete
+  plant's energy bookkeeping is numerically broken, whatever else it shows;
+- every plant array finite.
+
+``physically_plausible`` is True only when every check passes. :func:`safety_metrics` adds
+the protective stop's time and reason from the logged ``protective_stop`` code
+(:mod:`drake_admittance.core.protective_stop`). Velocities in rad/s, torques in N·m, forces
+in N, times in s.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from drake_admittance.core.protective_stop import STOP_REASONS, TORQUE_LIMIT, VELOCITY_LIMIT
+from drake_admittance.energy import plant_balance_metrics
+
+#: Largest plant balance residual, as a fraction of the run's work scale, a plausible run may
+#: leave (the discrete integrator's own error is ≈ 0.1 % in fig2; a blown-up plant leaves
+#: tens of %).
+BALANCE_TOLERANCE = 0.01
+
+#: ``|τ| / limit`` at or above which a joint counts as saturated [-].
+SATURATION_FRACTION = 0.99
+
+
+def _limits(velocity_limits, torque_limits):
+    if velocity_limits is None or torque_limits is None:
+        from drake_admittance import robot
+
+        velocity_limits = robot.QDOT_LIMIT_RAD_S if velocity_limits is None else velocity_limits
+        torque_limits = robot.TAU_LIMIT_NM if torque_limits is None else torque_limits
+    return np.asarray(velocity_limits, dtype=float), np.asarray(torque_limits, dtype=float)
+
+
+def _longest_run(mask: np.ndarray) -> int:
+    """Length of the longest run of True in a 1-D boolean array."""
+    if not mask.any():
+        return 0
+    edges = np.flatnonzero(np.diff(np.r_[0, mask.astype(np.int8), 0]))
+    return int(np.max(edges[1::2] - edges[::2]))
+
+
+def physical_metrics(
+    arrays: dict,
+    velocity_limits=None,
+    torque_limits=None,
+    *,
+    period: float | None = None,
+    balance_tolerance: float = BALANCE_TOLERANCE,
+) -> dict:
+    """The plant-side figures of a run (JSON-serialisable).
+
+    Returns ``joint_velocity_ratio`` (per joint ``max_n |v_n,i| / q̇_max,i``),
+    ``max_joint_velocity_ratio``, ``max_joint_velocity_rad_s`` (per joint),
+    ``joint_torque_ratio`` (per joint ``max |τ_i| / τ_max,i``), ``longest_torque_saturation_s``
+    (the longest stretch any joint spent at ≥ :data:`SATURATION_FRACTION` of its limit),
+    ``max_human_force_N`` / ``max_human_torque_Nm`` (the hand model's largest translational /
+    rotational component), ``plant_balance_relative`` (None without the balance arrays),
+    ``finite``, ``physically_plausible`` and ``implausible`` (the failed checks, in words).
+
+    Args:
+        arrays: a run's arrays: ``v`` (N, n) [rad/s], ``tau`` (N, n) [N·m]; optional
+            ``human_force`` (N, 6), ``t`` (N,) and the plant balance arrays of
+            :func:`drake_admittance.energy.plant_energy_balance`.
+        velocity_limits, torque_limits: (n,) [rad/s], [N·m]; default the LWR 4+ URDF's.
+        period: row spacing [s] (default from ``t``, else 1 ms).
+        balance_tolerance: largest plausible ``plant_balance_relative``.
+    """
+    vl, tl = _limits(velocity_limits, torque_limits)
+    v = np.asarray(arrays["v"], dtype=float)
+    tau = np.asarray(arrays["tau"], dtype=float)
+    if period is None:
+        t = np.asarray(arrays.get("t", []), dtype=float)
+        period = float(t[1] - t[0]) if t.size > 1 else 1e-3
+    finite = bool(np.isfinite(v).all() and np.isfinite(tau).all())
+    if "q" in arrays:
+        finite = finite and bool(np.isfinite(np.asarray(arrays["q"], dtype=float)).all())
+    with np.errstate(invalid="ignore"):
+        v_max = np.nanmax(np.abs(v), axis=0) if v.size else np.zeros(vl.size)
+        tau_max = np.nanmax(np.abs(tau), axis=0) if tau.size else np.zeros(tl.size)
+        saturated = np.abs(tau) >= SATURATION_FRACTION * tl
+    v_ratio = v_max / vl
+    tau_ratio = tau_max / tl
+    longest = max((_longest_run(saturated[:, i]) for i in range(tl.size)), default=0)
+    out = {
+        "joint_velocity_ratio": [float(x) for x in v_ratio],
+        "max_joint_velocity_ratio": float(np.max(v_ratio)) if v_ratio.size else 0.0,
+        "max_joint_velocity_rad_s": [float(x) for x in v_max],
+        "joint_torque_ratio": [float(x) for x in tau_ratio],
+        "longest_torque_saturation_s": longest * float(period),
+    }
+    if "human_force" in arrays and np.size(arrays["human_force"]):
+        F = np.abs(np.asarray(arrays["human_force"], dtype=float))
+        out["max_human_torque_Nm"] = float(np.nanmax(F[:, :3]))
+        out["max_human_force_N"] = float(np.nanmax(F[:, 3:]))
+    rel = None
+    if "plant_balance_residual" in arrays:
+        rel = plant_balance_metrics(arrays)["plant_balance_relative"]
+    out["plant_balance_relative"] = rel
+    out["finite"] = finite
+    failed = []
+    if not finite:
+        failed.append("non-finite plant state or torque")
+    worst = int(np.argmax(v_ratio)) if v_ratio.size else 0
+    if v_ratio.size and not v_ratio[worst] <= 1.0:
+        failed.append(
+            f"joint {worst + 1} velocity {v_max[worst]:.3g} rad/s over its limit "
+            f"{vl[worst]:.3g} rad/s ({v_ratio[worst]:.3g}×)"
+        )
+    if rel is not None and not (math.isfinite(rel) and rel <= balance_tolerance):
+        failed.append(
+            f"plant energy balance residual {100 * rel:.3g} % of the work scale "
+            f"(> {100 * balance_tolerance:.3g} %)"
+        )
+    out["physically_plausible"] = not failed
+    out["implausible"] = failed
+    return out
+
+
+def protective_stop_event(arrays: dict, velocity_limits=None, torque_limits=None) -> dict:
+    """``{"protective_stop_time", "protective_stop_reason"}`` from the logged per-tick code
+    ``protective_stop`` (0 running, 1 velocity, 2 torque; see
+    :mod:`drake_admittance.core.protective_stop`); both None when the run did not stop or
+    has no such log.
+
+    The time [s] is that of the measurement that tripped, the row before the first non-zero
+    code (the stop's update at ``t_n`` latches the code, logged from ``t_{n+1}``, the first
+    tick the brake acts); the reason names the limit and the joint, e.g.
+    ``"joint velocity limit (joint 7: |q̇| = 3.08 rad/s, limit 3.21 rad/s)"``.
+    """
+    code = np.asarray(arrays.get("protective_stop", []))
+    hits = np.flatnonzero(code != 0)
+    if not hits.size:
+        return {"protective_stop_time": None, "protective_stop_reason": None}
+    k = int(hits[0])
+    n = max(k - 1, 0)
+    t = np.asarray(arrays["t"], dtype=float)
+    vl, tl = _limits(velocity_limits, torque_limits)
+    c = int(code[k])
+    reason = STOP_REASONS.get(c, f"code {c}")
+    if c == VELOCITY_LIMIT and "v" in arrays:
+        v = np.abs(np.asarray(arrays["v"], dtype=float)[n])
+        j = int(np.argmax(np.nan_to_num(v / vl, nan=np.inf)))
+        reason += f" (joint {j + 1}: |q̇| = {v[j]:.3g} rad/s, limit {vl[j]:.3g} rad/s)"
+    elif c == TORQUE_LIMIT and "tau" in arrays:
+        tau = np.abs(np.asarray(arrays["tau"], dtype=float)[n])
+        j = int(np.argmax(tau / tl))
+        reason += f" (joint {j + 1}: |τ| = {tau[j]:.3g} N·m, limit {tl[j]:.3g} N·m)"
+    return {"protective_stop_time": float(t[n]), "protective_stop_reason": reason}
+
+
+def safety_metrics(arrays: dict, scenario=None) -> dict:
+    """What :func:`drake_admittance.metrics.compute_metrics` adds: ``physical``
+    (:func:`physical_metrics`), ``physically_plausible`` (copied to the top level),
+    ``protective_stop_time`` [s] and ``protective_stop_reason`` (:func:`protective_stop_event`).
+    ``scenario`` gives the row period."""
+    period = scenario.controller.period if scenario is not None else None
+    phys = physical_metrics(arrays, period=period)
+    return {
+        "physical": phys,
+        "physically_plausible": phys["physically_plausible"],
+        **protective_stop_event(arrays),
+    }
+
+
+__all__ = [
+    "BALANCE_TOLERANCE",
+    "SATURATION_FRACTION",
+    "physical_metrics",
+    "protective_stop_event",
+    "safety_metrics",
+]
