@@ -20,6 +20,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource, LogVectorOutput
 
 from drake_admittance import energy, robot
+from drake_admittance.diagram import MakeSimulationPlant
 from drake_admittance.scenario import load_scenario, with_overrides
 from drake_admittance.simulation import episode_spans, run_scenario
 
@@ -271,7 +272,7 @@ def test_fig2_residual_is_the_integrators_energy_error(fig2_short):
     """Also pins the loop's row conventions: ``tau[n+1]`` and ``human_force[n]`` drive the
     plant's step ``n → n+1``; anything else leaves a residual above round-off."""
     a = fig2_short.arrays
-    plant = robot.MakeLwr4PlusPlant(fig2_short.scenario.robot.time_step)
+    plant = MakeSimulationPlant(fig2_short.scenario)  # the LWR 4+ and the hand's inertia
     err = energy.plant_integrator_error(a, plant)
     scale = fig2_short.metrics["plant_work_scale_J"]
     np.testing.assert_allclose(a["plant_balance_residual"], err, rtol=0, atol=1e-9 * scale)

@@ -169,6 +169,18 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     return plant, scene_graph, control_plant, q_bar_input, parts
 
 
+def MakeSimulationPlant(scenario: Scenario) -> MultibodyPlant:
+    """A finalized discrete plant with the same model as the loop's simulated plant (the
+    LWR 4+ and the hand's inertia of ``scenario.human``, see :func:`AddHumanHand`), without
+    SceneGraph: the plant to give :func:`drake_admittance.energy.plant_energy_balance` or
+    ``plant_integrator_error`` for a run's arrays."""
+    plant = MultibodyPlant(scenario.robot.time_step)
+    robot.AddLwr4Plus(plant)
+    AddHumanHand(plant, scenario.human)
+    plant.Finalize()
+    return plant
+
+
 def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts: dict):
     """Inserts a :class:`ProtectiveStop` on the position loop's desired state, between the
     reference low-pass (``parts["reference_filter"]``, the smoothed IK reference) and the
