@@ -1,0 +1,327 @@
+"""The protective stop (core + LeafSystem, device under test), the plant-side physical
+metrics (against an independent computation on hand-built arrays) and, in slow closed-loop
+runs, the rotational-DOF scenario that used to blow the plant up and the fixed admittance
+that now trips the stop."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from drake_admittance import robot, safety
+from drake_admittance.core import protective_stop as core
+from drake_admittance.systems.protective_stop import ProtectiveStop
+
+H = 1e-3
+VL = np.array([2.0, 3.0])  # rad/s
+TL = np.array([10.0, 5.0])  # N·m
+
+
+def params(**kw):
+    return core.ProtectiveStopParams(VL, TL, **{"torque_ticks": 3, **kw})
+
+
+# ---------------------------------------------------------------- core
+
+
+def test_running_passes_the_reference_through_bit_for_bit():
+    s = core.stop_initial_state(2)
+    ref = np.array([0.1, -0.2, 0.3, 0.4])
+    s = core.stop_step(params(), s, 0.0, [0.0, 0.0], [1.8, -2.8], [9.0, -4.0])
+    assert s.code == core.RUNNING
+    assert core.command(s, ref) is ref
+
+
+def test_velocity_over_the_margin_trips_and_holds_the_measured_position():
+    p = params()
+    s = core.stop_initial_state(2)
+    s = core.stop_step(p, s, 0.5, [0.1, 0.2], [0.0, 0.94 * 3.0 * 0.999], [0.0, 0.0])
+    assert s.code == core.RUNNING  # 94.9 % of the limit: below the 95 % margin
+    s = core.stop_step(p, s, 0.501, [0.3, 0.4], [0.0, -0.951 * 3.0], [0.0, 0.0])
+    assert (s.code, s.time, s.joint) == (core.VELOCITY_LIMIT, 0.501, 1)
+    np.testing.assert_array_equal(core.command(s, np.ones(4)), [0.3, 0.4, 0.0, 0.0])
+    assert core.stop_reason(s.code, s.joint) == "joint velocity limit (joint 2)"
+
+
+def test_torque_trips_only_after_n_consecutive_saturated_ticks():
+    p = params()
+    s = core.stop_initial_state(2)
+    sat, free = [10.0, 0.0], [9.0, 0.0]  # 9 N·m < 99 % of 10 N·m
+    for k, tau in enumerate([sat, sat, free, sat, sat]):  # the run is broken after 2
+        s = core.stop_step(p, s, k * H, [0.0, 0.0], [0.0, 0.0], tau)
+        assert s.code == core.RUNNING
+    s = core.stop_step(p, s, 5 * H, [0.7, 0.0], [0.0, 0.0], [-10.0, 0.0])
+    assert (s.code, s.joint) == (core.TORQUE_LIMIT, 0)
+    assert s.q_hold.tolist() == [0.7, 0.0]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(-10, 10), min_size=2, max_size=2), st.integers(1, 30))
+def test_a_tripped_stop_is_latched(v_after, ticks):
+    """Whatever is measured after the trip, code, time and hold position never change."""
+    p = params()
+    s = core.stop_step(p, core.stop_initial_state(2), 1.0, [0.5, 0.6], [5.0, 0.0], [0, 0])
+    first = s
+    for k in range(ticks):
+        s = core.stop_step(p, s, 1.0 + k * H, [9.0, 9.0], v_after, [0.0, 0.0])
+    assert s is first
+    np.testing.assert_array_equal(core.command(s, np.full(4, 7.0)), [0.5, 0.6, 0.0, 0.0])
+
+
+def test_non_finite_velocity_trips():
+    s = core.stop_step(params(), core.stop_initial_state(2), 0.0, [0, 0], [math.nan, 0], [0, 0])
+    assert (s.code, s.joint) == (core.VELOCITY_LIMIT, 0)
+
+
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        ({"velocity_fraction": 0.0}, "velocity_fraction"),
+        ({"torque_fraction": 1.5}, "torque_fraction"),
+        ({"torque_ticks": 0}, "torque_ticks"),
+    ],
+)
+def test_bad_parameters_name_the_argument(kw, name):
+    with pytest.raises(ValueError, match=name):
+        params(**kw)
+    with pytest.raises(ValueError, match="torque_limits"):
+        core.ProtectiveStopParams(VL, [1.0])
+
+
+# ---------------------------------------------------------------- LeafSystem
+
+
+@pytest.fixture
+def dut():
+    system = ProtectiveStop(params(), H)
+    return system, system.CreateDefaultContext()
+
+
+def fix(system, context, desired, q, v, tau):
+    system.get_desired_state_input_port().FixValue(context, np.asarray(desired, float))
+    system.get_estimated_state_input_port().FixValue(context, np.r_[q, v].astype(float))
+    system.get_actuation_input_port().FixValue(context, np.asarray(tau, float))
+
+
+def step(system, context):
+    x = system.EvalUniquePeriodicDiscreteUpdate(context)
+    context.SetDiscreteState(x)
+    context.SetTime(context.get_time() + H)
+
+
+def test_system_passes_through_while_running(dut):
+    system, ctx = dut
+    ref = [0.1, 0.2, 0.3, 0.4]
+    fix(system, ctx, ref, [0, 0], [1.0, 1.0], [0, 0])
+    step(system, ctx)
+    np.testing.assert_array_equal(system.get_desired_state_output_port().Eval(ctx), ref)
+    assert system.get_protective_stop_output_port().Eval(ctx)[0] == 0
+    assert not system.HasDirectFeedthrough(1, 0)  # the measured state never feeds through
+    assert not system.HasDirectFeedthrough(2, 0)
+
+
+def test_system_latches_holds_and_logs_the_reason(dut):
+    system, ctx = dut
+    fix(system, ctx, [0.1, 0.2, 0.3, 0.4], [0, 0], [0.0, 0.0], [0, 0])
+    step(system, ctx)
+    fix(system, ctx, [0.1, 0.2, 0.3, 0.4], [0.25, -0.5], [2.5, 0.0], [0, 0])  # joint 1 fast
+    t_trip = ctx.get_time()
+    # the trip is decided at this update; the output still passes the reference until then
+    np.testing.assert_array_equal(
+        system.get_desired_state_output_port().Eval(ctx), [0.1, 0.2, 0.3, 0.4]
+    )
+    step(system, ctx)
+    for _ in range(5):  # back below the limit, new references: it stays stopped
+        np.testing.assert_array_equal(
+            system.get_desired_state_output_port().Eval(ctx), [0.25, -0.5, 0.0, 0.0]
+        )
+        assert system.get_protective_stop_output_port().Eval(ctx)[0] == core.VELOCITY_LIMIT
+        fix(system, ctx, [1.0, 1.0, 1.0, 1.0], [0.0, 0.0], [0.0, 0.0], [0, 0])
+        step(system, ctx)
+    s = system.stop_state(ctx)
+    assert s.time == pytest.approx(t_trip) and s.joint == 0
+
+
+def test_system_trips_on_torque_saturation(dut):
+    system, ctx = dut
+    for _ in range(3):
+        fix(system, ctx, [0, 0, 0, 0], [0.1, 0.2], [0, 0], [0.0, 5.0])  # joint 2 at 5 N·m
+        step(system, ctx)
+    assert system.get_protective_stop_output_port().Eval(ctx)[0] == core.TORQUE_LIMIT
+    assert system.stop_state(ctx).joint == 1
+
+
+# ---------------------------------------------------------------- physical metrics
+
+
+def hand_built_run(n=400, blow_up_at=None):
+    """Arrays of a made-up 7-joint run: sines well inside the limits, optionally a joint-7
+    chatter doubling every tick from ``blow_up_at``."""
+    t = np.arange(n) * H
+    v = 0.5 * np.sin(2 * np.pi * np.outer(t, np.arange(1, 8)))
+    tau = 0.3 * robot.TAU_LIMIT_NM * np.cos(2 * np.pi * t)[:, None]
+    tau[100:130, 5] = robot.TAU_LIMIT_NM[5]  # 30 saturated ticks on joint 6
+    F = np.zeros((n, 6))
+    F[:, 3] = 5.0 * np.sin(t)
+    if blow_up_at is not None:
+        k = np.arange(n - blow_up_at)
+        v[blow_up_at:, 6] = 0.01 * (-2.0) ** np.minimum(k, 20)
+    return {"t": t, "v": v, "q": np.cumsum(v, axis=0) * H, "tau": tau, "human_force": F}
+
+
+def test_physical_metrics_match_an_independent_computation():
+    a = hand_built_run()
+    m = safety.physical_metrics(a)
+    for j in range(7):  # loops, not the vectorised code
+        peak = max(abs(x) for x in a["v"][:, j])
+        assert m["joint_velocity_ratio"][j] == pytest.approx(peak / robot.QDOT_LIMIT_RAD_S[j])
+        tpk = max(abs(x) for x in a["tau"][:, j])
+        assert m["joint_torque_ratio"][j] == pytest.approx(tpk / robot.TAU_LIMIT_NM[j])
+    assert m["longest_torque_saturation_s"] == pytest.approx(30 * H)
+    assert m["max_human_force_N"] == pytest.approx(np.abs(a["human_force"][:, 3]).max())
+    assert m["physically_plausible"] and m["implausible"] == [] and m["finite"]
+    assert m["plant_balance_relative"] is None  # no balance arrays given
+
+
+def test_a_run_over_the_velocity_limits_is_not_plausible():
+    m = safety.physical_metrics(hand_built_run(blow_up_at=200))
+    assert m["joint_velocity_ratio"][6] == pytest.approx(0.01 * 2**20 / robot.QDOT_LIMIT_RAD_S[6])
+    assert not m["physically_plausible"]
+    assert "joint 7" in m["implausible"][0]
+
+
+def test_a_broken_energy_balance_is_not_plausible():
+    a = hand_built_run()
+    E = np.linspace(0.0, 1.0, a["t"].size)
+    balance = {
+        "plant_energy": E,
+        "actuation_work": E,
+        "human_work": np.zeros_like(E),
+        "dissipated_work": np.zeros_like(E),
+        "joint_limit_work": np.zeros_like(E),
+    }
+    ok = safety.physical_metrics({**a, **balance, "plant_balance_residual": 0.001 * E})
+    bad = safety.physical_metrics({**a, **balance, "plant_balance_residual": 0.2 * E})
+    assert ok["plant_balance_relative"] == pytest.approx(0.001)
+    assert ok["physically_plausible"]
+    assert bad["plant_balance_relative"] == pytest.approx(0.2)
+    assert not bad["physically_plausible"] and "balance" in bad["implausible"][0]
+    nan = {**a, "v": np.where(np.arange(a["t"].size)[:, None] == 5, np.nan, a["v"])}
+    assert not safety.physical_metrics(nan)["physically_plausible"]
+
+
+def test_protective_stop_event_from_the_logged_code():
+    a = hand_built_run()
+    code = np.zeros(a["t"].size, dtype=np.int8)
+    assert safety.protective_stop_event({**a, "protective_stop": code}) == {
+        "protective_stop_time": None,
+        "protective_stop_reason": None,
+    }
+    code[251:] = core.VELOCITY_LIMIT
+    a["v"][250, 2] = 2.2  # joint 3 at 98 % of 2.234 rad/s in the row that tripped
+    ev = safety.protective_stop_event({**a, "protective_stop": code})
+    assert ev["protective_stop_time"] == pytest.approx(250 * H)
+    assert ev["protective_stop_reason"].startswith("joint velocity limit (joint 3")
+
+
+# ---------------------------------------------------------------- closed loop
+
+ROTATIONAL = """
+name: rz-guiding
+duration: 3.2
+human:
+  relaxed_stiffness: [0, 0, 5, 0, 0, 0]
+  stiff_stiffness: [0, 0, 60, 0, 0, 0]
+  relaxed_damping: [0, 0, 0.3, 0, 0, 0]
+  stiff_damping: [0, 0, 1.0, 0, 0, 0]
+  episodes:
+    - {start: 2.0, ramp_up: 0.3, hold: 0.6, ramp_down: 0.3}
+  motion:
+    amplitudes: [[0, 0, 0.3, 0, 0, 0]]
+    frequencies: [0.25]
+    phases: [0.0]
+    ramp_in: 1.0
+controller:
+  active_dofs: [false, false, true, false, false, false]
+  weights: [0, 0, 1, 0, 0, 0]
+"""
+
+
+def run_yaml(tmp_path, text, **overrides):
+    from drake_admittance.scenario import load_scenario, with_overrides
+    from drake_admittance.simulation import run_scenario
+
+    path = tmp_path / "s.yaml"
+    path.write_text(text)
+    return run_scenario(with_overrides(load_scenario(path), **overrides), progress=False)
+
+
+def assert_passive(r):
+    m = r.metrics
+    assert m["passivity_violations"] == 0 and m["deficit"] == 0.0
+    assert m["tank_min"] >= r.scenario.controller.min_energy
+
+
+@pytest.mark.slow
+def test_rotational_dof_no_longer_blows_the_plant_up(tmp_path):
+    r = run_yaml(tmp_path, ROTATIONAL)
+    m, a = r.metrics, r.arrays
+    assert m["completed"]
+    assert m["physically_plausible"], m["physical"]["implausible"]
+    assert m["physical"]["max_joint_velocity_ratio"] < 0.95  # (was 634× on joint 7)
+    assert m["plant_balance_relative"] < 0.01  # (was 28 %)
+    assert np.abs(a["human_force"][:, 2]).max() < 5.0  # N·m (was ±2000 N·m)
+    assert m["protective_stop_time"] is None
+    # no sign flip every tick: joint 7's velocity changes sign on few ticks
+    flips = np.mean(np.sign(a["v"][1:, 6]) * np.sign(a["v"][:-1, 6]) < 0)
+    assert flips < 0.05
+    assert_passive(r)
+
+
+@pytest.mark.slow
+def test_without_the_hands_inertia_it_explodes_and_the_checks_say_so(tmp_path):
+    """The model flaw itself (a massless hand on link 7), kept as a regression of the
+    checks: the stop trips on joint 7 within the first ~0.3 s of the stiffening and the run
+    is flagged, while the admittance port stays passive."""
+    r = run_yaml(tmp_path, ROTATIONAL, **{"human.hand_inertia": [0.0, 0.0, 0.0]})
+    m = r.metrics
+    assert 2.0 < m["protective_stop_time"] < 2.3
+    assert "joint 7" in m["protective_stop_reason"]
+    unstopped = run_yaml(
+        tmp_path,
+        ROTATIONAL,
+        **{"human.hand_inertia": [0.0, 0.0, 0.0], "robot.protective_stop": False},
+    )
+    assert not unstopped.metrics["physically_plausible"]
+    assert unstopped.metrics["physical"]["max_joint_velocity_ratio"] > 10
+    assert_passive(unstopped)  # the blind spot: the port alone says nothing is wrong
+
+
+@pytest.mark.slow
+def test_fixed_admittance_trips_the_stop_with_possible_numbers():
+    from drake_admittance.scenario import load_scenario, with_overrides
+    from drake_admittance.simulation import run_scenario
+
+    s = with_overrides(load_scenario("fig2"), duration=4.0, **{"controller.adaptation": False})
+    r = run_scenario(s, progress=False)
+    m, a = r.metrics, r.arrays
+    t_stop = m["protective_stop_time"]
+    assert t_stop is not None and 2.0 < t_stop < 3.5  # in the first stiffening
+    assert m["protective_stop_reason"].startswith("joint")
+    k = np.flatnonzero(a["protective_stop"] != 0)[0]
+    assert np.all(a["protective_stop"][k:] == a["protective_stop"][k])  # latched in the log
+    assert m["physical"]["max_joint_velocity_ratio"] <= 1.0
+    assert m["physically_plausible"]
+    # braked within 0.1 s, then held: the hold yields only to the hand's push (the position
+    # loop's joint stiffness), far below the limits and near the position of the trip
+    k_trip = int(np.searchsorted(a["t"], t_stop))
+    later = a["t"] > t_stop + 0.1
+    assert np.max(np.abs(a["v"][later]) / robot.QDOT_LIMIT_RAD_S) < 0.2
+    assert np.abs(a["q"][later] - a["q"][k_trip]).max() < 0.1  # rad
+    before = (a["t"] > 2.0) & (a["t"] < t_stop)
+    assert (
+        np.abs(a["ee_velocity"][later, 3]).max() < 0.2 * np.abs(a["ee_velocity"][before, 3]).max()
+    )
+    assert_passive(r)
