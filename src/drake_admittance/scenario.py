@@ -75,6 +75,13 @@ class HumanParams:
     # ^ N·m·s/rad, N·s/m
     episodes: list[Episode] = field(default_factory=list)  # stiffening episodes
     motion: HandMotion = field(default_factory=HandMotion)
+    hand_mass: float = 0.0
+    # ^ kg, mass of the hand gripping the handle, its centre of mass at E (moves with the
+    # handle; the human carries its weight). 0 = the massless hand of the calibrated loop
+    hand_inertia: list[float] = field(default_factory=lambda: [2e-3, 2e-3, 2e-3])
+    # ^ kg·m², the hand's principal moments of inertia about E's axes x, y, z: it adds to the
+    # handle's 1.35e-4 kg·m² about the handle axis, which alone makes a rotational
+    # spring-damper on link 7 explode at h = 1 ms (see docs/safety.md)
 
 
 @dataclass
@@ -127,6 +134,15 @@ class RobotParams:
     reference_bandwidth: float = 12.0  # Hz, 2nd-order low-pass on q̄ (the real robot's bandwidth)
     reference_damping_ratio: float = 0.7  # -, ζ of that low-pass
     command_delay_ticks: int = 1  # control periods of delay on the joint command (≥ 0)
+    protective_stop: bool = True
+    # ^ -, the controller's protective stop: trip on a joint velocity/torque limit, then
+    # brake and hold the measured position (latched; docs/safety.md)
+    stop_velocity_fraction: float = 0.95
+    # ^ -, trip when a joint's |q̇| exceeds this fraction of its URDF velocity limit
+    stop_torque_fraction: float = 0.99
+    # ^ -, a joint's |τ| at or above this fraction of its URDF effort limit is "at the limit"
+    stop_torque_ticks: int = 20
+    # ^ control periods of consecutive torque at the limit that trip (20 ms at 1 kHz)
 
 
 @dataclass
@@ -394,11 +410,39 @@ def _check_robot(r: RobotParams) -> None:
         "must be ≥ 0",
         r.command_delay_ticks,
     )
+    for name in ("stop_velocity_fraction", "stop_torque_fraction"):
+        v = getattr(r, name)
+        _need(_finite(v) and 0 < v <= 1, f"robot.{name}", "must lie in (0, 1]", v)
+    _need(
+        isinstance(r.stop_torque_ticks, int) and r.stop_torque_ticks >= 1,
+        "robot.stop_torque_ticks",
+        "must be an integer ≥ 1",
+        r.stop_torque_ticks,
+    )
 
 
 def _check_human(h: HumanParams) -> None:
     for name in ("relaxed_stiffness", "stiff_stiffness", "relaxed_damping", "stiff_damping"):
         _check_six(f"human.{name}", getattr(h, name), nonneg=True)
+    _need(
+        _finite(h.hand_mass) and h.hand_mass >= 0,
+        "human.hand_mass",
+        "must be ≥ 0 [kg]",
+        h.hand_mass,
+    )
+    _need(
+        len(h.hand_inertia) == 3 and all(_finite(v) and v >= 0 for v in h.hand_inertia),
+        "human.hand_inertia",
+        "needs 3 non-negative moments [kg·m²] about E's x, y, z",
+        h.hand_inertia,
+    )
+    Ix, Iy, Iz = h.hand_inertia
+    _need(
+        Ix + Iy >= Iz and Iy + Iz >= Ix and Iz + Ix >= Iy,
+        "human.hand_inertia",
+        "must satisfy the triangle inequality of principal moments",
+        h.hand_inertia,
+    )
     for k, e in enumerate(h.episodes):
         for name in ("start", "ramp_up", "hold", "ramp_down"):
             v = getattr(e, name)
