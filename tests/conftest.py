@@ -8,6 +8,8 @@ overridden by keyword). Test modules import them: ``from conftest import fix, ti
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from drake_admittance.systems import (
@@ -105,6 +107,26 @@ def adapter(**kw):
 
 
 
+# --- shared closed-loop runs -------------------------------------------------------------
+
+
+def fig2_run(duration: float, adaptation: bool = True):
+    """The shipped ``fig2`` cut to ``duration`` s, simulated once per test session and shared
+    by every module that needs that very run (treat its arrays as read-only)."""
+    return _fig2_run(float(duration), bool(adaptation))
+
+
+@functools.cache
+def _fig2_run(duration: float, adaptation: bool):
+    from drake_admittance.scenario import load_scenario, with_overrides
+    from drake_admittance.simulation import run_scenario
+
+    s = with_overrides(
+        load_scenario("fig2"), duration=duration, **{"controller.adaptation": adaptation}
+    )
+    return run_scenario(s, progress=False)
+
+
 # --- every closed-loop test is marked slow -----------------------------------------------
 
 _running = {"item": None}
@@ -122,8 +144,6 @@ def pytest_configure(config):
     """Make building the whole closed loop (robot plant + position loop, what
     ``MakeAdmittanceDiagram`` and every run of a scenario do) fail in a test, or a fixture
     it uses, that is not marked ``@pytest.mark.slow``: ``pytest -m "not slow"`` stays fast."""
-    import functools
-
     from drake_admittance import diagram
 
     original = diagram.AddLwr4PlusWithPositionControl

@@ -19,13 +19,18 @@ REFERENCE_DURATION = 3.0  # s, simulated: fig2's first episode starts at 2.0 s
 REFERENCE_PATH = pathlib.Path(__file__).parent / "data" / "fig2_reference.npz"
 
 
-def reference_arrays() -> dict:
-    """The arrays of fig2's first :data:`REFERENCE_DURATION` s, as ``run_scenario`` logs them."""
+def reference_scenario():
+    """The shipped fig2 cut to :data:`REFERENCE_DURATION` s."""
     from drake_admittance.scenario import load_scenario, with_overrides
+
+    return with_overrides(load_scenario("fig2"), duration=REFERENCE_DURATION)
+
+
+def reference_arrays() -> dict:
+    """The arrays of the reference run, as ``run_scenario`` logs them."""
     from drake_admittance.simulation import run_scenario
 
-    scenario = with_overrides(load_scenario("fig2"), duration=REFERENCE_DURATION)
-    return run_scenario(scenario, progress=False).arrays
+    return run_scenario(reference_scenario(), progress=False).arrays
 
 
 def main() -> int:

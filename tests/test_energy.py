@@ -11,6 +11,7 @@ import json
 
 import numpy as np
 import pytest
+from conftest import fig2_run
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
@@ -248,7 +249,7 @@ def test_tank_booking_on_known_numbers():
 
 @pytest.fixture(scope="module")
 def fig2_short():
-    return run_scenario(with_overrides(load_scenario("fig2"), duration=3.0), progress=False)
+    return fig2_run(3.0)  # shared with the other modules that need this run
 
 
 @pytest.mark.slow

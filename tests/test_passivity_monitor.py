@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import fix, out1, tick
+from conftest import fig2_run, fix, out1, tick
 
 from drake_admittance.core import tank as tank_core
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
@@ -128,6 +128,8 @@ def test_period_scales_the_work():
 
 @functools.cache
 def short_run(name: str, adaptation: bool):
+    if name == "fig2":
+        return fig2_run(SHORT[name], adaptation)  # shared with the other modules
     s = load_scenario(name)
     s = with_overrides(
         s,
