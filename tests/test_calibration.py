@@ -1,4 +1,5 @@
-"""The calibration scenario tunes the ε that fig2 ships (issue 4; paper Section III)."""
+"""The calibration scenario tunes the ε that fig2 ships (issue 4; paper Section III), and the
+tail model keeps the promise on the same run where the paper's lognormal does not (issue 12)."""
 
 import numpy as np
 import pytest
@@ -14,9 +15,19 @@ def test_calibration_run_rederives_the_shipped_threshold():
     run = run_scenario(scenario, progress=False)
     assert run.metrics["completed"]
     psi = tuning_samples(run.arrays)
-    result = tune_threshold(psi, scenario.controller.period, model="lognormal")
+    h = scenario.controller.period
+    result = tune_threshold(psi, h, model="lognormal")
     assert result.valid, result.reasons
     shipped = load_scenario("fig2").controller.threshold
     assert result.epsilon == pytest.approx(shipped, rel=0.01)
     # the relaxed run never reaches it
     assert np.mean(psi > result.epsilon) <= 1e-4
+    # the tail model on the same samples: its in-sample exceedance is near the request,
+    # within the range of psi (its fit has a finite endpoint just above the largest sample)
+    for rate in (60.0, 6.0):
+        tail = tune_threshold(psi, h, false_alarms_per_minute=rate)
+        assert tail.model == "tail" and tail.valid
+        requested = rate * h / 60.0
+        assert requested / 3 <= np.mean(psi > tail.epsilon) <= 3 * requested
+        assert np.quantile(psi, 0.99) < tail.epsilon < 1.1 * psi.max()
+        assert tail.epsilon < result.epsilon / 5

@@ -40,6 +40,8 @@ class Count:
     n_exceed: int  #: samples with ψ > ε
     n_clusters: int  #: clusters of them (runs method)
     cluster_size_at_u: float  #: mean cluster size above the tuning stretch's tail threshold
+    #: the counted set's own empirical quantile at 1 − requested (where ε "should" have been)
+    own_quantile: float = float("nan")
 
     @property
     def measured(self) -> float:
@@ -107,9 +109,11 @@ def check_promise(
         rest = np.concatenate([psi[: i * m], psi[(i + 1) * m :]])
         label = f"{i * m * dt:g}-{(i + 1) * m * dt:g} s"
         for name, x in [("rest", rest), *others.items()]:
-            n_exc, n_cl = _runs(np.asarray(x, dtype=np.float64), r.epsilon, gap)
+            x = np.asarray(x, dtype=np.float64)
+            n_exc, n_cl = _runs(x, r.epsilon, gap)
+            q = float(np.quantile(x, c))
             out.append(
-                Count(label, name, model, 1.0 - c, r.epsilon, int(np.size(x)), n_exc, n_cl, size_u)
+                Count(label, name, model, 1.0 - c, r.epsilon, x.size, n_exc, n_cl, size_u, q)
             )
     return out
 
@@ -135,6 +139,8 @@ class Summary:
     stretch_min: float  #: smallest per-stretch measured rate
     stretch_max: float  #: largest
     ratio: float  #: measured / requested
+    #: mean over stretches of the counted set's own quantile at 1 − requested, ψ units
+    own_quantile: float = float("nan")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -180,6 +186,7 @@ def summarize(counts: list[Count], sample_period: float) -> list[Summary]:
                 stretch_min=float(np.min(per)),
                 stretch_max=float(np.max(per)),
                 ratio=(e / n) / req,
+                own_quantile=float(np.mean([c.own_quantile for c in cs])),
             )
         )
     return out
@@ -205,8 +212,9 @@ def format_markdown(summaries: list[Summary], title: str, notes: str = "") -> st
             "",
             "| model | requested [per tick] | requested [per min] | ε (mean, min–max) "
             "| measured [per tick] | 95 % interval (clusters) | measured / requested "
-            "| per-stretch range | exceedances / clusters |",
-            "|---|---|---|---|---|---|---|---|---|",
+            "| per-stretch range | exceedances / clusters "
+            "| its own quantile at the request → ε / it |",
+            "|---|---|---|---|---|---|---|---|---|---|",
         ]
         for s in summaries:
             if s.counted_on != on:
@@ -216,7 +224,8 @@ def format_markdown(summaries: list[Summary], title: str, notes: str = "") -> st
                 f"| {s.epsilon_mean:.4g} ({s.epsilon_min:.4g}–{s.epsilon_max:.4g}) "
                 f"| {s.measured:.2e} | [{s.measured_lo:.1e}, {s.measured_hi:.1e}] "
                 f"| **{s.ratio:.3g}×** | {s.stretch_min:.1e}–{s.stretch_max:.1e} "
-                f"| {s.n_exceed} / {s.n_clusters} |"
+                f"| {s.n_exceed} / {s.n_clusters} "
+                f"| {s.own_quantile:.4g} → {s.epsilon_mean / s.own_quantile:.3g} |"
             )
         lines.append("")
     return "\n".join(lines)
