@@ -1,4 +1,5 @@
-"""Core parameter adapter, eq. (20)–(25) and SPEC §2.4's rule, against a plain-Python version.
+"""Core parameter adapter, eq. (20)–(25) and docs/design.md §Adapter's rule, against a plain-Python
+version.
 
 The documented rule beyond eq. (22) (``core/adapter.py``): the increase is paid from
 ``E_i = T_i − δ − ½ Σ_j max(0, m_{i,j} − m_{i−1,j}) v_{i,j}²`` (less a relative safety of
@@ -11,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import adapter_args
 
 from drake_admittance.core import (
     SAFETY,
@@ -31,18 +33,8 @@ DELTA = 0.1
 
 
 def make(**kw):
-    args = {
-        "nominal_inertia": M0,
-        "nominal_damping": D0,
-        "weights": ALPHA,
-        "velocity_bounds": XD,
-        "max_inertia_step": MBAR,
-        "forgetting_factor": 0.995,
-        "min_energy": DELTA,
-        "period": H,
-    }
-    args.update(kw)
-    return AdapterParams(**args)
+    args = {"max_inertia_step": MBAR, "forgetting_factor": 0.995, **kw}
+    return AdapterParams(**adapter_args(**args))
 
 
 def eq22(T, alpha=ALPHA, xd=XD, mbar=MBAR, delta=DELTA, active=(True,) * 6):
@@ -138,6 +130,7 @@ def test_increment_takes_effect_one_period_after_detection():
     assert np.allclose(history[11] - M0, eq22(2.0), rtol=1e-9, atol=0)
 
 
+@pytest.mark.slow
 def test_decay_by_beta_per_period_and_return_to_nominal():
     beta = math.exp(-1.0 / 100.0)  # time constant −h/ln β = 100 h = 0.1 s
     p = make(forgetting_factor=beta)
@@ -255,6 +248,7 @@ def test_inactive_and_zero_weight_dofs_do_not_adapt():
     )
 
 
+@pytest.mark.slow
 def test_random_sequence_matches_reference_recursion():
     rng = np.random.default_rng(7)
     beta = 0.98
@@ -280,7 +274,7 @@ def test_random_sequence_matches_reference_recursion():
         assert np.all(s.inertia >= np.array(M0))
 
 
-# --- validation (SPEC §2) ---------------------------------------------------------------
+# --- validation (docs/design.md §Controller blocks) -----------------------------------------------
 
 
 def _bad(vec, j, value):

@@ -1,11 +1,11 @@
-"""Builder functions for the closed loop of SPEC §3 (Fig. 1 of the paper).
+"""Builder functions for the closed loop of docs/design.md §Closed loop (Fig. 1 of the paper).
 
 ``HumanArm → F/T sensor (noise, low-pass, [fault injection], delay) → WrenchGuard →
 AdmittanceModel → X_WE →
 DifferentialInverseKinematicsIntegrator → q̄ → command delay → reference low-pass (the real
 robot's finite position bandwidth) → InverseDynamicsController → τ → MultibodyPlant (LWR 4+,
 discrete 1 ms) → EndEffectorSensor → OscillationDetector → ParameterAdapter ↔ EnergyTank``,
-plus a :class:`PassivityMonitor` and ``VectorLogSink`` s for every SPEC §6 array. The
+plus a :class:`PassivityMonitor` and ``VectorLogSink`` s for every docs/design.md §Logs array. The
 monitor reads the guarded wrench, the same one the admittance integrates.
 
 Use :func:`MakeAdmittanceDiagram` for the whole thing, or the ``Add…`` functions to put the
@@ -37,6 +37,7 @@ from pydrake.systems.primitives import (
 from scipy.signal import cont2discrete
 
 from drake_admittance import robot
+from drake_admittance.params import CoreParams, core_params
 from drake_admittance.scenario import Scenario
 from drake_admittance.systems import (
     AdmittanceModel,
@@ -47,6 +48,7 @@ from drake_admittance.systems import (
     ParameterAdapter,
     PassivityMonitor,
 )
+from drake_admittance.systems.human_arm import AddHumanHand
 from drake_admittance.systems.sensor_faults import SensorFaultInjector
 from drake_admittance.systems.wrench_guard import WrenchGuard
 
@@ -80,6 +82,7 @@ class AdmittanceLoop:
     scene_graph: object = None
     wrench_guard: WrenchGuard | None = None
     fault_injector: SensorFaultInjector | None = None
+    protective_stop: object = None  # a ProtectiveStop, or None when robot.protective_stop is off
 
     def initialize_context(self, context, seed: int | None = None) -> None:
         """Put ``context`` (the diagram's root context) at the scenario's start: plant at
@@ -136,6 +139,7 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, r.time_step)
     plant.set_name("plant")
     robot.AddLwr4Plus(plant)
+    AddHumanHand(plant, scenario.human)  # the hand's own inertia, welded at E
     plant.Finalize()
     control_plant = robot.MakeLwr4PlusPlant(0.0)
     n = plant.num_positions()
@@ -166,65 +170,72 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     return plant, scene_graph, control_plant, q_bar_input, parts
 
 
+def MakeSimulationPlant(scenario: Scenario) -> MultibodyPlant:
+    """A finalized discrete plant with the same model as the loop's simulated plant (the
+    LWR 4+ and the hand's inertia of ``scenario.human``, see :func:`AddHumanHand`), without
+    SceneGraph: the plant to give :func:`drake_admittance.energy.plant_energy_balance` or
+    ``plant_integrator_error`` for a run's arrays."""
+    plant = MultibodyPlant(scenario.robot.time_step)
+    robot.AddLwr4Plus(plant)
+    AddHumanHand(plant, scenario.human)
+    plant.Finalize()
+    return plant
+
+
+def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts: dict):
+    """Inserts a :class:`ProtectiveStop` on the position loop's desired state, between the
+    reference low-pass (``parts["reference_filter"]``, the smoothed IK reference) and the
+    inverse-dynamics controller (``parts["position_controller"]``), with the URDF limits of
+    ``plant`` and the scenario's margins (``robot.stop_*``). Returns the stop, or None when
+    ``scenario.robot.protective_stop`` is off (nothing changes)."""
+    from drake_admittance.core.protective_stop import ProtectiveStopParams
+    from drake_admittance.systems.protective_stop import ProtectiveStop
+
+    r = scenario.robot
+    if not r.protective_stop:
+        return None
+    idc, filt = parts["position_controller"], parts["reference_filter"]
+    params = ProtectiveStopParams(
+        plant.GetVelocityUpperLimits(),
+        plant.GetEffortUpperLimits(),
+        r.stop_velocity_fraction,
+        r.stop_torque_fraction,
+        r.stop_torque_ticks,
+    )
+    stop = builder.AddNamedSystem(
+        "protective_stop", ProtectiveStop(params, scenario.controller.period)
+    )
+    builder.Disconnect(filt.get_output_port(), idc.get_input_port_desired_state())
+    builder.Connect(filt.get_output_port(), stop.get_desired_state_input_port())
+    builder.Connect(stop.get_desired_state_output_port(), idc.get_input_port_desired_state())
+    builder.Connect(plant.get_state_output_port(), stop.get_estimated_state_input_port())
+    builder.Connect(plant.get_net_actuation_output_port(), stop.get_actuation_input_port())
+    return stop
+
+
 def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: RigidTransform):
     """Adds the four controller blocks and the passivity monitor, wired to each other.
 
     Leaves unconnected: ``admittance.wrench``, ``detector.measured_velocity`` and
     ``detector.measured_acceleration``. Returns a dict of the systems.
 
-    ``scenario.controller.strategy`` picks the detector/adapter pair: ``paper`` and ``fixed``
-    (adapter disabled) as above; ``heuristic`` and ``observer`` via :func:`_AddPeerStrategy`,
-    whose ``detector`` also has a ``wrench`` input (and, for ``observer``, no measured-motion
-    inputs: it is its own adapter).
+    ``scenario.controller.strategy`` picks the detector/adapter pair (see
+    :func:`_AddDetectorAndAdapter`): ``paper`` and ``fixed`` (adapter disabled) as above;
+    with ``heuristic`` and ``observer`` the ``detector`` also has a ``wrench`` input (and, for
+    ``observer``, no measured-motion inputs: it is its own adapter). Every block is built from
+    :func:`drake_admittance.params.core_params` (raises ``ValueError`` naming the field).
     """
-    c = scenario.controller
-    h = c.period
-    active = tuple(bool(a) for a in c.active_dofs)
-    m0, d0 = np.array(c.nominal_inertia), np.array(c.nominal_damping)
-    adm = builder.AddNamedSystem("admittance", AdmittanceModel(h, active, X_WE0))
+    p = core_params(scenario)
+    adm = builder.AddNamedSystem(
+        "admittance", AdmittanceModel(p.admittance.period, p.admittance.active_dofs, X_WE0)
+    )
+    t = p.tank
     tank = builder.AddNamedSystem(
-        "tank", EnergyTank(c.initial_energy, c.min_energy, c.max_energy, h)
+        "tank", EnergyTank(t.initial_energy, t.min_energy, t.max_energy, t.period)
     )
-    if c.strategy in ("heuristic", "observer"):
-        # peers of the paper's detector (``drake-admittance compare``); ``paper``/``fixed``
-        # keep the path below unchanged
-        return _AddPeerStrategy(builder, scenario, adm, tank)
-    det = builder.AddNamedSystem(
-        "detector",
-        OscillationDetector(
-            c.threshold, c.velocity_bounds, c.acceleration_bounds, d0 / m0, h, active
-        ),
-    )
-    adapt = builder.AddNamedSystem(
-        "adapter",
-        ParameterAdapter(
-            m0,
-            d0,
-            c.weights,
-            c.velocity_bounds,
-            c.max_inertia_step,
-            c.forgetting_factor,
-            c.min_energy,
-            h,
-            active,
-            enabled=c.adaptation and c.strategy != "fixed",
-        ),
-    )
-    mon = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(h))
-    C = builder.Connect
-    C(adapt.get_inertia_output_port(), adm.get_inertia_input_port())
-    C(adapt.get_damping_output_port(), adm.get_damping_input_port())
-    C(adm.get_velocity_output_port(), tank.get_velocity_input_port())
-    C(adapt.get_inertia_output_port(), tank.get_inertia_input_port())
-    C(adapt.get_damping_output_port(), tank.get_damping_input_port())
-    C(adm.get_velocity_output_port(), det.get_reference_velocity_input_port())
-    C(adm.get_acceleration_output_port(), det.get_reference_acceleration_input_port())
-    C(det.get_detected_output_port(), adapt.get_detected_input_port())
-    C(tank.get_energy_output_port(), adapt.get_tank_energy_input_port())
-    C(adm.get_velocity_output_port(), adapt.get_velocity_input_port())
-    C(adm.get_velocity_output_port(), mon.GetInputPort("velocity"))
-    C(adm.get_kinetic_energy_output_port(), mon.GetInputPort("kinetic_energy"))
-    C(tank.get_energy_output_port(), mon.GetInputPort("tank_energy"))
+    det, adapt = _AddDetectorAndAdapter(builder, scenario, p)
+    mon = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(p.admittance.period))
+    _ConnectController(builder, adm, tank, det, adapt, mon)
     return {
         "admittance": adm,
         "tank": tank,
@@ -234,53 +245,62 @@ def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: 
     }
 
 
-def _AddPeerStrategy(builder: DiagramBuilder, scenario: Scenario, adm, tank) -> dict:
-    """The ``heuristic`` (eq. 5 detector → the same ParameterAdapter) or ``observer``
-    (StabilityObserver as detector and adapter) controller, wired like
-    :func:`AddAdmittanceController`'s; the ``detector`` also takes the sensed ``wrench``."""
-    from drake_admittance.core.observer import ObserverParams
+def _AddDetectorAndAdapter(builder: DiagramBuilder, scenario: Scenario, p: CoreParams):
+    """The strategy's ``(detector, adapter)``: ``paper``/``fixed``: OscillationDetector (eq. 9)
+    → ParameterAdapter (disabled for ``fixed`` or ``adaptation: false``); ``heuristic``:
+    HeuristicDetector (eq. 5) → the same ParameterAdapter; ``observer``: one
+    StabilityObserver that is both."""
     from drake_admittance.systems import HeuristicDetector, StabilityObserver
 
     c = scenario.controller
-    h = c.period
-    active = tuple(bool(a) for a in c.active_dofs)
-    m0, d0 = np.array(c.nominal_inertia), np.array(c.nominal_damping)
-    C = builder.Connect
     if c.strategy == "observer":
-        o = c.observer
-        params = ObserverParams(
-            m0, d0, 1.0 / o.sample_rate, o.window, o.crossover_frequency, o.rms_samples,
-            o.force_scale, o.decay, o.damping_gain, o.max_damping_factor, o.threshold, active,
-        )  # fmt: skip
-        det = builder.AddNamedSystem("detector", StabilityObserver(params, c.adaptation))
-        adapt = det
+        det = builder.AddNamedSystem("detector", StabilityObserver(p.observer, c.adaptation))
+        return det, det
+    if c.strategy == "heuristic":
+        det = HeuristicDetector(p.heuristic.threshold, p.admittance.period, p.heuristic.active_dofs)
     else:
-        det = builder.AddNamedSystem(
-            "detector", HeuristicDetector(c.heuristic.threshold, h, active)
-        )
-        adapt = builder.AddNamedSystem(
-            "adapter",
-            ParameterAdapter(
-                m0, d0, c.weights, c.velocity_bounds, c.max_inertia_step, c.forgetting_factor,
-                c.min_energy, h, active, enabled=c.adaptation,
-            ),
+        d = p.detector
+        det = OscillationDetector(
+            d.threshold, d.velocity_bounds, d.acceleration_bounds, d.damping_ratio, d.period,
+            d.active_dofs,
         )  # fmt: skip
-        C(det.get_detected_output_port(), adapt.get_detected_input_port())
-        C(tank.get_energy_output_port(), adapt.get_tank_energy_input_port())
-        C(adm.get_velocity_output_port(), adapt.get_velocity_input_port())
-        C(adapt.get_inertia_output_port(), det.get_inertia_input_port())
-        C(adapt.get_damping_output_port(), det.get_damping_input_port())
-    mon = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(h))
+    det = builder.AddNamedSystem("detector", det)
+    a = p.adapter
+    adapt = builder.AddNamedSystem(
+        "adapter",
+        ParameterAdapter(
+            a.nominal_inertia, a.nominal_damping, a.weights, a.velocity_bounds,
+            a.max_inertia_step, a.forgetting_factor, a.min_energy, a.period, a.active_dofs,
+            enabled=c.adaptation and c.strategy != "fixed",
+        ),
+    )  # fmt: skip
+    return det, adapt
+
+
+def _ConnectController(builder: DiagramBuilder, adm, tank, det, adapt, mon) -> None:
+    """Wire detector → adapter → admittance and tank, and the passivity monitor, for every
+    strategy: the detector's optional inputs (reference motion for ``paper``, the current
+    ``M, D`` for ``heuristic``) are connected when it has them, the adapter's inputs when it
+    is a block of its own (not the ``observer``)."""
+    C = builder.Connect
     C(adapt.get_inertia_output_port(), adm.get_inertia_input_port())
     C(adapt.get_damping_output_port(), adm.get_damping_input_port())
     C(adm.get_velocity_output_port(), tank.get_velocity_input_port())
     C(adapt.get_inertia_output_port(), tank.get_inertia_input_port())
     C(adapt.get_damping_output_port(), tank.get_damping_input_port())
+    if det.HasInputPort("reference_velocity"):
+        C(adm.get_velocity_output_port(), det.GetInputPort("reference_velocity"))
+        C(adm.get_acceleration_output_port(), det.GetInputPort("reference_acceleration"))
+    if det.HasInputPort("inertia"):
+        C(adapt.get_inertia_output_port(), det.GetInputPort("inertia"))
+        C(adapt.get_damping_output_port(), det.GetInputPort("damping"))
+    if adapt is not det:
+        C(det.get_detected_output_port(), adapt.get_detected_input_port())
+        C(tank.get_energy_output_port(), adapt.get_tank_energy_input_port())
+        C(adm.get_velocity_output_port(), adapt.get_velocity_input_port())
     C(adm.get_velocity_output_port(), mon.GetInputPort("velocity"))
     C(adm.get_kinetic_energy_output_port(), mon.GetInputPort("kinetic_energy"))
     C(tank.get_energy_output_port(), mon.GetInputPort("tank_energy"))
-    return {"admittance": adm, "tank": tank, "detector": det, "adapter": adapt,
-            "passivity_monitor": mon}  # fmt: skip
 
 
 def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
@@ -333,38 +353,27 @@ def AddWrenchGuard(builder: DiagramBuilder, scenario: Scenario, sensed_output) -
     ``sensed_output``; connect its ``wrench`` output to everything that uses the sensed
     wrench. No added delay. The frozen check is off for a noise-free sensor (a still hand
     then gives identical samples legitimately)."""
-    c = scenario.controller
+    g = core_params(scenario).guard
     noisy = any(s > 0 for s in scenario.sensor.noise_std)
     guard = builder.AddNamedSystem(
         "wrench_guard",
         WrenchGuard(
-            c.wrench_limit, c.frozen_ticks if noisy else 0, c.fault_recovery_ticks, c.period
+            g.limit, g.frozen_ticks if noisy else 0, g.recovery_ticks, scenario.controller.period
         ),
     )
     builder.Connect(sensed_output, guard.get_input_port())
     return guard
 
 
-def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True) -> AdmittanceLoop:
-    """The whole closed loop of SPEC §3 for ``scenario``, with loggers (SPEC §6).
-
-    Args:
-        scenario: what to build.
-        meshcat: a ``pydrake.geometry.Meshcat`` to visualize in, or None.
-        log: add a ``VectorLogSink`` (period ``h``) for every SPEC §6 array.
-    """
-    builder = DiagramBuilder()
-    c = scenario.controller
-    h = c.period
-    plant, scene_graph, control_plant, q_bar_input, pos = AddLwr4PlusWithPositionControl(
-        builder, scenario
-    )
-    q0 = np.array(scenario.robot.initial_positions, dtype=float)
+def AddDifferentialIK(builder: DiagramBuilder, control_plant, q0: np.ndarray, h: float):
+    """Adds the ``DifferentialInverseKinematicsIntegrator`` (period ``h`` [s]) on
+    ``control_plant``'s frame E, with the URDF's joint position and velocity limits and ``q0``
+    [rad] as the nominal posture. Returns ``(diffik, X_WE0)``, ``X_WE0`` the pose of E at
+    ``q0`` (the admittance's start pose)."""
     ctrl_ctx = control_plant.CreateDefaultContext()
     control_plant.SetPositions(ctrl_ctx, q0)
     E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
     X_WE0 = E_ctrl.CalcPoseInWorld(ctrl_ctx)
-
     params = DifferentialInverseKinematicsParameters(
         control_plant.num_positions(), control_plant.num_velocities()
     )
@@ -374,14 +383,16 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     diffik = builder.AddNamedSystem(
         "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
     )
-    builder.Connect(diffik.GetOutputPort("joint_positions"), q_bar_input)
+    return diffik, X_WE0
 
-    ctl = AddAdmittanceController(builder, scenario, X_WE0)
-    adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]
-    builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
 
-    E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
-    human = builder.AddNamedSystem("human", HumanArm(scenario.human, E_body, X_WE0, h))
+def AddHumanArm(builder: DiagramBuilder, scenario: Scenario, plant, E_body, X_WE0) -> HumanArm:
+    """Adds the :class:`HumanArm` holding body ``E_body`` of ``plant`` (the handle, at pose
+    ``X_WE0`` at the start), reading the plant's body poses and velocities and applying its
+    force to the plant; its ``wrench`` output is left for the F/T sensor."""
+    human = builder.AddNamedSystem(
+        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.controller.period)
+    )
     builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
     builder.Connect(
         plant.get_body_spatial_velocities_output_port(),
@@ -390,14 +401,13 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     builder.Connect(
         human.get_applied_force_output_port(), plant.get_applied_spatial_force_input_port()
     )
-    sensed, sensor_parts = AddForceSensor(builder, scenario, human.get_wrench_output_port())
-    guard = AddWrenchGuard(builder, scenario, sensed)
-    sensed = guard.get_wrench_output_port()  # the controller only ever sees the guarded wrench
-    builder.Connect(sensed, adm.get_wrench_input_port())
-    builder.Connect(sensed, mon.GetInputPort("wrench"))
-    if det.HasInputPort("wrench"):  # the heuristic and observer strategies
-        builder.Connect(sensed, det.GetInputPort("wrench"))
+    return human
 
+
+def AddEndEffectorSensor(builder: DiagramBuilder, plant, E_body, det, h: float):
+    """Adds the :class:`EndEffectorSensor` (measured ``V_WE`` and its backward difference,
+    period ``h`` [s]) on body ``E_body`` of ``plant`` and feeds the detector ``det`` when it
+    takes measured motion (every strategy but ``observer``)."""
     sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h))
     builder.Connect(
         plant.get_body_spatial_velocities_output_port(),
@@ -408,35 +418,89 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         builder.Connect(
             sensor.get_acceleration_output_port(), det.GetInputPort("measured_acceleration")
         )
+    return sensor
+
+
+def _log_sources(plant, ctl: dict, human, sensor, guard) -> dict:
+    """Log array name → output port, for every array of docs/design.md §Logs (``state`` is
+    split into ``q`` and ``v`` when the arrays are collected)."""
+    adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]
+    return {
+        "ee_velocity": sensor.get_velocity_output_port(),
+        "reference_velocity": adm.get_velocity_output_port(),
+        "reference_acceleration": adm.get_acceleration_output_port(),
+        "ee_acceleration": sensor.get_acceleration_output_port(),
+        "wrench": guard.get_wrench_output_port(),
+        "fault": guard.get_fault_output_port(),
+        "psi": det.get_index_output_port(),
+        "detected": det.get_detected_output_port(),
+        "inertia": ctl["adapter"].get_inertia_output_port(),
+        "damping": ctl["adapter"].get_damping_output_port(),
+        "tank_energy": ctl["tank"].get_energy_output_port(),
+        "deficit": ctl["tank"].get_deficit_output_port(),
+        "kinetic_energy": adm.get_kinetic_energy_output_port(),
+        "port_work": mon.get_port_work_output_port(),
+        "passivity_margin": mon.get_margin_output_port(),
+        "human_stiffness": human.get_stiffness_output_port(),
+        "human_force": human.get_wrench_output_port(),
+        "state": plant.get_state_output_port(),
+        "tau": plant.get_net_actuation_output_port(),
+    }
+
+
+def AddLoggers(builder: DiagramBuilder, sources: dict, h: float) -> dict:
+    """Adds one ``VectorLogSink`` (period ``h`` [s]) named ``log_<key>`` per output port of
+    ``sources`` (key → port), in the dict's order; returns key → sink."""
+    loggers = {}
+    for key, port in sources.items():
+        sink = LogVectorOutput(port, builder, h)
+        sink.set_name(f"log_{key}")
+        loggers[key] = sink
+    return loggers
+
+
+def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True) -> AdmittanceLoop:
+    """The whole closed loop of docs/design.md §Closed loop for ``scenario``, with loggers
+    (docs/design.md §Logs).
+
+    Args:
+        scenario: what to build.
+        meshcat: a ``pydrake.geometry.Meshcat`` to visualize in, or None.
+        log: add a ``VectorLogSink`` (period ``h``) for every docs/design.md §Logs array.
+    """
+    builder = DiagramBuilder()
+    c = scenario.controller
+    h = c.period
+    plant, scene_graph, control_plant, q_bar_input, pos = AddLwr4PlusWithPositionControl(
+        builder, scenario
+    )
+    q0 = np.array(scenario.robot.initial_positions, dtype=float)
+    diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h)
+    builder.Connect(diffik.GetOutputPort("joint_positions"), q_bar_input)
+    stop = AddProtectiveStop(builder, scenario, plant, pos)
+
+    ctl = AddAdmittanceController(builder, scenario, X_WE0)
+    adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]
+    builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
+
+    E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
+    human = AddHumanArm(builder, scenario, plant, E_body, X_WE0)
+    sensed, sensor_parts = AddForceSensor(builder, scenario, human.get_wrench_output_port())
+    guard = AddWrenchGuard(builder, scenario, sensed)
+    sensed = guard.get_wrench_output_port()  # the controller only ever sees the guarded wrench
+    builder.Connect(sensed, adm.get_wrench_input_port())
+    builder.Connect(sensed, mon.GetInputPort("wrench"))
+    if det.HasInputPort("wrench"):  # the heuristic and observer strategies
+        builder.Connect(sensed, det.GetInputPort("wrench"))
+
+    sensor = AddEndEffectorSensor(builder, plant, E_body, det, h)
 
     loggers = {}
     if log:
-        tank, adapt = ctl["tank"], ctl["adapter"]
-        sources = {
-            "ee_velocity": sensor.get_velocity_output_port(),
-            "reference_velocity": adm.get_velocity_output_port(),
-            "reference_acceleration": adm.get_acceleration_output_port(),
-            "ee_acceleration": sensor.get_acceleration_output_port(),
-            "wrench": sensed,
-            "fault": guard.get_fault_output_port(),
-            "psi": det.get_index_output_port(),
-            "detected": det.get_detected_output_port(),
-            "inertia": adapt.get_inertia_output_port(),
-            "damping": adapt.get_damping_output_port(),
-            "tank_energy": tank.get_energy_output_port(),
-            "deficit": tank.get_deficit_output_port(),
-            "kinetic_energy": adm.get_kinetic_energy_output_port(),
-            "port_work": mon.get_port_work_output_port(),
-            "passivity_margin": mon.get_margin_output_port(),
-            "human_stiffness": human.get_stiffness_output_port(),
-            "human_force": human.get_wrench_output_port(),
-            "state": plant.get_state_output_port(),
-            "tau": plant.get_net_actuation_output_port(),
-        }
-        for key, port in sources.items():
-            sink = LogVectorOutput(port, builder, h)
-            sink.set_name(f"log_{key}")
-            loggers[key] = sink
+        sources = _log_sources(plant, ctl, human, sensor, guard)
+        if stop is not None:
+            sources["protective_stop"] = stop.get_protective_stop_output_port()
+        loggers = AddLoggers(builder, sources, h)
 
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer
@@ -469,4 +533,5 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         scene_graph=scene_graph,
         wrench_guard=guard,
         fault_injector=sensor_parts["sensor_faults"],
+        protective_stop=stop,
     )

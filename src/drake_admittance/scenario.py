@@ -5,21 +5,38 @@ A scenario file is loaded with ``pydrake.common.yaml.yaml_load_typed`` against
 error. Shipped scenarios live in ``drake_admittance/scenarios/*.yaml`` (``fig2``,
 ``calibration``, ...); :func:`load_scenario` takes a shipped name or a file path.
 
-Every 6-vector is rotational part first, ``[rx, ry, rz, x, y, z]`` (SPEC §1). Units are in
+Every 6-vector is rotational part first, ``[rx, ry, rz, x, y, z]`` (docs/design.md §Conventions).
+Units are in
 each field's comment. This module does not import pydrake at import time.
 """
 
+import copy
 import dataclasses
 import importlib.resources
 import math
 import pathlib
 from dataclasses import dataclass, field
 
+from drake_admittance.params import core_params
+
 SIX_ZERO = [0.0] * 6
 
 
 def _six(*values) -> list[float]:
     return [float(v) for v in values]
+
+
+DOF_NAMES = ("rx", "ry", "rz", "x", "y", "z")  # the 6-vector order (docs/design.md §Conventions)
+
+
+def first_active_dof(active_dofs) -> int:
+    """Index in ``[rx, ry, rz, x, y, z]`` of the first true entry of ``active_dofs`` (six
+    booleans, e.g. ``controller.active_dofs`` or a log's ``active_dofs`` array): the DOF
+    that metrics, plots and sweeps report. Raises ``ValueError`` when none is active."""
+    for k, active in enumerate(active_dofs):
+        if active:
+            return k
+    raise ValueError(f"active_dofs: needs at least one active DOF, got {list(active_dofs)!r}")
 
 
 @dataclass
@@ -45,7 +62,8 @@ class HandMotion:
 
 @dataclass
 class HumanParams:
-    """Spring-damper hand F = K_h(t)(x_h(t) − x) + D_h(t)(ẋ_h(t) − ẋ) (SPEC §3)."""
+    """Spring-damper hand F = K_h(t)(x_h(t) − x) + D_h(t)(ẋ_h(t) − ẋ) (docs/design.md §Closed
+    loop)."""
 
     relaxed_stiffness: list[float] = field(default_factory=lambda: _six(0, 0, 0, 250, 0, 0))
     # ^ N·m/rad (rotational), N/m (translational)
@@ -57,6 +75,13 @@ class HumanParams:
     # ^ N·m·s/rad, N·s/m
     episodes: list[Episode] = field(default_factory=list)  # stiffening episodes
     motion: HandMotion = field(default_factory=HandMotion)
+    hand_mass: float = 0.0
+    # ^ kg, mass of the hand gripping the handle, its centre of mass at E (moves with the
+    # handle; the human carries its weight). 0 = the massless hand of the calibrated loop
+    hand_inertia: list[float] = field(default_factory=lambda: [2e-3, 2e-3, 2e-3])
+    # ^ kg·m², the hand's principal moments of inertia about E's axes x, y, z: it adds to the
+    # handle's 1.35e-4 kg·m² about the handle axis, which alone makes a rotational
+    # spring-damper on link 7 explode at h = 1 ms (see docs/safety.md)
 
 
 @dataclass
@@ -68,9 +93,6 @@ class SensorParams:
     cutoff_frequency: float = 200.0  # Hz, first-order low-pass of the sensed wrench (0 = none)
     delay_ticks: int = 1  # control periods of extra delay on the sensed wrench (≥ 0)
     seed: int = 0  # noise seed
-
-
-FAULT_KINDS = ("spike", "nan", "frozen", "bias")
 
 
 @dataclass
@@ -101,7 +123,7 @@ class SensorFaults:
 
 @dataclass
 class RobotParams:
-    """The LWR 4+ and its low-level position loop (SPEC §3)."""
+    """The LWR 4+ and its low-level position loop (docs/design.md §Closed loop)."""
 
     time_step: float = 1e-3  # s, discrete MultibodyPlant period (LWR 4+ FRI: 1 kHz)
     initial_positions: list[float] = field(
@@ -112,6 +134,15 @@ class RobotParams:
     reference_bandwidth: float = 12.0  # Hz, 2nd-order low-pass on q̄ (the real robot's bandwidth)
     reference_damping_ratio: float = 0.7  # -, ζ of that low-pass
     command_delay_ticks: int = 1  # control periods of delay on the joint command (≥ 0)
+    protective_stop: bool = True
+    # ^ -, the controller's protective stop: trip on a joint velocity/torque limit, then
+    # brake and hold the measured position (latched; docs/safety.md)
+    stop_velocity_fraction: float = 0.95
+    # ^ -, trip when a joint's |q̇| exceeds this fraction of its URDF velocity limit
+    stop_torque_fraction: float = 0.99
+    # ^ -, a joint's |τ| at or above this fraction of its URDF effort limit is "at the limit"
+    stop_torque_ticks: int = 20
+    # ^ control periods of consecutive torque at the limit that trip (20 ms at 1 kHz)
 
 
 @dataclass
@@ -153,7 +184,7 @@ STRATEGIES = ("fixed", "heuristic", "observer", "paper")
 
 @dataclass
 class ControllerParams:
-    """The four controller blocks (SPEC §2)."""
+    """The four controller blocks (docs/design.md §Controller blocks)."""
 
     period: float = 1e-3  # s, h: control period of all four blocks
     active_dofs: list[bool] = field(
@@ -299,15 +330,11 @@ def _check_fields(raw, schema, where: str, filename: str) -> None:
 
 def with_overrides(scenario: Scenario, **changes) -> Scenario:
     """A copy of ``scenario`` with dotted-path fields replaced, e.g.
-    ``with_overrides(s, **{"controller.adaptation": False, "duration": 2.0})``."""
-    s = dataclasses.replace(scenario)
-    s.robot = dataclasses.replace(scenario.robot)
-    s.human = dataclasses.replace(scenario.human)
-    s.sensor = dataclasses.replace(scenario.sensor)
-    s.controller = dataclasses.replace(scenario.controller)
-    s.faults = dataclasses.replace(scenario.faults, events=list(scenario.faults.events))
-    s.controller.heuristic = dataclasses.replace(scenario.controller.heuristic)
-    s.controller.observer = dataclasses.replace(scenario.controller.observer)
+    ``with_overrides(s, **{"controller.adaptation": False, "duration": 2.0})``.
+
+    The copy is deep: it shares no list or nested dataclass with ``scenario`` nor with
+    the values passed in, so changing one never changes the other."""
+    s = copy.deepcopy(scenario)  # every nested dataclass and list: nothing shared
     for key, value in changes.items():
         obj = s
         *parents, leaf = key.split(".")
@@ -315,37 +342,55 @@ def with_overrides(scenario: Scenario, **changes) -> Scenario:
             obj = getattr(obj, p)
         if not hasattr(obj, leaf):
             raise ValueError(f"{key}: no such scenario field")
-        setattr(obj, leaf, value)
+        setattr(obj, leaf, copy.deepcopy(value))
     validate_scenario(s)
     return s
 
 
+def _need(ok: bool, name: str, rule: str, value) -> None:
+    if not ok:
+        raise ValueError(f"{name}: {rule}, got {value!r}")
+
+
+def _finite(x) -> bool:
+    return isinstance(x, int | float) and math.isfinite(x)
+
+
+def _check_six(name: str, vec, *, nonneg: bool = False) -> None:
+    _need(len(vec) == 6, name, "must have 6 values [rx, ry, rz, x, y, z]", vec)
+    for v in vec:
+        _need(_finite(v), name, "must be finite numbers", vec)
+        if nonneg:
+            _need(v >= 0, name, "must be non-negative", vec)
+
+
 def validate_scenario(s: Scenario) -> None:
     """Check the rules the dataclass types cannot express; raise ``ValueError`` naming the
-    field and the rule."""
+    field and the rule.
 
-    def need(ok: bool, name: str, rule: str, value) -> None:
-        if not ok:
-            raise ValueError(f"{name}: {rule}, got {value!r}")
-
-    def finite(x) -> bool:
-        return isinstance(x, int | float) and math.isfinite(x)
-
-    def six(name, vec, *, positive=False, nonneg=False):
-        need(len(vec) == 6, name, "must have 6 values [rx, ry, rz, x, y, z]", vec)
-        for v in vec:
-            need(finite(v), name, "must be finite numbers", vec)
-            if positive:
-                need(v > 0, name, "must be positive", vec)
-            if nonneg:
-                need(v >= 0, name, "must be non-negative", vec)
-
-    need(finite(s.duration) and s.duration > 0, "duration", "must be positive [s]", s.duration)
-    r = s.robot
-    need(
-        finite(r.time_step) and r.time_step > 0, "robot.time_step", "must be positive", r.time_step
+    The controller's and the fault schedule's rules are the core blocks' own: they are
+    checked by building the core parameters (:func:`drake_admittance.params.core_params`),
+    whose errors carry the dotted field name. Only the rest (duration, robot, human, sensor,
+    strategy) is checked here."""
+    _need(_finite(s.duration) and s.duration > 0, "duration", "must be positive [s]", s.duration)
+    _check_robot(s.robot)
+    _check_human(s.human)
+    _check_sensor(s.sensor)
+    c = s.controller
+    _need(
+        c.strategy in STRATEGIES, "controller.strategy", f"must be one of {STRATEGIES}", c.strategy
     )
-    need(
+    core_params(s)  # every rule of the core blocks, named by the scenario field
+
+
+def _check_robot(r: RobotParams) -> None:
+    _need(
+        _finite(r.time_step) and r.time_step > 0,
+        "robot.time_step",
+        "must be positive",
+        r.time_step,
+    )
+    _need(
         len(r.initial_positions) == 7,
         "robot.initial_positions",
         "needs 7 joint angles",
@@ -358,152 +403,77 @@ def validate_scenario(s: Scenario) -> None:
         "reference_damping_ratio",
     ):
         v = getattr(r, name)
-        need(finite(v) and v > 0, f"robot.{name}", "must be positive", v)
-    need(
+        _need(_finite(v) and v > 0, f"robot.{name}", "must be positive", v)
+    _need(
         r.command_delay_ticks >= 0,
         "robot.command_delay_ticks",
         "must be ≥ 0",
         r.command_delay_ticks,
     )
-    h = s.human
+    for name in ("stop_velocity_fraction", "stop_torque_fraction"):
+        v = getattr(r, name)
+        _need(_finite(v) and 0 < v <= 1, f"robot.{name}", "must lie in (0, 1]", v)
+    _need(
+        isinstance(r.stop_torque_ticks, int) and r.stop_torque_ticks >= 1,
+        "robot.stop_torque_ticks",
+        "must be an integer ≥ 1",
+        r.stop_torque_ticks,
+    )
+
+
+def _check_human(h: HumanParams) -> None:
     for name in ("relaxed_stiffness", "stiff_stiffness", "relaxed_damping", "stiff_damping"):
-        six(f"human.{name}", getattr(h, name), nonneg=True)
+        _check_six(f"human.{name}", getattr(h, name), nonneg=True)
+    _need(
+        _finite(h.hand_mass) and h.hand_mass >= 0,
+        "human.hand_mass",
+        "must be ≥ 0 [kg]",
+        h.hand_mass,
+    )
+    _need(
+        len(h.hand_inertia) == 3 and all(_finite(v) and v >= 0 for v in h.hand_inertia),
+        "human.hand_inertia",
+        "needs 3 non-negative moments [kg·m²] about E's x, y, z",
+        h.hand_inertia,
+    )
+    Ix, Iy, Iz = h.hand_inertia
+    _need(
+        Ix + Iy >= Iz and Iy + Iz >= Ix and Iz + Ix >= Iy,
+        "human.hand_inertia",
+        "must satisfy the triangle inequality of principal moments",
+        h.hand_inertia,
+    )
     for k, e in enumerate(h.episodes):
         for name in ("start", "ramp_up", "hold", "ramp_down"):
             v = getattr(e, name)
-            need(finite(v) and v >= 0, f"human.episodes[{k}].{name}", "must be ≥ 0 [s]", v)
+            _need(_finite(v) and v >= 0, f"human.episodes[{k}].{name}", "must be ≥ 0 [s]", v)
     m = h.motion
     n = len(m.frequencies)
-    need(
+    _need(
         len(m.amplitudes) == n and len(m.phases) == n,
         "human.motion",
         "amplitudes, frequencies and phases need one entry per sine",
         (len(m.amplitudes), n, len(m.phases)),
     )
     for k, a in enumerate(m.amplitudes):
-        six(f"human.motion.amplitudes[{k}]", a)
+        _check_six(f"human.motion.amplitudes[{k}]", a)
     for f in m.frequencies:
-        need(finite(f) and f >= 0, "human.motion.frequencies", "must be ≥ 0 [Hz]", m.frequencies)
-    need(finite(m.ramp_in) and m.ramp_in >= 0, "human.motion.ramp_in", "must be ≥ 0", m.ramp_in)
-    se = s.sensor
-    six("sensor.noise_std", se.noise_std, nonneg=True)
-    need(
-        finite(se.cutoff_frequency) and se.cutoff_frequency >= 0,
+        _need(_finite(f) and f >= 0, "human.motion.frequencies", "must be ≥ 0 [Hz]", m.frequencies)
+    _need(_finite(m.ramp_in) and m.ramp_in >= 0, "human.motion.ramp_in", "must be ≥ 0", m.ramp_in)
+
+
+def _check_sensor(se: SensorParams) -> None:
+    _check_six("sensor.noise_std", se.noise_std, nonneg=True)
+    _need(
+        _finite(se.cutoff_frequency) and se.cutoff_frequency >= 0,
         "sensor.cutoff_frequency",
         "must be ≥ 0 [Hz]",
         se.cutoff_frequency,
     )
-    need(se.delay_ticks >= 0, "sensor.delay_ticks", "must be ≥ 0", se.delay_ticks)
-    need(
+    _need(se.delay_ticks >= 0, "sensor.delay_ticks", "must be ≥ 0", se.delay_ticks)
+    _need(
         isinstance(se.seed, int) and 0 <= se.seed < 2**32,
         "sensor.seed",
         "must be an integer in [0, 2³²)",
         se.seed,
-    )
-    c = s.controller
-    need(finite(c.period) and c.period > 0, "controller.period", "must be positive", c.period)
-    six("controller.wrench_limit", c.wrench_limit, positive=True)
-    for name in ("frozen_ticks", "fault_recovery_ticks"):
-        v = getattr(c, name)
-        need(isinstance(v, int) and v >= 0, f"controller.{name}", "must be an integer ≥ 0", v)
-    for k, e in enumerate(s.faults.events):
-        name = f"faults.events[{k}]"
-        need(e.kind in FAULT_KINDS, f"{name}.kind", f"must be one of {FAULT_KINDS}", e.kind)
-        need(finite(e.start) and e.start >= 0, f"{name}.start", "must be ≥ 0 [s]", e.start)
-        need(
-            finite(e.duration) and e.duration >= 0,
-            f"{name}.duration",
-            "must be ≥ 0 [s]",
-            e.duration,
-        )
-        need(finite(e.magnitude), f"{name}.magnitude", "must be a finite number [N]", e.magnitude)
-        six(f"{name}.direction", e.direction)
-    need(len(c.active_dofs) == 6, "controller.active_dofs", "needs 6 booleans", c.active_dofs)
-    need(
-        any(c.active_dofs), "controller.active_dofs", "needs at least one active DOF", c.active_dofs
-    )
-    six("controller.nominal_inertia", c.nominal_inertia, positive=True)
-    six("controller.nominal_damping", c.nominal_damping, positive=True)
-    six("controller.velocity_bounds", c.velocity_bounds, positive=True)
-    six("controller.acceleration_bounds", c.acceleration_bounds, positive=True)
-    six("controller.max_inertia_step", c.max_inertia_step, positive=True)
-    six("controller.weights", c.weights, nonneg=True)
-    need(abs(math.fsum(c.weights) - 1) <= 1e-9, "controller.weights", "must sum to 1", c.weights)
-    need(
-        finite(c.threshold) and c.threshold > 0,
-        "controller.threshold",
-        "must be positive",
-        c.threshold,
-    )
-    need(
-        finite(c.forgetting_factor) and 0 < c.forgetting_factor <= 1,
-        "controller.forgetting_factor",
-        "must lie in (0, 1]",
-        c.forgetting_factor,
-    )
-    need(
-        c.strategy in STRATEGIES, "controller.strategy", f"must be one of {STRATEGIES}", c.strategy
-    )
-    need(
-        finite(c.heuristic.threshold) and c.heuristic.threshold > 0,
-        "controller.heuristic.threshold",
-        "must be positive [N]",
-        c.heuristic.threshold,
-    )
-    o = c.observer
-    for name in ("sample_rate", "crossover_frequency", "force_scale", "damping_gain"):
-        v = getattr(o, name)
-        need(finite(v) and v > 0, f"controller.observer.{name}", "must be positive", v)
-    ticks = 1.0 / (o.sample_rate * c.period)
-    need(
-        abs(ticks - round(ticks)) < 1e-9 and round(ticks) >= 1,
-        "controller.observer.sample_rate",
-        "must divide the control rate 1/h",
-        o.sample_rate,
-    )
-    need(o.window >= 8, "controller.observer.window", "must be ≥ 8 samples", o.window)
-    need(
-        1 <= o.rms_samples <= o.window,
-        "controller.observer.rms_samples",
-        "must lie in [1, window]",
-        o.rms_samples,
-    )
-    need(
-        o.crossover_frequency < o.sample_rate / 2,
-        "controller.observer.crossover_frequency",
-        "must be below the Nyquist frequency sample_rate/2",
-        o.crossover_frequency,
-    )
-    need(
-        finite(o.decay) and 0 <= o.decay < 1,
-        "controller.observer.decay",
-        "must lie in [0, 1)",
-        o.decay,
-    )
-    need(
-        finite(o.max_damping_factor) and o.max_damping_factor >= 1,
-        "controller.observer.max_damping_factor",
-        "must be ≥ 1",
-        o.max_damping_factor,
-    )
-    need(
-        finite(o.threshold) and o.threshold > 0,
-        "controller.observer.threshold",
-        "must be positive",
-        o.threshold,
-    )
-    for name in ("initial_energy", "min_energy", "max_energy"):
-        v = getattr(c, name)
-        need(finite(v) and v > 0, f"controller.{name}", "must be positive [J]", v)
-    need(
-        c.min_energy < c.max_energy,
-        "controller.min_energy",
-        "δ must be below max_energy T̄",
-        c.min_energy,
-    )
-    need(
-        c.min_energy < c.initial_energy <= c.max_energy,
-        "controller.initial_energy",
-        "must lie in (min_energy, max_energy]",
-        c.initial_energy,
     )
