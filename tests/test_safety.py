@@ -31,7 +31,7 @@ def test_running_passes_the_reference_through_bit_for_bit():
     ref = np.array([0.1, -0.2, 0.3, 0.4])
     s = core.stop_step(params(), s, 0.0, [0.0, 0.0], [1.8, -2.8], [9.0, -4.0])
     assert s.code == core.RUNNING
-    assert core.command(s, ref) is ref
+    assert core.command(params(), s, ref, 0.001) is ref
 
 
 def test_velocity_over_the_margin_trips_and_holds_the_measured_position():
@@ -41,8 +41,47 @@ def test_velocity_over_the_margin_trips_and_holds_the_measured_position():
     assert s.code == core.RUNNING  # 94.9 % of the limit: below the 95 % margin
     s = core.stop_step(p, s, 0.501, [0.3, 0.4], [0.0, -0.951 * 3.0], [0.0, 0.0])
     assert (s.code, s.time, s.joint) == (core.VELOCITY_LIMIT, 0.501, 1)
-    np.testing.assert_array_equal(core.command(s, np.ones(4)), [0.3, 0.4, 0.0, 0.0])
+    hard = params(braking_time=0.0)
+    np.testing.assert_array_equal(core.command(hard, s, np.ones(4), 0.502), [0.3, 0.4, 0, 0])
     assert core.stop_reason(s.code, s.joint) == "joint velocity limit (joint 2)"
+
+
+def test_controlled_stop_decelerates_uniformly_then_holds():
+    """Independent check: the commanded position must be the integral of the commanded
+    velocity (trapezoid sums on a fine grid), the velocity fall linearly from the measured
+    one to 0 at T, and the hold be ``q + v T/2``."""
+    T = 0.1
+    p = params(braking_time=T)
+    q0 = np.array([0.3, 0.4])
+    s = core.stop_step(p, core.stop_initial_state(2), 2.0, q0, [1.0, -2.9], [0, 0])
+    v0 = np.array([1.0, -0.95 * 3.0])  # joint 2 at 97 % of 3 rad/s: the ramp starts at 95 %
+    assert s.code == core.VELOCITY_LIMIT
+    ts = 2.0 + np.linspace(0.0, 0.15, 15001)
+    cmd = np.array([core.command(p, s, np.zeros(4), t) for t in ts])
+    q_int = q0 + np.concatenate(
+        [[np.zeros(2)], np.cumsum(0.5 * (cmd[1:, 2:] + cmd[:-1, 2:]) * np.diff(ts)[:, None], 0)]
+    )
+    np.testing.assert_allclose(cmd[:, :2], q_int, atol=1e-9)
+    np.testing.assert_allclose(cmd[0, 2:], v0)
+    np.testing.assert_allclose(cmd[5000, 2:], 0.5 * v0, rtol=1e-9)  # half-way at T/2
+    np.testing.assert_allclose(cmd[-1], [*(q0 + v0 * T / 2), 0.0, 0.0])
+    assert np.all(np.abs(np.diff(cmd[:, 3])) <= 2.85 / T * 1e-5 + 1e-12)  # uniform deceleration
+
+
+def test_velocity_trip_ramp_starts_within_the_limits():
+    s = core.stop_step(params(), core.stop_initial_state(2), 0.0, [0, 0], [1e3, math.nan], [0, 0])
+    np.testing.assert_array_equal(s.v_last, [0.95 * 2.0, 0.0])  # clipped to the margin
+
+
+def test_an_accelerating_joint_trips_before_it_passes_the_margin():
+    p = params()
+    s = core.stop_step(p, core.stop_initial_state(2), 0.0, [0, 0], [1.5, 0.0], [0, 0])
+    steady = core.stop_step(p, s, H, [0, 0], [1.5, 0.0], [0, 0])
+    assert steady.code == core.RUNNING
+    # 1.8 rad/s is below 95 % of 2 rad/s, but + 2 ticks × 0.3 rad/s per tick is not
+    fast = core.stop_step(p, s, H, [0, 0], [1.8, 0.0], [0, 0])
+    assert (fast.code, fast.joint) == (core.VELOCITY_LIMIT, 0)
+    assert core.stop_step(params(lookahead_ticks=0), s, H, [0, 0], [1.8, 0], [0, 0]).code == 0
 
 
 def test_torque_trips_only_after_n_consecutive_saturated_ticks():
@@ -67,7 +106,8 @@ def test_a_tripped_stop_is_latched(v_after, ticks):
     for k in range(ticks):
         s = core.stop_step(p, s, 1.0 + k * H, [9.0, 9.0], v_after, [0.0, 0.0])
     assert s is first
-    np.testing.assert_array_equal(core.command(s, np.full(4, 7.0)), [0.5, 0.6, 0.0, 0.0])
+    cmd = core.command(p, s, np.full(4, 7.0), 1.0 + ticks * H)
+    np.testing.assert_array_equal(cmd, core.command(p, first, np.zeros(4), 1.0 + ticks * H))
 
 
 def test_non_finite_velocity_trips():
@@ -95,7 +135,7 @@ def test_bad_parameters_name_the_argument(kw, name):
 
 @pytest.fixture
 def dut():
-    system = ProtectiveStop(params(), H)
+    system = ProtectiveStop(params(braking_time=0.0), H)
     return system, system.CreateDefaultContext()
 
 
@@ -314,12 +354,17 @@ def test_fixed_admittance_trips_the_stop_with_possible_numbers():
     assert np.all(a["protective_stop"][k:] == a["protective_stop"][k])  # latched in the log
     assert m["physical"]["max_joint_velocity_ratio"] <= 1.0
     assert m["physically_plausible"]
-    # braked within 0.1 s, then held: the hold yields only to the hand's push (the position
-    # loop's joint stiffness), far below the limits and near the position of the trip
+    # braked within the braking time, then held: the hold yields only to the hand's push
+    # (the position loop's joint stiffness), far below the limits, near where it stopped
+    T = s.robot.stop_braking_time
     k_trip = int(np.searchsorted(a["t"], t_stop))
-    later = a["t"] > t_stop + 0.1
+    bound = s.robot.stop_velocity_fraction * robot.QDOT_LIMIT_RAD_S
+    v_last = np.clip(a["v"][k_trip], -bound, bound)
+    q_stop = a["q"][k_trip] + v_last * T / 2
+    later = a["t"] > t_stop + T + 0.05
     assert np.max(np.abs(a["v"][later]) / robot.QDOT_LIMIT_RAD_S) < 0.2
-    assert np.abs(a["q"][later] - a["q"][k_trip]).max() < 0.1  # rad
+    assert np.abs(a["q"][later] - q_stop).max() < 0.05  # rad
+    assert m["physical"]["joint_torque_ratio"][3] < 1.0  # a controlled stop: no saturation
     before = (a["t"] > 2.0) & (a["t"] < t_stop)
     assert (
         np.abs(a["ee_velocity"][later, 3]).max() < 0.2 * np.abs(a["ee_velocity"][before, 3]).max()

@@ -201,6 +201,7 @@ def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts:
         r.stop_velocity_fraction,
         r.stop_torque_fraction,
         r.stop_torque_ticks,
+        r.stop_braking_time,
     )
     stop = builder.AddNamedSystem(
         "protective_stop", ProtectiveStop(params, scenario.controller.period)

@@ -139,7 +139,8 @@ def protective_stop_event(arrays: dict, velocity_limits=None, torque_limits=None
     The time [s] is that of the measurement that tripped, the row before the first non-zero
     code (the stop's update at ``t_n`` latches the code, logged from ``t_{n+1}``, the first
     tick the brake acts); the reason names the limit and the joint, e.g.
-    ``"joint velocity limit (joint 7: |q̇| = 3.08 rad/s, limit 3.21 rad/s)"``.
+    ``"joint velocity limit (joint 4: |q̇| = 1.94 rad/s rising 0.12 rad/s per tick, limit
+    2.23 rad/s)"`` (the stop also trips on the velocity extrapolated over its reaction time).
     """
     code = np.asarray(arrays.get("protective_stop", []))
     hits = np.flatnonzero(code != 0)
@@ -152,9 +153,14 @@ def protective_stop_event(arrays: dict, velocity_limits=None, torque_limits=None
     c = int(code[k])
     reason = STOP_REASONS.get(c, f"code {c}")
     if c == VELOCITY_LIMIT and "v" in arrays:
-        v = np.abs(np.asarray(arrays["v"], dtype=float)[n])
-        j = int(np.argmax(np.nan_to_num(v / vl, nan=np.inf)))
-        reason += f" (joint {j + 1}: |q̇| = {v[j]:.3g} rad/s, limit {vl[j]:.3g} rad/s)"
+        V = np.asarray(arrays["v"], dtype=float)
+        rise = np.abs(V[n]) - np.abs(V[n - 1]) if n > 0 else np.zeros(vl.size)
+        v = np.abs(V[n])
+        j = int(np.argmax(np.nan_to_num((v + np.maximum(rise, 0.0)) / vl, nan=np.inf)))
+        reason += f" (joint {j + 1}: |q̇| = {v[j]:.3g} rad/s"
+        if rise[j] > 0:
+            reason += f" rising {rise[j]:.2g} rad/s per tick"
+        reason += f", limit {vl[j]:.3g} rad/s)"
     elif c == TORQUE_LIMIT and "tau" in arrays:
         tau = np.abs(np.asarray(arrays["tau"], dtype=float)[n])
         j = int(np.argmax(tau / tl))

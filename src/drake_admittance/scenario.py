@@ -143,6 +143,9 @@ class RobotParams:
     # ^ -, a joint's |τ| at or above this fraction of its URDF effort limit is "at the limit"
     stop_torque_ticks: int = 20
     # ^ control periods of consecutive torque at the limit that trip (20 ms at 1 kHz)
+    stop_braking_time: float = 0.1
+    # ^ s, the stop decelerates every joint uniformly to rest over this time, then holds
+    # (0 = hold the measured position at once)
 
 
 @dataclass
@@ -403,6 +406,12 @@ def validate_scenario(s: Scenario) -> None:
         "robot.stop_torque_ticks",
         "must be an integer ≥ 1",
         r.stop_torque_ticks,
+    )
+    need(
+        finite(r.stop_braking_time) and r.stop_braking_time >= 0,
+        "robot.stop_braking_time",
+        "must be ≥ 0 [s]",
+        r.stop_braking_time,
     )
     h = s.human
     for name in ("relaxed_stiffness", "stiff_stiffness", "relaxed_damping", "stiff_damping"):

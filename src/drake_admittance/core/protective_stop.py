@@ -9,14 +9,26 @@ The stop is **latched**: nothing but a restart clears it.
 Per tick ``n`` (period ``h``) with the measured joint velocities ``v_n`` [rad/s] and the net
 (effort-clamped) joint torques ``τ_n`` [N·m]:
 
-- velocity trip: ``|v_n,i| > velocity_fraction · velocity_limit_i`` for any joint ``i``;
+- velocity trip: ``|v_n,i|`` or its extrapolation ``|v_n,i + L (v_n,i − v_n−1,i)|`` over the
+  stop's own reaction time of ``L = lookahead_ticks`` ticks (one to latch, one for the next
+  plant step) exceeds ``velocity_fraction · velocity_limit_i`` for any joint ``i``: a joint
+  that accelerates at its torque limit gains up to 0.2 rad/s per tick here, so a trip on the
+  present velocity alone lets it pass the limit before the brake acts;
 - torque trip: ``|τ_n,i| ≥ torque_fraction · torque_limit_i`` on ``torque_ticks``
   consecutive ticks for some joint ``i`` (the actuation is clamped at the limit, so "at the
   limit" means saturated; a single saturated tick, e.g. a start transient, does not trip);
 - at the trip the state keeps the code (:data:`STOP_REASONS`), the time ``t_n`` [s], the
-  joint and ``q_n`` [rad] as the hold position; the command is then ``[q_hold, 0]``.
+  joint, ``q_n`` [rad] and ``v_n`` (clipped to ±velocity_fraction · the limits) [rad/s];
+- then the command is a **controlled stop** (like an industrial "stop 1"): every joint
+  decelerates uniformly from ``v_n`` to rest over ``braking_time`` ``T`` and holds where it
+  stopped, ``q_d(s) = q_n + v_n (s − s²/2T)``, ``v_d = v_n (1 − s/T)`` for ``s = t − t_n < T``,
+  then ``[q_n + v_n T/2, 0]``. ``T = 0`` is the hard hold ``[q_n, 0]`` — with this arm's
+  light wrist a step into the stiff position loop saturates the elbow's torque and whips
+  joint 6 to 1.3× its velocity limit for ~10 ms (docs/safety.md).
 
 Before the trip :func:`command` passes the reference through unchanged (bit for bit).
+The stop acts on the position loop only: the admittance, the tank and the passivity monitor
+keep running, so the port's invariants are untouched.
 """
 
 from __future__ import annotations
@@ -43,6 +55,8 @@ class ProtectiveStopParams:
         torque_fraction: ``|τ_i|`` at or above this fraction of the limit counts as at the
             limit [-], (0, 1].
         torque_ticks: consecutive ticks at the torque limit that trip (≥ 1).
+        braking_time: ``T`` of the controlled stop [s], ≥ 0 (0: hold at once).
+        lookahead_ticks: ``L``, ticks of velocity extrapolation in the velocity trip (≥ 0).
     """
 
     velocity_limits: tuple
@@ -50,6 +64,8 @@ class ProtectiveStopParams:
     velocity_fraction: float = 0.95
     torque_fraction: float = 0.99
     torque_ticks: int = 20
+    braking_time: float = 0.1
+    lookahead_ticks: int = 2
 
     def __post_init__(self):
         vl = np.asarray(self.velocity_limits, dtype=float).ravel()
@@ -68,6 +84,12 @@ class ProtectiveStopParams:
             isinstance(self.torque_ticks, int | np.integer) and self.torque_ticks >= 1
         ):
             raise ValueError(f"torque_ticks: must be an integer ≥ 1, got {self.torque_ticks!r}")
+        T = self.braking_time
+        if not (isinstance(T, int | float) and math.isfinite(T) and T >= 0):
+            raise ValueError(f"braking_time: must be ≥ 0 [s], got {T!r}")
+        L = self.lookahead_ticks
+        if isinstance(L, bool) or not (isinstance(L, int | np.integer) and L >= 0):
+            raise ValueError(f"lookahead_ticks: must be an integer ≥ 0, got {L!r}")
         object.__setattr__(self, "velocity_limits", tuple(vl.tolist()))
         object.__setattr__(self, "torque_limits", tuple(tl.tolist()))
 
@@ -78,18 +100,22 @@ class ProtectiveStopParams:
 
 class StopState(NamedTuple):
     """``code`` (:data:`STOP_REASONS`), ``time`` of the trip [s] (NaN while running),
-    ``joint`` that tripped (−1 while running), ``q_hold`` (n,) [rad], ``saturated_ticks``
-    (n,) consecutive ticks at the torque limit per joint."""
+    ``joint`` that tripped (−1 while running), ``q_hold`` (n,) the position [rad] measured
+    at the trip, ``v_last`` (n,) the last measured velocity [rad/s] (NaN before the first
+    tick), frozen at the trip where it starts the braking ramp (clipped to the margin),
+    ``saturated_ticks`` (n,) consecutive ticks at the torque limit per joint."""
 
     code: int
     time: float
     joint: int
     q_hold: np.ndarray
+    v_last: np.ndarray
     saturated_ticks: np.ndarray
 
 
 def stop_initial_state(num_joints: int) -> StopState:
-    return StopState(RUNNING, math.nan, -1, np.zeros(num_joints), np.zeros(num_joints))
+    z = np.zeros(num_joints)
+    return StopState(RUNNING, math.nan, -1, z, np.full(num_joints, math.nan), z.copy())
 
 
 def stop_step(params: ProtectiveStopParams, state: StopState, t: float, q, v, tau) -> StopState:
@@ -104,22 +130,41 @@ def stop_step(params: ProtectiveStopParams, state: StopState, t: float, q, v, ta
     tl = np.asarray(params.torque_limits)
     at_limit = ~(np.abs(tau) < params.torque_fraction * tl)  # NaN counts as at the limit
     sat = np.where(at_limit, state.saturated_ticks + 1, 0.0)
-    over = ~(np.abs(v) <= params.velocity_fraction * vl)
-    if over.any():
-        joint = int(np.argmax(np.where(over, np.nan_to_num(np.abs(v) / vl, nan=np.inf), -1)))
-        return StopState(VELOCITY_LIMIT, float(t), joint, np.array(q, dtype=float), sat)
-    if (sat >= params.torque_ticks).any():
+    bound = params.velocity_fraction * vl
+    with np.errstate(invalid="ignore"):
+        v_pred = np.where(
+            np.isnan(state.v_last), v, v + params.lookahead_ticks * (v - state.v_last)
+        )
+        over = ~((np.abs(v) <= bound) & ~(np.abs(v_pred) > bound))
+    code = VELOCITY_LIMIT if over.any() else RUNNING
+    if code == RUNNING and (sat >= params.torque_ticks).any():
+        code = TORQUE_LIMIT
+    if code == RUNNING:
+        return StopState(RUNNING, math.nan, -1, state.q_hold, v.copy(), sat)
+    if code == VELOCITY_LIMIT:
+        worst = np.nan_to_num(np.maximum(np.abs(v), np.abs(v_pred)) / vl, nan=np.inf)
+        joint = int(np.argmax(np.where(over, worst, -1.0)))
+    else:
         joint = int(np.argmax(sat))
-        return StopState(TORQUE_LIMIT, float(t), joint, np.array(q, dtype=float), sat)
-    return StopState(RUNNING, math.nan, -1, state.q_hold, sat)
+    v_last = np.clip(np.nan_to_num(v, nan=0.0), -bound, bound)  # a ramp within the limits
+    return StopState(code, float(t), joint, np.array(q, dtype=float), v_last, sat)
 
 
-def command(state: StopState, desired_state: np.ndarray) -> np.ndarray:
-    """The position loop's desired state ``[q, v]`` (2n): ``desired_state`` itself while
-    running, ``[q_hold, 0]`` once tripped."""
+def command(
+    params: ProtectiveStopParams, state: StopState, desired_state: np.ndarray, t: float
+) -> np.ndarray:
+    """The position loop's desired state ``[q, v]`` (2n) at ``t`` [s]: ``desired_state``
+    itself while running; once tripped the controlled stop of the module docstring."""
     if state.code == RUNNING:
         return desired_state
-    return np.concatenate([state.q_hold, np.zeros_like(state.q_hold)])
+    T = params.braking_time
+    s = min(max(t - state.time, 0.0), T)
+    if T > 0.0:
+        q = state.q_hold + state.v_last * (s - s * s / (2.0 * T))
+        v = state.v_last * (1.0 - s / T)
+    else:
+        q, v = state.q_hold, np.zeros_like(state.q_hold)
+    return np.concatenate([q, v])
 
 
 def stop_reason(code: int, joint: int) -> str | None:
@@ -130,10 +175,12 @@ def stop_reason(code: int, joint: int) -> str | None:
 
 
 def state_to_vector(s: StopState) -> np.ndarray:
-    """``[code, time, joint, q_hold (n), saturated_ticks (n)]`` for a discrete state."""
-    return np.concatenate([[s.code, s.time, s.joint], s.q_hold, s.saturated_ticks])
+    """``[code, time, joint, q_hold (n), v_last (n), saturated_ticks (n)]`` for a discrete
+    state."""
+    return np.concatenate([[s.code, s.time, s.joint], s.q_hold, s.v_last, s.saturated_ticks])
 
 
 def state_from_vector(x: np.ndarray) -> StopState:
-    n = (x.size - 3) // 2
-    return StopState(int(x[0]), float(x[1]), int(x[2]), x[3 : 3 + n].copy(), x[3 + n :].copy())
+    n = (x.size - 3) // 3
+    q, v, sat = (x[3 + k * n : 3 + (k + 1) * n].copy() for k in range(3))
+    return StopState(int(x[0]), float(x[1]), int(x[2]), q, v, sat)

@@ -15,7 +15,8 @@ class ProtectiveStop(LeafSystem):
     that never trips is bit-identical to one without the stop, and no algebraic loop closes:
     it does not depend on the measured inputs). The periodic update (offset 0) at ``t_n``
     runs ``core.stop_step`` on the plant's measured ``q_n, v_n`` and net torque ``τ_n``; from
-    the tick after a trip the output is ``[q_hold, 0]`` for good (latched discrete state).
+    the tick after a trip the output is the controlled stop — a uniform deceleration to rest
+    over ``params.braking_time``, then a hold — for good (latched discrete state).
 
     Input ports:
         - ``desired_state`` (2n): ``[q̄, q̄̇]`` [rad, rad/s] for the position loop.
@@ -51,7 +52,7 @@ class ProtectiveStop(LeafSystem):
             "desired_state",
             2 * n,
             self._calc_command,
-            prerequisites_of_calc={self._desired.ticket(), self.xd_ticket()},
+            prerequisites_of_calc={self._desired.ticket(), self.xd_ticket(), self.time_ticket()},
         )
         self._stop_out = self.DeclareStateOutputPort("protective_stop", self._code)
 
@@ -84,7 +85,9 @@ class ProtectiveStop(LeafSystem):
 
     def _calc_command(self, context, output):
         state = self.stop_state(context)
-        output.SetFromVector(core.command(state, self._desired.Eval(context)))
+        output.SetFromVector(
+            core.command(self._params, state, self._desired.Eval(context), context.get_time())
+        )
 
     def get_desired_state_input_port(self):
         return self._desired
