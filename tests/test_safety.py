@@ -329,6 +329,7 @@ def test_without_the_hands_inertia_it_explodes_and_the_checks_say_so(tmp_path):
     m = r.metrics
     assert 2.0 < m["protective_stop_time"] < 2.3
     assert "joint 7" in m["protective_stop_reason"]
+    assert not m["physically_plausible"]  # a brake cannot stop the hand model's own chatter
     unstopped = run_yaml(
         tmp_path,
         ROTATIONAL,
