@@ -371,3 +371,76 @@ def test_fixed_admittance_trips_the_stop_with_possible_numbers():
         np.abs(a["ee_velocity"][later, 3]).max() < 0.2 * np.abs(a["ee_velocity"][before, 3]).max()
     )
     assert_passive(r)
+
+
+# ---------------------------------------------------------------- the hand's inertia
+
+
+@pytest.mark.parametrize("mass, inertia", [(0.0, [2e-3, 2e-3, 2e-3]), (0.4, [1e-3, 2e-3, 2.5e-3])])
+def test_the_hand_adds_its_spatial_inertia_at_E(mass, inertia):
+    """Independent check: the mass matrix grows by ``J_Eᵀ M_hand J_E`` with the hand's
+    spatial inertia at E (``R_WE diag(I) R_WEᵀ`` and the mass, CoM at E)."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    from drake_admittance.diagram import MakeSimulationPlant
+    from drake_admittance.scenario import load_scenario, with_overrides
+    from drake_admittance.systems.human_arm import PLACEHOLDER_MASS_KG
+
+    s = load_scenario("fig2")
+    bare = MakeSimulationPlant(with_overrides(s, **{"human.hand_inertia": [0.0, 0.0, 0.0]}))
+    hand = MakeSimulationPlant(
+        with_overrides(s, **{"human.hand_mass": mass, "human.hand_inertia": inertia})
+    )
+    assert bare.num_bodies() + 1 == hand.num_bodies() and hand.num_velocities() == 7
+    q = robot.Q_HOME + 0.1
+    M = []
+    for plant in (bare, hand):
+        ctx = plant.CreateDefaultContext()
+        plant.SetPositions(ctx, q)
+        M.append(plant.CalcMassMatrix(ctx))
+    E = bare.GetFrameByName(robot.EE_FRAME_NAME)
+    ctx = bare.CreateDefaultContext()
+    bare.SetPositions(ctx, q)
+    J = bare.CalcJacobianSpatialVelocity(
+        ctx, JacobianWrtVariable.kV, E, np.zeros(3), bare.world_frame(), bare.world_frame()
+    )
+    R = E.CalcPoseInWorld(ctx).rotation().matrix()
+    m = mass if mass > 0 else PLACEHOLDER_MASS_KG
+    G = np.zeros((6, 6))
+    G[:3, :3] = R @ np.diag(inertia) @ R.T
+    G[3:, 3:] = m * np.eye(3)
+    np.testing.assert_allclose(M[1] - M[0], J.T @ G @ J, atol=1e-12)
+
+
+def test_the_hand_carries_no_weight():
+    """Gravity is off for the hand: the generalized gravity forces do not change."""
+    from drake_admittance.diagram import MakeSimulationPlant
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    s = load_scenario("fig2")
+    g = []
+    for ov in ({"human.hand_inertia": [0.0, 0.0, 0.0]}, {"human.hand_mass": 0.4}):
+        plant = MakeSimulationPlant(with_overrides(s, **ov))
+        ctx = plant.CreateDefaultContext()
+        plant.SetPositions(ctx, robot.Q_HOME)
+        g.append((plant.CalcGravityGeneralizedForces(ctx), plant.CalcPotentialEnergy(ctx)))
+    np.testing.assert_array_equal(g[0][0], g[1][0])
+    assert g[0][1] == g[1][1]  # J: the potential energy the balance books is the arm's
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("human.hand_mass", -0.1),
+        ("human.hand_inertia", [1e-3, 1e-3]),
+        ("human.hand_inertia", [1e-3, 1e-3, 5e-3]),  # breaks the triangle inequality
+        ("robot.stop_velocity_fraction", 1.2),
+        ("robot.stop_torque_ticks", 0),
+        ("robot.stop_braking_time", -0.1),
+    ],
+)
+def test_scenario_rejects_bad_hand_and_stop_fields(field, value):
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    with pytest.raises(ValueError, match=field.replace(".", r"\.")):
+        with_overrides(load_scenario("fig2"), **{field: value})
