@@ -21,7 +21,10 @@ def plot_fig2(
     oscillation envelope of all active DOFs, onset and settled marked per stiff window,
     (b) ψ with ε, the detection flag and the inertia; stiff windows shaded (light: the
     0.5 s after the arm relaxes). Written to ``path`` (PNG). ``metrics``: the run's
-    :func:`drake_admittance.metrics.compute_metrics` (recomputed when None)."""
+    :func:`drake_admittance.metrics.compute_metrics` (recomputed when None).
+
+    long: one figure's two panels drawn in order; split, the pieces would only pass the
+    axes and the same arrays around."""
     from drake_admittance.metrics import oscillation_envelope, stiff_windows_of_run
 
     plt = _plt()

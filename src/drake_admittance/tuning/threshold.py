@@ -232,6 +232,9 @@ def tune_threshold(
         confidence and a rate, an unknown model, bad rule limits, a log shorter than 60 s, or
         (:class:`~drake_admittance.tuning.models.TailFitError`) too few samples above the
         tail threshold for ``model="tail"``.
+
+    long: the input checks and the steps share their arrays; split, each piece would
+    re-validate them.
     """
     a = _as_sample(psi, "psi")
     dt = _check_real(sample_period, "sample_period")
