@@ -172,7 +172,10 @@ def safety_metrics(arrays: dict, scenario=None) -> dict:
     """What :func:`drake_admittance.metrics.compute_metrics` adds: ``physical``
     (:func:`physical_metrics`), ``physically_plausible`` (copied to the top level),
     ``protective_stop_time`` [s] and ``protective_stop_reason`` (:func:`protective_stop_event`).
-    ``scenario`` gives the row period."""
+    ``scenario`` gives the row period. A log without the plant's arrays (``v``, ``tau``; e.g.
+    a controller-only log) has ``physical`` and ``physically_plausible`` None: not checked."""
+    if "v" not in arrays or "tau" not in arrays:
+        return {"physical": None, "physically_plausible": None, **protective_stop_event(arrays)}
     period = scenario.controller.period if scenario is not None else None
     phys = physical_metrics(arrays, period=period)
     return {
