@@ -24,9 +24,8 @@ from drake_admittance.tuning._checks import (
     MIN_DURATION_S,
     _as_sample,
     _check_real,
-    _longest_run,
 )
-from drake_admittance.tuning.fences import _fences_sorted
+from drake_admittance.tuning.fences import screen
 from drake_admittance.tuning.models import (
     DEFAULT_MODEL,
     MODELS,
@@ -170,6 +169,17 @@ class TuningResult:
         return "\n".join(lines)
 
 
+def _requested_confidence(confidence, false_alarms_per_minute, dt: float) -> float:
+    if false_alarms_per_minute is not None:
+        if confidence is not None:
+            raise ValueError("give confidence or false_alarms_per_minute, not both")
+        return confidence_from_rate(false_alarms_per_minute, dt)
+    conf = _check_real(DEFAULT_CONFIDENCE if confidence is None else confidence, "confidence")
+    if not 0.0 < conf < 1.0:
+        raise ValueError(f"confidence must lie in (0, 1), got {conf}")
+    return conf
+
+
 def tune_threshold(
     psi,
     sample_period: float,
@@ -239,14 +249,7 @@ def tune_threshold(
         raise ValueError(f"sample_period must be > 0 s, got {dt}")
     if model not in MODELS:
         raise ValueError(f"model must be one of {', '.join(MODELS)}; got {model!r}")
-    if false_alarms_per_minute is not None:
-        if confidence is not None:
-            raise ValueError("give confidence or false_alarms_per_minute, not both")
-        conf = confidence_from_rate(false_alarms_per_minute, dt)
-    else:
-        conf = _check_real(DEFAULT_CONFIDENCE if confidence is None else confidence, "confidence")
-        if not 0.0 < conf < 1.0:
-            raise ValueError(f"confidence must lie in (0, 1), got {conf}")
+    conf = _requested_confidence(confidence, false_alarms_per_minute, dt)
     level = _check_real(tail_level, "tail_level")
     if not 0.5 < level < 1.0:
         raise ValueError(f"tail_level must lie in (0.5, 1), got {level}")
@@ -272,30 +275,7 @@ def tune_threshold(
         )
 
     xs = np.sort(a)
-    q1, q3, mc, lower, upper = _fences_sorted(xs)
-    outlying = (a < lower) | (a > upper)
-    n_out = int(np.count_nonzero(outlying))
-    frac = n_out / n
-    run_len, run_start = _longest_run(outlying)
-    run_s = run_len * dt
-    run_t0 = run_start * dt if run_len else None
-
-    reasons = []
-    if frac > max_frac:
-        n_hi = int(np.count_nonzero(a > upper))
-        first = int(np.argmax(outlying)) * dt
-        reasons.append(
-            f"outlier fraction {100 * frac:.3f} % ({n_out} of {n} samples outside the"
-            f" adjusted-boxplot fences [{lower:.6g}, {upper:.6g}]: {n_hi} above,"
-            f" {n_out - n_hi} below; first at t = {first:.3f} s) exceeds the maximum"
-            f" {100 * max_frac:g} % by {100 * (frac - max_frac):.3f} percentage points"
-        )
-    if run_len and run_s > max_run + _REL_TOL * max(1.0, max_run):
-        reasons.append(
-            f"longest run of consecutive outliers lasts {run_s:.3f} s ({run_len} samples"
-            f" from t = {run_t0:.3f} s to t = {(run_start + run_len - 1) * dt:.3f} s) and"
-            f" exceeds the maximum {max_run:g} s by {run_s - max_run:.3f} s"
-        )
+    sc = screen(a, xs, dt, max_frac, max_run)
 
     fits, unfitted = [], []
     for name in MODELS:
@@ -313,22 +293,11 @@ def tune_threshold(
         epsilon=eps,
         mu=mu,
         sigma=sigma,
-        medcouple=mc,
-        q1=q1,
-        q3=q3,
-        lower_fence=lower,
-        upper_fence=upper,
-        outlier_fraction=frac,
-        longest_outlier_run=run_s,
-        valid=not reasons,
-        reasons=tuple(reasons),
+        **sc,
         n_samples=n,
         sample_period=dt,
         duration=duration,
         confidence=conf,
-        n_outliers=n_out,
-        longest_outlier_run_samples=run_len,
-        longest_outlier_run_start=run_t0,
         max_outlier_fraction=max_frac,
         max_outlier_run=max_run,
         model=model,
