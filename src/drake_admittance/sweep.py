@@ -93,6 +93,10 @@ def run_point(point: dict) -> dict:
     j = first_active_dof(s.controller.active_dofs)
     oscillating = (not m["completed"]) or rms is None or not math.isfinite(rms)
     oscillating = oscillating or rms > point["threshold_mm_s"]
+    # a run the protective stop ended, or whose plant did what no arm can, is not stable
+    # however calm the held arm is afterwards (docs/safety.md)
+    stopped = m.get("protective_stop_time") is not None
+    oscillating = oscillating or stopped or not m.get("physically_plausible", True)
     return {
         "strategy": point["strategy"],
         "stiffness": float(point["stiffness"]),
@@ -105,6 +109,8 @@ def run_point(point: dict) -> dict:
         "passivity_margin_min": m.get("passivity_margin_min"),
         "passivity_violations": m.get("passivity_violations"),
         "completed": bool(m["completed"]),
+        "protective_stop_time": m.get("protective_stop_time"),
+        "physically_plausible": bool(m.get("physically_plausible", True)),
         "wall_s": time.perf_counter() - t0,
     }
 
@@ -194,6 +200,8 @@ CSV_FIELDS = [
     "passivity_margin_min",
     "passivity_violations",
     "completed",
+    "protective_stop_time",
+    "physically_plausible",
     "wall_s",
 ]
 
