@@ -444,3 +444,22 @@ def test_scenario_rejects_bad_hand_and_stop_fields(field, value):
 
     with pytest.raises(ValueError, match=field.replace(".", r"\.")):
         with_overrides(load_scenario("fig2"), **{field: value})
+
+
+@pytest.mark.slow
+def test_a_stopped_sweep_cell_is_not_called_stable():
+    """A fixed admittance against a 4000 N/m arm trips the stop; the held arm is calm
+    afterwards, but the cell must still count as oscillating (stopped), never stable."""
+    from drake_admittance import sweep
+
+    point = {
+        "scenario": sweep.sweep_scenario(quick=True),
+        "strategy": "fixed",
+        "stiffness": 4000.0,
+        "inertia": 0.5,
+        "threshold_mm_s": 50.0,
+    }
+    row = sweep.run_point(point)
+    assert row["protective_stop_time"] is not None
+    assert row["oscillating"] is True
+    assert row["passivity_violations"] == 0 and row["deficit"] == 0.0
