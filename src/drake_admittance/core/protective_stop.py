@@ -2,8 +2,8 @@
 
 A real arm controller watches its joints and stops long before a simulation would let them
 run away: when a joint's measured velocity passes a margin below its rated limit, or its
-motor torque sits at the effort limit for a while, it **trips** — it brakes (commands the
-position it measured at the trip, at zero velocity), holds there and reports when and why.
+motor torque sits at the effort limit for a while, it **trips** — it brakes the joints to
+rest, holds them there and reports when and why.
 The stop is **latched**: nothing but a restart clears it.
 
 Per tick ``n`` (period ``h``) with the measured joint velocities ``v_n`` [rad/s] and the net
