@@ -38,6 +38,7 @@ def test_simulate_prints_summary(tmp_path, capsys):
     assert rc == 0
     out = capsys.readouterr().out
     assert "real-time factor" in out and "passivity margin" in out
+    assert "plant: physically plausible, max |q̇|/limit" in out
 
 
 def test_fixed_admittance_at_the_torque_limits_still_writes_its_log(tmp_path):

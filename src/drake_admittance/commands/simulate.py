@@ -81,6 +81,7 @@ def run(args) -> int:
             f"margin min {m.get('passivity_margin_min', 0):.3g} J "
             f"({m.get('passivity_violations', 0)} violations)" + _plant_balance(m)
         )
+        print(_physical(m))
         if m.get("error"):
             print(f"simulation stopped early: {m['error']}")
         print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'}, {out / 'fig2.png'}")
@@ -97,3 +98,19 @@ def _plant_balance(m: dict) -> str:
         f"{m['plant_work_scale_J']:.3g} J work ({100 * m['plant_balance_relative']:.3f} %), "
         f"joint limits took {m.get('plant_joint_limit_work_J', 0.0):.3g} J"
     )
+
+
+def _physical(m: dict) -> str:
+    """The plant-side line: plausible or why not, the worst joint velocity, the stop."""
+    phys = m.get("physical", {})
+    if m.get("physically_plausible", True):
+        head = "plant: physically plausible"
+    else:
+        head = "plant: NOT physically plausible (" + "; ".join(phys.get("implausible", [])) + ")"
+    line = f"{head}, max |q̇|/limit {phys.get('max_joint_velocity_ratio', float('nan')):.2f}"
+    if m.get("protective_stop_time") is not None:
+        line += (
+            f"; protective stop at t = {m['protective_stop_time']:.3f} s: "
+            f"{m['protective_stop_reason']}"
+        )
+    return line
