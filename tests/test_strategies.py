@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import fix
 
 from drake_admittance.core import heuristic, observer
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
@@ -167,11 +168,6 @@ def test_observer_params_validate(kw, name):
 # --- LeafSystems --------------------------------------------------------------------------
 
 
-def fix(system, context, **values):
-    for name, value in values.items():
-        system.GetInputPort(name).FixValue(context, np.atleast_1d(np.asarray(value, float)))
-
-
 def test_heuristic_detector_system_matches_core_and_has_no_feedthrough():
     from drake_admittance.systems import HeuristicDetector
 
@@ -241,12 +237,14 @@ def short_runs():
     }
 
 
+@pytest.mark.slow
 def test_fixed_strategy_keeps_nominal_parameters(short_runs):
     a = short_runs["fixed"].arrays
     np.testing.assert_array_equal(a["inertia"], np.tile(M0, (a["t"].size, 1)))
     np.testing.assert_array_equal(a["damping"], np.tile(D0, (a["t"].size, 1)))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("strategy", ["heuristic", "observer"])
 def test_peer_strategies_adapt_passively_in_the_stiff_window(short_runs, strategy):
     r = short_runs[strategy]
@@ -262,5 +260,5 @@ def test_peer_strategies_adapt_passively_in_the_stiff_window(short_runs, strateg
     else:
         assert a["inertia"][:, 3].max() > M0[3]
         np.testing.assert_allclose(a["damping"][:, 3], 10.0 * a["inertia"][:, 3], rtol=1e-12)
-    fixed = short_runs["fixed"].metrics["episodes"][0]["hf_velocity_rms_stiff_mm_s"]
-    assert m["episodes"][0]["hf_velocity_rms_stiff_mm_s"] < fixed
+    fixed = short_runs["fixed"].metrics["windows"][0]["residual_mm_s"]
+    assert m["windows"][0]["residual_mm_s"] < fixed
