@@ -225,6 +225,13 @@ def test_physical_metrics_match_an_independent_computation():
     assert m["plant_balance_relative"] is None  # no balance arrays given
 
 
+def test_a_log_without_plant_arrays_says_what_it_did_not_check():
+    a = hand_built_run()
+    m = safety.physical_metrics({"t": a["t"], "tau": a["tau"]})
+    assert m["unchecked"] == ["v"] and m["max_joint_velocity_ratio"] == 0.0
+    assert safety.physical_metrics(a)["unchecked"] == []
+
+
 def test_a_run_over_the_velocity_limits_is_not_plausible():
     m = safety.physical_metrics(hand_built_run(blow_up_at=200))
     assert m["joint_velocity_ratio"][6] == pytest.approx(0.01 * 2**20 / robot.QDOT_LIMIT_RAD_S[6])

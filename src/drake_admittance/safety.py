@@ -69,7 +69,8 @@ def physical_metrics(
     (the longest stretch any joint spent at ≥ :data:`SATURATION_FRACTION` of its limit),
     ``max_human_force_N`` / ``max_human_torque_Nm`` (the hand model's largest translational /
     rotational component), ``plant_balance_relative`` (None without the balance arrays),
-    ``finite``, ``physically_plausible`` and ``implausible`` (the failed checks, in words).
+    ``finite``, ``physically_plausible`` and ``implausible`` (the failed checks, in words),
+    ``unchecked`` (``v`` / ``tau`` when the log lacks them: those checks are skipped).
 
     Args:
         arrays: a run's arrays: ``v`` (N, n) [rad/s], ``tau`` (N, n) [N·m]; optional
@@ -80,8 +81,9 @@ def physical_metrics(
         balance_tolerance: largest plausible ``plant_balance_relative``.
     """
     vl, tl = _limits(velocity_limits, torque_limits)
-    v = np.asarray(arrays["v"], dtype=float)
-    tau = np.asarray(arrays["tau"], dtype=float)
+    missing = [k for k in ("v", "tau") if k not in arrays]  # e.g. a log without the plant
+    v = np.asarray(arrays["v"] if "v" in arrays else np.zeros((0, vl.size)), dtype=float)
+    tau = np.asarray(arrays["tau"] if "tau" in arrays else np.zeros((0, tl.size)), dtype=float)
     if period is None:
         t = np.asarray(arrays.get("t", []), dtype=float)
         period = float(t[1] - t[0]) if t.size > 1 else 1e-3
@@ -127,6 +129,7 @@ def physical_metrics(
         )
     out["physically_plausible"] = not failed
     out["implausible"] = failed
+    out["unchecked"] = missing  # arrays the log lacks: their checks were not made
     return out
 
 
