@@ -470,3 +470,45 @@ def test_a_stopped_sweep_cell_is_not_called_stable():
     assert row["protective_stop_time"] is not None
     assert row["oscillating"] is True
     assert row["passivity_violations"] == 0 and row["deficit"] == 0.0
+
+
+@pytest.mark.parametrize("inertia", [[0.0, 0.0, 0.0], [2e-3, 2e-3, 2e-3]])
+def test_explicit_coupling_ratio_matches_a_plant_step(inertia):
+    """Independent check of the mobility: one discrete plant step from rest with a unit
+    wrench component at E moves E by ``h μ`` more than the same step without it."""
+    from pydrake.multibody.math import SpatialForce
+    from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.diagram import MakeSimulationPlant
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    s = with_overrides(load_scenario("fig2"), **{"human.hand_inertia": inertia})
+    plant = MakeSimulationPlant(s)
+    ratio = safety.explicit_coupling_ratio(plant, robot.Q_HOME, np.ones(6), H)
+    E = plant.GetFrameByName(robot.EE_FRAME_NAME)
+
+    def dV(k):
+        ctx = plant.CreateDefaultContext()
+        plant.SetPositions(ctx, robot.Q_HOME)
+        plant.get_actuation_input_port().FixValue(ctx, np.zeros(7))
+        f = ExternallyAppliedSpatialForce()
+        f.body_index = E.body().index()
+        f.p_BoBq_B = np.zeros(3)
+        F = np.zeros(6)
+        if k is not None:
+            F[k] = 1.0
+        f.F_Bq_W = SpatialForce(F[:3], F[3:])
+        plant.get_applied_spatial_force_input_port().FixValue(ctx, [f])
+        sim = Simulator(plant, ctx)
+        sim.AdvanceTo(H)  # one plant step
+        return E.CalcSpatialVelocityInWorld(ctx).get_coeffs()
+
+    base = dV(None)
+    for k in range(6):
+        # h μ_k · 1 N (N·m) with D = 1; E's Jacobian is read at q_{n+1}: O(h v) off
+        assert dV(k)[k] - base[k] == pytest.approx(ratio[k], rel=1e-3)
+    if inertia[2] == 0.0:
+        assert ratio[2] > 2.0  # the massless hand: 1 N·m·s/rad is beyond the bound
+    else:
+        assert ratio[2] < 0.5

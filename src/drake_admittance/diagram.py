@@ -38,6 +38,7 @@ from scipy.signal import cont2discrete
 
 from drake_admittance import robot
 from drake_admittance.params import CoreParams, core_params
+from drake_admittance.safety import warn_if_hand_coupling_unstable
 from drake_admittance.scenario import Scenario
 from drake_admittance.systems import (
     AdmittanceModel,
@@ -479,6 +480,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h)
     builder.Connect(diffik.GetOutputPort("joint_positions"), q_bar_input)
     stop = AddProtectiveStop(builder, scenario, plant, pos)
+    warn_if_hand_coupling_unstable(plant, scenario)  # docs/safety.md: h D_h μ < 2
 
     ctl = AddAdmittanceController(builder, scenario, X_WE0)
     adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]

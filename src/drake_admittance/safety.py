@@ -20,12 +20,15 @@ in N, times in s.
 
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
 
 from drake_admittance.core.protective_stop import STOP_REASONS, TORQUE_LIMIT, VELOCITY_LIMIT
 from drake_admittance.energy import plant_balance_metrics
+
+logger = logging.getLogger(__name__)
 
 #: Largest plant balance residual, as a fraction of the run's work scale, a plausible run may
 #: leave (the discrete integrator's own error is ≈ 0.1 % in fig2; a blown-up plant leaves
@@ -133,6 +136,36 @@ def physical_metrics(
     return out
 
 
+def explicit_coupling_ratio(plant, q, damping, period: float, frame_name=None) -> np.ndarray:
+    """``h D_h μ`` per DOF (6,) [-]: how close the hand's explicitly computed damping comes to
+    its stability bound 2 on ``plant`` at joint positions ``q`` [rad] (docs/safety.md).
+
+    ``μ`` is the diagonal of the mobility ``J (M + h B)⁻¹ Jᵀ`` at E (``B`` the joint damping,
+    which the discrete plant treats implicitly), ``damping`` the hand's ``D_h`` (6,)
+    [N·m·s/rad, N·s/m], ``period`` the step ``h`` [s]. Above 2 the coupling flips the sign of
+    the relative velocity every step and grows it; above about 1 it rings.
+    """
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    from drake_admittance import robot
+
+    ctx = plant.CreateDefaultContext()
+    plant.SetPositions(ctx, np.asarray(q, dtype=float))
+    M = plant.CalcMassMatrix(ctx)
+    for index in plant.GetJointIndices():  # the implicit joint damping h·b on the diagonal
+        joint = plant.get_joint(index)
+        if joint.num_velocities():
+            k = joint.velocity_start()
+            M[k : k + joint.num_velocities(), k : k + joint.num_velocities()] += period * np.diag(
+                joint.GetDampingVector(ctx)
+            )
+    E = plant.GetFrameByName(frame_name or robot.EE_FRAME_NAME)
+    W = plant.world_frame()
+    J = plant.CalcJacobianSpatialVelocity(ctx, JacobianWrtVariable.kV, E, np.zeros(3), W, W)
+    mobility = np.diag(J @ np.linalg.solve(M, J.T))
+    return float(period) * np.asarray(damping, dtype=float) * mobility
+
+
 def protective_stop_event(arrays: dict, velocity_limits=None, torque_limits=None) -> dict:
     """``{"protective_stop_time", "protective_stop_reason"}`` from the logged per-tick code
     ``protective_stop`` (0 running, 1 velocity, 2 torque; see
@@ -171,6 +204,30 @@ def protective_stop_event(arrays: dict, velocity_limits=None, torque_limits=None
     return {"protective_stop_time": float(t[n]), "protective_stop_reason": reason}
 
 
+def warn_if_hand_coupling_unstable(plant, scenario) -> np.ndarray:
+    """Log a warning when the scenario's largest hand damping (relaxed or stiff) reaches
+    ``h D_h μ ≥ 1`` on some DOF at the start pose (:func:`explicit_coupling_ratio`); returns
+    the ratios (6,). The run still goes ahead: the protective stop and
+    :func:`physical_metrics` will show what happens."""
+    hp = scenario.human
+    D = np.maximum(np.asarray(hp.relaxed_damping), np.asarray(hp.stiff_damping))
+    ratio = explicit_coupling_ratio(
+        plant, scenario.robot.initial_positions, D, scenario.robot.time_step
+    )
+    bad = np.flatnonzero(ratio >= 1.0)
+    if bad.size:
+        names = ("rx", "ry", "rz", "x", "y", "z")
+        logger.warning(
+            "%s: the hand's damping is explicit-unstable or ringing at h = %g s: h·D_h·μ = %s "
+            "(stable below 2; raise human.hand_inertia/hand_mass or lower the damping; "
+            "docs/safety.md)",
+            scenario.name,
+            scenario.robot.time_step,
+            ", ".join(f"{names[k]} {ratio[k]:.2f}" for k in bad),
+        )
+    return ratio
+
+
 def safety_metrics(arrays: dict, scenario=None) -> dict:
     """What :func:`drake_admittance.metrics.compute_metrics` adds: ``physical``
     (:func:`physical_metrics`), ``physically_plausible`` (copied to the top level),
@@ -187,8 +244,10 @@ def safety_metrics(arrays: dict, scenario=None) -> dict:
 
 __all__ = [
     "BALANCE_TOLERANCE",
+    "explicit_coupling_ratio",
     "SATURATION_FRACTION",
     "physical_metrics",
     "protective_stop_event",
     "safety_metrics",
+    "warn_if_hand_coupling_unstable",
 ]
