@@ -40,6 +40,7 @@ def test_simulate_prints_summary(tmp_path, capsys):
     assert rc == 0
     out = capsys.readouterr().out
     assert "real-time factor" in out and "passivity margin" in out
+    assert "plant: physically plausible, max |q̇|/limit" in out
 
 
 @pytest.mark.slow

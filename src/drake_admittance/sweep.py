@@ -118,6 +118,8 @@ def classify(m: dict, threshold_mm_s: float = RESIDUAL_THRESHOLD_MM_S) -> tuple[
         return True, "stopped early"
     if m.get("protective_stop_time") is not None:
         return True, "protective stop"
+    if not m.get("physically_plausible", True):  # a plant no arm could be (docs/safety.md)
+        return True, "not physically plausible"
     if m.get("still_oscillating"):
         return True, "still oscillating"
     res = m.get("residual_max_mm_s")
@@ -168,6 +170,7 @@ def run_point(point: dict) -> dict:
         "passivity_violations": m.get("passivity_violations"),
         "protective_stop_time": m.get("protective_stop_time"),
         "completed": bool(m.get("completed", True)),
+        "physically_plausible": bool(m.get("physically_plausible", True)),
         "wall_s": time.perf_counter() - t0,
     }
 
@@ -279,6 +282,7 @@ CSV_FIELDS = [
     "passivity_violations",
     "protective_stop_time",
     "completed",
+    "physically_plausible",
     "wall_s",
 ]
 
