@@ -95,7 +95,8 @@ PORTS = {
     "admittance": (
         admittance,
         [("wrench", 6), ("inertia", 6), ("damping", 6)],
-        [("pose", None), ("velocity", 6), ("acceleration", 6), ("kinetic_energy", 1)],
+        [("pose", None), ("pose_vector", 12), ("velocity", 6), ("acceleration", 6),
+         ("kinetic_energy", 1)],
     ),
     "tank": (
         tank,
@@ -232,6 +233,10 @@ def test_admittance_update_matches_core_step(active):
         pose = out(system, context, "pose")
         assert np.allclose(pose.translation(), state.p_WE, rtol=0, atol=1e-12)
         assert np.allclose(pose.rotation().matrix(), state.R_WE, rtol=0, atol=1e-12)
+        # the 12-vector the DLS IK reads is the same pose, [p, R row by row]
+        vec = out(system, context, "pose_vector")
+        assert np.array_equal(vec[:3], pose.translation())
+        assert np.array_equal(vec[3:].reshape(3, 3), pose.rotation().matrix())
     # and, independently of the core: the rotation is exp(h[w]×) R, the velocity eq. (4)
     F, m, d = np.full(6, 2.0), M0, D0
     fix(system, context, wrench=F, inertia=m, damping=d)

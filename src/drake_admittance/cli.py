@@ -26,6 +26,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "compare": ("drake_admittance.commands.compare", "run every strategy side by side"),
     "sweep": ("drake_admittance.commands.sweep", "stability chart: human stiffness x inertia"),
     "bench": ("drake_admittance.commands.bench", "measure speed figures in one run"),
+    "stress": ("drake_admittance.commands.stress", "many randomized runs, checked for passivity"),
 }
 
 

@@ -1,10 +1,10 @@
 """Builder functions for the closed loop of SPEC §3 (Fig. 1 of the paper).
 
 ``HumanArm → F/T sensor (noise, low-pass, [fault injection], delay) → WrenchGuard →
-AdmittanceModel → X_WE →
-DifferentialInverseKinematicsIntegrator → q̄ → command delay → reference low-pass (the real
-robot's finite position bandwidth) → InverseDynamicsController → τ → MultibodyPlant (LWR 4+,
-discrete 1 ms) → EndEffectorSensor → OscillationDetector → ParameterAdapter ↔ EnergyTank``,
+AdmittanceModel → X_WE → differential IK (``robot.ik``: damped least squares or Drake's
+DiffIK) → q̄ → command delay → reference low-pass (the real robot's finite position
+bandwidth) → InverseDynamicsController → τ → MultibodyPlant (LWR 4+, discrete 1 ms) →
+EndEffectorSensor → OscillationDetector → ParameterAdapter ↔ EnergyTank``,
 plus a :class:`PassivityMonitor` and ``VectorLogSink`` s for every SPEC §6 array. The
 monitor reads the guarded wrench, the same one the admittance integrates.
 
@@ -47,6 +47,7 @@ from drake_admittance.systems import (
     ParameterAdapter,
     PassivityMonitor,
 )
+from drake_admittance.systems.dls_ik import DlsDifferentialIK
 from drake_admittance.systems.sensor_faults import SensorFaultInjector
 from drake_admittance.systems.wrench_guard import WrenchGuard
 
@@ -68,7 +69,9 @@ class AdmittanceLoop:
     human: HumanArm
     sensor: EndEffectorSensor
     monitor: PassivityMonitor
-    diffik: DifferentialInverseKinematicsIntegrator
+    diffik: DifferentialInverseKinematicsIntegrator | DlsDifferentialIK
+    # ^ the differential IK of ``scenario.robot.ik`` (either has ``SetPositions`` and a
+    # ``joint_positions`` output)
     reference_filter: LinearSystem
     command_delay: DiscreteTimeDelay | None
     wrench_delay: DiscreteTimeDelay | None
@@ -328,6 +331,45 @@ def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
     }
 
 
+DLS_DAMPING = 0.01
+"""``λ`` of the ``dls`` IK (Jacobian units: m/rad translational, rad/rad rotational rows).
+
+At the LWR 4+ home pose the smallest singular value of ``J`` is 0.212, so ``λ² = 1e-4`` changes
+the solution by less than 0.3 % there; it bounds ``|q̇| ≤ |V| / (2λ)`` at a singularity."""
+
+
+def AddDifferentialIK(builder: DiagramBuilder, scenario: Scenario, control_plant, q0):
+    """Adds the differential IK ``X_WE_d → q̄`` chosen by ``scenario.robot.ik``, named
+    ``diffik``, with the LWR 4+ joint position and velocity limits and period ``h``.
+
+    - ``dls``: :class:`~drake_admittance.systems.dls_ik.DlsDifferentialIK` (input ``pose``,
+      12-vector);
+    - ``diffik``: Drake's ``DifferentialInverseKinematicsIntegrator`` (input ``X_AE_desired``,
+      abstract ``RigidTransform``), nominal posture ``q0``.
+
+    Both have the output ``joint_positions`` [rad] and ``SetPositions(context, q)``.
+    """
+    h = scenario.controller.period
+    E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
+    if scenario.robot.ik == "dls":
+        return builder.AddNamedSystem(
+            "diffik",
+            DlsDifferentialIK(
+                control_plant, E_ctrl, h, -robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD,
+                robot.QDOT_LIMIT_RAD_S, DLS_DAMPING, q0,
+            ),
+        )  # fmt: skip
+    params = DifferentialInverseKinematicsParameters(
+        control_plant.num_positions(), control_plant.num_velocities()
+    )
+    params.set_joint_position_limits((-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD))
+    params.set_joint_velocity_limits((-robot.QDOT_LIMIT_RAD_S, robot.QDOT_LIMIT_RAD_S))
+    params.set_nominal_joint_position(q0)
+    return builder.AddNamedSystem(
+        "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
+    )
+
+
 def AddWrenchGuard(builder: DiagramBuilder, scenario: Scenario, sensed_output) -> WrenchGuard:
     """Adds the :class:`WrenchGuard` (saturation, NaN/frozen → zero wrench + fault code) on
     ``sensed_output``; connect its ``wrench`` output to everything that uses the sensed
@@ -365,20 +407,15 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
     X_WE0 = E_ctrl.CalcPoseInWorld(ctrl_ctx)
 
-    params = DifferentialInverseKinematicsParameters(
-        control_plant.num_positions(), control_plant.num_velocities()
-    )
-    params.set_joint_position_limits((-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD))
-    params.set_joint_velocity_limits((-robot.QDOT_LIMIT_RAD_S, robot.QDOT_LIMIT_RAD_S))
-    params.set_nominal_joint_position(q0)
-    diffik = builder.AddNamedSystem(
-        "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
-    )
-    builder.Connect(diffik.GetOutputPort("joint_positions"), q_bar_input)
+    ik = AddDifferentialIK(builder, scenario, control_plant, q0)
+    builder.Connect(ik.GetOutputPort("joint_positions"), q_bar_input)
 
     ctl = AddAdmittanceController(builder, scenario, X_WE0)
     adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]
-    builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
+    if isinstance(ik, DlsDifferentialIK):
+        builder.Connect(adm.get_pose_vector_output_port(), ik.get_pose_input_port())
+    else:
+        builder.Connect(adm.get_pose_output_port(), ik.GetInputPort("X_AE_desired"))
 
     E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
     human = builder.AddNamedSystem("human", HumanArm(scenario.human, E_body, X_WE0, h))
@@ -457,7 +494,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         human=human,
         sensor=sensor,
         monitor=mon,
-        diffik=diffik,
+        diffik=ik,
         reference_filter=pos["reference_filter"],
         command_delay=pos["command_delay"],
         wrench_delay=sensor_parts["sensor_delay"],

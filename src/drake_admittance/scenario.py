@@ -112,6 +112,10 @@ class RobotParams:
     reference_bandwidth: float = 12.0  # Hz, 2nd-order low-pass on q̄ (the real robot's bandwidth)
     reference_damping_ratio: float = 0.7  # -, ζ of that low-pass
     command_delay_ticks: int = 1  # control periods of delay on the joint command (≥ 0)
+    ik: str = "diffik"
+    # ^ dls | diffik: the differential IK from the admittance's X_WE to q̄ — ``dls`` damped
+    # least squares with clamped/scaled joint limits (cheap), ``diffik`` Drake's QP-based
+    # DifferentialInverseKinematicsIntegrator; see docs/speed.md
 
 
 @dataclass
@@ -149,6 +153,7 @@ class ObserverParams:
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper")
+IK_KINDS = ("dls", "diffik")
 
 
 @dataclass
@@ -365,6 +370,7 @@ def validate_scenario(s: Scenario) -> None:
         "must be ≥ 0",
         r.command_delay_ticks,
     )
+    need(r.ik in IK_KINDS, "robot.ik", f"must be one of {IK_KINDS}", r.ik)
     h = s.human
     for name in ("relaxed_stiffness", "stiff_stiffness", "relaxed_damping", "stiff_damping"):
         six(f"human.{name}", getattr(h, name), nonneg=True)

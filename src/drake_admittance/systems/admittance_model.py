@@ -25,6 +25,7 @@ class AdmittanceModel(LeafSystem):
 
     Output ports:
         - ``pose`` (abstract ``RigidTransform``): ``X_WE`` reference.
+        - ``pose_vector`` (12): the same ``X_WE`` as ``[p_WE (3) [m], R_WE row by row (9)]``.
         - ``velocity`` (6): ``v_i`` = reference ``V_WE`` [rad/s, m/s].
         - ``acceleration`` (6): ``a_i`` [rad/s², m/s²].
         - ``kinetic_energy`` (1): ``K_i = ½ Σ m_{i−1} v_i²`` [J].
@@ -60,6 +61,9 @@ class AdmittanceModel(LeafSystem):
             self._calc_pose,
             prerequisites_of_calc={self.discrete_state_ticket(self._pose_index)},
         )
+        # the same pose as 12 numbers [p_WE (3), R_WE row by row (9)], a state output (no
+        # Python call per tick), for the DLS IK
+        self._pose_vector_port = self.DeclareStateOutputPort("pose_vector", self._pose_index)
         self._velocity_port = self.DeclareStateOutputPort("velocity", self._v_index)
         self._acceleration_port = self.DeclareStateOutputPort("acceleration", self._a_index)
         self._K_port = self.DeclareStateOutputPort("kinetic_energy", self._K_index)
@@ -124,6 +128,9 @@ class AdmittanceModel(LeafSystem):
 
     def get_pose_output_port(self):
         return self._pose_port
+
+    def get_pose_vector_output_port(self):
+        return self._pose_vector_port
 
     def get_velocity_output_port(self):
         return self._velocity_port
