@@ -112,9 +112,10 @@ class RobotParams:
     reference_bandwidth: float = 12.0  # Hz, 2nd-order low-pass on q̄ (the real robot's bandwidth)
     reference_damping_ratio: float = 0.7  # -, ζ of that low-pass
     command_delay_ticks: int = 1  # control periods of delay on the joint command (≥ 0)
-    ik: str = "diffik"
+    ik: str = "dls"
     # ^ dls | diffik: the differential IK from the admittance's X_WE to q̄ — ``dls`` damped
-    # least squares with clamped/scaled joint limits (cheap), ``diffik`` Drake's QP-based
+    # least squares with scaled/clamped joint limits (cheap; fig2's stabilization metrics
+    # within 0.3 % of DiffIK's), ``diffik`` Drake's QP-based
     # DifferentialInverseKinematicsIntegrator; see docs/speed.md
 
 

@@ -14,6 +14,7 @@ import json
 import logging
 import math
 import pathlib
+import re
 import time
 
 import numpy as np
@@ -30,6 +31,59 @@ from drake_admittance.metrics import (  # noqa: F401  (re-exported: the run's fi
 from drake_admittance.scenario import Scenario
 
 logger = logging.getLogger(__name__)
+
+
+class _IkWarnings(logging.Filter):
+    """Swallows Drake's per-episode DiffIK messages ("Differential IK started returning
+    status ... at time t" / "... started finding solutions again at time t", logger
+    ``drake``) during a run and keeps their times, for one summary line per run."""
+
+    _PATTERN = re.compile(r"Differential IK started (returning|finding)\D*?time ([-+0-9.eE]+)")
+
+    def __init__(self):
+        super().__init__()
+        self.events: list[tuple[bool, float]] = []  # (stuck?, time [s])
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        m = self._PATTERN.search(record.getMessage())
+        if m is None:
+            return True
+        self.events.append((m.group(1) == "returning", float(m.group(2).rstrip("."))))
+        return False
+
+    def summary(self, t_end: float, period: float) -> dict:
+        """``{"ticks", "episodes", "first_s", "last_s"}`` of the ticks DiffIK was stuck."""
+        ticks, episodes, first, last, start = 0, 0, math.nan, math.nan, None
+        for stuck, t in self.events:
+            if stuck and start is None:
+                start, episodes = t, episodes + 1
+                first = t if math.isnan(first) else first
+            elif not stuck and start is not None:
+                ticks += round((t - start) / period)
+                last, start = t, None
+        if start is not None:
+            ticks += round((t_end - start) / period)
+            last = t_end
+        return {"ticks": int(ticks), "episodes": episodes, "first_s": first, "last_s": last}
+
+
+def _ik_summary(loop, context, ik_filter: _IkWarnings) -> dict:
+    """The run's IK limit summary (``robot.ik`` dls: ticks a joint limit changed q̇; diffik:
+    ticks Drake's DiffIK was stuck), logged as one warning line when not empty."""
+    kind = loop.scenario.robot.ik
+    if hasattr(loop.diffik, "limit_summary"):
+        s = loop.diffik.limit_summary(loop.diffik.GetMyContextFromRoot(context))
+        what = "a joint velocity/position limit scaled or clamped the joint velocity"
+    else:
+        s = ik_filter.summary(context.get_time(), loop.scenario.controller.period)
+        what = f"Drake's DiffIK was stuck ({s['episodes']} episodes)"
+    if s["ticks"]:
+        logger.warning(
+            "%s IK: %s on %d ticks, first at t = %.3f s, last at t = %.3f s",
+            kind, what, s["ticks"], s["first_s"], s["last_s"],
+        )  # fmt: skip
+    return {"ik": kind, "ik_limited_ticks": s["ticks"], "ik_limited_first_s": s["first_s"],
+            "ik_limited_last_s": s["last_s"]}  # fmt: skip
 
 @dataclasses.dataclass
 class RunResult:
@@ -57,6 +111,7 @@ def run_scenario(
     chunk: float = 0.1,
     loop=None,
     on_chunk=None,
+    analyze: bool = True,
 ) -> RunResult:
     """Simulate ``scenario`` and return its arrays and metrics.
 
@@ -69,6 +124,9 @@ def run_scenario(
             ``scenario`` to run (then ``meshcat`` is ignored); None builds one.
         on_chunk: optional ``f(context)`` called with the root context after
             initialization and after each chunk (e.g. to draw in Meshcat).
+        analyze: compute the plant energy balance and :func:`compute_metrics`; False keeps
+            only the run's timing, completion and IK figures in ``metrics`` (for many short
+            runs that check the arrays themselves, ``drake-admittance stress``).
     """
     from pydrake.systems.analysis import Simulator
 
@@ -94,6 +152,9 @@ def run_scenario(
             disable=None,  # no bar when stderr is not a terminal (logs, CI)
             bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
         )
+    ik_filter = _IkWarnings()
+    drake_logger = logging.getLogger("drake")
+    drake_logger.addFilter(ik_filter)
     wall0 = time.perf_counter()
     try:
         if on_chunk is not None:
@@ -113,10 +174,17 @@ def run_scenario(
         error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
         logger.warning("simulation stopped at t = %.4f s: %s", context.get_time(), error)
     finally:
+        drake_logger.removeFilter(ik_filter)
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - wall0
+    ik = _ik_summary(loop, context, ik_filter)
     arrays = collect_arrays(loop, context)
+    if not analyze:
+        sim_time = float(arrays["t"][-1]) if arrays["t"].size else 0.0
+        metrics = {"scenario": scenario.name, "wall_time_s": wall, "simulated_time_s": sim_time,
+                   "completed": error is None, "error": error, **ik}  # fmt: skip
+        return RunResult(arrays, metrics, scenario)
     if math.isclose(scenario.robot.time_step, scenario.controller.period, rel_tol=1e-9):
         arrays.update(plant_energy_balance(arrays, loop.plant))
     else:  # the per-tick rows skip plant steps: the balance needs one row per step
@@ -130,6 +198,7 @@ def run_scenario(
             "real_time_factor": sim_time / wall if wall > 0 else math.nan,
             "completed": error is None,
             "error": error,
+            **ik,
         }
     )
     return RunResult(arrays, metrics, scenario)

@@ -77,7 +77,7 @@ def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DUR
     stiff_k = [float(k_stiff * s) if a else 0.0 for a, s in zip(act, scale, strict=True)]
     episodes = []
     for _ in range(int(rng.integers(0, 3))):
-        episodes.append(Episode(start=float(rng.uniform(0.1, duration - 0.5)),
+        episodes.append(Episode(start=float(rng.uniform(0.03, 0.8) * duration),
                                 ramp_up=float(rng.uniform(0.02, 0.3)),
                                 hold=float(rng.uniform(0.05, 1.5)),
                                 ramp_down=float(rng.uniform(0.02, 0.5))))  # fmt: skip
@@ -98,7 +98,7 @@ def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DUR
             direction[3 + int(np.flatnonzero(act[3:])[0] if act[3:].any() else 0)] = 1.0
         direction /= np.linalg.norm(direction)
         faults.append(FaultEvent(kind=str(rng.choice(["spike", "nan", "frozen", "bias"])),
-                                 start=float(rng.uniform(0.2, duration - 0.3)),
+                                 start=float(rng.uniform(0.07, 0.9) * duration),
                                  duration=float(rng.uniform(0.0, 0.3)),
                                  magnitude=float(rng.uniform(-300.0, 300.0)),
                                  direction=[float(v) for v in direction]))  # fmt: skip
@@ -159,7 +159,7 @@ def run_point(point: dict) -> dict:
     s = random_scenario(point["seed"], point["strategy"], duration=point["duration"],
                         rotational=point["rotational"], ik=point.get("ik"))  # fmt: skip
     t0 = time.perf_counter()
-    r = run_scenario(s, progress=False)
+    r = run_scenario(s, progress=False, chunk=s.duration, analyze=False)
     wall = time.perf_counter() - t0
     chk = check_arrays(r.arrays)
     m = r.metrics
@@ -176,7 +176,8 @@ def run_point(point: dict) -> dict:
         "completed": bool(m["completed"]),
         "error": m.get("error"),
         **chk,
-        "peak_inertia": m.get("peak_inertia"),
+        "peak_inertia": float(np.max(r.arrays["inertia"])) if r.arrays["t"].size else None,
+        "ik_limited_ticks": m.get("ik_limited_ticks"),
         "simulated_s": m.get("simulated_time_s"),
         "wall_s": wall,
         "ok": bool(ok),

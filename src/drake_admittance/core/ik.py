@@ -145,13 +145,13 @@ def dls_step(params: DlsParams, q: np.ndarray, J: np.ndarray, V: np.ndarray):
     :data:`VELOCITY_LIMITED`, :data:`POSITION_LIMITED` for ``flags``."""
     qd = dls_velocity(params, J, V)
     flags = 0
-    ratio = float(np.max(np.abs(qd) * params._inv_v))
+    ratio = float((np.abs(qd) * params._inv_v).max())
     if ratio > 1.0:
         qd *= 1.0 / ratio
         flags |= VELOCITY_LIMITED
     h = params.period
     q_next = q + h * qd
-    if (q_next > params._hi).any() or (q_next < params._lo).any():
+    if (q_next - params._hi).max() > 0.0 or (params._lo - q_next).max() > 0.0:
         np.clip(q_next, params._lo, params._hi, out=q_next)
         qd = (q_next - q) / h
         flags |= POSITION_LIMITED

@@ -38,6 +38,7 @@ it, the latched fault code (0, 2 or 3), good samples since the latched fault end
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -61,8 +62,17 @@ class WrenchGuardParams:
     frozen_ticks: int = 20
     recovery_ticks: int = 100
 
+    _upper: np.ndarray = dataclasses.field(init=False, repr=False, compare=False)
+    _lower: np.ndarray = dataclasses.field(init=False, repr=False, compare=False)
+
     def __post_init__(self):
         object.__setattr__(self, "limit", v.vector6("limit", self.limit))
+        upper = np.array(self.limit)
+        lower = -upper
+        upper.setflags(write=False)
+        lower.setflags(write=False)
+        object.__setattr__(self, "_upper", upper)
+        object.__setattr__(self, "_lower", lower)
         for name in ("frozen_ticks", "recovery_ticks"):
             n = getattr(self, name)
             if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 0:
@@ -81,9 +91,13 @@ def guard_initial_state() -> WrenchGuardState:
     return WrenchGuardState(np.zeros(6), 0, OK, 0)
 
 
-def state_to_vector(s: WrenchGuardState) -> np.ndarray:
-    """``[previous (6), repeats, latched, good]`` (9) for a Drake discrete state."""
-    return np.concatenate([np.asarray(s.previous, dtype=float), [s.repeats, s.latched, s.good]])
+def state_to_vector(s: WrenchGuardState, out: np.ndarray | None = None) -> np.ndarray:
+    """``[previous (6), repeats, latched, good]`` (9) for a Drake discrete state (written
+    into ``out`` when given)."""
+    x = np.empty(9) if out is None else out
+    x[:6] = s.previous
+    x[6], x[7], x[8] = s.repeats, s.latched, s.good
+    return x
 
 
 def state_from_vector(x) -> WrenchGuardState:
@@ -94,21 +108,21 @@ def state_from_vector(x) -> WrenchGuardState:
 def guard_step(params: WrenchGuardParams, state: WrenchGuardState, sample):
     """One tick: ``(wrench (6), code, next_state)`` for the sensed ``sample`` (6)."""
     F = np.asarray(sample, dtype=float).reshape(6)
-    zero = np.zeros(6)
-    if not np.isfinite(F).all():
-        return zero, NON_FINITE, WrenchGuardState(state.previous, 0, NON_FINITE, 0)
-    repeats = state.repeats + 1 if np.array_equal(F, state.previous) else 0
+    # F·F is finite iff every entry is, unless it overflows (|F| > 1e154): then the exact
+    # check decides; a third of np.isfinite(F).all()'s cost on the healthy path
+    if not math.isfinite(F @ F) and not np.isfinite(F).all():
+        return np.zeros(6), NON_FINITE, WrenchGuardState(state.previous, 0, NON_FINITE, 0)
+    repeats = state.repeats + 1 if (F == state.previous).all() else 0
     if params.frozen_ticks > 0 and repeats >= params.frozen_ticks:
-        return zero, FROZEN, WrenchGuardState(F, repeats, FROZEN, 0)
-    limit = np.asarray(params.limit)
-    out = np.clip(F, -limit, limit)
+        return np.zeros(6), FROZEN, WrenchGuardState(F, repeats, FROZEN, 0)
+    inside = (F <= params._upper).all() and (F >= params._lower).all()
+    out = F.copy() if inside else np.minimum(np.maximum(F, params._lower), params._upper)
     if state.latched != OK:
         good = state.good + 1
         if good <= params.recovery_ticks:
             scale = good / (params.recovery_ticks + 1)
             return scale * out, state.latched, WrenchGuardState(F, repeats, state.latched, good)
-    code = SATURATED if np.any(out != F) else OK
-    return out, code, WrenchGuardState(F, repeats, OK, 0)
+    return out, OK if inside else SATURATED, WrenchGuardState(F, repeats, OK, 0)
 
 
 __all__ = [

@@ -1,6 +1,8 @@
 """``PassivityMonitor``: port work, storage and passivity margin (SPEC §4)."""
 
-from pydrake.systems.framework import LeafSystem
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from drake_admittance.core import passivity as core
 
@@ -40,56 +42,51 @@ class PassivityMonitor(LeafSystem):
         # memory = [W_{n−1}, F_{n−1} (6), H_0, latched]
         self._memory = self.DeclareDiscreteState(9)
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
+        prereq = {self.xd_ticket(), self._velocity.ticket(), self._K.ticket(), self._T.ticket()}
+        # One evaluation per tick, ``[W_n, H_n, margin_n]``, shared by the three outputs and
+        # the update (a cache entry with the outputs' narrow prerequisites; it ran five
+        # times per tick as separate port calculations).
+        self._cache = self.DeclareCacheEntry(
+            description="work, storage, margin",
+            value_producer=ValueProducer(
+                allocate=lambda: AbstractValue.Make(np.zeros(3)), calc=self._calc_all
+            ),
+            prerequisites_of_calc=prereq,
+        )
         self._work_port = self.DeclareVectorOutputPort(
-            "port_work",
-            1,
-            self._calc_work,
-            prerequisites_of_calc={self.xd_ticket(), self._velocity.ticket()},
+            "port_work", 1, self._calc_work, prerequisites_of_calc=prereq
         )
         self._storage_port = self.DeclareVectorOutputPort(
-            "storage",
-            1,
-            self._calc_storage,
-            prerequisites_of_calc={self._K.ticket(), self._T.ticket()},
+            "storage", 1, self._calc_storage, prerequisites_of_calc=prereq
         )
         self._margin_port = self.DeclareVectorOutputPort(
-            "margin",
-            1,
-            self._calc_margin,
-            prerequisites_of_calc={
-                self.xd_ticket(),
-                self._velocity.ticket(),
-                self._K.ticket(),
-                self._T.ticket(),
-            },
+            "margin", 1, self._calc_margin, prerequisites_of_calc=prereq
         )
 
-    def _work(self, context) -> float:
+    def _calc_all(self, context, value):
         mem = context.get_discrete_state(self._memory).value()
-        return core.port_work_step(mem[0], mem[1:7], self._velocity.Eval(context), self._h)
-
-    def _storage(self, context) -> float:
-        return float(self._K.Eval(context)[0] + self._T.Eval(context)[0])
+        W = core.port_work_step(mem[0], mem[1:7], self._velocity.Eval(context), self._h)
+        H = float(self._K.Eval(context)[0] + self._T.Eval(context)[0])
+        H0 = mem[7] if mem[8] else H
+        value.set_value(np.array([W, H, core.passivity_margin(W, H, H0)]))
 
     def _calc_work(self, context, output):
-        output.SetAtIndex(0, self._work(context))
+        output.SetAtIndex(0, self._cache.Eval(context)[0])
 
     def _calc_storage(self, context, output):
-        output.SetAtIndex(0, self._storage(context))
+        output.SetAtIndex(0, self._cache.Eval(context)[1])
 
     def _calc_margin(self, context, output):
-        mem = context.get_discrete_state(self._memory).value()
-        H = self._storage(context)
-        H0 = mem[7] if mem[8] else H
-        output.SetAtIndex(0, core.passivity_margin(self._work(context), H, H0))
+        output.SetAtIndex(0, self._cache.Eval(context)[2])
 
     def _update(self, context, discrete_state):
         mem = discrete_state.get_mutable_value(self._memory)
         old = context.get_discrete_state(self._memory).value()
-        mem[0] = self._work(context)
+        W, H, _ = self._cache.Eval(context)
+        mem[0] = W
         mem[1:7] = self._wrench.Eval(context)
         if not old[8]:
-            mem[7] = self._storage(context)
+            mem[7] = H
             mem[8] = 1.0
 
     def get_port_work_output_port(self):

@@ -78,7 +78,7 @@ class WrenchGuard(LeafSystem):
         output.SetAtIndex(0, float(self._step(context)[1]))
 
     def _update(self, context, discrete_state):
-        discrete_state.set_value(self._x, core.state_to_vector(self._step(context)[2]))
+        core.state_to_vector(self._step(context)[2], discrete_state.get_mutable_value(self._x))
 
     def get_wrench_output_port(self):
         return self._wrench_out

@@ -1,0 +1,106 @@
+"""``drake-admittance stress``: randomized scenarios, the per-run checks, the worst run's YAML,
+and the one-line IK warning summary of a run."""
+
+from __future__ import annotations
+
+import json
+import logging
+
+import numpy as np
+import pytest
+
+from drake_admittance import stress
+from drake_admittance.cli import main
+from drake_admittance.scenario import STRATEGIES, load_scenario
+from drake_admittance.simulation import _IkWarnings
+
+
+def test_random_scenarios_are_valid_reproducible_and_varied():
+    seen_dofs, seen_faults, k_max = set(), set(), 0.0
+    for seed in range(200):
+        s = stress.random_scenario(seed, "paper")  # with_overrides validates it
+        assert s == stress.random_scenario(seed, "paper")
+        assert s.duration == stress.DURATION
+        act = np.array(s.controller.active_dofs)
+        assert not act[:3].any()  # translational only unless asked
+        # the human acts on the active DOFs only, and the stiff arm is no softer than relaxed
+        assert np.all(np.array(s.human.stiff_stiffness)[~act] == 0)
+        assert np.all(np.array(s.human.stiff_stiffness) >= np.array(s.human.relaxed_stiffness))
+        assert max(s.human.stiff_stiffness) <= stress.MAX_STIFFNESS
+        seen_dofs.add(tuple(act))
+        seen_faults.update(e.kind for e in s.faults.events)
+        k_max = max(k_max, max(s.human.stiff_stiffness))
+    assert len(seen_dofs) == 7  # every non-empty subset of x, y, z
+    assert seen_faults == {"spike", "nan", "frozen", "bias"}
+    assert k_max > 3500.0
+    rot = [stress.random_scenario(seed, "paper", rotational=True) for seed in range(50)]
+    assert any(any(s.controller.active_dofs[:3]) for s in rot)
+
+
+def test_check_arrays_flags_violations_deficit_and_non_finite_values():
+    n = 10
+    good = {
+        "passivity_margin": np.zeros(n),
+        "port_work": np.linspace(0, 1, n),
+        "deficit": np.zeros(n),
+        "tank_energy": np.full(n, 2.0),
+        "q": np.zeros((n, 7)),
+    }
+    c = stress.check_arrays(good)
+    assert c["finite"] and c["passivity_violations"] == 0 and c["deficit"] == 0.0
+    bad = {k: v.copy() for k, v in good.items()}
+    bad["passivity_margin"][4] = -1e-6  # beyond 1e-9 (1 + |W|)
+    bad["passivity_margin"][5] = -1e-10  # within the tolerance
+    bad["deficit"][-1] = 0.01
+    bad["q"][3, 2] = np.nan
+    c = stress.check_arrays(bad)
+    assert c["passivity_violations"] == 1
+    assert c["passivity_margin_min"] == -1e-6
+    assert c["deficit"] == 0.01
+    assert not c["finite"] and c["nonfinite_arrays"] == ["q"]
+    bad["passivity_margin"][6] = np.nan  # a NaN margin is a violation too
+    assert stress.check_arrays(bad)["passivity_violations"] == 2
+
+
+@pytest.mark.slow
+def test_stress_cli_runs_every_strategy_and_writes_a_rerunnable_worst_scenario(tmp_path, capsys):
+    out = tmp_path / "stress"
+    code = main(["stress", "--runs", "4", "--workers", "1", "--duration", "0.4", "--seed", "3",
+                 "--out", str(out), "--json"])  # fmt: skip
+    summary = json.loads(capsys.readouterr().out)
+    assert code == 0
+    assert summary["runs"] == 4 and summary["failed_runs"] == 0
+    assert summary["passivity_violations"] == 0 and summary["deficit_max"] == 0.0
+    assert {k for k, v in summary["by_strategy"].items() if v["runs"]} == set(STRATEGIES)
+    rows = json.loads((out / "stress.json").read_text())["rows"]
+    assert [r["strategy"] for r in rows] == list(STRATEGIES)
+    assert all(r["finite"] and r["simulated_s"] == pytest.approx(0.4, abs=2e-3) for r in rows)
+    worst = load_scenario(out / "worst.yaml")
+    w = summary["worst"]
+    assert worst == stress.random_scenario(w["seed"], w["strategy"], duration=0.4)
+
+
+def test_stress_cli_rejects_bad_arguments(tmp_path, capsys):
+    assert main(["stress", "--runs", "0", "--out", str(tmp_path)]) == 2
+    assert "--runs" in capsys.readouterr().err
+    assert main(["stress", "--scheduler", "localhost:1", "--out", str(tmp_path)]) == 2
+    assert "--scheduler" in capsys.readouterr().err
+
+
+def test_diffik_messages_become_one_summary():
+    """Drake's per-episode DiffIK messages (logger ``drake``) are swallowed and counted."""
+    f = _IkWarnings()
+    drake = logging.getLogger("drake")
+    drake.addFilter(f)
+    try:
+        for text in (
+            'Differential IK started returning status:"stuck" at time 2.48.',
+            "Differential IK started finding solutions again at time 2.512.",
+            'Differential IK started returning status:"stuck" at time 3.1.',
+        ):
+            assert not f.filter(logging.makeLogRecord({"msg": text, "name": "drake"}))
+        assert f.filter(logging.makeLogRecord({"msg": "something else", "name": "drake"}))
+    finally:
+        drake.removeFilter(f)
+    s = f.summary(t_end=3.2, period=1e-3)
+    assert s == {"ticks": 32 + 100, "episodes": 2, "first_s": 2.48, "last_s": 3.2}
