@@ -20,7 +20,7 @@ def test_plant_only_holds_the_constant_reference():
 
 def test_bench_json_reports_every_figure(capsys):
     argv = ["bench", "--json", "--duration", "0.3", "--no-statsmodels"]
-    argv += ["--ticks", "2000", "--tune-samples", "60000"]
+    argv += ["--ticks", "2000", "--tune-samples", "60000", "--breakdown-duration", "0.2"]
     assert main(argv) == 0
     fig = json.loads(capsys.readouterr().out)
     for key in (
@@ -36,7 +36,42 @@ def test_bench_json_reports_every_figure(capsys):
     assert fig["overhead_ratio"] == pytest.approx(fig["wall_full_s"] / fig["wall_plant_only_s"])
     assert fig["core_tick_us_p99"] >= fig["core_tick_us_median"]
     assert fig["tune_600k_statsmodels_s"] is None and fig["tuning_speedup"] is None
-    assert fig["completed"] is True
+    assert fig["statsmodels"] == "skipped (--no-statsmodels)"
+    assert fig["completed"] is True and fig["ik"] == "dls"
+    assert fig["overhead_ratio_cpu"] == pytest.approx(fig["cpu_full_s"] / fig["cpu_plant_only_s"])
+    b = fig["breakdown"]
+    assert b["ticks"] == 200
+    # every Python system of the loop has its share, and the shares add up to the tick
+    expected = {"admittance", "tank", "detector", "adapter", "human", "ee_sensor", "wrench_guard",
+                "passivity_monitor", "diffik"}  # fmt: skip
+    assert set(b["systems"]) == expected
+    assert all(us > 0 for us in b["systems"].values())
+    assert b["python_us"] + b["rest_us"] == pytest.approx(b["tick_us"])
+    assert 0 < b["python_us"] < b["tick_us"]
+
+
+def test_bench_says_when_statsmodels_is_missing(monkeypatch):
+    import importlib.util
+
+    from drake_admittance.commands import bench
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name == "statsmodels" else real(name)
+    )
+    status = bench._statsmodels_status(True)
+    assert status.startswith("not installed") and "drake_admittance[bench]" in status
+
+
+def test_breakdown_instrumentation_is_removed_afterwards():
+    """The timers wrap the classes only while the measured loop is built."""
+    from drake_admittance.benchmarks import measure_breakdown
+    from drake_admittance.systems import AdmittanceModel
+
+    before = AdmittanceModel._update
+    r = measure_breakdown(duration=0.05)
+    assert AdmittanceModel._update is before
+    assert r["ticks"] == 50 and "admittance" in r["systems"]
 
 
 def test_bench_rejects_bad_arguments(capsys):

@@ -139,6 +139,103 @@ def format_table(result: dict) -> str:
     return "\n".join(lines)
 
 
+def _system_classes():
+    """The project's LeafSystem classes (imports pydrake)."""
+    import inspect
+
+    from pydrake.systems.framework import LeafSystem
+
+    import drake_admittance.systems as systems
+    from drake_admittance.systems import dls_ik, sensor_faults, wrench_guard
+
+    found = {}
+    for module in (systems, dls_ik, sensor_faults, wrench_guard):
+        for _, cls in inspect.getmembers(module, inspect.isclass):
+            if issubclass(cls, LeafSystem) and cls.__module__.startswith("drake_admittance."):
+                found[cls.__qualname__] = cls
+    return list(found.values())
+
+
+def measure_breakdown(scenario=None, duration: float = 2.0) -> dict:
+    """Wall time per control tick of each Python system of the closed loop [µs], exclusive
+    of the other systems' calls nested in it (an input ``Eval`` that runs another system's
+    output calculation counts for that system).
+
+    Every update/output callback of the project's LeafSystems (methods named ``_update*``
+    and ``_calc*``) is wrapped with a ``perf_counter_ns`` timer while the loop of ``scenario``
+    (default ``fig2``) is built and run for ``duration`` s; the classes are restored
+    afterwards. The wrappers cost ~0.5 µs per call themselves, so the figures are upper
+    bounds. ``rest_us`` is everything else in the tick: the plant and its C++ position loop,
+    Drake's own systems (filters, delays, loggers, DiffIK when selected), the framework's
+    event dispatch and the Python call overhead of the callbacks.
+
+    Returns:
+        ``{"simulated_s", "ticks", "tick_us", "systems": {name: µs per tick}, "python_us",
+        "rest_us"}``.
+    """
+    import functools
+
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    scenario = load_scenario("fig2") if scenario is None else scenario
+    scenario = with_overrides(scenario, duration=float(duration))
+    clock = time.perf_counter_ns
+    totals: dict[str, int] = {}
+    stack: list[int] = []
+
+    def timed(fn):
+        @functools.wraps(fn)
+        def wrapper(self, *args):
+            t0 = clock()
+            stack.append(0)
+            try:
+                return fn(self, *args)
+            finally:
+                dt = clock() - t0
+                nested = stack.pop()
+                name = self.get_name()
+                totals[name] = totals.get(name, 0) + dt - nested
+                if stack:
+                    stack[-1] += dt
+
+        return wrapper
+
+    saved = []
+    for cls in _system_classes():
+        for attr, fn in list(vars(cls).items()):
+            if callable(fn) and (attr.startswith("_update") or attr.startswith("_calc")):
+                saved.append((cls, attr, fn))
+                setattr(cls, attr, timed(fn))
+    try:
+        loop = MakeAdmittanceDiagram(scenario)
+    finally:
+        for cls, attr, fn in saved:
+            setattr(cls, attr, fn)
+    simulator = Simulator(loop.diagram)
+    context = simulator.get_mutable_context()
+    loop.initialize_context(context)
+    simulator.Initialize()
+    totals.clear()
+    t0 = clock()
+    simulator.AdvanceTo(scenario.duration)
+    wall_ns = clock() - t0
+    ticks = round(scenario.duration / scenario.controller.period)
+    per_tick = {k: v / ticks / 1e3 for k, v in sorted(totals.items(), key=lambda kv: -kv[1])}
+    python_us = sum(per_tick.values())
+    tick_us = wall_ns / ticks / 1e3
+    return {
+        "simulated_s": scenario.duration,
+        "ticks": ticks,
+        "tick_us": tick_us,
+        "systems": per_tick,
+        "python_us": python_us,
+        "rest_us": tick_us - python_us,
+    }
+
+
 def measure_plant_only(scenario=None, duration: float | None = None, chunk: float = 0.1) -> dict:
     """Wall time of the plant and its C++ position loop alone: the floor of a closed-loop run.
 
@@ -179,16 +276,61 @@ def measure_plant_only(scenario=None, duration: float | None = None, chunk: floa
         ctx = parts["command_delay"].GetMyMutableContextFromRoot(context)
         ctx.SetDiscreteState(np.tile(q0, ctx.get_discrete_state_vector().size() // q0.size))
     simulator.Initialize()
-    t0 = time.perf_counter()
-    t = 0.0
-    while t < t_end - 1e-12:
-        t = min(t + chunk, t_end)
-        simulator.AdvanceTo(t)
-    wall = time.perf_counter() - t0
+    wall, cpu = _advance(simulator, t_end, chunk)
     err = float(np.max(np.abs(plant.GetPositions(plant_ctx) - q0)))
     return {
         "simulated_s": t_end,
         "wall_s": wall,
+        "cpu_s": cpu,
         "real_time_factor": t_end / wall,
         "final_position_error_rad": err,
+    }
+
+
+def _advance(simulator, t_end: float, chunk: float) -> tuple[float, float]:
+    """``AdvanceTo(t_end)`` in ``chunk`` s steps; returns ``(wall s, process CPU s)``."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    k, t = 0, 0.0
+    while t < t_end - 1e-12:
+        k += 1
+        t = min(k * chunk, t_end)
+        simulator.AdvanceTo(t)
+    return time.perf_counter() - t0, time.process_time() - c0
+
+
+def measure_full_loop(scenario=None, duration: float | None = None, chunk: float = 0.1) -> dict:
+    """Wall and CPU time of the whole closed loop of ``scenario`` (default ``fig2``) with its
+    loggers, simulated for ``duration`` s (default the scenario's) in ``chunk`` s steps, timed
+    exactly like :func:`measure_plant_only` (build and log processing excluded).
+
+    Returns:
+        ``{"simulated_s", "wall_s", "cpu_s", "real_time_factor", "completed", "error"}``.
+    """
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.scenario import load_scenario
+
+    scenario = scenario if scenario is not None else load_scenario("fig2")
+    t_end = float(scenario.duration if duration is None else duration)
+    loop = MakeAdmittanceDiagram(scenario)
+    simulator = Simulator(loop.diagram)
+    context = simulator.get_mutable_context()
+    loop.initialize_context(context)
+    simulator.Initialize()
+    error = None
+    t0, c0 = time.perf_counter(), time.process_time()
+    try:
+        wall, cpu = _advance(simulator, t_end, chunk)
+    except Exception as e:  # report, do not hide: the figures are then for a shorter run
+        error = f"{type(e).__name__}: {e}"
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    sim = context.get_time()
+    return {
+        "simulated_s": sim,
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "real_time_factor": sim / wall if wall > 0 else float("nan"),
+        "completed": error is None,
+        "error": error,
     }

@@ -60,6 +60,7 @@ class DlsParams:
     _v: np.ndarray = field(init=False, repr=False, compare=False)
     _inv_v: np.ndarray = field(init=False, repr=False, compare=False)
     _lam2: float = field(init=False, repr=False, compare=False)
+    _lam2_eye: np.ndarray = field(init=False, repr=False, compare=False)  # λ² I (6×6)
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -91,12 +92,19 @@ class DlsParams:
         inv.setflags(write=False)
         set_(self, "_inv_v", inv)
         set_(self, "_lam2", self.damping * self.damping)
+        lam2_eye = self._lam2 * np.eye(6)
+        lam2_eye.setflags(write=False)
+        set_(self, "_lam2_eye", lam2_eye)
+
+
+_SKEW_A = (np.array([2, 0, 1]), np.array([1, 2, 0]))
+_SKEW_B = (np.array([1, 2, 0]), np.array([2, 0, 1]))
 
 
 def rotation_log(R: np.ndarray) -> np.ndarray:
     """The angle-axis vector ``θ k`` [rad] of a rotation matrix ``R`` (3×3), ``θ ∈ [0, π]``."""
-    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
-    w = np.array((R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]))
+    c = 0.5 * (float(R.trace()) - 1.0)
+    w = R[_SKEW_A] - R[_SKEW_B]  # (R21 − R12, R02 − R20, R10 − R01) = 2 sin θ k
     if c > 0.999999:  # θ < 1.4e-3 rad: sin θ / θ = 1 − θ²/6 to 3e-7
         return 0.5 * w
     if c > -0.999:  # away from θ = π: w = 2 sin θ k
@@ -123,14 +131,15 @@ def pose_difference(p_c, R_c, p_d, R_d) -> np.ndarray:
 
 
 def dls_velocity(params: DlsParams, J: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """``Jᵀ (J Jᵀ + λ² I)⁻¹ V`` [rad/s] for ``J`` (6×n) and ``V`` (6) [rad/s, m/s].
+    """``Jᵀ (J Jᵀ + λ² I)⁻¹ V`` [rad/s] for ``J`` (6×n) and ``V`` (6) [rad/s, m/s] (a 6-row
+    task: the spatial velocity).
 
     Raises:
         np.linalg.LinAlgError: ``J Jᵀ + λ² I`` is not positive definite (only possible with
             ``λ = 0`` at a singularity).
     """
     A = J @ J.T
-    A.flat[:: A.shape[0] + 1] += params._lam2
+    A += params._lam2_eye
     _, x, info = dposv(A, V)
     if info != 0:
         raise np.linalg.LinAlgError(
