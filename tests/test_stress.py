@@ -75,6 +75,8 @@ def test_stress_cli_runs_every_strategy_and_writes_a_rerunnable_worst_scenario(t
     rows = json.loads((out / "stress.json").read_text())["rows"]
     assert [r["strategy"] for r in rows] == list(STRATEGIES)
     assert all(r["finite"] and r["simulated_s"] == pytest.approx(0.4, abs=2e-3) for r in rows)
+    lines = (out / "rows.jsonl").read_text().splitlines()  # written as the runs finished
+    assert sorted(json.loads(x)["index"] for x in lines) == [0, 1, 2, 3]
     worst = load_scenario(out / "worst.yaml")
     w = summary["worst"]
     assert worst == stress.random_scenario(w["seed"], w["strategy"], duration=0.4)

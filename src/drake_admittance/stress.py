@@ -22,6 +22,7 @@ Units: s, m, rad, N/m, N·m/rad, N·s/m, kg, J.
 
 from __future__ import annotations
 
+import json
 import logging
 import math
 import time
@@ -165,7 +166,7 @@ def run_point(point: dict) -> dict:
     m = r.metrics
     ok = (m["completed"] and chk["finite"] and chk["passivity_violations"] == 0
           and chk["deficit"] == 0.0)  # fmt: skip
-    return {
+    row = {
         "index": point["index"],
         "seed": point["seed"],
         "strategy": point["strategy"],
@@ -182,6 +183,10 @@ def run_point(point: dict) -> dict:
         "wall_s": wall,
         "ok": bool(ok),
     }
+    if point.get("rows_path"):  # one JSON line per finished run, so a stopped set keeps them
+        with open(point["rows_path"], "a") as f:
+            f.write(json.dumps(row) + "\n")
+    return row
 
 
 def _badness(row: dict) -> tuple:
@@ -198,12 +203,15 @@ def _badness(row: dict) -> tuple:
 def run_stress(runs: int, *, seed: int = 0, workers: int | None = None,
                scheduler: str | None = None, progress: bool = True,
                duration: float = DURATION, rotational: bool = False,
-               ik: str | None = None) -> dict:  # fmt: skip
+               ik: str | None = None, rows_path=None) -> dict:  # fmt: skip
     """``runs`` randomized runs, strategies in turn; returns the summary (``rows`` per run,
     totals, ``worst`` row and ``worst_scenario``, the worst run's Scenario).
 
     Run ``k`` uses the scenario of seed ``seed · 1_000_003 + k`` (so a run is reproducible
     from its row's ``seed`` alone) and strategy ``STRATEGIES[k % 4]``.
+
+    ``rows_path``: a local file each worker appends its run's row to as one JSON line when
+    the run ends (for a set that is stopped before it completes).
     """
     from drake_admittance.scenario import STRATEGIES
 
@@ -211,7 +219,8 @@ def run_stress(runs: int, *, seed: int = 0, workers: int | None = None,
         raise ValueError(f"runs: must be ≥ 1, got {runs}")
     points = [
         {"index": k, "seed": int(seed) * 1_000_003 + k, "strategy": STRATEGIES[k % len(STRATEGIES)],
-         "duration": float(duration), "rotational": bool(rotational), "ik": ik}
+         "duration": float(duration), "rotational": bool(rotational), "ik": ik,
+         "rows_path": None if rows_path is None else str(rows_path)}
         for k in range(int(runs))
     ]  # fmt: skip
     t0 = time.perf_counter()

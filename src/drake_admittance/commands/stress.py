@@ -2,7 +2,8 @@
 for passivity violations, tank deficit and non-finite values (``drake_admittance.stress``).
 
 Writes ``stress.json`` (every run's row and the totals) and ``worst.yaml`` (the worst run's
-scenario: rerun it with ``drake-admittance simulate --scenario worst.yaml``) into ``--out``.
+scenario: rerun it with ``drake-admittance simulate --scenario worst.yaml``) into ``--out``,
+and, while it runs on local processes, ``rows.jsonl`` (one line per finished run).
 Exit code 0 when every run held, 1 when one did not.
 """
 
@@ -59,6 +60,9 @@ def run(args) -> int:
     out = pathlib.Path(args.out)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out: {out} exists and is not a directory")
+    out.mkdir(parents=True, exist_ok=True)
+    rows_path = out / "rows.jsonl"  # one line per finished run, written as they finish
+    rows_path.write_text("")
     result = stress.run_stress(
         args.runs,
         seed=args.seed,
@@ -68,8 +72,8 @@ def run(args) -> int:
         duration=args.duration,
         rotational=args.rotational,
         ik=args.ik,
+        rows_path=None if args.scheduler else rows_path,
     )
-    out.mkdir(parents=True, exist_ok=True)
     worst_path = out / "worst.yaml"
     worst_path.write_text(
         f"# worst of {result['runs']} stress runs (seed {result['seed']}): run "
