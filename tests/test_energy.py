@@ -20,6 +20,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource, LogVectorOutput
 
 from drake_admittance import energy, robot
+from drake_admittance.diagram import MakeSimulationPlant
 from drake_admittance.scenario import load_scenario, with_overrides
 from drake_admittance.simulation import episode_spans, run_scenario
 
@@ -251,6 +252,7 @@ def fig2_short():
     return run_scenario(with_overrides(load_scenario("fig2"), duration=3.0), progress=False)
 
 
+@pytest.mark.slow
 def test_fig2_plant_balance_closes_within_one_percent(fig2_short):
     a, m = fig2_short.arrays, fig2_short.metrics
     for k in energy.PLANT_BALANCE_ARRAYS:
@@ -267,11 +269,12 @@ def test_fig2_plant_balance_closes_within_one_percent(fig2_short):
     assert np.all(np.diff(a["dissipated_work"]) >= 0.0) and a["dissipated_work"][-1] > 0
 
 
+@pytest.mark.slow
 def test_fig2_residual_is_the_integrators_energy_error(fig2_short):
     """Also pins the loop's row conventions: ``tau[n+1]`` and ``human_force[n]`` drive the
     plant's step ``n → n+1``; anything else leaves a residual above round-off."""
     a = fig2_short.arrays
-    plant = robot.MakeLwr4PlusPlant(fig2_short.scenario.robot.time_step)
+    plant = MakeSimulationPlant(fig2_short.scenario)  # the LWR 4+ and the hand's inertia
     err = energy.plant_integrator_error(a, plant)
     scale = fig2_short.metrics["plant_work_scale_J"]
     np.testing.assert_allclose(a["plant_balance_residual"], err, rtol=0, atol=1e-9 * scale)
@@ -281,6 +284,7 @@ def test_fig2_residual_is_the_integrators_energy_error(fig2_short):
     assert np.max(np.abs(b["plant_balance_residual"] - err)) > 1e3 * 1e-9 * scale
 
 
+@pytest.mark.slow
 def test_fig2_tank_booking_reproduces_the_tank(fig2_short):
     a = fig2_short.arrays
     c = fig2_short.scenario.controller
@@ -295,6 +299,7 @@ def test_fig2_tank_booking_reproduces_the_tank(fig2_short):
     assert draws[1] == 0.0  # not reached in 3 s
 
 
+@pytest.mark.slow
 def test_saved_run_holds_the_balance(fig2_short, tmp_path):
     fig2_short.save(tmp_path)
     with np.load(tmp_path / "run.npz") as z:
@@ -306,6 +311,7 @@ def test_saved_run_holds_the_balance(fig2_short, tmp_path):
     )
 
 
+@pytest.mark.slow
 def test_simulate_reports_the_plant_balance(tmp_path, capsys):
     from drake_admittance.cli import main
 
@@ -318,6 +324,7 @@ def test_simulate_reports_the_plant_balance(tmp_path, capsys):
         assert set(energy.PLANT_BALANCE_ARRAYS) <= set(z.files)
 
 
+@pytest.mark.slow
 def test_run_with_a_finer_plant_step_skips_the_balance():
     """Rows one per control tick skip plant steps when the plant steps faster: no balance
     arrays or figures then, and the run still completes."""

@@ -190,6 +190,7 @@ def test_system_rejects_a_non_finite_pose(arm):
 # --- the closed loop: dls by default, DiffIK selectable ---------------------------------
 
 
+@pytest.mark.slow
 def test_scenario_ik_field_selects_the_system():
     s = with_overrides(load_scenario("fig2"), duration=0.01)
     assert s.robot.ik == "dls"

@@ -1,10 +1,12 @@
-"""PassivityMonitor (SPEC §4): device under test with fixed inputs, then the whole loop.
+"""PassivityMonitor (docs/design.md §Energy): device under test with fixed inputs, then the whole
+loop.
 
 Device under test: a default context, ``FixValue`` sequences on the four inputs and
 ``EvalUniquePeriodicDiscreteUpdate`` ticks; the outputs must be ``W_n = Σ_{k<n} h F_k·v_{k+1}``,
 ``H_n = K_n + T_n`` and ``W_n − (H_n − H_0)`` with ``H_0`` latched at the first update.
 Whole loop: short runs of every shipped scenario, with and without adaptation, whose logged
-arrays must reproduce SPEC §4 from the other arrays and stay passive at every tick; and a
+arrays must reproduce docs/design.md §Energy from the other arrays and stay passive at every tick;
+and a
 deliberately broken tank that the monitor must catch.
 """
 
@@ -13,6 +15,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import fix, out1, tick
 
 from drake_admittance.core import tank as tank_core
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
@@ -24,20 +27,6 @@ from drake_admittance.systems import PassivityMonitor
 H = 1e-3
 SHORT = {"fig2": 3.0}  # s: fig2's first stiff hold starts at 2.3 s, the adapter draws at 2.31 s
 DEFAULT_SHORT = 2.0  # s, for the other shipped scenarios (calibration: relaxed throughout)
-
-
-def fix(system, context, **values):
-    for name, value in values.items():
-        system.GetInputPort(name).FixValue(context, np.atleast_1d(np.asarray(value, float)))
-
-
-def tick(system, context):
-    context.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(context))
-    context.SetTime(context.get_time() + H)
-
-
-def out(system, context, name) -> float:
-    return float(system.GetOutputPort(name).Eval(context)[0])
 
 
 # --- device under test ------------------------------------------------------------------
@@ -68,9 +57,9 @@ def test_before_the_first_update_work_and_margin_are_zero():
     mon = PassivityMonitor(H)
     ctx = mon.CreateDefaultContext()
     fix(mon, ctx, wrench=np.ones(6), velocity=np.full(6, 2.0), kinetic_energy=0.3, tank_energy=2)
-    assert out(mon, ctx, "port_work") == 0.0  # W_0 = 0 (F_{−1} = 0)
-    assert out(mon, ctx, "storage") == pytest.approx(2.3, abs=1e-15)
-    assert out(mon, ctx, "margin") == 0.0  # H_0 is the storage now
+    assert out1(mon, ctx, "port_work") == 0.0  # W_0 = 0 (F_{−1} = 0)
+    assert out1(mon, ctx, "storage") == pytest.approx(2.3, abs=1e-15)
+    assert out1(mon, ctx, "margin") == 0.0  # H_0 is the storage now
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -88,13 +77,13 @@ def test_fixed_value_sequence_reproduces_spec_section_4(seed):
         fix(mon, ctx, wrench=F[n], velocity=v[n], kinetic_energy=K[n], tank_energy=T[n])
         if n > 0:
             W_ref = math.fsum(H * float(np.dot(F[k], v[k + 1])) for k in range(n))
-        W = out(mon, ctx, "port_work")
+        W = out1(mon, ctx, "port_work")
         assert W == pytest.approx(W_ref, rel=1e-12, abs=1e-15), n
-        storage = out(mon, ctx, "storage")
+        storage = out1(mon, ctx, "storage")
         assert storage == pytest.approx(K[n] + T[n], rel=1e-15)
         # H_0 = K_0 + T_0, latched by the first update: later inputs do not move it
         H0 = K[0] + T[0]
-        assert out(mon, ctx, "margin") == pytest.approx(W - (storage - H0), rel=1e-12, abs=1e-14)
+        assert out1(mon, ctx, "margin") == pytest.approx(W - (storage - H0), rel=1e-12, abs=1e-14)
         tick(mon, ctx)
 
 
@@ -106,9 +95,9 @@ def test_port_work_reads_the_velocity_of_the_current_tick():
     fix(mon, ctx, wrench=F0, velocity=np.zeros(6), kinetic_energy=0, tank_energy=1)
     tick(mon, ctx)
     fix(mon, ctx, wrench=np.zeros(6), velocity=[0, 0, 0, 0.5, 0, 0])
-    assert out(mon, ctx, "port_work") == pytest.approx(H * 4.0 * 0.5, rel=1e-15)
+    assert out1(mon, ctx, "port_work") == pytest.approx(H * 4.0 * 0.5, rel=1e-15)
     fix(mon, ctx, velocity=[0, 0, 0, -0.25, 0, 0])  # same tick, other v_1
-    assert out(mon, ctx, "port_work") == pytest.approx(-H * 4.0 * 0.25, rel=1e-15)
+    assert out1(mon, ctx, "port_work") == pytest.approx(-H * 4.0 * 0.25, rel=1e-15)
 
 
 def test_initial_storage_is_latched_at_the_first_update():
@@ -117,11 +106,11 @@ def test_initial_storage_is_latched_at_the_first_update():
     fix(mon, ctx, wrench=np.zeros(6), velocity=np.zeros(6), kinetic_energy=0.0, tank_energy=2.0)
     tick(mon, ctx)
     fix(mon, ctx, tank_energy=3.5)  # storage grew by 1.5 J with no work: a violation
-    assert out(mon, ctx, "storage") == 3.5
-    assert out(mon, ctx, "margin") == pytest.approx(-1.5, abs=1e-15)
+    assert out1(mon, ctx, "storage") == 3.5
+    assert out1(mon, ctx, "margin") == pytest.approx(-1.5, abs=1e-15)
     tick(mon, ctx)
     fix(mon, ctx, tank_energy=1.0)  # the latch stays at 2 J
-    assert out(mon, ctx, "margin") == pytest.approx(1.0, abs=1e-15)
+    assert out1(mon, ctx, "margin") == pytest.approx(1.0, abs=1e-15)
 
 
 def test_period_scales_the_work():
@@ -131,7 +120,7 @@ def test_period_scales_the_work():
         fix(mon, ctx, wrench=np.full(6, 1.0), velocity=np.zeros(6), kinetic_energy=0, tank_energy=1)
         ctx.SetDiscreteState(mon.EvalUniquePeriodicDiscreteUpdate(ctx))
         fix(mon, ctx, velocity=np.full(6, 1.0))
-        assert out(mon, ctx, "port_work") == pytest.approx(6.0 * h, rel=1e-15)
+        assert out1(mon, ctx, "port_work") == pytest.approx(6.0 * h, rel=1e-15)
 
 
 # --- whole loop ---------------------------------------------------------------------------
@@ -151,6 +140,7 @@ def short_run(name: str, adaptation: bool):
 CASES = [(name, adapt) for name in sorted(shipped_scenarios()) for adapt in (True, False)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "adaptation"), CASES)
 def test_logged_arrays_reproduce_spec_section_4(name, adaptation):
     r = short_run(name, adaptation)
@@ -164,6 +154,7 @@ def test_logged_arrays_reproduce_spec_section_4(name, adaptation):
     assert a["port_work"][-1] > 0.0, "the human must have done work on the port"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "adaptation"), CASES)
 def test_margin_is_non_negative_at_every_tick(name, adaptation):
     r = short_run(name, adaptation)
@@ -172,11 +163,17 @@ def test_margin_is_non_negative_at_every_tick(name, adaptation):
     bad = np.flatnonzero(a["passivity_margin"] < -tol)
     assert bad.size == 0, f"margin < −tol at t = {a['t'][bad[:5]]}"
     assert m["passivity_violations"] == 0
-    assert m["passivity_margin_min"] == pytest.approx(float(a["passivity_margin"].min()))
+    # the minimum leaves out n = 0 (0 by definition) and the untouched ticks before the
+    # delayed wrench arrives (W_n = 0, H_n = H_0: 0 too)
+    H = a["kinetic_energy"] + a["tank_energy"]
+    touched = (a["port_work"] != 0) | (H != H[0])
+    touched[0] = False
+    assert m["passivity_margin_min"] == pytest.approx(float(a["passivity_margin"][touched].min()))
     assert m["deficit"] == 0.0
     assert m["tank_min"] >= r.scenario.controller.min_energy
 
 
+@pytest.mark.slow
 def test_adaptation_is_paid_by_the_tank_in_fig2():
     """The adaptive fig2 run does raise the inertia (so the passivity check above covers
     inertia changes); the fixed run keeps m(0)."""
@@ -187,6 +184,7 @@ def test_adaptation_is_paid_by_the_tank_in_fig2():
     assert np.all(fixed["inertia"] == fixed["inertia"][0])
 
 
+@pytest.mark.slow
 def test_monitor_catches_a_tank_that_books_no_inertia_change(monkeypatch):
     """A tank that never pays for the adapter's inertia increases lets the admittance's
     kinetic energy grow from nothing: the monitor must report it."""
@@ -205,7 +203,7 @@ def test_monitor_catches_a_tank_that_books_no_inertia_change(monkeypatch):
     assert m["passivity_violations"] > 0
     assert m["passivity_margin_min"] < -1e-3  # ~0.1 J of kinetic energy created from nothing
     assert np.any(a["passivity_margin"] < -tol)
-    # the monitor's figure is still exactly SPEC §4 of the logged rows
+    # the monitor's figure is still exactly docs/design.md §Energy of the logged rows
     ref = port_energy_balance(a, r.scenario.controller.period)
     np.testing.assert_allclose(a["passivity_margin"], ref["margin"], rtol=1e-12, atol=1e-13)
     # before the first inertia change nothing is wrong

@@ -2,7 +2,8 @@
 
 :func:`run_scenario` builds the diagram (:func:`drake_admittance.diagram.MakeAdmittanceDiagram`),
 simulates it (a tqdm progress bar unless ``progress=False``) and returns a :class:`RunResult`:
-the SPEC §6 arrays, one row per control tick (row ``n`` holds the values at ``t_n`` before
+the docs/design.md §Logs arrays, one row per control tick (row ``n`` holds the values at ``t_n``
+before
 that tick's updates, as ``VectorLogSink`` records them) plus the plant-side energy balance
 (:func:`drake_admittance.energy.plant_energy_balance`), and :func:`compute_metrics`'s
 figures. A run that stops early (a non-finite input, a DiffIK failure, ...) still returns
@@ -87,7 +88,7 @@ def _ik_summary(loop, context, ik_filter: _IkWarnings) -> dict:
 
 @dataclasses.dataclass
 class RunResult:
-    """arrays: SPEC §6 arrays (name → ndarray, first axis = tick); metrics: figures
+    """arrays: docs/design.md §Logs arrays (name → ndarray, first axis = tick); metrics: figures
     (JSON-serialisable); scenario: what ran."""
 
     arrays: dict
@@ -140,18 +141,7 @@ def run_scenario(
     simulator.Initialize()
     error = None
     t_end = scenario.duration
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(
-            total=round(t_end, 3),
-            unit="sim s",
-            desc=scenario.name,
-            leave=False,
-            disable=None,  # no bar when stderr is not a terminal (logs, CI)
-            bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
-        )
+    bar = _progress_bar(scenario.name, t_end) if progress else None
     ik_filter = _IkWarnings()
     drake_logger = logging.getLogger("drake")
     drake_logger.addFilter(ik_filter)
@@ -204,8 +194,22 @@ def run_scenario(
     return RunResult(arrays, metrics, scenario)
 
 
+def _progress_bar(name: str, t_end: float):
+    """A tqdm bar over ``t_end`` simulated seconds (none when stderr is not a terminal)."""
+    from tqdm import tqdm
+
+    return tqdm(
+        total=round(t_end, 3),
+        unit="sim s",
+        desc=name,
+        leave=False,
+        disable=None,  # no bar when stderr is not a terminal (logs, CI)
+        bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
+    )
+
+
 def collect_arrays(loop, context) -> dict:
-    """SPEC §6 arrays from the loop's loggers (trimmed to a common length)."""
+    """docs/design.md §Logs arrays from the loop's loggers (trimmed to a common length)."""
     logs = {k: sink.FindLog(context) for k, sink in loop.loggers.items()}
     n = min(lg.num_samples() for lg in logs.values())
     a = {"t": logs["psi"].sample_times()[:n].copy()}
@@ -226,6 +230,8 @@ def collect_arrays(loop, context) -> dict:
         a[k] = a[k][:, 0]
     if "fault" in a:  # WrenchGuard code per tick: 0 ok, 1 saturated, 2 non-finite, 3 frozen
         a["fault"] = a["fault"][:, 0].astype(np.int8)
+    if "protective_stop" in a:  # ProtectiveStop code per tick: 0 running, 1 velocity, 2 torque
+        a["protective_stop"] = a["protective_stop"][:, 0].astype(np.int8)
     a["active_dofs"] = np.array(loop.scenario.controller.active_dofs, dtype=bool)
     # ψ before the hand's motion has faded in is not guidance data (it is exactly 0 at the
     # first ticks, before the detector has seen any motion): tuning starts here [s].

@@ -76,13 +76,13 @@ def _statsmodels_status(wanted: bool) -> str:
 
 def measure(args) -> dict:
     from drake_admittance.benchmarks import (
+        benchmark_tuning,
         measure_breakdown,
         measure_core_tick,
         measure_full_loop,
         measure_plant_only,
     )
     from drake_admittance.scenario import load_scenario, with_overrides
-    from drake_admittance.tuning import benchmark_tuning
 
     s = load_scenario(args.scenario)
     if args.duration is not None:
