@@ -13,6 +13,10 @@ hold in every run:
 - **tank**: ``deficit == 0`` (and ``T ≥ δ``);
 - **finite**: every logged array finite, and the run completed.
 
+Each row also records the plant-side checks of :mod:`drake_admittance.safety` (joint
+velocities within their limits: ``physically_plausible``) and when the protective stop
+tripped, counted in the summary but not part of ``ok``.
+
 The runs go through :func:`drake_admittance.executors.map_points` (local processes or a Dask
 cluster). The worst run (a failure first, else the smallest passivity margin) is returned as a
 scenario that ``drake-admittance simulate --scenario FILE`` reruns exactly.
@@ -155,6 +159,7 @@ def check_arrays(arrays: dict, tolerance: float = 1e-9) -> dict:
 def run_point(point: dict) -> dict:
     """Worker: one stress run. ``point``: ``index``, ``seed``, ``strategy``, ``duration`` [s],
     ``rotational``, ``ik``; returns a flat dict (``ok`` when everything held)."""
+    from drake_admittance.safety import safety_metrics
     from drake_admittance.simulation import run_scenario
 
     s = random_scenario(point["seed"], point["strategy"], duration=point["duration"],
@@ -164,6 +169,8 @@ def run_point(point: dict) -> dict:
     wall = time.perf_counter() - t0
     chk = check_arrays(r.arrays)
     m = r.metrics
+    safety = safety_metrics(r.arrays, s) if r.arrays["t"].size else {}
+    phys = safety.get("physical", {})
     ok = (m["completed"] and chk["finite"] and chk["passivity_violations"] == 0
           and chk["deficit"] == 0.0)  # fmt: skip
     row = {
@@ -179,6 +186,10 @@ def run_point(point: dict) -> dict:
         **chk,
         "peak_inertia": float(np.max(r.arrays["inertia"])) if r.arrays["t"].size else None,
         "ik_limited_ticks": m.get("ik_limited_ticks"),
+        "physically_plausible": safety.get("physically_plausible"),
+        "implausible": phys.get("implausible"),
+        "max_joint_velocity_ratio": phys.get("max_joint_velocity_ratio"),
+        "protective_stop_time": safety.get("protective_stop_time"),
         "simulated_s": m.get("simulated_time_s"),
         "wall_s": wall,
         "ok": bool(ok),
@@ -251,6 +262,8 @@ def run_stress(runs: int, *, seed: int = 0, workers: int | None = None,
         "deficit_max": max(r["deficit"] for r in rows),
         "runs_with_deficit": sum(r["deficit"] > 0 for r in rows),
         "passivity_margin_min": min(r["passivity_margin_min"] for r in rows),
+        "implausible_runs": sum(r["physically_plausible"] is False for r in rows),
+        "protective_stops": sum(r["protective_stop_time"] is not None for r in rows),
         "by_strategy": by_strategy,
         "worst": worst,
         "worst_scenario": random_scenario(worst["seed"], worst["strategy"], duration=duration,

@@ -103,6 +103,8 @@ def run(args) -> int:
             f"runs); deficit max {r['deficit_max']:.3g} J (in {r['runs_with_deficit']} runs); "
             f"non-finite runs {r['nonfinite_runs']}; incomplete runs {r['incomplete_runs']}"
         )
+        print(f"plant side: {r['implausible_runs']} physically implausible runs, protective "
+              f"stop tripped in {r['protective_stops']}")  # fmt: skip
         w = r["worst"]
         print(
             f"worst: run {w['index']} ({w['strategy']}, {w['active_dofs']}, faults "
