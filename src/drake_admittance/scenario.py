@@ -146,6 +146,11 @@ class RobotParams:
     stop_braking_time: float = 0.1
     # ^ s, the stop decelerates every joint uniformly to rest over this time, then holds
     # (0 = hold the measured position at once)
+    ik: str = "dls"
+    # ^ dls | diffik: the differential IK from the admittance's X_WE to q̄ — ``dls`` damped
+    # least squares with scaled/clamped joint limits (cheap; fig2's stabilization metrics
+    # within 0.3 % of DiffIK's), ``diffik`` Drake's QP-based
+    # DifferentialInverseKinematicsIntegrator; see docs/speed.md
 
 
 @dataclass
@@ -183,6 +188,7 @@ class ObserverParams:
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper")
+IK_KINDS = ("dls", "diffik")
 
 
 @dataclass
@@ -428,6 +434,7 @@ def _check_robot(r: RobotParams) -> None:
         "must be ≥ 0 [s]",
         r.stop_braking_time,
     )
+    _need(r.ik in IK_KINDS, "robot.ik", f"must be one of {IK_KINDS}", r.ik)
 
 
 def _check_human(h: HumanParams) -> None:
