@@ -7,6 +7,7 @@ parameter dataclass and an immutable state tuple, like ``scipy.signal.lfilter(b,
 - :mod:`.tank` — eq. (12)–(16), the energy tank.
 - :mod:`.detector` — eq. (6)–(9), the detection index ψ.
 - :mod:`.adapter` — eq. (20)–(25), the inertia/damping adaptation.
+- :mod:`.controller` — the four in the diagram's order, one object for any 1 kHz loop.
 """
 
 from drake_admittance.core.adapter import (
@@ -25,6 +26,7 @@ from drake_admittance.core.admittance import (
     admittance_step,
     rotation_exp,
 )
+from drake_admittance.core.controller import AdmittanceController, ControllerParams
 from drake_admittance.core.detector import DetectorParams, detection_index
 from drake_admittance.core.tank import TankParams, TankState, tank_initial_state, tank_step
 
@@ -33,7 +35,9 @@ __all__ = [
     "VELOCITY_MARGIN",
     "AdapterParams",
     "AdapterState",
+    "AdmittanceController",
     "AdmittanceParams",
+    "ControllerParams",
     "AdmittanceState",
     "DetectorParams",
     "TankParams",

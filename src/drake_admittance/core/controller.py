@@ -1,0 +1,262 @@
+"""The whole controller of one tick, Drake-free: for any 1 kHz loop (FRI, ros2_control, ...).
+
+:class:`AdmittanceController` steps the four blocks (and, optionally, the wrench guard and the
+passivity bookkeeping) exactly as the Drake diagram's discrete updates do. In the diagram every
+block updates at the same tick ``n`` from the *states* of tick ``n`` of the others (every output
+is a state output), so one tick is::
+
+    F_n                = guard(raw F_n)                      (no delay; optional here)
+    admittance_{n+1}   = admittance_step(adm_n, F_n, m_n, d_n)
+    tank_{n+1}         = tank_step(tank_n, v_n, m_n, d_n)
+    (ψ, detected)_{n+1} = detection_index(v_n, a_n, ẋ_n, ẍ_n)
+    adapter_{n+1}      = adapter_step(adapter_n, detected_n, T_n, v_n)
+    W_{n+1}            = W_n + h F_n · v_{n+1}
+
+where ``v_n, a_n`` are the admittance's reference velocity and acceleration, ``m_n, d_n`` the
+adapter's inertia and damping and ``ẋ_n, ẍ_n`` the measured end-effector velocity and
+acceleration. :meth:`AdmittanceController.step` takes ``(F_n, ẋ_n, ẍ_n)`` and returns the
+values of tick ``n + 1`` (:class:`ControllerOutput`): the reference pose ``X_WE`` to command
+(through your IK) and everything the diagram logs. The diagram's log row ``n`` is the
+:attr:`AdmittanceController.output` before the ``n``-th call (row 0 = the initial output).
+
+Every 6-vector is rotational part first ``[rx, ry, rz, x, y, z]``; ``F`` is the wrench the human
+applies on the robot at E, expressed in W [N·m, N]; velocities rad/s, m/s; accelerations
+rad/s², m/s²; inertia kg·m², kg; damping N·m·s/rad, N·s/m; energies J.
+
+Only the ``paper`` strategy (and ``fixed`` / no adaptation) is implemented here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from drake_admittance.core import adapter as _adapter
+from drake_admittance.core import admittance as _admittance
+from drake_admittance.core import detector as _detector
+from drake_admittance.core import passivity as _passivity
+from drake_admittance.core import tank as _tank
+from drake_admittance.core import wrench_guard as _guard
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """Constants of the four blocks (each validated by its own dataclass).
+
+    Attributes:
+        admittance, tank, detector, adapter: the blocks' parameters.
+        adaptation: False holds ``m = m(0), d = d(0)`` (the ``fixed`` strategy).
+        guard: the wrench guard's parameters, or None to take the wrench as given.
+    """
+
+    admittance: _admittance.AdmittanceParams
+    tank: _tank.TankParams
+    detector: _detector.DetectorParams
+    adapter: _adapter.AdapterParams
+    adaptation: bool = True
+    guard: _guard.WrenchGuardParams | None = None
+
+    @classmethod
+    def from_config(cls, c, *, guard: bool = False, noisy_sensor: bool = True):
+        """From a scenario's ``controller`` section (any object with its attributes, e.g.
+        ``scenario.controller``; read, not imported, so no pydrake). ``guard=True`` adds the
+        wrench guard with the section's limit and tick counts; ``noisy_sensor=False`` turns its
+        frozen check off, as the diagram does for a noise-free sensor."""
+        h = float(c.period)
+        active = tuple(bool(a) for a in c.active_dofs)
+        m0 = np.array(c.nominal_inertia, dtype=float)
+        d0 = np.array(c.nominal_damping, dtype=float)
+        strategy = getattr(c, "strategy", "paper")
+        if strategy not in ("paper", "fixed"):
+            raise ValueError(
+                f"controller.strategy: the core controller implements 'paper' and 'fixed', "
+                f"got {strategy!r}"
+            )
+        g = None
+        if guard:
+            g = _guard.WrenchGuardParams(
+                tuple(c.wrench_limit),
+                int(c.frozen_ticks) if noisy_sensor else 0,
+                int(c.fault_recovery_ticks),
+            )
+        return cls(
+            admittance=_admittance.AdmittanceParams(h, active),
+            tank=_tank.TankParams(c.initial_energy, c.min_energy, c.max_energy, h),
+            detector=_detector.DetectorParams(
+                c.threshold,
+                tuple(c.velocity_bounds),
+                tuple(c.acceleration_bounds),
+                tuple(d0 / m0),
+                h,
+                active,
+            ),  # fmt: skip
+            adapter=_adapter.AdapterParams(
+                tuple(m0),
+                tuple(d0),
+                tuple(c.weights),
+                tuple(c.velocity_bounds),
+                tuple(c.max_inertia_step),
+                c.forgetting_factor,
+                c.min_energy,
+                h,
+                active,
+            ),  # fmt: skip
+            adaptation=bool(c.adaptation) and strategy != "fixed",
+            guard=g,
+        )
+
+
+class ControllerState(NamedTuple):
+    """All the controller's state at tick ``n``."""
+
+    admittance: _admittance.AdmittanceState
+    tank: _tank.TankState
+    adapter: _adapter.AdapterState
+    psi: float  # ψ_n (from the inputs of tick n − 1)
+    detected: bool  # ψ_n > ε
+    port_work: float  # W_n [J]
+    previous_wrench: np.ndarray  # F_{n−1} [N·m, N] (6)
+    initial_storage: float  # H_0 = K_0 + T_0 [J]
+    guard: _guard.WrenchGuardState
+    fault: int  # guard code of the last step (0 without a guard)
+
+
+class ControllerOutput(NamedTuple):
+    """The values of one tick (a log row). Pose: ``p_WE`` [m] (3), ``R_WE`` (3, 3)."""
+
+    p_WE: np.ndarray
+    R_WE: np.ndarray
+    reference_velocity: np.ndarray
+    reference_acceleration: np.ndarray
+    kinetic_energy: float
+    psi: float
+    detected: bool
+    inertia: np.ndarray
+    damping: np.ndarray
+    tank_energy: float
+    deficit: float
+    port_work: float
+    passivity_margin: float
+    fault: int
+
+
+def controller_initial_state(params: ControllerParams, p_WE, R_WE=None) -> ControllerState:
+    """At rest at the pose ``(p_WE, R_WE)`` [m] with ``m = m(0)``, ``T = T(0)``."""
+    adm = _admittance.admittance_initial_state(p_WE, R_WE)
+    adapt = _adapter.adapter_initial_state(params.adapter)
+    tank = _tank.tank_initial_state(params.tank, adapt.inertia, adapt.damping)
+    H0 = adm.kinetic_energy + tank.energy
+    return ControllerState(
+        adm, tank, adapt, 0.0, False, 0.0, np.zeros(6), H0, _guard.guard_initial_state(), 0
+    )
+
+
+def controller_output(state: ControllerState) -> ControllerOutput:
+    """The log row of ``state``."""
+    a = state.admittance
+    storage = a.kinetic_energy + state.tank.energy
+    return ControllerOutput(
+        a.p_WE, a.R_WE, a.velocity, a.acceleration, a.kinetic_energy, state.psi, state.detected,
+        state.adapter.inertia, state.adapter.damping, state.tank.energy, state.tank.deficit,
+        state.port_work,
+        _passivity.passivity_margin(state.port_work, storage, state.initial_storage),
+        state.fault,
+    )  # fmt: skip
+
+
+def controller_step(
+    params: ControllerParams,
+    state: ControllerState,
+    wrench: np.ndarray,
+    measured_velocity: np.ndarray,
+    measured_acceleration: np.ndarray,
+) -> ControllerState:
+    """One tick (see the module docstring); returns the state of tick ``n + 1``.
+
+    Args:
+        params: constants.
+        state: state at tick ``n``.
+        wrench: ``F_n`` [N·m, N] (6), the human's wrench on the robot at E, in W (raw when
+            ``params.guard`` is set, else used as given and required finite).
+        measured_velocity: ``ẋ_n``, measured ``V_WE`` [rad/s, m/s] (6).
+        measured_acceleration: ``ẍ_n`` [rad/s², m/s²] (6).
+
+    Raises:
+        ValueError: a non-finite input (the state is not advanced).
+    """
+    if params.guard is not None:
+        F, fault, guard = _guard.guard_step(params.guard, state.guard, wrench)
+    else:
+        F, fault, guard = np.array(wrench, dtype=float).reshape(6), 0, state.guard
+    xd = np.asarray(measured_velocity, dtype=float).reshape(6)
+    xdd = np.asarray(measured_acceleration, dtype=float).reshape(6)
+    for name, x in (("wrench", F), ("measured_velocity", xd), ("measured_acceleration", xdd)):
+        if not np.isfinite(x).all():
+            raise ValueError(f"{name}: must be finite, got {x.tolist()}")
+    adm, tank, adapt = state.admittance, state.tank, state.adapter
+    m, d = adapt.inertia, adapt.damping
+    adm_next = _admittance.admittance_step(params.admittance, adm, F, m, d)
+    tank_next = _tank.tank_step(params.tank, tank, adm.velocity, m, d)
+    psi, detected = _detector.detection_index(
+        params.detector, adm.velocity, adm.acceleration, xd, xdd
+    )
+    if params.adaptation:
+        adapt_next = _adapter.adapter_step(
+            params.adapter, adapt, state.detected, tank.energy, adm.velocity
+        )
+    else:
+        adapt_next = adapt
+    work = _passivity.port_work_step(
+        state.port_work, F, adm_next.velocity, params.admittance.period
+    )
+    return ControllerState(
+        adm_next, tank_next, adapt_next, psi, bool(detected), work, F, state.initial_storage,
+        guard, int(fault),
+    )  # fmt: skip
+
+
+class AdmittanceController:
+    """The controller as one mutable object: call :meth:`step` once per period.
+
+    Example (a 1 kHz loop of your own)::
+
+        ctl = AdmittanceController(ControllerParams.from_config(scenario.controller), p0, R0)
+        while running:
+            F, V, A = read_wrench(), measured_ee_velocity(), measured_ee_acceleration()
+            out = ctl.step(F, V, A)
+            send_pose_to_ik(out.p_WE, out.R_WE, out.reference_velocity)
+
+    Args:
+        params: :class:`ControllerParams`.
+        p_WE: initial reference position of E in W [m] (3).
+        R_WE: initial reference orientation (3, 3), identity by default.
+    """
+
+    def __init__(self, params: ControllerParams, p_WE, R_WE=None):
+        self.params = params
+        self.state = controller_initial_state(params, p_WE, R_WE)
+
+    @property
+    def output(self) -> ControllerOutput:
+        """The current tick's values (the diagram's log row for this tick)."""
+        return controller_output(self.state)
+
+    def step(self, wrench, measured_velocity, measured_acceleration) -> ControllerOutput:
+        """Advance one period from ``(F_n, ẋ_n, ẍ_n)``; returns the output of tick ``n + 1``."""
+        self.state = controller_step(
+            self.params, self.state, wrench, measured_velocity, measured_acceleration
+        )
+        return controller_output(self.state)
+
+
+__all__ = [
+    "AdmittanceController",
+    "ControllerOutput",
+    "ControllerParams",
+    "ControllerState",
+    "controller_initial_state",
+    "controller_output",
+    "controller_step",
+]

@@ -1,0 +1,100 @@
+"""The Drake-free :class:`AdmittanceController` against the LeafSystem diagram it mirrors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drake_admittance.core.controller import AdmittanceController, ControllerParams
+from drake_admittance.scenario import load_scenario, with_overrides
+
+LOGGED = (
+    "reference_velocity", "reference_acceleration", "psi", "detected", "inertia", "damping",
+    "tank_energy", "deficit", "kinetic_energy", "port_work", "passivity_margin",
+)  # fmt: skip
+
+
+def _replay(arrays, scenario, X_WE0):
+    """Feed the logged (wrench, ee_velocity, ee_acceleration) rows to the core object; return
+    its rows with row 0 = the initial output (the diagram's row convention)."""
+    ctl = AdmittanceController(
+        ControllerParams.from_config(scenario.controller),
+        X_WE0.translation(),
+        X_WE0.rotation().matrix(),
+    )
+    rows = [ctl.output]
+    for n in range(arrays["t"].size - 1):
+        rows.append(
+            ctl.step(arrays["wrench"][n], arrays["ee_velocity"][n], arrays["ee_acceleration"][n])
+        )
+    return {k: np.array([getattr(r, k) for r in rows], dtype=float) for k in LOGGED}, rows
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("adaptation", [True, False])
+def test_core_controller_reproduces_the_diagram_log(adaptation):
+    """3 s of fig2 (the first stiff episode, its detections and inertia rise included):
+    every array the diagram logs for the four blocks and the monitor, to 1e-12."""
+    from drake_admittance.simulation import run_scenario
+
+    sc = with_overrides(load_scenario("fig2"), duration=3.0)
+    if not adaptation:
+        sc = with_overrides(sc, **{"controller.adaptation": False})
+    result = run_scenario(sc, progress=False)
+    a = result.arrays
+    from drake_admittance.diagram import MakeAdmittanceDiagram
+
+    X_WE0 = MakeAdmittanceDiagram(sc, log=False).X_WE0
+    got, rows = _replay(a, sc, X_WE0)
+    for k in LOGGED:
+        np.testing.assert_allclose(got[k], a[k], rtol=0, atol=1e-12, err_msg=k)
+    if adaptation:  # the run exercised the adaptation, so the comparison covered it
+        assert a["detected"].sum() >= 1
+        assert a["inertia"][:, 3].max() > 2 * sc.controller.nominal_inertia[3]
+    # the reference pose integrates the reference velocity (x only moves along x here)
+    p = np.array([r.p_WE for r in rows])
+    dx = np.cumsum(a["reference_velocity"][1:, 3]) * sc.controller.period
+    np.testing.assert_allclose(p[1:, 0] - p[0, 0], dx, atol=1e-12)
+
+
+def test_one_step_matches_the_block_functions():
+    """A hand computation of one tick: v₁ = hF/(m + hd) along x, ψ₁ from the inputs, T
+    unchanged at rest, W₁ = h F v₁."""
+    sc = load_scenario("fig2")
+    c = sc.controller
+    ctl = AdmittanceController(ControllerParams.from_config(c), [0.5, 0.0, 0.6])
+    F = np.array([0, 0, 0, 2.0, 0, 0])
+    xd = np.array([0, 0, 0, 0.01, 0, 0])
+    out = ctl.step(F, xd, np.zeros(6))
+    h, m, d = c.period, c.nominal_inertia[3], c.nominal_damping[3]
+    v1 = h * 2.0 / (m + h * d)
+    assert out.reference_velocity[3] == pytest.approx(v1, rel=1e-15)
+    assert out.p_WE[0] == pytest.approx(0.5 + h * v1, rel=1e-15)
+    # ψ₁ = |R_d (0 − ẋ)/Ẋ| along x (reference velocity and acceleration are 0 at tick 0)
+    assert out.psi == pytest.approx(d / m * 0.01 / c.velocity_bounds[3], rel=1e-12)
+    assert out.tank_energy == c.initial_energy
+    assert out.port_work == pytest.approx(h * 2.0 * v1, rel=1e-15)
+    assert out.passivity_margin >= -1e-12
+
+
+def test_non_finite_input_raises_and_keeps_state():
+    ctl = AdmittanceController(
+        ControllerParams.from_config(load_scenario("fig2").controller), [0, 0, 0]
+    )
+    before = ctl.state
+    with pytest.raises(ValueError, match="measured_velocity"):
+        ctl.step(np.zeros(6), np.full(6, np.nan), np.zeros(6))
+    assert ctl.state is before
+
+
+def test_guard_zeroes_a_nan_wrench():
+    params = ControllerParams.from_config(load_scenario("fig2").controller, guard=True)
+    ctl = AdmittanceController(params, [0, 0, 0])
+    out = ctl.step(np.full(6, np.nan), np.zeros(6), np.zeros(6))
+    assert out.fault == 2 and np.all(out.reference_velocity == 0)
+
+
+def test_other_strategies_are_refused():
+    c = with_overrides(load_scenario("fig2"), **{"controller.strategy": "heuristic"}).controller
+    with pytest.raises(ValueError, match="strategy"):
+        ControllerParams.from_config(c)
