@@ -345,6 +345,29 @@ def AddWrenchGuard(builder: DiagramBuilder, scenario: Scenario, sensed_output) -
     return guard
 
 
+def AddDifferentialIK(builder: DiagramBuilder, scenario: Scenario, control_plant, q0):
+    """Adds the ``DifferentialInverseKinematicsIntegrator`` (period ``h``, the URDF's joint
+    position and velocity limits, nominal posture ``q0`` [rad]) on ``control_plant``'s frame E.
+    Returns ``(diffik, X_WE0)``, ``X_WE0`` the pose of E at ``q0``."""
+    ctrl_ctx = control_plant.CreateDefaultContext()
+    control_plant.SetPositions(ctrl_ctx, q0)
+    E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
+    X_WE0 = E_ctrl.CalcPoseInWorld(ctrl_ctx)
+    params = DifferentialInverseKinematicsParameters(
+        control_plant.num_positions(), control_plant.num_velocities()
+    )
+    params.set_joint_position_limits((-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD))
+    params.set_joint_velocity_limits((-robot.QDOT_LIMIT_RAD_S, robot.QDOT_LIMIT_RAD_S))
+    params.set_nominal_joint_position(q0)
+    diffik = builder.AddNamedSystem(
+        "diffik",
+        DifferentialInverseKinematicsIntegrator(
+            control_plant, E_ctrl, scenario.controller.period, params
+        ),
+    )
+    return diffik, X_WE0
+
+
 def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True) -> AdmittanceLoop:
     """The whole closed loop of SPEC §3 for ``scenario``, with loggers (SPEC §6).
 
@@ -360,20 +383,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         builder, scenario
     )
     q0 = np.array(scenario.robot.initial_positions, dtype=float)
-    ctrl_ctx = control_plant.CreateDefaultContext()
-    control_plant.SetPositions(ctrl_ctx, q0)
-    E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
-    X_WE0 = E_ctrl.CalcPoseInWorld(ctrl_ctx)
-
-    params = DifferentialInverseKinematicsParameters(
-        control_plant.num_positions(), control_plant.num_velocities()
-    )
-    params.set_joint_position_limits((-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD))
-    params.set_joint_velocity_limits((-robot.QDOT_LIMIT_RAD_S, robot.QDOT_LIMIT_RAD_S))
-    params.set_nominal_joint_position(q0)
-    diffik = builder.AddNamedSystem(
-        "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
-    )
+    diffik, X_WE0 = AddDifferentialIK(builder, scenario, control_plant, q0)
     builder.Connect(diffik.GetOutputPort("joint_positions"), q_bar_input)
 
     ctl = AddAdmittanceController(builder, scenario, X_WE0)

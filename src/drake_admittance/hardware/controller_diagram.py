@@ -1,0 +1,245 @@
+"""The admittance controller alone, speaking LCM to a robot (or to the hardware simulator).
+
+``lcmt_iiwa_status`` (joint state) and ``lcmt_force_torque`` (F/T wrench) in →
+:class:`~drake_admittance.hardware.lcm_io.LcmLinkMonitor` (validation, fault codes) →
+WrenchGuard → AdmittanceModel → X_WE → DifferentialInverseKinematicsIntegrator → q̄ →
+:class:`~drake_admittance.hardware.lcm_io.JointCommandGuard` (joint limits, hold) →
+``IiwaCommandSender`` → ``lcmt_iiwa_command`` out; the robot's own joint position controller
+closes the loop. The detector's measured velocity and acceleration come from the measured
+joints through :class:`~drake_admittance.hardware.lcm_io.EndEffectorFromJoints` (forward
+kinematics of our LWR 4+ model), the same ``V_WE(q, v)`` and backward difference as in the
+all-in-one simulation. The four controller blocks, the passivity monitor and the wrench guard
+are the very systems :func:`drake_admittance.diagram.MakeAdmittanceDiagram` uses.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+
+import numpy as np
+from drake import lcmt_force_torque, lcmt_iiwa_command, lcmt_iiwa_status
+from pydrake.manipulation import IiwaCommandSender, IiwaControlMode
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.lcm import LcmInterfaceSystem, LcmPublisherSystem, LcmSubscriberSystem
+from pydrake.systems.primitives import LogVectorOutput
+
+from drake_admittance import robot
+from drake_admittance.core.link_monitor import LinkParams
+from drake_admittance.diagram import AddAdmittanceController, AddDifferentialIK, AddWrenchGuard
+from drake_admittance.hardware.lcm_io import (
+    Channels,
+    EndEffectorFromJoints,
+    JointCommandGuard,
+    LcmLinkMonitor,
+    TolerantSerializer,
+)
+from drake_admittance.scenario import Scenario
+
+logger = logging.getLogger(__name__)
+
+
+@dataclasses.dataclass
+class AdmittanceControllerSystem:
+    """Handles to a built controller (all systems belong to ``diagram``)."""
+
+    diagram: Diagram
+    scenario: Scenario
+    control_plant: object
+    link: LcmLinkMonitor
+    ee: EndEffectorFromJoints
+    command_guard: JointCommandGuard
+    diffik: object
+    admittance: object
+    tank: object
+    detector: object
+    adapter: object
+    monitor: object
+    wrench_guard: object
+    status_subscriber: LcmSubscriberSystem
+    force_torque_subscriber: LcmSubscriberSystem
+    loggers: dict
+    q0: np.ndarray
+    channels: Channels
+
+    def pose_at(self, q) -> object:
+        """``X_WE`` [m] of the model at joint positions ``q`` [rad]."""
+        ctx = self.control_plant.CreateDefaultContext()
+        self.control_plant.SetPositions(ctx, np.asarray(q, dtype=float))
+        return self.control_plant.GetFrameByName(robot.EE_FRAME_NAME).CalcPoseInWorld(ctx)
+
+    def initialize_context(self, root_context, q=None) -> None:
+        """Start the controller at the robot's measured joints ``q`` [rad] (default: the
+        scenario's ``initial_positions``): DiffIK at ``q``, admittance at ``X_WE(q)``, the
+        command held at ``q``, the link monitor reporting ``q`` until the first status."""
+        q = self.q0 if q is None else np.asarray(q, dtype=float)
+        self.diffik.SetPositions(self.diffik.GetMyMutableContextFromRoot(root_context), q)
+        self.admittance.set_initial_pose(
+            self.admittance.GetMyMutableContextFromRoot(root_context), self.pose_at(q)
+        )
+        self.command_guard.set_held_command(
+            self.command_guard.GetMyMutableContextFromRoot(root_context), q
+        )
+        self.link.set_initial_position(self.link.GetMyMutableContextFromRoot(root_context), q)
+
+
+def MakeAdmittanceController(
+    scenario: Scenario,
+    lcm,
+    *,
+    channels: Channels = Channels(),  # noqa: B008 (frozen dataclass)
+    link: LinkParams = LinkParams(),  # noqa: B008
+    log: bool = True,
+    lcm_interface: bool = True,
+) -> AdmittanceControllerSystem:
+    """The controller of ``scenario`` on the LCM interface ``lcm`` (a ``DrakeLcm``).
+
+    Args:
+        scenario: its ``controller`` section sets the four blocks and the guard; ``robot``
+            the initial posture (replaced by the measured one in :meth:`initialize_context`).
+        lcm: the ``DrakeLcm`` to subscribe and publish on.
+        channels: channel names (status and F/T in, command out).
+        link: the link monitor's joint count and late/timeout periods.
+        log: add a ``VectorLogSink`` (period ``h``) per logged array.
+        lcm_interface: add an ``LcmInterfaceSystem`` (False when the enclosing diagram has one
+            for the same ``lcm``).
+    """
+    c = scenario.controller
+    h = c.period
+    if c.strategy in ("heuristic", "observer"):
+        raise ValueError(
+            f"controller.strategy: the LCM controller runs 'paper' and 'fixed', got {c.strategy!r}"
+        )
+    builder = DiagramBuilder()
+    if lcm_interface:
+        builder.AddSystem(LcmInterfaceSystem(lcm))
+    status_sub = builder.AddNamedSystem(
+        "status_subscriber",
+        LcmSubscriberSystem(channels.status, TolerantSerializer(lcmt_iiwa_status), lcm),
+    )
+    ft_sub = builder.AddNamedSystem(
+        "force_torque_subscriber",
+        LcmSubscriberSystem(channels.force_torque, TolerantSerializer(lcmt_force_torque), lcm),
+    )
+    control_plant = robot.MakeLwr4PlusPlant(0.0)
+    q0 = np.array(scenario.robot.initial_positions, dtype=float)
+    mon = builder.AddNamedSystem("link_monitor", LcmLinkMonitor(link, h, q0))
+    builder.Connect(status_sub.get_output_port(), mon.get_status_input_port())
+    builder.Connect(ft_sub.get_output_port(), mon.get_force_torque_input_port())
+
+    diffik, X_WE0 = AddDifferentialIK(builder, scenario, control_plant, q0)
+    ctl = AddAdmittanceController(builder, scenario, X_WE0)
+    adm, det = ctl["admittance"], ctl["detector"]
+    builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
+
+    guard = AddWrenchGuard(builder, scenario, mon.get_wrench_output_port())
+    sensed = guard.get_wrench_output_port()
+    builder.Connect(sensed, adm.get_wrench_input_port())
+    builder.Connect(sensed, ctl["passivity_monitor"].GetInputPort("wrench"))
+
+    ee = builder.AddNamedSystem(
+        "ee_from_joints",
+        EndEffectorFromJoints(control_plant, control_plant.GetFrameByName(robot.EE_FRAME_NAME), h),
+    )
+    builder.Connect(mon.get_position_output_port(), ee.get_position_input_port())
+    builder.Connect(mon.get_velocity_output_port(), ee.get_velocity_input_port())
+    builder.Connect(ee.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
+    builder.Connect(ee.get_acceleration_output_port(), det.GetInputPort("measured_acceleration"))
+
+    cmd = builder.AddNamedSystem(
+        "command_guard", JointCommandGuard(-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD, h, q0)
+    )
+    builder.Connect(diffik.GetOutputPort("joint_positions"), cmd.get_desired_input_port())
+    builder.Connect(mon.get_fault_output_port(), cmd.get_link_fault_input_port())
+    sender = builder.AddNamedSystem(
+        "command_sender", IiwaCommandSender(q0.size, IiwaControlMode.kPositionOnly)
+    )
+    builder.Connect(cmd.get_command_output_port(), sender.get_position_input_port())
+    pub = builder.AddNamedSystem(
+        "command_publisher",
+        LcmPublisherSystem.Make(
+            channels.command, lcmt_iiwa_command, lcm, publish_period=h, use_cpp_serializer=True
+        ),
+    )
+    builder.Connect(sender.get_output_port(), pub.get_input_port())
+
+    loggers = {}
+    if log:
+        tank, adapt, pm = ctl["tank"], ctl["adapter"], ctl["passivity_monitor"]
+        sources = {
+            "ee_velocity": ee.get_velocity_output_port(),
+            "reference_velocity": adm.get_velocity_output_port(),
+            "reference_acceleration": adm.get_acceleration_output_port(),
+            "ee_acceleration": ee.get_acceleration_output_port(),
+            "wrench": sensed,
+            "fault": guard.get_fault_output_port(),
+            "link_fault": mon.get_fault_output_port(),
+            "command": cmd.get_command_output_port(),
+            "command_fault": cmd.get_fault_output_port(),
+            "psi": det.get_index_output_port(),
+            "detected": det.get_detected_output_port(),
+            "inertia": adapt.get_inertia_output_port(),
+            "damping": adapt.get_damping_output_port(),
+            "tank_energy": tank.get_energy_output_port(),
+            "deficit": tank.get_deficit_output_port(),
+            "kinetic_energy": adm.get_kinetic_energy_output_port(),
+            "port_work": pm.get_port_work_output_port(),
+            "passivity_margin": pm.get_margin_output_port(),
+            "q": mon.get_position_output_port(),
+            "v": mon.get_velocity_output_port(),
+            "tau": mon.get_torque_output_port(),
+        }
+        for key, port in sources.items():
+            sink = LogVectorOutput(port, builder, h)
+            sink.set_name(f"log_{key}")
+            loggers[key] = sink
+    diagram = builder.Build()
+    diagram.set_name(f"admittance_controller_{scenario.name}")
+    return AdmittanceControllerSystem(
+        diagram=diagram,
+        scenario=scenario,
+        control_plant=control_plant,
+        link=mon,
+        ee=ee,
+        command_guard=cmd,
+        diffik=diffik,
+        admittance=adm,
+        tank=ctl["tank"],
+        detector=det,
+        adapter=ctl["adapter"],
+        monitor=ctl["passivity_monitor"],
+        wrench_guard=guard,
+        status_subscriber=status_sub,
+        force_torque_subscriber=ft_sub,
+        loggers=loggers,
+        q0=q0,
+        channels=channels,
+    )
+
+
+#: arrays of the controller's log reduced to one column
+SCALAR_ARRAYS = (
+    "psi", "detected", "tank_energy", "deficit", "kinetic_energy", "port_work",
+    "passivity_margin",
+)  # fmt: skip
+#: integer fault-code arrays
+CODE_ARRAYS = ("fault", "link_fault", "command_fault")
+
+
+def shape_arrays(raw: dict, scenario: Scenario) -> dict:
+    """Log columns (name → (N, k)) into the run.npz layout ``simulate`` writes: scalars as
+    (N,), fault codes as int8, plus ``active_dofs``, ``tuning_start`` and ``threshold``."""
+    a = dict(raw)
+    for k in SCALAR_ARRAYS:
+        if k in a:
+            a[k] = a[k][:, 0]
+    for k in CODE_ARRAYS:
+        if k in a:
+            a[k] = a[k][:, 0].astype(np.int8)
+    a["active_dofs"] = np.array(scenario.controller.active_dofs, dtype=bool)
+    a["tuning_start"] = np.array(float(scenario.human.motion.ramp_in))
+    a["threshold"] = np.array(scenario.controller.threshold)
+    return a
+
+
+__all__ = ["AdmittanceControllerSystem", "MakeAdmittanceController", "shape_arrays"]

@@ -1,0 +1,373 @@
+"""LeafSystems between the controller and an LCM robot link (``lcmt_iiwa_status``,
+``lcmt_iiwa_command``, ``lcmt_force_torque``).
+
+- :class:`TolerantSerializer`: an LCM subscriber's serializer that turns undecodable bytes into
+  a marked message (negative ``utime``) instead of an exception inside the simulator.
+- :class:`LcmLinkMonitor`: validates the status and wrench messages each period
+  (:mod:`drake_admittance.core.link_monitor`), outputs the joint state and wrench to use and a
+  fault code; no added delay (a Mealy machine, like the wrench guard).
+- :class:`EndEffectorFromJoints`: measured ``V_WE = J_WE(q) v`` and its backward difference,
+  the same quantities the simulated ``EndEffectorSensor`` gives.
+- :class:`JointCommandGuard`: clamps the joint command to the joint limits, holds the last
+  command on a stop fault or a non-finite value.
+- :class:`WrenchToForceTorque`: a 6-vector wrench into an ``lcmt_force_torque`` message.
+
+Wrenches are ``[τx, τy, τz, fx, fy, fz]`` [N·m, N], the human's wrench on the robot at E,
+expressed in W. Joint positions rad, velocities rad/s, torques N·m, times s (µs in messages).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+
+import numpy as np
+from drake import lcmt_force_torque, lcmt_iiwa_status
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.lcm import PySerializer
+
+from drake_admittance.core import link_monitor as core
+
+logger = logging.getLogger(__name__)
+
+
+@dataclasses.dataclass(frozen=True)
+class Channels:
+    """LCM channel names."""
+
+    status: str = "IIWA_STATUS"  # lcmt_iiwa_status, robot → controller
+    command: str = "IIWA_COMMAND"  # lcmt_iiwa_command, controller → robot
+    force_torque: str = "FT_SENSOR"  # lcmt_force_torque, sensor → controller
+
+
+class TolerantSerializer(PySerializer):
+    """``PySerializer`` whose ``Deserialize`` never raises: bytes that do not decode become a
+    default message with ``utime`` (or ``timestamp``) = −k for the k-th bad message, which the
+    link monitor reports as malformed."""
+
+    def __init__(self, lcm_type):
+        super().__init__(lcm_type)
+        self._type = lcm_type
+        self.decode_errors = 0
+
+    def Deserialize(self, buffer, abstract_value):
+        try:
+            abstract_value.set_value(self._type.decode(buffer))
+        except Exception as e:  # noqa: BLE001 (any decoding failure is a malformed message)
+            self.decode_errors += 1
+            msg = self._type()
+            stamp = "utime" if hasattr(msg, "utime") else "timestamp"
+            setattr(msg, stamp, -self.decode_errors)
+            if hasattr(msg, "num_joints"):
+                msg.num_joints = -1
+            logger.warning("undecodable %s message: %s", self._type.__name__, e)
+            abstract_value.set_value(msg)
+
+
+def status_fields(msg) -> core.Status:
+    """The fields of an ``lcmt_iiwa_status`` for :func:`core.link_step`."""
+    return core.Status(
+        int(msg.utime),
+        int(msg.num_joints),
+        tuple(msg.joint_position_measured),
+        tuple(msg.joint_velocity_estimated),
+        tuple(msg.joint_torque_measured),
+    )
+
+
+class LcmLinkMonitor(LeafSystem):
+    """Validates the robot's status and the F/T wrench each period (see
+    :mod:`drake_admittance.core.link_monitor` for the codes).
+
+    Outputs at tick ``n`` are computed from the messages held at ``n`` and the state (narrow
+    prerequisites), so the monitor adds no delay; the periodic unrestricted update (offset 0)
+    stores the next state.
+
+    Input ports:
+        - ``status`` (abstract ``lcmt_iiwa_status``), ``force_torque`` (abstract
+          ``lcmt_force_torque``): the subscribers' outputs.
+
+    Output ports:
+        - ``position`` (n) [rad], ``velocity`` (n) [rad/s], ``torque`` (n) [N·m]: last good status.
+        - ``wrench`` (6) [N·m, N]: the sensed wrench (zero after a wrench timeout).
+        - ``fault`` (1): the link fault code.
+        - ``heard`` (1): 1 once a valid status has been accepted.
+
+    Args:
+        params: :class:`drake_admittance.core.link_monitor.LinkParams`.
+        period: ``h`` [s].
+        q0: position [rad] reported before the first valid status.
+    """
+
+    def __init__(self, params: core.LinkParams, period: float, q0=None):
+        super().__init__()
+        self._params = params
+        n = params.num_joints
+        self._status = self.DeclareAbstractInputPort(
+            "status", AbstractValue.Make(lcmt_iiwa_status())
+        )
+        self._ft = self.DeclareAbstractInputPort(
+            "force_torque", AbstractValue.Make(lcmt_force_torque())
+        )
+        self._x = self.DeclareAbstractState(AbstractValue.Make(core.link_initial_state(params, q0)))
+        self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._update)
+        prereq = {self._status.ticket(), self._ft.ticket(), self.all_state_ticket()}
+        self._step_cache = self.DeclareCacheEntry(
+            description="link step",
+            value_producer=ValueProducer(
+                allocate=lambda: AbstractValue.Make(object()), calc=self._calc_step
+            ),
+            prerequisites_of_calc=prereq,
+        )
+
+        def out(name, size, i):
+            def calc(context, output):
+                output.SetFromVector(np.atleast_1d(self._step_cache.Eval(context)[i]))
+
+            return self.DeclareVectorOutputPort(name, size, calc, prerequisites_of_calc=prereq)
+
+        self._q_out = out("position", n, 0)
+        self._v_out = out("velocity", n, 1)
+        self._tau_out = out("torque", n, 2)
+        self._F_out = out("wrench", 6, 3)
+        self._fault_out = self.DeclareVectorOutputPort(
+            "fault",
+            1,
+            lambda c, o: o.SetAtIndex(0, float(self._step_cache.Eval(c)[4])),
+            prerequisites_of_calc=prereq,
+        )
+        self._heard_out = self.DeclareVectorOutputPort(
+            "heard",
+            1,
+            lambda c, o: o.SetAtIndex(0, float(self._step_cache.Eval(c)[5].heard)),
+            prerequisites_of_calc=prereq,
+        )
+
+    @property
+    def params(self) -> core.LinkParams:
+        return self._params
+
+    def set_initial_position(self, context, q0) -> None:
+        """Report ``q0`` [rad] until the first valid status (per context)."""
+        context.get_mutable_abstract_state(0).set_value(core.link_initial_state(self._params, q0))
+
+    def _calc_step(self, context, value):
+        state = context.get_abstract_state(0).get_value()
+        msg = self._status.Eval(context)
+        ft = self._ft.Eval(context)
+        F = (ft.tx, ft.ty, ft.tz, ft.fx, ft.fy, ft.fz)
+        value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F))
+
+    def _update(self, context, state):
+        state.get_mutable_abstract_state(0).set_value(self._step_cache.Eval(context)[5])
+
+    def get_status_input_port(self):
+        return self._status
+
+    def get_force_torque_input_port(self):
+        return self._ft
+
+    def get_position_output_port(self):
+        return self._q_out
+
+    def get_velocity_output_port(self):
+        return self._v_out
+
+    def get_torque_output_port(self):
+        return self._tau_out
+
+    def get_wrench_output_port(self):
+        return self._F_out
+
+    def get_fault_output_port(self):
+        return self._fault_out
+
+    def get_heard_output_port(self):
+        return self._heard_out
+
+
+class EndEffectorFromJoints(LeafSystem):
+    """Measured end-effector motion from measured joints, by forward kinematics of ``plant``.
+
+    ``velocity`` at tick ``n`` is ``V_WE(q_n, v_n) = J_WE(q_n) v_n`` (spatial velocity of frame
+    E in W, [rad/s, m/s]) and ``acceleration`` is ``(V_n − V_{n−1}) / h`` [rad/s², m/s²], with
+    ``V_{n−1}`` held in the state (0 at start, the arm at rest): the values the simulated
+    ``EndEffectorSensor`` logs for the same joint state. Outputs depend on the inputs and the
+    state only (no added delay).
+
+    Input ports: ``position`` (n) [rad], ``velocity`` (n) [rad/s].
+    Output ports: ``velocity`` (6), ``acceleration`` (6).
+
+    Args:
+        plant: a finalized ``MultibodyPlant`` of the arm (the controller's model).
+        frame_E: its end-effector frame.
+        period: ``h`` [s].
+    """
+
+    def __init__(self, plant, frame_E, period: float):
+        super().__init__()
+        self._plant = plant
+        self._plant_context = plant.CreateDefaultContext()
+        self._E = frame_E
+        self._h = float(period)
+        n = plant.num_positions()
+        self._q = self.DeclareVectorInputPort("position", n)
+        self._v = self.DeclareVectorInputPort("velocity", n)
+        self._V_prev = self.DeclareDiscreteState(6)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
+        prereq = {self._q.ticket(), self._v.ticket()}
+        self._V_cache = self.DeclareCacheEntry(
+            description="V_WE",
+            value_producer=ValueProducer(
+                allocate=lambda: AbstractValue.Make(np.zeros(6)), calc=self._calc_V
+            ),
+            prerequisites_of_calc=prereq,
+        )
+        self._V_out = self.DeclareVectorOutputPort(
+            "velocity",
+            6,
+            lambda c, o: o.SetFromVector(self._V_cache.Eval(c)),
+            prerequisites_of_calc=prereq,
+        )
+        self._A_out = self.DeclareVectorOutputPort(
+            "acceleration",
+            6,
+            self._calc_A,
+            prerequisites_of_calc=prereq | {self.xd_ticket()},
+        )
+
+    def _calc_V(self, context, value):
+        p, pc = self._plant, self._plant_context
+        p.SetPositions(pc, self._q.Eval(context))
+        J = p.CalcJacobianSpatialVelocity(
+            pc, JacobianWrtVariable.kV, self._E, np.zeros(3), p.world_frame(), p.world_frame()
+        )
+        value.set_value(J @ self._v.Eval(context))
+
+    def _calc_A(self, context, output):
+        V_prev = context.get_discrete_state(self._V_prev).value()
+        output.SetFromVector((self._V_cache.Eval(context) - V_prev) / self._h)
+
+    def _update(self, context, discrete_state):
+        discrete_state.set_value(self._V_prev, self._V_cache.Eval(context))
+
+    def get_position_input_port(self):
+        return self._q
+
+    def get_velocity_input_port(self):
+        return self._v
+
+    def get_velocity_output_port(self):
+        return self._V_out
+
+    def get_acceleration_output_port(self):
+        return self._A_out
+
+
+#: command guard codes: 0 passed, 1 clamped at a joint limit, 2 non-finite (held), 3 held
+#: because the link faulted (a stop code)
+COMMAND_OK, COMMAND_CLAMPED, COMMAND_NON_FINITE, COMMAND_HELD = range(4)
+
+
+class JointCommandGuard(LeafSystem):
+    """The last line before the robot: the joint command always lies within the limits and is
+    finite.
+
+    ``command`` = ``clip(desired, lower, upper)`` while ``desired`` is finite and ``link_fault``
+    is not a stop code; otherwise the last command sent (held in the state; ``q0`` at start).
+    Feedthrough from ``desired`` (DiffIK's state output, so no algebraic loop).
+
+    Input ports: ``desired`` (n) [rad], ``link_fault`` (1).
+    Output ports: ``command`` (n) [rad], ``fault`` (1): see ``COMMAND_*``.
+
+    Args:
+        lower, upper: joint limits [rad] (n).
+        period: ``h`` [s].
+        q0: the command held before the first tick [rad] (n).
+    """
+
+    def __init__(self, lower, upper, period: float, q0):
+        super().__init__()
+        self._lo = np.array(lower, dtype=float)
+        self._hi = np.array(upper, dtype=float)
+        n = self._lo.size
+        self._desired = self.DeclareVectorInputPort("desired", n)
+        self._link = self.DeclareVectorInputPort("link_fault", 1)
+        self._last = self.DeclareDiscreteState(np.clip(np.asarray(q0, float), self._lo, self._hi))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        prereq = {self._desired.ticket(), self._link.ticket(), self.xd_ticket()}
+        self._cmd = self.DeclareVectorOutputPort(
+            "command",
+            n,
+            lambda c, o: o.SetFromVector(self._calc(c)[0]),
+            prerequisites_of_calc=prereq,
+        )
+        self._fault = self.DeclareVectorOutputPort(
+            "fault", 1, lambda c, o: o.SetAtIndex(0, self._calc(c)[1]), prerequisites_of_calc=prereq
+        )
+
+    def set_held_command(self, context, q) -> None:
+        """The command to hold until the first tick [rad] (clipped to the limits)."""
+        context.get_mutable_discrete_state(self._last).SetFromVector(
+            np.clip(np.asarray(q, float), self._lo, self._hi)
+        )
+
+    def _calc(self, context):
+        last = context.get_discrete_state(self._last).value()
+        if int(self._link.Eval(context)[0]) in core.STOP_CODES:
+            return last, COMMAND_HELD
+        q = self._desired.Eval(context)
+        if not np.isfinite(q).all():
+            return last, COMMAND_NON_FINITE
+        out = np.clip(q, self._lo, self._hi)
+        return out, COMMAND_CLAMPED if np.any(out != q) else COMMAND_OK
+
+    def _update(self, context, discrete_state):
+        discrete_state.set_value(self._last, self._calc(context)[0])
+
+    def get_desired_input_port(self):
+        return self._desired
+
+    def get_link_fault_input_port(self):
+        return self._link
+
+    def get_command_output_port(self):
+        return self._cmd
+
+    def get_fault_output_port(self):
+        return self._fault
+
+
+class WrenchToForceTorque(LeafSystem):
+    """``wrench`` (6) [N·m, N] → abstract ``lcmt_force_torque`` (``timestamp`` = t in µs)."""
+
+    def __init__(self):
+        super().__init__()
+        self._F = self.DeclareVectorInputPort("wrench", 6)
+        self.DeclareAbstractOutputPort(
+            "force_torque", lambda: AbstractValue.Make(lcmt_force_torque()), self._calc
+        )
+
+    def _calc(self, context, output):
+        F = self._F.Eval(context)
+        msg = lcmt_force_torque()
+        msg.timestamp = int(round(context.get_time() * 1e6))
+        msg.tx, msg.ty, msg.tz, msg.fx, msg.fy, msg.fz = (float(x) for x in F)
+        output.set_value(msg)
+
+
+__all__ = [
+    "COMMAND_CLAMPED",
+    "COMMAND_HELD",
+    "COMMAND_NON_FINITE",
+    "COMMAND_OK",
+    "Channels",
+    "EndEffectorFromJoints",
+    "JointCommandGuard",
+    "LcmLinkMonitor",
+    "TolerantSerializer",
+    "WrenchToForceTorque",
+    "status_fields",
+]

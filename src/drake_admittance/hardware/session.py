@@ -1,0 +1,243 @@
+"""Running the LCM controller and the hardware simulator.
+
+- :func:`run_loopback`: both in one process and one Simulator over one ``DrakeLcm`` (e.g.
+  ``memq://``), in simulated time — the reproduction check against ``simulate``.
+- :func:`run_controller`: the controller alone in real time (``drake-admittance control``):
+  waits for the robot's first status, stops cleanly on a link timeout, logs like ``simulate``.
+- :func:`run_hardware_sim`: the simulated robot alone in real time
+  (``drake-admittance hardware-sim``).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+
+import numpy as np
+
+from drake_admittance.core.link_monitor import LINK_FAULT_NAMES, STOP_CODES, LinkParams
+from drake_admittance.errors import InputError
+from drake_admittance.hardware.lcm_io import Channels
+from drake_admittance.scenario import Scenario
+from drake_admittance.simulation import RunResult
+
+logger = logging.getLogger(__name__)
+
+
+def _log_columns(loggers: dict, context, n: int | None = None) -> dict:
+    logs = {k: s.FindLog(context) for k, s in loggers.items()}
+    if n is None:
+        n = min(lg.num_samples() for lg in logs.values())
+    out = {k: lg.data()[:, :n].T.copy() for k, lg in logs.items()}
+    any_log = next(iter(logs.values()))
+    out["t"] = any_log.sample_times()[:n].copy()
+    return out
+
+
+def link_fault_metrics(t, code) -> dict:
+    """Ticks per link fault code and the first stop (``status_timeout`` / ``wrench_timeout``)."""
+    code = np.asarray(code).astype(int)
+    out = {f"{name}_ticks": int(np.sum(code == c)) for c, name in LINK_FAULT_NAMES.items()}
+    stop = np.flatnonzero(np.isin(code, STOP_CODES))
+    out["stop_time"] = float(t[stop[0]]) if stop.size else None
+    out["stop_reason"] = LINK_FAULT_NAMES[int(code[stop[0]])] if stop.size else None
+    return out
+
+
+def _metrics(arrays: dict, scenario: Scenario) -> dict:
+    from drake_admittance.metrics import compute_metrics
+
+    m = compute_metrics(arrays, scenario)
+    if "link_fault" in arrays:
+        m["link_faults"] = link_fault_metrics(arrays["t"], arrays["link_fault"])
+    if "command_fault" in arrays:
+        cf = np.asarray(arrays["command_fault"]).astype(int)
+        m["command_faults"] = {
+            name: int(np.sum(cf == c))
+            for c, name in enumerate(("ok", "clamped", "non_finite", "held"))
+        }
+    return m
+
+
+def run_loopback(
+    scenario: Scenario,
+    *,
+    lcm_url: str = "memq://",
+    channels: Channels = Channels(),  # noqa: B008
+    link: LinkParams = LinkParams(),  # noqa: B008
+    link_delay_ticks: int = 1,
+    progress: bool = False,
+) -> RunResult:
+    """Hardware simulator + controller in one Simulator on one ``DrakeLcm(lcm_url)``,
+    ``scenario.duration`` s of simulated time. The arrays are the controller's log with the
+    plant's ``q``, ``v``, ``tau``, ``human_force``, ``human_stiffness`` (the controller's measured
+    ones kept as ``measured_q``, ...), the plant energy balance and the metrics of ``simulate``."""
+    from pydrake.lcm import DrakeLcm
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.lcm import LcmInterfaceSystem
+
+    from drake_admittance.energy import plant_energy_balance
+    from drake_admittance.hardware.controller_diagram import (
+        MakeAdmittanceController,
+        shape_arrays,
+    )
+    from drake_admittance.hardware.station import MakeHardwareSim
+
+    lcm = DrakeLcm(lcm_url)
+    builder = DiagramBuilder()
+    builder.AddSystem(LcmInterfaceSystem(lcm))
+    station = MakeHardwareSim(
+        scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks, lcm_interface=False
+    )
+    ctl = MakeAdmittanceController(scenario, lcm, channels=channels, link=link, lcm_interface=False)
+    builder.AddSystem(station.diagram)
+    builder.AddSystem(ctl.diagram)
+    diagram = builder.Build()
+    sim = Simulator(diagram)
+    ctx = sim.get_mutable_context()
+    station.initialize_context(ctx)
+    ctl.initialize_context(ctx)
+    sim.Initialize()
+    wall0 = time.perf_counter()
+    error = None
+    try:
+        _advance(sim, scenario.duration, progress, scenario.name)
+    except Exception as e:  # keep what was logged
+        error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
+        logger.warning("loop-back run stopped at t = %.4f s: %s", ctx.get_time(), error)
+    wall = time.perf_counter() - wall0
+    a = _log_columns(ctl.loggers, ctx)
+    n = a["t"].size
+    p = _log_columns(station.loggers, ctx, n)
+    for k in ("q", "v", "tau"):
+        a[f"measured_{k}"] = a.pop(k)
+    nq = station.plant.num_positions()
+    a["q"], a["v"] = p["state"][:, :nq], p["state"][:, nq:]
+    a["tau"] = p["tau"]
+    a["human_force"], a["human_stiffness"] = p["human_force"], p["human_stiffness"]
+    a = shape_arrays(a, scenario)
+    a.update(plant_energy_balance(a, station.plant))
+    m = _metrics(a, scenario)
+    sim_time = float(a["t"][-1]) if n else 0.0
+    m.update(
+        {
+            "wall_time_s": wall,
+            "simulated_time_s": sim_time,
+            "real_time_factor": sim_time / wall if wall > 0 else math.nan,
+            "completed": error is None,
+            "error": error,
+            "lcm_url": lcm_url,
+            "link_delay_ticks": link_delay_ticks,
+        }
+    )
+    return RunResult(a, m, scenario)
+
+
+def _advance(sim, t_end: float, progress: bool, name: str, chunk: float = 0.1, on_chunk=None):
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=round(t_end, 3), unit="sim s", desc=name, leave=False, disable=None)
+    try:
+        t, k = 0.0, 0
+        while t < t_end - 1e-12:
+            k += 1
+            t = min(k * chunk, t_end)
+            sim.AdvanceTo(t)
+            if on_chunk is not None and on_chunk(sim.get_context()):
+                return
+            if bar is not None:
+                bar.n = round(t, 3)
+                bar.refresh()
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7):
+    """Block until a valid ``lcmt_iiwa_status`` arrives on ``channel`` (returns its joint
+    positions [rad]) or ``timeout`` s pass (raises :class:`InputError`, one line)."""
+    from drake import lcmt_iiwa_status
+
+    from drake_admittance.core.link_monitor import OK, LinkParams, check_status
+    from drake_admittance.hardware.lcm_io import status_fields
+
+    got = []
+    params = LinkParams(num_joints=num_joints)
+
+    def handler(data):
+        try:
+            msg = lcmt_iiwa_status.decode(data)
+        except Exception:  # noqa: BLE001 (undecodable: not the robot)
+            return
+        if check_status(params, status_fields(msg), -1) == OK:
+            got.append(np.array(msg.joint_position_measured))
+
+    sub = lcm.Subscribe(channel, handler)
+    t_end = time.monotonic() + timeout
+    while not got and time.monotonic() < t_end:
+        lcm.HandleSubscriptions(10)
+    lcm.Unsubscribe(sub) if hasattr(lcm, "Unsubscribe") else None
+    if not got:
+        raise InputError(
+            f"--status-timeout: no valid lcmt_iiwa_status on channel {channel!r} within "
+            f"{timeout:g} s (is the robot driver or hardware-sim running on this LCM URL?)"
+        )
+    return got[-1]
+
+
+class TickTimer:
+    """Wall-clock time of every Simulator step at a control tick, for the timing log.
+
+    ``record(context)`` (the Simulator monitor) stores ``(t, wall)``; :meth:`arrays` gives, per
+    tick, ``lateness`` = wall − (wall₀ + t − t₀) (how far the step finished behind the real-time
+    schedule) [s] and ``tick_time`` = the wall time between consecutive ticks' completions
+    [s]."""
+
+    def __init__(self, period: float):
+        self._h = period
+        self._t: list[float] = []
+        self._w: list[float] = []
+        self._last_tick = -1
+
+    def record(self, context):
+        from pydrake.systems.framework import EventStatus
+
+        t = context.get_time()
+        k = int(round(t / self._h))
+        if k != self._last_tick and abs(t - k * self._h) < 1e-9:
+            self._last_tick = k
+            self._t.append(t)
+            self._w.append(time.perf_counter())
+        return EventStatus.Succeeded()
+
+    def arrays(self) -> dict:
+        t = np.array(self._t)
+        w = np.array(self._w)
+        if t.size < 2:
+            return {"timing_t": t, "lateness": np.zeros(t.size), "tick_time": np.zeros(t.size)}
+        lateness = (w - w[0]) - (t - t[0])
+        tick = np.r_[0.0, np.diff(w)]
+        return {"timing_t": t, "lateness": lateness, "tick_time": tick}
+
+
+def timing_metrics(timing: dict, period: float) -> dict:
+    """p50/p99/max tick time and missed deadlines (a tick finishing more than one period
+    behind the real-time schedule, beyond the run's constant offset) [s]."""
+    tick = timing["tick_time"][1:]
+    late = timing["lateness"]
+    if tick.size == 0:
+        return {}
+    excess = late - np.minimum.accumulate(late)  # lateness gained since the best tick so far
+    return {
+        "ticks_timed": int(tick.size),
+        "tick_time_p50_ms": float(np.percentile(tick, 50) * 1e3),
+        "tick_time_p99_ms": float(np.percentile(tick, 99) * 1e3),
+        "tick_time_max_ms": float(tick.max() * 1e3),
+        "lateness_max_ms": float(late.max() * 1e3),
+        "missed_deadlines": int(np.sum(np.diff(np.r_[0.0, excess > period].astype(int)) == 1)),
+        "ticks_late_over_one_period": int(np.sum(excess > period)),
+    }
