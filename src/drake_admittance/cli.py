@@ -26,6 +26,11 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "compare": ("drake_admittance.commands.compare", "run every strategy side by side"),
     "sweep": ("drake_admittance.commands.sweep", "stability chart: human stiffness x inertia"),
     "bench": ("drake_admittance.commands.bench", "measure speed figures in one run"),
+    "control": ("drake_admittance.commands.control", "run the controller on an LCM robot link"),
+    "hardware-sim": (
+        "drake_admittance.commands.hardware_sim",
+        "simulated robot speaking the controller's LCM messages",
+    ),
 }
 
 

@@ -31,6 +31,7 @@ from drake_admittance.scenario import Scenario
 
 logger = logging.getLogger(__name__)
 
+
 @dataclasses.dataclass
 class RunResult:
     """arrays: SPEC §6 arrays (name → ndarray, first axis = tick); metrics: figures

@@ -180,7 +180,8 @@ def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7):
     t_end = time.monotonic() + timeout
     while not got and time.monotonic() < t_end:
         lcm.HandleSubscriptions(10)
-    lcm.Unsubscribe(sub) if hasattr(lcm, "Unsubscribe") else None
+    if hasattr(lcm, "Unsubscribe"):
+        lcm.Unsubscribe(sub)
     if not got:
         raise InputError(
             f"--status-timeout: no valid lcmt_iiwa_status on channel {channel!r} within "
@@ -241,3 +242,141 @@ def timing_metrics(timing: dict, period: float) -> dict:
         "missed_deadlines": int(np.sum(np.diff(np.r_[0.0, excess > period].astype(int)) == 1)),
         "ticks_late_over_one_period": int(np.sum(excess > period)),
     }
+
+
+def run_controller(
+    scenario: Scenario,
+    *,
+    lcm_url: str | None = None,
+    channels: Channels = Channels(),  # noqa: B008
+    link: LinkParams = LinkParams(),  # noqa: B008
+    startup_timeout: float = 10.0,
+    duration: float | None = None,
+    realtime_rate: float = 1.0,
+    log_dir=None,
+    flush_period: float = 1.0,
+    progress: bool = False,
+    lcm=None,
+):
+    """The controller in real time against whatever speaks on ``lcm_url``.
+
+    Waits up to ``startup_timeout`` s for a valid status (else :class:`InputError`), starts at
+    the measured joints, runs ``duration`` s (default: the scenario's) at ``realtime_rate``,
+    and stops early, command held, once the link monitor raises a stop code
+    (``status_timeout`` / ``wrench_timeout``, after ``link.timeout_ticks`` silent periods).
+    The log goes to disk every ``flush_period`` s (:class:`drake_admittance.logs.ChunkedLog`
+    in ``log_dir``). Returns ``(RunResult, timing)``; the result's arrays are memmaps of the
+    chunk files (valid until ``log.close()``, returned as ``result.log``)."""
+    from pydrake.lcm import DrakeLcm
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.hardware.controller_diagram import MakeAdmittanceController, shape_arrays
+    from drake_admittance.logs import ChunkedLog
+
+    if lcm is None:
+        lcm = DrakeLcm(lcm_url) if lcm_url else DrakeLcm()
+    q = wait_for_status(lcm, channels.status, startup_timeout, link.num_joints)
+    ctl = MakeAdmittanceController(scenario, lcm, channels=channels, link=link)
+    sim = Simulator(ctl.diagram)
+    ctx = sim.get_mutable_context()
+    ctl.initialize_context(ctx, q)
+    sim.set_target_realtime_rate(realtime_rate)
+    timer = TickTimer(scenario.controller.period)
+    sim.set_monitor(timer.record)
+    log = ChunkedLog(ctl.loggers, log_dir)
+    sim.Initialize()
+    fault_port = ctl.link.get_fault_output_port()
+    link_ctx = ctl.link.GetMyContextFromRoot(ctx)
+    last_flush = [0.0]
+    stopped = []
+
+    def on_chunk(context):
+        t = context.get_time()
+        if t - last_flush[0] >= flush_period - 1e-9:
+            log.flush(context)
+            last_flush[0] = t
+        code = int(fault_port.Eval(link_ctx)[0])
+        if code in STOP_CODES:
+            stopped.append((t, LINK_FAULT_NAMES[code]))
+            logger.warning("link fault %s at t = %.3f s: command held, stopping", stopped[-1][1], t)
+            return True
+        return False
+
+    t_end = scenario.duration if duration is None else duration
+    wall0 = time.perf_counter()
+    error = None
+    try:
+        _advance(sim, t_end, progress, scenario.name, chunk=0.01, on_chunk=on_chunk)
+    except Exception as e:  # keep what was logged
+        error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
+        logger.warning("controller stopped at t = %.4f s: %s", ctx.get_time(), error)
+    wall = time.perf_counter() - wall0
+    log.flush(ctx)
+    a = shape_arrays(log.columns(), scenario)
+    m = _metrics(a, scenario)
+    timing = timer.arrays()
+    m.update(timing_metrics(timing, scenario.controller.period))
+    sim_time = float(a["t"][-1]) if a["t"].size else 0.0
+    m.update(
+        {
+            "wall_time_s": wall,
+            "simulated_time_s": sim_time,
+            "real_time_factor": sim_time / wall if wall > 0 else math.nan,
+            "completed": error is None and not stopped,
+            "error": error,
+            "stopped": stopped[0][1] if stopped else None,
+            "lcm_url": lcm_url,
+        }
+    )
+    result = RunResult(a, m, scenario)
+    result.log = log
+    return result, timing
+
+
+def run_hardware_sim(
+    scenario: Scenario,
+    *,
+    lcm_url: str | None = None,
+    channels: Channels = Channels(),  # noqa: B008
+    duration: float | None = None,
+    realtime_rate: float = 1.0,
+    link_delay_ticks: int = 1,
+    progress: bool = False,
+    wait_for_command: float = 0.0,
+) -> dict:
+    """The simulated robot in real time on ``lcm_url`` for ``duration`` s (default: the
+    scenario's). With ``wait_for_command > 0`` it publishes its initial status every 10 ms and
+    starts its clock only when the first command arrives (waiting at most that long [s], else
+    :class:`InputError`), so the hand's motion starts with the controller. Returns a few
+    figures (wall time, real-time factor)."""
+    from pydrake.lcm import DrakeLcm
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.hardware.station import MakeHardwareSim
+
+    lcm = DrakeLcm(lcm_url) if lcm_url else DrakeLcm()
+    st = MakeHardwareSim(scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks,
+                         log=False)  # fmt: skip
+    sim = Simulator(st.diagram)
+    st.initialize_context(sim.get_mutable_context())
+    sim.set_target_realtime_rate(realtime_rate)
+    if wait_for_command > 0:
+        heard = []
+        sub = lcm.Subscribe(channels.command, lambda data: heard.append(1))
+        t_stop = time.monotonic() + wait_for_command
+        while not heard and time.monotonic() < t_stop:
+            st.diagram.ForcedPublish(sim.get_context())  # the robot at rest, t = 0
+            lcm.HandleSubscriptions(10)
+        if hasattr(lcm, "Unsubscribe"):
+            lcm.Unsubscribe(sub)
+        if not heard:
+            raise InputError(
+                f"--wait-for-command: no lcmt_iiwa_command on {channels.command!r} within "
+                f"{wait_for_command:g} s"
+            )
+    sim.Initialize()
+    t_end = scenario.duration if duration is None else duration
+    wall0 = time.perf_counter()
+    _advance(sim, t_end, progress, scenario.name)
+    wall = time.perf_counter() - wall0
+    return {"simulated_time_s": t_end, "wall_time_s": wall, "real_time_factor": t_end / wall}

@@ -92,9 +92,7 @@ class AdmittanceModel(LeafSystem):
 
     def _calc_pose(self, context, output):
         pose = context.get_discrete_state(self._pose_index).value()
-        output.set_value(
-            RigidTransform(RotationMatrix(pose[3:].reshape(3, 3)), pose[:3])
-        )
+        output.set_value(RigidTransform(RotationMatrix(pose[3:].reshape(3, 3)), pose[:3]))
 
     def _update(self, context, discrete_state):
         F = checked(self, self._wrench, context)

@@ -1,0 +1,97 @@
+"""``drake-admittance control``: the admittance controller on an LCM robot link in real time;
+writes ``run.npz``, ``metrics.json`` (as ``simulate``) and ``timing.npz``.
+
+Exit codes: 0 finished, 1 stopped on a link fault (status or wrench timeout: command held),
+2 bad input or no robot heard within ``--status-timeout``."""
+
+import json
+import logging
+import pathlib
+
+from drake_admittance.commands._lcm_args import add_lcm_options, channels, check
+
+logger = logging.getLogger(__name__)
+
+
+def configure(parser) -> None:
+    add_lcm_options(parser)
+    parser.add_argument(
+        "--out", default=None, help="output directory (default: ./runs/control_<scenario>)"
+    )
+    parser.add_argument(
+        "--status-timeout",
+        type=float,
+        default=10.0,
+        help="wait this long [s] for the robot's first status before giving up (exit 2)",
+    )
+    parser.add_argument(
+        "--link-timeout",
+        type=float,
+        default=0.1,
+        help="stop (command held) after this long [s] without a valid status or wrench",
+    )
+    parser.add_argument(
+        "--late-after",
+        type=float,
+        default=0.005,
+        help="flag status_late after this long [s] without a valid status",
+    )
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from drake_admittance.core.link_monitor import LinkParams
+    from drake_admittance.errors import InputError
+    from drake_admittance.hardware.session import run_controller
+    from drake_admittance.logs import save_npz
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    check(args)
+    if not args.status_timeout > 0:
+        raise InputError(f"--status-timeout: must be > 0, got {args.status_timeout}")
+    scenario = load_scenario(args.scenario)
+    h = scenario.controller.period
+    late, timeout = round(args.late_after / h), round(args.link_timeout / h)
+    if late < 1 or timeout < late:
+        raise InputError(
+            f"--link-timeout/--late-after: need ≥ one period ({h:g} s) and "
+            f"--link-timeout ≥ --late-after, got {args.link_timeout}, {args.late_after}"
+        )
+    if args.duration is not None:
+        scenario = with_overrides(scenario, duration=args.duration)
+    out = pathlib.Path(args.out) if args.out else pathlib.Path("runs") / f"control_{scenario.name}"
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out: {out} exists and is not a directory")
+    out.mkdir(parents=True, exist_ok=True)
+    result, timing = run_controller(
+        scenario,
+        lcm_url=args.lcm_url,
+        channels=channels(args),
+        link=LinkParams(late_ticks=late, timeout_ticks=timeout),
+        startup_timeout=args.status_timeout,
+        realtime_rate=args.realtime_rate,
+        log_dir=out / "chunks",
+        progress=not args.quiet,
+    )
+    try:
+        save_npz(out / "run.npz", result.arrays)
+        m = result.metrics
+        (out / "metrics.json").write_text(json.dumps(m, indent=2, default=float) + "\n")
+        np.savez_compressed(out / "timing.npz", **timing)
+    finally:
+        result.log.close()
+        import shutil
+
+        shutil.rmtree(out / "chunks", ignore_errors=True)
+    if not args.quiet:
+        print(
+            f"control {scenario.name}: {m['simulated_time_s']:.2f} s in {m['wall_time_s']:.2f} s "
+            f"wall; tick p50 {m.get('tick_time_p50_ms', float('nan')):.3f} ms, p99 "
+            f"{m.get('tick_time_p99_ms', float('nan')):.3f} ms, missed deadlines "
+            f"{m.get('missed_deadlines', 0)}; passivity violations "
+            f"{m.get('passivity_violations', 0)}, deficit {m.get('deficit', 0):.3g} J"
+            + (f"; stopped: {m['stopped']}" if m.get("stopped") else "")
+        )
+        print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'}, {out / 'timing.npz'}")
+    return 1 if m.get("stopped") else 0
