@@ -63,7 +63,7 @@ def run(args) -> int:
     out = pathlib.Path(args.out) if args.out else pathlib.Path("runs") / f"control_{scenario.name}"
     if out.exists() and not out.is_dir():
         raise InputError(f"--out: {out} exists and is not a directory")
-    out.mkdir(parents=True, exist_ok=True)
+    # the directory is made once the robot is heard (nothing is written on bad input)
     result, timing = run_controller(
         scenario,
         lcm_url=args.lcm_url,

@@ -1,0 +1,295 @@
+"""The LCM controller: link faults, timeouts, bad messages, the command guard, the loop-back
+run against the all-in-one simulation (in-process, ``DrakeLcm("memq://")``)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from drake_admittance.core import link_monitor as lm
+from drake_admittance.scenario import load_scenario, with_overrides
+
+Q0 = np.array(load_scenario("fig2").robot.initial_positions, dtype=float)
+
+
+def _status(utime, q=Q0, v=None, n=None):
+    v = np.zeros(len(q)) if v is None else v
+    return lm.Status(utime, len(q) if n is None else n, tuple(q), tuple(v), tuple(np.zeros(len(q))))
+
+
+# ---------------------------------------------------------------- core link monitor (pure)
+
+
+def test_link_accepts_a_good_status_and_holds_it_through_bad_ones():
+    p = lm.LinkParams(late_ticks=3, timeout_ticks=10)
+    s = lm.link_initial_state(p, Q0)
+    q1 = Q0 + 0.01
+    q, v, tau, F, code, s = lm.link_step(p, s, _status(1000, q1), 1, np.ones(6))
+    assert code == lm.OK and np.array_equal(q, q1) and np.array_equal(F, np.ones(6))
+    bad = [
+        (_status(2000, Q0[:6]), lm.STATUS_MALFORMED),  # 6 joints
+        (_status(3000, np.r_[Q0[:6], np.nan]), lm.STATUS_NON_FINITE),
+        (_status(4000, Q0, np.full(7, np.inf)), lm.STATUS_NON_FINITE),
+        (_status(500, Q0), lm.STATUS_OUT_OF_ORDER),  # older than the accepted 1000 µs
+        (_status(-1, Q0, n=-1), lm.STATUS_MALFORMED),  # the undecodable-bytes marker
+    ]
+    for msg, expected in bad:
+        q, v, tau, F, code, s = lm.link_step(p, s, msg, 1, np.ones(6))
+        assert code == expected, msg
+        assert np.array_equal(q, q1) and np.isfinite(v).all()  # the last good one, held
+    assert s.accepted_utime == 1000
+
+
+def test_link_late_then_timeout_latched():
+    p = lm.LinkParams(late_ticks=3, timeout_ticks=6)
+    s = lm.link_initial_state(p, Q0)
+    *_, code, s = lm.link_step(p, s, _status(1000), 0, np.zeros(6))
+    codes = []
+    for k in range(1, 10):  # the same status stays in the subscriber: no new message
+        *_, code, s = lm.link_step(p, s, _status(1000), k, np.zeros(6))
+        codes.append(code)
+    assert codes[:3] == [lm.OK] * 3
+    assert codes[3:6] == [lm.STATUS_LATE] * 3
+    assert codes[6:] == [lm.STATUS_TIMEOUT] * 3
+    # a fresh status does not clear the latched stop
+    *_, code, s = lm.link_step(p, s, _status(99000), 10, np.zeros(6))
+    assert code == lm.STATUS_TIMEOUT
+
+
+def test_link_wrench_timeout_zeroes_the_wrench():
+    p = lm.LinkParams(late_ticks=1, timeout_ticks=2)
+    s = lm.link_initial_state(p, Q0)
+    F = np.arange(6.0)
+    for k in range(4):  # statuses keep coming, the wrench stamp does not change
+        _, _, _, Fo, code, s = lm.link_step(p, s, _status(1000 * (k + 1)), 7, F)
+    assert code == lm.WRENCH_TIMEOUT and np.array_equal(Fo, np.zeros(6))
+
+
+def test_link_params_validated():
+    with pytest.raises(ValueError, match="timeout_ticks"):
+        lm.LinkParams(late_ticks=5, timeout_ticks=2)
+    with pytest.raises(ValueError, match="num_joints"):
+        lm.LinkParams(num_joints=0)
+
+
+# ---------------------------------------------------------------- the LeafSystems
+
+
+def test_command_guard_clamps_and_holds():
+    from drake_admittance import robot
+    from drake_admittance.hardware.lcm_io import (
+        COMMAND_CLAMPED,
+        COMMAND_HELD,
+        COMMAND_NON_FINITE,
+        JointCommandGuard,
+    )
+
+    lim = robot.Q_LIMIT_RAD
+    g = JointCommandGuard(-lim, lim, 1e-3, Q0)
+    ctx = g.CreateDefaultContext()
+    far = Q0.copy()
+    far[1] = 5.0
+    g.get_desired_input_port().FixValue(ctx, far)
+    g.get_link_fault_input_port().FixValue(ctx, [0.0])
+    cmd = g.get_command_output_port().Eval(ctx)
+    assert cmd[1] == lim[1] and np.all(np.abs(cmd) <= lim)
+    assert g.get_fault_output_port().Eval(ctx)[0] == COMMAND_CLAMPED
+    g.get_desired_input_port().FixValue(ctx, np.full(7, np.nan))
+    np.testing.assert_array_equal(g.get_command_output_port().Eval(ctx), Q0)
+    assert g.get_fault_output_port().Eval(ctx)[0] == COMMAND_NON_FINITE
+    g.get_desired_input_port().FixValue(ctx, Q0 + 0.1)
+    g.get_link_fault_input_port().FixValue(ctx, [float(lm.STATUS_TIMEOUT)])
+    np.testing.assert_array_equal(g.get_command_output_port().Eval(ctx), Q0)
+    assert g.get_fault_output_port().Eval(ctx)[0] == COMMAND_HELD
+
+
+def test_end_effector_from_joints_is_J_v_and_its_difference():
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    from drake_admittance import robot
+    from drake_admittance.hardware.lcm_io import EndEffectorFromJoints
+
+    plant = robot.MakeLwr4PlusPlant(0.0)
+    E = plant.GetFrameByName(robot.EE_FRAME_NAME)
+    ee = EndEffectorFromJoints(plant, E, 1e-3)
+    ctx = ee.CreateDefaultContext()
+    v = np.linspace(-0.2, 0.3, 7)
+    ee.get_position_input_port().FixValue(ctx, Q0)
+    ee.get_velocity_input_port().FixValue(ctx, v)
+    # independent: spatial velocity of E from the plant's own body velocity
+    pc = plant.CreateDefaultContext()
+    plant.SetPositions(pc, Q0)
+    plant.SetVelocities(pc, v)
+    V = E.CalcSpatialVelocityInWorld(pc).get_coeffs()
+    np.testing.assert_allclose(ee.get_velocity_output_port().Eval(ctx), V, atol=1e-12)
+    np.testing.assert_allclose(ee.get_acceleration_output_port().Eval(ctx), V / 1e-3, atol=1e-9)
+    ctx.SetDiscreteState(ee.EvalUniquePeriodicDiscreteUpdate(ctx).get_vector().value())
+    np.testing.assert_allclose(ee.get_acceleration_output_port().Eval(ctx), 0, atol=1e-9)
+    assert JacobianWrtVariable.kV is not None
+
+
+# ---------------------------------------------------------------- in-process over memq
+
+
+class _Robot:
+    """Publishes status / wrench messages by hand and records the commands."""
+
+    def __init__(self, lcm, channels):
+        from drake import lcmt_iiwa_command
+
+        self.lcm, self.ch = lcm, channels
+        self.commands = []
+        lcm.Subscribe(channels.command, lambda b: self.commands.append(lcmt_iiwa_command.decode(b)))
+
+    def status(self, utime, q=Q0, n=None, v=None):
+        from drake import lcmt_iiwa_status
+
+        m = lcmt_iiwa_status()
+        m.utime = int(utime)
+        m.num_joints = len(q) if n is None else n
+        z = [0.0] * len(q)
+        m.joint_position_measured = list(q)
+        m.joint_velocity_estimated = list(z if v is None else v)
+        m.joint_position_commanded = list(q)
+        m.joint_position_ipo = list(z)
+        m.joint_torque_measured = list(z)
+        m.joint_torque_commanded = list(z)
+        m.joint_torque_external = list(z)
+        self.lcm.Publish(self.ch.status, m.encode())
+
+    def wrench(self, stamp, F):
+        from drake import lcmt_force_torque
+
+        m = lcmt_force_torque()
+        m.timestamp = int(stamp)
+        m.tx, m.ty, m.tz, m.fx, m.fy, m.fz = (float(x) for x in F)
+        self.lcm.Publish(self.ch.force_torque, m.encode())
+
+
+def _controller(timeout_ticks=20):
+    from pydrake.lcm import DrakeLcm
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.hardware.controller_diagram import MakeAdmittanceController
+    from drake_admittance.hardware.lcm_io import Channels
+
+    lcm = DrakeLcm("memq://")
+    sc = load_scenario("fig2")
+    ctl = MakeAdmittanceController(
+        sc, lcm, link=lm.LinkParams(late_ticks=5, timeout_ticks=timeout_ticks)
+    )
+    robot_ = _Robot(lcm, Channels())
+    sim = Simulator(ctl.diagram)
+    ctl.initialize_context(sim.get_mutable_context(), Q0)
+    sim.Initialize()
+    return ctl, sim, robot_
+
+
+def _log(ctl, sim, key):
+    return ctl.loggers[key].FindLog(sim.get_context()).data().T
+
+
+def test_bad_messages_give_fault_codes_and_finite_held_commands():
+    ctl, sim, rb = _controller()
+    h = 1e-3
+    F = np.array([0, 0, 0, 3.0, 0, 0])
+    bad = {
+        30: lambda k: rb.status(k * 1000, Q0[:6]),  # 6 joints
+        31: lambda k: rb.status(k * 1000, np.r_[Q0[:6], np.nan]),  # NaN position
+        32: lambda k: rb.status(k * 1000, Q0, v=[np.nan] * 7),  # NaN velocity
+        33: lambda k: rb.status(5000, Q0),  # out of order
+        34: lambda k: rb.lcm.Publish(rb.ch.status, b"\x00garbage"),  # undecodable
+    }
+    for k in range(1, 60):
+        bad.get(k, lambda k: rb.status(k * 1000, Q0))(k)
+        # a real sensor's sample changes every tick (else the guard flags it frozen)
+        rb.wrench(k, [np.nan] * 6 if k == 40 else F + 1e-4 * k)
+        sim.AdvanceTo(k * h)
+    link = _log(ctl, sim, "link_fault")[:, 0].astype(int)
+    guard = _log(ctl, sim, "fault")[:, 0].astype(int)
+    # a message published while advancing to tick k is flagged in row k
+    for k, code in zip(
+        range(30, 35),
+        (lm.STATUS_MALFORMED, lm.STATUS_NON_FINITE, lm.STATUS_NON_FINITE,
+         lm.STATUS_OUT_OF_ORDER, lm.STATUS_MALFORMED),
+        strict=True,
+    ):  # fmt: skip
+        assert link[k] == code, (k, link[25:40])
+    assert guard[40] == 2 and guard[39] == 0  # the NaN wrench: the wrench guard's non-finite code
+    cmd = np.array([list(c.joint_position) for c in rb.commands])
+    assert cmd.shape[1] == 7 and np.isfinite(cmd).all()
+    from drake_admittance import robot
+
+    assert np.all(np.abs(cmd) <= robot.Q_LIMIT_RAD)
+    for key in ("reference_velocity", "ee_velocity", "wrench", "psi"):
+        assert np.isfinite(_log(ctl, sim, key)).all(), key
+    # the admittance moved with the wrench (the controller ran, not just held)
+    assert _log(ctl, sim, "reference_velocity")[-1, 3] > 0
+
+
+def test_status_timeout_holds_the_command_and_latches():
+    ctl, sim, rb = _controller(timeout_ticks=20)
+    h = 1e-3
+    F = np.array([0, 0, 0, 5.0, 0, 0])
+    for k in range(1, 30):
+        rb.status(k * 1000, Q0)
+        rb.wrench(k, F + 1e-4 * k)
+        sim.AdvanceTo(k * h)
+    n_before = len(rb.commands)
+    for k in range(30, 80):  # the robot falls silent, the wrench keeps coming
+        rb.wrench(k, F + 1e-4 * k)
+        sim.AdvanceTo(k * h)
+    link = _log(ctl, sim, "link_fault")[:, 0].astype(int)
+    held = _log(ctl, sim, "command_fault")[:, 0].astype(int)
+    first = int(np.flatnonzero(link == lm.STATUS_TIMEOUT)[0])
+    assert 29 + 20 <= first <= 29 + 22  # after timeout_ticks silent periods
+    assert np.all(link[first:] == lm.STATUS_TIMEOUT)
+    assert np.all(link[35:first] == lm.STATUS_LATE)
+    assert np.all(held[first:] == 3)
+    cmd = np.array([list(c.joint_position) for c in rb.commands[n_before:]])
+    after = cmd[first - 29 + 1 :]
+    assert after.shape[0] > 10 and np.all(after == after[0])  # one held command
+    # while the link was only late, the command still followed the admittance
+    assert not np.all(cmd[: first - 30] == cmd[0])
+
+
+def test_control_exits_2_without_a_robot(capsys):
+    from drake_admittance.cli import main
+
+    rc = main(
+        ["control", "--lcm-url", "memq://", "--status-timeout", "0.2", "--out", "/dev/null/x"]
+    )
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "--status-timeout" in err[0]
+
+
+def test_control_rejects_bad_timeouts(capsys):
+    from drake_admittance.cli import main
+
+    rc = main(["control", "--link-timeout", "0.001", "--late-after", "0.01"])
+    assert rc == 2 and "--link-timeout" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- loop-back vs simulate
+
+
+@pytest.mark.slow
+def test_loopback_matches_simulate_but_for_one_tick_of_measured_velocity():
+    """hardware-sim + controller over memq, 0.6 s of fig2 noise-free: the command and wrench
+    paths lag exactly as in ``simulate`` (bit-identical plant state and reference); the
+    measured EE velocity is that of ``simulate`` one tick later (the status message's hop)."""
+    from drake_admittance.hardware.session import run_loopback
+    from drake_admittance.simulation import run_scenario
+
+    sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
+    a = run_loopback(sc).arrays
+    b = run_scenario(sc, progress=False).arrays
+    n = min(a["t"].size, b["t"].size)
+    assert n == 601
+    for k in ("q", "v", "wrench", "reference_velocity", "human_force"):
+        np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)
+    np.testing.assert_allclose(a["ee_velocity"][1:n], b["ee_velocity"][: n - 1], atol=1e-15)
+    assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4  # it moves
+    assert np.all(a["link_fault"] == 0) and math.isfinite(a["psi"].sum())
