@@ -93,6 +93,11 @@ class LinkState(NamedTuple):
     heard: bool  # a valid status was ever accepted
     latched: int  # a latched stop code, else OK
 
+    def __deepcopy__(self, memo):
+        # immutable by contract (link_step never writes into its arrays): a Drake context
+        # clones its abstract state every tick, so copying would only cost time
+        return self
+
 
 def link_initial_state(params: LinkParams, q0=None) -> LinkState:
     """Nothing heard yet; ``q0`` [rad] is the position to report until then (zeros)."""

@@ -42,19 +42,40 @@ class Channels:
     force_torque: str = "FT_SENSOR"  # lcmt_force_torque, sensor → controller
 
 
+class Received:
+    """A decoded message, never modified after decoding: a Drake context copies its abstract
+    state on every update, and a deep copy of a Python LCM message costs more than a tick's
+    control, so copying returns the same object. ``msg`` is the message."""
+
+    __slots__ = ("msg",)
+
+    def __init__(self, msg):
+        self.msg = msg
+
+    def __deepcopy__(self, memo):
+        return self
+
+    def __copy__(self):
+        return self
+
+
 class TolerantSerializer(PySerializer):
-    """``PySerializer`` whose ``Deserialize`` never raises: bytes that do not decode become a
-    default message with ``utime`` (or ``timestamp``) = −k for the k-th bad message, which the
-    link monitor reports as malformed."""
+    """``PySerializer`` whose values are :class:`Received` messages and whose ``Deserialize``
+    never raises: bytes that do not decode become a default message with ``utime`` (or
+    ``timestamp``) = −k for the k-th bad message, which the link monitor reports as
+    malformed."""
 
     def __init__(self, lcm_type):
         super().__init__(lcm_type)
         self._type = lcm_type
         self.decode_errors = 0
 
+    def CreateDefaultValue(self):
+        return AbstractValue.Make(Received(self._type()))
+
     def Deserialize(self, buffer, abstract_value):
         try:
-            abstract_value.set_value(self._type.decode(buffer))
+            abstract_value.set_value(Received(self._type.decode(buffer)))
         except Exception as e:  # noqa: BLE001 (any decoding failure is a malformed message)
             self.decode_errors += 1
             msg = self._type()
@@ -63,7 +84,10 @@ class TolerantSerializer(PySerializer):
             if hasattr(msg, "num_joints"):
                 msg.num_joints = -1
             logger.warning("undecodable %s message: %s", self._type.__name__, e)
-            abstract_value.set_value(msg)
+            abstract_value.set_value(Received(msg))
+
+    def Serialize(self, abstract_value):
+        return abstract_value.get_value().msg.encode()
 
 
 def status_fields(msg) -> core.Status:
@@ -86,8 +110,8 @@ class LcmLinkMonitor(LeafSystem):
     stores the next state.
 
     Input ports:
-        - ``status`` (abstract ``lcmt_iiwa_status``), ``force_torque`` (abstract
-          ``lcmt_force_torque``): the subscribers' outputs.
+        - ``status``, ``force_torque`` (abstract :class:`Received` ``lcmt_iiwa_status`` /
+          ``lcmt_force_torque``): the outputs of subscribers with a :class:`TolerantSerializer`.
 
     Output ports:
         - ``position`` (n) [rad], ``velocity`` (n) [rad/s], ``torque`` (n) [N·m]: last good status.
@@ -106,10 +130,10 @@ class LcmLinkMonitor(LeafSystem):
         self._params = params
         n = params.num_joints
         self._status = self.DeclareAbstractInputPort(
-            "status", AbstractValue.Make(lcmt_iiwa_status())
+            "status", AbstractValue.Make(Received(lcmt_iiwa_status()))
         )
         self._ft = self.DeclareAbstractInputPort(
-            "force_torque", AbstractValue.Make(lcmt_force_torque())
+            "force_torque", AbstractValue.Make(Received(lcmt_force_torque()))
         )
         self._x = self.DeclareAbstractState(AbstractValue.Make(core.link_initial_state(params, q0)))
         self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._update)
@@ -155,8 +179,8 @@ class LcmLinkMonitor(LeafSystem):
 
     def _calc_step(self, context, value):
         state = context.get_abstract_state(0).get_value()
-        msg = self._status.Eval(context)
-        ft = self._ft.Eval(context)
+        msg = self._status.Eval(context).msg
+        ft = self._ft.Eval(context).msg
         F = (ft.tx, ft.ty, ft.tz, ft.fx, ft.fy, ft.fz)
         value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F))
 
@@ -367,6 +391,7 @@ __all__ = [
     "EndEffectorFromJoints",
     "JointCommandGuard",
     "LcmLinkMonitor",
+    "Received",
     "TolerantSerializer",
     "WrenchToForceTorque",
     "status_fields",
