@@ -58,6 +58,8 @@ def run_scenario(
     chunk: float = 0.1,
     loop=None,
     on_chunk=None,
+    log_dir=None,
+    flush_period: float = 10.0,
 ) -> RunResult:
     """Simulate ``scenario`` and return its arrays and metrics.
 
@@ -70,6 +72,11 @@ def run_scenario(
             ``scenario`` to run (then ``meshcat`` is ignored); None builds one.
         on_chunk: optional ``f(context)`` called with the root context after
             initialization and after each chunk (e.g. to draw in Meshcat).
+        log_dir: write the log to raw files in this directory every ``flush_period``
+            simulated seconds (:class:`drake_admittance.logs.ChunkedLog`), so memory stays
+            bounded on long runs; the result's arrays are then memmaps of those files (keep the
+            directory until the result is saved). None keeps the log in memory.
+        flush_period: simulated seconds between two flushes with ``log_dir`` [s].
     """
     from pydrake.systems.analysis import Simulator
 
@@ -81,6 +88,12 @@ def run_scenario(
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
     simulator.Initialize()
+    chunked = None
+    if log_dir is not None:
+        from drake_admittance.logs import ChunkedLog
+
+        chunked = ChunkedLog(loop.loggers, log_dir)
+    last_flush = 0.0
     error = None
     t_end = scenario.duration
     bar = None
@@ -105,6 +118,9 @@ def run_scenario(
             k += 1
             t = min(k * chunk, t_end)
             simulator.AdvanceTo(t)
+            if chunked is not None and t >= last_flush + flush_period - 1e-9:
+                chunked.flush(context)
+                last_flush = t
             if on_chunk is not None:
                 on_chunk(context)
             if bar is not None:
@@ -117,7 +133,11 @@ def run_scenario(
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - wall0
-    arrays = collect_arrays(loop, context)
+    if chunked is not None:
+        chunked.flush(context)
+        arrays = shape_run_arrays(chunked.columns(), loop)
+    else:
+        arrays = collect_arrays(loop, context)
     if math.isclose(scenario.robot.time_step, scenario.controller.period, rel_tol=1e-9):
         arrays.update(plant_energy_balance(arrays, loop.plant))
     else:  # the per-tick rows skip plant steps: the balance needs one row per step
@@ -143,6 +163,13 @@ def collect_arrays(loop, context) -> dict:
     a = {"t": logs["psi"].sample_times()[:n].copy()}
     for k, lg in logs.items():
         a[k] = lg.data()[:, :n].T.copy()
+    return shape_run_arrays(a, loop)
+
+
+def shape_run_arrays(a: dict, loop) -> dict:
+    """The run.npz layout from raw log columns (name → (N, k), plus ``t``): ``state`` split
+    into ``q``, ``v``, scalars as (N,), the fault code as int8, the run's constants."""
+    a = dict(a)
     nq = loop.plant.num_positions()
     state = a.pop("state")
     a["q"], a["v"] = state[:, :nq], state[:, nq:]

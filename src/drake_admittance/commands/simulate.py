@@ -7,6 +7,9 @@ import pathlib
 
 logger = logging.getLogger(__name__)
 
+#: runs longer than this [simulated s] log in chunks (``--chunked-log``) automatically
+CHUNKED_ABOVE_S = 120.0
+
 
 def configure(parser) -> None:
     parser.add_argument(
@@ -36,6 +39,12 @@ def configure(parser) -> None:
     parser.add_argument(
         "--html", default=None, help="record the run and save Meshcat's static HTML replay here"
     )
+    parser.add_argument(
+        "--chunked-log",
+        action="store_true",
+        help="write the log to disk every 10 simulated s (bounded memory); automatic above "
+        f"{CHUNKED_ABOVE_S:g} s",
+    )
 
 
 def run(args) -> int:
@@ -60,11 +69,26 @@ def run(args) -> int:
         result = run_with_meshcat(
             scenario, live=args.meshcat, html=args.html, progress=not args.quiet
         )
+        result.save(out)
+    elif args.chunked_log or scenario.duration > CHUNKED_ABOVE_S:
+        import shutil
+
+        from drake_admittance.simulation import run_scenario
+
+        try:  # the arrays are memmaps of the chunk files until saved
+            result = run_scenario(scenario, progress=not args.quiet, log_dir=out / "chunks")
+            result.save(out)
+        finally:
+            shutil.rmtree(out / "chunks", ignore_errors=True)
+        import numpy as np
+
+        # lazily, array by array: the plot reads a few of them
+        result.arrays = np.load(out / "run.npz", allow_pickle=False)
     else:
         from drake_admittance.simulation import run_scenario
 
         result = run_scenario(scenario, progress=not args.quiet)
-    result.save(out)
+        result.save(out)
     plot_fig2(result.arrays, scenario, out / "fig2.png")
     m = result.metrics
     if not args.quiet:

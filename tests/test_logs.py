@@ -1,0 +1,53 @@
+"""Chunked logs: the same run.npz arrays as the in-memory log, the sinks emptied each flush."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drake_admittance.logs import save_npz
+
+
+def test_save_npz_reads_back_like_savez(tmp_path):
+    rng = np.random.default_rng(0)
+    arrays = {
+        "a": rng.normal(size=(1000, 3)),
+        "i": np.arange(7, dtype=np.int8),
+        "s": np.array(2.5),
+        "b": np.array([True, False]),
+        "view": rng.normal(size=(500, 4))[:, 1],  # not contiguous
+    }
+    save_npz(tmp_path / "x.npz", arrays, block_rows=64)
+    back = np.load(tmp_path / "x.npz")
+    assert sorted(back.files) == sorted(arrays)
+    for k, v in arrays.items():
+        assert back[k].dtype == v.dtype and back[k].shape == v.shape
+        np.testing.assert_array_equal(back[k], v)
+
+
+@pytest.mark.slow
+def test_chunked_run_equals_the_in_memory_run(tmp_path):
+    """1.5 s of fig2 flushed every 0.3 s: every array identical to the in-memory log's; the
+    sinks hold at most one flush period of samples."""
+    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.scenario import load_scenario, with_overrides
+    from drake_admittance.simulation import run_scenario
+
+    sc = with_overrides(load_scenario("fig2"), duration=1.5)
+    ref = run_scenario(sc, progress=False).arrays
+    loop = MakeAdmittanceDiagram(sc)
+    seen = []
+
+    def on_chunk(context):  # after the flush of that chunk, if any
+        seen.append(loop.loggers["psi"].FindLog(context).num_samples())
+
+    got = run_scenario(
+        sc, progress=False, loop=loop, log_dir=tmp_path / "chunks", flush_period=0.3,
+        on_chunk=on_chunk,
+    ).arrays  # fmt: skip
+    assert sorted(got) == sorted(ref)
+    for k in ref:
+        np.testing.assert_array_equal(np.asarray(got[k]), ref[k], err_msg=k)
+    assert max(seen) <= 301 and len(seen) >= 15
+    files = sorted(p.name for p in (tmp_path / "chunks").iterdir())
+    assert "t.f64" in files and (tmp_path / "chunks" / "t.f64").stat().st_size == 8 * 1501
