@@ -322,6 +322,15 @@ class JointCommandGuard(LeafSystem):
         self._last = self.DeclareDiscreteState(np.clip(np.asarray(q0, float), self._lo, self._hi))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         prereq = {self._desired.ticket(), self._link.ticket(), self.xd_ticket()}
+        # one guard evaluation per tick, shared by both outputs and the update
+        self._cache = self.DeclareCacheEntry(
+            description="command guard",
+            value_producer=ValueProducer(
+                allocate=lambda: AbstractValue.Make(object()),
+                calc=lambda c, v: v.set_value(self._guard(c)),
+            ),
+            prerequisites_of_calc=prereq,
+        )
         self._cmd = self.DeclareVectorOutputPort(
             "command",
             n,
@@ -339,7 +348,10 @@ class JointCommandGuard(LeafSystem):
         )
 
     def _calc(self, context):
-        last = context.get_discrete_state(self._last).value()
+        return self._cache.Eval(context)
+
+    def _guard(self, context):
+        last = context.get_discrete_state(self._last).value().copy()
         if int(self._link.Eval(context)[0]) in core.STOP_CODES:
             return last, COMMAND_HELD
         q = self._desired.Eval(context)
