@@ -1,8 +1,9 @@
 """``drake-admittance control``: the admittance controller on an LCM robot link in real time;
 writes ``run.npz``, ``metrics.json`` (as ``simulate``) and ``timing.npz``.
 
-Exit codes: 0 finished, 1 stopped on a link fault (status or wrench timeout: command held),
-2 bad input or no robot heard within ``--status-timeout``."""
+Exit codes: 0 finished, 1 stopped on a link fault (status or wrench timeout: command held) or
+an overrun (the loop fell behind real time), 2 bad input or no robot heard within
+``--status-timeout``."""
 
 import json
 import logging
@@ -31,6 +32,13 @@ def configure(parser) -> None:
         help="stop (command held) after this long [s] without a valid status or wrench",
     )
     parser.add_argument(
+        "--max-lateness",
+        type=float,
+        default=0.1,
+        help="stop (exit 1, reason overrun) once a tick finishes this much [s] further behind "
+        "real time than the best tick",
+    )
+    parser.add_argument(
         "--late-after",
         type=float,
         default=0.005,
@@ -48,6 +56,8 @@ def run(args) -> int:
     from drake_admittance.scenario import load_scenario, with_overrides
 
     check(args)
+    if not args.max_lateness > 0:
+        raise InputError(f"--max-lateness: must be > 0, got {args.max_lateness}")
     if not args.status_timeout > 0:
         raise InputError(f"--status-timeout: must be > 0, got {args.status_timeout}")
     scenario = load_scenario(args.scenario)
@@ -72,6 +82,7 @@ def run(args) -> int:
         startup_timeout=args.status_timeout,
         realtime_rate=args.realtime_rate,
         log_dir=out / "chunks",
+        max_lateness=args.max_lateness,
         progress=not args.quiet,
     )
     try:

@@ -198,11 +198,22 @@ class TickTimer:
     schedule) [s] and ``tick_time`` = the wall time between consecutive ticks' completions
     [s]."""
 
-    def __init__(self, period: float):
+    def __init__(self, period: float, rate: float = 1.0):
         self._h = period
+        self._rate = rate
         self._t: list[float] = []
         self._w: list[float] = []
         self._last_tick = -1
+        self._best = math.inf  # smallest lateness so far [s]
+
+    def excess_lateness(self) -> float:
+        """How much further behind schedule the last tick finished than the best tick so far
+        [s] (0 while the loop keeps real time)."""
+        if not self._t:
+            return 0.0
+        late = (self._w[-1] - self._w[0]) - (self._t[-1] - self._t[0]) / self._rate
+        self._best = min(self._best, late)
+        return late - self._best
 
     def record(self, context):
         from pydrake.systems.framework import EventStatus
@@ -220,7 +231,7 @@ class TickTimer:
         w = np.array(self._w)
         if t.size < 2:
             return {"timing_t": t, "lateness": np.zeros(t.size), "tick_time": np.zeros(t.size)}
-        lateness = (w - w[0]) - (t - t[0])
+        lateness = (w - w[0]) - (t - t[0]) / self._rate
         tick = np.r_[0.0, np.diff(w)]
         return {"timing_t": t, "lateness": lateness, "tick_time": tick}
 
@@ -257,6 +268,7 @@ def run_controller(
     flush_period: float = 1.0,
     progress: bool = False,
     lcm=None,
+    max_lateness: float = 0.1,
 ):
     """The controller in real time against whatever speaks on ``lcm_url``.
 
@@ -265,8 +277,10 @@ def run_controller(
     and stops early, command held, once the link monitor raises a stop code
     (``status_timeout`` / ``wrench_timeout``, after ``link.timeout_ticks`` silent periods).
     The log goes to disk every ``flush_period`` s (:class:`drake_admittance.logs.ChunkedLog`
-    in ``log_dir``). Returns ``(RunResult, timing)``; the result's arrays are memmaps of the
-    chunk files (valid until ``log.close()``, returned as ``result.log``)."""
+    in ``log_dir``). It also stops (reason ``overrun``) once it finishes a tick more than
+    ``max_lateness`` s further behind the real-time schedule than its best tick: a controller
+    that cannot keep up must not keep commanding. Returns ``(RunResult, timing)``; the
+    result's arrays are memmaps of the chunk files (valid until ``result.log.close()``)."""
     from pydrake.lcm import DrakeLcm
     from pydrake.systems.analysis import Simulator
 
@@ -281,7 +295,7 @@ def run_controller(
     ctx = sim.get_mutable_context()
     ctl.initialize_context(ctx, q)
     sim.set_target_realtime_rate(realtime_rate)
-    timer = TickTimer(scenario.controller.period)
+    timer = TickTimer(scenario.controller.period, realtime_rate)
     sim.set_monitor(timer.record)
     log = ChunkedLog(ctl.loggers, log_dir)
     sim.Initialize()
@@ -295,6 +309,14 @@ def run_controller(
         if t - last_flush[0] >= flush_period - 1e-9:
             log.flush(context)
             last_flush[0] = t
+        if timer.excess_lateness() > max_lateness:
+            stopped.append((t, "overrun"))
+            logger.warning(
+                "overrun: %.0f ms behind real time at t = %.3f s: stopping",
+                1e3 * timer.excess_lateness(),
+                t,
+            )
+            return True
         code = int(fault_port.Eval(link_ctx)[0])
         if code in STOP_CODES:
             stopped.append((t, LINK_FAULT_NAMES[code]))
