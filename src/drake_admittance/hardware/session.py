@@ -326,6 +326,7 @@ def run_controller(
 
     t_end = scenario.duration if duration is None else duration
     wall0 = time.perf_counter()
+    cpu0 = time.process_time()
     error = None
     try:
         _advance(sim, t_end, progress, scenario.name, chunk=0.01, on_chunk=on_chunk)
@@ -333,6 +334,7 @@ def run_controller(
         error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
         logger.warning("controller stopped at t = %.4f s: %s", ctx.get_time(), error)
     wall = time.perf_counter() - wall0
+    cpu = time.process_time() - cpu0
     log.flush(ctx)
     a = shape_arrays(log.columns(), scenario)
     m = _metrics(a, scenario)
@@ -348,11 +350,24 @@ def run_controller(
             "error": error,
             "stopped": stopped[0][1] if stopped else None,
             "lcm_url": lcm_url,
+            # CPU time of this process per control tick: what a core of its own must supply
+            "cpu_time_s": cpu,
+            "cpu_per_tick_ms": 1e3 * cpu / max(1, a["t"].size),
+            "load_average_1min": _load(),
         }
     )
     result = RunResult(a, m, scenario)
     result.log = log
     return result, timing
+
+
+def _load() -> float | None:
+    try:
+        import os
+
+        return float(os.getloadavg()[0])
+    except OSError:
+        return None
 
 
 def run_hardware_sim(
