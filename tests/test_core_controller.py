@@ -98,3 +98,12 @@ def test_other_strategies_are_refused():
     c = with_overrides(load_scenario("fig2"), **{"controller.strategy": "heuristic"}).controller
     with pytest.raises(ValueError, match="strategy"):
         ControllerParams.from_config(c)
+
+
+def test_from_core_params_equals_from_config():
+    from drake_admittance.params import core_params
+
+    sc = load_scenario("fig2")
+    a = ControllerParams.from_core_params(core_params(sc), guard=True)
+    b = ControllerParams.from_config(sc.controller, guard=True)
+    assert a == b

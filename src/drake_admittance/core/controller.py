@@ -59,6 +59,13 @@ class ControllerParams:
     guard: _guard.WrenchGuardParams | None = None
 
     @classmethod
+    def from_core_params(cls, p, *, adaptation: bool = True, guard: bool = False):
+        """From :func:`drake_admittance.params.core_params`'s validated objects (the ones the
+        diagram is built from); ``guard=True`` adds its wrench guard."""
+        return cls(p.admittance, p.tank, p.detector, p.adapter, bool(adaptation),
+                   p.guard if guard else None)  # fmt: skip
+
+    @classmethod
     def from_config(cls, c, *, guard: bool = False, noisy_sensor: bool = True):
         """From a scenario's ``controller`` section (any object with its attributes, e.g.
         ``scenario.controller``; read, not imported, so no pydrake). ``guard=True`` adds the
