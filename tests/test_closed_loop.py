@@ -46,8 +46,9 @@ def test_log_rows_reproduce_the_admittance_recursion(adaptive):
 def test_port_work_and_passivity_from_the_log(adaptive):
     a = adaptive.arrays
     h = adaptive.scenario.controller.period
-    W = np.concatenate([[0.0], np.cumsum(h * np.sum(a["wrench"][:-1] * a["reference_velocity"][1:],
-                                                    axis=1))])
+    W = np.concatenate(
+        [[0.0], np.cumsum(h * np.sum(a["wrench"][:-1] * a["reference_velocity"][1:], axis=1))]
+    )
     np.testing.assert_allclose(a["port_work"], W, rtol=1e-9, atol=1e-12)
     H = a["kinetic_energy"] + a["tank_energy"]
     assert is_passive(a["port_work"], H, H[0]).all()

@@ -126,8 +126,15 @@ def test_sweep_runs_a_tiny_grid_on_a_local_dask_cluster(tmp_path):
 
 def test_a_sweep_cell_reports_passivity():
     """Every cell carries its passivity figures, so a chart can show none was violated."""
-    row = sweep.run_point({"scenario": sweep.sweep_scenario(quick=True), "strategy": "paper",
-                           "stiffness": 2500.0, "inertia": 0.5, "threshold_mm_s": 50.0})
+    row = sweep.run_point(
+        {
+            "scenario": sweep.sweep_scenario(quick=True),
+            "strategy": "paper",
+            "stiffness": 2500.0,
+            "inertia": 0.5,
+            "threshold_mm_s": 50.0,
+        }
+    )
     assert row["completed"]
     assert row["passivity_violations"] == 0
     assert row["passivity_margin_min"] >= -1e-9

@@ -107,3 +107,27 @@ def test_from_core_params_equals_from_config():
     a = ControllerParams.from_core_params(core_params(sc), guard=True)
     b = ControllerParams.from_config(sc.controller, guard=True)
     assert a == b
+
+
+def test_state_vector_round_trip_after_steps():
+    from drake_admittance.core.controller import (
+        STATE_SIZE,
+        controller_initial_state,
+        controller_step,
+        state_from_vector,
+        state_to_vector,
+    )
+
+    p = ControllerParams.from_config(load_scenario("fig2").controller, guard=True)
+    s = controller_initial_state(p, [0.5, 0.1, 0.6])
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        s = controller_step(p, s, rng.normal(size=6) * 5, rng.normal(size=6) * 0.1, np.zeros(6))
+    x = state_to_vector(s)
+    assert x.shape == (STATE_SIZE,)
+    np.testing.assert_array_equal(state_to_vector(state_from_vector(x)), x)
+    # the same next step from the round-tripped state
+    F, V = np.arange(6.0), np.full(6, 0.05)
+    a = controller_step(p, s, F, V, V)
+    b = controller_step(p, state_from_vector(x), F, V, V)
+    np.testing.assert_array_equal(state_to_vector(a), state_to_vector(b))

@@ -293,3 +293,19 @@ def test_loopback_matches_simulate_but_for_one_tick_of_measured_velocity():
     np.testing.assert_allclose(a["ee_velocity"][1:n], b["ee_velocity"][: n - 1], atol=1e-15)
     assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4  # it moves
     assert np.all(a["link_fault"] == 0) and math.isfinite(a["psi"].sum())
+
+
+@pytest.mark.slow
+def test_fused_controller_equals_the_separate_leaf_systems():
+    """The CoreControllerSystem (the core controller in one LeafSystem) and the separate
+    WrenchGuard/AdmittanceModel/EnergyTank/OscillationDetector/ParameterAdapter/PassivityMonitor
+    give the same loop-back run, noise and the first stiff episode's detections included."""
+    from drake_admittance.hardware.session import run_loopback
+
+    sc = with_overrides(load_scenario("fig2"), duration=2.5)
+    a = run_loopback(sc, fused=True).arrays
+    b = run_loopback(sc, fused=False).arrays
+    assert b["detected"].sum() >= 1
+    for k in ("q", "wrench", "fault", "reference_velocity", "psi", "detected", "inertia",
+              "tank_energy", "deficit", "port_work", "passivity_margin", "command"):  # fmt: skip
+        np.testing.assert_allclose(a[k], b[k], rtol=0, atol=1e-12, err_msg=k)

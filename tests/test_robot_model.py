@@ -308,9 +308,7 @@ def test_home_jacobian_is_well_conditioned(arm):
     plant.SetPositions(context, robot.Q_HOME)
     W = plant.world_frame()
     E = plant.GetFrameByName(robot.EE_FRAME_NAME)
-    J_WE = plant.CalcJacobianSpatialVelocity(
-        context, JacobianWrtVariable.kV, E, np.zeros(3), W, W
-    )
+    J_WE = plant.CalcJacobianSpatialVelocity(context, JacobianWrtVariable.kV, E, np.zeros(3), W, W)
     assert J_WE.shape == (6, 7)
     sigma = np.linalg.svd(J_WE, compute_uv=False)
     assert sigma[-1] > SIGMA_MIN_REQUIRED
@@ -376,8 +374,19 @@ def test_gravity_torque_at_home_is_within_the_effort_limits(arm):
 
 def _copy_source_tree(dst):
     ignore = shutil.ignore_patterns(
-        ".git", ".venv", "build", "dist", "*.egg-info", "__pycache__", ".pytest_cache",
-        ".ruff_cache", ".hypothesis", ".benchmarks", "runs", "notebooks", "benchmarks",
+        ".git",
+        ".venv",
+        "build",
+        "dist",
+        "*.egg-info",
+        "__pycache__",
+        ".pytest_cache",
+        ".ruff_cache",
+        ".hypothesis",
+        ".benchmarks",
+        "runs",
+        "notebooks",
+        "benchmarks",
     )
     shutil.copytree(REPO, dst, ignore=ignore)
 
@@ -389,7 +398,11 @@ def test_wheel_ships_the_model_and_a_wheel_install_finds_it(tmp_path):
     wheels = tmp_path / "wheels"
     subprocess.run(
         [sys.executable, "-m", "pip", "wheel", ".", "--no-deps", "-w", str(wheels)],
-        cwd=src, check=True, capture_output=True, text=True, timeout=600,
+        cwd=src,
+        check=True,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     (wheel,) = wheels.glob("drake_admittance-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
@@ -410,8 +423,13 @@ def test_wheel_ships_the_model_and_a_wheel_install_finds_it(tmp_path):
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     env["PYTHONPATH"] = str(site)
     out = subprocess.run(
-        [sys.executable, "-c", code], cwd=tmp_path, env=env,
-        check=True, capture_output=True, text=True, timeout=300,
+        [sys.executable, "-c", code],
+        cwd=tmp_path,
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+        timeout=300,
     ).stdout.split()
     package_dir, models, n_actuators = pathlib.Path(out[0]), pathlib.Path(out[1]), out[2]
     assert package_dir == (site / "drake_admittance").resolve()

@@ -7,9 +7,24 @@ import pytest
 
 from drake_admittance.cli import main
 
-SPEC6 = ["t", "ee_velocity", "reference_velocity", "wrench", "psi", "detected", "inertia",
-         "damping", "tank_energy", "deficit", "kinetic_energy", "port_work", "human_stiffness",
-         "q", "tau", "human_force"]
+SPEC6 = [
+    "t",
+    "ee_velocity",
+    "reference_velocity",
+    "wrench",
+    "psi",
+    "detected",
+    "inertia",
+    "damping",
+    "tank_energy",
+    "deficit",
+    "kinetic_energy",
+    "port_work",
+    "human_stiffness",
+    "q",
+    "tau",
+    "human_force",
+]
 
 
 @pytest.mark.parametrize("extra", [[], ["--no-adaptation"]])
@@ -48,7 +63,8 @@ def test_fixed_admittance_at_the_torque_limits_still_writes_its_log(tmp_path):
         "name: wild\nduration: 1.5\n"
         "human: {relaxed_stiffness: [0,0,0,8000,0,0], stiff_stiffness: [0,0,0,8000,0,0],"
         " relaxed_damping: [0,0,0,0,0,0], stiff_damping: [0,0,0,0,0,0]}\n"
-        "controller: {adaptation: false}\n")
+        "controller: {adaptation: false}\n"
+    )
     out = tmp_path / "wild"
     assert main(["simulate", "--scenario", str(yaml), "--out", str(out), "--quiet"]) == 0
     log = np.load(out / "run.npz")

@@ -129,6 +129,11 @@ class ControllerState(NamedTuple):
     guard: _guard.WrenchGuardState
     fault: int  # guard code of the last step (0 without a guard)
 
+    def __deepcopy__(self, memo):
+        # immutable by contract: every step builds new arrays and never writes into the old
+        # ones, so a Drake context's per-tick copy of this state can share it
+        return self
+
 
 class ControllerOutput(NamedTuple):
     """The values of one tick (a log row). Pose: ``p_WE`` [m] (3), ``R_WE`` (3, 3)."""
@@ -193,8 +198,10 @@ def controller_step(
     Raises:
         ValueError: a non-finite input (the state is not advanced).
     """
-    if params.guard is not None:
-        F, fault, guard = _guard.guard_step(params.guard, state.guard, wrench)
+    if params.guard is not None:  # a copy: the guard keeps the sample in its state
+        F, fault, guard = _guard.guard_step(
+            params.guard, state.guard, np.array(wrench, dtype=float)
+        )
     else:
         F, fault, guard = np.array(wrench, dtype=float).reshape(6), 0, state.guard
     xd = np.asarray(measured_velocity, dtype=float).reshape(6)
@@ -221,6 +228,41 @@ def controller_step(
     return ControllerState(
         adm_next, tank_next, adapt_next, psi, bool(detected), work, F, state.initial_storage,
         guard, int(fault),
+    )  # fmt: skip
+
+
+#: length of :func:`state_to_vector`'s vector
+STATE_SIZE = 83
+
+
+def state_to_vector(s: ControllerState) -> np.ndarray:
+    """The state as one float vector (:data:`STATE_SIZE`), e.g. a Drake discrete state:
+    ``[v a p R(9) K | T deficit m_prev d_prev | Δm m d m_prev | ψ detected W F_prev H₀ |
+    guard previous repeats latched good | fault]``; exact round trip with
+    :func:`state_from_vector`."""
+    a, t, d, g = s.admittance, s.tank, s.adapter, s.guard
+    return np.concatenate([
+        a.velocity, a.acceleration, a.p_WE, np.asarray(a.R_WE).reshape(9), [a.kinetic_energy],
+        [t.energy, t.deficit], t.previous_inertia, t.previous_damping,
+        d.delta_inertia, d.inertia, d.damping, d.previous_inertia,
+        [s.psi, 1.0 if s.detected else 0.0, s.port_work], s.previous_wrench,
+        [s.initial_storage],
+        g.previous, [g.repeats, g.latched, g.good], [s.fault],
+    ]).astype(float)  # fmt: skip
+
+
+def state_from_vector(x) -> ControllerState:
+    """Inverse of :func:`state_to_vector` (copies; the vector may be reused)."""
+    x = np.array(x, dtype=float)
+    adm = _admittance.AdmittanceState(
+        x[0:6], x[6:12], x[12:15], x[15:24].reshape(3, 3), float(x[24])
+    )
+    tank = _tank.TankState(float(x[25]), float(x[26]), x[27:33], x[33:39])
+    adapt = _adapter.AdapterState(x[39:45], x[45:51], x[51:57], x[57:63])
+    guard = _guard.WrenchGuardState(x[73:79], int(x[79]), int(x[80]), int(x[81]))
+    return ControllerState(
+        adm, tank, adapt, float(x[63]), bool(x[64] > 0.5), float(x[65]), x[66:72], float(x[72]),
+        guard, int(x[82]),
     )  # fmt: skip
 
 
@@ -266,4 +308,6 @@ __all__ = [
     "controller_initial_state",
     "controller_output",
     "controller_step",
+    "state_from_vector",
+    "state_to_vector",
 ]

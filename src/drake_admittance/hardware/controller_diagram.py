@@ -25,10 +25,12 @@ from pydrake.systems.lcm import LcmInterfaceSystem, LcmPublisherSystem, LcmSubsc
 from pydrake.systems.primitives import LogVectorOutput
 
 from drake_admittance import robot
+from drake_admittance.core.controller import ControllerParams
 from drake_admittance.core.link_monitor import LinkParams
 from drake_admittance.diagram import AddAdmittanceController, AddDifferentialIK, AddWrenchGuard
 from drake_admittance.hardware.lcm_io import (
     Channels,
+    CoreControllerSystem,
     EndEffectorFromJoints,
     JointCommandGuard,
     LcmLinkMonitor,
@@ -83,6 +85,16 @@ class AdmittanceControllerSystem:
         self.link.set_initial_position(self.link.GetMyMutableContextFromRoot(root_context), q)
 
 
+def _add_ee(builder, control_plant, mon, h):
+    ee = builder.AddNamedSystem(
+        "ee_from_joints",
+        EndEffectorFromJoints(control_plant, control_plant.GetFrameByName(robot.EE_FRAME_NAME), h),
+    )
+    builder.Connect(mon.get_position_output_port(), ee.get_position_input_port())
+    builder.Connect(mon.get_velocity_output_port(), ee.get_velocity_input_port())
+    return ee
+
+
 def MakeAdmittanceController(
     scenario: Scenario,
     lcm,
@@ -91,6 +103,7 @@ def MakeAdmittanceController(
     link: LinkParams = LinkParams(),  # noqa: B008
     log: bool = True,
     lcm_interface: bool = True,
+    fused: bool = True,
 ) -> AdmittanceControllerSystem:
     """The controller of ``scenario`` on the LCM interface ``lcm`` (a ``DrakeLcm``).
 
@@ -103,6 +116,11 @@ def MakeAdmittanceController(
         log: add a ``VectorLogSink`` (period ``h``) per logged array.
         lcm_interface: add an ``LcmInterfaceSystem`` (False when the enclosing diagram has one
             for the same ``lcm``).
+        fused: the wrench guard, the four blocks and the passivity monitor as one
+            :class:`~drake_admittance.hardware.lcm_io.CoreControllerSystem` (the core
+            controller: the same numbers, about a third of the per-tick cost); False wires
+            the separate LeafSystems of ``simulate``. Then ``admittance`` is that system and
+            ``tank``, ``detector``, ``adapter``, ``monitor``, ``wrench_guard`` are None.
     """
     c = scenario.controller
     h = c.period
@@ -128,23 +146,73 @@ def MakeAdmittanceController(
     builder.Connect(ft_sub.get_output_port(), mon.get_force_torque_input_port())
 
     diffik, X_WE0 = AddDifferentialIK(builder, scenario, control_plant, q0)
-    ctl = AddAdmittanceController(builder, scenario, X_WE0)
-    adm, det = ctl["admittance"], ctl["detector"]
-    builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
-
-    guard = AddWrenchGuard(builder, scenario, mon.get_wrench_output_port())
-    sensed = guard.get_wrench_output_port()
-    builder.Connect(sensed, adm.get_wrench_input_port())
-    builder.Connect(sensed, ctl["passivity_monitor"].GetInputPort("wrench"))
-
-    ee = builder.AddNamedSystem(
-        "ee_from_joints",
-        EndEffectorFromJoints(control_plant, control_plant.GetFrameByName(robot.EE_FRAME_NAME), h),
-    )
-    builder.Connect(mon.get_position_output_port(), ee.get_position_input_port())
-    builder.Connect(mon.get_velocity_output_port(), ee.get_velocity_input_port())
-    builder.Connect(ee.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
-    builder.Connect(ee.get_acceleration_output_port(), det.GetInputPort("measured_acceleration"))
+    if fused:
+        noisy = any(x > 0 for x in scenario.sensor.noise_std)
+        params = ControllerParams.from_config(c, guard=True, noisy_sensor=noisy)
+        core = builder.AddNamedSystem(
+            "controller",
+            CoreControllerSystem(params, X_WE0.translation(), X_WE0.rotation().matrix()),
+        )
+        builder.Connect(mon.get_wrench_output_port(), core.GetInputPort("wrench"))
+        ee = _add_ee(builder, control_plant, mon, h)
+        builder.Connect(ee.get_velocity_output_port(), core.GetInputPort("measured_velocity"))
+        builder.Connect(
+            ee.get_acceleration_output_port(), core.GetInputPort("measured_acceleration")
+        )
+        builder.Connect(core.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
+        o = core.output
+        blocks = {"admittance": core, "tank": None, "detector": None, "adapter": None,
+                  "monitor": None, "wrench_guard": None}  # fmt: skip
+        sources = {
+            "ee_velocity": ee.get_velocity_output_port(),
+            "reference_velocity": o("velocity"),
+            "reference_acceleration": o("acceleration"),
+            "ee_acceleration": ee.get_acceleration_output_port(),
+            "wrench": o("wrench"),
+            "fault": o("fault"),
+            "psi": o("index"),
+            "detected": o("detected"),
+            "inertia": o("inertia"),
+            "damping": o("damping"),
+            "tank_energy": o("tank_energy"),
+            "deficit": o("deficit"),
+            "kinetic_energy": o("kinetic_energy"),
+            "port_work": o("port_work"),
+            "passivity_margin": o("margin"),
+        }
+    else:
+        ctl = AddAdmittanceController(builder, scenario, X_WE0)
+        adm, det = ctl["admittance"], ctl["detector"]
+        builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
+        guard = AddWrenchGuard(builder, scenario, mon.get_wrench_output_port())
+        sensed = guard.get_wrench_output_port()
+        builder.Connect(sensed, adm.get_wrench_input_port())
+        builder.Connect(sensed, ctl["passivity_monitor"].GetInputPort("wrench"))
+        ee = _add_ee(builder, control_plant, mon, h)
+        builder.Connect(ee.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
+        builder.Connect(
+            ee.get_acceleration_output_port(), det.GetInputPort("measured_acceleration")
+        )
+        tank, adapt, pm = ctl["tank"], ctl["adapter"], ctl["passivity_monitor"]
+        blocks = {"admittance": adm, "tank": tank, "detector": det, "adapter": adapt,
+                  "monitor": pm, "wrench_guard": guard}  # fmt: skip
+        sources = {
+            "ee_velocity": ee.get_velocity_output_port(),
+            "reference_velocity": adm.get_velocity_output_port(),
+            "reference_acceleration": adm.get_acceleration_output_port(),
+            "ee_acceleration": ee.get_acceleration_output_port(),
+            "wrench": sensed,
+            "fault": guard.get_fault_output_port(),
+            "psi": det.get_index_output_port(),
+            "detected": det.get_detected_output_port(),
+            "inertia": adapt.get_inertia_output_port(),
+            "damping": adapt.get_damping_output_port(),
+            "tank_energy": tank.get_energy_output_port(),
+            "deficit": tank.get_deficit_output_port(),
+            "kinetic_energy": adm.get_kinetic_energy_output_port(),
+            "port_work": pm.get_port_work_output_port(),
+            "passivity_margin": pm.get_margin_output_port(),
+        }
 
     cmd = builder.AddNamedSystem(
         "command_guard", JointCommandGuard(-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD, h, q0)
@@ -165,30 +233,24 @@ def MakeAdmittanceController(
 
     loggers = {}
     if log:
-        tank, adapt, pm = ctl["tank"], ctl["adapter"], ctl["passivity_monitor"]
-        sources = {
-            "ee_velocity": ee.get_velocity_output_port(),
-            "reference_velocity": adm.get_velocity_output_port(),
-            "reference_acceleration": adm.get_acceleration_output_port(),
-            "ee_acceleration": ee.get_acceleration_output_port(),
-            "wrench": sensed,
-            "fault": guard.get_fault_output_port(),
+        link = {
             "link_fault": mon.get_fault_output_port(),
             "command": cmd.get_command_output_port(),
             "command_fault": cmd.get_fault_output_port(),
-            "psi": det.get_index_output_port(),
-            "detected": det.get_detected_output_port(),
-            "inertia": adapt.get_inertia_output_port(),
-            "damping": adapt.get_damping_output_port(),
-            "tank_energy": tank.get_energy_output_port(),
-            "deficit": tank.get_deficit_output_port(),
-            "kinetic_energy": adm.get_kinetic_energy_output_port(),
-            "port_work": pm.get_port_work_output_port(),
-            "passivity_margin": pm.get_margin_output_port(),
-            "q": mon.get_position_output_port(),
-            "v": mon.get_velocity_output_port(),
-            "tau": mon.get_torque_output_port(),
         }
+        ordered = {}
+        for k, port in sources.items():
+            ordered[k] = port
+            if k == "fault":
+                ordered.update(link)
+        sources = ordered
+        sources.update(
+            {
+                "q": mon.get_position_output_port(),
+                "v": mon.get_velocity_output_port(),
+                "tau": mon.get_torque_output_port(),
+            }
+        )
         for key, port in sources.items():
             sink = LogVectorOutput(port, builder, h)
             sink.set_name(f"log_{key}")
@@ -203,12 +265,7 @@ def MakeAdmittanceController(
         ee=ee,
         command_guard=cmd,
         diffik=diffik,
-        admittance=adm,
-        tank=ctl["tank"],
-        detector=det,
-        adapter=ctl["adapter"],
-        monitor=ctl["passivity_monitor"],
-        wrench_guard=guard,
+        **blocks,
         status_subscriber=status_sub,
         force_torque_subscriber=ft_sub,
         loggers=loggers,

@@ -400,6 +400,7 @@ __all__ = [
     "COMMAND_NON_FINITE",
     "COMMAND_OK",
     "Channels",
+    "CoreControllerSystem",
     "EndEffectorFromJoints",
     "JointCommandGuard",
     "LcmLinkMonitor",
@@ -408,3 +409,132 @@ __all__ = [
     "WrenchToForceTorque",
     "status_fields",
 ]
+
+
+class CoreControllerSystem(LeafSystem):
+    """The four controller blocks, the wrench guard and the passivity bookkeeping in one
+    LeafSystem: :func:`drake_admittance.core.controller.controller_step` once per period (a
+    periodic discrete update, offset 0, like the systems it replaces: a discrete update is
+    what DiffIK must see one tick later; the core's ``ControllerState`` is held as the
+    vector of :func:`drake_admittance.core.controller.state_to_vector`).
+
+    The same arithmetic as the separate ``WrenchGuard``, ``AdmittanceModel``, ``EnergyTank``,
+    ``OscillationDetector``, ``ParameterAdapter`` and ``PassivityMonitor`` systems (the core
+    controller reproduces their log exactly), at a fraction of their per-tick cost (one Python
+    update instead of six, no port evaluations between them).
+
+    Input ports: ``wrench`` (6) [N·m, N] (sensed, unguarded), ``measured_velocity`` (6)
+    [rad/s, m/s], ``measured_acceleration`` (6) [rad/s², m/s²].
+    Output ports (state outputs unless noted): ``pose`` (abstract ``RigidTransform``,
+    ``X_WE``), ``velocity``, ``acceleration``, ``kinetic_energy``, ``index`` (ψ), ``detected``,
+    ``inertia``, ``damping``, ``tank_energy``, ``deficit``, ``port_work``, ``margin``;
+    ``wrench`` (6) and ``fault`` (1): the guarded wrench of this tick and the guard's code
+    (from the input and the state: no delay, as the ``WrenchGuard``).
+
+    Args:
+        params: a :class:`drake_admittance.core.controller.ControllerParams` with a guard.
+        p_WE, R_WE: the default initial pose [m] (settable per context).
+    """
+
+    def __init__(self, params, p_WE, R_WE=None):
+        from pydrake.math import RigidTransform, RotationMatrix
+
+        from drake_admittance.core import controller as cc
+        from drake_admittance.core import wrench_guard as wg
+
+        super().__init__()
+        if params.guard is None:
+            raise ValueError("params: the LCM controller needs the wrench guard (guard=True)")
+        self._cc, self._wg = cc, wg
+        self._params = params
+        self._F = self.DeclareVectorInputPort("wrench", 6)
+        self._V = self.DeclareVectorInputPort("measured_velocity", 6)
+        self._A = self.DeclareVectorInputPort("measured_acceleration", 6)
+        self._x = self.DeclareDiscreteState(
+            cc.state_to_vector(cc.controller_initial_state(params, p_WE, R_WE))
+        )
+        self.DeclarePeriodicDiscreteUpdateEvent(params.admittance.period, 0.0, self._update)
+        st = {self.xd_ticket()}
+        self._state_cache = self.DeclareCacheEntry(
+            description="controller state",
+            value_producer=ValueProducer(
+                allocate=lambda: AbstractValue.Make(object()),
+                calc=lambda c, v: v.set_value(
+                    cc.state_from_vector(c.get_discrete_state(self._x).value())
+                ),
+            ),
+            prerequisites_of_calc=st,
+        )
+
+        def vec(name, size, f):
+            def calc(context, output):
+                output.SetFromVector(np.atleast_1d(f(self._state_cache.Eval(context))))
+
+            return self.DeclareVectorOutputPort(name, size, calc, prerequisites_of_calc=st)
+
+        def calc_pose(context, output):
+            a = self._state_cache.Eval(context).admittance
+            output.set_value(RigidTransform(RotationMatrix(a.R_WE), a.p_WE))
+
+        self._pose = self.DeclareAbstractOutputPort(
+            "pose", lambda: AbstractValue.Make(RigidTransform()), calc_pose,
+            prerequisites_of_calc=st,
+        )  # fmt: skip
+        self._out = {
+            "velocity": vec("velocity", 6, lambda s: s.admittance.velocity),
+            "acceleration": vec("acceleration", 6, lambda s: s.admittance.acceleration),
+            "kinetic_energy": vec("kinetic_energy", 1, lambda s: s.admittance.kinetic_energy),
+            "index": vec("index", 1, lambda s: s.psi),
+            "detected": vec("detected", 1, lambda s: 1.0 if s.detected else 0.0),
+            "inertia": vec("inertia", 6, lambda s: s.adapter.inertia),
+            "damping": vec("damping", 6, lambda s: s.adapter.damping),
+            "tank_energy": vec("tank_energy", 1, lambda s: s.tank.energy),
+            "deficit": vec("deficit", 1, lambda s: s.tank.deficit),
+            "port_work": vec("port_work", 1, lambda s: s.port_work),
+            "margin": vec("margin", 1, lambda s: cc.controller_output(s).passivity_margin),
+        }
+        fin = {self._F.ticket(), self.xd_ticket()}
+        self._guard_cache = self.DeclareCacheEntry(
+            description="guard step",
+            value_producer=ValueProducer(
+                allocate=lambda: AbstractValue.Make(object()), calc=self._calc_guard
+            ),
+            prerequisites_of_calc=fin,
+        )
+        self._out["wrench"] = self.DeclareVectorOutputPort(
+            "wrench", 6, lambda c, o: o.SetFromVector(self._guard_cache.Eval(c)[0]),
+            prerequisites_of_calc=fin,
+        )  # fmt: skip
+        self._out["fault"] = self.DeclareVectorOutputPort(
+            "fault", 1, lambda c, o: o.SetAtIndex(0, float(self._guard_cache.Eval(c)[1])),
+            prerequisites_of_calc=fin,
+        )  # fmt: skip
+
+    def _calc_guard(self, context, value):
+        s = self._state_cache.Eval(context)
+        F = np.array(self._F.Eval(context), dtype=float)
+        value.set_value(self._wg.guard_step(self._params.guard, s.guard, F))
+
+    def set_initial_pose(self, context, X_WE) -> None:
+        """Start at rest at ``X_WE`` (per context)."""
+        s = self._cc.controller_initial_state(
+            self._params, X_WE.translation(), X_WE.rotation().matrix()
+        )
+        context.get_mutable_discrete_state(self._x).SetFromVector(self._cc.state_to_vector(s))
+
+    def _update(self, context, discrete_state):
+        nxt = self._cc.controller_step(
+            self._params,
+            self._state_cache.Eval(context),
+            self._F.Eval(context),
+            self._V.Eval(context),
+            self._A.Eval(context),
+        )
+        discrete_state.set_value(self._x, self._cc.state_to_vector(nxt))
+
+    def get_pose_output_port(self):
+        return self._pose
+
+    def output(self, name: str):
+        """The output port ``name`` (see the class docstring)."""
+        return self._out[name]

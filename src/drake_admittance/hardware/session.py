@@ -68,6 +68,7 @@ def run_loopback(
     link: LinkParams = LinkParams(),  # noqa: B008
     link_delay_ticks: int = 1,
     progress: bool = False,
+    fused: bool = True,
 ) -> RunResult:
     """Hardware simulator + controller in one Simulator on one ``DrakeLcm(lcm_url)``,
     ``scenario.duration`` s of simulated time. The arrays are the controller's log with the
@@ -91,7 +92,9 @@ def run_loopback(
     station = MakeHardwareSim(
         scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks, lcm_interface=False
     )
-    ctl = MakeAdmittanceController(scenario, lcm, channels=channels, link=link, lcm_interface=False)
+    ctl = MakeAdmittanceController(
+        scenario, lcm, channels=channels, link=link, lcm_interface=False, fused=fused
+    )
     builder.AddSystem(station.diagram)
     builder.AddSystem(ctl.diagram)
     diagram = builder.Build()
