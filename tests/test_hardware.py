@@ -309,3 +309,21 @@ def test_fused_controller_equals_the_separate_leaf_systems():
     for k in ("q", "wrench", "fault", "reference_velocity", "psi", "detected", "inertia",
               "tank_energy", "deficit", "port_work", "passivity_margin", "command"):  # fmt: skip
         np.testing.assert_allclose(a[k], b[k], rtol=0, atol=1e-12, err_msg=k)
+
+
+def test_timing_metrics_count_ticks_behind_their_slot():
+    from drake_admittance.hardware.session import timing_metrics
+
+    h = 1e-3
+    t = np.arange(10) * h
+    wall = 5.0 + t.copy()  # on time (a constant offset does not count)
+    wall[6:] += 0.0025  # tick 6 finished 2.5 ms late, and everything after it
+    timing = {
+        "timing_t": t,
+        "lateness": (wall - wall[0]) - (t - t[0]),
+        "tick_time": np.r_[0.0, np.diff(wall)],
+    }
+    m = timing_metrics(timing, h)
+    assert m["missed_deadlines"] == 4
+    assert m["tick_time_max_ms"] == pytest.approx(3.5)
+    assert m["tick_time_p50_ms"] == pytest.approx(1.0)

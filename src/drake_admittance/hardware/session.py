@@ -240,21 +240,21 @@ class TickTimer:
 
 
 def timing_metrics(timing: dict, period: float) -> dict:
-    """p50/p99/max tick time and missed deadlines (a tick finishing more than one period
-    behind the real-time schedule, beyond the run's constant offset) [s]."""
+    """p50/p99/max wall time between consecutive ticks [ms] and the missed deadlines: ticks
+    that finished more than one period behind their real-time slot (lateness beyond the
+    smallest lateness so far, which is the run's constant start-up offset)."""
     tick = timing["tick_time"][1:]
     late = timing["lateness"]
     if tick.size == 0:
         return {}
-    excess = late - np.minimum.accumulate(late)  # lateness gained since the best tick so far
+    excess = late - np.minimum.accumulate(late)
     return {
         "ticks_timed": int(tick.size),
         "tick_time_p50_ms": float(np.percentile(tick, 50) * 1e3),
         "tick_time_p99_ms": float(np.percentile(tick, 99) * 1e3),
         "tick_time_max_ms": float(tick.max() * 1e3),
-        "lateness_max_ms": float(late.max() * 1e3),
-        "missed_deadlines": int(np.sum(np.diff(np.r_[0.0, excess > period].astype(int)) == 1)),
-        "ticks_late_over_one_period": int(np.sum(excess > period)),
+        "lateness_max_ms": float(excess.max() * 1e3),
+        "missed_deadlines": int(np.sum(excess > period)),
     }
 
 
