@@ -48,6 +48,7 @@ from drake_admittance.systems import (
     ParameterAdapter,
     PassivityMonitor,
 )
+from drake_admittance.systems.human_arm import AddHumanHand
 from drake_admittance.systems.sensor_faults import SensorFaultInjector
 from drake_admittance.systems.wrench_guard import WrenchGuard
 
@@ -81,6 +82,7 @@ class AdmittanceLoop:
     scene_graph: object = None
     wrench_guard: WrenchGuard | None = None
     fault_injector: SensorFaultInjector | None = None
+    protective_stop: object = None  # a ProtectiveStop, or None when robot.protective_stop is off
 
     def initialize_context(self, context, seed: int | None = None) -> None:
         """Put ``context`` (the diagram's root context) at the scenario's start: plant at
@@ -137,6 +139,7 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, r.time_step)
     plant.set_name("plant")
     robot.AddLwr4Plus(plant)
+    AddHumanHand(plant, scenario.human)  # the hand's own inertia, welded at E
     plant.Finalize()
     control_plant = robot.MakeLwr4PlusPlant(0.0)
     n = plant.num_positions()
@@ -165,6 +168,50 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
         q_bar_input = delay.get_input_port()
     parts = {"position_controller": idc, "reference_filter": filt, "command_delay": delay}
     return plant, scene_graph, control_plant, q_bar_input, parts
+
+
+def MakeSimulationPlant(scenario: Scenario) -> MultibodyPlant:
+    """A finalized discrete plant with the same model as the loop's simulated plant (the
+    LWR 4+ and the hand's inertia of ``scenario.human``, see :func:`AddHumanHand`), without
+    SceneGraph: the plant to give :func:`drake_admittance.energy.plant_energy_balance` or
+    ``plant_integrator_error`` for a run's arrays."""
+    plant = MultibodyPlant(scenario.robot.time_step)
+    robot.AddLwr4Plus(plant)
+    AddHumanHand(plant, scenario.human)
+    plant.Finalize()
+    return plant
+
+
+def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts: dict):
+    """Inserts a :class:`ProtectiveStop` on the position loop's desired state, between the
+    reference low-pass (``parts["reference_filter"]``, the smoothed IK reference) and the
+    inverse-dynamics controller (``parts["position_controller"]``), with the URDF limits of
+    ``plant`` and the scenario's margins (``robot.stop_*``). Returns the stop, or None when
+    ``scenario.robot.protective_stop`` is off (nothing changes)."""
+    from drake_admittance.core.protective_stop import ProtectiveStopParams
+    from drake_admittance.systems.protective_stop import ProtectiveStop
+
+    r = scenario.robot
+    if not r.protective_stop:
+        return None
+    idc, filt = parts["position_controller"], parts["reference_filter"]
+    params = ProtectiveStopParams(
+        plant.GetVelocityUpperLimits(),
+        plant.GetEffortUpperLimits(),
+        r.stop_velocity_fraction,
+        r.stop_torque_fraction,
+        r.stop_torque_ticks,
+        r.stop_braking_time,
+    )
+    stop = builder.AddNamedSystem(
+        "protective_stop", ProtectiveStop(params, scenario.controller.period)
+    )
+    builder.Disconnect(filt.get_output_port(), idc.get_input_port_desired_state())
+    builder.Connect(filt.get_output_port(), stop.get_desired_state_input_port())
+    builder.Connect(stop.get_desired_state_output_port(), idc.get_input_port_desired_state())
+    builder.Connect(plant.get_state_output_port(), stop.get_estimated_state_input_port())
+    builder.Connect(plant.get_net_actuation_output_port(), stop.get_actuation_input_port())
+    return stop
 
 
 def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: RigidTransform):
@@ -319,10 +366,11 @@ def AddWrenchGuard(builder: DiagramBuilder, scenario: Scenario, sensed_output) -
     return guard
 
 
-def AddDifferentialIK(builder: DiagramBuilder, scenario: Scenario, control_plant, q0):
-    """Adds the ``DifferentialInverseKinematicsIntegrator`` (period ``h``, the URDF's joint
-    position and velocity limits, nominal posture ``q0`` [rad]) on ``control_plant``'s frame E.
-    Returns ``(diffik, X_WE0)``, ``X_WE0`` the pose of E at ``q0``."""
+def AddDifferentialIK(builder: DiagramBuilder, control_plant, q0: np.ndarray, h: float):
+    """Adds the ``DifferentialInverseKinematicsIntegrator`` (period ``h`` [s]) on
+    ``control_plant``'s frame E, with the URDF's joint position and velocity limits and ``q0``
+    [rad] as the nominal posture. Returns ``(diffik, X_WE0)``, ``X_WE0`` the pose of E at
+    ``q0`` (the admittance's start pose)."""
     ctrl_ctx = control_plant.CreateDefaultContext()
     control_plant.SetPositions(ctrl_ctx, q0)
     E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
@@ -334,12 +382,82 @@ def AddDifferentialIK(builder: DiagramBuilder, scenario: Scenario, control_plant
     params.set_joint_velocity_limits((-robot.QDOT_LIMIT_RAD_S, robot.QDOT_LIMIT_RAD_S))
     params.set_nominal_joint_position(q0)
     diffik = builder.AddNamedSystem(
-        "diffik",
-        DifferentialInverseKinematicsIntegrator(
-            control_plant, E_ctrl, scenario.controller.period, params
-        ),
+        "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
     )
     return diffik, X_WE0
+
+
+def AddHumanArm(builder: DiagramBuilder, scenario: Scenario, plant, E_body, X_WE0) -> HumanArm:
+    """Adds the :class:`HumanArm` holding body ``E_body`` of ``plant`` (the handle, at pose
+    ``X_WE0`` at the start), reading the plant's body poses and velocities and applying its
+    force to the plant; its ``wrench`` output is left for the F/T sensor."""
+    human = builder.AddNamedSystem(
+        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.controller.period)
+    )
+    builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
+    builder.Connect(
+        plant.get_body_spatial_velocities_output_port(),
+        human.GetInputPort("body_spatial_velocities"),
+    )
+    builder.Connect(
+        human.get_applied_force_output_port(), plant.get_applied_spatial_force_input_port()
+    )
+    return human
+
+
+def AddEndEffectorSensor(builder: DiagramBuilder, plant, E_body, det, h: float):
+    """Adds the :class:`EndEffectorSensor` (measured ``V_WE`` and its backward difference,
+    period ``h`` [s]) on body ``E_body`` of ``plant`` and feeds the detector ``det`` when it
+    takes measured motion (every strategy but ``observer``)."""
+    sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h))
+    builder.Connect(
+        plant.get_body_spatial_velocities_output_port(),
+        sensor.GetInputPort("body_spatial_velocities"),
+    )
+    if det.HasInputPort("measured_velocity"):  # not the observer strategy
+        builder.Connect(sensor.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
+        builder.Connect(
+            sensor.get_acceleration_output_port(), det.GetInputPort("measured_acceleration")
+        )
+    return sensor
+
+
+def _log_sources(plant, ctl: dict, human, sensor, guard) -> dict:
+    """Log array name → output port, for every array of docs/design.md §Logs (``state`` is
+    split into ``q`` and ``v`` when the arrays are collected)."""
+    adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]
+    return {
+        "ee_velocity": sensor.get_velocity_output_port(),
+        "reference_velocity": adm.get_velocity_output_port(),
+        "reference_acceleration": adm.get_acceleration_output_port(),
+        "ee_acceleration": sensor.get_acceleration_output_port(),
+        "wrench": guard.get_wrench_output_port(),
+        "fault": guard.get_fault_output_port(),
+        "psi": det.get_index_output_port(),
+        "detected": det.get_detected_output_port(),
+        "inertia": ctl["adapter"].get_inertia_output_port(),
+        "damping": ctl["adapter"].get_damping_output_port(),
+        "tank_energy": ctl["tank"].get_energy_output_port(),
+        "deficit": ctl["tank"].get_deficit_output_port(),
+        "kinetic_energy": adm.get_kinetic_energy_output_port(),
+        "port_work": mon.get_port_work_output_port(),
+        "passivity_margin": mon.get_margin_output_port(),
+        "human_stiffness": human.get_stiffness_output_port(),
+        "human_force": human.get_wrench_output_port(),
+        "state": plant.get_state_output_port(),
+        "tau": plant.get_net_actuation_output_port(),
+    }
+
+
+def AddLoggers(builder: DiagramBuilder, sources: dict, h: float) -> dict:
+    """Adds one ``VectorLogSink`` (period ``h`` [s]) named ``log_<key>`` per output port of
+    ``sources`` (key → port), in the dict's order; returns key → sink."""
+    loggers = {}
+    for key, port in sources.items():
+        sink = LogVectorOutput(port, builder, h)
+        sink.set_name(f"log_{key}")
+        loggers[key] = sink
+    return loggers
 
 
 def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True) -> AdmittanceLoop:
@@ -358,23 +476,16 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         builder, scenario
     )
     q0 = np.array(scenario.robot.initial_positions, dtype=float)
-    diffik, X_WE0 = AddDifferentialIK(builder, scenario, control_plant, q0)
+    diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h)
     builder.Connect(diffik.GetOutputPort("joint_positions"), q_bar_input)
+    stop = AddProtectiveStop(builder, scenario, plant, pos)
 
     ctl = AddAdmittanceController(builder, scenario, X_WE0)
     adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]
     builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
 
     E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
-    human = builder.AddNamedSystem("human", HumanArm(scenario.human, E_body, X_WE0, h))
-    builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
-    builder.Connect(
-        plant.get_body_spatial_velocities_output_port(),
-        human.GetInputPort("body_spatial_velocities"),
-    )
-    builder.Connect(
-        human.get_applied_force_output_port(), plant.get_applied_spatial_force_input_port()
-    )
+    human = AddHumanArm(builder, scenario, plant, E_body, X_WE0)
     sensed, sensor_parts = AddForceSensor(builder, scenario, human.get_wrench_output_port())
     guard = AddWrenchGuard(builder, scenario, sensed)
     sensed = guard.get_wrench_output_port()  # the controller only ever sees the guarded wrench
@@ -383,45 +494,14 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     if det.HasInputPort("wrench"):  # the heuristic and observer strategies
         builder.Connect(sensed, det.GetInputPort("wrench"))
 
-    sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h))
-    builder.Connect(
-        plant.get_body_spatial_velocities_output_port(),
-        sensor.GetInputPort("body_spatial_velocities"),
-    )
-    if det.HasInputPort("measured_velocity"):  # not the observer strategy
-        builder.Connect(sensor.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
-        builder.Connect(
-            sensor.get_acceleration_output_port(), det.GetInputPort("measured_acceleration")
-        )
+    sensor = AddEndEffectorSensor(builder, plant, E_body, det, h)
 
     loggers = {}
     if log:
-        tank, adapt = ctl["tank"], ctl["adapter"]
-        sources = {
-            "ee_velocity": sensor.get_velocity_output_port(),
-            "reference_velocity": adm.get_velocity_output_port(),
-            "reference_acceleration": adm.get_acceleration_output_port(),
-            "ee_acceleration": sensor.get_acceleration_output_port(),
-            "wrench": sensed,
-            "fault": guard.get_fault_output_port(),
-            "psi": det.get_index_output_port(),
-            "detected": det.get_detected_output_port(),
-            "inertia": adapt.get_inertia_output_port(),
-            "damping": adapt.get_damping_output_port(),
-            "tank_energy": tank.get_energy_output_port(),
-            "deficit": tank.get_deficit_output_port(),
-            "kinetic_energy": adm.get_kinetic_energy_output_port(),
-            "port_work": mon.get_port_work_output_port(),
-            "passivity_margin": mon.get_margin_output_port(),
-            "human_stiffness": human.get_stiffness_output_port(),
-            "human_force": human.get_wrench_output_port(),
-            "state": plant.get_state_output_port(),
-            "tau": plant.get_net_actuation_output_port(),
-        }
-        for key, port in sources.items():
-            sink = LogVectorOutput(port, builder, h)
-            sink.set_name(f"log_{key}")
-            loggers[key] = sink
+        sources = _log_sources(plant, ctl, human, sensor, guard)
+        if stop is not None:
+            sources["protective_stop"] = stop.get_protective_stop_output_port()
+        loggers = AddLoggers(builder, sources, h)
 
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer
@@ -454,4 +534,5 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         scene_graph=scene_graph,
         wrench_guard=guard,
         fault_injector=sensor_parts["sensor_faults"],
+        protective_stop=stop,
     )

@@ -97,18 +97,7 @@ def run_scenario(
     last_flush = 0.0
     error = None
     t_end = scenario.duration
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(
-            total=round(t_end, 3),
-            unit="sim s",
-            desc=scenario.name,
-            leave=False,
-            disable=None,  # no bar when stderr is not a terminal (logs, CI)
-            bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
-        )
+    bar = _progress_bar(scenario.name, t_end) if progress else None
     wall0 = time.perf_counter()
     try:
         if on_chunk is not None:
@@ -157,6 +146,20 @@ def run_scenario(
     return RunResult(arrays, metrics, scenario)
 
 
+def _progress_bar(name: str, t_end: float):
+    """A tqdm bar over ``t_end`` simulated seconds (none when stderr is not a terminal)."""
+    from tqdm import tqdm
+
+    return tqdm(
+        total=round(t_end, 3),
+        unit="sim s",
+        desc=name,
+        leave=False,
+        disable=None,  # no bar when stderr is not a terminal (logs, CI)
+        bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s [{elapsed}<{remaining}]",
+    )
+
+
 def collect_arrays(loop, context) -> dict:
     """docs/design.md §Logs arrays from the loop's loggers (trimmed to a common length)."""
     logs = {k: sink.FindLog(context) for k, sink in loop.loggers.items()}
@@ -186,6 +189,8 @@ def shape_run_arrays(a: dict, loop) -> dict:
         a[k] = a[k][:, 0]
     if "fault" in a:  # WrenchGuard code per tick: 0 ok, 1 saturated, 2 non-finite, 3 frozen
         a["fault"] = a["fault"][:, 0].astype(np.int8)
+    if "protective_stop" in a:  # ProtectiveStop code per tick: 0 running, 1 velocity, 2 torque
+        a["protective_stop"] = a["protective_stop"][:, 0].astype(np.int8)
     a["active_dofs"] = np.array(loop.scenario.controller.active_dofs, dtype=bool)
     # ψ before the hand's motion has faded in is not guidance data (it is exactly 0 at the
     # first ticks, before the detector has seen any motion): tuning starts here [s].

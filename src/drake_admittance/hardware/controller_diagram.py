@@ -145,7 +145,7 @@ def MakeAdmittanceController(
     builder.Connect(status_sub.get_output_port(), mon.get_status_input_port())
     builder.Connect(ft_sub.get_output_port(), mon.get_force_torque_input_port())
 
-    diffik, X_WE0 = AddDifferentialIK(builder, scenario, control_plant, q0)
+    diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h)
     if fused:
         noisy = any(x > 0 for x in scenario.sensor.noise_std)
         params = ControllerParams.from_config(c, guard=True, noisy_sensor=noisy)

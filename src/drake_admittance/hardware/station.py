@@ -1,7 +1,8 @@
 """The hardware simulator: the robot side of the LCM link, like Drake's ``hardware_sim``.
 
-Plant (LWR 4+, discrete), the position loop (command delay → reference low-pass → inverse
-dynamics), the human hand and the F/T sensor (noise, low-pass, delay) of
+Plant (LWR 4+ with the hand's inertia, discrete), the position loop (command delay →
+reference low-pass → protective stop → inverse dynamics), the human hand and the F/T sensor
+(noise, low-pass, delay) of
 :func:`drake_admittance.diagram.MakeAdmittanceDiagram`, but the joint reference arrives as
 ``lcmt_iiwa_command`` (``IiwaCommandReceiver``) and the robot speaks ``lcmt_iiwa_status``
 (``IiwaStatusSender``) and ``lcmt_force_torque`` every period, on the channels the controller
@@ -37,7 +38,12 @@ from pydrake.systems.primitives import (
     ZeroOrderHold,
 )
 
-from drake_admittance.diagram import AddForceSensor, AddLwr4PlusWithPositionControl
+from drake_admittance.diagram import (
+    AddForceSensor,
+    AddHumanArm,
+    AddLwr4PlusWithPositionControl,
+    AddProtectiveStop,
+)
 from drake_admittance.hardware.lcm_io import Channels, WrenchToForceTorque
 from drake_admittance.scenario import Scenario, with_overrides
 from drake_admittance.systems import HumanArm
@@ -130,6 +136,7 @@ def MakeHardwareSim(
     if lcm_interface:
         builder.AddSystem(LcmInterfaceSystem(lcm))
     plant, _sg, control_plant, q_bar_input, pos = AddLwr4PlusWithPositionControl(builder, sc)
+    AddProtectiveStop(builder, sc, plant, pos)  # the robot's own safety, as in simulate
     n = plant.num_positions()
     q0 = np.array(sc.robot.initial_positions, dtype=float)
     from drake_admittance import robot
@@ -172,15 +179,7 @@ def MakeHardwareSim(
     builder.Connect(status.get_output_port(), status_pub.get_input_port())
 
     E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
-    human = builder.AddNamedSystem("human", HumanArm(sc.human, E_body, X_WE0, h))
-    builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
-    builder.Connect(
-        plant.get_body_spatial_velocities_output_port(),
-        human.GetInputPort("body_spatial_velocities"),
-    )
-    builder.Connect(
-        human.get_applied_force_output_port(), plant.get_applied_spatial_force_input_port()
-    )
+    human = AddHumanArm(builder, sc, plant, E_body, X_WE0)
     sensed, sensor_parts = AddForceSensor(builder, sc, human.get_wrench_output_port())
     to_ft = builder.AddNamedSystem("wrench_to_force_torque", WrenchToForceTorque())
     ft_in, _ = _add_lag(builder, "sensor_lag", lags["sensor"], 6, h, to_ft.get_input_port())
