@@ -113,6 +113,8 @@ def run_scenario(
     loop=None,
     on_chunk=None,
     analyze: bool = True,
+    log_dir=None,
+    flush_period: float = 10.0,
 ) -> RunResult:
     """Simulate ``scenario`` and return its arrays and metrics.
 
@@ -128,6 +130,11 @@ def run_scenario(
         analyze: compute the plant energy balance and :func:`compute_metrics`; False keeps
             only the run's timing, completion and IK figures in ``metrics`` (for many short
             runs that check the arrays themselves, ``drake-admittance stress``).
+        log_dir: write the log to raw files in this directory every ``flush_period``
+            simulated seconds (:class:`drake_admittance.logs.ChunkedLog`), so memory stays
+            bounded on long runs; the result's arrays are then memmaps of those files (keep the
+            directory until the result is saved). None keeps the log in memory.
+        flush_period: simulated seconds between two flushes with ``log_dir`` [s].
     """
     from pydrake.systems.analysis import Simulator
 
@@ -139,6 +146,12 @@ def run_scenario(
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
     simulator.Initialize()
+    chunked = None
+    if log_dir is not None:
+        from drake_admittance.logs import ChunkedLog
+
+        chunked = ChunkedLog(loop.loggers, log_dir)
+    last_flush = 0.0
     error = None
     t_end = scenario.duration
     bar = _progress_bar(scenario.name, t_end) if progress else None
@@ -155,6 +168,9 @@ def run_scenario(
             k += 1
             t = min(k * chunk, t_end)
             simulator.AdvanceTo(t)
+            if chunked is not None and t >= last_flush + flush_period - 1e-9:
+                chunked.flush(context)
+                last_flush = t
             if on_chunk is not None:
                 on_chunk(context)
             if bar is not None:
@@ -169,7 +185,11 @@ def run_scenario(
             bar.close()
     wall = time.perf_counter() - wall0
     ik = _ik_summary(loop, context, ik_filter)
-    arrays = collect_arrays(loop, context)
+    if chunked is not None:
+        chunked.flush(context)
+        arrays = shape_run_arrays(chunked.columns(), loop)
+    else:
+        arrays = collect_arrays(loop, context)
     if not analyze:
         sim_time = float(arrays["t"][-1]) if arrays["t"].size else 0.0
         metrics = {"scenario": scenario.name, "wall_time_s": wall, "simulated_time_s": sim_time,
@@ -215,6 +235,13 @@ def collect_arrays(loop, context) -> dict:
     a = {"t": logs["psi"].sample_times()[:n].copy()}
     for k, lg in logs.items():
         a[k] = lg.data()[:, :n].T.copy()
+    return shape_run_arrays(a, loop)
+
+
+def shape_run_arrays(a: dict, loop) -> dict:
+    """The run.npz layout from raw log columns (name → (N, k), plus ``t``): ``state`` split
+    into ``q``, ``v``, scalars as (N,), the fault code as int8, the run's constants."""
+    a = dict(a)
     nq = loop.plant.num_positions()
     state = a.pop("state")
     a["q"], a["v"] = state[:, :nq], state[:, nq:]
