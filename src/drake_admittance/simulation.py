@@ -151,8 +151,6 @@ def run_scenario(
         from drake_admittance.logs import ChunkedLog
 
         chunked = ChunkedLog(loop.loggers, log_dir)
-    last_flush = 0.0
-    error = None
     t_end = scenario.duration
     bar = _progress_bar(scenario.name, t_end) if progress else None
     ik_filter = _IkWarnings()
@@ -160,25 +158,7 @@ def run_scenario(
     drake_logger.addFilter(ik_filter)
     wall0 = time.perf_counter()
     try:
-        if on_chunk is not None:
-            on_chunk(context)
-        t, k = 0.0, 0
-        while t < t_end - 1e-12:
-            # multiples of the chunk, not a running sum: no drift of the last tick
-            k += 1
-            t = min(k * chunk, t_end)
-            simulator.AdvanceTo(t)
-            if chunked is not None and t >= last_flush + flush_period - 1e-9:
-                chunked.flush(context)
-                last_flush = t
-            if on_chunk is not None:
-                on_chunk(context)
-            if bar is not None:
-                bar.n = round(t, 3)
-                bar.refresh()
-    except Exception as e:  # keep what was logged; report the error
-        error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
-        logger.warning("simulation stopped at t = %.4f s: %s", context.get_time(), error)
+        error = _advance(simulator, t_end, chunk, on_chunk, bar, chunked, flush_period)
     finally:
         drake_logger.removeFilter(ik_filter)
         if bar is not None:
@@ -212,6 +192,36 @@ def run_scenario(
         }
     )
     return RunResult(arrays, metrics, scenario)
+
+
+def _advance(simulator, t_end, chunk, on_chunk, bar, chunked, flush_period) -> str | None:
+    """Advance ``simulator`` to ``t_end`` [s] in ``chunk``-second steps, flushing the chunked
+    log every ``flush_period`` [s] and updating the bar; returns the error that stopped the
+    run early (one line) or None."""
+    context = simulator.get_context()
+    last_flush = 0.0
+    try:
+        if on_chunk is not None:
+            on_chunk(context)
+        t, k = 0.0, 0
+        while t < t_end - 1e-12:
+            # multiples of the chunk, not a running sum: no drift of the last tick
+            k += 1
+            t = min(k * chunk, t_end)
+            simulator.AdvanceTo(t)
+            if chunked is not None and t >= last_flush + flush_period - 1e-9:
+                chunked.flush(context)
+                last_flush = t
+            if on_chunk is not None:
+                on_chunk(context)
+            if bar is not None:
+                bar.n = round(t, 3)
+                bar.refresh()
+    except Exception as e:  # keep what was logged; report the error
+        error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
+        logger.warning("simulation stopped at t = %.4f s: %s", context.get_time(), error)
+        return error
+    return None
 
 
 def _progress_bar(name: str, t_end: float):
