@@ -42,59 +42,46 @@ ROTATIONAL_SCALE = 0.01  # m², rotational stiffness/damping = translational × 
 DURATION = 3.0  # s, one stress run
 
 
-def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DURATION,
-                    rotational: bool = False, ik: str | None = None):  # fmt: skip
-    """The stress scenario of ``seed`` (deterministic), run with ``strategy``.
-
-    Args:
-        seed: any non-negative integer; the same seed gives the same scenario.
-        strategy: ``controller.strategy``.
-        duration: simulated time [s].
-        rotational: also draw active DOF sets with rotational DOFs (else translational only).
-        ik: ``robot.ik`` (default: the scenario default).
-    """
-    from drake_admittance.scenario import (
-        Episode,
-        FaultEvent,
-        HandMotion,
-        load_scenario,
-        with_overrides,
-    )
-
-    rng = np.random.default_rng([int(seed), 0x5EED])
-    base = load_scenario("sweep")
-    # active DOFs: a non-empty subset of x, y, z (and, with ``rotational``, of rx, ry, rz)
+def _draw_active(rng, rotational: bool) -> list[bool]:
+    """A non-empty subset of x, y, z (and, with ``rotational``, of rx, ry, rz)."""
     while True:
         active = [False] * 3 + [bool(b) for b in rng.integers(0, 2, 3)]
         if rotational and rng.random() < 0.5:
             active[:3] = [bool(b) for b in rng.integers(0, 2, 3)]
         if any(active):
-            break
-    act = np.array(active)
-    scale = np.where(np.arange(6) < 3, ROTATIONAL_SCALE, 1.0)
+            return active
 
-    def per_dof(lo, hi):
-        return [float(v) for v in np.where(act, rng.uniform(lo, hi, 6) * scale, 0.0)]
 
-    k_relaxed = rng.uniform(100.0, 500.0)
-    k_stiff = rng.uniform(k_relaxed, MAX_STIFFNESS)
-    relaxed_k = [float(k_relaxed * s) if a else 0.0 for a, s in zip(act, scale, strict=True)]
-    stiff_k = [float(k_stiff * s) if a else 0.0 for a, s in zip(act, scale, strict=True)]
-    episodes = []
-    for _ in range(int(rng.integers(0, 3))):
-        episodes.append(Episode(start=float(rng.uniform(0.03, 0.8) * duration),
-                                ramp_up=float(rng.uniform(0.02, 0.3)),
-                                hold=float(rng.uniform(0.05, 1.5)),
-                                ramp_down=float(rng.uniform(0.02, 0.5))))  # fmt: skip
+def _draw_episodes(rng, duration: float) -> list:
+    """0–2 stiffening episodes starting in [3 %, 80 %] of the run [s]."""
+    from drake_admittance.scenario import Episode
+
+    return [Episode(start=float(rng.uniform(0.03, 0.8) * duration),
+                    ramp_up=float(rng.uniform(0.02, 0.3)),
+                    hold=float(rng.uniform(0.05, 1.5)),
+                    ramp_down=float(rng.uniform(0.02, 0.5)))
+            for _ in range(int(rng.integers(0, 3)))]  # fmt: skip
+
+
+def _draw_motion(rng, act: np.ndarray):
+    """1–3 sines on the active DOFs, up to 0.3 rad / 8 cm each, 0.1–1.5 Hz."""
+    from drake_admittance.scenario import HandMotion
+
     n_sines = int(rng.integers(1, 4))
     amp = np.where(np.arange(6) < 3, 0.3, 0.08)  # rad, m: the largest sine amplitude
-    motion = HandMotion(
+    return HandMotion(
         amplitudes=[[float(v) for v in np.where(act, rng.uniform(0.0, 1.0, 6) * amp, 0.0)]
                     for _ in range(n_sines)],  # fmt: skip
         frequencies=[float(f) for f in rng.uniform(0.1, 1.5, n_sines)],
         phases=[float(p) for p in rng.uniform(0.0, 2 * math.pi, n_sines)],
         ramp_in=float(rng.uniform(0.0, 0.5)),
     )
+
+
+def _draw_faults(rng, act: np.ndarray, duration: float) -> list:
+    """0–2 sensor faults (forces along the active translational DOFs, up to ±300 N)."""
+    from drake_admittance.scenario import FaultEvent
+
     faults = []
     for _ in range(int(rng.integers(0, 3))):
         direction = np.where(act, rng.normal(size=6), 0.0)
@@ -107,9 +94,40 @@ def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DUR
                                  duration=float(rng.uniform(0.0, 0.3)),
                                  magnitude=float(rng.uniform(-300.0, 300.0)),
                                  direction=[float(v) for v in direction]))  # fmt: skip
+    return faults
+
+
+def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DURATION,
+                    rotational: bool = False, ik: str | None = None):  # fmt: skip
+    """The stress scenario of ``seed`` (deterministic), run with ``strategy``.
+
+    Args:
+        seed: any non-negative integer; the same seed gives the same scenario.
+        strategy: ``controller.strategy``.
+        duration: simulated time [s].
+        rotational: also draw active DOF sets with rotational DOFs (else translational only).
+        ik: ``robot.ik`` (default: the scenario default).
+    """
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    rng = np.random.default_rng([int(seed), 0x5EED])
+    base = load_scenario("sweep")
+    active = _draw_active(rng, rotational)
+    act = np.array(active)
+    scale = np.where(np.arange(6) < 3, ROTATIONAL_SCALE, 1.0)
+
+    def per_dof(lo, hi):
+        return [float(v) for v in np.where(act, rng.uniform(lo, hi, 6) * scale, 0.0)]
+
+    k_relaxed = rng.uniform(100.0, 500.0)
+    k_stiff = rng.uniform(k_relaxed, MAX_STIFFNESS)
+    relaxed_k = [float(k_relaxed * s) if a else 0.0 for a, s in zip(act, scale, strict=True)]
+    stiff_k = [float(k_stiff * s) if a else 0.0 for a, s in zip(act, scale, strict=True)]
+    episodes = _draw_episodes(rng, duration)
+    motion = _draw_motion(rng, act)
+    faults = _draw_faults(rng, act, duration)
     m0 = float(rng.uniform(0.25, 2.0))  # kg; d(0) = 10/s · m(0) as the sweep
     inertia = [m0 * 0.1 if j < 3 else m0 for j in range(6)]
-    damping = [10.0 * m for m in inertia]
     weights = [1.0 / act.sum() if a else 0.0 for a in act]
     weights[int(np.flatnonzero(act)[-1])] += 1.0 - math.fsum(weights)
     changes = {
@@ -125,7 +143,7 @@ def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DUR
         "sensor.seed": int(rng.integers(0, 2**31 - 1)),
         "controller.active_dofs": active,
         "controller.nominal_inertia": inertia,
-        "controller.nominal_damping": damping,
+        "controller.nominal_damping": [10.0 * m for m in inertia],
         "controller.weights": weights,
         "controller.strategy": strategy,
         "faults.events": faults,
