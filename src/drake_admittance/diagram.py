@@ -189,6 +189,8 @@ def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: 
         # peers of the paper's detector (``drake-admittance compare``); ``paper``/``fixed``
         # keep the path below unchanged
         return _AddPeerStrategy(builder, scenario, adm, tank)
+    if c.strategy == "robust":
+        return _AddRobustStrategy(builder, scenario, adm, tank)
     det = builder.AddNamedSystem(
         "detector",
         OscillationDetector(
@@ -280,6 +282,46 @@ def _AddPeerStrategy(builder: DiagramBuilder, scenario: Scenario, adm, tank) -> 
     C(adm.get_kinetic_energy_output_port(), mon.GetInputPort("kinetic_energy"))
     C(tank.get_energy_output_port(), mon.GetInputPort("tank_energy"))
     return {"admittance": adm, "tank": tank, "detector": det, "adapter": adapt,
+            "passivity_monitor": mon}  # fmt: skip
+
+
+def MakeRobustParams(scenario: Scenario):
+    """The :class:`drake_admittance.core.robust_adapter.RobustParams` of ``scenario``: the
+    controller's ε, bounds, ``m(0), d(0)``, ``m̄``, ``δ`` and ``controller.robust``."""
+    from drake_admittance.core.robust_adapter import RobustParams
+
+    c, r = scenario.controller, scenario.controller.robust
+    return RobustParams(
+        c.nominal_inertia, c.nominal_damping, c.velocity_bounds, c.acceleration_bounds,
+        c.max_inertia_step, r.forgetting_factor, c.min_energy, c.threshold, c.period,
+        tuple(bool(a) for a in c.active_dofs), r.hold_off, r.step_ratio, r.max_inertia,
+        r.component_time_constant, r.share_floor, r.dwell,
+    )  # fmt: skip
+
+
+def _AddRobustStrategy(builder: DiagramBuilder, scenario: Scenario, adm, tank) -> dict:
+    """The ``robust`` strategy: one :class:`RobustAdapter` as detector and adapter, wired like
+    :func:`AddAdmittanceController`'s (its measured-motion inputs are left to the caller)."""
+    from drake_admittance.systems.robust_adapter import RobustAdapter
+
+    c = scenario.controller
+    det = builder.AddNamedSystem(
+        "detector", RobustAdapter(MakeRobustParams(scenario), c.adaptation)
+    )
+    mon = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(c.period))
+    C = builder.Connect
+    C(adm.get_velocity_output_port(), det.get_reference_velocity_input_port())
+    C(adm.get_acceleration_output_port(), det.get_reference_acceleration_input_port())
+    C(tank.get_energy_output_port(), det.get_tank_energy_input_port())
+    C(det.get_inertia_output_port(), adm.get_inertia_input_port())
+    C(det.get_damping_output_port(), adm.get_damping_input_port())
+    C(adm.get_velocity_output_port(), tank.get_velocity_input_port())
+    C(det.get_inertia_output_port(), tank.get_inertia_input_port())
+    C(det.get_damping_output_port(), tank.get_damping_input_port())
+    C(adm.get_velocity_output_port(), mon.GetInputPort("velocity"))
+    C(adm.get_kinetic_energy_output_port(), mon.GetInputPort("kinetic_energy"))
+    C(tank.get_energy_output_port(), mon.GetInputPort("tank_energy"))
+    return {"admittance": adm, "tank": tank, "detector": det, "adapter": det,
             "passivity_monitor": mon}  # fmt: skip
 
 

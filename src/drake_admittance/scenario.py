@@ -148,7 +148,23 @@ class ObserverParams:
     threshold: float = 0.5  # -, I_s above which ``detected`` is 1 (metrics only)
 
 
-STRATEGIES = ("fixed", "heuristic", "observer", "paper")
+@dataclass
+class RobustStrategyParams:
+    """The ``robust`` strategy: the paper's ψ, ε, tank and forgetting factor, run as events
+    (:mod:`drake_admittance.core.robust_adapter` gives each mechanism and its reason; it
+    uses ``controller.threshold`` as ε and the controller's bounds, ``m̄``, ``δ``)."""
+
+    hold_off: float = 0.08  # s, events at least this far apart (detections between: same burst)
+    step_ratio: float = 3.0  # -, an event's target inertia is step_ratio · m on the raised DOFs
+    max_inertia: list[float] = field(default_factory=lambda: _six(1, 1, 1, 15, 15, 15))
+    # ^ kg·m², kg: cap of the target inertia (≥ nominal_inertia)
+    component_time_constant: float = 0.02  # s, averaging of each DOF's ψ component power
+    share_floor: float = 0.25  # -, an event raises DOFs with ≥ this share of the top power
+    dwell: float = 2.0  # s, inertia held after the last event before β pulls it back
+    forgetting_factor: float = 0.996  # -, β per period after the dwell (τ = −h/ln β)
+
+
+STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")
 
 
 @dataclass
@@ -189,10 +205,13 @@ class ControllerParams:
     # ^ periods of good samples after a non-finite/frozen fault over which the wrench fades
     # back in linearly from zero (the fault code stays raised meanwhile)
     strategy: str = "paper"
-    # ^ fixed | heuristic | observer | paper: what adapts M, D (``drake-admittance compare``);
-    # ``fixed``, like ``adaptation: false`` with any strategy, keeps M = M(0), D = D(0)
+    # ^ fixed | heuristic | observer | paper | robust: what adapts M, D (``drake-admittance
+    # compare``); ``fixed``, like ``adaptation: false`` with any strategy, keeps M = M(0),
+    # D = D(0). ``threshold`` is the ε the selected strategy's detector compares ψ against
+    # (``paper``, ``robust``, ``fixed``'s flag), the ε ``drake-admittance tune`` prints
     heuristic: HeuristicParams = field(default_factory=HeuristicParams)
     observer: ObserverParams = field(default_factory=ObserverParams)
+    robust: RobustStrategyParams = field(default_factory=RobustStrategyParams)
 
 
 @dataclass
@@ -308,6 +327,7 @@ def with_overrides(scenario: Scenario, **changes) -> Scenario:
     s.faults = dataclasses.replace(scenario.faults, events=list(scenario.faults.events))
     s.controller.heuristic = dataclasses.replace(scenario.controller.heuristic)
     s.controller.observer = dataclasses.replace(scenario.controller.observer)
+    s.controller.robust = dataclasses.replace(scenario.controller.robust)
     for key, value in changes.items():
         obj = s
         *parents, leaf = key.split(".")
@@ -491,6 +511,41 @@ def validate_scenario(s: Scenario) -> None:
         "controller.observer.threshold",
         "must be positive",
         o.threshold,
+    )
+    rb = c.robust
+    for name in ("hold_off", "dwell"):
+        v = getattr(rb, name)
+        need(finite(v) and v >= 0, f"controller.robust.{name}", "must be ≥ 0 [s]", v)
+    need(
+        finite(rb.step_ratio) and rb.step_ratio > 1,
+        "controller.robust.step_ratio",
+        "must be > 1",
+        rb.step_ratio,
+    )
+    six("controller.robust.max_inertia", rb.max_inertia, positive=True)
+    need(
+        all(a >= b for a, b in zip(rb.max_inertia, c.nominal_inertia, strict=True)),
+        "controller.robust.max_inertia",
+        "must be ≥ controller.nominal_inertia on every DOF",
+        rb.max_inertia,
+    )
+    need(
+        finite(rb.component_time_constant) and rb.component_time_constant > 0,
+        "controller.robust.component_time_constant",
+        "must be positive [s]",
+        rb.component_time_constant,
+    )
+    need(
+        finite(rb.share_floor) and 0 < rb.share_floor <= 1,
+        "controller.robust.share_floor",
+        "must lie in (0, 1]",
+        rb.share_floor,
+    )
+    need(
+        finite(rb.forgetting_factor) and 0 < rb.forgetting_factor <= 1,
+        "controller.robust.forgetting_factor",
+        "must lie in (0, 1]",
+        rb.forgetting_factor,
     )
     for name in ("initial_energy", "min_energy", "max_energy"):
         v = getattr(c, name)

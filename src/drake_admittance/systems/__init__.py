@@ -9,6 +9,7 @@ from drake_admittance.systems.human_arm import HumanArm
 from drake_admittance.systems.oscillation_detector import OscillationDetector
 from drake_admittance.systems.parameter_adapter import ParameterAdapter
 from drake_admittance.systems.passivity_monitor import PassivityMonitor
+from drake_admittance.systems.robust_adapter import RobustAdapter
 from drake_admittance.systems.stability_observer import StabilityObserver
 
 __all__ = [
@@ -22,5 +23,6 @@ __all__ = [
     "OscillationDetector",
     "ParameterAdapter",
     "PassivityMonitor",
+    "RobustAdapter",
     "StabilityObserver",
 ]

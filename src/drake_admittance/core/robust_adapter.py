@@ -1,0 +1,290 @@
+"""The ``robust`` strategy: the paper's detection and tank-paid adaptation, run as events.
+
+Same structure as the paper (see :mod:`drake_admittance.core.detector` and
+:mod:`drake_admittance.core.adapter`): ψ of eq. (9) is compared against the tuned ε, the inertia
+rises from the energy tank with ``d = R_d m`` (eq. 25), the forgetting factor brings it back to
+``m(0)``, and no tick ever spends more than eq. (22) with the adapter's guards allows — so the
+tank's promise (``T ≥ δ``, no ``deficit`` while ``|F_j| ≤ d_j Ẋ_j``) and the port's passivity
+hold by the same argument. What changes is *when* and *how much* it spends; each mechanism
+answers a measurement (the figures are in ``docs/strategies.md``):
+
+1. **One burst, one event** (``hold_off``). The paper adds ``s`` on *every* tick with
+   ``ψ > ε``. At a useful (low) ε, ψ stays above ε for tens of consecutive ticks — partly the
+   adaptation's own doing: a jump of ``m`` changes the admittance's reference acceleration at
+   once — and the inertia runs away (fig2 at ε = 0.25: 93 detections, 106 kg). Here a
+   detection starts an *event* only when no event started in the last ``hold_off`` seconds;
+   detections inside the hold-off are the same burst and the step's own transient, and are
+   ignored. ``hold_off`` is about half a period of the 4–5 Hz oscillation this loop develops
+   (measured on fig2 without adaptation), the time the step needs to show in ψ.
+2. **A step sized to the oscillation** (``step_ratio``). An event sets a *target*
+   ``m* = ρ m`` on the DOFs that oscillate. The oscillation of an admittance coupled to a
+   stiff arm is set by ``K_h/m`` (its frequency is ``≈ sqrt(K_h/m)``), so what stops it is a
+   *factor* on ``m``, not a fixed number of kilograms: a fixed step is too small at 4000 N/m
+   and too large at 1500 N/m. The adapter then climbs to ``m*`` at the rate eq. (22) allows
+   (a few ticks; ``m̄`` caps each tick), so each tick stays within the tank's budget.
+   ``max_inertia`` caps ``m*`` (a robot that becomes a brick is no solution).
+3. **The budget goes where the oscillation is** (allocation). Eq. (22) splits the tank's
+   energy with fixed weights α: with three active DOFs each gets a third of the step,
+   whatever DOF actually oscillates. Here each active DOF keeps the power of its ψ component
+   ``r_j = (ẍ̄_j − ẍ_j)/Ẍ_j + R_d,j (ẋ̄_j − ẋ_j)/Ẋ_j`` (exponentially averaged over
+   ``component_time_constant``); an event raises the DOFs holding at least ``share_floor`` of
+   the largest component power, and eq. (22)'s weights become their shares of that power
+   (non-negative, summing to 1, zero elsewhere). With one active DOF this is α = e_j.
+4. **Hold, then forget** (``dwell``). The forgetting factor of eq. (24) starts pulling the
+   inertia down on the very next tick, while the arm is still stiff: the oscillation
+   returns, is detected again, and hovers at the detection level (a 5–7 mm/s residual and a
+   1–1.7 s settle in issue 14's measurement). Here ``Δm`` is held for ``dwell`` seconds after
+   the last event and only then decays by ``β`` per period back to ``m(0)``. ``dwell`` plus
+   the decay is what keeps the robot heavy after the arm relaxes, so both are chosen to bring
+   ``m`` back within 5 % of ``m(0)`` in under 3 s after a stiffening ends.
+
+Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``)::
+
+    r = acc_gain ⊙ (a_i − ẍ_i) + vel_gain ⊙ (v_i − ẋ_i)       ψ_i = ‖r‖       (eq. 9)
+    p ← λ p + (1 − λ) r²                                      (component power, λ = e^{−h/τ})
+    event = ψ_i > ε and no event in the last hold_off
+    on an event: O = {j active : p_j ≥ share_floor · max p};  α'_j = p_j / Σ_O p (j ∈ O);
+                 Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O
+    b = 1 while the last event is less than ``dwell`` ago, else β
+    s_j = clip(Δm*_j − b Δm_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
+    Δm ← b Δm + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m      (eq. 24–25)
+
+with ``E = T_i − δ − ½ Σ_j max(0, m_i,j − m_i−1,j) v_i,j²`` and ``V_j = Ẋ_j`` or
+``κ|v_j|`` exactly as in :func:`drake_admittance.core.adapter.inertia_increment`. Since
+``s_j`` never exceeds what that function would spend with weights α' (and α' is a valid weight
+vector), the adapter's deficit-free argument carries over unchanged.
+
+Units: inertia kg·m² or kg, damping N·m·s/rad or N·s/m, energy J, velocity rad/s or m/s,
+acceleration rad/s² or m/s², times s; ψ, ε, ρ, shares dimensionless.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from drake_admittance.core import _validate
+from drake_admittance.core.adapter import SAFETY, VELOCITY_MARGIN
+
+
+@dataclass(frozen=True)
+class RobustParams:
+    """Constant parameters of the ``robust`` strategy (detector and adapter in one).
+
+    Attributes:
+        nominal_inertia: ``m(0)`` [kg·m², kg] (6,), positive.
+        nominal_damping: ``d(0)`` [N·m·s/rad, N·s/m] (6,), positive.
+        velocity_bounds: ``Ẋ`` [rad/s, m/s] (6,), positive (eq. 6 and 22).
+        acceleration_bounds: ``Ẍ`` [rad/s², m/s²] (6,), positive (eq. 7).
+        max_inertia_step: ``m̄`` [kg·m², kg] (6,), positive: at most this per period (eq. 21).
+        forgetting_factor: ``β ∈ (0, 1]`` per period (eq. 24), applied after the dwell.
+        min_energy: tank floor ``δ`` [J], positive.
+        threshold: ``ε`` of eq. (9), positive.
+        period: control period ``h`` [s].
+        active_dofs: six booleans; inactive DOFs never adapt and do not enter ψ.
+        hold_off: events are at least this far apart [s], ≥ 0 (mechanism 1).
+        step_ratio: ``ρ > 1``, the target inertia of an event is ``ρ m`` (mechanism 2).
+        max_inertia: ``m_max`` [kg·m², kg] (6,), ≥ ``m(0)``: cap of the target (mechanism 2).
+        component_time_constant: ``τ`` of the component power average [s], > 0 (mechanism 3).
+        share_floor: an event raises DOFs with at least this share of the largest component
+            power, in (0, 1] (mechanism 3).
+        dwell: inertia held this long after the last event before it decays [s], ≥ 0
+            (mechanism 4).
+    """
+
+    nominal_inertia: tuple
+    nominal_damping: tuple
+    velocity_bounds: tuple
+    acceleration_bounds: tuple
+    max_inertia_step: tuple
+    forgetting_factor: float
+    min_energy: float
+    threshold: float
+    period: float = 1e-3
+    active_dofs: tuple = (True,) * 6
+    hold_off: float = 0.08
+    step_ratio: float = 3.0
+    max_inertia: tuple = (1.0, 1.0, 1.0, 15.0, 15.0, 15.0)
+    component_time_constant: float = 0.02
+    share_floor: float = 0.25
+    dwell: float = 2.0
+    m0: np.ndarray = field(init=False, repr=False, compare=False)
+    d0: np.ndarray = field(init=False, repr=False, compare=False)
+    damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
+    mask: np.ndarray = field(init=False, repr=False, compare=False)
+    velocity_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    acceleration_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    x_dot_bound: np.ndarray = field(init=False, repr=False, compare=False)
+    m_bar: np.ndarray = field(init=False, repr=False, compare=False)
+    m_max: np.ndarray = field(init=False, repr=False, compare=False)
+    hold_off_ticks: int = field(init=False, repr=False, compare=False)
+    dwell_ticks: int = field(init=False, repr=False, compare=False)
+    power_decay: float = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        s = object.__setattr__
+        V = _validate
+        for name in (
+            "nominal_inertia",
+            "nominal_damping",
+            "velocity_bounds",
+            "acceleration_bounds",
+            "max_inertia_step",
+            "max_inertia",
+        ):
+            s(self, name, V.vector6(name, getattr(self, name)))
+        beta = V.scalar("forgetting_factor", self.forgetting_factor)
+        if not 0.0 < beta <= 1.0:
+            raise ValueError(f"forgetting_factor: β must lie in (0, 1], got {beta}")
+        s(self, "forgetting_factor", beta)
+        for name in ("min_energy", "threshold", "period", "component_time_constant"):
+            s(self, name, V.scalar(name, getattr(self, name)))
+        for name in ("hold_off", "dwell"):
+            s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
+        rho = V.scalar("step_ratio", self.step_ratio)
+        if not rho > 1.0:
+            raise ValueError(f"step_ratio: ρ must be > 1, got {rho}")
+        s(self, "step_ratio", rho)
+        floor = V.scalar("share_floor", self.share_floor)
+        if not floor <= 1.0:
+            raise ValueError(f"share_floor: must lie in (0, 1], got {floor}")
+        s(self, "share_floor", floor)
+        s(self, "active_dofs", V.bools6("active_dofs", self.active_dofs))
+        m0 = np.array(self.nominal_inertia)
+        d0 = np.array(self.nominal_damping)
+        m_max = np.array(self.max_inertia)
+        if np.any(m_max < m0):
+            raise ValueError(
+                f"max_inertia: every component must be ≥ nominal_inertia {m0.tolist()}, "
+                f"got {m_max.tolist()}"
+            )
+        mask = np.array(self.active_dofs, dtype=float)
+        Xd = np.array(self.velocity_bounds)
+        derived = {
+            "m0": m0,
+            "d0": d0,
+            "damping_ratio": d0 / m0,
+            "mask": mask,
+            "velocity_gain": mask * (d0 / m0) / Xd,
+            "acceleration_gain": mask / np.array(self.acceleration_bounds),
+            "x_dot_bound": Xd,
+            "m_bar": np.array(self.max_inertia_step),
+            "m_max": m_max,
+        }
+        for k, a in derived.items():
+            a.setflags(write=False)
+            s(self, k, a)
+        s(self, "hold_off_ticks", int(round(self.hold_off / self.period)))
+        s(self, "dwell_ticks", int(round(self.dwell / self.period)))
+        s(self, "power_decay", math.exp(-self.period / self.component_time_constant))
+
+
+class RobustState(NamedTuple):
+    """State at tick ``i`` (6-vectors in kg·m²/kg, N·m·s/rad / N·s/m; ψ dimensionless):
+
+    delta_inertia ``Δm_i``; inertia ``m_i``; damping ``d_i``; previous_inertia ``m_{i−1}``;
+    target ``Δm*_i``; weights α' of the last event; power: component power ``p_i``;
+    since_event: ticks since the last event (large before the first); psi, detected: ψ and
+    the flag of the previous tick's inputs; events: events so far.
+    """
+
+    delta_inertia: np.ndarray
+    inertia: np.ndarray
+    damping: np.ndarray
+    previous_inertia: np.ndarray
+    target: np.ndarray
+    weights: np.ndarray
+    power: np.ndarray
+    since_event: int
+    psi: float
+    detected: bool
+    events: int
+
+
+#: ``since_event`` before any event: beyond every hold-off and dwell [ticks].
+NEVER = 2**40
+
+
+def robust_initial_state(params: RobustParams) -> RobustState:
+    """``Δm = 0``, ``m = m(0)``, ``d = d(0)``, no event yet, ψ = 0."""
+    z = np.zeros(6)
+    return RobustState(
+        z, params.m0.copy(), params.d0.copy(), params.m0.copy(), z.copy(), z.copy(), z.copy(),
+        NEVER, 0.0, False, 0,
+    )  # fmt: skip
+
+
+def budget(params: RobustParams, state: RobustState, weights, tank_energy, velocity):
+    """Largest increase per DOF this tick may spend [kg·m², kg] (6,): eq. (22) with weights
+    ``weights`` and the guards of :func:`drake_admittance.core.adapter.inertia_increment`
+    (previous increase still unpaid, ``V_j = κ|v_j|`` above ``Ẋ_j``), capped by ``m̄``."""
+    rise = np.maximum(state.inertia - state.previous_inertia, 0.0)
+    unpaid = 0.5 * float(rise @ (velocity * velocity))
+    energy = tank_energy - params.min_energy - unpaid
+    energy -= SAFETY * (abs(tank_energy) + params.min_energy)
+    if energy <= 0.0:
+        return np.zeros(6)
+    speed = np.abs(velocity)
+    bound = np.where(speed > params.x_dot_bound, VELOCITY_MARGIN * speed, params.x_dot_bound)
+    s = 2.0 * params.mask * weights * energy / (bound * bound)
+    return np.minimum(s, params.m_bar)
+
+
+def robust_step(
+    params: RobustParams,
+    state: RobustState,
+    reference_velocity: np.ndarray,
+    reference_acceleration: np.ndarray,
+    measured_velocity: np.ndarray,
+    measured_acceleration: np.ndarray,
+    tank_energy: float,
+) -> RobustState:
+    """One period; returns the state at tick ``i+1`` (see the module docstring).
+
+    Args:
+        params: constants.
+        state: state at tick ``i``.
+        reference_velocity: the admittance's ``v_i`` [rad/s, m/s] (6,).
+        reference_acceleration: the admittance's ``a_i`` [rad/s², m/s²] (6,).
+        measured_velocity: ``ẋ_i`` at E [rad/s, m/s] (6,).
+        measured_acceleration: ``ẍ_i`` at E [rad/s², m/s²] (6,).
+        tank_energy: ``T_i`` [J].
+    """
+    p = params
+    r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
+    r += p.velocity_gain * (reference_velocity - measured_velocity)
+    psi = math.sqrt(float(r @ r))
+    detected = psi > p.threshold
+    lam = p.power_decay
+    power = lam * state.power + (1.0 - lam) * (r * r)
+    since = state.since_event + 1 if state.since_event < NEVER else NEVER
+    target, weights, events = state.target, state.weights, state.events
+    if detected and state.since_event >= p.hold_off_ticks:
+        top = float(power.max())
+        if top > 0.0:
+            chosen = (power >= p.share_floor * top) & (p.mask > 0)
+        else:  # no power yet (cannot happen after a detection, kept for safety)
+            chosen = p.mask > 0
+        w = np.where(chosen, power, 0.0)
+        total = float(w.sum())
+        weights = w / total if total > 0.0 else chosen / float(chosen.sum())
+        goal = np.minimum(p.step_ratio * state.inertia, p.m_max) - p.m0
+        target = np.where(chosen, np.maximum(state.target, goal), state.target)
+        since = 0
+        events += 1
+    b = 1.0 if since < p.dwell_ticks else p.forgetting_factor
+    held = b * state.delta_inertia
+    want = np.maximum(target - held, 0.0)
+    if want.any():
+        s = np.minimum(want, budget(p, state, weights, tank_energy, reference_velocity))
+        dm = held + s
+    else:
+        dm = held
+    m = p.m0 + dm
+    return RobustState(
+        dm, m, p.damping_ratio * m, state.inertia, b * target, weights, power, since, psi,
+        detected, events,
+    )  # fmt: skip

@@ -1,0 +1,142 @@
+"""``RobustAdapter``: the ``robust`` strategy (event-based detection and adaptation) as a
+LeafSystem."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from drake_admittance.core import robust_adapter as core
+from drake_admittance.systems._common import checked
+
+
+class RobustAdapter(LeafSystem):
+    """ψ of eq. (9) against ε, and tank-paid inertia/damping events: the ``robust`` strategy
+    (equations and the reason for each mechanism in :mod:`drake_admittance.core.robust_adapter`).
+
+    Detector and adapter in one, like the ``observer`` strategy: it replaces both the
+    OscillationDetector and the ParameterAdapter, feeds the admittance and the same EnergyTank,
+    and reads the tank's energy. Periodic discrete update every ``h`` (offset 0) calling
+    :func:`drake_admittance.core.robust_adapter.robust_step`; every output is a state output,
+    so ``index``/``detected`` at tick ``i+1`` describe the inputs of tick ``i`` (as the
+    OscillationDetector's) and ``inertia``/``damping`` are ``m_i, d_i``.
+
+    Input ports:
+        - ``reference_velocity`` (6): the admittance's ``v_i`` [rad/s, m/s].
+        - ``reference_acceleration`` (6): the admittance's ``a_i`` [rad/s², m/s²].
+        - ``measured_velocity`` (6): ``ẋ`` at E [rad/s, m/s].
+        - ``measured_acceleration`` (6): ``ẍ`` at E [rad/s², m/s²].
+        - ``tank_energy`` (1): ``T_i`` [J].
+
+    Output ports:
+        - ``inertia`` (6): ``m_i`` [kg·m², kg].
+        - ``damping`` (6): ``d_i = R_d m_i`` [N·m·s/rad, N·s/m].
+        - ``index`` (1): ψ (dimensionless).
+        - ``detected`` (1): 1.0 when ψ > ε, else 0.0 (every detection, not only events).
+        - ``events`` (1): number of events so far.
+
+    Args:
+        params: a :class:`drake_admittance.core.robust_adapter.RobustParams`.
+        enabled: when False ``m, d`` stay ``m(0), d(0)`` (``adaptation: false``); ψ still runs.
+    """
+
+    def __init__(self, params: core.RobustParams, enabled: bool = True):
+        super().__init__()
+        if not isinstance(params, core.RobustParams):
+            raise ValueError(f"params: expected core.robust_adapter.RobustParams, got {params!r}")
+        self._params = params
+        self._enabled = bool(enabled)
+        p = params
+        self._ref_v = self.DeclareVectorInputPort("reference_velocity", 6)
+        self._ref_a = self.DeclareVectorInputPort("reference_acceleration", 6)
+        self._meas_v = self.DeclareVectorInputPort("measured_velocity", 6)
+        self._meas_a = self.DeclareVectorInputPort("measured_acceleration", 6)
+        self._tank = self.DeclareVectorInputPort("tank_energy", 1)
+        self._m = self.DeclareDiscreteState(p.m0)
+        self._d = self.DeclareDiscreteState(p.d0)
+        # [Δm, m_{i−1}, Δm*, α', p]: 5 × 6
+        self._vec = self.DeclareDiscreteState(np.concatenate([np.zeros(6), p.m0, np.zeros(18)]))
+        self._psi = self.DeclareDiscreteState(1)
+        self._flag = self.DeclareDiscreteState(1)
+        self._events = self.DeclareDiscreteState(1)
+        self._since = self.DeclareDiscreteState([float(core.NEVER)])
+        self.DeclarePeriodicDiscreteUpdateEvent(p.period, 0.0, self._update)
+        self._inertia_port = self.DeclareStateOutputPort("inertia", self._m)
+        self._damping_port = self.DeclareStateOutputPort("damping", self._d)
+        self._index_port = self.DeclareStateOutputPort("index", self._psi)
+        self._detected_port = self.DeclareStateOutputPort("detected", self._flag)
+        self._events_port = self.DeclareStateOutputPort("events", self._events)
+
+    @property
+    def params(self) -> core.RobustParams:
+        return self._params
+
+    @property
+    def enabled(self) -> bool:
+        return self._enabled
+
+    def get_state(self, context) -> core.RobustState:
+        """The core state held in ``context``."""
+        g = context.get_discrete_state
+        v = g(self._vec).value()
+        return core.RobustState(
+            v[0:6].copy(), g(self._m).value().copy(), g(self._d).value().copy(),
+            v[6:12].copy(), v[12:18].copy(), v[18:24].copy(), v[24:30].copy(),
+            int(g(self._since).GetAtIndex(0)), float(g(self._psi).GetAtIndex(0)),
+            g(self._flag).GetAtIndex(0) > 0.5, int(g(self._events).GetAtIndex(0)),
+        )  # fmt: skip
+
+    def _update(self, context, discrete_state):
+        nxt = core.robust_step(
+            self._params,
+            self.get_state(context),
+            checked(self, self._ref_v, context),
+            checked(self, self._ref_a, context),
+            checked(self, self._meas_v, context),
+            checked(self, self._meas_a, context),
+            float(checked(self, self._tank, context)[0]),
+        )
+        discrete_state.set_value(self._psi, [nxt.psi])
+        discrete_state.set_value(self._flag, [1.0 if nxt.detected else 0.0])
+        if not self._enabled:
+            return
+        discrete_state.set_value(
+            self._vec,
+            np.concatenate(
+                [nxt.delta_inertia, nxt.previous_inertia, nxt.target, nxt.weights, nxt.power]
+            ),
+        )
+        discrete_state.set_value(self._m, nxt.inertia)
+        discrete_state.set_value(self._d, nxt.damping)
+        discrete_state.set_value(self._since, [float(nxt.since_event)])
+        discrete_state.set_value(self._events, [float(nxt.events)])
+
+    def get_reference_velocity_input_port(self):
+        return self._ref_v
+
+    def get_reference_acceleration_input_port(self):
+        return self._ref_a
+
+    def get_measured_velocity_input_port(self):
+        return self._meas_v
+
+    def get_measured_acceleration_input_port(self):
+        return self._meas_a
+
+    def get_tank_energy_input_port(self):
+        return self._tank
+
+    def get_inertia_output_port(self):
+        return self._inertia_port
+
+    def get_damping_output_port(self):
+        return self._damping_port
+
+    def get_index_output_port(self):
+        return self._index_port
+
+    def get_detected_output_port(self):
+        return self._detected_port
+
+    def get_events_output_port(self):
+        return self._events_port

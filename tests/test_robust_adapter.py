@@ -1,0 +1,305 @@
+"""The ``robust`` strategy: core (events, hold-off, step, allocation, dwell, budget), its
+LeafSystem (device under test) and passivity/tank invariants as hypothesis properties."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from drake_admittance import core
+from drake_admittance.core import robust_adapter as ra
+
+H = 1e-3
+M0 = (0.05, 0.05, 0.05, 0.5, 0.5, 0.5)
+D0 = (0.5, 0.5, 0.5, 5.0, 5.0, 5.0)
+XD = (3.0, 3.0, 3.0, 1.5, 1.5, 1.5)
+XDD = (30.0, 30.0, 30.0, 15.0, 15.0, 15.0)
+MBAR = (0.5, 0.5, 0.5, 5.0, 5.0, 5.0)
+X_ONLY = (False, False, False, True, False, False)
+XYZ = (False, False, False, True, True, True)
+
+
+def params(active=X_ONLY, **kw):
+    base = dict(
+        nominal_inertia=M0, nominal_damping=D0, velocity_bounds=XD, acceleration_bounds=XDD,
+        max_inertia_step=MBAR, forgetting_factor=0.99, min_energy=0.1, threshold=0.2,
+        period=H, active_dofs=active, hold_off=0.01, step_ratio=3.0,
+        max_inertia=(1, 1, 1, 15, 15, 15), component_time_constant=0.005, share_floor=0.25,
+        dwell=0.02,
+    )  # fmt: skip
+    base.update(kw)
+    return ra.RobustParams(**base)
+
+
+def step(p, s, error_v=None, T=2.0, v=None):
+    """One step with the reference velocity ``v`` (default 0) and the measured velocity
+    ``v − error_v`` (so ``R_d ė`` = R_d error_v / Ẋ), zero accelerations."""
+    z = np.zeros(6)
+    v = z if v is None else np.asarray(v, float)
+    e = z if error_v is None else np.asarray(error_v, float)
+    return ra.robust_step(p, s, v, z, v - e, z, T)
+
+
+def ex(value):
+    e = np.zeros(6)
+    e[3] = value
+    return e
+
+
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        ({"step_ratio": 1.0}, "step_ratio"),
+        ({"max_inertia": (1, 1, 1, 0.1, 15, 15)}, "max_inertia"),
+        ({"share_floor": 1.5}, "share_floor"),
+        ({"share_floor": 0.0}, "share_floor"),
+        ({"hold_off": -0.1}, "hold_off"),
+        ({"dwell": math.nan}, "dwell"),
+        ({"forgetting_factor": 1.2}, "forgetting_factor"),
+        ({"threshold": 0.0}, "threshold"),
+        ({"component_time_constant": 0.0}, "component_time_constant"),
+    ],
+)
+def test_bad_arguments_name_the_argument(kw, name):
+    with pytest.raises(ValueError, match=f"^{name}"):
+        params(**kw)
+
+
+def test_psi_is_eq9():
+    """ψ = ‖(ẍ̄ − ẍ)/Ẍ + R_d (ẋ̄ − ẋ)/Ẋ‖ over the active DOFs, as the paper's detector."""
+    p = params(active=XYZ)
+    rng = np.random.default_rng(3)
+    va, aa, vm, am = (rng.normal(size=6) for _ in range(4))
+    s = ra.robust_step(p, ra.robust_initial_state(p), va, aa, vm, am, 2.0)
+    Rd = np.array(D0) / np.array(M0)
+    r = ((aa - am) / np.array(XDD) + Rd * (va - vm) / np.array(XD))[3:]
+    assert s.psi == pytest.approx(float(np.linalg.norm(r)), rel=1e-12)
+    dp = core.DetectorParams(0.2, XD, XDD, Rd, H, XYZ)
+    assert s.psi == pytest.approx(core.detection_index(dp, va, aa, vm, am)[0], rel=1e-12)
+    assert s.detected == (s.psi > 0.2)
+
+
+def test_a_burst_of_detections_is_one_event_per_hold_off():
+    """Detections on consecutive ticks start one event per hold-off (10 ticks here)."""
+    p = params(hold_off=0.01, dwell=1.0)
+    s = ra.robust_initial_state(p)
+    big = ex(1.0)  # ψ = 10 · 1 / 1.5 ≫ ε
+    flags = []
+    for _ in range(25):
+        s = step(p, s, big)
+        flags.append(s.detected)
+    assert all(flags)
+    assert s.events == 3  # ticks 0, 10, 20
+
+
+def test_an_event_targets_step_ratio_times_m_and_climbs_within_eq22():
+    """The target is ρ m; every tick's increase is at most eq. (22)'s 2α(T − δ − unpaid)/Ẋ²
+    (α = e_x) and m̄; the inertia reaches the target and stays (dwell)."""
+    p = params(hold_off=1.0, dwell=1.0)
+    s = ra.robust_initial_state(p)
+    T = 0.5  # J: eq. (22) allows 2·0.4/2.25 = 0.356 kg per tick
+    s = step(p, s, ex(1.0), T=T)
+    assert s.events == 1
+    assert s.target[3] == pytest.approx(3.0 * 0.5 - 0.5)
+    for _ in range(10):
+        prev = s
+        s = step(p, s, None, T=T)  # zero velocity: nothing is unpaid
+        rise = s.inertia[3] - prev.inertia[3]
+        assert rise <= 2 * (T - 0.1) / 1.5**2 * (1 + 1e-9)
+    assert s.inertia[3] == pytest.approx(1.5)
+    assert np.all(s.inertia[[0, 1, 2, 4, 5]] == np.array(M0)[[0, 1, 2, 4, 5]])
+    assert np.allclose(s.damping, np.array(D0) / np.array(M0) * s.inertia)
+
+
+def test_the_target_is_capped_by_max_inertia():
+    p = params(hold_off=0.0, max_inertia=(1, 1, 1, 2.0, 15, 15), dwell=1.0)
+    s = ra.robust_initial_state(p)
+    for _ in range(50):
+        s = step(p, s, ex(1.0), T=4.0)
+    assert s.events == 50
+    assert s.inertia[3] == pytest.approx(2.0)
+
+
+def test_held_for_the_dwell_then_forgotten_by_beta():
+    p = params(hold_off=1.0, dwell=0.02, forgetting_factor=0.9)
+    s = step(p, ra.robust_initial_state(p), ex(1.0), T=4.0)
+    trace = []
+    for _ in range(40):
+        s = step(p, s)
+        trace.append(s.delta_inertia[3])
+    trace = np.array(trace)
+    top = 1.0  # ρ m0 − m0
+    assert np.all(trace[3:19] == pytest.approx(top))  # climbed, then held
+    # from the dwell's end on: Δm_{k+1} = β Δm_k
+    assert np.allclose(trace[21:] / trace[20:-1], 0.9)
+
+
+def test_the_budget_goes_to_the_dof_that_oscillates():
+    """Three active DOFs, only z's ψ component is large: only z rises, with all of eq. (22)'s
+    budget (α' = e_z), not a third of it."""
+    p = params(active=XYZ, hold_off=1.0, dwell=1.0, component_time_constant=0.002)
+    s = ra.robust_initial_state(p)
+    e = np.zeros(6)
+    e[5] = 1.0
+    e[3] = 0.05  # x: 0.25 % of z's power, below the share floor
+    s = step(p, s, e, T=0.5)
+    assert s.events == 1
+    assert np.allclose(s.weights, [0, 0, 0, 0, 0, 1])
+    # the event's own tick already climbs, by all of the budget
+    assert s.inertia[5] - 0.5 == pytest.approx(2 * 0.4 / 1.5**2, rel=1e-9)
+    assert s.inertia[3] == 0.5 and s.inertia[4] == 0.5
+
+
+def test_two_dofs_share_by_their_component_power():
+    p = params(active=XYZ, hold_off=1.0, dwell=1.0, component_time_constant=0.002)
+    e = np.zeros(6)
+    e[3], e[5] = 1.0, 2.0
+    s = step(p, ra.robust_initial_state(p), e, T=0.5)
+    assert s.weights[5] / s.weights[3] == pytest.approx(4.0, rel=1e-9)
+    assert s.weights.sum() == pytest.approx(1.0)
+    assert s.weights[4] == 0.0
+
+
+# -- passivity and the tank, over random wrenches, motions and detections ------------------
+
+
+def closed_loop(p, forces, measured_v, T0=2.0, T_bar=4.0, budget=None):
+    """Admittance, tank and robust adapter wired as in the diagram (each updates at tick i
+    from the values held at tick i); returns per-tick (T, deficit, H − H0 − W, m)."""
+    pa = core.AdmittanceParams(H, p.active_dofs)
+    pt = core.TankParams(T0, p.min_energy, T_bar, H)
+    adm = core.admittance_initial_state()
+    rob = ra.robust_initial_state(p)
+    tank = core.tank_initial_state(pt, rob.inertia, rob.damping)
+    W, H0 = 0.0, adm.kinetic_energy + tank.energy
+    out = []
+    z = np.zeros(6)
+    for F, vm in zip(forces, measured_v, strict=True):
+        adm_n = core.admittance_step(pa, adm, F, rob.inertia, rob.damping)
+        tank_n = core.tank_step(pt, tank, adm.velocity, rob.inertia, rob.damping)
+        rob_n = ra.robust_step(p, rob, adm.velocity, adm.acceleration, vm, z, tank.energy)
+        W += H * float(F @ adm_n.velocity)
+        adm, tank, rob = adm_n, tank_n, rob_n
+        out.append((tank.energy, tank.deficit, adm.kinetic_energy + tank.energy - H0 - W,
+                    rob.inertia.copy(), W))  # fmt: skip
+    return out
+
+
+@st.composite
+def loops(draw):
+    n = draw(st.integers(50, 400))
+    seed = draw(st.integers(0, 2**31 - 1))
+    active = draw(st.sampled_from([X_ONLY, XYZ, (True, False, True, True, False, False)]))
+    rng = np.random.default_rng(seed)
+    d0 = np.array(D0)
+    # the adapter's documented assumption: |F_j| ≤ d0_j Ẋ_j on the active DOFs
+    F = rng.uniform(-1, 1, size=(n, 6)) * d0 * np.array(XD) * draw(st.floats(0.05, 1.0))
+    vm = rng.normal(size=(n, 6)) * draw(st.floats(0.0, 1.0))  # measured motion: detections
+    p = params(
+        active=active,
+        threshold=draw(st.floats(0.05, 2.0)),
+        hold_off=draw(st.floats(0.0, 0.05)),
+        step_ratio=draw(st.floats(1.1, 10.0)),
+        dwell=draw(st.floats(0.0, 0.1)),
+        forgetting_factor=draw(st.floats(0.9, 1.0)),
+        share_floor=draw(st.floats(0.01, 1.0)),
+        max_inertia=(1, 1, 1, 50, 50, 50),
+    )
+    return p, F, vm, draw(st.floats(0.2, 4.0))
+
+
+@settings(deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow])
+@given(loops())
+def test_tank_stays_above_delta_and_the_port_is_passive(case):
+    p, F, vm, T0 = case
+    for T, deficit, excess, m, W in closed_loop(p, F, vm, T0=T0):
+        assert T >= p.min_energy
+        assert deficit == 0.0
+        assert excess <= 1e-9 * (1 + abs(W))
+        assert np.all(m >= p.m0 - 1e-12) and np.all(m <= p.m_max + 1e-9)
+
+
+def test_a_budget_that_ignores_the_tank_is_caught(monkeypatch):
+    """Sanity of the property above: spending without eq. (22)'s budget leaves a deficit."""
+    monkeypatch.setattr(ra, "budget", lambda p, s, w, T, v: np.full(6, 100.0))
+    p = params(
+        hold_off=0.0, dwell=1.0, step_ratio=10.0, max_inertia=(1, 1, 1, 500, 500, 500),
+        threshold=20.0,
+    )  # fmt: skip
+    n = 300
+    F = np.zeros((n, 6))
+    F[:, 3] = 7.0  # N: the admittance speeds up towards 1.4 m/s
+    vm = np.zeros((n, 6))
+    vm[150:, 3] = 5.0  # ψ ≈ 10 |v − 5| / 1.5 > 20: detections from tick 150 on, at speed
+    out = closed_loop(p, F, vm, T0=0.5)
+    assert out[149][3][3] == 0.5  # no detection before
+    assert out[-1][1] > 0.0  # deficit
+
+
+# -- the LeafSystem ---------------------------------------------------------------------
+
+
+def test_system_update_is_the_core_step():
+    from drake_admittance.systems import RobustAdapter
+
+    p = params(active=XYZ, hold_off=0.0)
+    sys_ = RobustAdapter(p)
+    ctx = sys_.CreateDefaultContext()
+    rng = np.random.default_rng(0)
+    va, aa, vm, am = (rng.normal(size=6) for _ in range(4))
+    sys_.get_reference_velocity_input_port().FixValue(ctx, va)
+    sys_.get_reference_acceleration_input_port().FixValue(ctx, aa)
+    sys_.get_measured_velocity_input_port().FixValue(ctx, vm)
+    sys_.get_measured_acceleration_input_port().FixValue(ctx, am)
+    sys_.get_tank_energy_input_port().FixValue(ctx, [1.5])
+    expected = ra.robust_initial_state(p)
+    for _ in range(3):
+        expected = ra.robust_step(p, expected, va, aa, vm, am, 1.5)
+        nxt = sys_.EvalUniquePeriodicDiscreteUpdate(ctx)
+        ctx.SetDiscreteState(nxt)
+    got = sys_.get_state(ctx)
+    assert np.allclose(got.inertia, expected.inertia, rtol=0, atol=1e-15)
+    assert np.allclose(got.target, expected.target, rtol=0, atol=1e-15)
+    assert got.events == expected.events == 3
+    assert sys_.get_index_output_port().Eval(ctx)[0] == pytest.approx(expected.psi)
+    assert sys_.get_detected_output_port().Eval(ctx)[0] == 1.0
+    assert np.allclose(sys_.get_damping_output_port().Eval(ctx), expected.damping)
+
+
+def test_disabled_system_keeps_the_nominal_admittance():
+    from drake_admittance.systems import RobustAdapter
+
+    p = params(hold_off=0.0)
+    sys_ = RobustAdapter(p, enabled=False)
+    ctx = sys_.CreateDefaultContext()
+    z = np.zeros(6)
+    for port, val in [
+        (sys_.get_reference_velocity_input_port(), ex(1.0)),
+        (sys_.get_reference_acceleration_input_port(), z),
+        (sys_.get_measured_velocity_input_port(), z),
+        (sys_.get_measured_acceleration_input_port(), z),
+        (sys_.get_tank_energy_input_port(), [2.0]),
+    ]:
+        port.FixValue(ctx, val)
+    ctx.SetDiscreteState(sys_.EvalUniquePeriodicDiscreteUpdate(ctx))
+    assert sys_.get_detected_output_port().Eval(ctx)[0] == 1.0
+    assert np.all(sys_.get_inertia_output_port().Eval(ctx) == np.array(M0))
+
+
+def test_system_rejects_a_non_finite_input():
+    from drake_admittance.systems import NonFiniteInputError, RobustAdapter
+
+    sys_ = RobustAdapter(params())
+    ctx = sys_.CreateDefaultContext()
+    z = np.zeros(6)
+    sys_.get_reference_velocity_input_port().FixValue(ctx, z)
+    sys_.get_reference_acceleration_input_port().FixValue(ctx, z)
+    sys_.get_measured_velocity_input_port().FixValue(ctx, z)
+    sys_.get_measured_acceleration_input_port().FixValue(ctx, z)
+    sys_.get_tank_energy_input_port().FixValue(ctx, [math.nan])
+    with pytest.raises(NonFiniteInputError, match="tank_energy"):
+        sys_.EvalUniquePeriodicDiscreteUpdate(ctx)
