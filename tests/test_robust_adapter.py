@@ -303,3 +303,47 @@ def test_system_rejects_a_non_finite_input():
     sys_.get_tank_energy_input_port().FixValue(ctx, [math.nan])
     with pytest.raises(NonFiniteInputError, match="tank_energy"):
         sys_.EvalUniquePeriodicDiscreteUpdate(ctx)
+
+
+# -- closed loop ------------------------------------------------------------------------
+
+
+def _hf_peak(arrays, lo, hi):
+    """Peak of the 50 ms moving RMS of the > 3 Hz x velocity in [lo, hi] s [mm/s]: an
+    independent, simpler stand-in for the oscillation envelope."""
+    from scipy.signal import butter, sosfiltfilt
+
+    t = arrays["t"]
+    sos = butter(4, 3.0, "highpass", fs=1000.0, output="sos")
+    hp = sosfiltfilt(sos, arrays["ee_velocity"][:, 3])
+    ms = np.convolve(hp * hp, np.ones(50) / 50, mode="same")
+    w = (t >= lo) & (t <= hi)
+    return float(np.sqrt(ms[w].max()) * 1e3)
+
+
+@pytest.mark.slow
+def test_a_low_epsilon_no_longer_runs_the_inertia_away():
+    """fig2's first stiffening at ε = 0.14: the paper's adapter (one step per detection tick)
+    ends far above 15 kg, `robust` stops the oscillation at a few kg, passive, no deficit."""
+    import copy
+
+    from drake_admittance.core.passivity import is_passive
+    from drake_admittance.scenario import load_scenario, with_overrides
+    from drake_admittance.simulation import run_scenario
+
+    base = copy.deepcopy(load_scenario("fig2_robust"))
+    base.human.episodes = base.human.episodes[:1]
+    out = {}
+    for k in ("paper", "robust"):
+        s = with_overrides(
+            base, duration=3.6, **{"controller.strategy": k, "controller.threshold": 0.14}
+        )
+        r = run_scenario(s, progress=False)
+        a = r.arrays
+        H_ = a["kinetic_energy"] + a["tank_energy"]
+        assert is_passive(a["port_work"], H_, H_[0]).all()
+        assert np.all(a["deficit"] == 0.0) and a["tank_energy"].min() >= s.controller.min_energy
+        out[k] = (float(a["inertia"][:, 3].max()), _hf_peak(a, 2.0, 3.6))
+    assert out["paper"][0] > 30.0  # kg: the lock-up of issue 14
+    assert out["robust"][0] <= 15.0
+    assert out["robust"][1] <= 40.0  # mm/s (the fixed admittance reaches ~600 here)

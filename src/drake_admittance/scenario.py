@@ -159,7 +159,7 @@ class RobustStrategyParams:
     max_inertia: list[float] = field(default_factory=lambda: _six(1, 1, 1, 15, 15, 15))
     # ^ kg·m², kg: cap of the target inertia (≥ nominal_inertia)
     component_time_constant: float = 0.02  # s, averaging of each DOF's ψ component power
-    share_floor: float = 0.25  # -, an event raises DOFs with ≥ this share of the top power
+    share_floor: float = 0.5  # -, an event raises DOFs with ≥ this share of the top power
     dwell: float = 2.0  # s, inertia held after the last event before β pulls it back
     forgetting_factor: float = 0.996  # -, β per period after the dwell (τ = −h/ln β)
 

@@ -11,8 +11,10 @@ logger = logging.getLogger(__name__)
 def configure(parser) -> None:
     parser.add_argument(
         "--scenario",
-        default="fig2",
-        help="shipped scenario name (fig2, calibration, ...) or a YAML file (default: fig2)",
+        default="fig2_robust",
+        help="shipped scenario name (fig2_robust, fig2, calibration, ...) or a YAML file "
+        "(default: fig2_robust, fig2's arm with the robust strategy; the paper's Fig. 2 with "
+        "its own strategy is --scenario fig2)",
     )
     parser.add_argument("--out", default=None, help="output directory (default: ./runs/<scenario>)")
     parser.add_argument(

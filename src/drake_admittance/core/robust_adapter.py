@@ -109,7 +109,7 @@ class RobustParams:
     step_ratio: float = 3.0
     max_inertia: tuple = (1.0, 1.0, 1.0, 15.0, 15.0, 15.0)
     component_time_constant: float = 0.02
-    share_floor: float = 0.25
+    share_floor: float = 0.5
     dwell: float = 2.0
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)

@@ -1,0 +1,100 @@
+"""Re-derive the ε of every shipped scenario that runs the ``robust`` strategy, as a user would.
+
+For each calibration scenario: ``drake-admittance simulate --scenario CAL`` (60 s of relaxed
+guiding with the nominal M(0), D(0)), then ``drake-admittance tune run.npz --json`` (plus any
+``--tune-arg`` given here, e.g. a different threshold model), and the ε it prints is written
+into the ``controller.threshold:`` line of each scenario that CAL calibrates. Nothing is tuned
+by hand: rerun this whenever ``tune`` or the loop changes.
+
+    python benchmarks/calibrate_scenarios.py                 # simulate + tune + write YAMLs
+    python benchmarks/calibrate_scenarios.py --reuse         # reuse runs/calibration/*/run.npz
+    python benchmarks/calibrate_scenarios.py --dry-run       # print, write nothing
+    python benchmarks/calibrate_scenarios.py --tune-arg=--confidence --tune-arg=0.9999
+
+Runs go to ``runs/calibration/<CAL>/``; the table of ε per scenario is printed at the end.
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import pathlib
+import re
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / "src" / "drake_admittance" / "scenarios"
+
+#: scenario → the calibration scenario whose ψ gives its ε (same robot, DOFs, relaxed arm).
+CALIBRATION_OF = {
+    "fig2_robust": "calibration",
+    "stiff4000": "calibration",
+    "slow_sudden": "calibration",
+    "y_axis": "y_axis_calibration",
+    "xyz": "xyz_calibration",
+    "rz": "rz_calibration",
+}
+
+THRESHOLD_LINE = re.compile(r"^(\s+threshold:\s*)([-+0-9.eE]+)(.*)$", re.MULTILINE)
+
+
+def simulate(cal: str, out: pathlib.Path, reuse: bool) -> pathlib.Path:
+    log = out / "run.npz"
+    if reuse and log.is_file():
+        return log
+    cmd = [sys.executable, "-m", "drake_admittance.cli", "simulate", "--scenario", cal]
+    subprocess.run(cmd + ["--out", str(out), "--quiet"], check=True)
+    return log
+
+
+def tune(log: pathlib.Path, extra: list[str]) -> dict:
+    cmd = [sys.executable, "-m", "drake_admittance.cli", "tune", str(log), "--json", *extra]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode == 2:
+        raise SystemExit(f"tune {log}: {done.stderr.strip()}")
+    result = json.loads(done.stdout)
+    result["exit_code"] = done.returncode
+    return result
+
+
+def write_threshold(name: str, epsilon: float, dry_run: bool) -> str:
+    path = SCENARIOS / f"{name}.yaml"
+    text = path.read_text()
+    new, n = THRESHOLD_LINE.subn(lambda m: f"{m.group(1)}{epsilon:.4g}{m.group(3)}", text)
+    if n != 1:
+        raise SystemExit(f"{path}: expected one 'threshold:' line, found {n}")
+    if not dry_run:
+        path.write_text(new)
+    return f"{epsilon:.4g}"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reuse", action="store_true", help="reuse existing calibration logs")
+    ap.add_argument("--dry-run", action="store_true", help="do not rewrite the YAMLs")
+    ap.add_argument("--workers", type=int, default=2, help="calibration runs in parallel")
+    ap.add_argument("--out", default=str(ROOT / "runs" / "calibration"), help="log directory")
+    ap.add_argument(
+        "--tune-arg", action="append", default=[], help="extra argument for `tune` (repeat)"
+    )
+    ap.add_argument("--only", action="append", default=None, help="only these scenarios")
+    args = ap.parse_args(argv)
+    pairs = {k: v for k, v in CALIBRATION_OF.items() if not args.only or k in args.only}
+    cals = sorted(set(pairs.values()))
+    out = pathlib.Path(args.out)
+    with concurrent.futures.ThreadPoolExecutor(max(1, args.workers)) as ex:
+        runs = ex.map(lambda c: simulate(c, out / c, args.reuse), cals)
+        logs = dict(zip(cals, runs, strict=True))
+    tuned = {c: tune(logs[c], args.tune_arg) for c in cals}
+    print(f"{'scenario':14s} {'calibration':20s} {'epsilon':>10s}  valid")
+    for name, cal in pairs.items():
+        r = tuned[cal]
+        eps = write_threshold(name, float(r["epsilon"]), args.dry_run) if r["valid"] else "—"
+        print(f"{name:14s} {cal:20s} {eps:>10s}  {r['valid']} {'; '.join(r['reasons'])}")
+    return 0 if all(r["valid"] for r in tuned.values()) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
