@@ -83,6 +83,29 @@ def test_psi_is_eq9():
     assert s.detected == (s.psi > 0.2)
 
 
+def test_the_band_filter_is_butterworth():
+    from scipy.signal import butter
+
+    b, a = butter(2, 3.0, "highpass", fs=1.0 / H)
+    b0, b1, b2, a1, a2 = params().highpass
+    assert np.allclose([b0, b1, b2], b, rtol=1e-12) and np.allclose([1, a1, a2], a, rtol=1e-12)
+
+
+@pytest.mark.parametrize("freq, expect_event", [(0.5, False), (5.0, True)])
+def test_only_a_detection_in_the_oscillation_band_starts_an_event(freq, expect_event):
+    """The same ψ amplitude (≈ 2.7 ε) from a 0.5 Hz tracking error starts no event, from a
+    5 Hz oscillation it does; both are flagged as detections."""
+    p = params(hold_off=0.0, dwell=1.0, component_time_constant=0.02)
+    s = ra.robust_initial_state(p)
+    n_det = 0
+    for i in range(1500):
+        e = 0.08 * math.sin(2 * math.pi * freq * i * H)
+        s = step(p, s, ex(e))
+        n_det += s.detected
+    assert n_det > 100
+    assert (s.events > 0) == expect_event
+
+
 def test_a_burst_of_detections_is_one_event_per_hold_off():
     """Detections on consecutive ticks start one event per hold-off (10 ticks here)."""
     p = params(hold_off=0.01, dwell=1.0)
@@ -138,6 +161,29 @@ def test_held_for_the_dwell_then_forgotten_by_beta():
     assert np.allclose(trace[21:] / trace[20:-1], 0.9)
 
 
+def test_the_return_is_limited_by_the_wrench_it_releases():
+    """After the dwell, each period's decrease obeys |Δm| ≤ a_r h R_d m² / |F| (the steady
+    speed F/(R_d m) changes by at most a_r h), and is plain β decay without a wrench."""
+    p = params(hold_off=1.0, dwell=0.0, forgetting_factor=0.9, return_acceleration=0.3)
+    z = np.zeros(6)
+    s = step(p, ra.robust_initial_state(p), ex(1.0), T=4.0)
+    for _ in range(5):  # climb to the target (dwell 0: it decays meanwhile, never mind)
+        s = step(p, s, None, T=4.0)
+    F = ex(12.0)
+    for _ in range(50):
+        prev = s
+        s = ra.robust_step(p, s, z, z, z, z, 4.0, F)
+        drop = prev.inertia[3] - s.inertia[3]
+        limit = 0.3 * H * 10.0 * prev.inertia[3] ** 2 / 12.0
+        assert 0.0 <= drop <= min(0.1 * prev.delta_inertia[3], limit) * (1 + 1e-12)
+        speed_change = 12.0 / (10.0 * s.inertia[3]) - 12.0 / (10.0 * prev.inertia[3])
+        # = F Δm / (R_d m m⁺) ≤ a_r h m / m⁺
+        assert speed_change <= 0.3 * H * prev.inertia[3] / s.inertia[3] * (1 + 1e-9)
+    assert s.inertia[3] > 0.5 + 0.9**50 * 1.0  # slower than β alone
+    free = ra.robust_step(p, s, z, z, z, z, 4.0, z)
+    assert free.delta_inertia[3] == pytest.approx(0.9 * s.delta_inertia[3])
+
+
 def test_the_budget_goes_to_the_dof_that_oscillates():
     """Three active DOFs, only z's ψ component is large: only z rises, with all of eq. (22)'s
     budget (α' = e_z), not a third of it."""
@@ -181,7 +227,7 @@ def closed_loop(p, forces, measured_v, T0=2.0, T_bar=4.0, budget=None):
     for F, vm in zip(forces, measured_v, strict=True):
         adm_n = core.admittance_step(pa, adm, F, rob.inertia, rob.damping)
         tank_n = core.tank_step(pt, tank, adm.velocity, rob.inertia, rob.damping)
-        rob_n = ra.robust_step(p, rob, adm.velocity, adm.acceleration, vm, z, tank.energy)
+        rob_n = ra.robust_step(p, rob, adm.velocity, adm.acceleration, vm, z, tank.energy, F)
         W += H * float(F @ adm_n.velocity)
         adm, tank, rob = adm_n, tank_n, rob_n
         out.append((tank.energy, tank.deficit, adm.kinetic_energy + tank.energy - H0 - W,
@@ -256,9 +302,11 @@ def test_system_update_is_the_core_step():
     sys_.get_measured_velocity_input_port().FixValue(ctx, vm)
     sys_.get_measured_acceleration_input_port().FixValue(ctx, am)
     sys_.get_tank_energy_input_port().FixValue(ctx, [1.5])
+    F = rng.normal(size=6)
+    sys_.get_wrench_input_port().FixValue(ctx, F)
     expected = ra.robust_initial_state(p)
     for _ in range(3):
-        expected = ra.robust_step(p, expected, va, aa, vm, am, 1.5)
+        expected = ra.robust_step(p, expected, va, aa, vm, am, 1.5, F)
         nxt = sys_.EvalUniquePeriodicDiscreteUpdate(ctx)
         ctx.SetDiscreteState(nxt)
     got = sys_.get_state(ctx)
@@ -283,6 +331,7 @@ def test_disabled_system_keeps_the_nominal_admittance():
         (sys_.get_measured_velocity_input_port(), z),
         (sys_.get_measured_acceleration_input_port(), z),
         (sys_.get_tank_energy_input_port(), [2.0]),
+        (sys_.get_wrench_input_port(), z),
     ]:
         port.FixValue(ctx, val)
     ctx.SetDiscreteState(sys_.EvalUniquePeriodicDiscreteUpdate(ctx))
@@ -300,6 +349,7 @@ def test_system_rejects_a_non_finite_input():
     sys_.get_reference_acceleration_input_port().FixValue(ctx, z)
     sys_.get_measured_velocity_input_port().FixValue(ctx, z)
     sys_.get_measured_acceleration_input_port().FixValue(ctx, z)
+    sys_.get_wrench_input_port().FixValue(ctx, z)
     sys_.get_tank_energy_input_port().FixValue(ctx, [math.nan])
     with pytest.raises(NonFiniteInputError, match="tank_energy"):
         sys_.EvalUniquePeriodicDiscreteUpdate(ctx)

@@ -295,13 +295,15 @@ def MakeRobustParams(scenario: Scenario):
         c.nominal_inertia, c.nominal_damping, c.velocity_bounds, c.acceleration_bounds,
         c.max_inertia_step, r.forgetting_factor, c.min_energy, c.threshold, c.period,
         tuple(bool(a) for a in c.active_dofs), r.hold_off, r.step_ratio, r.max_inertia,
-        r.component_time_constant, r.share_floor, r.dwell,
+        r.component_time_constant, r.share_floor, r.dwell, r.return_acceleration,
+        r.oscillation_band, r.band_fraction,
     )  # fmt: skip
 
 
 def _AddRobustStrategy(builder: DiagramBuilder, scenario: Scenario, adm, tank) -> dict:
     """The ``robust`` strategy: one :class:`RobustAdapter` as detector and adapter, wired like
-    :func:`AddAdmittanceController`'s (its measured-motion inputs are left to the caller)."""
+    :func:`AddAdmittanceController`'s (its measured-motion and ``wrench`` inputs are left to the
+    caller)."""
     from drake_admittance.systems.robust_adapter import RobustAdapter
 
     c = scenario.controller

@@ -162,6 +162,12 @@ class RobustStrategyParams:
     share_floor: float = 0.5  # -, an event raises DOFs with ≥ this share of the top power
     dwell: float = 2.0  # s, inertia held after the last event before β pulls it back
     forgetting_factor: float = 0.996  # -, β per period after the dwell (τ = −h/ln β)
+    return_acceleration: float = 0.3
+    # ^ m/s² (rad/s² on rotational DOFs): the decay changes the admittance's steady speed
+    # F/(R_d m) by at most this per second
+    oscillation_band: float = 3.0  # Hz, high-pass of the ψ components (events, allocation)
+    band_fraction: float = 0.15
+    # ^ -, an event needs the ψ components' RMS above oscillation_band ≥ band_fraction · ε
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")
@@ -528,6 +534,24 @@ def validate_scenario(s: Scenario) -> None:
         "controller.robust.max_inertia",
         "must be ≥ controller.nominal_inertia on every DOF",
         rb.max_inertia,
+    )
+    need(
+        finite(rb.oscillation_band) and 0 < rb.oscillation_band < 0.5 / c.period,
+        "controller.robust.oscillation_band",
+        "must lie in (0, 1/(2 period)) [Hz]",
+        rb.oscillation_band,
+    )
+    need(
+        finite(rb.band_fraction) and rb.band_fraction >= 0,
+        "controller.robust.band_fraction",
+        "must be ≥ 0",
+        rb.band_fraction,
+    )
+    need(
+        finite(rb.return_acceleration) and rb.return_acceleration > 0,
+        "controller.robust.return_acceleration",
+        "must be positive [m/s²]",
+        rb.return_acceleration,
     )
     need(
         finite(rb.component_time_constant) and rb.component_time_constant > 0,

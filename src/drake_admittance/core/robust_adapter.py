@@ -16,6 +16,14 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    detections inside the hold-off are the same burst and the step's own transient, and are
    ignored. ``hold_off`` is about half a period of the 4–5 Hz oscillation this loop develops
    (measured on fig2 without adaptation), the time the step needs to show in ψ.
+   A detection starts an event only if the ψ components also carry content in the
+   oscillation band (``oscillation_band``, ``band_fraction``): each component ``r_j`` is
+   high-passed (2nd-order Butterworth at 3 Hz) and averaged in power (below), and an event
+   needs ``sqrt(Σ_j p_j) ≥ band_fraction · ε``. ψ is a tracking error: a fast hand, or the
+   robot catching up with the hand while its inertia returns, raises it at < 1.5 Hz without
+   any oscillation. Measured at the first tick of each detection run (fig2_robust,
+   slow_sudden, stiff4000 at ε = 0.127): the band's RMS was 0.22–2.1 ε at every stiffening,
+   0.06 ε at the one relaxed detection (fig2, the robot returning from 15 kg).
 2. **A step sized to the oscillation** (``step_ratio``). An event sets a *target*
    ``m* = ρ m`` on the DOFs that oscillate. The oscillation of an admittance coupled to a
    stiff arm is set by ``K_h/m`` (its frequency is ``≈ sqrt(K_h/m)``), so what stops it is a
@@ -26,10 +34,12 @@ answers a measurement (the figures are in ``docs/strategies.md``):
 3. **The budget goes where the oscillation is** (allocation). Eq. (22) splits the tank's
    energy with fixed weights α: with three active DOFs each gets a third of the step,
    whatever DOF actually oscillates. Here each active DOF keeps the power of its ψ component
-   ``r_j = (ẍ̄_j − ẍ_j)/Ẍ_j + R_d,j (ẋ̄_j − ẋ_j)/Ẋ_j`` (exponentially averaged over
-   ``component_time_constant``); an event raises the DOFs holding at least ``share_floor`` of
-   the largest component power, and eq. (22)'s weights become their shares of that power
-   (non-negative, summing to 1, zero elsewhere). With one active DOF this is α = e_j.
+   ``r_j = (ẍ̄_j − ẍ_j)/Ẍ_j + R_d,j (ẋ̄_j − ẋ_j)/Ẋ_j`` in the oscillation band
+   (high-passed, squared and exponentially averaged over ``component_time_constant``), so
+   a DOF's own slow tracking error does not count; an event raises the DOFs holding at least
+   ``share_floor`` of the largest component power, and eq. (22)'s weights become their
+   shares of that power (non-negative, summing to 1, zero elsewhere). With one active DOF
+   this is α = e_j.
 4. **Hold, then forget** (``dwell``). The forgetting factor of eq. (24) starts pulling the
    inertia down on the very next tick, while the arm is still stiff: the oscillation
    returns, is detected again, and hovers at the detection level (a 5–7 mm/s residual and a
@@ -37,17 +47,28 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    the last event and only then decays by ``β`` per period back to ``m(0)``. ``dwell`` plus
    the decay is what keeps the robot heavy after the arm relaxes, so both are chosen to bring
    ``m`` back within 5 % of ``m(0)`` in under 3 s after a stiffening ends.
+5. **A return the user does not feel as a jolt** (``return_acceleration``). While the robot
+   is heavy the hand runs ahead of it and holds a force ``F`` (12 N with a relaxed 250 N/m arm
+   on fig2); as ``m`` falls, the admittance's steady speed ``F/(R_d m)`` rises and the robot
+   accelerates to catch up. Decaying 15 kg with τ = 0.25 s did that at ≈ 0.9 m/s², enough
+   for ψ (a tracking error) to pass a low ε with the arm relaxed: a new event, and the robot
+   heavy again (fig2 at ε = 0.127: 86 relaxed detections). The decrease per period is
+   therefore limited so that ``F_j/(R_d,j m_j)`` changes by at most
+   ``return_acceleration · h``: ``|Δm_j| ≤ a_r h R_d,j m_j² / |F_j|``.
 
-Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``)::
+Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
+the sensed wrench ``F_i``)::
 
     r = acc_gain ⊙ (a_i − ẍ_i) + vel_gain ⊙ (v_i − ẋ_i)       ψ_i = ‖r‖       (eq. 9)
-    p ← λ p + (1 − λ) r²                                      (component power, λ = e^{−h/τ})
-    event = ψ_i > ε and no event in the last hold_off
+    r^hp = HP(r)                              (per DOF, 2nd-order Butterworth high-pass)
+    p ← λ p + (1 − λ) (r^hp)²                                 (component power, λ = e^{−h/τ})
+    event = ψ_i > ε and sqrt(Σ p) ≥ band_fraction · ε and no event in the last hold_off
     on an event: O = {j active : p_j ≥ share_floor · max p};  α'_j = p_j / Σ_O p (j ∈ O);
                  Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O
     b = 1 while the last event is less than ``dwell`` ago, else β
-    s_j = clip(Δm*_j − b Δm_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
-    Δm ← b Δm + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m      (eq. 24–25)
+    Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
+    s_j = clip(Δm*_j − Δm'_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
+    Δm ← Δm' + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m       (eq. 24–25)
 
 with ``E = T_i − δ − ½ Σ_j max(0, m_i,j − m_i−1,j) v_i,j²`` and ``V_j = Ẋ_j`` or
 ``κ|v_j|`` exactly as in :func:`drake_admittance.core.adapter.inertia_increment`. Since
@@ -93,6 +114,11 @@ class RobustParams:
             power, in (0, 1] (mechanism 3).
         dwell: inertia held this long after the last event before it decays [s], ≥ 0
             (mechanism 4).
+        return_acceleration: ``a_r`` [m/s² on translational, rad/s² on rotational DOFs],
+            > 0: the decay's limit (mechanism 5).
+        oscillation_band: cut-off of the components' high-pass [Hz], in (0, 1/(2h))
+            (mechanisms 1 and 3).
+        band_fraction: an event needs the band's RMS ≥ this · ε, ≥ 0 (mechanism 1).
     """
 
     nominal_inertia: tuple
@@ -111,6 +137,9 @@ class RobustParams:
     component_time_constant: float = 0.02
     share_floor: float = 0.5
     dwell: float = 2.0
+    return_acceleration: float = 0.3
+    oscillation_band: float = 3.0
+    band_fraction: float = 0.15
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -123,6 +152,7 @@ class RobustParams:
     hold_off_ticks: int = field(init=False, repr=False, compare=False)
     dwell_ticks: int = field(init=False, repr=False, compare=False)
     power_decay: float = field(init=False, repr=False, compare=False)
+    highpass: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         s = object.__setattr__
@@ -140,9 +170,19 @@ class RobustParams:
         if not 0.0 < beta <= 1.0:
             raise ValueError(f"forgetting_factor: β must lie in (0, 1], got {beta}")
         s(self, "forgetting_factor", beta)
-        for name in ("min_energy", "threshold", "period", "component_time_constant"):
+        for name in (
+            "min_energy",
+            "threshold",
+            "period",
+            "component_time_constant",
+            "return_acceleration",
+        ):
             s(self, name, V.scalar(name, getattr(self, name)))
-        for name in ("hold_off", "dwell"):
+        fc = V.scalar("oscillation_band", self.oscillation_band)
+        if not fc < 0.5 / self.period:
+            raise ValueError(f"oscillation_band: must be below 1/(2h), got {fc} Hz")
+        s(self, "oscillation_band", fc)
+        for name in ("hold_off", "dwell", "band_fraction"):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
         rho = V.scalar("step_ratio", self.step_ratio)
         if not rho > 1.0:
@@ -180,6 +220,12 @@ class RobustParams:
         s(self, "hold_off_ticks", int(round(self.hold_off / self.period)))
         s(self, "dwell_ticks", int(round(self.dwell / self.period)))
         s(self, "power_decay", math.exp(-self.period / self.component_time_constant))
+        # 2nd-order Butterworth high-pass by the bilinear transform (pre-warped):
+        # (b0, b1, b2, a1, a2) of y = b0 x + b1 x⁻¹ + b2 x⁻² − a1 y⁻¹ − a2 y⁻²
+        k = math.tan(math.pi * fc * self.period)
+        n = 1.0 / (1.0 + math.sqrt(2.0) * k + k * k)
+        hp = (n, -2.0 * n, n, 2.0 * (k * k - 1.0) * n, (1.0 - math.sqrt(2.0) * k + k * k) * n)
+        s(self, "highpass", hp)
 
 
 class RobustState(NamedTuple):
@@ -188,7 +234,8 @@ class RobustState(NamedTuple):
     delta_inertia ``Δm_i``; inertia ``m_i``; damping ``d_i``; previous_inertia ``m_{i−1}``;
     target ``Δm*_i``; weights α' of the last event; power: component power ``p_i``;
     since_event: ticks since the last event (large before the first); psi, detected: ψ and
-    the flag of the previous tick's inputs; events: events so far.
+    the flag of the previous tick's inputs; events: events so far; filter1, filter2: the
+    high-pass's state per DOF (transposed direct form II).
     """
 
     delta_inertia: np.ndarray
@@ -202,6 +249,8 @@ class RobustState(NamedTuple):
     psi: float
     detected: bool
     events: int
+    filter1: np.ndarray
+    filter2: np.ndarray
 
 
 #: ``since_event`` before any event: beyond every hold-off and dwell [ticks].
@@ -213,7 +262,7 @@ def robust_initial_state(params: RobustParams) -> RobustState:
     z = np.zeros(6)
     return RobustState(
         z, params.m0.copy(), params.d0.copy(), params.m0.copy(), z.copy(), z.copy(), z.copy(),
-        NEVER, 0.0, False, 0,
+        NEVER, 0.0, False, 0, z.copy(), z.copy(),
     )  # fmt: skip
 
 
@@ -241,6 +290,7 @@ def robust_step(
     measured_velocity: np.ndarray,
     measured_acceleration: np.ndarray,
     tank_energy: float,
+    wrench: np.ndarray | None = None,
 ) -> RobustState:
     """One period; returns the state at tick ``i+1`` (see the module docstring).
 
@@ -252,17 +302,23 @@ def robust_step(
         measured_velocity: ``ẋ_i`` at E [rad/s, m/s] (6,).
         measured_acceleration: ``ẍ_i`` at E [rad/s², m/s²] (6,).
         tank_energy: ``T_i`` [J].
+        wrench: sensed ``F_i`` [N·m, N] (6,); None: zero (no limit on the decay).
     """
     p = params
     r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
     r += p.velocity_gain * (reference_velocity - measured_velocity)
     psi = math.sqrt(float(r @ r))
     detected = psi > p.threshold
+    b0, b1, b2, a1, a2 = p.highpass
+    y = b0 * r + state.filter1
+    f1 = b1 * r - a1 * y + state.filter2
+    f2 = b2 * r - a2 * y
     lam = p.power_decay
-    power = lam * state.power + (1.0 - lam) * (r * r)
+    power = lam * state.power + (1.0 - lam) * (y * y)
     since = state.since_event + 1 if state.since_event < NEVER else NEVER
     target, weights, events = state.target, state.weights, state.events
-    if detected and state.since_event >= p.hold_off_ticks:
+    in_band = math.sqrt(float(power.sum())) >= p.band_fraction * p.threshold
+    if detected and in_band and state.since_event >= p.hold_off_ticks:
         top = float(power.max())
         if top > 0.0:
             chosen = (power >= p.share_floor * top) & (p.mask > 0)
@@ -276,7 +332,18 @@ def robust_step(
         since = 0
         events += 1
     b = 1.0 if since < p.dwell_ticks else p.forgetting_factor
-    held = b * state.delta_inertia
+    if b < 1.0:
+        drop = (1.0 - b) * state.delta_inertia
+        if wrench is not None:
+            F = np.abs(wrench)
+            m = state.inertia
+            limit = p.return_acceleration * p.period * p.damping_ratio * m * m
+            np.divide(limit, F, out=limit, where=F > 0.0)
+            limit[F <= 0.0] = np.inf
+            np.minimum(drop, limit, out=drop)
+        held = state.delta_inertia - drop
+    else:
+        held = state.delta_inertia.copy()
     want = np.maximum(target - held, 0.0)
     if want.any():
         s = np.minimum(want, budget(p, state, weights, tank_energy, reference_velocity))
@@ -286,5 +353,5 @@ def robust_step(
     m = p.m0 + dm
     return RobustState(
         dm, m, p.damping_ratio * m, state.inertia, b * target, weights, power, since, psi,
-        detected, events,
+        detected, events, f1, f2,
     )  # fmt: skip

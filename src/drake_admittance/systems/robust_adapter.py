@@ -27,6 +27,7 @@ class RobustAdapter(LeafSystem):
         - ``measured_velocity`` (6): ``ẋ`` at E [rad/s, m/s].
         - ``measured_acceleration`` (6): ``ẍ`` at E [rad/s², m/s²].
         - ``tank_energy`` (1): ``T_i`` [J].
+        - ``wrench`` (6): the sensed ``F_i`` [N·m, N] (limits the decay's acceleration).
 
     Output ports:
         - ``inertia`` (6): ``m_i`` [kg·m², kg].
@@ -52,10 +53,11 @@ class RobustAdapter(LeafSystem):
         self._meas_v = self.DeclareVectorInputPort("measured_velocity", 6)
         self._meas_a = self.DeclareVectorInputPort("measured_acceleration", 6)
         self._tank = self.DeclareVectorInputPort("tank_energy", 1)
+        self._wrench = self.DeclareVectorInputPort("wrench", 6)
         self._m = self.DeclareDiscreteState(p.m0)
         self._d = self.DeclareDiscreteState(p.d0)
-        # [Δm, m_{i−1}, Δm*, α', p]: 5 × 6
-        self._vec = self.DeclareDiscreteState(np.concatenate([np.zeros(6), p.m0, np.zeros(18)]))
+        # [Δm, m_{i−1}, Δm*, α', p, filter1, filter2]: 7 × 6
+        self._vec = self.DeclareDiscreteState(np.concatenate([np.zeros(6), p.m0, np.zeros(30)]))
         self._psi = self.DeclareDiscreteState(1)
         self._flag = self.DeclareDiscreteState(1)
         self._events = self.DeclareDiscreteState(1)
@@ -84,6 +86,7 @@ class RobustAdapter(LeafSystem):
             v[6:12].copy(), v[12:18].copy(), v[18:24].copy(), v[24:30].copy(),
             int(g(self._since).GetAtIndex(0)), float(g(self._psi).GetAtIndex(0)),
             g(self._flag).GetAtIndex(0) > 0.5, int(g(self._events).GetAtIndex(0)),
+            v[30:36].copy(), v[36:42].copy(),
         )  # fmt: skip
 
     def _update(self, context, discrete_state):
@@ -95,6 +98,7 @@ class RobustAdapter(LeafSystem):
             checked(self, self._meas_v, context),
             checked(self, self._meas_a, context),
             float(checked(self, self._tank, context)[0]),
+            checked(self, self._wrench, context),
         )
         discrete_state.set_value(self._psi, [nxt.psi])
         discrete_state.set_value(self._flag, [1.0 if nxt.detected else 0.0])
@@ -103,7 +107,8 @@ class RobustAdapter(LeafSystem):
         discrete_state.set_value(
             self._vec,
             np.concatenate(
-                [nxt.delta_inertia, nxt.previous_inertia, nxt.target, nxt.weights, nxt.power]
+                [nxt.delta_inertia, nxt.previous_inertia, nxt.target, nxt.weights, nxt.power,
+                 nxt.filter1, nxt.filter2]  # fmt: skip
             ),
         )
         discrete_state.set_value(self._m, nxt.inertia)
@@ -125,6 +130,9 @@ class RobustAdapter(LeafSystem):
 
     def get_tank_energy_input_port(self):
         return self._tank
+
+    def get_wrench_input_port(self):
+        return self._wrench
 
     def get_inertia_output_port(self):
         return self._inertia_port
