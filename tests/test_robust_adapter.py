@@ -161,6 +161,19 @@ def test_held_for_the_dwell_then_forgotten_by_beta():
     assert np.allclose(trace[21:] / trace[20:-1], 0.9)
 
 
+def test_the_return_pauses_while_psi_is_half_way_to_epsilon():
+    p = params(hold_off=1.0, dwell=0.0, forgetting_factor=0.9, threshold=0.2, quiet_fraction=0.5)
+    s = step(p, ra.robust_initial_state(p), ex(1.0), T=4.0)
+    for _ in range(5):
+        s = step(p, s, None, T=4.0)
+    held = s.delta_inertia[3]
+    s = step(p, s, ex(0.011))  # ψ = 10 · 0.011 / 1.5 = 0.073 < 0.1: decays
+    assert s.delta_inertia[3] == pytest.approx(0.9 * held)
+    held = s.delta_inertia[3]
+    s = step(p, s, ex(0.016))  # ψ = 0.107 ≥ 0.1 = ε/2: paused
+    assert not s.detected and s.delta_inertia[3] == held
+
+
 def test_the_return_is_limited_by_the_wrench_it_releases():
     """After the dwell, each period's decrease obeys |Δm| ≤ a_r h R_d m² / |F| (the steady
     speed F/(R_d m) changes by at most a_r h), and is plain β decay without a wrench."""

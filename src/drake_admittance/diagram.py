@@ -296,7 +296,7 @@ def MakeRobustParams(scenario: Scenario):
         c.max_inertia_step, r.forgetting_factor, c.min_energy, c.threshold, c.period,
         tuple(bool(a) for a in c.active_dofs), r.hold_off, r.step_ratio, r.max_inertia,
         r.component_time_constant, r.share_floor, r.dwell, r.return_acceleration,
-        r.oscillation_band, r.band_fraction,
+        r.oscillation_band, r.band_fraction, r.quiet_fraction,
     )  # fmt: skip
 
 

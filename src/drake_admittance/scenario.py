@@ -161,13 +161,14 @@ class RobustStrategyParams:
     component_time_constant: float = 0.02  # s, averaging of each DOF's ψ component power
     share_floor: float = 0.5  # -, an event raises DOFs with ≥ this share of the top power
     dwell: float = 2.0  # s, inertia held after the last event before β pulls it back
-    forgetting_factor: float = 0.996  # -, β per period after the dwell (τ = −h/ln β)
+    forgetting_factor: float = 0.995  # -, β per period after the dwell (τ = −h/ln β)
     return_acceleration: float = 0.3
     # ^ m/s² (rad/s² on rotational DOFs): the decay changes the admittance's steady speed
     # F/(R_d m) by at most this per second
     oscillation_band: float = 3.0  # Hz, high-pass of the ψ components (events, allocation)
     band_fraction: float = 0.15
     # ^ -, an event needs the ψ components' RMS above oscillation_band ≥ band_fraction · ε
+    quiet_fraction: float = 0.75  # -, the return to m(0) pauses while ψ ≥ quiet_fraction · ε
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")
@@ -540,6 +541,12 @@ def validate_scenario(s: Scenario) -> None:
         "controller.robust.oscillation_band",
         "must lie in (0, 1/(2 period)) [Hz]",
         rb.oscillation_band,
+    )
+    need(
+        finite(rb.quiet_fraction) and rb.quiet_fraction > 0,
+        "controller.robust.quiet_fraction",
+        "must be positive",
+        rb.quiet_fraction,
     )
     need(
         finite(rb.band_fraction) and rb.band_fraction >= 0,

@@ -54,7 +54,12 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    for ψ (a tracking error) to pass a low ε with the arm relaxed: a new event, and the robot
    heavy again (fig2 at ε = 0.127: 86 relaxed detections). The decrease per period is
    therefore limited so that ``F_j/(R_d,j m_j)`` changes by at most
-   ``return_acceleration · h``: ``|Δm_j| ≤ a_r h R_d,j m_j² / |F_j|``.
+   ``return_acceleration · h``: ``|Δm_j| ≤ a_r h R_d,j m_j² / |F_j|``; and it pauses on any
+   tick with ``ψ ≥ quiet_fraction · ε``. The robot, light again, catches up with a hand that
+   ran ahead and then turns with it: on fig2 that alone took ψ to 0.17 > ε = 0.127 at
+   1.7 kg, 1.5 s after the arm relaxed. Pausing the return while ψ is three quarters of the
+   way to ε keeps the return itself from looking like an oscillation (0.75 ε = 0.095 on fig2
+   lies above the 0.078 its relaxed hand reaches at ``m(0)``, so a calm return never waits).
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -67,6 +72,7 @@ the sensed wrench ``F_i``)::
                  Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O
     b = 1 while the last event is less than ``dwell`` ago, else β
     Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
+            (Δm'_j = Δm_j, no decay, on a tick with ψ_i ≥ quiet_fraction · ε)
     s_j = clip(Δm*_j − Δm'_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
     Δm ← Δm' + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m       (eq. 24–25)
 
@@ -119,6 +125,7 @@ class RobustParams:
         oscillation_band: cut-off of the components' high-pass [Hz], in (0, 1/(2h))
             (mechanisms 1 and 3).
         band_fraction: an event needs the band's RMS ≥ this · ε, ≥ 0 (mechanism 1).
+        quiet_fraction: the decay pauses while ψ ≥ this · ε, > 0 (mechanism 5).
     """
 
     nominal_inertia: tuple
@@ -140,6 +147,7 @@ class RobustParams:
     return_acceleration: float = 0.3
     oscillation_band: float = 3.0
     band_fraction: float = 0.15
+    quiet_fraction: float = 0.75
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -176,6 +184,7 @@ class RobustParams:
             "period",
             "component_time_constant",
             "return_acceleration",
+            "quiet_fraction",
         ):
             s(self, name, V.scalar(name, getattr(self, name)))
         fc = V.scalar("oscillation_band", self.oscillation_band)
@@ -332,7 +341,7 @@ def robust_step(
         since = 0
         events += 1
     b = 1.0 if since < p.dwell_ticks else p.forgetting_factor
-    if b < 1.0:
+    if b < 1.0 and psi < p.quiet_fraction * p.threshold:
         drop = (1.0 - b) * state.delta_inertia
         if wrench is not None:
             F = np.abs(wrench)
