@@ -1,6 +1,7 @@
-"""Passivity of admittance + tank + adapter (SPEC §4), as hypothesis properties.
+"""Passivity of admittance + tank + adapter (docs/design.md §Energy), as hypothesis properties.
 
-The core steps are wired in a Python loop exactly as SPEC §1 orders them (every block updates
+The core steps are wired in a Python loop exactly as docs/design.md §Conventions orders them (every
+block updates
 at tick ``i`` from the values held at tick ``i``) and stiffness-free: the wrench is a random
 sequence obeying the adapter's documented assumption ``|F_j| ≤ d0_j Ẋ_j`` on active DOFs
 (inactive DOFs get arbitrary, even huge, forces). At every tick ``n``::
@@ -31,7 +32,7 @@ class SpecViolationError(AssertionError):
 
 
 def run_loop(setup, forces, flags=None, detector=None, *, tank_step=None, adapter_step=None):
-    """Run the closed loop and check SPEC §4 at every tick; raise on the first miss.
+    """Run the closed loop and check docs/design.md §Energy at every tick; raise on the first miss.
 
     ``flags[i]`` is the detector's flag held at tick ``i`` (or, with ``detector=(params,
     measured_v, measured_a)``, the real detector runs and its flag at tick ``i`` is used).
@@ -162,6 +163,7 @@ SEEDS = st.integers(0, 2**32 - 1)
 # --- the properties ---------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @settings(max_examples=120, **SETTINGS)
 @given(setup=setups(), pattern=PATTERNS, seed=SEEDS, p=st.floats(0.0, 1.0), n=st.integers(20, 400))
 def test_passive_with_random_detection_flags(setup, pattern, seed, p, n):
@@ -170,6 +172,7 @@ def test_passive_with_random_detection_flags(setup, pattern, seed, p, n):
     run_loop(setup, forces, flags)
 
 
+@pytest.mark.slow
 @settings(max_examples=80, **SETTINGS)
 @given(
     setup=setups(),
@@ -185,6 +188,7 @@ def test_passive_with_detection_on_every_tick(setup, pattern, seed, n, onset):
     run_loop(setup, force_sequence(setup, pattern, seed, n), flags)
 
 
+@pytest.mark.slow
 @settings(max_examples=60, **SETTINGS)
 @given(
     setup=setups(),
@@ -205,6 +209,7 @@ def test_passive_with_the_real_detector(setup, pattern, seed, log_eps, noise, n)
     run_loop(setup, force_sequence(setup, pattern, seed, n), detector=(det, mv, ma))
 
 
+@pytest.mark.slow
 @settings(max_examples=80, **SETTINGS)
 @given(
     setup=setups(),
