@@ -25,4 +25,4 @@ sensor:
   seed: 0
 controller:
   strategy: robust
-  threshold: 1.781  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
+  threshold: 0.1272  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)

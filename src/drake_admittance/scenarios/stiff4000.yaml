@@ -22,4 +22,4 @@ sensor:
   seed: 11
 controller:
   strategy: robust
-  threshold: 1.781  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
+  threshold: 0.1272  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)

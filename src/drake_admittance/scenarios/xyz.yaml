@@ -25,4 +25,4 @@ controller:
   strategy: robust
   active_dofs: [false, false, false, true, true, true]
   weights: [0, 0, 0, 0.3333333333333333, 0.3333333333333333, 0.3333333333333334]
-  threshold: 1.093  # tuned on `xyz_calibration` (benchmarks/calibrate_scenarios.py)
+  threshold: 0.1531  # tuned on `xyz_calibration` (benchmarks/calibrate_scenarios.py)

@@ -24,4 +24,4 @@ controller:
   strategy: robust
   active_dofs: [false, false, false, false, true, false]
   weights: [0, 0, 0, 0, 1, 0]
-  threshold: 1.758  # tuned on `y_axis_calibration` (benchmarks/calibrate_scenarios.py)
+  threshold: 0.1262  # tuned on `y_axis_calibration` (benchmarks/calibrate_scenarios.py)
