@@ -20,6 +20,7 @@ from drake_admittance.core.admittance import AdmittanceParams
 from drake_admittance.core.detector import DetectorParams
 from drake_admittance.core.heuristic import HeuristicParams
 from drake_admittance.core.observer import ObserverParams
+from drake_admittance.core.robust_adapter import RobustParams
 from drake_admittance.core.sensor_faults import SensorFaultParams
 from drake_admittance.core.tank import TankParams
 from drake_admittance.core.wrench_guard import WrenchGuardParams
@@ -37,6 +38,7 @@ class CoreParams:
     observer: ObserverParams
     guard: WrenchGuardParams
     faults: SensorFaultParams
+    robust: RobustParams
 
 
 @contextlib.contextmanager
@@ -103,7 +105,32 @@ def core_params(scenario) -> CoreParams:
         guard = WrenchGuardParams(c.wrench_limit, c.frozen_ticks, c.fault_recovery_ticks)
     with _fields("faults.", ctl):
         faults = SensorFaultParams.from_events(scenario.faults.events, c.period)
-    return CoreParams(admittance, adapter, detector, tank, heuristic, observer, guard, faults)
+    robust = robust_params(scenario)
+    return CoreParams(
+        admittance, adapter, detector, tank, heuristic, observer, guard, faults, robust
+    )
+
+
+#: RobustParams arguments that are ``controller`` fields (the rest are ``controller.robust``).
+_ROBUST_FROM_CONTROLLER = (
+    "nominal_inertia", "nominal_damping", "velocity_bounds", "acceleration_bounds",
+    "max_inertia_step", "min_energy", "threshold", "period", "active_dofs",
+)  # fmt: skip
+
+
+def robust_params(scenario) -> RobustParams:
+    """The ``robust`` strategy's core parameters: the controller's ε, bounds, ``m(0), d(0)``,
+    ``m̄``, ``δ`` and ``controller.robust`` (errors named by the scenario field)."""
+    c, r = scenario.controller, scenario.controller.robust
+    renames = {k: f"controller.{k}" for k in _ROBUST_FROM_CONTROLLER}
+    with _fields("controller.robust.", renames):
+        return RobustParams(
+            c.nominal_inertia, c.nominal_damping, c.velocity_bounds, c.acceleration_bounds,
+            c.max_inertia_step, r.forgetting_factor, c.min_energy, c.threshold, c.period,
+            c.active_dofs, r.hold_off, r.step_ratio, r.max_inertia, r.component_time_constant,
+            r.share_floor, r.dwell, r.return_acceleration, r.oscillation_band,
+            r.band_fraction, r.quiet_fraction,
+        )  # fmt: skip
 
 
 def _check_sample_rate(sample_rate, period: float) -> None:
