@@ -92,6 +92,10 @@ class ProtectiveStopParams:
             raise ValueError(f"lookahead_ticks: must be an integer ≥ 0, got {L!r}")
         object.__setattr__(self, "velocity_limits", tuple(vl.tolist()))
         object.__setattr__(self, "torque_limits", tuple(tl.tolist()))
+        # the per-tick bounds, precomputed (the step runs every tick)
+        object.__setattr__(self, "_v_bound", self.velocity_fraction * vl)
+        object.__setattr__(self, "_tau_bound", self.torque_fraction * tl)
+        object.__setattr__(self, "_v_limit", vl)
 
     @property
     def num_joints(self) -> int:
@@ -126,25 +130,23 @@ def stop_step(params: ProtectiveStopParams, state: StopState, t: float, q, v, ta
         return state
     v = np.asarray(v, dtype=float)
     tau = np.asarray(tau, dtype=float)
-    vl = np.asarray(params.velocity_limits)
-    tl = np.asarray(params.torque_limits)
-    at_limit = ~(np.abs(tau) < params.torque_fraction * tl)  # NaN counts as at the limit
-    sat = np.where(at_limit, state.saturated_ticks + 1, 0.0)
-    bound = params.velocity_fraction * vl
-    with np.errstate(invalid="ignore"):
-        v_pred = np.where(
-            np.isnan(state.v_last), v, v + params.lookahead_ticks * (v - state.v_last)
-        )
-        over = ~((np.abs(v) <= bound) & ~(np.abs(v_pred) > bound))
-    code = VELOCITY_LIMIT if over.any() else RUNNING
-    if code == RUNNING and (sat >= params.torque_ticks).any():
-        code = TORQUE_LIMIT
-    if code == RUNNING:
+    bound = params._v_bound
+    at_limit = ~(np.abs(tau) < params._tau_bound)  # NaN counts as at the limit
+    sat = state.saturated_ticks
+    if at_limit.any() or sat.any():
+        sat = np.where(at_limit, sat + 1, 0.0)
+    last = state.v_last
+    v_pred = v if math.isnan(last[0]) else v + params.lookahead_ticks * (v - last)
+    speed = np.maximum(np.abs(v), np.abs(v_pred))
+    over = ~(speed <= bound)  # NaN counts as over
+    if not over.any() and not (sat >= params.torque_ticks).any():
         return StopState(RUNNING, math.nan, -1, state.q_hold, v.copy(), sat)
-    if code == VELOCITY_LIMIT:
-        worst = np.nan_to_num(np.maximum(np.abs(v), np.abs(v_pred)) / vl, nan=np.inf)
+    if over.any():
+        code = VELOCITY_LIMIT
+        worst = np.nan_to_num(speed / params._v_limit, nan=np.inf)
         joint = int(np.argmax(np.where(over, worst, -1.0)))
     else:
+        code = TORQUE_LIMIT
         joint = int(np.argmax(sat))
     v_last = np.clip(np.nan_to_num(v, nan=0.0), -bound, bound)  # a ramp within the limits
     return StopState(code, float(t), joint, np.array(q, dtype=float), v_last, sat)
