@@ -110,6 +110,13 @@ def main(argv=None) -> int:
         for k in ("peak_envelope_mm_s", "settle_time", "residual_mm_s"):
             if k in x and k in y and y[k]:
                 rel.append((k, x[k] / y[k] - 1.0))
+    # the same figures from metrics.py (the run's metrics.json), as a cross-check
+    mw = []
+    for x, y in zip(lb.metrics.get("windows", []), sim.metrics.get("windows", []), strict=True):
+        for k in ("peak_envelope_mm_s", "settle_time", "residual_mm_s", "detection_latency"):
+            if x.get(k) is not None and y.get(k):
+                mw.append((k, x[k], y[k], x[k] / y[k] - 1.0))
+    out["metrics_py_windows"] = mw
     out["relative_differences"] = rel
     out["max_relative_difference"] = max((abs(r) for _, r in rel), default=0.0)
     if args.json:

@@ -106,7 +106,6 @@ def adapter(**kw):
     return ParameterAdapter(**adapter_args(**kw))
 
 
-
 # --- shared closed-loop runs -------------------------------------------------------------
 
 
@@ -152,9 +151,7 @@ def pytest_configure(config):
     def guarded(*args, **kwargs):
         item = _running["item"]
         if item is not None and item.get_closest_marker("slow") is None:
-            raise AssertionError(
-                f"{item.nodeid} builds the closed loop: mark it @pytest.mark.slow"
-            )
+            raise AssertionError(f"{item.nodeid} builds the closed loop: mark it @pytest.mark.slow")
         return original(*args, **kwargs)
 
     diagram.AddLwr4PlusWithPositionControl = guarded

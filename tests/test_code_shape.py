@@ -47,5 +47,5 @@ def test_the_check_sees_a_long_function(tmp_path):
     path.write_text(f'def f():\n    """Doc."""\n{body}\n')
     assert [length for *_, length, _ in function_lengths(path)] == [MAX_LINES + 1]
     path.write_text(f'def f():\n    """Doc.\n\n    long: a reason.\n    """\n{body}\n')
-    (_, _, length, doc), = function_lengths(path)
+    ((_, _, length, doc),) = function_lengths(path)
     assert length == MAX_LINES + 1 and "long: a reason." in doc

@@ -131,3 +131,25 @@ def test_state_vector_round_trip_after_steps():
     a = controller_step(p, s, F, V, V)
     b = controller_step(p, state_from_vector(x), F, V, V)
     np.testing.assert_array_equal(state_to_vector(a), state_to_vector(b))
+
+
+def test_measurement_delay_compares_with_the_previous_reference():
+    import dataclasses
+
+    from drake_admittance.core.detector import detection_index
+
+    p0 = ControllerParams.from_config(load_scenario("fig2").controller)
+    p1 = dataclasses.replace(p0, measurement_delay_ticks=1)
+    a, b = AdmittanceController(p0, [0, 0, 0]), AdmittanceController(p1, [0, 0, 0])
+    F = np.array([0, 0, 0, 4.0, 0, 0])
+    xd, xdd = np.array([0, 0, 0, 0.02, 0, 0]), np.array([0, 0, 0, 0.5, 0, 0])
+    r1 = a.step(F, xd, xdd)
+    b.step(F, xd, xdd)
+    ref_v, ref_a = r1.reference_velocity, r1.reference_acceleration  # tick 1's reference
+    out_a, out_b = a.step(F, xd, xdd), b.step(F, xd, xdd)
+    assert out_a.psi == detection_index(p0.detector, ref_v, ref_a, xd, xdd)[0]
+    assert out_b.psi == detection_index(p0.detector, np.zeros(6), np.zeros(6), xd, xdd)[0]
+    assert out_a.psi != out_b.psi
+    np.testing.assert_array_equal(out_a.reference_velocity, out_b.reference_velocity)
+    with pytest.raises(ValueError, match="measurement_delay_ticks"):
+        dataclasses.replace(p0, measurement_delay_ticks=2)

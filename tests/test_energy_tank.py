@@ -1,5 +1,4 @@
-"""``EnergyTank`` device under test against the core step (docs/design.md §Tank).
-"""
+"""``EnergyTank`` device under test against the core step (docs/design.md §Tank)."""
 
 from __future__ import annotations
 

@@ -279,18 +279,23 @@ def test_control_rejects_bad_timeouts(capsys):
 def test_loopback_matches_simulate_but_for_one_tick_of_measured_velocity():
     """hardware-sim + controller over memq, 0.6 s of fig2 noise-free: the command and wrench
     paths lag exactly as in ``simulate`` (bit-identical plant state and reference); the
-    measured EE velocity is that of ``simulate`` one tick later (the status message's hop)."""
+    measured EE velocity and ψ are those of ``simulate`` one tick later (the status
+    message's hop)."""
     from drake_admittance.hardware.session import run_loopback
     from drake_admittance.simulation import run_scenario
 
     sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
-    a = run_loopback(sc).arrays
+    a = run_loopback(sc, measurement_delay_ticks=1).arrays
     b = run_scenario(sc, progress=False).arrays
     n = min(a["t"].size, b["t"].size)
     assert n == 601
     for k in ("q", "v", "wrench", "reference_velocity", "human_force"):
         np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)
     np.testing.assert_allclose(a["ee_velocity"][1:n], b["ee_velocity"][: n - 1], atol=1e-15)
+    # measurement_delay_ticks=1: the detector compares the measurement with the reference of
+    # its instant, so ψ is simulate's one tick later
+    np.testing.assert_allclose(a["psi"][1:n], b["psi"][: n - 1], rtol=0, atol=1e-12)
+    assert b["psi"].max() > 0.01
     assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4  # it moves
     assert np.all(a["link_fault"] == 0) and math.isfinite(a["psi"].sum())
 

@@ -100,6 +100,7 @@ def test_unique_periodic_update_with_period_and_zero_offset(which, period):
     assert attr.period_sec() == period
     assert attr.offset_sec() == 0.0
 
+
 @pytest.mark.parametrize("which", list(PORTS))
 def test_outputs_hold_state_until_the_update(which):
     """State outputs: changing inputs alone changes no output."""
@@ -122,6 +123,7 @@ def test_outputs_hold_state_until_the_update(which):
         assert np.array_equal(a, b)
     tick(system, context)
     assert any(not np.array_equal(a, b) for a, b in zip(before, snapshot(), strict=True))
+
 
 # --- constructor validation (docs/design.md §Controller blocks) -----------------------------------
 
@@ -186,6 +188,7 @@ CONSTRUCTOR_CASES = [
 def test_constructors_reject_invalid_arguments(make, name, value):
     with pytest.raises(ValueError, match=name):
         make(**{name: value})
+
 
 def test_abstract_pose_port_allocates_a_rigid_transform():
     system = admittance()

@@ -302,6 +302,7 @@ def test_property_symmetric_and_affine(xs, shift):
 def test_against_statsmodels():
     # statsmodels is in the dev extra: a missing one is a broken setup, not a skip
     from statsmodels.stats import stattools
+
     rng = np.random.default_rng(77)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

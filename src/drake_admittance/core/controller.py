@@ -49,6 +49,10 @@ class ControllerParams:
         admittance, tank, detector, adapter: the blocks' parameters.
         adaptation: False holds ``m = m(0), d = d(0)`` (the ``fixed`` strategy).
         guard: the wrench guard's parameters, or None to take the wrench as given.
+        measurement_delay_ticks: how many periods older the measured motion is than the
+            reference (0 in the simulation; 1 over a message link, where the joint status of
+            tick n arrives at n + 1): the detector then compares the measurement with the
+            reference of the same instant, ``v_{n−1}, a_{n−1}``.
     """
 
     admittance: _admittance.AdmittanceParams
@@ -57,6 +61,13 @@ class ControllerParams:
     adapter: _adapter.AdapterParams
     adaptation: bool = True
     guard: _guard.WrenchGuardParams | None = None
+    measurement_delay_ticks: int = 0
+
+    def __post_init__(self):
+        if self.measurement_delay_ticks not in (0, 1):
+            raise ValueError(
+                f"measurement_delay_ticks: must be 0 or 1, got {self.measurement_delay_ticks!r}"
+            )
 
     @classmethod
     def from_core_params(cls, p, *, adaptation: bool = True, guard: bool = False):
@@ -128,6 +139,8 @@ class ControllerState(NamedTuple):
     initial_storage: float  # H_0 = K_0 + T_0 [J]
     guard: _guard.WrenchGuardState
     fault: int  # guard code of the last step (0 without a guard)
+    previous_reference_velocity: np.ndarray = np.zeros(6)  # v_{n−1} (measurement delay 1)
+    previous_reference_acceleration: np.ndarray = np.zeros(6)  # a_{n−1}
 
     def __deepcopy__(self, memo):
         # immutable by contract: every step builds new arrays and never writes into the old
@@ -161,8 +174,9 @@ def controller_initial_state(params: ControllerParams, p_WE, R_WE=None) -> Contr
     tank = _tank.tank_initial_state(params.tank, adapt.inertia, adapt.damping)
     H0 = adm.kinetic_energy + tank.energy
     return ControllerState(
-        adm, tank, adapt, 0.0, False, 0.0, np.zeros(6), H0, _guard.guard_initial_state(), 0
-    )
+        adm, tank, adapt, 0.0, False, 0.0, np.zeros(6), H0, _guard.guard_initial_state(), 0,
+        np.zeros(6), np.zeros(6),
+    )  # fmt: skip
 
 
 def controller_output(state: ControllerState) -> ControllerOutput:
@@ -213,9 +227,11 @@ def controller_step(
     m, d = adapt.inertia, adapt.damping
     adm_next = _admittance.admittance_step(params.admittance, adm, F, m, d)
     tank_next = _tank.tank_step(params.tank, tank, adm.velocity, m, d)
-    psi, detected = _detector.detection_index(
-        params.detector, adm.velocity, adm.acceleration, xd, xdd
-    )
+    if params.measurement_delay_ticks:
+        ref_v, ref_a = state.previous_reference_velocity, state.previous_reference_acceleration
+    else:
+        ref_v, ref_a = adm.velocity, adm.acceleration
+    psi, detected = _detector.detection_index(params.detector, ref_v, ref_a, xd, xdd)
     if params.adaptation:
         adapt_next = _adapter.adapter_step(
             params.adapter, adapt, state.detected, tank.energy, adm.velocity
@@ -227,18 +243,18 @@ def controller_step(
     )
     return ControllerState(
         adm_next, tank_next, adapt_next, psi, bool(detected), work, F, state.initial_storage,
-        guard, int(fault),
+        guard, int(fault), adm.velocity, adm.acceleration,
     )  # fmt: skip
 
 
 #: length of :func:`state_to_vector`'s vector
-STATE_SIZE = 83
+STATE_SIZE = 95
 
 
 def state_to_vector(s: ControllerState) -> np.ndarray:
     """The state as one float vector (:data:`STATE_SIZE`), e.g. a Drake discrete state:
     ``[v a p R(9) K | T deficit m_prev d_prev | Δm m d m_prev | ψ detected W F_prev H₀ |
-    guard previous repeats latched good | fault]``; exact round trip with
+    guard previous repeats latched good | fault | v_{n−1} a_{n−1}]``; exact round trip with
     :func:`state_from_vector`."""
     a, t, d, g = s.admittance, s.tank, s.adapter, s.guard
     return np.concatenate([
@@ -248,6 +264,7 @@ def state_to_vector(s: ControllerState) -> np.ndarray:
         [s.psi, 1.0 if s.detected else 0.0, s.port_work], s.previous_wrench,
         [s.initial_storage],
         g.previous, [g.repeats, g.latched, g.good], [s.fault],
+        s.previous_reference_velocity, s.previous_reference_acceleration,
     ]).astype(float)  # fmt: skip
 
 
@@ -262,7 +279,7 @@ def state_from_vector(x) -> ControllerState:
     guard = _guard.WrenchGuardState(x[73:79], int(x[79]), int(x[80]), int(x[81]))
     return ControllerState(
         adm, tank, adapt, float(x[63]), bool(x[64] > 0.5), float(x[65]), x[66:72], float(x[72]),
-        guard, int(x[82]),
+        guard, int(x[82]), x[83:89], x[89:95],
     )  # fmt: skip
 
 

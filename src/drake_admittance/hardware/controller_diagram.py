@@ -22,7 +22,7 @@ from drake import lcmt_force_torque, lcmt_iiwa_command, lcmt_iiwa_status
 from pydrake.manipulation import IiwaCommandSender, IiwaControlMode
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.lcm import LcmInterfaceSystem, LcmPublisherSystem, LcmSubscriberSystem
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput, ZeroOrderHold
 
 from drake_admittance import robot
 from drake_admittance.core.controller import ControllerParams
@@ -104,6 +104,7 @@ def MakeAdmittanceController(
     log: bool = True,
     lcm_interface: bool = True,
     fused: bool = True,
+    measurement_delay_ticks: int = 0,
 ) -> AdmittanceControllerSystem:
     """The controller of ``scenario`` on the LCM interface ``lcm`` (a ``DrakeLcm``).
 
@@ -121,6 +122,10 @@ def MakeAdmittanceController(
             controller: the same numbers, about a third of the per-tick cost); False wires
             the separate LeafSystems of ``simulate``. Then ``admittance`` is that system and
             ``tank``, ``detector``, ``adapter``, ``monitor``, ``wrench_guard`` are None.
+        measurement_delay_ticks: the joint status of tick ``n`` is used at ``n + 1``; 1 makes
+            the detector compare it with the reference of tick ``n`` (the same instant), 0
+            (default) with the current reference. On fig2, 0 stays closer to ``simulate``
+            (docs/hardware.md): its threshold was tuned without the link.
     """
     c = scenario.controller
     h = c.period
@@ -148,7 +153,10 @@ def MakeAdmittanceController(
     diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h)
     if fused:
         noisy = any(x > 0 for x in scenario.sensor.noise_std)
-        params = ControllerParams.from_config(c, guard=True, noisy_sensor=noisy)
+        params = dataclasses.replace(
+            ControllerParams.from_config(c, guard=True, noisy_sensor=noisy),
+            measurement_delay_ticks=measurement_delay_ticks,
+        )
         core = builder.AddNamedSystem(
             "controller",
             CoreControllerSystem(params, X_WE0.translation(), X_WE0.rotation().matrix()),
@@ -183,6 +191,15 @@ def MakeAdmittanceController(
     else:
         ctl = AddAdmittanceController(builder, scenario, X_WE0)
         adm, det = ctl["admittance"], ctl["detector"]
+        if measurement_delay_ticks:  # the reference of the measurement's instant
+            for name, port in (
+                ("velocity", adm.get_velocity_output_port()),
+                ("acceleration", adm.get_acceleration_output_port()),
+            ):
+                zoh = builder.AddNamedSystem(f"reference_{name}_hold", ZeroOrderHold(h, 6))
+                builder.Disconnect(port, det.GetInputPort(f"reference_{name}"))
+                builder.Connect(port, zoh.get_input_port())
+                builder.Connect(zoh.get_output_port(), det.GetInputPort(f"reference_{name}"))
         builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
         guard = AddWrenchGuard(builder, scenario, mon.get_wrench_output_port())
         sensed = guard.get_wrench_output_port()

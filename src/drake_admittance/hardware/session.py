@@ -69,6 +69,7 @@ def run_loopback(
     link_delay_ticks: int = 1,
     progress: bool = False,
     fused: bool = True,
+    measurement_delay_ticks: int = 0,
 ) -> RunResult:
     """Hardware simulator + controller in one Simulator on one ``DrakeLcm(lcm_url)``,
     ``scenario.duration`` s of simulated time. The arrays are the controller's log with the
@@ -93,8 +94,9 @@ def run_loopback(
         scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks, lcm_interface=False
     )
     ctl = MakeAdmittanceController(
-        scenario, lcm, channels=channels, link=link, lcm_interface=False, fused=fused
-    )
+        scenario, lcm, channels=channels, link=link, lcm_interface=False, fused=fused,
+        measurement_delay_ticks=measurement_delay_ticks,
+    )  # fmt: skip
     builder.AddSystem(station.diagram)
     builder.AddSystem(ctl.diagram)
     diagram = builder.Build()
