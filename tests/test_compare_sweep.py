@@ -109,6 +109,8 @@ def test_compare_cells_say_never_and_still_oscillating_and_show_the_protective_s
     assert cells["residual [mm/s]"] == "2.0 / 80.0"
     assert cells["protective stop"] == "3.250"
     assert cells["relaxed false det."] == "4"
+    row["windows"][0]["protective_stop"] = True
+    assert compare.table_cells(row)[2] == "stop / osc."
     del row["protective_stop_time"]  # a run without the key: "—"
     assert compare.table_cells(row)[-1] == "—"
 

@@ -329,3 +329,46 @@ def test_metrics_are_plain_json():
 
     m = compute_metrics(burst_log(), scenario_for(6.0))
     assert json.loads(json.dumps(m, allow_nan=False))["windows"][0]["detections"] == 21
+
+
+@pytest.mark.slow
+def test_fig2_settles_within_a_second_of_onset_in_both_windows():
+    """The shipped fig2 run, paper strategy and threshold: each stiff window settles ≤ 1 s
+    after the oscillation's onset with a residual ≤ 5 mm/s; the figures agree with an
+    independent envelope computed here from the log."""
+    from drake_admittance.simulation import run_scenario
+
+    r = run_scenario(load_scenario("fig2"), progress=False)
+    a, m = r.arrays, r.metrics
+    t = a["t"]
+    e = reference_envelope(t, a["ee_velocity"][:, [X]])
+    assert len(m["windows"]) == 2
+    for w in m["windows"]:
+        assert not w["still_oscillating"] and w["settle_time"] <= 1.0
+        assert w["residual_mm_s"] <= 5.0
+        assert w["detections"] > 0 and w["detection_latency"] > 0  # fires after the onset
+        win = np.flatnonzero((t >= w["begin"]) & (t <= w["end"]))
+        above = win[e[win] > 10.0]
+        assert w["onset"] == pytest.approx(t[above[0]]) and w["settled"] == pytest.approx(
+            t[above[-1]]
+        )
+        k = np.flatnonzero(a["detected"][win] > 0.5)[0]
+        assert w["envelope_at_detection_mm_s"] == pytest.approx(e[win][k], rel=1e-9)
+    assert m["relaxed_false_detections"] == 0
+    assert m["passivity_violations"] == 0 and m["deficit"] == 0.0
+
+
+def test_a_protective_stop_leaves_no_settle_time():
+    """The brake quiets the arm, but that is not settling: a window ending after the stop
+    has no settle time, and the run has no longest settle time."""
+    a = make_log(10.0, stiff=((2.0, 4.0), (6.0, 7.0)))
+    a["ee_velocity"][:, X] = burst(a["t"], 2.3, 2.8, 0.05)
+    a["protective_stop"] = np.where(a["t"] > 2.9, 1, 0).astype(np.int8)
+    m = compute_metrics(a, scenario_for(10.0))
+    w1, w2 = m["windows"]
+    assert m["protective_stop_time"] == pytest.approx(2.9, abs=1.5 * H)
+    assert w1["protective_stop"] and w1["settle_time"] is None
+    assert w2["protective_stop"] and m["settle_time_max"] is None
+    del a["protective_stop"]
+    m = compute_metrics(a, scenario_for(10.0))
+    assert not m["windows"][0]["protective_stop"] and m["settle_time_max"] > 0

@@ -22,7 +22,8 @@ joined by " / "):
   (envelope > 10 mm/s) and nothing fired, "—" when it never oscillated;
 - ``peak env`` [mm/s]: the oscillation envelope's maximum in the window;
 - ``settle`` [s]: onset → the last tick above 10 mm/s; "osc." when the window ends still
-  oscillating (no settle time);
+  oscillating, "stop" when a protective stop braked the arm before the window ended (no
+  settle time in either case);
 - ``residual`` [mm/s]: > 3 Hz velocity RMS over the last 40 % of the stiff hold;
 - ``still osc.``: the window ended above 10 mm/s;
 - run-level: relaxed false detections (detection ticks more than 1 s from every stiff tick),
@@ -80,6 +81,7 @@ WINDOW_KEYS = (
     "detection_span",
     "detections",
     "undetected_oscillation",
+    "protective_stop",
     "peak_inertia",
     "inertia_return_time",
 )
@@ -217,6 +219,8 @@ def _fmt(value, spec: str) -> str:
 def _window_cell(w: dict, key: str, spec: str) -> str:
     if key == "detection_latency" and w.get("undetected_oscillation"):
         return "never"
+    if key == "settle_time" and w.get("protective_stop"):
+        return "stop"
     if key == "settle_time" and w.get("still_oscillating"):
         return "osc."
     return _fmt(w.get(key), spec)
@@ -270,7 +274,8 @@ def write_outputs(result: dict, out_dir) -> tuple[pathlib.Path, pathlib.Path]:
     md.write_text(
         "# Strategies side by side\n\nWritten by `drake-admittance compare --out docs/compare`. "
         "Per stiff window: detection latency after the oscillation's onset, peak oscillation "
-        'envelope, onset → settled time ("osc.": still oscillating when the window ended), '
+        'envelope, onset → settled time ("osc.": still oscillating when the window ended; '
+        '"stop": a protective stop braked the arm first), '
         "residual > 3 Hz velocity RMS at the end of the stiff hold; definitions in "
         "`docs/metrics.md`.\n\n" + format_table(result, True)
     )

@@ -348,7 +348,21 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
     if "plant_balance_residual" in a:  # added by run_scenario (energy.plant_energy_balance)
         out.update(plant_balance_metrics(a))
     out.update(safety_metrics(a, scenario))  # plant-side plausibility, protective stop
+    _mark_protective_stop(out)
     return out
+
+
+def _mark_protective_stop(out: dict) -> None:
+    """A window that ends at or after a protective stop did not settle under control (the
+    brake stopped the arm): its ``settle_time`` is None and ``protective_stop`` True, and the
+    run's ``settle_time_max`` is None, so a stopped run cannot score as a fast one."""
+    stop = out.get("protective_stop_time")
+    for w in out.get("windows", []):
+        w["protective_stop"] = stop is not None and w["end"] >= stop
+        if w["protective_stop"]:
+            w["settle_time"] = None
+    if any(w["protective_stop"] for w in out.get("windows", [])):
+        out["settle_time_max"] = None
 
 
 def _margin_min(a: dict):
