@@ -31,7 +31,7 @@ def test_running_passes_the_reference_through_bit_for_bit():
     ref = np.array([0.1, -0.2, 0.3, 0.4])
     s = core.stop_step(params(), s, 0.0, [0.0, 0.0], [1.8, -2.8], [9.0, -4.0])
     assert s.code == core.RUNNING
-    assert core.command(s, ref) is ref
+    assert core.command(params(), s, ref, 0.001) is ref
 
 
 def test_velocity_over_the_margin_trips_and_holds_the_measured_position():
@@ -41,8 +41,47 @@ def test_velocity_over_the_margin_trips_and_holds_the_measured_position():
     assert s.code == core.RUNNING  # 94.9 % of the limit: below the 95 % margin
     s = core.stop_step(p, s, 0.501, [0.3, 0.4], [0.0, -0.951 * 3.0], [0.0, 0.0])
     assert (s.code, s.time, s.joint) == (core.VELOCITY_LIMIT, 0.501, 1)
-    np.testing.assert_array_equal(core.command(s, np.ones(4)), [0.3, 0.4, 0.0, 0.0])
+    hard = params(braking_time=0.0)
+    np.testing.assert_array_equal(core.command(hard, s, np.ones(4), 0.502), [0.3, 0.4, 0, 0])
     assert core.stop_reason(s.code, s.joint) == "joint velocity limit (joint 2)"
+
+
+def test_controlled_stop_decelerates_uniformly_then_holds():
+    """Independent check: the commanded position must be the integral of the commanded
+    velocity (trapezoid sums on a fine grid), the velocity fall linearly from the measured
+    one to 0 at T, and the hold be ``q + v T/2``."""
+    T = 0.1
+    p = params(braking_time=T)
+    q0 = np.array([0.3, 0.4])
+    s = core.stop_step(p, core.stop_initial_state(2), 2.0, q0, [1.0, -2.9], [0, 0])
+    v0 = np.array([1.0, -0.95 * 3.0])  # joint 2 at 97 % of 3 rad/s: the ramp starts at 95 %
+    assert s.code == core.VELOCITY_LIMIT
+    ts = 2.0 + np.linspace(0.0, 0.15, 15001)
+    cmd = np.array([core.command(p, s, np.zeros(4), t) for t in ts])
+    q_int = q0 + np.concatenate(
+        [[np.zeros(2)], np.cumsum(0.5 * (cmd[1:, 2:] + cmd[:-1, 2:]) * np.diff(ts)[:, None], 0)]
+    )
+    np.testing.assert_allclose(cmd[:, :2], q_int, atol=1e-9)
+    np.testing.assert_allclose(cmd[0, 2:], v0)
+    np.testing.assert_allclose(cmd[5000, 2:], 0.5 * v0, rtol=1e-9)  # half-way at T/2
+    np.testing.assert_allclose(cmd[-1], [*(q0 + v0 * T / 2), 0.0, 0.0])
+    assert np.all(np.abs(np.diff(cmd[:, 3])) <= 2.85 / T * 1e-5 + 1e-12)  # uniform deceleration
+
+
+def test_velocity_trip_ramp_starts_within_the_limits():
+    s = core.stop_step(params(), core.stop_initial_state(2), 0.0, [0, 0], [1e3, math.nan], [0, 0])
+    np.testing.assert_array_equal(s.v_last, [0.95 * 2.0, 0.0])  # clipped to the margin
+
+
+def test_an_accelerating_joint_trips_before_it_passes_the_margin():
+    p = params()
+    s = core.stop_step(p, core.stop_initial_state(2), 0.0, [0, 0], [1.5, 0.0], [0, 0])
+    steady = core.stop_step(p, s, H, [0, 0], [1.5, 0.0], [0, 0])
+    assert steady.code == core.RUNNING
+    # 1.8 rad/s is below 95 % of 2 rad/s, but + 2 ticks × 0.3 rad/s per tick is not
+    fast = core.stop_step(p, s, H, [0, 0], [1.8, 0.0], [0, 0])
+    assert (fast.code, fast.joint) == (core.VELOCITY_LIMIT, 0)
+    assert core.stop_step(params(lookahead_ticks=0), s, H, [0, 0], [1.8, 0], [0, 0]).code == 0
 
 
 def test_torque_trips_only_after_n_consecutive_saturated_ticks():
@@ -67,7 +106,8 @@ def test_a_tripped_stop_is_latched(v_after, ticks):
     for k in range(ticks):
         s = core.stop_step(p, s, 1.0 + k * H, [9.0, 9.0], v_after, [0.0, 0.0])
     assert s is first
-    np.testing.assert_array_equal(core.command(s, np.full(4, 7.0)), [0.5, 0.6, 0.0, 0.0])
+    cmd = core.command(p, s, np.full(4, 7.0), 1.0 + ticks * H)
+    np.testing.assert_array_equal(cmd, core.command(p, first, np.zeros(4), 1.0 + ticks * H))
 
 
 def test_non_finite_velocity_trips():
@@ -95,7 +135,7 @@ def test_bad_parameters_name_the_argument(kw, name):
 
 @pytest.fixture
 def dut():
-    system = ProtectiveStop(params(), H)
+    system = ProtectiveStop(params(braking_time=0.0), H)
     return system, system.CreateDefaultContext()
 
 
@@ -183,6 +223,13 @@ def test_physical_metrics_match_an_independent_computation():
     assert m["max_human_force_N"] == pytest.approx(np.abs(a["human_force"][:, 3]).max())
     assert m["physically_plausible"] and m["implausible"] == [] and m["finite"]
     assert m["plant_balance_relative"] is None  # no balance arrays given
+
+
+def test_a_log_without_plant_arrays_says_what_it_did_not_check():
+    a = hand_built_run()
+    m = safety.physical_metrics({"t": a["t"], "tau": a["tau"]})
+    assert m["unchecked"] == ["v"] and m["max_joint_velocity_ratio"] == 0.0
+    assert safety.physical_metrics(a)["unchecked"] == []
 
 
 def test_a_run_over_the_velocity_limits_is_not_plausible():
@@ -289,6 +336,7 @@ def test_without_the_hands_inertia_it_explodes_and_the_checks_say_so(tmp_path):
     m = r.metrics
     assert 2.0 < m["protective_stop_time"] < 2.3
     assert "joint 7" in m["protective_stop_reason"]
+    assert not m["physically_plausible"]  # a brake cannot stop the hand model's own chatter
     unstopped = run_yaml(
         tmp_path,
         ROTATIONAL,
@@ -314,14 +362,153 @@ def test_fixed_admittance_trips_the_stop_with_possible_numbers():
     assert np.all(a["protective_stop"][k:] == a["protective_stop"][k])  # latched in the log
     assert m["physical"]["max_joint_velocity_ratio"] <= 1.0
     assert m["physically_plausible"]
-    # braked within 0.1 s, then held: the hold yields only to the hand's push (the position
-    # loop's joint stiffness), far below the limits and near the position of the trip
+    # braked within the braking time, then held: the hold yields only to the hand's push
+    # (the position loop's joint stiffness), far below the limits, near where it stopped
+    T = s.robot.stop_braking_time
     k_trip = int(np.searchsorted(a["t"], t_stop))
-    later = a["t"] > t_stop + 0.1
+    bound = s.robot.stop_velocity_fraction * robot.QDOT_LIMIT_RAD_S
+    v_last = np.clip(a["v"][k_trip], -bound, bound)
+    q_stop = a["q"][k_trip] + v_last * T / 2
+    later = a["t"] > t_stop + T + 0.05
     assert np.max(np.abs(a["v"][later]) / robot.QDOT_LIMIT_RAD_S) < 0.2
-    assert np.abs(a["q"][later] - a["q"][k_trip]).max() < 0.1  # rad
+    assert np.abs(a["q"][later] - q_stop).max() < 0.05  # rad
+    assert m["physical"]["joint_torque_ratio"][3] < 1.0  # a controlled stop: no saturation
     before = (a["t"] > 2.0) & (a["t"] < t_stop)
     assert (
         np.abs(a["ee_velocity"][later, 3]).max() < 0.2 * np.abs(a["ee_velocity"][before, 3]).max()
     )
     assert_passive(r)
+
+
+# ---------------------------------------------------------------- the hand's inertia
+
+
+@pytest.mark.parametrize("mass, inertia", [(0.0, [2e-3, 2e-3, 2e-3]), (0.4, [1e-3, 2e-3, 2.5e-3])])
+def test_the_hand_adds_its_spatial_inertia_at_E(mass, inertia):
+    """Independent check: the mass matrix grows by ``J_Eᵀ M_hand J_E`` with the hand's
+    spatial inertia at E (``R_WE diag(I) R_WEᵀ`` and the mass, CoM at E)."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    from drake_admittance.diagram import MakeSimulationPlant
+    from drake_admittance.scenario import load_scenario, with_overrides
+    from drake_admittance.systems.human_arm import PLACEHOLDER_MASS_KG
+
+    s = load_scenario("fig2")
+    bare = MakeSimulationPlant(with_overrides(s, **{"human.hand_inertia": [0.0, 0.0, 0.0]}))
+    hand = MakeSimulationPlant(
+        with_overrides(s, **{"human.hand_mass": mass, "human.hand_inertia": inertia})
+    )
+    assert bare.num_bodies() + 1 == hand.num_bodies() and hand.num_velocities() == 7
+    q = robot.Q_HOME + 0.1
+    M = []
+    for plant in (bare, hand):
+        ctx = plant.CreateDefaultContext()
+        plant.SetPositions(ctx, q)
+        M.append(plant.CalcMassMatrix(ctx))
+    E = bare.GetFrameByName(robot.EE_FRAME_NAME)
+    ctx = bare.CreateDefaultContext()
+    bare.SetPositions(ctx, q)
+    J = bare.CalcJacobianSpatialVelocity(
+        ctx, JacobianWrtVariable.kV, E, np.zeros(3), bare.world_frame(), bare.world_frame()
+    )
+    R = E.CalcPoseInWorld(ctx).rotation().matrix()
+    m = mass if mass > 0 else PLACEHOLDER_MASS_KG
+    G = np.zeros((6, 6))
+    G[:3, :3] = R @ np.diag(inertia) @ R.T
+    G[3:, 3:] = m * np.eye(3)
+    np.testing.assert_allclose(M[1] - M[0], J.T @ G @ J, atol=1e-12)
+
+
+def test_the_hand_carries_no_weight():
+    """Gravity is off for the hand: the generalized gravity forces do not change."""
+    from drake_admittance.diagram import MakeSimulationPlant
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    s = load_scenario("fig2")
+    g = []
+    for ov in ({"human.hand_inertia": [0.0, 0.0, 0.0]}, {"human.hand_mass": 0.4}):
+        plant = MakeSimulationPlant(with_overrides(s, **ov))
+        ctx = plant.CreateDefaultContext()
+        plant.SetPositions(ctx, robot.Q_HOME)
+        g.append((plant.CalcGravityGeneralizedForces(ctx), plant.CalcPotentialEnergy(ctx)))
+    np.testing.assert_array_equal(g[0][0], g[1][0])
+    assert g[0][1] == g[1][1]  # J: the potential energy the balance books is the arm's
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("human.hand_mass", -0.1),
+        ("human.hand_inertia", [1e-3, 1e-3]),
+        ("human.hand_inertia", [1e-3, 1e-3, 5e-3]),  # breaks the triangle inequality
+        ("robot.stop_velocity_fraction", 1.2),
+        ("robot.stop_torque_ticks", 0),
+        ("robot.stop_braking_time", -0.1),
+    ],
+)
+def test_scenario_rejects_bad_hand_and_stop_fields(field, value):
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    with pytest.raises(ValueError, match=field.replace(".", r"\.")):
+        with_overrides(load_scenario("fig2"), **{field: value})
+
+
+@pytest.mark.slow
+def test_a_stopped_sweep_cell_is_not_called_stable():
+    """A fixed admittance against a 4000 N/m arm trips the stop; the held arm is calm
+    afterwards, but the cell must still count as oscillating (stopped), never stable."""
+    from drake_admittance import sweep
+
+    point = {
+        "scenario": sweep.sweep_scenario(quick=True),
+        "strategy": "fixed",
+        "stiffness": 4000.0,
+        "inertia": 0.5,
+        "threshold_mm_s": 50.0,
+    }
+    row = sweep.run_point(point)
+    assert row["protective_stop_time"] is not None
+    assert row["oscillating"] is True
+    assert row["passivity_violations"] == 0 and row["deficit"] == 0.0
+
+
+@pytest.mark.parametrize("inertia", [[0.0, 0.0, 0.0], [2e-3, 2e-3, 2e-3]])
+def test_explicit_coupling_ratio_matches_a_plant_step(inertia):
+    """Independent check of the mobility: one discrete plant step from rest with a unit
+    wrench component at E moves E by ``h μ`` more than the same step without it."""
+    from pydrake.multibody.math import SpatialForce
+    from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.diagram import MakeSimulationPlant
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    s = with_overrides(load_scenario("fig2"), **{"human.hand_inertia": inertia})
+    plant = MakeSimulationPlant(s)
+    ratio = safety.explicit_coupling_ratio(plant, robot.Q_HOME, np.ones(6), H)
+    E = plant.GetFrameByName(robot.EE_FRAME_NAME)
+
+    def dV(k):
+        ctx = plant.CreateDefaultContext()
+        plant.SetPositions(ctx, robot.Q_HOME)
+        plant.get_actuation_input_port().FixValue(ctx, np.zeros(7))
+        f = ExternallyAppliedSpatialForce()
+        f.body_index = E.body().index()
+        f.p_BoBq_B = np.zeros(3)
+        F = np.zeros(6)
+        if k is not None:
+            F[k] = 1.0
+        f.F_Bq_W = SpatialForce(F[:3], F[3:])
+        plant.get_applied_spatial_force_input_port().FixValue(ctx, [f])
+        sim = Simulator(plant, ctx)
+        sim.AdvanceTo(H)  # one plant step
+        return E.CalcSpatialVelocityInWorld(ctx).get_coeffs()
+
+    base = dV(None)
+    for k in range(6):
+        # h μ_k · 1 N (N·m) with D = 1; E's Jacobian is read at q_{n+1}: O(h v) off
+        assert dV(k)[k] - base[k] == pytest.approx(ratio[k], rel=1e-3)
+    if inertia[2] == 0.0:
+        assert ratio[2] > 2.0  # the massless hand: 1 N·m·s/rad is beyond the bound
+    else:
+        assert ratio[2] < 0.5
