@@ -52,7 +52,7 @@ def test_bench_json_reports_every_figure(capsys):
     assert b["ticks"] == 200
     # every Python system of the loop has its share, and the shares add up to the tick
     expected = {"admittance", "tank", "detector", "adapter", "human", "ee_sensor", "wrench_guard",
-                "passivity_monitor", "diffik"}  # fmt: skip
+                "passivity_monitor", "diffik", "protective_stop"}  # fmt: skip
     assert set(b["systems"]) == expected
     assert all(us > 0 for us in b["systems"].values())
     assert b["python_us"] + b["rest_us"] == pytest.approx(b["tick_us"])

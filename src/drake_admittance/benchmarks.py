@@ -140,18 +140,21 @@ def format_table(result: dict) -> str:
 
 
 def _system_classes():
-    """The project's LeafSystem classes (imports pydrake)."""
+    """The project's LeafSystem classes: every one defined in a module of
+    ``drake_admittance.systems`` (imports pydrake)."""
+    import importlib
     import inspect
+    import pkgutil
 
     from pydrake.systems.framework import LeafSystem
 
     import drake_admittance.systems as systems
-    from drake_admittance.systems import dls_ik, sensor_faults, wrench_guard
 
     found = {}
-    for module in (systems, dls_ik, sensor_faults, wrench_guard):
+    for info in pkgutil.iter_modules(systems.__path__):
+        module = importlib.import_module(f"{systems.__name__}.{info.name}")
         for _, cls in inspect.getmembers(module, inspect.isclass):
-            if issubclass(cls, LeafSystem) and cls.__module__.startswith("drake_admittance."):
+            if issubclass(cls, LeafSystem) and cls.__module__ == module.__name__:
                 found[cls.__qualname__] = cls
     return list(found.values())
 
