@@ -187,7 +187,30 @@ class ObserverParams:
     threshold: float = 0.5  # -, I_s above which ``detected`` is 1 (metrics only)
 
 
-STRATEGIES = ("fixed", "heuristic", "observer", "paper")
+@dataclass
+class RobustStrategyParams:
+    """The ``robust`` strategy: the paper's ψ, ε, tank and forgetting factor, run as events
+    (:mod:`drake_admittance.core.robust_adapter` gives each mechanism and its reason; it
+    uses ``controller.threshold`` as ε and the controller's bounds, ``m̄``, ``δ``)."""
+
+    hold_off: float = 0.08  # s, events at least this far apart (detections between: same burst)
+    step_ratio: float = 3.0  # -, an event's target inertia is step_ratio · m on the raised DOFs
+    max_inertia: list[float] = field(default_factory=lambda: _six(1, 1, 1, 15, 15, 15))
+    # ^ kg·m², kg: cap of the target inertia (≥ nominal_inertia)
+    component_time_constant: float = 0.02  # s, averaging of each DOF's ψ component power
+    share_floor: float = 0.5  # -, an event raises DOFs with ≥ this share of the top power
+    dwell: float = 2.0  # s, inertia held after the last event before β pulls it back
+    forgetting_factor: float = 0.995  # -, β per period after the dwell (τ = −h/ln β)
+    return_acceleration: float = 0.3
+    # ^ m/s² (rad/s² on rotational DOFs): the decay changes the admittance's steady speed
+    # F/(R_d m) by at most this per second
+    oscillation_band: float = 3.0  # Hz, high-pass of the ψ components (events, allocation)
+    band_fraction: float = 0.15
+    # ^ -, an event needs the ψ components' RMS above oscillation_band ≥ band_fraction · ε
+    quiet_fraction: float = 0.75  # -, the return to m(0) pauses while ψ ≥ quiet_fraction · ε
+
+
+STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")
 IK_KINDS = ("dls", "diffik")
 
 
@@ -229,10 +252,13 @@ class ControllerParams:
     # ^ periods of good samples after a non-finite/frozen fault over which the wrench fades
     # back in linearly from zero (the fault code stays raised meanwhile)
     strategy: str = "paper"
-    # ^ fixed | heuristic | observer | paper: what adapts M, D (``drake-admittance compare``);
-    # ``fixed``, like ``adaptation: false`` with any strategy, keeps M = M(0), D = D(0)
+    # ^ fixed | heuristic | observer | paper | robust: what adapts M, D (``drake-admittance
+    # compare``); ``fixed``, like ``adaptation: false`` with any strategy, keeps M = M(0),
+    # D = D(0). ``threshold`` is the ε the selected strategy's detector compares ψ against
+    # (``paper``, ``robust``, ``fixed``'s flag), the ε ``drake-admittance tune`` prints
     heuristic: HeuristicParams = field(default_factory=HeuristicParams)
     observer: ObserverParams = field(default_factory=ObserverParams)
+    robust: RobustStrategyParams = field(default_factory=RobustStrategyParams)
 
 
 @dataclass

@@ -113,6 +113,8 @@ def run_scenario(
     loop=None,
     on_chunk=None,
     analyze: bool = True,
+    log_dir=None,
+    flush_period: float = 10.0,
 ) -> RunResult:
     """Simulate ``scenario`` and return its arrays and metrics.
 
@@ -128,6 +130,11 @@ def run_scenario(
         analyze: compute the plant energy balance and :func:`compute_metrics`; False keeps
             only the run's timing, completion and IK figures in ``metrics`` (for many short
             runs that check the arrays themselves, ``drake-admittance stress``).
+        log_dir: write the log to raw files in this directory every ``flush_period``
+            simulated seconds (:class:`drake_admittance.logs.ChunkedLog`), so memory stays
+            bounded on long runs; the result's arrays are then memmaps of those files (keep the
+            directory until the result is saved). None keeps the log in memory.
+        flush_period: simulated seconds between two flushes with ``log_dir`` [s].
     """
     from pydrake.systems.analysis import Simulator
 
@@ -139,7 +146,11 @@ def run_scenario(
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
     simulator.Initialize()
-    error = None
+    chunked = None
+    if log_dir is not None:
+        from drake_admittance.logs import ChunkedLog
+
+        chunked = ChunkedLog(loop.loggers, log_dir)
     t_end = scenario.duration
     bar = _progress_bar(scenario.name, t_end) if progress else None
     ik_filter = _IkWarnings()
@@ -147,29 +158,18 @@ def run_scenario(
     drake_logger.addFilter(ik_filter)
     wall0 = time.perf_counter()
     try:
-        if on_chunk is not None:
-            on_chunk(context)
-        t, k = 0.0, 0
-        while t < t_end - 1e-12:
-            # multiples of the chunk, not a running sum: no drift of the last tick
-            k += 1
-            t = min(k * chunk, t_end)
-            simulator.AdvanceTo(t)
-            if on_chunk is not None:
-                on_chunk(context)
-            if bar is not None:
-                bar.n = round(t, 3)
-                bar.refresh()
-    except Exception as e:  # keep what was logged; report the error
-        error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
-        logger.warning("simulation stopped at t = %.4f s: %s", context.get_time(), error)
+        error = _advance(simulator, t_end, chunk, on_chunk, bar, chunked, flush_period)
     finally:
         drake_logger.removeFilter(ik_filter)
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - wall0
     ik = _ik_summary(loop, context, ik_filter)
-    arrays = collect_arrays(loop, context)
+    if chunked is not None:
+        chunked.flush(context)
+        arrays = shape_run_arrays(chunked.columns(), loop)
+    else:
+        arrays = collect_arrays(loop, context)
     if not analyze:
         sim_time = float(arrays["t"][-1]) if arrays["t"].size else 0.0
         metrics = {"scenario": scenario.name, "wall_time_s": wall, "simulated_time_s": sim_time,
@@ -194,6 +194,36 @@ def run_scenario(
     return RunResult(arrays, metrics, scenario)
 
 
+def _advance(simulator, t_end, chunk, on_chunk, bar, chunked, flush_period) -> str | None:
+    """Advance ``simulator`` to ``t_end`` [s] in ``chunk``-second steps, flushing the chunked
+    log every ``flush_period`` [s] and updating the bar; returns the error that stopped the
+    run early (one line) or None."""
+    context = simulator.get_context()
+    last_flush = 0.0
+    try:
+        if on_chunk is not None:
+            on_chunk(context)
+        t, k = 0.0, 0
+        while t < t_end - 1e-12:
+            # multiples of the chunk, not a running sum: no drift of the last tick
+            k += 1
+            t = min(k * chunk, t_end)
+            simulator.AdvanceTo(t)
+            if chunked is not None and t >= last_flush + flush_period - 1e-9:
+                chunked.flush(context)
+                last_flush = t
+            if on_chunk is not None:
+                on_chunk(context)
+            if bar is not None:
+                bar.n = round(t, 3)
+                bar.refresh()
+    except Exception as e:  # keep what was logged; report the error
+        error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
+        logger.warning("simulation stopped at t = %.4f s: %s", context.get_time(), error)
+        return error
+    return None
+
+
 def _progress_bar(name: str, t_end: float):
     """A tqdm bar over ``t_end`` simulated seconds (none when stderr is not a terminal)."""
     from tqdm import tqdm
@@ -215,6 +245,13 @@ def collect_arrays(loop, context) -> dict:
     a = {"t": logs["psi"].sample_times()[:n].copy()}
     for k, lg in logs.items():
         a[k] = lg.data()[:, :n].T.copy()
+    return shape_run_arrays(a, loop)
+
+
+def shape_run_arrays(a: dict, loop) -> dict:
+    """The run.npz layout from raw log columns (name → (N, k), plus ``t``): ``state`` split
+    into ``q``, ``v``, scalars as (N,), the fault code as int8, the run's constants."""
+    a = dict(a)
     nq = loop.plant.num_positions()
     state = a.pop("state")
     a["q"], a["v"] = state[:, :nq], state[:, nq:]

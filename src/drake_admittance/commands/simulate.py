@@ -7,12 +7,17 @@ import pathlib
 
 logger = logging.getLogger(__name__)
 
+#: runs longer than this [simulated s] log in chunks (``--chunked-log``) automatically
+CHUNKED_ABOVE_S = 120.0
+
 
 def configure(parser) -> None:
     parser.add_argument(
         "--scenario",
-        default="fig2",
-        help="shipped scenario name (fig2, calibration, ...) or a YAML file (default: fig2)",
+        default="fig2_robust",
+        help="shipped scenario name (fig2_robust, fig2, calibration, ...) or a YAML file "
+        "(default: fig2_robust, fig2's arm with the robust strategy; the paper's Fig. 2 with "
+        "its own strategy is --scenario fig2)",
     )
     parser.add_argument("--out", default=None, help="output directory (default: ./runs/<scenario>)")
     parser.add_argument(
@@ -35,6 +40,12 @@ def configure(parser) -> None:
     )
     parser.add_argument(
         "--html", default=None, help="record the run and save Meshcat's static HTML replay here"
+    )
+    parser.add_argument(
+        "--chunked-log",
+        action="store_true",
+        help="write the log to disk every 10 simulated s (bounded memory); automatic above "
+        f"{CHUNKED_ABOVE_S:g} s",
     )
 
 
@@ -60,11 +71,26 @@ def run(args) -> int:
         result = run_with_meshcat(
             scenario, live=args.meshcat, html=args.html, progress=not args.quiet
         )
+        result.save(out)
+    elif args.chunked_log or scenario.duration > CHUNKED_ABOVE_S:
+        import shutil
+
+        from drake_admittance.simulation import run_scenario
+
+        try:  # the arrays are memmaps of the chunk files until saved
+            result = run_scenario(scenario, progress=not args.quiet, log_dir=out / "chunks")
+            result.save(out)
+        finally:
+            shutil.rmtree(out / "chunks", ignore_errors=True)
+        import numpy as np
+
+        # lazily, array by array: the plot reads a few of them
+        result.arrays = np.load(out / "run.npz", allow_pickle=False)
     else:
         from drake_admittance.simulation import run_scenario
 
         result = run_scenario(scenario, progress=not args.quiet)
-    result.save(out)
+        result.save(out)
     plot_fig2(result.arrays, scenario, out / "fig2.png", metrics=result.metrics)
     m = result.metrics
     if not args.quiet:
@@ -83,6 +109,7 @@ def run(args) -> int:
             f"margin min (n ≥ 1) {_num(m.get('passivity_margin_min'), '.3g')} J "
             f"({m.get('passivity_violations', 0)} violations)" + _plant_balance(m)
         )
+        print(_physical(m))
         if m.get("error"):
             print(f"simulation stopped early: {m['error']}")
         print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'}, {out / 'fig2.png'}")
@@ -126,3 +153,19 @@ def _plant_balance(m: dict) -> str:
         f"{m['plant_work_scale_J']:.3g} J work ({100 * m['plant_balance_relative']:.3f} %), "
         f"joint limits took {m.get('plant_joint_limit_work_J', 0.0):.3g} J"
     )
+
+
+def _physical(m: dict) -> str:
+    """The plant-side line: plausible or why not, the worst joint velocity, the stop."""
+    phys = m.get("physical", {})
+    if m.get("physically_plausible", True):
+        head = "plant: physically plausible"
+    else:
+        head = "plant: NOT physically plausible (" + "; ".join(phys.get("implausible", [])) + ")"
+    line = f"{head}, max |q̇|/limit {phys.get('max_joint_velocity_ratio', float('nan')):.2f}"
+    if m.get("protective_stop_time") is not None:
+        line += (
+            f"; protective stop at t = {m['protective_stop_time']:.3f} s: "
+            f"{m['protective_stop_reason']}"
+        )
+    return line
