@@ -65,18 +65,19 @@ def test_check_arrays_flags_violations_deficit_and_non_finite_values():
 @pytest.mark.slow
 def test_stress_cli_runs_every_strategy_and_writes_a_rerunnable_worst_scenario(tmp_path, capsys):
     out = tmp_path / "stress"
-    code = main(["stress", "--runs", "4", "--workers", "1", "--duration", "0.4", "--seed", "3",
+    n = len(STRATEGIES)  # one run of each
+    code = main(["stress", "--runs", str(n), "--workers", "1", "--duration", "0.4", "--seed", "3",
                  "--out", str(out), "--json"])  # fmt: skip
     summary = json.loads(capsys.readouterr().out)
     assert code == 0
-    assert summary["runs"] == 4 and summary["failed_runs"] == 0
+    assert summary["runs"] == n and summary["failed_runs"] == 0
     assert summary["passivity_violations"] == 0 and summary["deficit_max"] == 0.0
     assert {k for k, v in summary["by_strategy"].items() if v["runs"]} == set(STRATEGIES)
     rows = json.loads((out / "stress.json").read_text())["rows"]
     assert [r["strategy"] for r in rows] == list(STRATEGIES)
     assert all(r["finite"] and r["simulated_s"] == pytest.approx(0.4, abs=2e-3) for r in rows)
     lines = (out / "rows.jsonl").read_text().splitlines()  # written as the runs finished
-    assert sorted(json.loads(x)["index"] for x in lines) == [0, 1, 2, 3]
+    assert sorted(json.loads(x)["index"] for x in lines) == list(range(n))
     worst = load_scenario(out / "worst.yaml")
     w = summary["worst"]
     assert worst == stress.random_scenario(w["seed"], w["strategy"], duration=0.4)
