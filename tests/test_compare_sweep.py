@@ -122,6 +122,8 @@ def test_sweep_classifies_by_residual_still_oscillating_and_early_stop():
     assert sweep.classify({**stable, "protective_stop_time": 1.2}) == (True, "protective stop")
     implausible = {**stable, "physically_plausible": False}
     assert sweep.classify(implausible) == (True, "not physically plausible")
+    unchecked = {**stable, "physically_plausible": None}  # a controller-only log
+    assert sweep.classify(unchecked) == (False, "stable")
     assert sweep.classify({**stable, "residual_max_mm_s": 5.1}, threshold_mm_s=10.0)[0] is False
 
 

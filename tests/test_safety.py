@@ -271,6 +271,13 @@ def test_protective_stop_event_from_the_logged_code():
     ev = safety.protective_stop_event({**a, "protective_stop": code})
     assert ev["protective_stop_time"] == pytest.approx(250 * H)
     assert ev["protective_stop_reason"].startswith("joint velocity limit (joint 3")
+    # a chattering joint trips on its extrapolation while its present speed is low: the
+    # reason must name it (replaying the core's step), not the fastest joint of the row
+    a["v"][249, 6], a["v"][250, 6] = 0.8, -1.0  # extrapolated -1 - 2·1.8 = -4.6 rad/s
+    a["v"][250, 2] = 0.0
+    ev = safety.protective_stop_event({**a, "protective_stop": code})
+    assert ev["protective_stop_reason"].startswith("joint velocity limit (joint 7: |q̇| = 1 rad/s")
+    assert "extrapolated 4.6 rad/s" in ev["protective_stop_reason"]
 
 
 # ---------------------------------------------------------------- closed loop

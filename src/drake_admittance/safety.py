@@ -166,7 +166,9 @@ def explicit_coupling_ratio(plant, q, damping, period: float, frame_name=None) -
     return float(period) * np.asarray(damping, dtype=float) * mobility
 
 
-def protective_stop_event(arrays: dict, velocity_limits=None, torque_limits=None) -> dict:
+def protective_stop_event(
+    arrays: dict, scenario=None, velocity_limits=None, torque_limits=None
+) -> dict:
     """``{"protective_stop_time", "protective_stop_reason"}`` from the logged per-tick code
     ``protective_stop`` (0 running, 1 velocity, 2 torque; see
     :mod:`drake_admittance.core.protective_stop`); both None when the run did not stop or
@@ -174,10 +176,13 @@ def protective_stop_event(arrays: dict, velocity_limits=None, torque_limits=None
 
     The time [s] is that of the measurement that tripped, the row before the first non-zero
     code (the stop's update at ``t_n`` latches the code, logged from ``t_{n+1}``, the first
-    tick the brake acts); the reason names the limit and the joint, e.g.
-    ``"joint velocity limit (joint 4: |q̇| = 1.94 rad/s rising 0.12 rad/s per tick, limit
-    2.23 rad/s)"`` (the stop also trips on the velocity extrapolated over its reaction time).
+    tick the brake acts). The reason names the limit and the joint, found by replaying the
+    core's step on the logged rows ``n − 1, n`` with the scenario's margins (default ones
+    without a scenario), e.g. ``"joint velocity limit (joint 4: |q̇| = 1.94 rad/s,
+    extrapolated 2.18 rad/s, limit 2.23 rad/s)"``.
     """
+    from drake_admittance.core import protective_stop as core
+
     code = np.asarray(arrays.get("protective_stop", []))
     hits = np.flatnonzero(code != 0)
     if not hits.size:
@@ -188,19 +193,33 @@ def protective_stop_event(arrays: dict, velocity_limits=None, torque_limits=None
     vl, tl = _limits(velocity_limits, torque_limits)
     c = int(code[k])
     reason = STOP_REASONS.get(c, f"code {c}")
-    if c == VELOCITY_LIMIT and "v" in arrays:
-        V = np.asarray(arrays["v"], dtype=float)
-        rise = np.abs(V[n]) - np.abs(V[n - 1]) if n > 0 else np.zeros(vl.size)
-        v = np.abs(V[n])
-        j = int(np.argmax(np.nan_to_num((v + np.maximum(rise, 0.0)) / vl, nan=np.inf)))
-        reason += f" (joint {j + 1}: |q̇| = {v[j]:.3g} rad/s"
-        if rise[j] > 0:
-            reason += f" rising {rise[j]:.2g} rad/s per tick"
+    if "v" not in arrays or "tau" not in arrays:
+        return {"protective_stop_time": float(t[n]), "protective_stop_reason": reason}
+    kw = {}
+    if scenario is not None:
+        r = scenario.robot
+        kw = {
+            "velocity_fraction": r.stop_velocity_fraction,
+            "torque_fraction": r.stop_torque_fraction,
+            "torque_ticks": r.stop_torque_ticks,
+        }
+    params = core.ProtectiveStopParams(vl, tl, **kw)
+    V = np.asarray(arrays["v"], dtype=float)
+    tau = np.asarray(arrays["tau"], dtype=float)
+    q = np.asarray(arrays["q"], dtype=float) if "q" in arrays else np.zeros_like(V)
+    state = core.stop_initial_state(vl.size)
+    first = max(n - params.torque_ticks, 0)  # enough rows to rebuild the saturation count
+    for i in range(first, n + 1):
+        state = core.stop_step(params, state, t[i], q[i], V[i], tau[i])
+    j = state.joint if state.code != core.RUNNING else -1
+    if j >= 0 and c == VELOCITY_LIMIT:
+        pred = V[n, j] + params.lookahead_ticks * (V[n, j] - V[n - 1, j]) if n > 0 else V[n, j]
+        reason += f" (joint {j + 1}: |q̇| = {abs(V[n, j]):.3g} rad/s"
+        if abs(pred) > abs(V[n, j]):
+            reason += f", extrapolated {abs(pred):.3g} rad/s"
         reason += f", limit {vl[j]:.3g} rad/s)"
-    elif c == TORQUE_LIMIT and "tau" in arrays:
-        tau = np.abs(np.asarray(arrays["tau"], dtype=float)[n])
-        j = int(np.argmax(tau / tl))
-        reason += f" (joint {j + 1}: |τ| = {tau[j]:.3g} N·m, limit {tl[j]:.3g} N·m)"
+    elif j >= 0 and c == TORQUE_LIMIT:
+        reason += f" (joint {j + 1}: |τ| = {abs(tau[n, j]):.3g} N·m, limit {tl[j]:.3g} N·m)"
     return {"protective_stop_time": float(t[n]), "protective_stop_reason": reason}
 
 
@@ -235,13 +254,17 @@ def safety_metrics(arrays: dict, scenario=None) -> dict:
     ``scenario`` gives the row period. A log without the plant's arrays (``v``, ``tau``; e.g.
     a controller-only log) has ``physical`` and ``physically_plausible`` None: not checked."""
     if "v" not in arrays or "tau" not in arrays:
-        return {"physical": None, "physically_plausible": None, **protective_stop_event(arrays)}
+        return {
+            "physical": None,
+            "physically_plausible": None,
+            **protective_stop_event(arrays, scenario),
+        }
     period = scenario.controller.period if scenario is not None else None
     phys = physical_metrics(arrays, period=period)
     return {
         "physical": phys,
         "physically_plausible": phys["physically_plausible"],
-        **protective_stop_event(arrays),
+        **protective_stop_event(arrays, scenario),
     }
 
 

@@ -118,7 +118,7 @@ def classify(m: dict, threshold_mm_s: float = RESIDUAL_THRESHOLD_MM_S) -> tuple[
         return True, "stopped early"
     if m.get("protective_stop_time") is not None:
         return True, "protective stop"
-    if not m.get("physically_plausible", True):  # a plant no arm could be (docs/safety.md)
+    if m.get("physically_plausible") is False:  # a plant no arm could be (docs/safety.md)
         return True, "not physically plausible"
     if m.get("still_oscillating"):
         return True, "still oscillating"
