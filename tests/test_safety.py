@@ -181,7 +181,8 @@ def test_system_latches_holds_and_logs_the_reason(dut):
         fix(system, ctx, [1.0, 1.0, 1.0, 1.0], [0.0, 0.0], [0.0, 0.0], [0, 0])
         step(system, ctx)
     s = system.stop_state(ctx)
-    assert s.time == pytest.approx(t_trip) and s.joint == 0
+    # stamped t + h: the discrete plant's outputs hold the next instant during the update
+    assert s.time == pytest.approx(t_trip + H) and s.joint == 0
 
 
 def test_system_trips_on_torque_saturation(dut):
@@ -266,7 +267,7 @@ def test_protective_stop_event_from_the_logged_code():
         "protective_stop_time": None,
         "protective_stop_reason": None,
     }
-    code[251:] = core.VELOCITY_LIMIT
+    code[250:] = core.VELOCITY_LIMIT
     a["v"][250, 2] = 2.2  # joint 3 at 98 % of 2.234 rad/s in the row that tripped
     ev = safety.protective_stop_event({**a, "protective_stop": code})
     assert ev["protective_stop_time"] == pytest.approx(250 * H)
@@ -367,6 +368,15 @@ def test_fixed_admittance_trips_the_stop_with_possible_numbers():
     assert m["protective_stop_reason"].startswith("joint")
     k = np.flatnonzero(a["protective_stop"] != 0)[0]
     assert np.all(a["protective_stop"][k:] == a["protective_stop"][k])  # latched in the log
+    assert a["t"][k] == pytest.approx(t_stop)  # the row whose velocity tripped
+    L = robot.QDOT_LIMIT_RAD_S
+
+    def seen(i):  # what the stop checks in row i: |q̇| and its 2-tick extrapolation
+        return max(
+            np.max(np.abs(a["v"][i]) / L), np.max(np.abs(3 * a["v"][i] - 2 * a["v"][i - 1]) / L)
+        )
+
+    assert seen(k) > 0.95 >= seen(k - 1)
     assert m["physical"]["max_joint_velocity_ratio"] <= 1.0
     assert m["physically_plausible"]
     # braked within the braking time, then held: the hold yields only to the hand's push

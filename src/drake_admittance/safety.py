@@ -174,9 +174,10 @@ def protective_stop_event(
     :mod:`drake_admittance.core.protective_stop`); both None when the run did not stop or
     has no such log.
 
-    The time [s] is that of the measurement that tripped, the row before the first non-zero
-    code (the stop's update at ``t_n`` latches the code, logged from ``t_{n+1}``, the first
-    tick the brake acts). The reason names the limit and the joint, found by replaying the
+    The time [s] is that of the measurement that tripped: the first row with a non-zero code
+    (the discrete plant's outputs hold ``t_{n+1}`` when the stop's update at ``t_n`` runs, so
+    the velocity it trips on is logged in the same row as the latched code; the brake acts
+    from that row on). The reason names the limit and the joint, found by replaying the
     core's step on the logged rows ``n − 1, n`` with the scenario's margins (default ones
     without a scenario), e.g. ``"joint velocity limit (joint 4: |q̇| = 1.94 rad/s,
     extrapolated 2.18 rad/s, limit 2.23 rad/s)"``.
@@ -187,11 +188,10 @@ def protective_stop_event(
     hits = np.flatnonzero(code != 0)
     if not hits.size:
         return {"protective_stop_time": None, "protective_stop_reason": None}
-    k = int(hits[0])
-    n = max(k - 1, 0)
+    n = int(hits[0])
     t = np.asarray(arrays["t"], dtype=float)
     vl, tl = _limits(velocity_limits, torque_limits)
-    c = int(code[k])
+    c = int(code[n])
     reason = STOP_REASONS.get(c, f"code {c}")
     if "v" not in arrays or "tau" not in arrays:
         return {"protective_stop_time": float(t[n]), "protective_stop_reason": reason}

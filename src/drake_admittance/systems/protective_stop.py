@@ -14,8 +14,9 @@ class ProtectiveStop(LeafSystem):
     its input, unchanged (a Mealy output with the narrow prerequisites input + state, so a run
     that never trips is bit-identical to one without the stop, and no algebraic loop closes:
     it does not depend on the measured inputs). The periodic update (offset 0) at ``t_n``
-    runs ``core.stop_step`` on the plant's measured ``q_n, v_n`` and net torque ``τ_n``; from
-    the tick after a trip the output is the controlled stop — a uniform deceleration to rest
+    runs ``core.stop_step`` on the plant's measured ``q, v`` and net torque ``τ`` — the
+    plant's outputs then already hold ``t_{n+1}``, so the step gets the time ``t_n + h``;
+    from the tick after a trip the output is the controlled stop — a uniform deceleration to rest
     over ``params.braking_time``, then a hold — for good (latched discrete state).
 
     Input ports:
@@ -71,10 +72,13 @@ class ProtectiveStop(LeafSystem):
         if state.code != core.RUNNING:
             return  # latched: nothing changes
         x = self._state.Eval(context)
+        # The discrete plant's outputs already hold the state of t_{n+1} when the updates of
+        # t_n run (as HumanArm notes), so the measurement is that of t_n + h: the trip time
+        # then matches the logged row whose q̇ tripped, and the braking ramp starts there.
         nxt = core.stop_step(
             self._params,
             state,
-            context.get_time(),
+            context.get_time() + self._h,
             x[: self._n],
             x[self._n :],
             self._tau.Eval(context),
