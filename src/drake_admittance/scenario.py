@@ -196,7 +196,7 @@ class RobustStrategyParams:
     share_floor: float = 0.5  # -, an event raises DOFs with ≥ this share of the top power
     dwell: float = 2.0  # s, inertia held after the last event before β pulls it back
     forgetting_factor: float = 0.995  # -, β per period after the dwell (τ = −h/ln β)
-    return_acceleration: float = 0.3
+    return_acceleration: float = 0.15
     # ^ m/s² (rad/s² on rotational DOFs): the decay changes the admittance's steady speed
     # F/(R_d m) by at most this per second
     oscillation_band: float = 3.0  # Hz, high-pass of the ψ components (events, allocation)

@@ -60,6 +60,9 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    1.7 kg, 1.5 s after the arm relaxed. Pausing the return while ψ is three quarters of the
    way to ε keeps the return itself from looking like an oscillation (0.75 ε = 0.095 on fig2
    lies above the 0.078 its relaxed hand reaches at ``m(0)``, so a calm return never waits).
+   With ``a_r`` = 0.3 m/s² fig2 still had 102 relaxed ticks with ψ > ε (no event) as the
+   robot, back at 2.5–4 kg, met the hand's reversal; with 0.15 m/s²: none, and 15 kg back
+   within 5 % of ``m(0)`` 2.94 s after the arm relaxed.
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -144,7 +147,7 @@ class RobustParams:
     component_time_constant: float = 0.02
     share_floor: float = 0.5
     dwell: float = 2.0
-    return_acceleration: float = 0.3
+    return_acceleration: float = 0.15
     oscillation_band: float = 3.0
     band_fraction: float = 0.15
     quiet_fraction: float = 0.75
