@@ -1,10 +1,10 @@
 """Builder functions for the closed loop of docs/design.md §Closed loop (Fig. 1 of the paper).
 
 ``HumanArm → F/T sensor (noise, low-pass, [fault injection], delay) → WrenchGuard →
-AdmittanceModel → X_WE →
-DifferentialInverseKinematicsIntegrator → q̄ → command delay → reference low-pass (the real
-robot's finite position bandwidth) → InverseDynamicsController → τ → MultibodyPlant (LWR 4+,
-discrete 1 ms) → EndEffectorSensor → OscillationDetector → ParameterAdapter ↔ EnergyTank``,
+AdmittanceModel → X_WE → differential IK (``robot.ik``: damped least squares or Drake's
+DiffIK) → q̄ → command delay → reference low-pass (the real robot's finite position
+bandwidth) → InverseDynamicsController → τ → MultibodyPlant (LWR 4+, discrete 1 ms) →
+EndEffectorSensor → OscillationDetector → ParameterAdapter ↔ EnergyTank``,
 plus a :class:`PassivityMonitor` and ``VectorLogSink`` s for every docs/design.md §Logs array. The
 monitor reads the guarded wrench, the same one the admittance integrates.
 
@@ -38,6 +38,7 @@ from scipy.signal import cont2discrete
 
 from drake_admittance import robot
 from drake_admittance.params import CoreParams, core_params
+from drake_admittance.safety import warn_if_hand_coupling_unstable
 from drake_admittance.scenario import Scenario
 from drake_admittance.systems import (
     AdmittanceModel,
@@ -48,6 +49,7 @@ from drake_admittance.systems import (
     ParameterAdapter,
     PassivityMonitor,
 )
+from drake_admittance.systems.dls_ik import DlsDifferentialIK
 from drake_admittance.systems.human_arm import AddHumanHand
 from drake_admittance.systems.sensor_faults import SensorFaultInjector
 from drake_admittance.systems.wrench_guard import WrenchGuard
@@ -70,7 +72,9 @@ class AdmittanceLoop:
     human: HumanArm
     sensor: EndEffectorSensor
     monitor: PassivityMonitor
-    diffik: DifferentialInverseKinematicsIntegrator
+    diffik: DifferentialInverseKinematicsIntegrator | DlsDifferentialIK
+    # ^ the differential IK of ``scenario.robot.ik`` (either has ``SetPositions`` and a
+    # ``joint_positions`` output)
     reference_filter: LinearSystem
     command_delay: DiscreteTimeDelay | None
     wrench_delay: DiscreteTimeDelay | None
@@ -374,15 +378,38 @@ def AddWrenchGuard(builder: DiagramBuilder, scenario: Scenario, sensed_output) -
     return guard
 
 
-def AddDifferentialIK(builder: DiagramBuilder, control_plant, q0: np.ndarray, h: float):
-    """Adds the ``DifferentialInverseKinematicsIntegrator`` (period ``h`` [s]) on
-    ``control_plant``'s frame E, with the URDF's joint position and velocity limits and ``q0``
-    [rad] as the nominal posture. Returns ``(diffik, X_WE0)``, ``X_WE0`` the pose of E at
-    ``q0`` (the admittance's start pose)."""
+DLS_DAMPING = 0.01
+"""``λ`` of the ``dls`` IK (Jacobian units: m/rad translational, rad/rad rotational rows).
+
+At the LWR 4+ home pose the smallest singular value of ``J`` is 0.212, so ``λ² = 1e-4`` changes
+the solution by less than 0.3 % there; it bounds ``|q̇| ≤ |V| / (2λ)`` at a singularity."""
+
+
+def AddDifferentialIK(
+    builder: DiagramBuilder, control_plant, q0: np.ndarray, h: float, kind: str = "diffik"
+):
+    """Adds the differential IK ``X_WE_d → q̄`` named ``diffik`` (period ``h`` [s]) on
+    ``control_plant``'s frame E, with the URDF's joint position and velocity limits:
+
+    - ``kind="dls"``: :class:`~drake_admittance.systems.dls_ik.DlsDifferentialIK` (input
+      ``pose``, a 12-vector: connect the admittance's ``pose_vector``), damping
+      :data:`DLS_DAMPING`;
+    - ``kind="diffik"``: Drake's ``DifferentialInverseKinematicsIntegrator`` (input
+      ``X_AE_desired``, a ``RigidTransform``), ``q0`` [rad] as the nominal posture.
+
+    Both have the output ``joint_positions`` [rad] and ``SetPositions(context, q)``.
+    Returns ``(ik, X_WE0)``, ``X_WE0`` the pose of E at ``q0`` (the admittance's start
+    pose)."""
     ctrl_ctx = control_plant.CreateDefaultContext()
     control_plant.SetPositions(ctrl_ctx, q0)
     E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
     X_WE0 = E_ctrl.CalcPoseInWorld(ctrl_ctx)
+    if kind == "dls":
+        ik = DlsDifferentialIK(control_plant, E_ctrl, h, -robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD,
+                               robot.QDOT_LIMIT_RAD_S, DLS_DAMPING, q0)  # fmt: skip
+        return builder.AddNamedSystem("diffik", ik), X_WE0
+    if kind != "diffik":
+        raise ValueError(f"robot.ik: must be 'dls' or 'diffik', got {kind!r}")
     params = DifferentialInverseKinematicsParameters(
         control_plant.num_positions(), control_plant.num_velocities()
     )
@@ -393,6 +420,15 @@ def AddDifferentialIK(builder: DiagramBuilder, control_plant, q0: np.ndarray, h:
         "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
     )
     return diffik, X_WE0
+
+
+def _ConnectPose(builder: DiagramBuilder, adm, ik) -> None:
+    """The admittance's reference pose into the IK (a 12-vector for DLS, a RigidTransform
+    for DiffIK)."""
+    if isinstance(ik, DlsDifferentialIK):
+        builder.Connect(adm.get_pose_vector_output_port(), ik.get_pose_input_port())
+    else:
+        builder.Connect(adm.get_pose_output_port(), ik.GetInputPort("X_AE_desired"))
 
 
 def AddHumanArm(builder: DiagramBuilder, scenario: Scenario, plant, E_body, X_WE0) -> HumanArm:
@@ -484,13 +520,14 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         builder, scenario
     )
     q0 = np.array(scenario.robot.initial_positions, dtype=float)
-    diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h)
+    diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h, scenario.robot.ik)
     builder.Connect(diffik.GetOutputPort("joint_positions"), q_bar_input)
     stop = AddProtectiveStop(builder, scenario, plant, pos)
+    warn_if_hand_coupling_unstable(plant, scenario)  # docs/safety.md: h D_h μ < 2
 
     ctl = AddAdmittanceController(builder, scenario, X_WE0)
     adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]
-    builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
+    _ConnectPose(builder, adm, diffik)
 
     E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
     human = AddHumanArm(builder, scenario, plant, E_body, X_WE0)
