@@ -285,7 +285,11 @@ def run_controller(
     in ``log_dir``). It also stops (reason ``overrun``) once it finishes a tick more than
     ``max_lateness`` s further behind the real-time schedule than its best tick: a controller
     that cannot keep up must not keep commanding. Returns ``(RunResult, timing)``; the
-    result's arrays are memmaps of the chunk files (valid until ``result.log.close()``)."""
+    result's arrays are memmaps of the chunk files (valid until ``result.log.close()``).
+
+    long: the start-up handshake, the real-time loop with its stop checks and the log's
+    assembly share one simulator, timer and chunked log.
+    """
     from pydrake.lcm import DrakeLcm
     from pydrake.systems.analysis import Simulator
 

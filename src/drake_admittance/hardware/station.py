@@ -34,13 +34,13 @@ from pydrake.systems.primitives import (
     ConstantVectorSource,
     Demultiplexer,
     DiscreteTimeDelay,
-    LogVectorOutput,
     ZeroOrderHold,
 )
 
 from drake_admittance.diagram import (
     AddForceSensor,
     AddHumanArm,
+    AddLoggers,
     AddLwr4PlusWithPositionControl,
     AddProtectiveStop,
 )
@@ -103,6 +103,41 @@ def _add_lag(builder, name: str, ticks: int, size: int, h: float, downstream):
     return lag.get_input_port(), lag
 
 
+def _add_status(builder, lcm, channels: Channels, plant, receiver, idc, demux, h: float):
+    """``IiwaStatusSender`` (commanded and measured positions, estimated velocities,
+    commanded and measured torques, zero external torque) → status publisher every ``h``."""
+    n = plant.num_positions()
+    status = builder.AddNamedSystem("status_sender", IiwaStatusSender(n))
+    zeros = builder.AddNamedSystem("zero_torque", ConstantVectorSource(np.zeros(n)))
+    builder.Connect(
+        receiver.get_commanded_position_output_port(), status.get_position_commanded_input_port()
+    )
+    builder.Connect(demux.get_output_port(0), status.get_position_measured_input_port())
+    builder.Connect(demux.get_output_port(1), status.get_velocity_estimated_input_port())
+    builder.Connect(idc.get_output_port_control(), status.get_torque_commanded_input_port())
+    builder.Connect(plant.get_net_actuation_output_port(), status.get_torque_measured_input_port())
+    builder.Connect(zeros.get_output_port(), status.get_torque_external_input_port())
+    status_pub = builder.AddNamedSystem(
+        "status_publisher",
+        LcmPublisherSystem.Make(
+            channels.status, lcmt_iiwa_status, lcm, publish_period=h, use_cpp_serializer=True
+        ),
+    )
+    builder.Connect(status.get_output_port(), status_pub.get_input_port())
+
+
+def _add_force_torque(builder, lcm, channels: Channels, sensed, lag_ticks: int, h: float):
+    """The sensed wrench → ``lag_ticks`` lag → ``lcmt_force_torque`` publisher every ``h``."""
+    to_ft = builder.AddNamedSystem("wrench_to_force_torque", WrenchToForceTorque())
+    ft_in, _ = _add_lag(builder, "sensor_lag", lag_ticks, 6, h, to_ft.get_input_port())
+    builder.Connect(sensed, ft_in)
+    ft_pub = builder.AddNamedSystem(
+        "force_torque_publisher",
+        LcmPublisherSystem.Make(channels.force_torque, lcmt_force_torque, lcm, publish_period=h),
+    )
+    builder.Connect(to_ft.get_output_port(), ft_pub.get_input_port())
+
+
 def MakeHardwareSim(
     scenario: Scenario,
     lcm,
@@ -159,37 +194,12 @@ def MakeHardwareSim(
     cmd_in, command_lag = _add_lag(builder, "command_lag", lags["command"], n, h, q_bar_input)
     builder.Connect(receiver.get_commanded_position_output_port(), cmd_in)
 
-    status = builder.AddNamedSystem("status_sender", IiwaStatusSender(n))
-    zeros = builder.AddNamedSystem("zero_torque", ConstantVectorSource(np.zeros(n)))
-    idc = pos["position_controller"]
-    builder.Connect(
-        receiver.get_commanded_position_output_port(), status.get_position_commanded_input_port()
-    )
-    builder.Connect(demux.get_output_port(0), status.get_position_measured_input_port())
-    builder.Connect(demux.get_output_port(1), status.get_velocity_estimated_input_port())
-    builder.Connect(idc.get_output_port_control(), status.get_torque_commanded_input_port())
-    builder.Connect(plant.get_net_actuation_output_port(), status.get_torque_measured_input_port())
-    builder.Connect(zeros.get_output_port(), status.get_torque_external_input_port())
-    status_pub = builder.AddNamedSystem(
-        "status_publisher",
-        LcmPublisherSystem.Make(
-            channels.status, lcmt_iiwa_status, lcm, publish_period=h, use_cpp_serializer=True
-        ),
-    )
-    builder.Connect(status.get_output_port(), status_pub.get_input_port())
+    _add_status(builder, lcm, channels, plant, receiver, pos["position_controller"], demux, h)
 
     E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
     human = AddHumanArm(builder, sc, plant, E_body, X_WE0)
     sensed, sensor_parts = AddForceSensor(builder, sc, human.get_wrench_output_port())
-    to_ft = builder.AddNamedSystem("wrench_to_force_torque", WrenchToForceTorque())
-    ft_in, _ = _add_lag(builder, "sensor_lag", lags["sensor"], 6, h, to_ft.get_input_port())
-    builder.Connect(sensed, ft_in)
-    ft_pub = builder.AddNamedSystem(
-        "force_torque_publisher",
-        LcmPublisherSystem.Make(channels.force_torque, lcmt_force_torque, lcm, publish_period=h),
-    )
-    builder.Connect(to_ft.get_output_port(), ft_pub.get_input_port())
-
+    _add_force_torque(builder, lcm, channels, sensed, lags["sensor"], h)
     loggers = {}
     if log:
         sources = {
@@ -198,10 +208,7 @@ def MakeHardwareSim(
             "state": plant.get_state_output_port(),
             "tau": plant.get_net_actuation_output_port(),
         }
-        for key, port in sources.items():
-            sink = LogVectorOutput(port, builder, h)
-            sink.set_name(f"log_{key}")
-            loggers[key] = sink
+        loggers = AddLoggers(builder, sources, h)
     diagram = builder.Build()
     diagram.set_name(f"hardware_sim_{scenario.name}")
     return HardwareSim(
