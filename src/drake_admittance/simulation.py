@@ -86,6 +86,7 @@ def _ik_summary(loop, context, ik_filter: _IkWarnings) -> dict:
     return {"ik": kind, "ik_limited_ticks": s["ticks"], "ik_limited_first_s": s["first_s"],
             "ik_limited_last_s": s["last_s"]}  # fmt: skip
 
+
 @dataclasses.dataclass
 class RunResult:
     """arrays: docs/design.md §Logs arrays (name → ndarray, first axis = tick); metrics: figures

@@ -70,8 +70,10 @@ def _draw_motion(rng, act: np.ndarray):
     n_sines = int(rng.integers(1, 4))
     amp = np.where(np.arange(6) < 3, 0.3, 0.08)  # rad, m: the largest sine amplitude
     return HandMotion(
-        amplitudes=[[float(v) for v in np.where(act, rng.uniform(0.0, 1.0, 6) * amp, 0.0)]
-                    for _ in range(n_sines)],  # fmt: skip
+        amplitudes=[
+            [float(v) for v in np.where(act, rng.uniform(0.0, 1.0, 6) * amp, 0.0)]
+            for _ in range(n_sines)
+        ],  # fmt: skip
         frequencies=[float(f) for f in rng.uniform(0.1, 1.5, n_sines)],
         phases=[float(p) for p in rng.uniform(0.0, 2 * math.pi, n_sines)],
         ramp_in=float(rng.uniform(0.0, 0.5)),
@@ -195,8 +197,9 @@ def run_point(point: dict) -> dict:
         "index": point["index"],
         "seed": point["seed"],
         "strategy": point["strategy"],
-        "active_dofs": "".join("rx ry rz x y z".split()[j] + " " for j in range(6)
-                               if s.controller.active_dofs[j]).strip(),  # fmt: skip
+        "active_dofs": "".join(
+            "rx ry rz x y z".split()[j] + " " for j in range(6) if s.controller.active_dofs[j]
+        ).strip(),  # fmt: skip
         "stiff_stiffness_max": float(max(s.human.stiff_stiffness)),
         "faults": [e.kind for e in s.faults.events],
         "completed": bool(m["completed"]),
@@ -284,8 +287,9 @@ def run_stress(runs: int, *, seed: int = 0, workers: int | None = None,
         "protective_stops": sum(r["protective_stop_time"] is not None for r in rows),
         "by_strategy": by_strategy,
         "worst": worst,
-        "worst_scenario": random_scenario(worst["seed"], worst["strategy"], duration=duration,
-                                          rotational=rotational, ik=ik),  # fmt: skip
+        "worst_scenario": random_scenario(
+            worst["seed"], worst["strategy"], duration=duration, rotational=rotational, ik=ik
+        ),  # fmt: skip
         "rows": rows,
     }
 

@@ -100,6 +100,15 @@ def _add_ee(builder, control_plant, mon, h):
     return ee
 
 
+def _connect_pose(builder, source, ik) -> None:
+    """The reference pose into the IK: a 12-vector for the DLS IK, a ``RigidTransform`` for
+    Drake's DiffIK (as ``simulate`` wires it)."""
+    if ik.HasInputPort("pose"):
+        builder.Connect(source.get_pose_vector_output_port(), ik.GetInputPort("pose"))
+    else:
+        builder.Connect(source.get_pose_output_port(), ik.GetInputPort("X_AE_desired"))
+
+
 def _add_link(builder, lcm, channels: Channels, link: LinkParams, h: float, q0):
     """The two subscribers (tolerant serializers) and the link monitor."""
     status_sub = builder.AddNamedSystem(
@@ -155,7 +164,7 @@ def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, c
     ee = _add_ee(builder, control_plant, mon, h)
     builder.Connect(ee.get_velocity_output_port(), core.GetInputPort("measured_velocity"))
     builder.Connect(ee.get_acceleration_output_port(), core.GetInputPort("measured_acceleration"))
-    builder.Connect(core.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
+    _connect_pose(builder, core, diffik)
     o = core.output
     blocks = {"ee": ee, "admittance": core, "tank": None, "detector": None, "adapter": None,
               "monitor": None, "wrench_guard": None}  # fmt: skip
@@ -194,7 +203,7 @@ def _add_separate(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik
             builder.Disconnect(port, det.GetInputPort(f"reference_{name}"))
             builder.Connect(port, zoh.get_input_port())
             builder.Connect(zoh.get_output_port(), det.GetInputPort(f"reference_{name}"))
-    builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
+    _connect_pose(builder, adm, diffik)
     guard = AddWrenchGuard(builder, scenario, mon.get_wrench_output_port())
     sensed = guard.get_wrench_output_port()
     builder.Connect(sensed, adm.get_wrench_input_port())
@@ -271,7 +280,7 @@ def MakeAdmittanceController(
     q0 = np.array(scenario.robot.initial_positions, dtype=float)
     status_sub, ft_sub, mon = _add_link(builder, lcm, channels, link, h, q0)
 
-    diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h)
+    diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h, scenario.robot.ik)
     add = _add_fused if fused else _add_separate
     blocks, sources = add(
         builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, control_plant

@@ -426,7 +426,8 @@ class CoreControllerSystem(LeafSystem):
     Input ports: ``wrench`` (6) [N·m, N] (sensed, unguarded), ``measured_velocity`` (6)
     [rad/s, m/s], ``measured_acceleration`` (6) [rad/s², m/s²].
     Output ports (state outputs unless noted): ``pose`` (abstract ``RigidTransform``,
-    ``X_WE``), ``velocity``, ``acceleration``, ``kinetic_energy``, ``index`` (ψ), ``detected``,
+    ``X_WE``), ``pose_vector`` (12, ``[p_WE, R_WE row by row]``), ``velocity``,
+    ``acceleration``, ``kinetic_energy``, ``index`` (ψ), ``detected``,
     ``inertia``, ``damping``, ``tank_energy``, ``deficit``, ``port_work``, ``margin``;
     ``wrench`` (6) and ``fault`` (1): the guarded wrench of this tick and the guard's code
     (from the input and the state: no delay, as the ``WrenchGuard``).
@@ -478,6 +479,12 @@ class CoreControllerSystem(LeafSystem):
 
         self._pose = self.DeclareAbstractOutputPort(
             "pose", lambda: AbstractValue.Make(RigidTransform()), calc_pose,
+            prerequisites_of_calc=st,
+        )  # fmt: skip
+        # [p_WE (3), R_WE row by row (9)] straight from the packed state, for the DLS IK
+        self._pose_vector = self.DeclareVectorOutputPort(
+            "pose_vector", 12,
+            lambda c, o: o.SetFromVector(c.get_discrete_state(self._x).value()[12:24]),
             prerequisites_of_calc=st,
         )  # fmt: skip
         self._out = {
@@ -534,6 +541,9 @@ class CoreControllerSystem(LeafSystem):
 
     def get_pose_output_port(self):
         return self._pose
+
+    def get_pose_vector_output_port(self):
+        return self._pose_vector
 
     def output(self, name: str):
         """The output port ``name`` (see the class docstring)."""

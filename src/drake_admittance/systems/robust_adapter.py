@@ -107,8 +107,15 @@ class RobustAdapter(LeafSystem):
         discrete_state.set_value(
             self._vec,
             np.concatenate(
-                [nxt.delta_inertia, nxt.previous_inertia, nxt.target, nxt.weights, nxt.power,
-                 nxt.filter1, nxt.filter2]  # fmt: skip
+                [
+                    nxt.delta_inertia,
+                    nxt.previous_inertia,
+                    nxt.target,
+                    nxt.weights,
+                    nxt.power,
+                    nxt.filter1,
+                    nxt.filter2,
+                ]  # fmt: skip
             ),
         )
         discrete_state.set_value(self._m, nxt.inertia)
