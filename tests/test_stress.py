@@ -15,6 +15,7 @@ from drake_admittance.scenario import STRATEGIES, load_scenario
 from drake_admittance.simulation import _IkWarnings
 
 
+@pytest.mark.slow
 def test_random_scenarios_are_valid_reproducible_and_varied():
     seen_dofs, seen_faults, k_max = set(), set(), 0.0
     for seed in range(200):

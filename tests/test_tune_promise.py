@@ -45,6 +45,7 @@ def test_counts_are_the_exceedances_of_each_stretch_epsilon():
         assert c.requested == pytest.approx(1e-4)
 
 
+@pytest.mark.slow
 def test_stationary_correlated_log_keeps_the_promise():
     """On a stationary, correlated log with a known marginal the tail model's pooled rate is
     close to the request and the lognormal's is far below it (|N| has a light tail)."""

@@ -326,6 +326,7 @@ def best_time(fn, repeats: int = 3) -> float:
     return best
 
 
+@pytest.mark.slow
 def test_600k_is_fast_and_linear_memory():
     """Timed as a ratio in one run (the machine's load cancels): 10× the samples take far
     less than the 100× of an O(n²) method."""
