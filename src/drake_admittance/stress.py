@@ -42,6 +42,17 @@ ROTATIONAL_SCALE = 0.01  # m², rotational stiffness/damping = translational × 
 DURATION = 3.0  # s, one stress run
 
 
+def _random_active_dofs(rng, rotational: bool) -> list[bool]:
+    """A non-empty subset of x, y, z (and, with ``rotational``, of rx, ry, rz) drawn from
+    ``rng``."""
+    while True:
+        active = [False] * 3 + [bool(b) for b in rng.integers(0, 2, 3)]
+        if rotational and rng.random() < 0.5:
+            active[:3] = [bool(b) for b in rng.integers(0, 2, 3)]
+        if any(active):
+            return active
+
+
 def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DURATION,
                     rotational: bool = False, ik: str | None = None):  # fmt: skip
     """The stress scenario of ``seed`` (deterministic), run with ``strategy``.
@@ -63,13 +74,7 @@ def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DUR
 
     rng = np.random.default_rng([int(seed), 0x5EED])
     base = load_scenario("sweep")
-    # active DOFs: a non-empty subset of x, y, z (and, with ``rotational``, of rx, ry, rz)
-    while True:
-        active = [False] * 3 + [bool(b) for b in rng.integers(0, 2, 3)]
-        if rotational and rng.random() < 0.5:
-            active[:3] = [bool(b) for b in rng.integers(0, 2, 3)]
-        if any(active):
-            break
+    active = _random_active_dofs(rng, rotational)
     act = np.array(active)
     scale = np.where(np.arange(6) < 3, ROTATIONAL_SCALE, 1.0)
 
