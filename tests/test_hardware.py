@@ -327,3 +327,23 @@ def test_timing_metrics_count_ticks_behind_their_slot():
     assert m["missed_deadlines"] == 4
     assert m["tick_time_max_ms"] == pytest.approx(3.5)
     assert m["tick_time_p50_ms"] == pytest.approx(1.0)
+
+
+def test_chunk_watch_flushes_and_stops_on_overrun_or_a_link_stop_code():
+    from types import SimpleNamespace
+
+    from drake_admittance.hardware import session
+
+    flushed, code, late = [], [0], [0.0]
+    log = SimpleNamespace(flush=lambda ctx: flushed.append(ctx.get_time()))
+    timer = SimpleNamespace(excess_lateness=lambda: late[0])
+    port = SimpleNamespace(Eval=lambda ctx: [code[0]])
+    link = SimpleNamespace(get_fault_output_port=lambda: port)
+    stopped = []
+    watch = session._chunk_watch(log, timer, link, None, 0.5, 0.1, stopped)
+    at = [SimpleNamespace(get_time=lambda t=t: t) for t in (0.2, 0.5, 0.7, 1.0)]
+    assert not any(watch(c) for c in at) and flushed == [0.5, 1.0] and not stopped
+    late[0] = 0.2
+    assert watch(at[-1]) and stopped == [(1.0, "overrun")]
+    late[0], code[0] = 0.0, next(iter(session.STOP_CODES))
+    assert watch(at[-1]) and stopped[-1] == (1.0, session.LINK_FAULT_NAMES[code[0]])

@@ -258,6 +258,36 @@ def timing_metrics(timing: dict, period: float) -> dict:
     }
 
 
+def _chunk_watch(log, timer, link, link_ctx, flush_period, max_lateness, stopped):
+    """The per-chunk callback of :func:`run_controller`: flushes the log every
+    ``flush_period`` s and returns True (stop) on an overrun of ``max_lateness`` s or a link
+    stop code, appending ``(t, reason)`` to ``stopped``."""
+    fault_port = link.get_fault_output_port()
+    last_flush = [0.0]
+
+    def on_chunk(context):
+        t = context.get_time()
+        if t - last_flush[0] >= flush_period - 1e-9:
+            log.flush(context)
+            last_flush[0] = t
+        if timer.excess_lateness() > max_lateness:
+            stopped.append((t, "overrun"))
+            logger.warning(
+                "overrun: %.0f ms behind real time at t = %.3f s: stopping",
+                1e3 * timer.excess_lateness(),
+                t,
+            )
+            return True
+        code = int(fault_port.Eval(link_ctx)[0])
+        if code in STOP_CODES:
+            stopped.append((t, LINK_FAULT_NAMES[code]))
+            logger.warning("link fault %s at t = %.3f s: command held, stopping", stopped[-1][1], t)
+            return True
+        return False
+
+    return on_chunk
+
+
 def run_controller(
     scenario: Scenario,
     *,
@@ -302,30 +332,9 @@ def run_controller(
     sim.set_monitor(timer.record)
     log = ChunkedLog(ctl.loggers, log_dir)
     sim.Initialize()
-    fault_port = ctl.link.get_fault_output_port()
     link_ctx = ctl.link.GetMyContextFromRoot(ctx)
-    last_flush = [0.0]
     stopped = []
-
-    def on_chunk(context):
-        t = context.get_time()
-        if t - last_flush[0] >= flush_period - 1e-9:
-            log.flush(context)
-            last_flush[0] = t
-        if timer.excess_lateness() > max_lateness:
-            stopped.append((t, "overrun"))
-            logger.warning(
-                "overrun: %.0f ms behind real time at t = %.3f s: stopping",
-                1e3 * timer.excess_lateness(),
-                t,
-            )
-            return True
-        code = int(fault_port.Eval(link_ctx)[0])
-        if code in STOP_CODES:
-            stopped.append((t, LINK_FAULT_NAMES[code]))
-            logger.warning("link fault %s at t = %.3f s: command held, stopping", stopped[-1][1], t)
-            return True
-        return False
+    on_chunk = _chunk_watch(log, timer, ctl.link, link_ctx, flush_period, max_lateness, stopped)
 
     t_end = scenario.duration if duration is None else duration
     wall0 = time.perf_counter()
