@@ -34,13 +34,13 @@ from pydrake.systems.primitives import (
     ConstantVectorSource,
     Demultiplexer,
     DiscreteTimeDelay,
-    LogVectorOutput,
     ZeroOrderHold,
 )
 
 from drake_admittance.diagram import (
     AddForceSensor,
     AddHumanArm,
+    AddLoggers,
     AddLwr4PlusWithPositionControl,
     AddProtectiveStop,
 )
@@ -103,6 +103,39 @@ def _add_lag(builder, name: str, ticks: int, size: int, h: float, downstream):
     return lag.get_input_port(), lag
 
 
+def _pose_of_E(control_plant, q0):
+    """``X_WE`` of ``control_plant`` at joint positions ``q0`` [rad]."""
+    from drake_admittance import robot
+
+    ctx = control_plant.CreateDefaultContext()
+    control_plant.SetPositions(ctx, q0)
+    return control_plant.GetFrameByName(robot.EE_FRAME_NAME).CalcPoseInWorld(ctx)
+
+
+def _AddStatusPublisher(builder, plant, demux, receiver, pos, channels, lcm, h):
+    """The ``lcmt_iiwa_status`` the robot publishes every ``h`` s: commanded and measured
+    positions, estimated velocities, commanded and measured torques, zero external torque."""
+    n = plant.num_positions()
+    status = builder.AddNamedSystem("status_sender", IiwaStatusSender(n))
+    zeros = builder.AddNamedSystem("zero_torque", ConstantVectorSource(np.zeros(n)))
+    idc = pos["position_controller"]
+    builder.Connect(
+        receiver.get_commanded_position_output_port(), status.get_position_commanded_input_port()
+    )
+    builder.Connect(demux.get_output_port(0), status.get_position_measured_input_port())
+    builder.Connect(demux.get_output_port(1), status.get_velocity_estimated_input_port())
+    builder.Connect(idc.get_output_port_control(), status.get_torque_commanded_input_port())
+    builder.Connect(plant.get_net_actuation_output_port(), status.get_torque_measured_input_port())
+    builder.Connect(zeros.get_output_port(), status.get_torque_external_input_port())
+    status_pub = builder.AddNamedSystem(
+        "status_publisher",
+        LcmPublisherSystem.Make(
+            channels.status, lcmt_iiwa_status, lcm, publish_period=h, use_cpp_serializer=True
+        ),
+    )
+    builder.Connect(status.get_output_port(), status_pub.get_input_port())
+
+
 def MakeHardwareSim(
     scenario: Scenario,
     lcm,
@@ -141,9 +174,7 @@ def MakeHardwareSim(
     q0 = np.array(sc.robot.initial_positions, dtype=float)
     from drake_admittance import robot
 
-    ctx = control_plant.CreateDefaultContext()
-    control_plant.SetPositions(ctx, q0)
-    X_WE0 = control_plant.GetFrameByName(robot.EE_FRAME_NAME).CalcPoseInWorld(ctx)
+    X_WE0 = _pose_of_E(control_plant, q0)
 
     demux = builder.AddNamedSystem("state_demux", Demultiplexer([n, n]))
     builder.Connect(plant.get_state_output_port(), demux.get_input_port())
@@ -159,24 +190,7 @@ def MakeHardwareSim(
     cmd_in, command_lag = _add_lag(builder, "command_lag", lags["command"], n, h, q_bar_input)
     builder.Connect(receiver.get_commanded_position_output_port(), cmd_in)
 
-    status = builder.AddNamedSystem("status_sender", IiwaStatusSender(n))
-    zeros = builder.AddNamedSystem("zero_torque", ConstantVectorSource(np.zeros(n)))
-    idc = pos["position_controller"]
-    builder.Connect(
-        receiver.get_commanded_position_output_port(), status.get_position_commanded_input_port()
-    )
-    builder.Connect(demux.get_output_port(0), status.get_position_measured_input_port())
-    builder.Connect(demux.get_output_port(1), status.get_velocity_estimated_input_port())
-    builder.Connect(idc.get_output_port_control(), status.get_torque_commanded_input_port())
-    builder.Connect(plant.get_net_actuation_output_port(), status.get_torque_measured_input_port())
-    builder.Connect(zeros.get_output_port(), status.get_torque_external_input_port())
-    status_pub = builder.AddNamedSystem(
-        "status_publisher",
-        LcmPublisherSystem.Make(
-            channels.status, lcmt_iiwa_status, lcm, publish_period=h, use_cpp_serializer=True
-        ),
-    )
-    builder.Connect(status.get_output_port(), status_pub.get_input_port())
+    _AddStatusPublisher(builder, plant, demux, receiver, pos, channels, lcm, h)
 
     E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
     human = AddHumanArm(builder, sc, plant, E_body, X_WE0)
@@ -198,10 +212,7 @@ def MakeHardwareSim(
             "state": plant.get_state_output_port(),
             "tau": plant.get_net_actuation_output_port(),
         }
-        for key, port in sources.items():
-            sink = LogVectorOutput(port, builder, h)
-            sink.set_name(f"log_{key}")
-            loggers[key] = sink
+        loggers = AddLoggers(builder, sources, h)
     diagram = builder.Build()
     diagram.set_name(f"hardware_sim_{scenario.name}")
     return HardwareSim(
