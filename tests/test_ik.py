@@ -58,9 +58,10 @@ def test_rotation_log_inverts_drakes_angle_axis(axis, angle):
     k = np.array(axis) / np.linalg.norm(axis)
     R = RotationMatrix(AngleAxis(angle, k)).matrix()
     w = ik.rotation_log(R)
-    # the exponential of the result is R again (at θ = π, ±k are both right)
+    # the exponential of the result is R again (at θ = π, ±k are both right; below 1e-12 rad
+    # the axis of w cannot be normalized and R is the identity to rounding)
     back = RotationMatrix(AngleAxis(np.linalg.norm(w), w / np.linalg.norm(w))).matrix() if (
-        np.linalg.norm(w) > 0) else np.eye(3)  # fmt: skip
+        np.linalg.norm(w) > 1e-12) else np.eye(3)  # fmt: skip
     assert np.allclose(back, R, atol=1e-7)
     assert np.linalg.norm(w) == pytest.approx(angle, abs=2e-7)
 
