@@ -15,7 +15,7 @@ SHIPPED_TEXT = [
     *sorted((ROOT / "notebooks").glob("*.ipynb")),
 ]
 # pages other issues write; drop an entry once its page is in the tree
-PENDING = {ROOT / "docs" / "metrics.md"}
+PENDING = {ROOT / "docs" / "strategies.md"}  # issue 14: the robust strategy
 
 
 def test_readme_is_at_most_8_kb():

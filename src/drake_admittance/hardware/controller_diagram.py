@@ -22,12 +22,17 @@ from drake import lcmt_force_torque, lcmt_iiwa_command, lcmt_iiwa_status
 from pydrake.manipulation import IiwaCommandSender, IiwaControlMode
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.lcm import LcmInterfaceSystem, LcmPublisherSystem, LcmSubscriberSystem
-from pydrake.systems.primitives import LogVectorOutput, ZeroOrderHold
+from pydrake.systems.primitives import ZeroOrderHold
 
 from drake_admittance import robot
 from drake_admittance.core.controller import ControllerParams
 from drake_admittance.core.link_monitor import LinkParams
-from drake_admittance.diagram import AddAdmittanceController, AddDifferentialIK, AddWrenchGuard
+from drake_admittance.diagram import (
+    AddAdmittanceController,
+    AddDifferentialIK,
+    AddLoggers,
+    AddWrenchGuard,
+)
 from drake_admittance.hardware.lcm_io import (
     Channels,
     CoreControllerSystem,
@@ -95,6 +100,118 @@ def _add_ee(builder, control_plant, mon, h):
     return ee
 
 
+def _AddFusedController(
+    builder, scenario, mon, control_plant, diffik, X_WE0, h, measurement_delay_ticks
+):
+    """The guard, the four blocks and the monitor as one ``CoreControllerSystem``; returns
+    ``(blocks, log sources, ee)``, ``ee`` the end-effector motion estimator."""
+    c = scenario.controller
+    noisy = any(x > 0 for x in scenario.sensor.noise_std)
+    params = dataclasses.replace(
+        ControllerParams.from_config(c, guard=True, noisy_sensor=noisy),
+        measurement_delay_ticks=measurement_delay_ticks,
+    )
+    core = builder.AddNamedSystem(
+        "controller",
+        CoreControllerSystem(params, X_WE0.translation(), X_WE0.rotation().matrix()),
+    )
+    builder.Connect(mon.get_wrench_output_port(), core.GetInputPort("wrench"))
+    ee = _add_ee(builder, control_plant, mon, h)
+    builder.Connect(ee.get_velocity_output_port(), core.GetInputPort("measured_velocity"))
+    builder.Connect(ee.get_acceleration_output_port(), core.GetInputPort("measured_acceleration"))
+    builder.Connect(core.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
+    o = core.output
+    blocks = {"admittance": core, "tank": None, "detector": None, "adapter": None,
+              "monitor": None, "wrench_guard": None}  # fmt: skip
+    sources = {
+        "ee_velocity": ee.get_velocity_output_port(),
+        "reference_velocity": o("velocity"),
+        "reference_acceleration": o("acceleration"),
+        "ee_acceleration": ee.get_acceleration_output_port(),
+        "wrench": o("wrench"),
+        "fault": o("fault"),
+        "psi": o("index"),
+        "detected": o("detected"),
+        "inertia": o("inertia"),
+        "damping": o("damping"),
+        "tank_energy": o("tank_energy"),
+        "deficit": o("deficit"),
+        "kinetic_energy": o("kinetic_energy"),
+        "port_work": o("port_work"),
+        "passivity_margin": o("margin"),
+    }
+    return blocks, sources, ee
+
+
+def _AddSeparateController(
+    builder, scenario, mon, control_plant, diffik, X_WE0, h, measurement_delay_ticks
+):
+    """The separate LeafSystems of ``simulate`` (guard, four blocks, monitor); returns
+    ``(blocks, log sources, ee)``, ``ee`` the end-effector motion estimator."""
+    ctl = AddAdmittanceController(builder, scenario, X_WE0)
+    adm, det = ctl["admittance"], ctl["detector"]
+    if measurement_delay_ticks:  # the reference of the measurement's instant
+        for name, port in (
+            ("velocity", adm.get_velocity_output_port()),
+            ("acceleration", adm.get_acceleration_output_port()),
+        ):
+            zoh = builder.AddNamedSystem(f"reference_{name}_hold", ZeroOrderHold(h, 6))
+            builder.Disconnect(port, det.GetInputPort(f"reference_{name}"))
+            builder.Connect(port, zoh.get_input_port())
+            builder.Connect(zoh.get_output_port(), det.GetInputPort(f"reference_{name}"))
+    builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
+    guard = AddWrenchGuard(builder, scenario, mon.get_wrench_output_port())
+    sensed = guard.get_wrench_output_port()
+    builder.Connect(sensed, adm.get_wrench_input_port())
+    builder.Connect(sensed, ctl["passivity_monitor"].GetInputPort("wrench"))
+    ee = _add_ee(builder, control_plant, mon, h)
+    builder.Connect(ee.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
+    builder.Connect(ee.get_acceleration_output_port(), det.GetInputPort("measured_acceleration"))
+    tank, adapt, pm = ctl["tank"], ctl["adapter"], ctl["passivity_monitor"]
+    blocks = {"admittance": adm, "tank": tank, "detector": det, "adapter": adapt,
+              "monitor": pm, "wrench_guard": guard}  # fmt: skip
+    sources = {
+        "ee_velocity": ee.get_velocity_output_port(),
+        "reference_velocity": adm.get_velocity_output_port(),
+        "reference_acceleration": adm.get_acceleration_output_port(),
+        "ee_acceleration": ee.get_acceleration_output_port(),
+        "wrench": sensed,
+        "fault": guard.get_fault_output_port(),
+        "psi": det.get_index_output_port(),
+        "detected": det.get_detected_output_port(),
+        "inertia": adapt.get_inertia_output_port(),
+        "damping": adapt.get_damping_output_port(),
+        "tank_energy": tank.get_energy_output_port(),
+        "deficit": tank.get_deficit_output_port(),
+        "kinetic_energy": adm.get_kinetic_energy_output_port(),
+        "port_work": pm.get_port_work_output_port(),
+        "passivity_margin": pm.get_margin_output_port(),
+    }
+    return blocks, sources, ee
+
+
+def _AddCommandPath(builder, diffik, mon, channels, lcm, q0, h):
+    """DiffIK's joint positions → ``JointCommandGuard`` (limits, link faults) →
+    ``IiwaCommandSender`` → LCM publisher every ``h`` s; returns the guard."""
+    cmd = builder.AddNamedSystem(
+        "command_guard", JointCommandGuard(-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD, h, q0)
+    )
+    builder.Connect(diffik.GetOutputPort("joint_positions"), cmd.get_desired_input_port())
+    builder.Connect(mon.get_fault_output_port(), cmd.get_link_fault_input_port())
+    sender = builder.AddNamedSystem(
+        "command_sender", IiwaCommandSender(q0.size, IiwaControlMode.kPositionOnly)
+    )
+    builder.Connect(cmd.get_command_output_port(), sender.get_position_input_port())
+    pub = builder.AddNamedSystem(
+        "command_publisher",
+        LcmPublisherSystem.Make(
+            channels.command, lcmt_iiwa_command, lcm, publish_period=h, use_cpp_serializer=True
+        ),
+    )
+    builder.Connect(sender.get_output_port(), pub.get_input_port())
+    return cmd
+
+
 def MakeAdmittanceController(
     scenario: Scenario,
     lcm,
@@ -151,102 +268,12 @@ def MakeAdmittanceController(
     builder.Connect(ft_sub.get_output_port(), mon.get_force_torque_input_port())
 
     diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h)
-    if fused:
-        noisy = any(x > 0 for x in scenario.sensor.noise_std)
-        params = dataclasses.replace(
-            ControllerParams.from_config(c, guard=True, noisy_sensor=noisy),
-            measurement_delay_ticks=measurement_delay_ticks,
-        )
-        core = builder.AddNamedSystem(
-            "controller",
-            CoreControllerSystem(params, X_WE0.translation(), X_WE0.rotation().matrix()),
-        )
-        builder.Connect(mon.get_wrench_output_port(), core.GetInputPort("wrench"))
-        ee = _add_ee(builder, control_plant, mon, h)
-        builder.Connect(ee.get_velocity_output_port(), core.GetInputPort("measured_velocity"))
-        builder.Connect(
-            ee.get_acceleration_output_port(), core.GetInputPort("measured_acceleration")
-        )
-        builder.Connect(core.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
-        o = core.output
-        blocks = {"admittance": core, "tank": None, "detector": None, "adapter": None,
-                  "monitor": None, "wrench_guard": None}  # fmt: skip
-        sources = {
-            "ee_velocity": ee.get_velocity_output_port(),
-            "reference_velocity": o("velocity"),
-            "reference_acceleration": o("acceleration"),
-            "ee_acceleration": ee.get_acceleration_output_port(),
-            "wrench": o("wrench"),
-            "fault": o("fault"),
-            "psi": o("index"),
-            "detected": o("detected"),
-            "inertia": o("inertia"),
-            "damping": o("damping"),
-            "tank_energy": o("tank_energy"),
-            "deficit": o("deficit"),
-            "kinetic_energy": o("kinetic_energy"),
-            "port_work": o("port_work"),
-            "passivity_margin": o("margin"),
-        }
-    else:
-        ctl = AddAdmittanceController(builder, scenario, X_WE0)
-        adm, det = ctl["admittance"], ctl["detector"]
-        if measurement_delay_ticks:  # the reference of the measurement's instant
-            for name, port in (
-                ("velocity", adm.get_velocity_output_port()),
-                ("acceleration", adm.get_acceleration_output_port()),
-            ):
-                zoh = builder.AddNamedSystem(f"reference_{name}_hold", ZeroOrderHold(h, 6))
-                builder.Disconnect(port, det.GetInputPort(f"reference_{name}"))
-                builder.Connect(port, zoh.get_input_port())
-                builder.Connect(zoh.get_output_port(), det.GetInputPort(f"reference_{name}"))
-        builder.Connect(adm.get_pose_output_port(), diffik.GetInputPort("X_AE_desired"))
-        guard = AddWrenchGuard(builder, scenario, mon.get_wrench_output_port())
-        sensed = guard.get_wrench_output_port()
-        builder.Connect(sensed, adm.get_wrench_input_port())
-        builder.Connect(sensed, ctl["passivity_monitor"].GetInputPort("wrench"))
-        ee = _add_ee(builder, control_plant, mon, h)
-        builder.Connect(ee.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
-        builder.Connect(
-            ee.get_acceleration_output_port(), det.GetInputPort("measured_acceleration")
-        )
-        tank, adapt, pm = ctl["tank"], ctl["adapter"], ctl["passivity_monitor"]
-        blocks = {"admittance": adm, "tank": tank, "detector": det, "adapter": adapt,
-                  "monitor": pm, "wrench_guard": guard}  # fmt: skip
-        sources = {
-            "ee_velocity": ee.get_velocity_output_port(),
-            "reference_velocity": adm.get_velocity_output_port(),
-            "reference_acceleration": adm.get_acceleration_output_port(),
-            "ee_acceleration": ee.get_acceleration_output_port(),
-            "wrench": sensed,
-            "fault": guard.get_fault_output_port(),
-            "psi": det.get_index_output_port(),
-            "detected": det.get_detected_output_port(),
-            "inertia": adapt.get_inertia_output_port(),
-            "damping": adapt.get_damping_output_port(),
-            "tank_energy": tank.get_energy_output_port(),
-            "deficit": tank.get_deficit_output_port(),
-            "kinetic_energy": adm.get_kinetic_energy_output_port(),
-            "port_work": pm.get_port_work_output_port(),
-            "passivity_margin": pm.get_margin_output_port(),
-        }
+    add = _AddFusedController if fused else _AddSeparateController
+    blocks, sources, ee = add(
+        builder, scenario, mon, control_plant, diffik, X_WE0, h, measurement_delay_ticks
+    )
 
-    cmd = builder.AddNamedSystem(
-        "command_guard", JointCommandGuard(-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD, h, q0)
-    )
-    builder.Connect(diffik.GetOutputPort("joint_positions"), cmd.get_desired_input_port())
-    builder.Connect(mon.get_fault_output_port(), cmd.get_link_fault_input_port())
-    sender = builder.AddNamedSystem(
-        "command_sender", IiwaCommandSender(q0.size, IiwaControlMode.kPositionOnly)
-    )
-    builder.Connect(cmd.get_command_output_port(), sender.get_position_input_port())
-    pub = builder.AddNamedSystem(
-        "command_publisher",
-        LcmPublisherSystem.Make(
-            channels.command, lcmt_iiwa_command, lcm, publish_period=h, use_cpp_serializer=True
-        ),
-    )
-    builder.Connect(sender.get_output_port(), pub.get_input_port())
+    cmd = _AddCommandPath(builder, diffik, mon, channels, lcm, q0, h)
 
     loggers = {}
     if log:
@@ -268,10 +295,7 @@ def MakeAdmittanceController(
                 "tau": mon.get_torque_output_port(),
             }
         )
-        for key, port in sources.items():
-            sink = LogVectorOutput(port, builder, h)
-            sink.set_name(f"log_{key}")
-            loggers[key] = sink
+        loggers = AddLoggers(builder, sources, h)
     diagram = builder.Build()
     diagram.set_name(f"admittance_controller_{scenario.name}")
     return AdmittanceControllerSystem(
