@@ -59,13 +59,14 @@ def test_compare_runs_strategies_and_writes_json_and_markdown(tmp_path):
         assert r["completed"] and r["deficit"] == 0.0
         (w,) = r["windows"]  # the 2.8 s run holds fig2's first stiff window (cut short)
         assert w["onset"] is not None and w["residual_mm_s"] > 0
-        assert r["protective_stop_time"] is None
-    # the adaptive loop has settled by the end of the (truncated) hold, the fixed one has not
-    assert not rows["paper"]["windows"][0]["still_oscillating"]
-    assert rows["fixed"]["windows"][0]["still_oscillating"]
-    assert (
-        rows["paper"]["windows"][0]["residual_mm_s"] < rows["fixed"]["windows"][0]["residual_mm_s"]
-    )
+    # the adaptive loop has settled by the end of the (truncated) hold; the fixed one shakes
+    # until the protective stop brakes it, so it has no settle time
+    paper, fixed = rows["paper"]["windows"][0], rows["fixed"]["windows"][0]
+    assert rows["paper"]["protective_stop_time"] is None
+    assert not paper["still_oscillating"] and paper["settle_time"] <= 1.0
+    assert rows["fixed"]["protective_stop_time"] is not None
+    assert fixed["protective_stop"] and fixed["settle_time"] is None
+    assert fixed["peak_envelope_mm_s"] > 2 * paper["peak_envelope_mm_s"]
     js, md = compare.write_outputs(result, tmp_path)
     assert json.loads(js.read_text())["rows"][0]["scenario"] == "fig2"
     text = md.read_text()
