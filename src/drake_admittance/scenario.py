@@ -146,6 +146,11 @@ class RobotParams:
     stop_braking_time: float = 0.1
     # ^ s, the stop decelerates every joint uniformly to rest over this time, then holds
     # (0 = hold the measured position at once)
+    ik: str = "dls"
+    # ^ dls | diffik: the differential IK from the admittance's X_WE to q̄ — ``dls`` damped
+    # least squares with scaled/clamped joint limits (cheap; fig2's stabilization metrics
+    # within 0.3 % of DiffIK's), ``diffik`` Drake's QP-based
+    # DifferentialInverseKinematicsIntegrator; see docs/speed.md
 
 
 @dataclass
@@ -182,7 +187,31 @@ class ObserverParams:
     threshold: float = 0.5  # -, I_s above which ``detected`` is 1 (metrics only)
 
 
-STRATEGIES = ("fixed", "heuristic", "observer", "paper")
+@dataclass
+class RobustStrategyParams:
+    """The ``robust`` strategy: the paper's ψ, ε, tank and forgetting factor, run as events
+    (:mod:`drake_admittance.core.robust_adapter` gives each mechanism and its reason; it
+    uses ``controller.threshold`` as ε and the controller's bounds, ``m̄``, ``δ``)."""
+
+    hold_off: float = 0.08  # s, events at least this far apart (detections between: same burst)
+    step_ratio: float = 3.0  # -, an event's target inertia is step_ratio · m on the raised DOFs
+    max_inertia: list[float] = field(default_factory=lambda: _six(1, 1, 1, 15, 15, 15))
+    # ^ kg·m², kg: cap of the target inertia (≥ nominal_inertia)
+    component_time_constant: float = 0.02  # s, averaging of each DOF's ψ component power
+    share_floor: float = 0.5  # -, an event raises DOFs with ≥ this share of the top power
+    dwell: float = 2.0  # s, inertia held after the last event before β pulls it back
+    forgetting_factor: float = 0.995  # -, β per period after the dwell (τ = −h/ln β)
+    return_acceleration: float = 0.15
+    # ^ m/s² (rad/s² on rotational DOFs): the decay changes the admittance's steady speed
+    # F/(R_d m) by at most this per second
+    oscillation_band: float = 3.0  # Hz, high-pass of the ψ components (events, allocation)
+    band_fraction: float = 0.15
+    # ^ -, an event needs the ψ components' RMS above oscillation_band ≥ band_fraction · ε
+    quiet_fraction: float = 0.75  # -, the return to m(0) pauses while ψ ≥ quiet_fraction · ε
+
+
+STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")
+IK_KINDS = ("dls", "diffik")
 
 
 @dataclass
@@ -223,10 +252,13 @@ class ControllerParams:
     # ^ periods of good samples after a non-finite/frozen fault over which the wrench fades
     # back in linearly from zero (the fault code stays raised meanwhile)
     strategy: str = "paper"
-    # ^ fixed | heuristic | observer | paper: what adapts M, D (``drake-admittance compare``);
-    # ``fixed``, like ``adaptation: false`` with any strategy, keeps M = M(0), D = D(0)
+    # ^ fixed | heuristic | observer | paper | robust: what adapts M, D (``drake-admittance
+    # compare``); ``fixed``, like ``adaptation: false`` with any strategy, keeps M = M(0),
+    # D = D(0). ``threshold`` is the ε the selected strategy's detector compares ψ against
+    # (``paper``, ``robust``, ``fixed``'s flag), the ε ``drake-admittance tune`` prints
     heuristic: HeuristicParams = field(default_factory=HeuristicParams)
     observer: ObserverParams = field(default_factory=ObserverParams)
+    robust: RobustStrategyParams = field(default_factory=RobustStrategyParams)
 
 
 @dataclass
@@ -428,6 +460,7 @@ def _check_robot(r: RobotParams) -> None:
         "must be ≥ 0 [s]",
         r.stop_braking_time,
     )
+    _need(r.ik in IK_KINDS, "robot.ik", f"must be one of {IK_KINDS}", r.ik)
 
 
 def _check_human(h: HumanParams) -> None:

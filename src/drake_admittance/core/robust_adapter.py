@@ -1,0 +1,369 @@
+"""The ``robust`` strategy: the paper's detection and tank-paid adaptation, run as events.
+
+Same structure as the paper (see :mod:`drake_admittance.core.detector` and
+:mod:`drake_admittance.core.adapter`): ψ of eq. (9) is compared against the tuned ε, the inertia
+rises from the energy tank with ``d = R_d m`` (eq. 25), the forgetting factor brings it back to
+``m(0)``, and no tick ever spends more than eq. (22) with the adapter's guards allows — so the
+tank's promise (``T ≥ δ``, no ``deficit`` while ``|F_j| ≤ d_j Ẋ_j``) and the port's passivity
+hold by the same argument. What changes is *when* and *how much* it spends; each mechanism
+answers a measurement (the figures are in ``docs/strategies.md``):
+
+1. **One burst, one event** (``hold_off``). The paper adds ``s`` on *every* tick with
+   ``ψ > ε``. At a useful (low) ε, ψ stays above ε for tens of consecutive ticks — partly the
+   adaptation's own doing: a jump of ``m`` changes the admittance's reference acceleration at
+   once — and the inertia runs away (fig2 at ε = 0.25: 93 detections, 106 kg). Here a
+   detection starts an *event* only when no event started in the last ``hold_off`` seconds;
+   detections inside the hold-off are the same burst and the step's own transient, and are
+   ignored. ``hold_off`` is about half a period of the 4–5 Hz oscillation this loop develops
+   (measured on fig2 without adaptation), the time the step needs to show in ψ.
+   A detection starts an event only if the ψ components also carry content in the
+   oscillation band (``oscillation_band``, ``band_fraction``): each component ``r_j`` is
+   high-passed (2nd-order Butterworth at 3 Hz) and averaged in power (below), and an event
+   needs ``sqrt(Σ_j p_j) ≥ band_fraction · ε``. ψ is a tracking error: a fast hand, or the
+   robot catching up with the hand while its inertia returns, raises it at < 1.5 Hz without
+   any oscillation. Measured at the first tick of each detection run (fig2_robust,
+   slow_sudden, stiff4000 at ε = 0.127): the band's RMS was 0.22–2.1 ε at every stiffening,
+   0.06 ε at the one relaxed detection (fig2, the robot returning from 15 kg).
+2. **A step sized to the oscillation** (``step_ratio``). An event sets a *target*
+   ``m* = ρ m`` on the DOFs that oscillate. The oscillation of an admittance coupled to a
+   stiff arm is set by ``K_h/m`` (its frequency is ``≈ sqrt(K_h/m)``), so what stops it is a
+   *factor* on ``m``, not a fixed number of kilograms: a fixed step is too small at 4000 N/m
+   and too large at 1500 N/m. The adapter then climbs to ``m*`` at the rate eq. (22) allows
+   (a few ticks; ``m̄`` caps each tick), so each tick stays within the tank's budget.
+   ``max_inertia`` caps ``m*`` (a robot that becomes a brick is no solution).
+3. **The budget goes where the oscillation is** (allocation). Eq. (22) splits the tank's
+   energy with fixed weights α: with three active DOFs each gets a third of the step,
+   whatever DOF actually oscillates. Here each active DOF keeps the power of its ψ component
+   ``r_j = (ẍ̄_j − ẍ_j)/Ẍ_j + R_d,j (ẋ̄_j − ẋ_j)/Ẋ_j`` in the oscillation band
+   (high-passed, squared and exponentially averaged over ``component_time_constant``), so
+   a DOF's own slow tracking error does not count; an event raises the DOFs holding at least
+   ``share_floor`` of the largest component power, and eq. (22)'s weights become their
+   shares of that power (non-negative, summing to 1, zero elsewhere). With one active DOF
+   this is α = e_j.
+4. **Hold, then forget** (``dwell``). The forgetting factor of eq. (24) starts pulling the
+   inertia down on the very next tick, while the arm is still stiff: the oscillation
+   returns, is detected again, and hovers at the detection level (a 5–7 mm/s residual and a
+   1–1.7 s settle in issue 14's measurement). Here ``Δm`` is held for ``dwell`` seconds after
+   the last event and only then decays by ``β`` per period back to ``m(0)``. ``dwell`` plus
+   the decay is what keeps the robot heavy after the arm relaxes, so both are chosen to bring
+   ``m`` back within 5 % of ``m(0)`` in under 3 s after a stiffening ends.
+5. **A return the user does not feel as a jolt** (``return_acceleration``). While the robot
+   is heavy the hand runs ahead of it and holds a force ``F`` (12 N with a relaxed 250 N/m arm
+   on fig2); as ``m`` falls, the admittance's steady speed ``F/(R_d m)`` rises and the robot
+   accelerates to catch up. Decaying 15 kg with τ = 0.25 s did that at ≈ 0.9 m/s², enough
+   for ψ (a tracking error) to pass a low ε with the arm relaxed: a new event, and the robot
+   heavy again (fig2 at ε = 0.127: 86 relaxed detections). The decrease per period is
+   therefore limited so that ``F_j/(R_d,j m_j)`` changes by at most
+   ``return_acceleration · h``: ``|Δm_j| ≤ a_r h R_d,j m_j² / |F_j|``; and it pauses on any
+   tick with ``ψ ≥ quiet_fraction · ε``. The robot, light again, catches up with a hand that
+   ran ahead and then turns with it: on fig2 that alone took ψ to 0.17 > ε = 0.127 at
+   1.7 kg, 1.5 s after the arm relaxed. Pausing the return while ψ is three quarters of the
+   way to ε keeps the return itself from looking like an oscillation (0.75 ε = 0.095 on fig2
+   lies above the 0.078 its relaxed hand reaches at ``m(0)``, so a calm return never waits).
+   With ``a_r`` = 0.3 m/s² fig2 still had 102 relaxed ticks with ψ > ε (no event) as the
+   robot, back at 2.5–4 kg, met the hand's reversal; with 0.15 m/s²: none, and 15 kg back
+   within 5 % of ``m(0)`` 2.94 s after the arm relaxed.
+
+Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
+the sensed wrench ``F_i``)::
+
+    r = acc_gain ⊙ (a_i − ẍ_i) + vel_gain ⊙ (v_i − ẋ_i)       ψ_i = ‖r‖       (eq. 9)
+    r^hp = HP(r)                              (per DOF, 2nd-order Butterworth high-pass)
+    p ← λ p + (1 − λ) (r^hp)²                                 (component power, λ = e^{−h/τ})
+    event = ψ_i > ε and sqrt(Σ p) ≥ band_fraction · ε and no event in the last hold_off
+    on an event: O = {j active : p_j ≥ share_floor · max p};  α'_j = p_j / Σ_O p (j ∈ O);
+                 Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O
+    b = 1 while the last event is less than ``dwell`` ago, else β
+    Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
+            (Δm'_j = Δm_j, no decay, on a tick with ψ_i ≥ quiet_fraction · ε)
+    s_j = clip(Δm*_j − Δm'_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
+    Δm ← Δm' + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m       (eq. 24–25)
+
+with ``E = T_i − δ − ½ Σ_j max(0, m_i,j − m_i−1,j) v_i,j²`` and ``V_j = Ẋ_j`` or
+``κ|v_j|`` exactly as in :func:`drake_admittance.core.adapter.inertia_increment`. Since
+``s_j`` never exceeds what that function would spend with weights α' (and α' is a valid weight
+vector), the adapter's deficit-free argument carries over unchanged.
+
+Units: inertia kg·m² or kg, damping N·m·s/rad or N·s/m, energy J, velocity rad/s or m/s,
+acceleration rad/s² or m/s², times s; ψ, ε, ρ, shares dimensionless.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from drake_admittance.core import _validate
+from drake_admittance.core.adapter import SAFETY, VELOCITY_MARGIN
+
+
+@dataclass(frozen=True)
+class RobustParams:
+    """Constant parameters of the ``robust`` strategy (detector and adapter in one).
+
+    Attributes:
+        nominal_inertia: ``m(0)`` [kg·m², kg] (6,), positive.
+        nominal_damping: ``d(0)`` [N·m·s/rad, N·s/m] (6,), positive.
+        velocity_bounds: ``Ẋ`` [rad/s, m/s] (6,), positive (eq. 6 and 22).
+        acceleration_bounds: ``Ẍ`` [rad/s², m/s²] (6,), positive (eq. 7).
+        max_inertia_step: ``m̄`` [kg·m², kg] (6,), positive: at most this per period (eq. 21).
+        forgetting_factor: ``β ∈ (0, 1]`` per period (eq. 24), applied after the dwell.
+        min_energy: tank floor ``δ`` [J], positive.
+        threshold: ``ε`` of eq. (9), positive.
+        period: control period ``h`` [s].
+        active_dofs: six booleans; inactive DOFs never adapt and do not enter ψ.
+        hold_off: events are at least this far apart [s], ≥ 0 (mechanism 1).
+        step_ratio: ``ρ > 1``, the target inertia of an event is ``ρ m`` (mechanism 2).
+        max_inertia: ``m_max`` [kg·m², kg] (6,), ≥ ``m(0)``: cap of the target (mechanism 2).
+        component_time_constant: ``τ`` of the component power average [s], > 0 (mechanism 3).
+        share_floor: an event raises DOFs with at least this share of the largest component
+            power, in (0, 1] (mechanism 3).
+        dwell: inertia held this long after the last event before it decays [s], ≥ 0
+            (mechanism 4).
+        return_acceleration: ``a_r`` [m/s² on translational, rad/s² on rotational DOFs],
+            > 0: the decay's limit (mechanism 5).
+        oscillation_band: cut-off of the components' high-pass [Hz], in (0, 1/(2h))
+            (mechanisms 1 and 3).
+        band_fraction: an event needs the band's RMS ≥ this · ε, ≥ 0 (mechanism 1).
+        quiet_fraction: the decay pauses while ψ ≥ this · ε, > 0 (mechanism 5).
+    """
+
+    nominal_inertia: tuple
+    nominal_damping: tuple
+    velocity_bounds: tuple
+    acceleration_bounds: tuple
+    max_inertia_step: tuple
+    forgetting_factor: float
+    min_energy: float
+    threshold: float
+    period: float = 1e-3
+    active_dofs: tuple = (True,) * 6
+    hold_off: float = 0.08
+    step_ratio: float = 3.0
+    max_inertia: tuple = (1.0, 1.0, 1.0, 15.0, 15.0, 15.0)
+    component_time_constant: float = 0.02
+    share_floor: float = 0.5
+    dwell: float = 2.0
+    return_acceleration: float = 0.15
+    oscillation_band: float = 3.0
+    band_fraction: float = 0.15
+    quiet_fraction: float = 0.75
+    m0: np.ndarray = field(init=False, repr=False, compare=False)
+    d0: np.ndarray = field(init=False, repr=False, compare=False)
+    damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
+    mask: np.ndarray = field(init=False, repr=False, compare=False)
+    velocity_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    acceleration_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    x_dot_bound: np.ndarray = field(init=False, repr=False, compare=False)
+    m_bar: np.ndarray = field(init=False, repr=False, compare=False)
+    m_max: np.ndarray = field(init=False, repr=False, compare=False)
+    hold_off_ticks: int = field(init=False, repr=False, compare=False)
+    dwell_ticks: int = field(init=False, repr=False, compare=False)
+    power_decay: float = field(init=False, repr=False, compare=False)
+    highpass: tuple = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        s = object.__setattr__
+        V = _validate
+        for name in (
+            "nominal_inertia",
+            "nominal_damping",
+            "velocity_bounds",
+            "acceleration_bounds",
+            "max_inertia_step",
+            "max_inertia",
+        ):
+            s(self, name, V.vector6(name, getattr(self, name)))
+        beta = V.scalar("forgetting_factor", self.forgetting_factor)
+        if not 0.0 < beta <= 1.0:
+            raise ValueError(f"forgetting_factor: β must lie in (0, 1], got {beta}")
+        s(self, "forgetting_factor", beta)
+        for name in (
+            "min_energy",
+            "threshold",
+            "period",
+            "component_time_constant",
+            "return_acceleration",
+            "quiet_fraction",
+        ):
+            s(self, name, V.scalar(name, getattr(self, name)))
+        fc = V.scalar("oscillation_band", self.oscillation_band)
+        if not fc < 0.5 / self.period:
+            raise ValueError(f"oscillation_band: must be below 1/(2h), got {fc} Hz")
+        s(self, "oscillation_band", fc)
+        for name in ("hold_off", "dwell", "band_fraction"):
+            s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
+        rho = V.scalar("step_ratio", self.step_ratio)
+        if not rho > 1.0:
+            raise ValueError(f"step_ratio: ρ must be > 1, got {rho}")
+        s(self, "step_ratio", rho)
+        floor = V.scalar("share_floor", self.share_floor)
+        if not floor <= 1.0:
+            raise ValueError(f"share_floor: must lie in (0, 1], got {floor}")
+        s(self, "share_floor", floor)
+        s(self, "active_dofs", V.bools6("active_dofs", self.active_dofs))
+        m0 = np.array(self.nominal_inertia)
+        d0 = np.array(self.nominal_damping)
+        m_max = np.array(self.max_inertia)
+        if np.any(m_max < m0):
+            raise ValueError(
+                f"max_inertia: every component must be ≥ nominal_inertia {m0.tolist()}, "
+                f"got {m_max.tolist()}"
+            )
+        mask = np.array(self.active_dofs, dtype=float)
+        Xd = np.array(self.velocity_bounds)
+        derived = {
+            "m0": m0,
+            "d0": d0,
+            "damping_ratio": d0 / m0,
+            "mask": mask,
+            "velocity_gain": mask * (d0 / m0) / Xd,
+            "acceleration_gain": mask / np.array(self.acceleration_bounds),
+            "x_dot_bound": Xd,
+            "m_bar": np.array(self.max_inertia_step),
+            "m_max": m_max,
+        }
+        for k, a in derived.items():
+            a.setflags(write=False)
+            s(self, k, a)
+        s(self, "hold_off_ticks", int(round(self.hold_off / self.period)))
+        s(self, "dwell_ticks", int(round(self.dwell / self.period)))
+        s(self, "power_decay", math.exp(-self.period / self.component_time_constant))
+        # 2nd-order Butterworth high-pass by the bilinear transform (pre-warped):
+        # (b0, b1, b2, a1, a2) of y = b0 x + b1 x⁻¹ + b2 x⁻² − a1 y⁻¹ − a2 y⁻²
+        k = math.tan(math.pi * fc * self.period)
+        n = 1.0 / (1.0 + math.sqrt(2.0) * k + k * k)
+        hp = (n, -2.0 * n, n, 2.0 * (k * k - 1.0) * n, (1.0 - math.sqrt(2.0) * k + k * k) * n)
+        s(self, "highpass", hp)
+
+
+class RobustState(NamedTuple):
+    """State at tick ``i`` (6-vectors in kg·m²/kg, N·m·s/rad / N·s/m; ψ dimensionless):
+
+    delta_inertia ``Δm_i``; inertia ``m_i``; damping ``d_i``; previous_inertia ``m_{i−1}``;
+    target ``Δm*_i``; weights α' of the last event; power: component power ``p_i``;
+    since_event: ticks since the last event (large before the first); psi, detected: ψ and
+    the flag of the previous tick's inputs; events: events so far; filter1, filter2: the
+    high-pass's state per DOF (transposed direct form II).
+    """
+
+    delta_inertia: np.ndarray
+    inertia: np.ndarray
+    damping: np.ndarray
+    previous_inertia: np.ndarray
+    target: np.ndarray
+    weights: np.ndarray
+    power: np.ndarray
+    since_event: int
+    psi: float
+    detected: bool
+    events: int
+    filter1: np.ndarray
+    filter2: np.ndarray
+
+
+#: ``since_event`` before any event: beyond every hold-off and dwell [ticks].
+NEVER = 2**40
+
+
+def robust_initial_state(params: RobustParams) -> RobustState:
+    """``Δm = 0``, ``m = m(0)``, ``d = d(0)``, no event yet, ψ = 0."""
+    z = np.zeros(6)
+    return RobustState(
+        z, params.m0.copy(), params.d0.copy(), params.m0.copy(), z.copy(), z.copy(), z.copy(),
+        NEVER, 0.0, False, 0, z.copy(), z.copy(),
+    )  # fmt: skip
+
+
+def budget(params: RobustParams, state: RobustState, weights, tank_energy, velocity):
+    """Largest increase per DOF this tick may spend [kg·m², kg] (6,): eq. (22) with weights
+    ``weights`` and the guards of :func:`drake_admittance.core.adapter.inertia_increment`
+    (previous increase still unpaid, ``V_j = κ|v_j|`` above ``Ẋ_j``), capped by ``m̄``."""
+    rise = np.maximum(state.inertia - state.previous_inertia, 0.0)
+    unpaid = 0.5 * float(rise @ (velocity * velocity))
+    energy = tank_energy - params.min_energy - unpaid
+    energy -= SAFETY * (abs(tank_energy) + params.min_energy)
+    if energy <= 0.0:
+        return np.zeros(6)
+    speed = np.abs(velocity)
+    bound = np.where(speed > params.x_dot_bound, VELOCITY_MARGIN * speed, params.x_dot_bound)
+    s = 2.0 * params.mask * weights * energy / (bound * bound)
+    return np.minimum(s, params.m_bar)
+
+
+def robust_step(
+    params: RobustParams,
+    state: RobustState,
+    reference_velocity: np.ndarray,
+    reference_acceleration: np.ndarray,
+    measured_velocity: np.ndarray,
+    measured_acceleration: np.ndarray,
+    tank_energy: float,
+    wrench: np.ndarray | None = None,
+) -> RobustState:
+    """One period; returns the state at tick ``i+1`` (see the module docstring).
+
+    Args:
+        params: constants.
+        state: state at tick ``i``.
+        reference_velocity: the admittance's ``v_i`` [rad/s, m/s] (6,).
+        reference_acceleration: the admittance's ``a_i`` [rad/s², m/s²] (6,).
+        measured_velocity: ``ẋ_i`` at E [rad/s, m/s] (6,).
+        measured_acceleration: ``ẍ_i`` at E [rad/s², m/s²] (6,).
+        tank_energy: ``T_i`` [J].
+        wrench: sensed ``F_i`` [N·m, N] (6,); None: zero (no limit on the decay).
+    """
+    p = params
+    r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
+    r += p.velocity_gain * (reference_velocity - measured_velocity)
+    psi = math.sqrt(float(r @ r))
+    detected = psi > p.threshold
+    b0, b1, b2, a1, a2 = p.highpass
+    y = b0 * r + state.filter1
+    f1 = b1 * r - a1 * y + state.filter2
+    f2 = b2 * r - a2 * y
+    lam = p.power_decay
+    power = lam * state.power + (1.0 - lam) * (y * y)
+    since = state.since_event + 1 if state.since_event < NEVER else NEVER
+    target, weights, events = state.target, state.weights, state.events
+    in_band = math.sqrt(float(power.sum())) >= p.band_fraction * p.threshold
+    if detected and in_band and state.since_event >= p.hold_off_ticks:
+        top = float(power.max())
+        if top > 0.0:
+            chosen = (power >= p.share_floor * top) & (p.mask > 0)
+        else:  # no power yet (cannot happen after a detection, kept for safety)
+            chosen = p.mask > 0
+        w = np.where(chosen, power, 0.0)
+        total = float(w.sum())
+        weights = w / total if total > 0.0 else chosen / float(chosen.sum())
+        goal = np.minimum(p.step_ratio * state.inertia, p.m_max) - p.m0
+        target = np.where(chosen, np.maximum(state.target, goal), state.target)
+        since = 0
+        events += 1
+    b = 1.0 if since < p.dwell_ticks else p.forgetting_factor
+    if b < 1.0 and psi < p.quiet_fraction * p.threshold:
+        drop = (1.0 - b) * state.delta_inertia
+        if wrench is not None:
+            F = np.abs(wrench)
+            m = state.inertia
+            limit = p.return_acceleration * p.period * p.damping_ratio * m * m
+            np.divide(limit, F, out=limit, where=F > 0.0)
+            limit[F <= 0.0] = np.inf
+            np.minimum(drop, limit, out=drop)
+        held = state.delta_inertia - drop
+    else:
+        held = state.delta_inertia.copy()
+    want = np.maximum(target - held, 0.0)
+    if want.any():
+        s = np.minimum(want, budget(p, state, weights, tank_energy, reference_velocity))
+        dm = held + s
+    else:
+        dm = held
+    m = p.m0 + dm
+    return RobustState(
+        dm, m, p.damping_ratio * m, state.inertia, b * target, weights, power, since, psi,
+        detected, events, f1, f2,
+    )  # fmt: skip
