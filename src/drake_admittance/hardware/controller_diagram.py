@@ -129,7 +129,7 @@ def MakeAdmittanceController(
     """
     c = scenario.controller
     h = c.period
-    if c.strategy in ("heuristic", "observer"):
+    if c.strategy not in ("paper", "fixed"):
         raise ValueError(
             f"controller.strategy: the LCM controller runs 'paper' and 'fixed', got {c.strategy!r}"
         )
