@@ -179,8 +179,8 @@ def protective_stop_event(
     the velocity it trips on is logged in the same row as the latched code; the brake acts
     from that row on). The reason names the limit and the joint, found by replaying the
     core's step on the logged rows ``n − 1, n`` with the scenario's margins (default ones
-    without a scenario), e.g. ``"joint velocity limit (joint 4: |q̇| = 1.94 rad/s,
-    extrapolated 2.18 rad/s, limit 2.23 rad/s)"``.
+    without a scenario), e.g. ``"joint velocity limit (joint 4: |q̇| = 2.01 rad/s,
+    extrapolated 2.14 rad/s, limit 2.23 rad/s)"``.
     """
     from drake_admittance.core import protective_stop as core
 
