@@ -279,18 +279,23 @@ def test_control_rejects_bad_timeouts(capsys):
 def test_loopback_matches_simulate_but_for_one_tick_of_measured_velocity():
     """hardware-sim + controller over memq, 0.6 s of fig2 noise-free: the command and wrench
     paths lag exactly as in ``simulate`` (bit-identical plant state and reference); the
-    measured EE velocity is that of ``simulate`` one tick later (the status message's hop)."""
+    measured EE velocity and ψ are those of ``simulate`` one tick later (the status
+    message's hop)."""
     from drake_admittance.hardware.session import run_loopback
     from drake_admittance.simulation import run_scenario
 
     sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
-    a = run_loopback(sc).arrays
+    a = run_loopback(sc, measurement_delay_ticks=1).arrays
     b = run_scenario(sc, progress=False).arrays
     n = min(a["t"].size, b["t"].size)
     assert n == 601
     for k in ("q", "v", "wrench", "reference_velocity", "human_force"):
         np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)
     np.testing.assert_allclose(a["ee_velocity"][1:n], b["ee_velocity"][: n - 1], atol=1e-15)
+    # measurement_delay_ticks=1: the detector compares the measurement with the reference of
+    # its instant, so ψ is simulate's one tick later
+    np.testing.assert_allclose(a["psi"][1:n], b["psi"][: n - 1], rtol=0, atol=1e-12)
+    assert b["psi"].max() > 0.01
     assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4  # it moves
     assert np.all(a["link_fault"] == 0) and math.isfinite(a["psi"].sum())
 
@@ -327,3 +332,23 @@ def test_timing_metrics_count_ticks_behind_their_slot():
     assert m["missed_deadlines"] == 4
     assert m["tick_time_max_ms"] == pytest.approx(3.5)
     assert m["tick_time_p50_ms"] == pytest.approx(1.0)
+
+
+def test_chunk_watch_flushes_and_stops_on_overrun_or_a_link_stop_code():
+    from types import SimpleNamespace
+
+    from drake_admittance.hardware import session
+
+    flushed, code, late = [], [0], [0.0]
+    log = SimpleNamespace(flush=lambda ctx: flushed.append(ctx.get_time()))
+    timer = SimpleNamespace(excess_lateness=lambda: late[0])
+    port = SimpleNamespace(Eval=lambda ctx: [code[0]])
+    link = SimpleNamespace(get_fault_output_port=lambda: port)
+    stopped = []
+    watch = session._chunk_watch(log, timer, link, None, 0.5, 0.1, stopped)
+    at = [SimpleNamespace(get_time=lambda t=t: t) for t in (0.2, 0.5, 0.7, 1.0)]
+    assert not any(watch(c) for c in at) and flushed == [0.5, 1.0] and not stopped
+    late[0] = 0.2
+    assert watch(at[-1]) and stopped == [(1.0, "overrun")]
+    late[0], code[0] = 0.0, next(iter(session.STOP_CODES))
+    assert watch(at[-1]) and stopped[-1] == (1.0, session.LINK_FAULT_NAMES[code[0]])

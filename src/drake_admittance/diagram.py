@@ -254,12 +254,18 @@ def _AddDetectorAndAdapter(builder: DiagramBuilder, scenario: Scenario, p: CoreP
     """The strategy's ``(detector, adapter)``: ``paper``/``fixed``: OscillationDetector (eq. 9)
     → ParameterAdapter (disabled for ``fixed`` or ``adaptation: false``); ``heuristic``:
     HeuristicDetector (eq. 5) → the same ParameterAdapter; ``observer``: one
-    StabilityObserver that is both."""
+    StabilityObserver that is both; ``robust``: one RobustAdapter that is both (it reads the
+    tank's energy, the reference and measured motion and the sensed wrench)."""
     from drake_admittance.systems import HeuristicDetector, StabilityObserver
 
     c = scenario.controller
     if c.strategy == "observer":
         det = builder.AddNamedSystem("detector", StabilityObserver(p.observer, c.adaptation))
+        return det, det
+    if c.strategy == "robust":
+        from drake_admittance.systems.robust_adapter import RobustAdapter
+
+        det = builder.AddNamedSystem("detector", RobustAdapter(p.robust, c.adaptation))
         return det, det
     if c.strategy == "heuristic":
         det = HeuristicDetector(p.heuristic.threshold, p.admittance.period, p.heuristic.active_dofs)
@@ -303,6 +309,8 @@ def _ConnectController(builder: DiagramBuilder, adm, tank, det, adapt, mon) -> N
         C(det.get_detected_output_port(), adapt.get_detected_input_port())
         C(tank.get_energy_output_port(), adapt.get_tank_energy_input_port())
         C(adm.get_velocity_output_port(), adapt.get_velocity_input_port())
+    elif det.HasInputPort("tank_energy"):  # robust: detector and tank-paid adapter in one
+        C(tank.get_energy_output_port(), det.GetInputPort("tank_energy"))
     C(adm.get_velocity_output_port(), mon.GetInputPort("velocity"))
     C(adm.get_kinetic_energy_output_port(), mon.GetInputPort("kinetic_energy"))
     C(tank.get_energy_output_port(), mon.GetInputPort("tank_energy"))
@@ -528,7 +536,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     sensed = guard.get_wrench_output_port()  # the controller only ever sees the guarded wrench
     builder.Connect(sensed, adm.get_wrench_input_port())
     builder.Connect(sensed, mon.GetInputPort("wrench"))
-    if det.HasInputPort("wrench"):  # the heuristic and observer strategies
+    if det.HasInputPort("wrench"):  # the heuristic, observer and robust strategies
         builder.Connect(sensed, det.GetInputPort("wrench"))
 
     sensor = AddEndEffectorSensor(builder, plant, E_body, det, h)
