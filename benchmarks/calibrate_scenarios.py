@@ -11,6 +11,11 @@ by hand: rerun this whenever ``tune`` or the loop changes.
     python benchmarks/calibrate_scenarios.py --dry-run       # print, write nothing
     python benchmarks/calibrate_scenarios.py --tune-arg=--confidence --tune-arg=0.9999
 
+Each strategy is tuned with its own threshold model (``paper``: the lognormal of eq. 11,
+``robust``: the tail model) and both go into ``controller.strategy_thresholds``, so that
+``compare``, ``sweep`` and ``stress`` run each strategy on its own ε; a ``paper`` scenario keeps
+its shipped ``threshold`` (the reproduction must not move).
+
 Runs go to ``runs/calibration/<CAL>/``; the table of ε per scenario is printed at the end.
 """
 
@@ -29,6 +34,10 @@ SCENARIOS = ROOT / "src" / "drake_admittance" / "scenarios"
 
 #: scenario → the calibration scenario whose ψ gives its ε (same robot, DOFs, relaxed arm).
 CALIBRATION_OF = {
+    "fig2": "calibration",
+    "unseen": "calibration",
+    "unseen_mild": "calibration",
+    "sweep": "calibration",
     "fig2_robust": "calibration",
     "stiff4000": "calibration",
     "slow_sudden": "calibration",
@@ -38,6 +47,9 @@ CALIBRATION_OF = {
 }
 
 THRESHOLD_LINE = re.compile(r"^(\s+threshold:\s*)([-+0-9.eE]+)(.*)$", re.MULTILINE)
+STRATEGY_THRESHOLDS_LINE = re.compile(r"^\s+strategy_thresholds:.*\n", re.MULTILINE)
+#: strategy → the threshold model of its own tuning (the paper's is eq. 11's lognormal).
+MODEL_OF = {"paper": "lognormal", "robust": "tail"}
 
 
 def simulate(cal: str, out: pathlib.Path, reuse: bool) -> pathlib.Path:
@@ -59,15 +71,28 @@ def tune(log: pathlib.Path, extra: list[str]) -> dict:
     return result
 
 
-def write_threshold(name: str, epsilon: float, dry_run: bool) -> str:
+def write_threshold(name: str, eps: dict, cal: str, dry_run: bool) -> str:
+    """Write each strategy's ε (``eps``: strategy → ε) as ``controller.strategy_thresholds``
+    and, for a scenario whose strategy is ``robust``, its ε as ``controller.threshold`` (a
+    ``paper`` scenario keeps its shipped threshold: the reproduction must not move)."""
     path = SCENARIOS / f"{name}.yaml"
-    text = path.read_text()
-    new, n = THRESHOLD_LINE.subn(lambda m: f"{m.group(1)}{epsilon:.4g}{m.group(3)}", text)
+    text = STRATEGY_THRESHOLDS_LINE.sub("", path.read_text())
+    robust = re.search(r"^\s+strategy:\s*robust\b", text, re.MULTILINE) is not None
+    # 3 significant digits for the paper's ε, as fig2 ships it (1.78), 4 for the tail model's
+    flow = ", ".join(f"{k}: {v:.{3 if k == 'paper' else 4}g}" for k, v in sorted(eps.items()))
+    note = f"  # tuned on `{cal}` (benchmarks/calibrate_scenarios.py)"
+
+    def line(m):
+        value = f"{eps['robust']:.4g}{m.group(3)}" if robust else f"{m.group(2)}{m.group(3)}"
+        indent = m.group(1)[: len(m.group(1)) - len(m.group(1).lstrip())]
+        return f"{m.group(1)}{value}\n{indent}strategy_thresholds: {{{flow}}}{note}"
+
+    new, n = THRESHOLD_LINE.subn(line, text)
     if n != 1:
         raise SystemExit(f"{path}: expected one 'threshold:' line, found {n}")
     if not dry_run:
         path.write_text(new)
-    return f"{epsilon:.4g}"
+    return flow
 
 
 def main(argv=None) -> int:
@@ -87,12 +112,19 @@ def main(argv=None) -> int:
     with concurrent.futures.ThreadPoolExecutor(max(1, args.workers)) as ex:
         runs = ex.map(lambda c: simulate(c, out / c, args.reuse), cals)
         logs = dict(zip(cals, runs, strict=True))
-    tuned = {c: tune(logs[c], args.tune_arg) for c in cals}
-    print(f"{'scenario':14s} {'calibration':20s} {'epsilon':>10s}  valid")
+    tuned = {
+        (c, s): tune(logs[c], ["--model", m, *args.tune_arg])
+        for c in cals
+        for s, m in MODEL_OF.items()
+    }
+    print(f"{'scenario':14s} {'calibration':20s} {'epsilon per strategy':>30s}  valid")
     for name, cal in pairs.items():
-        r = tuned[cal]
-        eps = write_threshold(name, float(r["epsilon"]), args.dry_run) if r["valid"] else "—"
-        print(f"{name:14s} {cal:20s} {eps:>10s}  {r['valid']} {'; '.join(r['reasons'])}")
+        rs = {s: tuned[(cal, s)] for s in MODEL_OF}
+        valid = all(r["valid"] for r in rs.values())
+        eps = {s: float(r["epsilon"]) for s, r in rs.items()}
+        flow = write_threshold(name, eps, cal, args.dry_run) if valid else "—"
+        reasons = "; ".join(x for r in rs.values() for x in r["reasons"])
+        print(f"{name:14s} {cal:20s} {flow:>30s}  {valid} {reasons}")
     return 0 if all(r["valid"] for r in tuned.values()) else 1
 
 

@@ -113,3 +113,37 @@ def test_core_params_are_the_scenarios_values():
     assert list(p.detector.damping_ratio) == ratio
     assert p.observer.sample_period == 1 / c.observer.sample_rate
     assert p.guard.recovery_ticks == c.fault_recovery_ticks
+
+
+def test_with_strategy_takes_the_strategys_own_threshold():
+    from drake_admittance.scenario import load_scenario, with_strategy
+
+    s = load_scenario("fig2")
+    eps = s.controller.strategy_thresholds
+    assert set(eps) >= {"paper", "robust"}
+    assert with_strategy(s, "robust").controller.threshold == eps["robust"]
+    assert with_strategy(s, "paper").controller.threshold == eps["paper"]
+    # a strategy the scenario carries no ε for keeps the scenario's threshold
+    assert with_strategy(s, "observer").controller.threshold == s.controller.threshold
+    assert with_strategy(s, "fixed").controller.adaptation is False
+    assert s.controller.strategy == "paper"  # the original is untouched
+
+
+def test_fig2_paper_threshold_is_its_own_tuned_value():
+    # the reproduction: fig2's own ε is the paper's (lognormal) ε its calibration gives
+    from drake_admittance.scenario import load_scenario
+
+    c = load_scenario("fig2").controller
+    assert c.strategy_thresholds["paper"] == c.threshold
+
+
+@pytest.mark.parametrize(
+    "value, rule",
+    [({"nonsense": 0.1}, "keys must be strategies"), ({"robust": -1.0}, "must be > 0")],
+)
+def test_bad_strategy_thresholds_are_named(value, rule):
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    with pytest.raises(ValueError, match="controller.strategy_thresholds") as e:
+        with_overrides(load_scenario("fig2"), **{"controller.strategy_thresholds": value})
+    assert rule in str(e.value)

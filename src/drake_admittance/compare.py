@@ -46,7 +46,16 @@ import numpy as np
 
 logger = logging.getLogger(__name__)
 
-DEFAULT_SCENARIOS = ("fig2", "unseen", "unseen_mild")
+DEFAULT_SCENARIOS = (
+    "fig2",
+    "unseen",
+    "unseen_mild",
+    "y_axis",
+    "xyz",
+    "stiff4000",
+    "slow_sudden",
+    "rz",
+)
 #: Per-window columns: (key in a row's ``windows``, heading, format).
 WINDOW_COLUMNS = [
     ("detection_latency", "latency [s]", "{:.3f}"),
@@ -109,13 +118,11 @@ RUN_KEYS = (
 
 
 def strategy_scenario(scenario, strategy: str):
-    """``scenario`` run with ``strategy`` (adaptation on, except for ``fixed``)."""
-    from drake_admittance.scenario import with_overrides
+    """``scenario`` run with ``strategy`` (:func:`drake_admittance.scenario.with_strategy`:
+    adaptation on except for ``fixed``, the strategy's own ε when the scenario carries one)."""
+    from drake_admittance.scenario import with_strategy
 
-    return with_overrides(
-        scenario,
-        **{"controller.strategy": strategy, "controller.adaptation": strategy != "fixed"},
-    )
+    return with_strategy(scenario, strategy)
 
 
 def back_to_nominal_times(arrays: dict, scenario, tol: float = 0.05) -> list:

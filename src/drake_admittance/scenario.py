@@ -259,6 +259,11 @@ class ControllerParams:
     heuristic: HeuristicParams = field(default_factory=HeuristicParams)
     observer: ObserverParams = field(default_factory=ObserverParams)
     robust: RobustStrategyParams = field(default_factory=RobustStrategyParams)
+    strategy_thresholds: dict[str, float] = field(default_factory=dict)
+    # ^ -, strategy name → the ε that strategy's detector uses when this scenario is switched to
+    # it (``compare``, ``sweep``, ``stress``, :func:`with_strategy`): each strategy keeps its own
+    # tuning (``paper``: the lognormal of eq. 11; ``robust``: the tail model), tuned on the same
+    # calibration run. ``threshold`` stays the ε of the selected ``strategy``.
 
 
 @dataclass
@@ -382,6 +387,17 @@ def with_overrides(scenario: Scenario, **changes) -> Scenario:
     return s
 
 
+def with_strategy(scenario: Scenario, strategy: str) -> Scenario:
+    """``scenario`` run with ``strategy``: adaptation on (except for ``fixed``) and, when
+    ``controller.strategy_thresholds`` names the strategy, that ε as ``controller.threshold``
+    (so a strategy is never compared on another strategy's threshold)."""
+    changes = {"controller.strategy": strategy, "controller.adaptation": strategy != "fixed"}
+    eps = scenario.controller.strategy_thresholds.get(strategy)
+    if eps is not None:
+        changes["controller.threshold"] = float(eps)
+    return with_overrides(scenario, **changes)
+
+
 def _need(ok: bool, name: str, rule: str, value) -> None:
     if not ok:
         raise ValueError(f"{name}: {rule}, got {value!r}")
@@ -415,6 +431,16 @@ def validate_scenario(s: Scenario) -> None:
     _need(
         c.strategy in STRATEGIES, "controller.strategy", f"must be one of {STRATEGIES}", c.strategy
     )
+    for name, eps in c.strategy_thresholds.items():
+        _need(
+            name in STRATEGIES,
+            "controller.strategy_thresholds",
+            f"keys must be strategies {STRATEGIES}",
+            name,
+        )
+        _need(
+            _finite(eps) and eps > 0, f"controller.strategy_thresholds.{name}", "must be > 0", eps
+        )
     core_params(s)  # every rule of the core blocks, named by the scenario field
 
 

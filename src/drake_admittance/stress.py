@@ -148,6 +148,10 @@ def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DUR
         "controller.nominal_damping": [10.0 * m for m in inertia],
         "controller.weights": weights,
         "controller.strategy": strategy,
+        # each strategy on its own tuned ε when the base carries one
+        "controller.threshold": float(
+            base.controller.strategy_thresholds.get(strategy, base.controller.threshold)
+        ),
         "faults.events": faults,
     }
     if ik is not None:

@@ -107,6 +107,8 @@ def point_scenario(base, strategy: str, stiffness: float, inertia: float, dofs=N
             "controller.nominal_damping": d,
             "controller.strategy": strategy,
             "controller.adaptation": True,
+            # each strategy on its own tuned ε when the base carries one
+            "controller.threshold": float(c.strategy_thresholds.get(strategy, c.threshold)),
         },
     )
 

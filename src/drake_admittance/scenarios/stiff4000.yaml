@@ -23,3 +23,4 @@ sensor:
 controller:
   strategy: robust
   threshold: 0.1272  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
+  strategy_thresholds: {paper: 1.78, robust: 0.1272}  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)

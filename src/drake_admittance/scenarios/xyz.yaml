@@ -26,3 +26,4 @@ controller:
   active_dofs: [false, false, false, true, true, true]
   weights: [0, 0, 0, 0.3333333333333333, 0.3333333333333333, 0.3333333333333334]
   threshold: 0.1531  # tuned on `xyz_calibration` (benchmarks/calibrate_scenarios.py)
+  strategy_thresholds: {paper: 1.09, robust: 0.1531}  # tuned on `xyz_calibration` (benchmarks/calibrate_scenarios.py)

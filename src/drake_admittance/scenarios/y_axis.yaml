@@ -25,3 +25,4 @@ controller:
   active_dofs: [false, false, false, false, true, false]
   weights: [0, 0, 0, 0, 1, 0]
   threshold: 0.1262  # tuned on `y_axis_calibration` (benchmarks/calibrate_scenarios.py)
+  strategy_thresholds: {paper: 1.76, robust: 0.1262}  # tuned on `y_axis_calibration` (benchmarks/calibrate_scenarios.py)
