@@ -222,3 +222,31 @@ def test_a_sweep_cell_reports_passivity():
     assert row["passivity_violations"] == 0
     assert row["passivity_margin_min"] >= -1e-9
     assert row["deficit"] == 0.0
+
+
+def test_readme_results_block_is_what_compare_writes_from_its_json():
+    # the README's table is generated (compare --readme), never edited by hand
+    import json
+    import pathlib
+
+    from drake_admittance import compare
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    result = json.loads((root / "docs" / "compare" / "compare.json").read_text())
+    text = (root / "README.md").read_text()
+    block = text[text.index(compare.README_BEGIN) : text.index(compare.README_END)]
+    assert compare.summary_table(result) in block
+    # and the table reads the rows: every scenario named, one data line each
+    for name in result["scenarios"]:
+        assert f"| `{name}` |" in block
+
+
+def test_update_readme_needs_its_markers(tmp_path):
+    from drake_admittance import compare
+
+    p = tmp_path / "README.md"
+    p.write_text("# no markers\n")
+    result = {"rows": [], "scenarios": [], "strategies": ["paper"]}
+    with pytest.raises(ValueError, match="--readme"):
+        compare.update_readme(p, result)
+    assert p.read_text() == "# no markers\n"

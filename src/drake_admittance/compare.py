@@ -289,6 +289,65 @@ def write_outputs(result: dict, out_dir) -> tuple[pathlib.Path, pathlib.Path]:
     return js, md
 
 
+README_BEGIN = "<!-- compare:begin (written by drake-admittance compare --readme README.md) -->"
+README_END = "<!-- compare:end -->"
+
+
+def _worst_settle(row: dict) -> str:
+    wins = row.get("windows") or []
+    if any(w.get("protective_stop") for w in wins):
+        return "stop"
+    if any(w.get("still_oscillating") for w in wins):
+        return "osc."
+    return _fmt(row.get("settle_time_max"), "{:.2f}")
+
+
+def summary_table(result: dict, strategies=("paper", "robust")) -> str:
+    """The README's short table: per scenario, the worst stiff window of each of
+    ``strategies`` (peak envelope [mm/s], onset → settled [s], residual [mm/s], peak inertia
+    [kg or kg·m²]), then passivity violations and deficit summed over every row of
+    ``result`` (all strategies)."""
+    strategies = [k for k in strategies if k in result["strategies"]]
+    head = ["scenario"] + [
+        f"{k}: {c}" for k in strategies for c in ("peak env", "settle", "residual", "peak m")
+    ]
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
+    for name in result["scenarios"]:
+        cells = [f"`{name}`"]
+        for k in strategies:
+            r = next(r for r in result["rows"] if r["scenario"] == name and r["strategy"] == k)
+            cells += [
+                _fmt(r.get("peak_envelope_max_mm_s"), "{:.0f}"),
+                _worst_settle(r),
+                _fmt(r.get("residual_max_mm_s"), "{:.1f}"),
+                _fmt(r.get("peak_inertia"), "{:.1f}"),
+            ]
+        lines.append("| " + " | ".join(cells) + " |")
+    viol = sum(int(r.get("passivity_violations") or 0) for r in result["rows"])
+    deficit = sum(float(r.get("deficit") or 0.0) for r in result["rows"])
+    lines.append("")
+    lines.append(
+        f"Envelope and residual in mm/s, settle in s (\"osc.\": still oscillating, \"stop\": "
+        f"protective stop), peak m in kg (kg·m² on `rz`). Over all {len(result['rows'])} runs "
+        f"({', '.join(result['strategies'])}): {viol} passivity violations, deficit "
+        f"{deficit:.1e} J."
+    )
+    return "\n".join(lines)
+
+
+def update_readme(path, result: dict) -> pathlib.Path:
+    """Replace the block between :data:`README_BEGIN` and :data:`README_END` in ``path``
+    with :func:`summary_table` of ``result``; ``ValueError`` if the markers are missing."""
+    path = pathlib.Path(path)
+    text = path.read_text()
+    b, e = text.find(README_BEGIN), text.find(README_END)
+    if b < 0 or e < b:
+        raise ValueError(f"--readme: {path} has no '{README_BEGIN}' … '{README_END}' block")
+    block = README_BEGIN + "\n\n" + summary_table(result) + "\n\n"
+    path.write_text(text[:b] + block + text[e:])
+    return path
+
+
 def tune_heuristic(progress: bool = True, confidence: float = 0.9999):
     """ε of the eq. (5) heuristic by the paper's procedure (eq. 10–11): the ``calibration``
     scenario with ``M(0), D(0)`` and ``strategy: heuristic``, its index (the first ticks,

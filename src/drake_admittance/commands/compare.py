@@ -5,6 +5,8 @@ import json
 import logging
 import pathlib
 
+from drake_admittance.errors import InputError
+
 logger = logging.getLogger(__name__)
 
 
@@ -14,7 +16,7 @@ def configure(parser) -> None:
         action="append",
         default=None,
         help="shipped scenario name or YAML file; repeat for several "
-        "(default: fig2, unseen, unseen_mild)",
+        "(default: drake_admittance.compare.DEFAULT_SCENARIOS)",
     )
     parser.add_argument(
         "--strategy",
@@ -36,6 +38,16 @@ def configure(parser) -> None:
     )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument(
+        "--readme",
+        default=None,
+        help="also rewrite the results block of this README (between its compare markers)",
+    )
+    parser.add_argument(
+        "--from-json",
+        default=None,
+        help="format an earlier compare.json instead of running (with --readme / --out)",
+    )
+    parser.add_argument(
         "--tune-heuristic",
         action="store_true",
         help="only re-derive the heuristic's threshold from the calibration scenario (~60 s)",
@@ -53,14 +65,22 @@ def run(args) -> int:
         raise ValueError(f"--workers: must be ≥ 1, got {args.workers}")
     if args.duration is not None and not args.duration > 0:
         raise ValueError(f"--duration: must be positive, got {args.duration}")
-    result = compare.run_compare(
-        args.scenario or compare.DEFAULT_SCENARIOS,
-        args.strategy,
-        workers=args.workers,
-        scheduler=args.scheduler,
-        duration=args.duration,
-        progress=not (args.quiet or args.json),
-    )
+    if args.from_json:
+        try:
+            result = json.loads(pathlib.Path(args.from_json).read_text())
+        except (OSError, ValueError) as e:
+            raise InputError(f"--from-json: cannot read a compare.json: {e}") from e
+    else:
+        result = compare.run_compare(
+            args.scenario or compare.DEFAULT_SCENARIOS,
+            args.strategy,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            duration=args.duration,
+            progress=not (args.quiet or args.json),
+        )
+    if args.readme:
+        compare.update_readme(args.readme, result)
     js, md = compare.write_outputs(result, pathlib.Path(args.out))
     if args.json:
         print(json.dumps(result, indent=2))
