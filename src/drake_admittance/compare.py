@@ -305,11 +305,13 @@ def _worst_settle(row: dict) -> str:
 def summary_table(result: dict, strategies=("paper", "robust")) -> str:
     """The README's short table: per scenario, the worst stiff window of each of
     ``strategies`` (peak envelope [mm/s], onset → settled [s], residual [mm/s], peak inertia
-    [kg or kg·m²]), then passivity violations and deficit summed over every row of
-    ``result`` (all strategies)."""
+    [kg or kg·m²], relaxed false detections [ticks]), then passivity violations and deficit
+    summed over every row of ``result`` (all strategies)."""
     strategies = [k for k in strategies if k in result["strategies"]]
     head = ["scenario"] + [
-        f"{k}: {c}" for k in strategies for c in ("peak env", "settle", "residual", "peak m")
+        f"{k}: {c}"
+        for k in strategies
+        for c in ("peak env", "settle", "residual", "peak m", "false det.")
     ]
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
     for name in result["scenarios"]:
@@ -321,6 +323,7 @@ def summary_table(result: dict, strategies=("paper", "robust")) -> str:
                 _worst_settle(r),
                 _fmt(r.get("residual_max_mm_s"), "{:.1f}"),
                 _fmt(r.get("peak_inertia"), "{:.1f}"),
+                _fmt(r.get("relaxed_false_detections"), "{:d}"),
             ]
         lines.append("| " + " | ".join(cells) + " |")
     viol = sum(int(r.get("passivity_violations") or 0) for r in result["rows"])
@@ -328,7 +331,9 @@ def summary_table(result: dict, strategies=("paper", "robust")) -> str:
     lines.append("")
     lines.append(
         f"Envelope and residual in mm/s, settle in s (\"osc.\": still oscillating, \"stop\": "
-        f"protective stop), peak m in kg (kg·m² on `rz`). Over all {len(result['rows'])} runs "
+        f"protective stop), peak m in kg (kg·m² on `rz`), "
+        "false det.: detection ticks more than 1 s from every stiff window. "
+        f"Over all {len(result['rows'])} runs "
         f"({', '.join(result['strategies'])}): {viol} passivity violations, deficit "
         f"{deficit:.1e} J."
     )

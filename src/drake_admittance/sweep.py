@@ -41,7 +41,7 @@ logger = logging.getLogger(__name__)
 #: magnitude below a sustained oscillation.
 RESIDUAL_THRESHOLD_MM_S = 5.0
 
-DEFAULT_STIFFNESS = [500.0, 1000.0, 1500.0, 2000.0, 2500.0, 3000.0]  # N/m
+DEFAULT_STIFFNESS = [500.0, 1000.0, 1500.0, 2000.0, 2500.0, 3000.0, 3500.0, 4000.0]  # N/m
 DEFAULT_INERTIA = [0.25, 0.5, 1.0, 2.0, 4.0]  # kg
 QUICK_STIFFNESS = [500.0, 2500.0]  # N/m
 QUICK_INERTIA = [0.5, 2.0]  # kg
@@ -180,7 +180,7 @@ def run_point(point: dict) -> dict:
 def run_sweep(
     stiffness=None,
     inertia=None,
-    strategies=("fixed", "paper"),
+    strategies=("fixed", "paper", "robust"),
     *,
     quick: bool = False,
     workers: int | None = None,

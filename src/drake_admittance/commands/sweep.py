@@ -21,7 +21,7 @@ def configure(parser) -> None:
         type=_floats,
         default=None,
         help="stiff human stiffness values [N/m], comma-separated "
-        "(default 500,1000,1500,2000,2500,3000; --quick: 500,2500)",
+        "(default 500 to 4000 in steps of 500; --quick: 500,2500)",
     )
     parser.add_argument(
         "--inertia",
@@ -35,7 +35,7 @@ def configure(parser) -> None:
         action="append",
         default=None,
         help="a controller strategy (drake_admittance.scenario.STRATEGIES); repeat for several "
-        "(default: fixed and paper)",
+        "(default: fixed, paper and robust)",
     )
     parser.add_argument(
         "--dofs",
@@ -81,7 +81,7 @@ def run(args) -> int:
     result = sweep.run_sweep(
         args.stiffness,
         args.inertia,
-        tuple(args.strategy or ("fixed", "paper")),
+        tuple(args.strategy or ("fixed", "paper", "robust")),
         quick=args.quick,
         workers=args.workers,
         scheduler=args.scheduler,
