@@ -43,6 +43,12 @@ def configure(parser) -> None:
         help="active DOFs, comma-separated names among rx,ry,rz,x,y,z (default: the sweep "
         "scenario's, x); each gets the grid's stiffness and inertia",
     )
+    parser.add_argument(
+        "--thresholds-from",
+        default=None,
+        help="take every strategy's ε (controller.threshold, strategy_thresholds) from this "
+        "scenario, e.g. xyz for a 3-DOF chart (default: the sweep scenario's, tuned on x)",
+    )
     parser.add_argument("--workers", type=int, default=None, help="processes (default: CPU count)")
     parser.add_argument(
         "--scheduler", default=None, help="Dask distributed scheduler tcp://HOST:PORT"
@@ -78,6 +84,21 @@ def run(args) -> int:
             dofs = sweep.parse_dofs(args.dofs)
         except ValueError as e:
             raise ValueError(f"--{e}") from None
+    base = None
+    if args.thresholds_from is not None:
+        from drake_admittance.scenario import load_scenario, with_overrides
+
+        try:
+            src = load_scenario(args.thresholds_from).controller
+        except (FileNotFoundError, ValueError) as e:
+            raise ValueError(f"--thresholds-from: {e}") from None
+        base = with_overrides(
+            sweep.sweep_scenario(args.quick),
+            **{
+                "controller.threshold": src.threshold,
+                "controller.strategy_thresholds": dict(src.strategy_thresholds),
+            },
+        )
     result = sweep.run_sweep(
         args.stiffness,
         args.inertia,
@@ -88,6 +109,7 @@ def run(args) -> int:
         threshold_mm_s=threshold,
         progress=not (args.quiet or args.json),
         dofs=dofs,
+        base=base,
     )
     out = pathlib.Path(args.out)
     csv_path = sweep.write_csv(result, out / "stability.csv")
