@@ -12,6 +12,8 @@ DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 SHIPPED_TEXT = [
     *DOCS,
     *sorted((ROOT / "src").rglob("*.py")),
+    *sorted((ROOT / "src").rglob("*.yaml")),
+    *sorted((ROOT / "models").glob("*.md")),  # shipped as package data
     *sorted((ROOT / "notebooks").glob("*.ipynb")),
 ]
 # pages other issues write; drop an entry once its page is in the tree
