@@ -147,21 +147,52 @@ def inertia_increment(
     """``s`` of eq. (22) with the guards of the module docstring [kg·m², kg] (6,)."""
     if not detected:
         return np.zeros(6)
-    rise = state.inertia - state.previous_inertia
+    return guarded_increment(
+        state.inertia,
+        state.previous_inertia,
+        tank_energy,
+        velocity,
+        params.min_energy,
+        params.x_dot_bound,
+        params.m_bar,
+        params.spend_gain,
+        params.spend_gain_at_bound,
+    )
+
+
+def guarded_increment(
+    inertia: np.ndarray,
+    previous_inertia: np.ndarray,
+    tank_energy: float,
+    velocity: np.ndarray,
+    min_energy: float,
+    x_dot_bound: np.ndarray,
+    m_bar: np.ndarray,
+    spend_gain: np.ndarray,
+    spend_gain_at_bound: np.ndarray | None = None,
+) -> np.ndarray:
+    """The spend of eq. (22) with this module's guards [kg·m², kg] (6,): the tank energy
+    ``T`` [J] above ``δ = min_energy`` [J], less the previous increase not yet booked
+    (``½ Σ max(m − m_prev, 0) v²``) and a rounding safety, times ``spend_gain = 2 α`` (0 on
+    inactive DOFs) over ``V_j²``, ``V_j = Ẋ_j`` or ``κ|v_j|`` above it, capped by ``m̄``.
+    ``spend_gain_at_bound = 2α/Ẋ²`` (precomputed) takes the all-``V = Ẋ`` case in one
+    multiplication; None always uses the general formula. The one home of the rule that keeps
+    the deficit at 0, for every adapter that pays from the tank."""
+    rise = inertia - previous_inertia
     np.maximum(rise, 0.0, out=rise)
     unpaid = 0.5 * float(rise @ (velocity * velocity))
-    energy = tank_energy - params.min_energy - unpaid
-    energy -= SAFETY * (abs(tank_energy) + params.min_energy)
+    energy = tank_energy - min_energy - unpaid
+    energy -= SAFETY * (abs(tank_energy) + min_energy)
     if energy <= 0.0:
         return np.zeros(6)
     speed = np.abs(velocity)
-    fast = speed > params.x_dot_bound
-    if not fast.any():  # the common case: V = Ẋ on every DOF, eq. (22)
-        s = params.spend_gain_at_bound * energy
+    fast = speed > x_dot_bound
+    if spend_gain_at_bound is not None and not fast.any():  # eq. (22), V = Ẋ on every DOF
+        s = spend_gain_at_bound * energy
     else:
-        bound = np.where(fast, VELOCITY_MARGIN * speed, params.x_dot_bound)
-        s = params.spend_gain * energy / (bound * bound)
-    return np.minimum(s, params.m_bar, out=s)
+        bound = np.where(fast, VELOCITY_MARGIN * speed, x_dot_bound)
+        s = spend_gain * energy / (bound * bound)
+    return np.minimum(s, m_bar, out=s)
 
 
 def adapter_step(

@@ -97,7 +97,7 @@ from typing import NamedTuple
 import numpy as np
 
 from drake_admittance.core import _validate
-from drake_admittance.core.adapter import SAFETY, VELOCITY_MARGIN
+from drake_admittance.core.adapter import guarded_increment
 
 
 @dataclass(frozen=True)
@@ -281,17 +281,18 @@ def robust_initial_state(params: RobustParams) -> RobustState:
 def budget(params: RobustParams, state: RobustState, weights, tank_energy, velocity):
     """Largest increase per DOF this tick may spend [kg·m², kg] (6,): eq. (22) with weights
     ``weights`` and the guards of :func:`drake_admittance.core.adapter.inertia_increment`
-    (previous increase still unpaid, ``V_j = κ|v_j|`` above ``Ẋ_j``), capped by ``m̄``."""
-    rise = np.maximum(state.inertia - state.previous_inertia, 0.0)
-    unpaid = 0.5 * float(rise @ (velocity * velocity))
-    energy = tank_energy - params.min_energy - unpaid
-    energy -= SAFETY * (abs(tank_energy) + params.min_energy)
-    if energy <= 0.0:
-        return np.zeros(6)
-    speed = np.abs(velocity)
-    bound = np.where(speed > params.x_dot_bound, VELOCITY_MARGIN * speed, params.x_dot_bound)
-    s = 2.0 * params.mask * weights * energy / (bound * bound)
-    return np.minimum(s, params.m_bar)
+    (previous increase still unpaid, ``V_j = κ|v_j|`` above ``Ẋ_j``), capped by ``m̄``:
+    :func:`drake_admittance.core.adapter.guarded_increment`."""
+    return guarded_increment(
+        state.inertia,
+        state.previous_inertia,
+        tank_energy,
+        velocity,
+        params.min_energy,
+        params.x_dot_bound,
+        params.m_bar,
+        2.0 * params.mask * weights,
+    )
 
 
 def robust_step(
