@@ -29,7 +29,7 @@ def params(active=X_ONLY, **kw):
         max_inertia_step=MBAR, forgetting_factor=0.99, min_energy=0.1, threshold=0.2,
         period=H, active_dofs=active, hold_off=0.01, step_ratio=3.0,
         max_inertia=(1, 1, 1, 15, 15, 15), component_time_constant=0.005, share_floor=0.25,
-        dwell=0.02,
+        dwell=0.02, renewal_fraction=0.0,  # mechanisms 6-7 off unless a test turns them on
     )  # fmt: skip
     base.update(kw)
     return ra.RobustParams(**base)
@@ -62,6 +62,10 @@ def ex(value):
         ({"forgetting_factor": 1.2}, "forgetting_factor"),
         ({"threshold": 0.0}, "threshold"),
         ({"component_time_constant": 0.0}, "component_time_constant"),
+        ({"surge_ratio": 0.5}, "surge_ratio"),
+        ({"surge_delay": -0.01}, "surge_delay"),
+        ({"renewal_fraction": -1.0}, "renewal_fraction"),
+        ({"return_angular_acceleration": 0.0}, "return_angular_acceleration"),
     ],
 )
 def test_bad_arguments_name_the_argument(kw, name):
@@ -195,6 +199,95 @@ def test_the_return_is_limited_by_the_wrench_it_releases():
     assert s.inertia[3] > 0.5 + 0.9**50 * 1.0  # slower than β alone
     free = ra.robust_step(p, s, z, z, z, z, 4.0, z)
     assert free.delta_inertia[3] == pytest.approx(0.9 * s.delta_inertia[3])
+
+
+def test_a_rotational_dof_returns_at_its_own_angular_acceleration():
+    """On rz the decay's limit is |Δm| ≤ a_ω h R_d m² / |τ| with ``return_angular_acceleration``
+    a_ω [rad/s²], not the translational a_r [m/s²] (10× apart here, as 0.1 m of grip)."""
+    rz = (False, False, True, False, False, False)
+    p = params(
+        active=rz, hold_off=1.0, dwell=0.0, forgetting_factor=0.9, return_acceleration=0.15,
+        return_angular_acceleration=1.5,
+    )  # fmt: skip
+    z = np.zeros(6)
+    e = np.zeros(6)
+    e[2] = 1.0
+    s = step(p, ra.robust_initial_state(p), e, T=4.0)
+    for _ in range(5):
+        s = step(p, s, None, T=4.0)
+    tau = np.zeros(6)
+    tau[2] = 1.0  # N·m
+    prev = s
+    s = ra.robust_step(p, s, z, z, z, z, 4.0, tau)
+    m = prev.inertia[2]
+    expected = min(0.1 * prev.delta_inertia[2], 1.5 * H * (0.5 / 0.05) * m * m / 1.0)
+    assert expected < 0.1 * prev.delta_inertia[2]  # the limit, not β, is what acts
+    assert prev.inertia[2] - s.inertia[2] == pytest.approx(expected, rel=1e-12)
+
+
+def _oscillate(p, amplitude, ticks, s=None, freq=5.0):
+    """Feed a ``freq`` Hz tracking error on x of amplitude ``amplitude(i)`` [m/s]; returns
+    the final state and the ticks at which events started."""
+    s = ra.robust_initial_state(p) if s is None else s
+    starts = []
+    for i in range(ticks):
+        before = s.events
+        s = step(p, s, ex(amplitude(i) * math.sin(2 * math.pi * freq * i * H)), T=4.0)
+        if s.events > before:
+            starts.append(i)
+    return s, starts
+
+
+def test_a_step_is_repeated_only_for_an_oscillation_it_did_not_stop():
+    """Mechanism 6: while a step is held, a detection starts a new event only if the band's
+    RMS is back at its peak since the last event. An oscillation that grows gets an event per
+    hold-off; once it decays (amplitude 0.2 m/s at tick 138, then e^(−i/200): ψ stays above
+    ε for hundreds of ticks) it gets none, where without the mechanism every hold-off adds one."""
+    kw = dict(hold_off=0.05, dwell=1.0, component_time_constant=0.02, surge_ratio=1e9)
+    top = 138
+
+    def amp(i):
+        return 0.02 * math.exp(min(i, top) / 60.0) * math.exp(-max(0, i - top) / 200.0)
+
+    flagged = sum(1 for i in range(300, 800) if 10.0 / 1.5 * amp(i) > 0.2)  # ψ can pass ε
+    assert flagged > 200
+    _, starts = _oscillate(params(renewal_fraction=1.0, **kw), amp, 800)
+    assert len(starts) >= 2 and starts[1] < top  # the growing oscillation: repeated
+    assert not [i for i in starts if i >= 300]  # decaying: none
+    _, off = _oscillate(params(renewal_fraction=0.0, **kw), amp, 800)
+    assert len([i for i in off if i >= 300]) >= 2
+    assert np.all(np.diff(starts) >= 50) and np.all(np.diff(off) >= 50)  # the hold-off
+
+
+def test_a_surge_starts_the_next_event_before_the_hold_off():
+    """Mechanism 7: when the band's RMS reaches ``surge_ratio`` × its value at the last
+    event, the next event may start after ``surge_delay`` (here 10 ticks) instead of the
+    hold-off (100 ticks); without the surge the second event waits for the hold-off."""
+    kw = dict(hold_off=0.1, dwell=1.0, component_time_constant=0.01, renewal_fraction=1.0)
+    fast = lambda i: 0.01 * math.exp(i / 20.0) if i < 120 else 0.01 * math.exp(6)  # noqa: E731
+    _, starts = _oscillate(params(surge_ratio=2.0, surge_delay=0.01, **kw), fast, 400)
+    assert len(starts) >= 2 and 10 <= starts[1] - starts[0] < 100
+    _, slow = _oscillate(params(surge_ratio=1e9, surge_delay=0.01, **kw), fast, 400)
+    assert len(slow) >= 2 and slow[1] - slow[0] >= 100
+
+
+def test_back_at_nominal_any_oscillation_starts_an_event_again():
+    """Mechanism 6 holds only while a step is held: a weak oscillation (band RMS well below
+    the last event's) starts no event while Δm is held, and does once Δm ≤ 5 % of m(0)."""
+    p = params(
+        hold_off=0.01, dwell=0.3, forgetting_factor=0.9, component_time_constant=0.02,
+        renewal_fraction=1.0, surge_ratio=1e9,
+    )  # fmt: skip
+    s, starts = _oscillate(p, lambda i: 0.3, 100)
+    assert starts
+    weak = 0.04  # ψ up to 0.27 > ε
+    s, held = _oscillate(p, lambda i: weak, 150, s)
+    assert not held and s.delta_inertia[3] > 0.5  # still held (dwell 0.3 s)
+    s, _ = _oscillate(p, lambda i: 0.0, 400, s)  # quiet: the step is given back
+    assert np.all(s.delta_inertia <= 0.05 * np.array(M0))
+    big_band = s.event_band
+    s, again = _oscillate(p, lambda i: weak, 200, s)
+    assert again and s.event_band < 0.5 * big_band
 
 
 def test_the_budget_goes_to_the_dof_that_oscillates():

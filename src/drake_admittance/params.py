@@ -129,7 +129,8 @@ def robust_params(scenario) -> RobustParams:
             c.max_inertia_step, r.forgetting_factor, c.min_energy, c.threshold, c.period,
             c.active_dofs, r.hold_off, r.step_ratio, r.max_inertia, r.component_time_constant,
             r.share_floor, r.dwell, r.return_acceleration, r.oscillation_band,
-            r.band_fraction, r.quiet_fraction,
+            r.band_fraction, r.quiet_fraction, r.renewal_fraction, r.surge_ratio,
+            r.surge_delay, r.return_angular_acceleration,
         )  # fmt: skip
 
 

@@ -202,12 +202,20 @@ class RobustStrategyParams:
     dwell: float = 2.0  # s, inertia held after the last event before β pulls it back
     forgetting_factor: float = 0.995  # -, β per period after the dwell (τ = −h/ln β)
     return_acceleration: float = 0.15
-    # ^ m/s² (rad/s² on rotational DOFs): the decay changes the admittance's steady speed
+    # ^ m/s²: on translational DOFs the decay changes the admittance's steady speed
     # F/(R_d m) by at most this per second
+    return_angular_acceleration: float = 1.5
+    # ^ rad/s²: the same on rotational DOFs (1.5 rad/s² = 0.15 m/s² at a 0.1 m grip radius)
     oscillation_band: float = 3.0  # Hz, high-pass of the ψ components (events, allocation)
     band_fraction: float = 0.15
     # ^ -, an event needs the ψ components' RMS above oscillation_band ≥ band_fraction · ε
     quiet_fraction: float = 0.75  # -, the return to m(0) pauses while ψ ≥ quiet_fraction · ε
+    renewal_fraction: float = 1.0
+    # ^ -, while a step is held (dwell), a new event needs the band RMS ≥ this · its RMS at
+    # the last event (an oscillation the step did not stop)
+    surge_ratio: float = 2.0
+    # ^ -, a band RMS ≥ this · its RMS at the last event starts an event after surge_delay
+    surge_delay: float = 0.02  # s, shortest gap between events when the oscillation surges
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")

@@ -123,12 +123,19 @@ class RobustParams:
             power, in (0, 1] (mechanism 3).
         dwell: inertia held this long after the last event before it decays [s], ≥ 0
             (mechanism 4).
-        return_acceleration: ``a_r`` [m/s² on translational, rad/s² on rotational DOFs],
-            > 0: the decay's limit (mechanism 5).
+        return_acceleration: ``a_r`` [m/s²] on translational DOFs, > 0: the decay's limit
+            (mechanism 5).
+        return_angular_acceleration: ``a_r`` [rad/s²] on rotational DOFs, > 0 (mechanism 5).
         oscillation_band: cut-off of the components' high-pass [Hz], in (0, 1/(2h))
             (mechanisms 1 and 3).
         band_fraction: an event needs the band's RMS ≥ this · ε, ≥ 0 (mechanism 1).
         quiet_fraction: the decay pauses while ψ ≥ this · ε, > 0 (mechanism 5).
+        renewal_fraction: within the dwell, a new event needs the band's RMS ≥ this · its
+            RMS at the last event, ≥ 0 (mechanism 6).
+        surge_ratio: a detection with the band's RMS ≥ this · its RMS at the last event
+            starts an event after ``surge_delay`` instead of ``hold_off``, ≥ 1 (mechanism 7).
+        surge_delay: shortest gap between events when the oscillation surges [s], ≥ 0
+            (mechanism 7).
     """
 
     nominal_inertia: tuple
@@ -151,6 +158,10 @@ class RobustParams:
     oscillation_band: float = 3.0
     band_fraction: float = 0.15
     quiet_fraction: float = 0.75
+    renewal_fraction: float = 1.0
+    surge_ratio: float = 2.0
+    surge_delay: float = 0.02
+    return_angular_acceleration: float = 1.5
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -161,6 +172,9 @@ class RobustParams:
     m_bar: np.ndarray = field(init=False, repr=False, compare=False)
     m_max: np.ndarray = field(init=False, repr=False, compare=False)
     hold_off_ticks: int = field(init=False, repr=False, compare=False)
+    surge_ticks: int = field(init=False, repr=False, compare=False)
+    return_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    returned: np.ndarray = field(init=False, repr=False, compare=False)
     dwell_ticks: int = field(init=False, repr=False, compare=False)
     power_decay: float = field(init=False, repr=False, compare=False)
     highpass: tuple = field(init=False, repr=False, compare=False)
@@ -187,6 +201,7 @@ class RobustParams:
             "period",
             "component_time_constant",
             "return_acceleration",
+            "return_angular_acceleration",
             "quiet_fraction",
         ):
             s(self, name, V.scalar(name, getattr(self, name)))
@@ -194,12 +209,16 @@ class RobustParams:
         if not fc < 0.5 / self.period:
             raise ValueError(f"oscillation_band: must be below 1/(2h), got {fc} Hz")
         s(self, "oscillation_band", fc)
-        for name in ("hold_off", "dwell", "band_fraction"):
+        for name in ("hold_off", "dwell", "band_fraction", "renewal_fraction", "surge_delay"):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
         rho = V.scalar("step_ratio", self.step_ratio)
         if not rho > 1.0:
             raise ValueError(f"step_ratio: ρ must be > 1, got {rho}")
         s(self, "step_ratio", rho)
+        surge = V.scalar("surge_ratio", self.surge_ratio)
+        if not surge >= 1.0:
+            raise ValueError(f"surge_ratio: must be ≥ 1, got {surge}")
+        s(self, "surge_ratio", surge)
         floor = V.scalar("share_floor", self.share_floor)
         if not floor <= 1.0:
             raise ValueError(f"share_floor: must lie in (0, 1], got {floor}")
@@ -225,12 +244,21 @@ class RobustParams:
             "x_dot_bound": Xd,
             "m_bar": np.array(self.max_inertia_step),
             "m_max": m_max,
+            # a_r h R_d per DOF: |Δm_j| ≤ return_gain_j m_j² / |F_j| (mechanism 5)
+            "return_gain": np.where(
+                np.arange(6) < 3, self.return_angular_acceleration, self.return_acceleration
+            )
+            * self.period
+            * (d0 / m0),
+            # Δm at or below this counts as back at m(0) (mechanism 6): 5 % of m(0)
+            "returned": RETURNED_FRACTION * m0,
         }
         for k, a in derived.items():
             a.setflags(write=False)
             s(self, k, a)
         s(self, "hold_off_ticks", int(round(self.hold_off / self.period)))
         s(self, "dwell_ticks", int(round(self.dwell / self.period)))
+        s(self, "surge_ticks", int(round(self.surge_delay / self.period)))
         s(self, "power_decay", math.exp(-self.period / self.component_time_constant))
         # 2nd-order Butterworth high-pass by the bilinear transform (pre-warped):
         # (b0, b1, b2, a1, a2) of y = b0 x + b1 x⁻¹ + b2 x⁻² − a1 y⁻¹ − a2 y⁻²
@@ -247,7 +275,9 @@ class RobustState(NamedTuple):
     target ``Δm*_i``; weights α' of the last event; power: component power ``p_i``;
     since_event: ticks since the last event (large before the first); psi, detected: ψ and
     the flag of the previous tick's inputs; events: events so far; filter1, filter2: the
-    high-pass's state per DOF (transposed direct form II).
+    high-pass's state per DOF (transposed direct form II); event_band: the band's RMS
+    ``sqrt(Σ p)`` at the last event (0 before the first); peak_band: its largest value since
+    the last event.
     """
 
     delta_inertia: np.ndarray
@@ -263,7 +293,12 @@ class RobustState(NamedTuple):
     events: int
     filter1: np.ndarray
     filter2: np.ndarray
+    event_band: float = 0.0
+    peak_band: float = 0.0
 
+
+#: ``Δm ≤ RETURNED_FRACTION · m(0)`` on every DOF: no step held any more (mechanism 6) [-].
+RETURNED_FRACTION = 0.05
 
 #: ``since_event`` before any event: beyond every hold-off and dwell [ticks].
 NEVER = 2**40
@@ -330,8 +365,17 @@ def robust_step(
     power = lam * state.power + (1.0 - lam) * (y * y)
     since = state.since_event + 1 if state.since_event < NEVER else NEVER
     target, weights, events = state.target, state.weights, state.events
-    in_band = math.sqrt(float(power.sum())) >= p.band_fraction * p.threshold
-    if detected and in_band and state.since_event >= p.hold_off_ticks:
+    band = math.sqrt(float(power.sum()))
+    event_band = state.event_band
+    peak_band = max(state.peak_band, band)
+    in_band = band >= p.band_fraction * p.threshold
+    gap = state.since_event
+    if np.all(state.delta_inertia <= p.returned):  # no step held: any oscillation may
+        free = gap >= p.hold_off_ticks  # start an event
+    else:  # a step is held: only an oscillation it did not stop (6), or a surge (7)
+        free = gap >= p.hold_off_ticks and band >= p.renewal_fraction * state.peak_band
+        free |= gap >= p.surge_ticks and band >= p.surge_ratio * event_band
+    if detected and in_band and free:
         top = float(power.max())
         if top > 0.0:
             chosen = (power >= p.share_floor * top) & (p.mask > 0)
@@ -344,13 +388,14 @@ def robust_step(
         target = np.where(chosen, np.maximum(state.target, goal), state.target)
         since = 0
         events += 1
+        event_band = peak_band = band
     b = 1.0 if since < p.dwell_ticks else p.forgetting_factor
     if b < 1.0 and psi < p.quiet_fraction * p.threshold:
         drop = (1.0 - b) * state.delta_inertia
         if wrench is not None:
             F = np.abs(wrench)
             m = state.inertia
-            limit = p.return_acceleration * p.period * p.damping_ratio * m * m
+            limit = p.return_gain * m * m
             np.divide(limit, F, out=limit, where=F > 0.0)
             limit[F <= 0.0] = np.inf
             np.minimum(drop, limit, out=drop)
@@ -366,5 +411,5 @@ def robust_step(
     m = p.m0 + dm
     return RobustState(
         dm, m, p.damping_ratio * m, state.inertia, b * target, weights, power, since, psi,
-        detected, events, f1, f2,
+        detected, events, f1, f2, event_band, peak_band,
     )  # fmt: skip

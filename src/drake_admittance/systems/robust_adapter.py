@@ -62,6 +62,8 @@ class RobustAdapter(LeafSystem):
         self._flag = self.DeclareDiscreteState(1)
         self._events = self.DeclareDiscreteState(1)
         self._since = self.DeclareDiscreteState([float(core.NEVER)])
+        # the band's RMS at the last event, and its peak since
+        self._band = self.DeclareDiscreteState(2)
         self.DeclarePeriodicDiscreteUpdateEvent(p.period, 0.0, self._update)
         self._inertia_port = self.DeclareStateOutputPort("inertia", self._m)
         self._damping_port = self.DeclareStateOutputPort("damping", self._d)
@@ -86,7 +88,8 @@ class RobustAdapter(LeafSystem):
             v[6:12].copy(), v[12:18].copy(), v[18:24].copy(), v[24:30].copy(),
             int(g(self._since).GetAtIndex(0)), float(g(self._psi).GetAtIndex(0)),
             g(self._flag).GetAtIndex(0) > 0.5, int(g(self._events).GetAtIndex(0)),
-            v[30:36].copy(), v[36:42].copy(),
+            v[30:36].copy(), v[36:42].copy(), float(g(self._band).GetAtIndex(0)),
+            float(g(self._band).GetAtIndex(1)),
         )  # fmt: skip
 
     def _update(self, context, discrete_state):
@@ -122,6 +125,7 @@ class RobustAdapter(LeafSystem):
         discrete_state.set_value(self._d, nxt.damping)
         discrete_state.set_value(self._since, [float(nxt.since_event)])
         discrete_state.set_value(self._events, [float(nxt.events)])
+        discrete_state.set_value(self._band, [nxt.event_band, nxt.peak_band])
 
     def get_reference_velocity_input_port(self):
         return self._ref_v
