@@ -213,6 +213,8 @@ def test_burst_onset_latency_settle_and_residual():
     assert w["detections"] == 21
     assert w["peak_inertia"] == pytest.approx(3.0)
     assert w["inertia_return_time"] == pytest.approx(3.5 - 2.52, abs=1.5 * H)
+    # counted from the arm relaxing (stiff_end ≈ 4.0 s) instead: m is back already (3.5 s)
+    assert w["stiff_end"] > 3.5 and w["inertia_return_after_relaxed"] == 0.0
     assert m["settle_time_max"] == w["settle_time"]
     assert m["undetected_windows"] == 0 and not m["still_oscillating"]
 

@@ -93,6 +93,7 @@ WINDOW_KEYS = (
     "protective_stop",
     "peak_inertia",
     "inertia_return_time",
+    "inertia_return_after_relaxed",
 )
 #: Run-level figures copied from the metrics into a row.
 RUN_KEYS = (

@@ -213,6 +213,27 @@ def return_to_nominal_times(
     return out
 
 
+def return_after_relaxing_times(a: dict, scenario: Scenario, tol: float = RETURN_TOLERANCE):
+    """Per stiff window (:func:`stiff_windows_of_run`): time [s] from the arm relaxing (the
+    window's ``stiff_end``: stiffness back below 1.5× its minimum) until the inertia of every
+    active DOF is within ``tol`` of ``m(0)`` (0 if it already is), before the next window
+    begins; None if it is not back by then (or by the end of the log). The figure the target
+    "back to nominal ≤ 3 s after the arm relaxes" is about; :func:`return_to_nominal_times`
+    counts from the last detection instead."""
+    c = scenario.controller
+    active = np.asarray(c.active_dofs, dtype=bool)
+    t = np.asarray(a["t"], dtype=float)
+    m0 = np.asarray(c.nominal_inertia, float)[active]
+    ok = np.all(np.abs(np.asarray(a["inertia"])[:, active] - m0) <= tol * m0, axis=1)
+    windows = stiff_windows_of_run(a, scenario)
+    out = []
+    for i, w in enumerate(windows):
+        nxt = windows[i + 1]["begin"] if i + 1 < len(windows) else math.inf
+        k = np.flatnonzero((t >= w["stiff_end"]) & (t < nxt) & ok)
+        out.append(float(t[k[0]] - w["stiff_end"]) if k.size else None)
+    return out
+
+
 def window_metrics(
     t: np.ndarray,
     envelope: np.ndarray,
@@ -293,13 +314,15 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
     env = oscillation_envelope(h, speeds)
     windows = stiff_windows_of_run(a, scenario)
     returns = return_to_nominal_times(a, scenario)
+    relaxed_returns = return_after_relaxing_times(a, scenario)
     near_stiff = np.zeros(t.size, dtype=bool)
     rows = []
-    for w, back in zip(windows, returns, strict=True):
+    for w, back, back_relaxed in zip(windows, returns, relaxed_returns, strict=True):
         r = window_metrics(t, env, hf_norm, det, w)
         win = (t >= w["begin"]) & (t <= w["end"])
         r["peak_inertia"] = float(m[win].max()) if win.any() and m.size else None
         r["inertia_return_time"] = back
+        r["inertia_return_after_relaxed"] = back_relaxed
         rows.append(r)
         near_stiff |= (t >= w["stiff_begin"] - FALSE_DETECTION_GAP_S) & (
             t <= w["stiff_end"] + FALSE_DETECTION_GAP_S

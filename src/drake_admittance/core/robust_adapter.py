@@ -276,8 +276,8 @@ class RobustState(NamedTuple):
     since_event: ticks since the last event (large before the first); psi, detected: ψ and
     the flag of the previous tick's inputs; events: events so far; filter1, filter2: the
     high-pass's state per DOF (transposed direct form II); event_band: the band's RMS
-    ``sqrt(Σ p)`` at the last event (0 before the first); peak_band: its largest value since
-    the last event.
+    ``sqrt(Σ p)`` at the last event (0 before the first); peak_power: each DOF's largest
+    component power since the last event (6,; None: zeros).
     """
 
     delta_inertia: np.ndarray
@@ -294,7 +294,7 @@ class RobustState(NamedTuple):
     filter1: np.ndarray
     filter2: np.ndarray
     event_band: float = 0.0
-    peak_band: float = 0.0
+    peak_power: np.ndarray | None = None
 
 
 #: ``Δm ≤ RETURNED_FRACTION · m(0)`` on every DOF: no step held any more (mechanism 6) [-].
@@ -367,20 +367,25 @@ def robust_step(
     target, weights, events = state.target, state.weights, state.events
     band = math.sqrt(float(power.sum()))
     event_band = state.event_band
-    peak_band = max(state.peak_band, band)
+    peak = np.zeros(6) if state.peak_power is None else state.peak_power
+    peak = np.maximum(peak, power)
     in_band = band >= p.band_fraction * p.threshold
     gap = state.since_event
+    candidates = p.mask > 0
     if np.all(state.delta_inertia <= p.returned):  # no step held: any oscillation may
         free = gap >= p.hold_off_ticks  # start an event
-    else:  # a step is held: only an oscillation it did not stop (6), or a surge (7)
-        free = gap >= p.hold_off_ticks and band >= p.renewal_fraction * state.peak_band
-        free |= gap >= p.surge_ticks and band >= p.surge_ratio * event_band
+    elif gap >= p.surge_ticks and band >= p.surge_ratio * event_band:  # a surge (7)
+        free = True
+    else:  # a step is held: only on DOFs whose oscillation it did not stop (6)
+        old = np.zeros(6) if state.peak_power is None else state.peak_power
+        candidates = candidates & (power >= p.renewal_fraction**2 * old)
+        free = gap >= p.hold_off_ticks and bool(candidates.any())
     if detected and in_band and free:
-        top = float(power.max())
+        top = float(np.where(candidates, power, 0.0).max())
         if top > 0.0:
-            chosen = (power >= p.share_floor * top) & (p.mask > 0)
+            chosen = (power >= p.share_floor * top) & candidates
         else:  # no power yet (cannot happen after a detection, kept for safety)
-            chosen = p.mask > 0
+            chosen = candidates
         w = np.where(chosen, power, 0.0)
         total = float(w.sum())
         weights = w / total if total > 0.0 else chosen / float(chosen.sum())
@@ -388,7 +393,8 @@ def robust_step(
         target = np.where(chosen, np.maximum(state.target, goal), state.target)
         since = 0
         events += 1
-        event_band = peak_band = band
+        event_band = band
+        peak = power.copy()
     b = 1.0 if since < p.dwell_ticks else p.forgetting_factor
     if b < 1.0 and psi < p.quiet_fraction * p.threshold:
         drop = (1.0 - b) * state.delta_inertia
@@ -411,5 +417,5 @@ def robust_step(
     m = p.m0 + dm
     return RobustState(
         dm, m, p.damping_ratio * m, state.inertia, b * target, weights, power, since, psi,
-        detected, events, f1, f2, event_band, peak_band,
+        detected, events, f1, f2, event_band, peak,
     )  # fmt: skip
