@@ -34,8 +34,13 @@ PORTS = {
     "admittance": (
         admittance,
         [("wrench", 6), ("inertia", 6), ("damping", 6)],
-        [("pose", None), ("pose_vector", 12), ("velocity", 6), ("acceleration", 6),
-         ("kinetic_energy", 1)],
+        [
+            ("pose", None),
+            ("pose_vector", 12),
+            ("velocity", 6),
+            ("acceleration", 6),
+            ("kinetic_energy", 1),
+        ],
     ),
     "tank": (
         tank,

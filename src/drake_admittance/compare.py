@@ -331,7 +331,7 @@ def summary_table(result: dict, strategies=("paper", "robust")) -> str:
     deficit = sum(float(r.get("deficit") or 0.0) for r in result["rows"])
     lines.append("")
     lines.append(
-        f"Envelope and residual in mm/s, settle in s (\"osc.\": still oscillating, \"stop\": "
+        f'Envelope and residual in mm/s, settle in s ("osc.": still oscillating, "stop": '
         f"protective stop), peak m in kg (kg·m² on `rz`), "
         "false det.: detection ticks more than 1 s from every stiff window. "
         f"Over all {len(result['rows'])} runs "

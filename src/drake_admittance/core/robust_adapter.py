@@ -63,6 +63,36 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    With ``a_r`` = 0.3 m/s² fig2 still had 102 relaxed ticks with ψ > ε (no event) as the
    robot, back at 2.5–4 kg, met the hand's reversal; with 0.15 m/s²: none, and 15 kg back
    within 5 % of ``m(0)`` 2.94 s after the arm relaxed.
+   On a rotational DOF the limit is ``return_angular_acceleration`` [rad/s²], 1.5 rad/s²
+   (0.15 m/s² at the 0.1 m grip radius the metrics use): the translational 0.15 read as
+   rad/s² made the return of ``rz`` from 0.45 kg·m² (τ = 1 N·m) take longer than the run.
+6. **Repeat a step only for an oscillation it did not stop** (``renewal_fraction``). While a
+   step is held (``Δm_j > 5 %`` of ``m(0)`` on some DOF), a detection starts a new event
+   only on the DOFs whose band power is back at ``renewal_fraction²`` times its peak since
+   the last event — an oscillation that kept growing, or came back as strong. A step that
+   worked leaves a decaying oscillation whose ψ can stay above ε for a while (and a fast
+   stiffening rings without being unstable); repeating the step on it is what sent fig2
+   (first episode), ``unseen`` and ``slow_sudden`` to the 15 kg cap (4.5 → 13.5 kg, 9 times
+   what 1500 N/m needs). On ``rz`` the wrist's position loop yields to the hand, so a heavier
+   admittance only *raises* ψ (a tracking error, no oscillation): without this rule the
+   inertia climbed to its 1 kg·m² cap at the stiffening's own transients and the
+   tracking error kept ψ above ε with the arm relaxed (1168 relaxed detections); with it,
+   0.45 kg·m² and none. The peak is taken per DOF so that a strong burst on one DOF does
+   not block the step another still needs (held-out 3-DOF run with y at 3500 N/m: x
+   kept oscillating at 12 mm/s with a shared peak, 0.5 mm/s per DOF). As the step is given
+   back the peak shrinks in proportion (``P_j ← P_j Δm'_j/Δm_j``): a new stiffening while the
+   last step is still returning (``unseen``: the second episode begins 2 s after the first)
+   must not have to outgrow the first episode's oscillation (57 mm/s with a fixed peak).
+7. **A surge does not wait for the hold-off** (``surge_ratio``, ``surge_delay``). When the
+   band's RMS reaches ``surge_ratio`` (2) times its value at the last event, the step taken
+   was too small for how fast the oscillation grows, and the next event may start after
+   ``surge_delay`` (20 ms) instead of ``hold_off``, on any active DOF. (Also requiring the
+   band power at its peak, as in mechanism 6, kept ``unseen`` from a relaxed 0.5 → 4.5 kg
+   but let its second episode reach 49 mm/s instead of 27: not taken.) A sudden stiffening (3000 N/m in 20 ms,
+   ``slow_sudden``) grew the band's RMS from 0.57 ε to 2.3 ε within 30 ms of the first
+   event; waiting 80 ms for the second step let the envelope reach 53 mm/s, the surge rule
+   takes it after ~25 ms (13 mm/s). Doubling within 20 ms is far above what the step's own
+   transient does on fig2's slower stiffening.
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -70,8 +100,14 @@ the sensed wrench ``F_i``)::
     r = acc_gain ⊙ (a_i − ẍ_i) + vel_gain ⊙ (v_i − ẋ_i)       ψ_i = ‖r‖       (eq. 9)
     r^hp = HP(r)                              (per DOF, 2nd-order Butterworth high-pass)
     p ← λ p + (1 − λ) (r^hp)²                                 (component power, λ = e^{−h/τ})
-    event = ψ_i > ε and sqrt(Σ p) ≥ band_fraction · ε and no event in the last hold_off
-    on an event: O = {j active : p_j ≥ share_floor · max p};  α'_j = p_j / Σ_O p (j ∈ O);
+    B = sqrt(Σ p);  P_j = max of p_j since the last event, times Δm_j/Δm_j(event) as the
+                          decay gives the step back
+    C = active DOFs if Δm ≤ 5 % m(0) everywhere or (B ≥ surge_ratio · B_event and the last
+        event ≥ surge_delay ago) else {j active : p_j ≥ renewal_fraction² P_j}   (6, 7)
+    event = ψ_i > ε and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
+            (surge_delay on a surge)
+    on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p};  α'_j = p_j / Σ_O p (j ∈ O);
+                 B_event = B, P = p;
                  Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O
     b = 1 while the last event is less than ``dwell`` ago, else β
     Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
@@ -408,6 +444,12 @@ def robust_step(
         held = state.delta_inertia - drop
     else:
         held = state.delta_inertia.copy()
+    # mechanism 6's reference shrinks with the step given back: P_j ← P_j Δm'_j / Δm_j
+    giving = (held < state.delta_inertia) & (state.delta_inertia > 0.0)
+    if giving.any():
+        ratio = np.ones(6)
+        np.divide(held, state.delta_inertia, out=ratio, where=giving)
+        peak = peak * ratio
     want = np.maximum(target - held, 0.0)
     if want.any():
         s = np.minimum(want, budget(p, state, weights, tank_energy, reference_velocity))
