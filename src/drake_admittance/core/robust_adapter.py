@@ -88,8 +88,8 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    was too small for how fast the oscillation grows, and the next event may start after
    ``surge_delay`` (20 ms) instead of ``hold_off``, on any active DOF. (Also requiring the
    band power at its peak, as in mechanism 6, kept ``unseen`` from a relaxed 0.5 → 4.5 kg
-   but let its second episode reach 49 mm/s instead of 27: not taken.) A sudden stiffening (3000 N/m in 20 ms,
-   ``slow_sudden``) grew the band's RMS from 0.57 ε to 2.3 ε within 30 ms of the first
+   but let its second episode reach 49 mm/s instead of 27: not taken.) A sudden
+   stiffening (3000 N/m in 20 ms, ``slow_sudden``) grew the band's RMS from 0.57 ε to 2.3 ε within 30 ms of the first
    event; waiting 80 ms for the second step let the envelope reach 53 mm/s, the surge rule
    takes it after ~25 ms (13 mm/s). Doubling within 20 ms is far above what the step's own
    transient does on fig2's slower stiffening.
