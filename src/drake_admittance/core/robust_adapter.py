@@ -89,10 +89,9 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    ``surge_delay`` (20 ms) instead of ``hold_off``, on any active DOF. (Also requiring the
    band power at its peak, as in mechanism 6, kept ``unseen`` from a relaxed 0.5 → 4.5 kg
    but let its second episode reach 49 mm/s instead of 27: not taken.) A sudden
-   stiffening (3000 N/m in 20 ms, ``slow_sudden``) grew the band's RMS from 0.57 ε to 2.3 ε within 30 ms of the first
-   event; waiting 80 ms for the second step let the envelope reach 53 mm/s, the surge rule
-   takes it after ~25 ms (13 mm/s). Doubling within 20 ms is far above what the step's own
-   transient does on fig2's slower stiffening.
+   stiffening (3000 N/m in 20 ms, ``slow_sudden``) grew the band's RMS from 0.57 ε to
+   2.3 ε within 30 ms of the first event; waiting 80 ms for the second step let the
+   envelope reach 53 mm/s, the surge rule takes it after ~25 ms (13 mm/s).
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
