@@ -419,6 +419,10 @@ def test_system_update_is_the_core_step():
     assert np.allclose(got.inertia, expected.inertia, rtol=0, atol=1e-15)
     assert np.allclose(got.target, expected.target, rtol=0, atol=1e-15)
     assert got.events == expected.events == 3
+    # mechanisms 6-7 keep their state in the Context too
+    assert got.event_band == pytest.approx(expected.event_band, rel=0, abs=1e-15)
+    assert np.allclose(got.peak_power, expected.peak_power, rtol=0, atol=1e-15)
+    assert got.event_band > 0.0 and got.peak_power.max() > 0.0
     assert sys_.get_index_output_port().Eval(ctx)[0] == pytest.approx(expected.psi)
     assert sys_.get_detected_output_port().Eval(ctx)[0] == 1.0
     assert np.allclose(sys_.get_damping_output_port().Eval(ctx), expected.damping)

@@ -215,6 +215,10 @@ class RobustParams:
     highpass: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
+        """Validates every field (one rule each) and derives the per-tick constants.
+
+        long: one validation rule per field of a 24-field parameter set, in one place.
+        """
         s = object.__setattr__
         V = _validate
         for name in (
@@ -365,6 +369,26 @@ def budget(params: RobustParams, state: RobustState, weights, tank_energy, veloc
     )
 
 
+def event_gate(params: RobustParams, state: RobustState, power: np.ndarray, band: float):
+    """Whether a detection this tick may start an event, and on which DOFs (mechanisms 1, 6
+    and 7): ``(free, candidates)``, ``candidates`` (6,) booleans. ``power`` is this tick's
+    component power [-] (6,), ``band`` its ``sqrt(Σ p)`` [-].
+
+    No step held (``Δm ≤ 5 %`` of ``m(0)`` everywhere): any active DOF, after the hold-off.
+    A surge (``band ≥ surge_ratio ·`` the band at the last event): any active DOF, after
+    ``surge_delay``. Otherwise: the DOFs whose power is back at ``renewal_fraction²`` times
+    its peak since the last event, after the hold-off."""
+    p, gap = params, state.since_event
+    candidates = p.mask > 0
+    if np.all(state.delta_inertia <= p.returned):  # no step held
+        return gap >= p.hold_off_ticks, candidates
+    if gap >= p.surge_ticks and band >= p.surge_ratio * state.event_band:  # a surge (7)
+        return True, candidates
+    old = np.zeros(6) if state.peak_power is None else state.peak_power  # (6)
+    candidates = candidates & (power >= p.renewal_fraction**2 * old)
+    return gap >= p.hold_off_ticks and bool(candidates.any()), candidates
+
+
 def robust_step(
     params: RobustParams,
     state: RobustState,
@@ -405,16 +429,7 @@ def robust_step(
     peak = np.zeros(6) if state.peak_power is None else state.peak_power
     peak = np.maximum(peak, power)
     in_band = band >= p.band_fraction * p.threshold
-    gap = state.since_event
-    candidates = p.mask > 0
-    if np.all(state.delta_inertia <= p.returned):  # no step held: any oscillation may
-        free = gap >= p.hold_off_ticks  # start an event
-    elif gap >= p.surge_ticks and band >= p.surge_ratio * event_band:  # a surge (7)
-        free = True
-    else:  # a step is held: only on DOFs whose oscillation it did not stop (6)
-        old = np.zeros(6) if state.peak_power is None else state.peak_power
-        candidates = candidates & (power >= p.renewal_fraction**2 * old)
-        free = gap >= p.hold_off_ticks and bool(candidates.any())
+    free, candidates = event_gate(p, state, power, band)
     if detected and in_band and free:
         top = float(np.where(candidates, power, 0.0).max())
         if top > 0.0:
