@@ -82,6 +82,14 @@ class HumanParams:
     # ^ kg·m², the hand's principal moments of inertia about E's axes x, y, z: it adds to the
     # handle's 1.35e-4 kg·m² about the handle axis, which alone makes a rotational
     # spring-damper on link 7 explode at h = 1 ms (see docs/safety.md)
+    max_force: float = 150.0
+    # ^ N, the largest force the hand can push or pull with (the norm of the translational
+    # part of F; the spring-damper saturates there like a muscle at its maximum voluntary
+    # force). Without a bound a hand whose intended motion runs on against a stopped arm
+    # stretches its spring to 400 N and overpowers the joints (see docs/safety.md)
+    max_torque: float = 10.0
+    # ^ N·m, the largest torque the hand can twist the handle with (norm of the rotational
+    # part of F: a forearm's pronation/supination strength)
 
 
 @dataclass
@@ -504,6 +512,14 @@ def _check_human(h: HumanParams) -> None:
         "needs 3 non-negative moments [kg·m²] about E's x, y, z",
         h.hand_inertia,
     )
+    for name in ("max_force", "max_torque"):
+        v = getattr(h, name)
+        _need(
+            isinstance(v, int | float) and not math.isnan(v) and v > 0,
+            f"human.{name}",
+            "must be > 0 (.inf for an unbounded hand) [N, N·m]",
+            v,
+        )
     Ix, Iy, Iz = h.hand_inertia
     _need(
         Ix + Iy >= Iz and Iy + Iz >= Ix and Iz + Ix >= Iy,

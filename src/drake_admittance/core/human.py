@@ -92,14 +92,19 @@ def human_wrench(
     p_WE: np.ndarray,
     R_WE: np.ndarray,
     V_WE: np.ndarray,
+    max_force: float = math.inf,
+    max_torque: float = math.inf,
 ) -> np.ndarray:
-    """``F = K (x_h − x) + D (ẋ_h − ẋ)`` [N·m, N] (6,), rotational part first.
+    """``F = K (x_h − x) + D (ẋ_h − ẋ)`` [N·m, N] (6,), rotational part first, saturated
+    like a muscle: the translational part is scaled down to norm ``max_force`` [N] when
+    longer, the rotational part to ``max_torque`` [N·m] (:func:`saturate_wrench`).
 
     Args:
         stiffness: ``K_h`` [N·m/rad, N/m] (6,); damping: ``D_h`` [N·m·s/rad, N·s/m] (6,).
         p_h, R_h: the hand's intended position [m] (3,) and orientation (3, 3) in W.
         V_h: the hand's intended velocity [rad/s, m/s] (6,).
         p_WE, R_WE, V_WE: the handle's measured pose and spatial velocity in W.
+        max_force, max_torque: the hand's strength [N], [N·m] (default unbounded).
     """
     err = np.empty(6)
     err[3:] = p_h - p_WE
@@ -107,4 +112,29 @@ def human_wrench(
         err[:3] = rotation_log(R_h @ R_WE.T)
     else:
         err[:3] = 0.0
-    return stiffness * err + damping * (V_h - V_WE)
+    return saturate_wrench(stiffness * err + damping * (V_h - V_WE), max_force, max_torque)
+
+
+def saturate_wrench(F: np.ndarray, max_force: float, max_torque: float) -> np.ndarray:
+    """``F`` [N·m, N] (6,) with its translational part scaled to norm ≤ ``max_force`` [N]
+    and its rotational part to norm ≤ ``max_torque`` [N·m], directions kept; returned
+    unchanged (the same array) when both are within the bounds.
+
+    Why (docs/safety.md): the spring-damper alone pulls with ``K_h |x_h − x|`` however far
+    the intended motion runs ahead of a handle that does not follow (a protective stop
+    holding the arm, a heavy admittance): 4000 N/m × 10 cm is 400 N, more than a hand can
+    push, and more than the arm's joints can hold at this lever. A human's maximum voluntary
+    push or pull with one hand is of the order of 100–250 N, the forearm's twist about
+    10 N·m. Scaling a spring-damper force by a factor in (0, 1] keeps it a force the hand
+    applies from outside: the port and the plant balances account it as any other.
+    """
+    f = math.sqrt(F[3] * F[3] + F[4] * F[4] + F[5] * F[5])
+    m = math.sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2])
+    if not (f > max_force or m > max_torque):
+        return F
+    F = F.copy()
+    if f > max_force:
+        F[3:] *= max_force / f
+    if m > max_torque:
+        F[:3] *= max_torque / m
+    return F

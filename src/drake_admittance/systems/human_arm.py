@@ -15,7 +15,8 @@ from drake_admittance.core.admittance import rotation_exp
 class HumanArm(LeafSystem):
     """A hand holding the handle: a spring-damper to the hand's intended motion.
 
-    ``F = K_h(t)(x_h(t) − x) + D_h(t)(ẋ_h(t) − ẋ)`` at E in W [N·m, N], with ``K_h, D_h``
+    ``F = K_h(t)(x_h(t) − x) + D_h(t)(ẋ_h(t) − ẋ)`` at E in W [N·m, N], saturated at the
+    hand's strength ``params.max_force`` [N] / ``params.max_torque`` [N·m], with ``K_h, D_h``
     blended between relaxed and stiff levels by the scheduled episodes
     (relaxed → ramp → stiff → ramp → relaxed) and ``x_h(t)`` a sum of sines about the initial
     handle pose.
@@ -60,6 +61,8 @@ class HumanArm(LeafSystem):
         self._f = np.array(m.frequencies, dtype=float)
         self._phi = np.array(m.phases, dtype=float)
         self._ramp_in = float(m.ramp_in)
+        self._max_force = float(params.max_force)  # N, the hand's strength (docs/safety.md)
+        self._max_torque = float(params.max_torque)  # N·m
         self._p0 = initial_pose.translation().copy()
         self._R0 = initial_pose.rotation().matrix().copy()
         self._poses = self.DeclareAbstractInputPort(
@@ -108,7 +111,8 @@ class HumanArm(LeafSystem):
         K, D = self._levels(t)
         p_h, R_h, V_h = self.hand(t)
         F = core.human_wrench(
-            K, D, p_h, R_h, V_h, X.translation(), X.rotation().matrix(), V.get_coeffs()
+            K, D, p_h, R_h, V_h, X.translation(), X.rotation().matrix(), V.get_coeffs(),
+            self._max_force, self._max_torque,
         )
         discrete_state.set_value(self._F_index, F)
         discrete_state.set_value(self._K_index, K)
