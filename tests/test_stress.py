@@ -108,3 +108,78 @@ def test_diffik_messages_become_one_summary():
         drake.removeFilter(f)
     s = f.summary(t_end=3.2, period=1e-3)
     assert s == {"ticks": 32 + 100, "episodes": 2, "first_s": 2.48, "last_s": 3.2}
+
+
+def _plant_log(n=50, v_peak=0.5, residual=0.0):
+    """A fabricated plant log: joint 6 at ``v_peak`` rad/s at one row, a balance residual of
+    ``residual`` J against a 10 J work scale."""
+    v = np.zeros((n, 7))
+    v[n // 2, 5] = v_peak
+    return {
+        "t": np.arange(n) * 1e-3, "q": np.zeros((n, 7)), "v": v, "tau": np.zeros((n, 7)),
+        "human_force": np.zeros((n, 6)), "plant_energy": np.zeros(n),
+        "actuation_work": np.linspace(0.0, 10.0, n), "human_work": np.zeros(n),
+        "dissipated_work": np.zeros(n), "joint_limit_work": np.zeros(n),
+        "plant_balance_residual": np.full(n, residual),
+    }  # fmt: skip
+
+
+def test_plausibility_fails_a_joint_over_its_limit_a_balance_residual_and_nan():
+    s = stress.random_scenario(0, "paper")
+    limit = 3.21140582  # rad/s, joint 6 of the URDF (184 deg/s)
+    ok = stress.plausibility(_plant_log(v_peak=0.99 * limit), s)
+    assert ok["physically_plausible"] and ok["implausible"] == []
+    assert ok["max_joint_velocity_ratio"] == pytest.approx(0.99, rel=1e-6)
+    fast = stress.plausibility(_plant_log(v_peak=1.01 * limit), s)
+    assert not fast["physically_plausible"] and "joint 6" in fast["implausible"][0]
+    # more than the documented 1 % of the work scale left in the plant balance
+    assert stress.plausibility(_plant_log(residual=0.05), s)["physically_plausible"]
+    assert not stress.plausibility(_plant_log(residual=0.2), s)["physically_plausible"]
+    nan = _plant_log()
+    nan["v"][3, 0] = np.nan
+    assert not stress.plausibility(nan, s)["physically_plausible"]
+    # a tolerance widens the velocity check and nothing else
+    wide = stress.plausibility(_plant_log(v_peak=1.01 * limit), s, velocity_tolerance=0.02)
+    assert wide["physically_plausible"]
+    assert wide["max_joint_velocity_ratio"] == pytest.approx(1.01, rel=1e-6)
+
+
+def _row(index, *, plausible=True, ratio=0.5, margin=1e-3):
+    row = {"index": index, "seed": index, "strategy": STRATEGIES[index % len(STRATEGIES)],
+           "active_dofs": "x", "faults": [], "completed": True, "error": None, "finite": True,
+           "nonfinite_arrays": [], "passivity_violations": 0, "passivity_margin_min": margin,
+           "deficit": 0.0, "tank_min": 1.0, "physically_plausible": plausible,
+           "implausible": [] if plausible else [f"joint 1 velocity over its limit ({ratio}×)"],
+           "max_joint_velocity_ratio": ratio, "plant_balance_relative": 1e-3,
+           "protective_stop_time": None if plausible else 0.5, "simulated_s": 3.0}  # fmt: skip
+    row["ok"] = plausible
+    row["why"] = stress.failure_reasons(row)
+    return row
+
+
+def test_a_fabricated_implausible_row_fails_the_set_and_is_the_worst():
+    """Passive (margin ≥ 0, no deficit, finite) but a joint at 105× its limit: a failure."""
+    rows = [_row(0, margin=0.0), _row(1, plausible=False, ratio=105.0, margin=0.5), _row(2)]
+    assert rows[1]["why"] and "physically implausible" in rows[1]["why"][0]
+    assert rows[0]["why"] == []
+    summary = stress.summarize(rows, seed=1)
+    assert summary["failed_runs"] == 1 and summary["implausible_runs"] == 1
+    assert summary["passivity_violations"] == 0 and summary["deficit_max"] == 0.0
+    assert summary["worst"]["index"] == 1  # not run 0, whose margin is the smallest
+    assert summary["max_joint_velocity_ratio"] == 105.0
+    assert summary["by_strategy"][rows[1]["strategy"]]["implausible"] == 1
+    assert summary["protective_stops"] == 1
+    # of two implausible runs, the faster joint is the worse
+    rows.append(_row(3, plausible=False, ratio=2.0))
+    assert stress.summarize(rows)["worst"]["index"] == 1
+
+
+def test_stress_cli_exits_1_on_an_implausible_run(tmp_path, monkeypatch, capsys):
+    rows = [_row(0), _row(1, plausible=False, ratio=12.0)]
+    monkeypatch.setattr(stress, "run_stress", lambda *a, **k: {
+        **stress.summarize(rows, seed=1), "rows": rows, "worst_scenario":
+        stress.random_scenario(1, rows[1]["strategy"])})  # fmt: skip
+    assert main(["stress", "--runs", "2", "--out", str(tmp_path), "--quiet"]) == 1
+    out = capsys.readouterr().out
+    assert "1 physically implausible runs (failed)" in out and "FAILED" in out
+    assert "# FAILED: physically implausible" in (tmp_path / "worst.yaml").read_text()

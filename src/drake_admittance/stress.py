@@ -11,11 +11,19 @@ hold in every run:
 - **passivity**: ``passivity_margin ≥ −1e-9 (1 + |W|)`` at every tick (the ``PassivityMonitor``
   checks every tick in the loop; the logged margin is its output);
 - **tank**: ``deficit == 0`` (and ``T ≥ δ``);
-- **finite**: every logged array finite, and the run completed.
+- **finite**: every logged array finite, and the run completed;
+- **physically plausible** (:func:`plausibility`, the plant-side checks of
+  :mod:`drake_admittance.safety`): no joint's velocity over its URDF limit by more than
+  :data:`VELOCITY_TOLERANCE` (0: the protective stop trips at 95 % of the limit and keeps
+  the 5 % for its two-tick reaction), the plant's energy balance residual within
+  :data:`drake_admittance.safety.BALANCE_TOLERANCE` (1 %) of the run's work scale
+  (:func:`drake_admittance.energy.plant_energy_balance`, ≈ 30 ms per run), and the plant's
+  ``q``, ``v``, ``τ`` finite. A run that keeps the admittance port passive while its plant
+  does what no arm can (a joint at 100× its limit) is a **failed** run, never a passive and
+  stable one (docs/safety.md).
 
-Each row also records the plant-side checks of :mod:`drake_admittance.safety` (joint
-velocities within their limits: ``physically_plausible``) and when the protective stop
-tripped, counted in the summary but not part of ``ok``.
+A protective stop on its own is not a failure (it is what a real arm does); each row records
+when it tripped and the summary counts the stops per strategy.
 
 The runs go through :func:`drake_admittance.executors.map_points` (local processes or a Dask
 cluster). The worst run (a failure first, else the smallest passivity margin) is returned as a
@@ -40,6 +48,10 @@ logger = logging.getLogger(__name__)
 MAX_STIFFNESS = 4000.0  # N/m, the stiffest human of a stress run (translational DOFs)
 ROTATIONAL_SCALE = 0.01  # m², rotational stiffness/damping = translational × this (10 cm grip)
 DURATION = 3.0  # s, one stress run
+#: How far a joint's velocity may exceed its URDF limit in a plausible run, as a fraction
+#: of the limit [-]: none. The protective stop trips at 95 % of the limit (with a two-tick
+#: extrapolation), so a plant that passes 100 % has outrun the stop.
+VELOCITY_TOLERANCE = 0.0
 
 
 def _draw_active(rng, rotational: bool) -> list[bool]:
@@ -180,10 +192,49 @@ def check_arrays(arrays: dict, tolerance: float = 1e-9) -> dict:
     }  # fmt: skip
 
 
+def plausibility(arrays: dict, scenario, velocity_tolerance: float = VELOCITY_TOLERANCE) -> dict:
+    """The plant-side verdict of one run (:func:`drake_admittance.safety.safety_metrics` on
+    ``arrays`` with the plant energy balance added when it is missing): ``{"physically_plausible",
+    "implausible" (the failed checks, in words), "max_joint_velocity_ratio",
+    "plant_balance_relative", "max_human_force_N", "protective_stop_time" [s],
+    "protective_stop_reason"}``. A joint counts as over its limit when
+    ``|q̇_i| > (1 + velocity_tolerance) q̇_max,i``."""
+    from drake_admittance.safety import BALANCE_TOLERANCE, physical_metrics, protective_stop_event
+
+    if "v" not in arrays or "tau" not in arrays or not np.size(arrays["t"]):
+        return {"physically_plausible": False, "implausible": ["no plant log"],
+                "max_joint_velocity_ratio": None, "plant_balance_relative": None,
+                "max_human_force_N": None, "protective_stop_time": None,
+                "protective_stop_reason": None}  # fmt: skip
+    if "plant_balance_residual" not in arrays:
+        from drake_admittance.diagram import MakeSimulationPlant
+        from drake_admittance.energy import plant_energy_balance
+
+        arrays = dict(arrays)
+        try:
+            with np.errstate(all="ignore"):
+                arrays.update(plant_energy_balance(arrays, MakeSimulationPlant(scenario)))
+        except (ValueError, RuntimeError) as e:  # e.g. a non-finite state Drake refuses
+            logger.warning("%s: plant energy balance not computed: %s", scenario.name, e)
+    from drake_admittance import robot
+
+    phys = physical_metrics(arrays, robot.QDOT_LIMIT_RAD_S * (1.0 + velocity_tolerance),
+                            robot.TAU_LIMIT_NM, period=scenario.controller.period,
+                            balance_tolerance=BALANCE_TOLERANCE)  # fmt: skip
+    ratio = phys["max_joint_velocity_ratio"] * (1.0 + velocity_tolerance)  # of the URDF limit
+    return {
+        "physically_plausible": bool(phys["physically_plausible"]),
+        "implausible": phys["implausible"],
+        "max_joint_velocity_ratio": float(ratio),
+        "plant_balance_relative": phys["plant_balance_relative"],
+        "max_human_force_N": phys.get("max_human_force_N"),
+        **protective_stop_event(arrays, scenario),
+    }
+
+
 def run_point(point: dict) -> dict:
     """Worker: one stress run. ``point``: ``index``, ``seed``, ``strategy``, ``duration`` [s],
     ``rotational``, ``ik``; returns a flat dict (``ok`` when everything held)."""
-    from drake_admittance.safety import safety_metrics
     from drake_admittance.simulation import run_scenario
 
     s = random_scenario(point["seed"], point["strategy"], duration=point["duration"],
@@ -193,10 +244,9 @@ def run_point(point: dict) -> dict:
     wall = time.perf_counter() - t0
     chk = check_arrays(r.arrays)
     m = r.metrics
-    safety = safety_metrics(r.arrays, s) if r.arrays["t"].size else {}
-    phys = safety.get("physical", {})
+    phys = plausibility(r.arrays, s)
     ok = (m["completed"] and chk["finite"] and chk["passivity_violations"] == 0
-          and chk["deficit"] == 0.0)  # fmt: skip
+          and chk["deficit"] == 0.0 and phys["physically_plausible"])  # fmt: skip
     row = {
         "index": point["index"],
         "seed": point["seed"],
@@ -211,29 +261,55 @@ def run_point(point: dict) -> dict:
         **chk,
         "peak_inertia": float(np.max(r.arrays["inertia"])) if r.arrays["t"].size else None,
         "ik_limited_ticks": m.get("ik_limited_ticks"),
-        "physically_plausible": safety.get("physically_plausible"),
-        "implausible": phys.get("implausible"),
-        "max_joint_velocity_ratio": phys.get("max_joint_velocity_ratio"),
-        "protective_stop_time": safety.get("protective_stop_time"),
+        **phys,
         "simulated_s": m.get("simulated_time_s"),
         "wall_s": wall,
         "ok": bool(ok),
     }
+    row["why"] = failure_reasons(row)
     if point.get("rows_path"):  # one JSON line per finished run, so a stopped set keeps them
         with open(point["rows_path"], "a") as f:
             f.write(json.dumps(row) + "\n")
     return row
 
 
+def failure_reasons(row: dict) -> list[str]:
+    """Why ``row`` failed, in words (empty when it held)."""
+    why = []
+    if not row["completed"]:
+        why.append(f"not completed ({row.get('error')})")
+    if not row["finite"]:
+        why.append("non-finite " + ", ".join(row["nonfinite_arrays"]))
+    if row["passivity_violations"]:
+        why.append(f"{row['passivity_violations']} passivity violations")
+    if row["deficit"] > 0:
+        why.append(f"tank deficit {row['deficit']:.3g} J")
+    if row.get("physically_plausible") is not True:
+        why.append("physically implausible: " + "; ".join(row.get("implausible") or ["?"]))
+    return why
+
+
 def _badness(row: dict) -> tuple:
-    """Sort key: larger is worse (failed/non-finite, violations, deficit, smallest margin)."""
+    """Sort key: larger is worse. A failed run first (not completed or non-finite, then
+    passivity violations, deficit, physically implausible), then the largest joint velocity
+    ratio among implausible runs, then the smallest passivity margin."""
     margin = row["passivity_margin_min"]
+    implausible = row.get("physically_plausible") is not True
+    ratio = row.get("max_joint_velocity_ratio")
     return (
+        not row["ok"],
         not (row["completed"] and row["finite"]),
         row["passivity_violations"],
         row["deficit"],
+        implausible,
+        (ratio if ratio is not None and math.isfinite(ratio) else math.inf) if implausible else 0,
         -margin if math.isfinite(margin) else math.inf,
     )
+
+
+def _max_of(rows: list, key: str):
+    """The largest non-None ``row[key]`` (None when there is none)."""
+    return max((r[key] for r in rows if r.get(key) is not None), default=None)
 
 
 def run_stress(runs: int, *, seed: int = 0, workers: int | None = None,
@@ -263,6 +339,16 @@ def run_stress(runs: int, *, seed: int = 0, workers: int | None = None,
     with make_executor(workers, scheduler) as ex:
         rows = map_points(run_point, points, ex, progress=progress, desc="stress")
     wall = time.perf_counter() - t0
+    return summarize(rows, seed=seed, duration=duration, rotational=rotational, ik=ik, wall=wall)
+
+
+def summarize(rows: list, *, seed: int = 0, duration: float = DURATION, rotational: bool = False,
+              ik: str | None = None, wall: float = math.nan) -> dict:  # fmt: skip
+    """The summary of :func:`run_stress` from its ``rows`` (:func:`run_point`'s), ``wall``
+    the set's wall time [s]. A row that is not ``ok`` (physically implausible included)
+    counts in ``failed_runs`` and is the ``worst`` before any run that held."""
+    from drake_admittance.scenario import STRATEGIES
+
     worst = max(rows, key=_badness)
     by_strategy = {}
     for name in STRATEGIES:
@@ -270,6 +356,8 @@ def run_stress(runs: int, *, seed: int = 0, workers: int | None = None,
         by_strategy[name] = {
             "runs": len(sub),
             "failed": sum(not r["ok"] for r in sub),
+            "implausible": sum(r["physically_plausible"] is not True for r in sub),
+            "protective_stops": sum(r["protective_stop_time"] is not None for r in sub),
             "passivity_margin_min": min((r["passivity_margin_min"] for r in sub), default=None),
         }
     return {
@@ -287,7 +375,9 @@ def run_stress(runs: int, *, seed: int = 0, workers: int | None = None,
         "deficit_max": max(r["deficit"] for r in rows),
         "runs_with_deficit": sum(r["deficit"] > 0 for r in rows),
         "passivity_margin_min": min(r["passivity_margin_min"] for r in rows),
-        "implausible_runs": sum(r["physically_plausible"] is False for r in rows),
+        "implausible_runs": sum(r["physically_plausible"] is not True for r in rows),
+        "max_joint_velocity_ratio": _max_of(rows, "max_joint_velocity_ratio"),
+        "plant_balance_relative_max": _max_of(rows, "plant_balance_relative"),
         "protective_stops": sum(r["protective_stop_time"] is not None for r in rows),
         "by_strategy": by_strategy,
         "worst": worst,
@@ -306,5 +396,6 @@ def scenario_yaml(scenario) -> str:
     return yaml_dump_typed(scenario)
 
 
-__all__ = ["MAX_STIFFNESS", "check_arrays", "random_scenario", "run_point", "run_stress",
-           "scenario_yaml"]  # fmt: skip
+__all__ = ["MAX_STIFFNESS", "VELOCITY_TOLERANCE", "check_arrays", "failure_reasons",
+           "plausibility", "random_scenario", "run_point", "run_stress",
+           "scenario_yaml", "summarize"]  # fmt: skip

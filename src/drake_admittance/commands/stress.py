@@ -1,5 +1,6 @@
 """``drake-admittance stress``: many short randomized closed-loop runs, every strategy, checked
-for passivity violations, tank deficit and non-finite values (``drake_admittance.stress``).
+for passivity violations, tank deficit, non-finite values and physically implausible plants
+(``drake_admittance.stress``).
 
 Writes ``stress.json`` (every run's row and the totals) and ``worst.yaml`` (the worst run's
 scenario: rerun it with ``drake-admittance simulate --scenario worst.yaml``) into ``--out``,
@@ -78,7 +79,9 @@ def run(args) -> int:
     worst_path.write_text(
         f"# worst of {result['runs']} stress runs (seed {result['seed']}): run "
         f"{result['worst']['index']}, passivity margin min "
-        f"{result['worst']['passivity_margin_min']:.3g} J\n"
+        f"{result['worst']['passivity_margin_min']:.3g} J"
+        + "".join(f"\n# FAILED: {why}" for why in result["worst"]["why"])
+        + "\n"
         f"# rerun: drake-admittance simulate --scenario {worst_path}\n"
         + stress.scenario_yaml(result["worst_scenario"])
     )
@@ -96,20 +99,26 @@ def run(args) -> int:
             f"{r['wall_s']:.1f} s wall"
         )
         for name, b in r["by_strategy"].items():
-            print(f"  {name:9s} {b['runs']:5d} runs, {b['failed']} failed, "
-                  f"passivity margin min {b['passivity_margin_min']:.3g} J")  # fmt: skip
+            if not b["runs"]:  # fewer runs than strategies
+                continue
+            print(f"  {name:9s} {b['runs']:5d} runs, {b['failed']} failed "
+                  f"({b['implausible']} physically implausible), {b['protective_stops']} "
+                  f"protective stops, margin min {b['passivity_margin_min']:.3g} J")  # fmt: skip
         print(
             f"passivity violations: {r['passivity_violations']} (in {r['runs_with_violations']} "
             f"runs); deficit max {r['deficit_max']:.3g} J (in {r['runs_with_deficit']} runs); "
             f"non-finite runs {r['nonfinite_runs']}; incomplete runs {r['incomplete_runs']}"
         )
-        print(f"plant side: {r['implausible_runs']} physically implausible runs, protective "
+        ratio, bal = r["max_joint_velocity_ratio"], r["plant_balance_relative_max"]
+        print(f"plant side: {r['implausible_runs']} physically implausible runs (failed), "
+              f"max |q̇|/limit {ratio if ratio is None else f'{ratio:.3g}'}, plant balance "
+              f"residual max {bal if bal is None else f'{100 * bal:.3g} %'}; protective "
               f"stop tripped in {r['protective_stops']}")  # fmt: skip
         w = r["worst"]
         print(
             f"worst: run {w['index']} ({w['strategy']}, {w['active_dofs']}, faults "
             f"{w['faults'] or 'none'}), margin min {w['passivity_margin_min']:.3g} J"
-            f"{', error ' + w['error'] if w['error'] else ''} -> {worst_path}"
+            f"{', FAILED: ' + '; '.join(w['why']) if w['why'] else ''} -> {worst_path}"
         )
         print(f"wrote {out / 'stress.json'}")
     return 0 if result["failed_runs"] == 0 else 1
