@@ -112,8 +112,14 @@ def test_compare_cells_say_never_and_still_oscillating_and_show_the_protective_s
     assert cells["relaxed false det."] == "4"
     row["windows"][0]["protective_stop"] = True
     assert compare.table_cells(row)[2] == "stop / osc."
+    row["physically_plausible"] = False  # a joint over its limit: said next to the stop
+    assert compare.table_cells(row)[-1] == "3.250, NOT plausible"
+    row["physically_plausible"] = True
+    assert compare.table_cells(row)[-1] == "3.250"
     del row["protective_stop_time"]  # a run without the key: "—"
     assert compare.table_cells(row)[-1] == "—"
+    row["physically_plausible"] = False
+    assert compare.table_cells(row)[-1] == "NOT plausible"
 
 
 def test_sweep_classifies_by_residual_still_oscillating_and_early_stop():

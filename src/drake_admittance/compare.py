@@ -29,7 +29,10 @@ joined by " / "):
 - run-level: relaxed false detections (detection ticks more than 1 s from every stiff tick),
   peak inertia and damping over the active DOFs, passivity violations, the margin's minimum
   over ticks n ≥ 1 [J], the tank deficit [J], and the protective stop time [s] when the run
-  has one (``metrics["protective_stop_time"]``; "—" otherwise).
+  has one (``metrics["protective_stop_time"]``; "—" otherwise), followed by
+  "NOT plausible" when the plant-side checks failed (``metrics["physically_plausible"]``, a
+  joint over its URDF velocity limit or a broken plant balance, docs/safety.md): such a row's
+  passivity figures describe a plant no arm could be.
 
 The detection span (last − first detection) is in the JSON under that name; it is not a
 stabilization time.
@@ -159,6 +162,8 @@ def row_from_run(m: dict, a: dict, s, strategy: str) -> dict:
     row.update({k: m.get(k) for k in RUN_KEYS})
     row["peak_damping"] = float(a["damping"][:, active].max()) if a["t"].size else None
     row["protective_stop_time"] = m.get("protective_stop_time")
+    row["physically_plausible"] = m.get("physically_plausible")
+    row["max_joint_velocity_ratio"] = (m.get("physical") or {}).get("max_joint_velocity_ratio")
     row["windows"] = windows
     return row
 
@@ -240,7 +245,10 @@ def table_cells(row: dict) -> list[str]:
         " / ".join(_window_cell(w, k, f) for w in wins) if wins else "—"
         for k, _, f in WINDOW_COLUMNS
     ]
-    return cells + [_fmt(row.get(k), f) for k, _, f in COLUMNS]
+    cells += [_fmt(row.get(k), f) for k, _, f in COLUMNS]
+    if row.get("physically_plausible") is False:  # None: an older row, or not checked
+        cells[-1] = ("" if cells[-1] == "—" else cells[-1] + ", ") + "NOT plausible"
+    return cells
 
 
 def format_table(result: dict, markdown: bool = False) -> str:
