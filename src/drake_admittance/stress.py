@@ -34,6 +34,7 @@ Units: s, m, rad, N/m, N·m/rad, N·s/m, kg, J.
 
 from __future__ import annotations
 
+import functools
 import json
 import logging
 import math
@@ -111,6 +112,15 @@ def _draw_faults(rng, act: np.ndarray, duration: float) -> list:
     return faults
 
 
+@functools.lru_cache(maxsize=1)
+def _base_scenario():
+    """The shipped ``sweep`` scenario every stress run starts from, parsed once per process
+    (``with_overrides`` deep-copies it, so the cached one is never changed)."""
+    from drake_admittance.scenario import load_scenario
+
+    return load_scenario("sweep")
+
+
 def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DURATION,
                     rotational: bool = False, ik: str | None = None):  # fmt: skip
     """The stress scenario of ``seed`` (deterministic), run with ``strategy``.
@@ -122,10 +132,10 @@ def random_scenario(seed: int, strategy: str = "paper", *, duration: float = DUR
         rotational: also draw active DOF sets with rotational DOFs (else translational only).
         ik: ``robot.ik`` (default: the scenario default).
     """
-    from drake_admittance.scenario import load_scenario, with_overrides
+    from drake_admittance.scenario import with_overrides
 
     rng = np.random.default_rng([int(seed), 0x5EED])
-    base = load_scenario("sweep")
+    base = _base_scenario()
     active = _draw_active(rng, rotational)
     act = np.array(active)
     scale = np.where(np.arange(6) < 3, ROTATIONAL_SCALE, 1.0)
