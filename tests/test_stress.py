@@ -9,7 +9,7 @@ import logging
 import numpy as np
 import pytest
 
-from drake_admittance import stress
+from drake_admittance import robot, stress
 from drake_admittance.cli import main
 from drake_admittance.scenario import STRATEGIES, load_scenario
 from drake_admittance.simulation import _IkWarnings
@@ -183,3 +183,40 @@ def test_stress_cli_exits_1_on_an_implausible_run(tmp_path, monkeypatch, capsys)
     out = capsys.readouterr().out
     assert "1 physically implausible runs (failed)" in out and "FAILED" in out
     assert "# FAILED: physically implausible" in (tmp_path / "worst.yaml").read_text()
+
+
+@pytest.mark.slow
+def test_a_held_arm_is_no_longer_overpowered_by_the_hand():
+    """Stress run 1000031 (``paper``, x z, 999 N/m): the stop trips at 0.137 s and holds
+    the arm while the hand's intended motion runs on. An unbounded hand spring then pulls
+    past 200 N, a joint's torque saturates and the arm runs away (15× a velocity limit);
+    the hand at its strength (150 N) cannot overpower the held arm (docs/safety.md §4)."""
+    from drake_admittance.scenario import with_overrides
+    from drake_admittance.simulation import run_scenario
+
+    s = stress.random_scenario(1_000_031, "paper", duration=0.8)
+
+    def run(**changes):
+        sc = with_overrides(s, **changes)
+        r = run_scenario(sc, progress=False, chunk=sc.duration, analyze=False)
+        return r.arrays, stress.plausibility(r.arrays, sc)
+
+    a, p = run(**{"human.max_force": float("inf")})  # the hand before the fix
+    assert p["protective_stop_time"] == pytest.approx(0.137, abs=0.01)
+    assert not p["physically_plausible"] and p["max_joint_velocity_ratio"] > 2.0
+    assert p["max_human_force_N"] > 200.0
+    a, p = run()
+    assert p["protective_stop_time"] == pytest.approx(0.137, abs=0.01)  # the same trip
+    assert p["physically_plausible"], p["implausible"]
+    assert p["max_joint_velocity_ratio"] <= 0.95
+    assert np.linalg.norm(a["human_force"][:, 3:], axis=1).max() <= 150.0 * (1 + 1e-12)
+    # braked and held: the held arm yields to the hand only by the position loop's joint
+    # compliance (the light wrist most: ≈ 0.07 rad under the capped 150 N), never runs off
+    k = int(np.searchsorted(a["t"], p["protective_stop_time"]))
+    bound = s.robot.stop_velocity_fraction * robot.QDOT_LIMIT_RAD_S
+    q_stop = a["q"][k] + np.clip(a["v"][k], -bound, bound) * s.robot.stop_braking_time / 2
+    later = a["t"] > p["protective_stop_time"] + s.robot.stop_braking_time
+    assert np.abs(a["q"][later] - q_stop).max() < 0.1  # rad
+    assert np.max(np.abs(a["v"][later]) / robot.QDOT_LIMIT_RAD_S) < 0.3
+    assert np.all(np.abs(a["tau"][later]) < 0.99 * robot.TAU_LIMIT_NM)  # never overpowered
+    assert stress.check_arrays(a)["passivity_violations"] == 0
