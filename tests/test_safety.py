@@ -173,9 +173,12 @@ def test_system_latches_holds_and_logs_the_reason(dut):
         system.get_desired_state_output_port().Eval(ctx), [0.1, 0.2, 0.3, 0.4]
     )
     step(system, ctx)
+    # the hard hold (braking time 0) holds the reference being tracked at the trip, advanced
+    # by h (a bumpless start: the loop keeps its tracking error), not the measured q
+    hold = [0.1 + H * 0.3, 0.2 + H * 0.4, 0.0, 0.0]
     for _ in range(5):  # back below the limit, new references: it stays stopped
-        np.testing.assert_array_equal(
-            system.get_desired_state_output_port().Eval(ctx), [0.25, -0.5, 0.0, 0.0]
+        np.testing.assert_allclose(
+            system.get_desired_state_output_port().Eval(ctx), hold, rtol=0, atol=1e-15
         )
         assert system.get_protective_stop_output_port().Eval(ctx)[0] == core.VELOCITY_LIMIT
         fix(system, ctx, [1.0, 1.0, 1.0, 1.0], [0.0, 0.0], [0.0, 0.0], [0, 0])
@@ -183,6 +186,46 @@ def test_system_latches_holds_and_logs_the_reason(dut):
     s = system.stop_state(ctx)
     # stamped t + h: the discrete plant's outputs hold the next instant during the update
     assert s.time == pytest.approx(t_trip + H) and s.joint == 0
+
+
+def test_system_brakes_from_the_reference_it_was_tracking():
+    """Bumpless: the controlled stop starts at the reference (advanced by h) with its
+    velocity clipped to the margin, so the command is continuous across the trip, and then
+    decelerates uniformly to rest over the braking time."""
+    T = 0.01
+    system = ProtectiveStop(params(braking_time=T), H)
+    ctx = system.CreateDefaultContext()
+    bound = 0.95 * np.asarray(VL)
+    ref = [0.1, 0.2, 0.5, -9.0]  # joint 2's reference velocity beyond the margin
+    fix(system, ctx, ref, [0.0, 0.3], [0.0, 0.0], [0, 0])
+    step(system, ctx)
+    fix(system, ctx, ref, [0.05, 0.3], [3.0, 0.0], [0, 0])  # joint 1 measured too fast
+    step(system, ctx)
+    st = system.stop_state(ctx)
+    assert st.code == core.VELOCITY_LIMIT
+    v0 = np.array([0.5, -bound[1]])
+    np.testing.assert_allclose(st.q_hold, [0.1 + H * 0.5, 0.2 - H * 9.0], atol=1e-15)
+    np.testing.assert_allclose(st.v_last, v0, atol=1e-15)
+    out = []
+    for _ in range(round(T / H) + 3):
+        out.append(system.get_desired_state_output_port().Eval(ctx).copy())
+        fix(system, ctx, [5.0, 5.0, 5.0, 5.0], [0.0, 0.0], [0.0, 0.0], [0, 0])
+        step(system, ctx)
+    out = np.array(out)
+    np.testing.assert_allclose(out[0], np.r_[st.q_hold, v0], atol=1e-15)  # continuous
+    # uniform deceleration to rest, the positions integrating the velocity ramp
+    s = np.arange(len(out)) * H
+    ramp = np.clip(1.0 - s / T, 0.0, None)
+    np.testing.assert_allclose(out[:, 2:], np.outer(ramp, v0), atol=1e-12)
+    np.testing.assert_allclose(out[-1, :2], st.q_hold + v0 * T / 2, atol=1e-12)
+
+
+def test_start_from_reference_keeps_the_measured_start_on_a_bad_reference():
+    p = params(braking_time=0.1)
+    tripped = core.stop_step(p, core.stop_initial_state(2), 0.0, [0.1, 0.2], [3.0, 0.0], [0, 0])
+    assert core.start_from_reference(p, tripped, [np.nan, 0.0], [0.0, 0.0]) is tripped
+    running = core.stop_initial_state(2)
+    assert core.start_from_reference(p, running, [1.0, 1.0], [0.0, 0.0]) is running
 
 
 def test_system_trips_on_torque_saturation(dut):

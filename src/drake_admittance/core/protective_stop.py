@@ -18,7 +18,10 @@ Per tick ``n`` (period ``h``) with the measured joint velocities ``v_n`` [rad/s]
   consecutive ticks for some joint ``i`` (the actuation is clamped at the limit, so "at the
   limit" means saturated; a single saturated tick, e.g. a start transient, does not trip);
 - at the trip the state keeps the code (:data:`STOP_REASONS`), the time ``t_n`` [s], the
-  joint, ``q_n`` [rad] and ``v_n`` (clipped to ±velocity_fraction · the limits) [rad/s];
+  joint, ``q_n`` [rad] and ``v_n`` (clipped to ±velocity_fraction · the limits) [rad/s] —
+  :func:`start_from_reference` replaces these with the position loop's reference at the trip
+  (what the ``ProtectiveStop`` system does: a bumpless start that keeps the hand's load on
+  the loop's tracking error);
 - then the command is a **controlled stop** (like an industrial "stop 1"): every joint
   decelerates uniformly from ``v_n`` to rest over ``braking_time`` ``T`` and holds where it
   stopped, ``q_d(s) = q_n + v_n (s − s²/2T)``, ``v_d = v_n (1 − s/T)`` for ``s = t − t_n < T``,
@@ -150,6 +153,31 @@ def stop_step(params: ProtectiveStopParams, state: StopState, t: float, q, v, ta
         joint = int(np.argmax(sat))
     v_last = np.clip(np.nan_to_num(v, nan=0.0), -bound, bound)  # a ramp within the limits
     return StopState(code, float(t), joint, np.array(q, dtype=float), v_last, sat)
+
+
+def start_from_reference(
+    params: ProtectiveStopParams, state: StopState, q_ref, v_ref
+) -> StopState:
+    """A freshly tripped ``state`` whose controlled stop starts from the position loop's
+    reference ``q_ref`` [rad], ``v_ref`` [rad/s] (n,) — the command the loop was tracking at
+    the trip — instead of the measured ``q_n, v_n`` (``v_ref`` clipped to the margin). A
+    non-finite reference keeps the measured start.
+
+    Why (docs/safety.md §4): the position loop holds the hand's load with its tracking
+    error, ``M kp (q̄ − q) ≈ Jᵀ F``. A ramp that starts at the measured state zeroes that
+    error in one tick: for a tick the loop stops resisting the hand, and the light wrist,
+    loaded with 20–40 N·m, accelerates at thousands of rad/s² — joint 6 reached 1.4–1.7× its
+    velocity limit within 4–8 ms of trips on joint 4. Starting from the reference keeps the
+    error, and with it the load, continuous (a bumpless transfer, as a robot controller's
+    stop decelerates its commanded trajectory)."""
+    if state.code == RUNNING:
+        return state
+    q_ref = np.asarray(q_ref, dtype=float)
+    v_ref = np.asarray(v_ref, dtype=float)
+    if not (np.isfinite(q_ref).all() and np.isfinite(v_ref).all()):
+        return state
+    bound = params._v_bound
+    return state._replace(q_hold=q_ref.copy(), v_last=np.clip(v_ref, -bound, bound))
 
 
 def command(

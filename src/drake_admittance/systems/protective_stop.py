@@ -17,7 +17,9 @@ class ProtectiveStop(LeafSystem):
     runs ``core.stop_step`` on the plant's measured ``q, v`` and net torque ``τ`` — the
     plant's outputs then already hold ``t_{n+1}``, so the step gets the time ``t_n + h``;
     from the tick after a trip the output is the controlled stop — a uniform deceleration to rest
-    over ``params.braking_time``, then a hold — for good (latched discrete state).
+    over ``params.braking_time``, then a hold — for good (latched discrete state). The stop
+    starts from the ``desired_state`` input at the trip, advanced by ``h``
+    (``core.start_from_reference``: bumpless, the loop keeps resisting the hand's load).
 
     Input ports:
         - ``desired_state`` (2n): ``[q̄, q̄̇]`` [rad, rad/s] for the position loop.
@@ -83,6 +85,13 @@ class ProtectiveStop(LeafSystem):
             x[self._n :],
             self._tau.Eval(context),
         )
+        if nxt.code != core.RUNNING:  # tripped now: brake from the command being tracked
+            # (bumpless; docs/safety.md §4), advanced to t_{n+1} like the measurement
+            ref = self._desired.Eval(context)
+            n = self._n
+            nxt = core.start_from_reference(
+                self._params, nxt, ref[:n] + self._h * ref[n:], ref[n:]
+            )
         vec = core.state_to_vector(nxt)
         discrete_state.set_value(self._code, vec[:1])
         discrete_state.set_value(self._rest, vec[1:])
