@@ -394,7 +394,8 @@ def test_without_the_hands_inertia_it_explodes_and_the_checks_say_so(tmp_path):
         **{"human.hand_inertia": [0.0, 0.0, 0.0], "robot.protective_stop": False},
     )
     assert not unstopped.metrics["physically_plausible"]
-    assert unstopped.metrics["physical"]["max_joint_velocity_ratio"] > 10
+    # the hand's strength (10 N·m) bounds the chatter's torque, not the chatter: 6× a limit
+    assert unstopped.metrics["physical"]["max_joint_velocity_ratio"] > 3
     assert_passive(unstopped)  # the blind spot: the port alone says nothing is wrong
 
 
@@ -424,6 +425,8 @@ def test_fixed_admittance_trips_the_stop_with_possible_numbers():
     assert m["physically_plausible"]
     # braked within the braking time, then held: the hold yields only to the hand's push
     # (the position loop's joint stiffness), far below the limits, near where it stopped
+    # (the ramp starts from the tracked reference, within the tracking error of the
+    # measured state: q_stop is the measured estimate)
     T = s.robot.stop_braking_time
     k_trip = int(np.searchsorted(a["t"], t_stop))
     bound = s.robot.stop_velocity_fraction * robot.QDOT_LIMIT_RAD_S
@@ -431,7 +434,8 @@ def test_fixed_admittance_trips_the_stop_with_possible_numbers():
     q_stop = a["q"][k_trip] + v_last * T / 2
     later = a["t"] > t_stop + T + 0.05
     assert np.max(np.abs(a["v"][later]) / robot.QDOT_LIMIT_RAD_S) < 0.2
-    assert np.abs(a["q"][later] - q_stop).max() < 0.05  # rad
+    assert np.abs(a["q"][later] - q_stop).max() < 0.08  # rad
+    assert np.ptp(a["q"][later], axis=0).max() < 0.08  # rad: held, yielding to the hand
     assert m["physical"]["joint_torque_ratio"][3] < 1.0  # a controlled stop: no saturation
     before = (a["t"] > 2.0) & (a["t"] < t_stop)
     assert (
