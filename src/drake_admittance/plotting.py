@@ -55,13 +55,15 @@ def plot_fig2(
     for w in figures if figures is not None else _window_figures(arrays, scenario):
         if w["onset"] is not None:
             ax1.axvline(w["onset"], color="tab:red", ls=":", lw=0.8)
-            if not w["still_oscillating"]:
+            stopped = w.get("protective_stop") or w.get("settle_time") is None
+            if not w["still_oscillating"] and not stopped:
                 ax1.axvline(w["settled"], color="tab:red", ls="--", lw=0.8)
-            label = (
-                "still oscillating"
-                if w["still_oscillating"]
-                else f"onset → settled {w['settle_time']:.2f} s"
-            )
+            if w["still_oscillating"]:
+                label = "still oscillating"
+            elif stopped:  # a protective stop braked the arm first: no settle time
+                label = "protective stop"
+            else:
+                label = f"onset → settled {w['settle_time']:.2f} s"
             ax1.annotate(
                 label,
                 (w["onset"], 0.92),

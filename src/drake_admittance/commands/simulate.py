@@ -126,7 +126,12 @@ def window_summary(k: int, w: dict) -> str:
     if w.get("onset") is None:
         osc = "no oscillation above 10 mm/s"
     else:
-        settle = "STILL OSCILLATING" if w["still_oscillating"] else f"{w['settle_time']:.3f} s"
+        if w["still_oscillating"]:
+            settle = "STILL OSCILLATING"
+        elif w.get("settle_time") is None:  # a protective stop braked the arm first
+            settle = "none (protective stop)"
+        else:
+            settle = f"{w['settle_time']:.3f} s"
         latency = (
             "never detected"
             if w["detection_latency"] is None
