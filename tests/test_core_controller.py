@@ -31,13 +31,17 @@ def _replay(arrays, scenario, X_WE0):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("adaptation", [True, False])
-def test_core_controller_reproduces_the_diagram_log(adaptation):
-    """3 s of fig2 (the first stiff episode, its detections and inertia rise included):
-    every array the diagram logs for the four blocks and the monitor, to 1e-12."""
+@pytest.mark.parametrize(
+    "name,adaptation",
+    [("fig2", True), ("fig2", False), ("fig2_robust", True), ("fig2_robust", False)],
+)
+def test_core_controller_reproduces_the_diagram_log(name, adaptation):
+    """3 s of fig2 with the paper's and the robust strategy (the first stiff episode, its
+    detections and inertia rise included): every array the diagram logs for the four blocks
+    (the RobustAdapter for robust) and the monitor, to 1e-12."""
     from drake_admittance.simulation import run_scenario
 
-    sc = with_overrides(load_scenario("fig2"), duration=3.0)
+    sc = with_overrides(load_scenario(name), duration=3.0)
     if not adaptation:
         sc = with_overrides(sc, **{"controller.adaptation": False})
     result = run_scenario(sc, progress=False)
@@ -100,31 +104,68 @@ def test_other_strategies_are_refused():
         ControllerParams.from_config(c)
 
 
-def test_from_core_params_equals_from_config():
+@pytest.mark.parametrize("name", ["fig2", "fig2_robust"])
+def test_from_core_params_equals_from_config(name):
     from drake_admittance.params import core_params
 
-    sc = load_scenario("fig2")
-    a = ControllerParams.from_core_params(core_params(sc), guard=True)
+    sc = load_scenario(name)
+    robust = sc.controller.strategy == "robust"
+    a = ControllerParams.from_core_params(core_params(sc), guard=True, robust=robust)
     b = ControllerParams.from_config(sc.controller, guard=True)
     assert a == b
+    assert (b.robust is not None) == robust
 
 
-def test_state_vector_round_trip_after_steps():
+def test_robust_strategy_steps_the_robust_core_and_uses_its_inertia():
+    """With ``robust`` the controller's ψ, m, d are robust_step's on the same inputs (the
+    tank's T and the guarded F included), and the admittance moves with that m, d."""
+    from drake_admittance.core import robust_adapter as ra
+    from drake_admittance.core.admittance import admittance_step
+
+    c = load_scenario("fig2_robust").controller
+    p = ControllerParams.from_config(c, guard=True)
+    ctl = AdmittanceController(p, [0.5, 0.0, 0.6])
+    r = ra.robust_initial_state(p.robust)
+    rng = np.random.default_rng(3)
+    raised = False
+    for _ in range(300):
+        s = ctl.state
+        F = np.r_[0, 0, 0, rng.normal(0, 8), 0, 0]
+        xd = np.r_[0, 0, 0, rng.normal(0, 0.05), 0, 0]
+        xdd = np.r_[0, 0, 0, rng.normal(0, 2.0), 0, 0]
+        out = ctl.step(F, xd, xdd)
+        r = ra.robust_step(
+            p.robust, r, s.admittance.velocity, s.admittance.acceleration, xd, xdd,
+            s.tank.energy, F,
+        )  # fmt: skip
+        assert out.psi == r.psi and out.detected == r.detected
+        np.testing.assert_array_equal(out.inertia, r.inertia)
+        adm = admittance_step(p.admittance, s.admittance, F, s.robust.inertia, s.robust.damping)
+        np.testing.assert_array_equal(out.reference_velocity, adm.velocity)
+        raised |= bool(r.inertia[3] > c.nominal_inertia[3])
+    assert raised  # the events happened, so the comparison covered the adaptation
+    assert out.deficit == 0.0 and out.passivity_margin >= -1e-9
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig2_robust"])
+def test_state_vector_round_trip_after_steps(name):
     from drake_admittance.core.controller import (
-        STATE_SIZE,
         controller_initial_state,
         controller_step,
         state_from_vector,
+        state_size,
         state_to_vector,
     )
 
-    p = ControllerParams.from_config(load_scenario("fig2").controller, guard=True)
+    p = ControllerParams.from_config(load_scenario(name).controller, guard=True)
     s = controller_initial_state(p, [0.5, 0.1, 0.6])
     rng = np.random.default_rng(1)
     for _ in range(50):
         s = controller_step(p, s, rng.normal(size=6) * 5, rng.normal(size=6) * 0.1, np.zeros(6))
     x = state_to_vector(s)
-    assert x.shape == (STATE_SIZE,)
+    assert x.shape == (state_size(p),)
+    with pytest.raises(ValueError, match="entries"):
+        state_from_vector(x[:-1])
     np.testing.assert_array_equal(state_to_vector(state_from_vector(x)), x)
     # the same next step from the round-tripped state
     F, V = np.arange(6.0), np.full(6, 0.05)

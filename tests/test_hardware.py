@@ -265,6 +265,23 @@ def test_control_exits_2_without_a_robot(capsys):
     assert rc == 2 and len(err) == 1 and "--status-timeout" in err[0]
 
 
+def test_control_refuses_a_strategy_it_does_not_run(capsys, tmp_path):
+    """heuristic/observer: exit 2 at once, one line naming the option, nothing written (the
+    robot is not waited for)."""
+    import time
+
+    from drake_admittance.cli import main
+
+    y = tmp_path / "h.yaml"
+    y.write_text("name: h\nduration: 1.0\ncontroller:\n  strategy: heuristic\n")
+    out = tmp_path / "out"
+    t0 = time.monotonic()
+    rc = main(["control", "--scenario", str(y), "--lcm-url", "memq://", "--out", str(out)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "--scenario" in err[0] and "heuristic" in err[0]
+    assert not out.exists() and time.monotonic() - t0 < 5.0
+
+
 def test_control_rejects_bad_timeouts(capsys):
     from drake_admittance.cli import main
 
@@ -301,16 +318,19 @@ def test_loopback_matches_simulate_but_for_one_tick_of_measured_velocity():
 
 
 @pytest.mark.slow
-def test_fused_controller_equals_the_separate_leaf_systems():
+@pytest.mark.parametrize("name", ["fig2", "fig2_robust"])
+def test_fused_controller_equals_the_separate_leaf_systems(name):
     """The CoreControllerSystem (the core controller in one LeafSystem) and the separate
     WrenchGuard/AdmittanceModel/EnergyTank/OscillationDetector/ParameterAdapter/PassivityMonitor
-    give the same loop-back run, noise and the first stiff episode's detections included."""
+    (RobustAdapter for robust) give the same loop-back run, noise and the first stiff
+    episode's detections and inertia rise included."""
     from drake_admittance.hardware.session import run_loopback
 
-    sc = with_overrides(load_scenario("fig2"), duration=2.5)
+    sc = with_overrides(load_scenario(name), duration=2.6)
     a = run_loopback(sc, fused=True).arrays
     b = run_loopback(sc, fused=False).arrays
     assert b["detected"].sum() >= 1
+    assert b["inertia"][:, 3].max() > 1.5 * sc.controller.nominal_inertia[3]
     for k in ("q", "wrench", "fault", "reference_velocity", "psi", "detected", "inertia",
               "tank_energy", "deficit", "port_work", "passivity_margin", "command"):  # fmt: skip
         np.testing.assert_allclose(a[k], b[k], rtol=0, atol=1e-12, err_msg=k)

@@ -121,16 +121,9 @@ _ROBUST_FROM_CONTROLLER = (
 def robust_params(scenario) -> RobustParams:
     """The ``robust`` strategy's core parameters: the controller's ε, bounds, ``m(0), d(0)``,
     ``m̄``, ``δ`` and ``controller.robust`` (errors named by the scenario field)."""
-    c, r = scenario.controller, scenario.controller.robust
     renames = {k: f"controller.{k}" for k in _ROBUST_FROM_CONTROLLER}
     with _fields("controller.robust.", renames):
-        return RobustParams(
-            c.nominal_inertia, c.nominal_damping, c.velocity_bounds, c.acceleration_bounds,
-            c.max_inertia_step, r.forgetting_factor, c.min_energy, c.threshold, c.period,
-            c.active_dofs, r.hold_off, r.step_ratio, r.max_inertia, r.component_time_constant,
-            r.share_floor, r.dwell, r.return_acceleration, r.oscillation_band,
-            r.band_fraction, r.quiet_fraction,
-        )  # fmt: skip
+        return RobustParams.from_controller(scenario.controller)
 
 
 def _check_sample_rate(sample_rate, period: float) -> None:

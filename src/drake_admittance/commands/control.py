@@ -51,6 +51,7 @@ def run(args) -> int:
 
     from drake_admittance.core.link_monitor import LinkParams
     from drake_admittance.errors import InputError
+    from drake_admittance.hardware.controller_diagram import STRATEGIES
     from drake_admittance.hardware.session import run_controller
     from drake_admittance.logs import save_npz
     from drake_admittance.scenario import load_scenario, with_overrides
@@ -61,6 +62,11 @@ def run(args) -> int:
     if not args.status_timeout > 0:
         raise InputError(f"--status-timeout: must be > 0, got {args.status_timeout}")
     scenario = load_scenario(args.scenario)
+    if scenario.controller.strategy not in STRATEGIES:
+        raise InputError(
+            f"--scenario: controller.strategy must be one of {', '.join(STRATEGIES)} for the "
+            f"LCM controller, got {scenario.controller.strategy!r}"
+        )
     h = scenario.controller.period
     late, timeout = round(args.late_after / h), round(args.link_timeout / h)
     if late < 1 or timeout < late:

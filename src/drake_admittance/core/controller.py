@@ -23,7 +23,11 @@ Every 6-vector is rotational part first ``[rx, ry, rz, x, y, z]``; ``F`` is the 
 applies on the robot at E, expressed in W [N·m, N]; velocities rad/s, m/s; accelerations
 rad/s², m/s²; inertia kg·m², kg; damping N·m·s/rad, N·s/m; energies J.
 
-Only the ``paper`` strategy (and ``fixed`` / no adaptation) is implemented here.
+Strategies: ``paper``, ``fixed`` (no adaptation) and ``robust``. With ``robust`` the
+detector and the adapter are one block (:func:`drake_admittance.core.robust_adapter.robust_step`,
+as the diagram's ``RobustAdapter``), which also reads ``T_n`` and the guarded ``F_n``::
+
+    robust_{n+1} = robust_step(robust_n, v_n, a_n, ẋ_n, ẍ_n, T_n, F_n)   (m_n, d_n its state)
 """
 
 from __future__ import annotations
@@ -37,6 +41,7 @@ from drake_admittance.core import adapter as _adapter
 from drake_admittance.core import admittance as _admittance
 from drake_admittance.core import detector as _detector
 from drake_admittance.core import passivity as _passivity
+from drake_admittance.core import robust_adapter as _robust
 from drake_admittance.core import tank as _tank
 from drake_admittance.core import wrench_guard as _guard
 
@@ -53,6 +58,9 @@ class ControllerParams:
             reference (0 in the simulation; 1 over a message link, where the joint status of
             tick n arrives at n + 1): the detector then compares the measurement with the
             reference of the same instant, ``v_{n−1}, a_{n−1}``.
+        robust: the ``robust`` strategy's parameters, or None for the paper's detector and
+            adapter (``adaptation`` False then keeps ``m(0), d(0)`` while ψ still runs, as
+            the diagram's ``RobustAdapter(enabled=False)``).
     """
 
     admittance: _admittance.AdmittanceParams
@@ -62,6 +70,7 @@ class ControllerParams:
     adaptation: bool = True
     guard: _guard.WrenchGuardParams | None = None
     measurement_delay_ticks: int = 0
+    robust: _robust.RobustParams | None = None
 
     def __post_init__(self):
         if self.measurement_delay_ticks not in (0, 1):
@@ -70,11 +79,14 @@ class ControllerParams:
             )
 
     @classmethod
-    def from_core_params(cls, p, *, adaptation: bool = True, guard: bool = False):
+    def from_core_params(
+        cls, p, *, adaptation: bool = True, guard: bool = False, robust: bool = False
+    ):
         """From :func:`drake_admittance.params.core_params`'s validated objects (the ones the
-        diagram is built from); ``guard=True`` adds its wrench guard."""
+        diagram is built from); ``guard=True`` adds its wrench guard, ``robust=True`` runs its
+        ``robust`` strategy."""
         return cls(p.admittance, p.tank, p.detector, p.adapter, bool(adaptation),
-                   p.guard if guard else None)  # fmt: skip
+                   p.guard if guard else None, robust=p.robust if robust else None)  # fmt: skip
 
     @classmethod
     def from_config(cls, c, *, guard: bool = False, noisy_sensor: bool = True):
@@ -87,10 +99,10 @@ class ControllerParams:
         m0 = np.array(c.nominal_inertia, dtype=float)
         d0 = np.array(c.nominal_damping, dtype=float)
         strategy = getattr(c, "strategy", "paper")
-        if strategy not in ("paper", "fixed"):
+        if strategy not in ("paper", "fixed", "robust"):
             raise ValueError(
-                f"controller.strategy: the core controller implements 'paper' and 'fixed', "
-                f"got {strategy!r}"
+                f"controller.strategy: the core controller implements 'paper', 'fixed' and "
+                f"'robust', got {strategy!r}"
             )
         g = None
         if guard:
@@ -123,6 +135,7 @@ class ControllerParams:
             ),  # fmt: skip
             adaptation=bool(c.adaptation) and strategy != "fixed",
             guard=g,
+            robust=_robust.RobustParams.from_controller(c) if strategy == "robust" else None,
         )
 
 
@@ -141,6 +154,7 @@ class ControllerState(NamedTuple):
     fault: int  # guard code of the last step (0 without a guard)
     previous_reference_velocity: np.ndarray = np.zeros(6)  # v_{n−1} (measurement delay 1)
     previous_reference_acceleration: np.ndarray = np.zeros(6)  # a_{n−1}
+    robust: _robust.RobustState | None = None  # the robust strategy's state (else None)
 
     def __deepcopy__(self, memo):
         # immutable by contract: every step builds new arrays and never writes into the old
@@ -173,19 +187,27 @@ def controller_initial_state(params: ControllerParams, p_WE, R_WE=None) -> Contr
     adapt = _adapter.adapter_initial_state(params.adapter)
     tank = _tank.tank_initial_state(params.tank, adapt.inertia, adapt.damping)
     H0 = adm.kinetic_energy + tank.energy
+    rob = None if params.robust is None else _robust.robust_initial_state(params.robust)
     return ControllerState(
         adm, tank, adapt, 0.0, False, 0.0, np.zeros(6), H0, _guard.guard_initial_state(), 0,
-        np.zeros(6), np.zeros(6),
+        np.zeros(6), np.zeros(6), rob,
     )  # fmt: skip
+
+
+def _inertia_damping(state: ControllerState):
+    """``(m_n, d_n)``: the adapter's, or the robust strategy's."""
+    src = state.adapter if state.robust is None else state.robust
+    return src.inertia, src.damping
 
 
 def controller_output(state: ControllerState) -> ControllerOutput:
     """The log row of ``state``."""
     a = state.admittance
     storage = a.kinetic_energy + state.tank.energy
+    m, d = _inertia_damping(state)
     return ControllerOutput(
         a.p_WE, a.R_WE, a.velocity, a.acceleration, a.kinetic_energy, state.psi, state.detected,
-        state.adapter.inertia, state.adapter.damping, state.tank.energy, state.tank.deficit,
+        m, d, state.tank.energy, state.tank.deficit,
         state.port_work,
         _passivity.passivity_margin(state.port_work, storage, state.initial_storage),
         state.fault,
@@ -224,39 +246,71 @@ def controller_step(
         if not np.isfinite(x).all():
             raise ValueError(f"{name}: must be finite, got {x.tolist()}")
     adm, tank, adapt = state.admittance, state.tank, state.adapter
-    m, d = adapt.inertia, adapt.damping
+    m, d = _inertia_damping(state)
     adm_next = _admittance.admittance_step(params.admittance, adm, F, m, d)
     tank_next = _tank.tank_step(params.tank, tank, adm.velocity, m, d)
     if params.measurement_delay_ticks:
         ref_v, ref_a = state.previous_reference_velocity, state.previous_reference_acceleration
     else:
         ref_v, ref_a = adm.velocity, adm.acceleration
-    psi, detected = _detector.detection_index(params.detector, ref_v, ref_a, xd, xdd)
-    if params.adaptation:
-        adapt_next = _adapter.adapter_step(
-            params.adapter, adapt, state.detected, tank.energy, adm.velocity
+    adapt_next, rob_next = adapt, None
+    if state.robust is not None:
+        rob_next = _robust.robust_step(
+            params.robust, state.robust, ref_v, ref_a, xd, xdd, tank.energy, F
         )
+        psi, detected = rob_next.psi, rob_next.detected
+        if not params.adaptation:  # ψ runs, the rest of the state holds (RobustAdapter)
+            rob_next = state.robust._replace(psi=psi, detected=detected)
     else:
-        adapt_next = adapt
+        psi, detected = _detector.detection_index(params.detector, ref_v, ref_a, xd, xdd)
+        if params.adaptation:
+            adapt_next = _adapter.adapter_step(
+                params.adapter, adapt, state.detected, tank.energy, adm.velocity
+            )
     work = _passivity.port_work_step(
         state.port_work, F, adm_next.velocity, params.admittance.period
     )
     return ControllerState(
         adm_next, tank_next, adapt_next, psi, bool(detected), work, F, state.initial_storage,
-        guard, int(fault), adm.velocity, adm.acceleration,
+        guard, int(fault), adm.velocity, adm.acceleration, rob_next,
     )  # fmt: skip
 
 
-#: length of :func:`state_to_vector`'s vector
+#: length of :func:`state_to_vector`'s vector (without the robust strategy)
 STATE_SIZE = 95
+#: how many more entries the robust strategy's state adds
+ROBUST_STATE_SIZE = 58
+
+
+def state_size(params: ControllerParams) -> int:
+    """Length of :func:`state_to_vector`'s vector for a controller with ``params``."""
+    return STATE_SIZE + (0 if params.robust is None else ROBUST_STATE_SIZE)
+
+
+def _robust_to_vector(r: _robust.RobustState) -> list:
+    return [
+        r.delta_inertia, r.inertia, r.damping, r.previous_inertia, r.target, r.weights,
+        r.power, r.filter1, r.filter2,
+        [float(r.since_event), r.psi, 1.0 if r.detected else 0.0, float(r.events)],
+    ]  # fmt: skip
+
+
+def _robust_from_vector(x) -> _robust.RobustState:
+    v = [x[6 * i : 6 * i + 6] for i in range(9)]
+    return _robust.RobustState(
+        v[0], v[1], v[2], v[3], v[4], v[5], v[6], int(x[54]), float(x[55]), bool(x[56] > 0.5),
+        int(x[57]), v[7], v[8],
+    )  # fmt: skip
 
 
 def state_to_vector(s: ControllerState) -> np.ndarray:
-    """The state as one float vector (:data:`STATE_SIZE`), e.g. a Drake discrete state:
+    """The state as one float vector (:func:`state_size`), e.g. a Drake discrete state:
     ``[v a p R(9) K | T deficit m_prev d_prev | Δm m d m_prev | ψ detected W F_prev H₀ |
-    guard previous repeats latched good | fault | v_{n−1} a_{n−1}]``; exact round trip with
-    :func:`state_from_vector`."""
+    guard previous repeats latched good | fault | v_{n−1} a_{n−1}]`` and, with the robust
+    strategy, ``[Δm m d m_prev Δm* α' p filter1 filter2 | since ψ detected events]``;
+    exact round trip with :func:`state_from_vector`."""
     a, t, d, g = s.admittance, s.tank, s.adapter, s.guard
+    tail = [] if s.robust is None else _robust_to_vector(s.robust)
     return np.concatenate([
         a.velocity, a.acceleration, a.p_WE, np.asarray(a.R_WE).reshape(9), [a.kinetic_energy],
         [t.energy, t.deficit], t.previous_inertia, t.previous_damping,
@@ -264,13 +318,19 @@ def state_to_vector(s: ControllerState) -> np.ndarray:
         [s.psi, 1.0 if s.detected else 0.0, s.port_work], s.previous_wrench,
         [s.initial_storage],
         g.previous, [g.repeats, g.latched, g.good], [s.fault],
-        s.previous_reference_velocity, s.previous_reference_acceleration,
+        s.previous_reference_velocity, s.previous_reference_acceleration, *tail,
     ]).astype(float)  # fmt: skip
 
 
 def state_from_vector(x) -> ControllerState:
     """Inverse of :func:`state_to_vector` (copies; the vector may be reused)."""
     x = np.array(x, dtype=float)
+    if x.size not in (STATE_SIZE, STATE_SIZE + ROBUST_STATE_SIZE):
+        raise ValueError(
+            f"x: a controller state has {STATE_SIZE} or {STATE_SIZE + ROBUST_STATE_SIZE} "
+            f"entries, got {x.size}"
+        )
+    rob = _robust_from_vector(x[STATE_SIZE:]) if x.size > STATE_SIZE else None
     adm = _admittance.AdmittanceState(
         x[0:6], x[6:12], x[12:15], x[15:24].reshape(3, 3), float(x[24])
     )
@@ -279,7 +339,7 @@ def state_from_vector(x) -> ControllerState:
     guard = _guard.WrenchGuardState(x[73:79], int(x[79]), int(x[80]), int(x[81]))
     return ControllerState(
         adm, tank, adapt, float(x[63]), bool(x[64] > 0.5), float(x[65]), x[66:72], float(x[72]),
-        guard, int(x[82]), x[83:89], x[89:95],
+        guard, int(x[82]), x[83:89], x[89:95], rob,
     )  # fmt: skip
 
 
@@ -326,5 +386,6 @@ __all__ = [
     "controller_output",
     "controller_step",
     "state_from_vector",
+    "state_size",
     "state_to_vector",
 ]

@@ -165,6 +165,20 @@ class RobustParams:
     power_decay: float = field(init=False, repr=False, compare=False)
     highpass: tuple = field(init=False, repr=False, compare=False)
 
+    @classmethod
+    def from_controller(cls, c) -> RobustParams:
+        """From a scenario's ``controller`` section (any object with its attributes: ε,
+        bounds, ``m(0), d(0)``, ``m̄``, ``δ``, ``h``, the active DOFs, and ``c.robust``
+        for the rest); raises ``ValueError`` naming the argument."""
+        r = c.robust
+        return cls(
+            c.nominal_inertia, c.nominal_damping, c.velocity_bounds, c.acceleration_bounds,
+            c.max_inertia_step, r.forgetting_factor, c.min_energy, c.threshold, c.period,
+            c.active_dofs, r.hold_off, r.step_ratio, r.max_inertia, r.component_time_constant,
+            r.share_floor, r.dwell, r.return_acceleration, r.oscillation_band,
+            r.band_fraction, r.quiet_fraction,
+        )  # fmt: skip
+
     def __post_init__(self):
         s = object.__setattr__
         V = _validate

@@ -45,6 +45,9 @@ from drake_admittance.scenario import Scenario
 
 logger = logging.getLogger(__name__)
 
+#: the strategies the LCM controller runs (those of the Drake-free core controller)
+STRATEGIES = ("paper", "fixed", "robust")
+
 
 @dataclasses.dataclass
 class AdmittanceControllerSystem:
@@ -208,6 +211,8 @@ def _add_separate(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik
     sensed = guard.get_wrench_output_port()
     builder.Connect(sensed, adm.get_wrench_input_port())
     builder.Connect(sensed, ctl["passivity_monitor"].GetInputPort("wrench"))
+    if det.HasInputPort("wrench"):  # the robust strategy
+        builder.Connect(sensed, det.GetInputPort("wrench"))
     ee = _add_ee(builder, control_plant, mon, h)
     builder.Connect(ee.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
     builder.Connect(ee.get_acceleration_output_port(), det.GetInputPort("measured_acceleration"))
@@ -269,9 +274,10 @@ def MakeAdmittanceController(
     """
     c = scenario.controller
     h = c.period
-    if c.strategy not in ("paper", "fixed"):
+    if c.strategy not in STRATEGIES:
         raise ValueError(
-            f"controller.strategy: the LCM controller runs 'paper' and 'fixed', got {c.strategy!r}"
+            f"controller.strategy: the LCM controller runs {', '.join(STRATEGIES)}, "
+            f"got {c.strategy!r}"
         )
     builder = DiagramBuilder()
     if lcm_interface:
@@ -342,4 +348,9 @@ def shape_arrays(raw: dict, scenario: Scenario) -> dict:
     return a
 
 
-__all__ = ["AdmittanceControllerSystem", "MakeAdmittanceController", "shape_arrays"]
+__all__ = [
+    "STRATEGIES",
+    "AdmittanceControllerSystem",
+    "MakeAdmittanceController",
+    "shape_arrays",
+]

@@ -411,6 +411,12 @@ __all__ = [
 ]
 
 
+def _adapting(s):
+    """The part of a core ``ControllerState`` that holds ``m, d``: the adapter's, or the
+    robust strategy's."""
+    return s.adapter if s.robust is None else s.robust
+
+
 class CoreControllerSystem(LeafSystem):
     """The four controller blocks, the wrench guard and the passivity bookkeeping in one
     LeafSystem: :func:`drake_admittance.core.controller.controller_step` once per period (a
@@ -493,8 +499,8 @@ class CoreControllerSystem(LeafSystem):
             "kinetic_energy": vec("kinetic_energy", 1, lambda s: s.admittance.kinetic_energy),
             "index": vec("index", 1, lambda s: s.psi),
             "detected": vec("detected", 1, lambda s: 1.0 if s.detected else 0.0),
-            "inertia": vec("inertia", 6, lambda s: s.adapter.inertia),
-            "damping": vec("damping", 6, lambda s: s.adapter.damping),
+            "inertia": vec("inertia", 6, lambda s: _adapting(s).inertia),
+            "damping": vec("damping", 6, lambda s: _adapting(s).damping),
             "tank_energy": vec("tank_energy", 1, lambda s: s.tank.energy),
             "deficit": vec("deficit", 1, lambda s: s.tank.deficit),
             "port_work": vec("port_work", 1, lambda s: s.port_work),
