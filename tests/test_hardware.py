@@ -292,29 +292,88 @@ def test_control_rejects_bad_timeouts(capsys):
 # ---------------------------------------------------------------- loop-back vs simulate
 
 
+def test_station_lags_keep_the_round_trip_or_each_path():
+    """fig2's delays (command and sensor k = 1: 2 ticks each in simulate) over a 1-tick link:
+    ``loop`` keeps the round trip (1 + 0 + 1 = 2) and the wrench's 2-tick lag behind the
+    joints (station 2 + link 1 − status 1); ``path`` keeps each path (1 + 1), the status hop
+    is extra."""
+    from drake_admittance.hardware.station import station_lags
+
+    assert station_lags(1, 1, 1, "loop") == {"command": 0, "sensor": 2, "extra": 0}
+    assert station_lags(1, 1, 1, "path") == {"command": 1, "sensor": 1, "extra": 1}
+    assert station_lags(3, 0, 1, "loop") == {"command": 2, "sensor": 0, "extra": 0}
+    assert station_lags(0, 1, 1, "loop") == {"command": 0, "sensor": 2, "extra": 2}
+    assert station_lags(1, 1, 0, "loop") == {"command": 2, "sensor": 2, "extra": 0}
+    with pytest.raises(ValueError, match="timing"):
+        station_lags(1, 1, 1, "both")
+
+
 @pytest.mark.slow
-def test_loopback_matches_simulate_but_for_one_tick_of_measured_velocity():
-    """hardware-sim + controller over memq, 0.6 s of fig2 noise-free: the command and wrench
-    paths lag exactly as in ``simulate`` (bit-identical plant state and reference); the
-    measured EE velocity and ψ are those of ``simulate`` one tick later (the status
-    message's hop)."""
+def test_loopback_is_simulate_with_the_controller_one_tick_later():
+    """hardware-sim + controller over memq, 0.6 s of fig2 noise-free, ``timing="loop"``: the
+    plant's trajectory and the human's force are ``simulate``'s bit for bit, and every
+    controller array is ``simulate``'s one tick later (the status hop), the measured EE
+    velocity and ψ to rounding (forward kinematics in the controller's own plant)."""
     from drake_admittance.hardware.session import run_loopback
     from drake_admittance.simulation import run_scenario
 
     sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
-    a = run_loopback(sc, measurement_delay_ticks=1).arrays
+    a = run_loopback(sc).arrays
     b = run_scenario(sc, progress=False).arrays
     n = min(a["t"].size, b["t"].size)
     assert n == 601
+    for k in ("q", "v", "human_force"):
+        np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)
+    for k in ("wrench", "reference_velocity", "inertia", "tank_energy", "detected"):
+        np.testing.assert_array_equal(a[k][1:n], b[k][: n - 1], err_msg=k)
+    np.testing.assert_allclose(a["ee_velocity"][1:n], b["ee_velocity"][: n - 1], atol=1e-15)
+    np.testing.assert_allclose(a["psi"][1:n], b["psi"][: n - 1], rtol=0, atol=1e-12)
+    assert b["psi"].max() > 0.01 and np.abs(b["wrench"]).max() > 0.1  # the loop moved
+    assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4  # it moves
+    assert np.all(a["link_fault"] == 0) and math.isfinite(a["psi"].sum())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["fig2", "fig2_robust"])
+def test_loopback_reproduces_simulate_stabilization_figures(name):
+    """The whole 12 s run with sensor noise: every stiff window's peak envelope, settle time,
+    residual and detection latency (metrics.py) within 10 % of ``simulate``'s, the same
+    detections, passivity kept, no deficit."""
+    from drake_admittance.hardware.session import run_loopback
+    from drake_admittance.simulation import run_scenario
+
+    sc = load_scenario(name)
+    ra, rb = run_loopback(sc), run_scenario(sc, progress=False)
+    a, b = ra.metrics, rb.metrics
+    assert len(a["windows"]) == len(b["windows"]) == 2
+    for x, y in zip(a["windows"], b["windows"], strict=True):
+        for k in ("peak_envelope_mm_s", "settle_time", "residual_mm_s", "detection_latency"):
+            if y.get(k) is None:
+                assert x.get(k) is None, k
+                continue
+            assert x[k] == pytest.approx(y[k], rel=0.10, abs=1e-3), k
+    assert a["passivity_violations"] == 0 and a["deficit"] == 0.0
+    n_a, n_b = (int(np.sum(r.arrays["detected"] > 0.5)) for r in (ra, rb))
+    assert n_b > 0 and n_a == n_b
+
+
+@pytest.mark.slow
+def test_path_timing_adds_one_tick_of_measured_velocity():
+    """``timing="path"``: the command and wrench paths lag exactly as in ``simulate``
+    (bit-identical plant state and reference); the measured EE velocity is ``simulate``'s
+    one tick later, and with ``measurement_delay_ticks=1`` so is ψ."""
+    from drake_admittance.hardware.session import run_loopback
+    from drake_admittance.simulation import run_scenario
+
+    sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
+    a = run_loopback(sc, measurement_delay_ticks=1, timing="path").arrays
+    b = run_scenario(sc, progress=False).arrays
+    n = min(a["t"].size, b["t"].size)
     for k in ("q", "v", "wrench", "reference_velocity", "human_force"):
         np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)
     np.testing.assert_allclose(a["ee_velocity"][1:n], b["ee_velocity"][: n - 1], atol=1e-15)
-    # measurement_delay_ticks=1: the detector compares the measurement with the reference of
-    # its instant, so ψ is simulate's one tick later
     np.testing.assert_allclose(a["psi"][1:n], b["psi"][: n - 1], rtol=0, atol=1e-12)
-    assert b["psi"].max() > 0.01
-    assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4  # it moves
-    assert np.all(a["link_fault"] == 0) and math.isfinite(a["psi"].sum())
+    assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4
 
 
 @pytest.mark.slow

@@ -14,6 +14,13 @@ def configure(parser) -> None:
         "(default 1; 0 keeps them on top)",
     )
     parser.add_argument(
+        "--timing",
+        choices=("loop", "path"),
+        default="loop",
+        help="loop (default): the controller sees simulate's round trip and wrench-to-joint "
+        "lag; path: each path's own lag, the joint status one tick older (docs/hardware.md)",
+    )
+    parser.add_argument(
         "--wait-for-command",
         type=float,
         default=0.0,
@@ -40,6 +47,7 @@ def run(args) -> int:
         link_delay_ticks=args.link_delay_ticks,
         progress=not args.quiet,
         wait_for_command=args.wait_for_command,
+        timing=args.timing,
     )
     if not args.quiet:
         print(

@@ -70,6 +70,7 @@ def run_loopback(
     progress: bool = False,
     fused: bool = True,
     measurement_delay_ticks: int = 0,
+    timing: str = "loop",
 ) -> RunResult:
     """Hardware simulator + controller in one Simulator on one ``DrakeLcm(lcm_url)``,
     ``scenario.duration`` s of simulated time. The arrays are the controller's log with the
@@ -91,8 +92,9 @@ def run_loopback(
     builder = DiagramBuilder()
     builder.AddSystem(LcmInterfaceSystem(lcm))
     station = MakeHardwareSim(
-        scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks, lcm_interface=False
-    )
+        scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks, lcm_interface=False,
+        timing=timing,
+    )  # fmt: skip
     ctl = MakeAdmittanceController(
         scenario, lcm, channels=channels, link=link, lcm_interface=False, fused=fused,
         measurement_delay_ticks=measurement_delay_ticks,
@@ -135,6 +137,7 @@ def run_loopback(
             "error": error,
             "lcm_url": lcm_url,
             "link_delay_ticks": link_delay_ticks,
+            "timing": timing,
         }
     )
     return RunResult(a, m, scenario)
@@ -398,6 +401,7 @@ def run_hardware_sim(
     link_delay_ticks: int = 1,
     progress: bool = False,
     wait_for_command: float = 0.0,
+    timing: str = "loop",
 ) -> dict:
     """The simulated robot in real time on ``lcm_url`` for ``duration`` s (default: the
     scenario's). With ``wait_for_command > 0`` it publishes its initial status every 10 ms and
@@ -411,7 +415,7 @@ def run_hardware_sim(
 
     lcm = DrakeLcm(lcm_url) if lcm_url else DrakeLcm()
     st = MakeHardwareSim(scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks,
-                         log=False)  # fmt: skip
+                         log=False, timing=timing)  # fmt: skip
     sim = Simulator(st.diagram)
     st.initialize_context(sim.get_mutable_context())
     sim.set_target_realtime_rate(realtime_rate)

@@ -9,21 +9,36 @@ reference low-pass → protective stop → inverse dynamics), the human hand and
 listens to.
 
 **The link's delay.** A message published at tick ``n`` is used by the other side at tick
-``n + 1`` (LCM delivers it between Simulator steps). The simulated robot's own 1 kHz delays
-(``robot.command_delay_ticks``, ``sensor.delay_ticks``) model that same FRI link. In the
-all-in-one simulation a ``DiscreteTimeDelay`` of ``k ≥ 1`` steps lags its path by ``k + 1``
-ticks (it holds ``k + 1`` samples; see the README's closed-loop section), so with
-``link_delay_ticks = 1`` (default) the station delays each path by ``k + 1 − 1`` ticks
-itself (a ``ZeroOrderHold`` for one tick, a ``DiscreteTimeDelay`` for more) and the command
-and wrench paths lag exactly as in the simulation. The joint status has no counterpart in the
-simulation, so the detector's measured velocity is one tick older than there: the only extra
-delay of the loop-back run. ``link_delay_ticks = 0`` keeps the simulation's delays on top of
-the link's.
+``n + 1`` (LCM delivers it between Simulator steps), in both directions: the controller sees
+the joint status one tick late, and its command reaches the robot one tick late. The
+simulated robot's own 1 kHz delays (``robot.command_delay_ticks``, ``sensor.delay_ticks``)
+model the whole FRI loop of a real robot, and the all-in-one simulation puts them where it
+can: its controller reads the plant state at once, the command path lags ``k + 1`` ticks
+(a ``DiscreteTimeDelay`` of ``k ≥ 1`` steps holds ``k + 1`` samples; see the README's
+closed-loop section) and the wrench ``k_s + 1`` ticks behind the plant state. With
+``timing="loop"`` (default) the station keeps both of those *as the controller sees them*:
+
+- the wrench lags the joint status by the simulation's ``k_s + 1`` ticks (both cross the
+  link once, so the station delays the F/T sample by the full simulated lag), and
+- the round trip, from the robot's state to the command applied to it, is the simulation's
+  ``k + 1`` ticks: the station delays the command by ``k + 1 − 2 L`` ticks (``L`` =
+  ``link_delay_ticks`` per hop, two hops).
+
+The loop-back run is then the all-in-one simulation with the controller one tick later: the
+plant's trajectory is the same and every controller array is the simulation's shifted by one
+tick (``tests/test_hardware.py``). If ``k + 1 < 2 L`` the round trip is longer than the
+simulation's by the difference (logged). ``timing="path"`` instead takes ``L`` off each of the
+two simulated paths (``k + 1 − L`` on the command, ``k_s + 1 − L`` on the wrench): each path
+lags as in the simulation, but the joint status is one tick older than there (the round trip
+one tick longer, the wrench one tick fresher relative to the joints; docs/hardware.md
+measures what that does to fig2). ``link_delay_ticks = 0`` keeps the simulation's delays on
+top of the link's in both.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import logging
 
 import numpy as np
 from drake import lcmt_force_torque, lcmt_iiwa_command, lcmt_iiwa_status
@@ -47,6 +62,8 @@ from drake_admittance.diagram import (
 from drake_admittance.hardware.lcm_io import Channels, WrenchToForceTorque
 from drake_admittance.scenario import Scenario, with_overrides
 from drake_admittance.systems import HumanArm
+
+logger = logging.getLogger(__name__)
 
 
 @dataclasses.dataclass
@@ -90,6 +107,25 @@ class HardwareSim:
 def _sim_lag(delay_ticks: int) -> int:
     """Ticks a ``DiscreteTimeDelay(h, k)`` path lags in the all-in-one simulation."""
     return 0 if delay_ticks <= 0 else delay_ticks + 1
+
+
+def station_lags(command_delay_ticks: int, sensor_delay_ticks: int, link_delay_ticks: int,
+                 timing: str = "loop") -> dict:  # fmt: skip
+    """The station's own lag per path [ticks] (``command``, ``sensor``) and ``extra``: how many
+    ticks longer than in the simulation the loop's round trip is (see the module docstring)."""
+    if timing not in ("loop", "path"):
+        raise ValueError(f"timing: must be 'loop' or 'path', got {timing!r}")
+    L = int(link_delay_ticks)
+    if L < 0:
+        raise ValueError(f"link_delay_ticks: must be ≥ 0, got {link_delay_ticks}")
+    cmd, sen = _sim_lag(command_delay_ticks), _sim_lag(sensor_delay_ticks)
+    if timing == "loop":
+        lags = {"command": max(0, cmd - 2 * L), "sensor": sen}
+        lags["extra"] = lags["command"] + 2 * L - cmd
+    else:
+        lags = {"command": max(0, cmd - L), "sensor": max(0, sen - L)}
+        lags["extra"] = L + (lags["command"] + L - cmd)
+    return lags
 
 
 def _add_lag(builder, name: str, ticks: int, size: int, h: float, downstream):
@@ -146,6 +182,7 @@ def MakeHardwareSim(
     link_delay_ticks: int = 1,
     log: bool = True,
     lcm_interface: bool = True,
+    timing: str = "loop",
 ) -> HardwareSim:
     """The simulated robot of ``scenario`` on ``lcm``.
 
@@ -153,19 +190,24 @@ def MakeHardwareSim(
         scenario: robot, human and sensor sections (its controller section is not used).
         lcm: the ``DrakeLcm`` to publish and subscribe on.
         channels: channel names.
-        link_delay_ticks: ticks the LCM link itself adds per direction, taken off the lag
-            the scenario's ``robot.command_delay_ticks`` and ``sensor.delay_ticks`` give each
-            path in the simulation (not below 0; see the module docstring).
+        link_delay_ticks: ticks ``L`` the LCM link itself adds per direction, taken off the
+            lags the scenario's ``robot.command_delay_ticks`` and ``sensor.delay_ticks`` give
+            in the simulation (not below 0; see the module docstring).
+        timing: ``"loop"``: the controller sees the simulation's round trip and
+            wrench-to-joint lag; ``"path"``: each path's own lag (the status one tick older).
         log: add loggers for the plant-side arrays (``human_force``, ``human_stiffness``,
             ``state``, ``tau``).
         lcm_interface: add an ``LcmInterfaceSystem`` (False when the enclosing diagram has one).
     """
     r, se = scenario.robot, scenario.sensor
     h = scenario.controller.period
-    lags = {  # the station's own lag per path [ticks]
-        "command": max(0, _sim_lag(r.command_delay_ticks) - link_delay_ticks),
-        "sensor": max(0, _sim_lag(se.delay_ticks) - link_delay_ticks),
-    }
+    lags = station_lags(r.command_delay_ticks, se.delay_ticks, link_delay_ticks, timing)
+    if lags["extra"]:
+        logger.info(
+            "hardware-sim: the loop's round trip is %d tick(s) longer than in simulate "
+            "(link %d tick(s) per hop, robot.command_delay_ticks %d, timing %s)",
+            lags["extra"], link_delay_ticks, r.command_delay_ticks, timing,
+        )  # fmt: skip
     sc = with_overrides(scenario, **{"robot.command_delay_ticks": 0, "sensor.delay_ticks": 0})
     builder = DiagramBuilder()
     if lcm_interface:
@@ -227,4 +269,4 @@ def MakeHardwareSim(
     )
 
 
-__all__ = ["HardwareSim", "MakeHardwareSim"]
+__all__ = ["HardwareSim", "MakeHardwareSim", "station_lags"]
