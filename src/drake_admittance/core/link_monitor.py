@@ -92,6 +92,7 @@ class LinkState(NamedTuple):
     wrench_age: int  # periods since the last new wrench
     heard: bool  # a valid status was ever accepted
     latched: int  # a latched stop code, else OK
+    code: int = OK  # the fault code of the step that produced this state
 
     def __deepcopy__(self, memo):
         # immutable by contract (link_step never writes into its arrays): a Drake context
@@ -161,9 +162,39 @@ def link_step(
         code = latched
     F_out = np.zeros(6) if latched == WRENCH_TIMEOUT or w_age > params.timeout_ticks else F
     nxt = LinkState(
-        q, v, tau, F, int(status.utime), utime, age, int(wrench_stamp), w_age, heard, latched
-    )
+        q, v, tau, F, int(status.utime), utime, age, int(wrench_stamp), w_age, heard, latched,
+        code,
+    )  # fmt: skip
     return q, v, tau, F_out, code, nxt
+
+
+def link_state_size(params: LinkParams) -> int:
+    """Length of :func:`link_state_to_vector`'s vector: ``3 n + 14``."""
+    return 3 * params.num_joints + 14
+
+
+def link_state_to_vector(s: LinkState) -> np.ndarray:
+    """``[q v torque (n each) | wrench (6) | status_stamp accepted_utime status_age
+    wrench_stamp wrench_age heard latched code]`` as floats (time stamps are integers below
+    2⁵³, exact); inverse :func:`link_state_from_vector`."""
+    return np.concatenate([
+        s.position, s.velocity, s.torque, s.wrench,
+        [s.status_stamp, s.accepted_utime, s.status_age, s.wrench_stamp, s.wrench_age,
+         1.0 if s.heard else 0.0, s.latched, s.code],
+    ]).astype(float)  # fmt: skip
+
+
+def link_state_from_vector(params: LinkParams, x) -> LinkState:
+    """Inverse of :func:`link_state_to_vector` (copies)."""
+    n = params.num_joints
+    x = np.array(x, dtype=float)
+    if x.size != 3 * n + 14:
+        raise ValueError(f"x: a link state has {3 * n + 14} entries, got {x.size}")
+    i = [int(k) for k in x[3 * n + 6 :]]
+    return LinkState(
+        x[0:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 3 * n + 6], i[0], i[1], i[2], i[3],
+        i[4], bool(i[5]), i[6], i[7],
+    )  # fmt: skip
 
 
 __all__ = [
@@ -181,5 +212,8 @@ __all__ = [
     "Status",
     "check_status",
     "link_initial_state",
+    "link_state_from_vector",
+    "link_state_size",
+    "link_state_to_vector",
     "link_step",
 ]

@@ -106,8 +106,11 @@ class LcmLinkMonitor(LeafSystem):
     :mod:`drake_admittance.core.link_monitor` for the codes).
 
     Outputs at tick ``n`` are computed from the messages held at ``n`` and the state (narrow
-    prerequisites), so the monitor adds no delay; the periodic unrestricted update (offset 0)
-    stores the next state.
+    prerequisites), so the monitor adds no delay; the periodic discrete update (offset 0)
+    stores the next state (:func:`drake_admittance.core.link_monitor.link_state_to_vector`),
+    so each message is judged once and the step is computed once per tick (an unrestricted
+    update would change the state before the other blocks' discrete updates read the
+    outputs, and the step would run a second time).
 
     Input ports:
         - ``status``, ``force_torque`` (abstract :class:`Received` ``lcmt_iiwa_status`` /
@@ -118,6 +121,8 @@ class LcmLinkMonitor(LeafSystem):
         - ``wrench`` (6) [N·m, N]: the sensed wrench (zero after a wrench timeout).
         - ``fault`` (1): the link fault code.
         - ``heard`` (1): 1 once a valid status has been accepted.
+        - ``state`` (``3 n + 14``): the state (a state output: row ``n + 1`` of its log holds
+          tick ``n``'s ``q, v, torque`` and fault ``code``).
 
     Args:
         params: :class:`drake_admittance.core.link_monitor.LinkParams`.
@@ -135,9 +140,12 @@ class LcmLinkMonitor(LeafSystem):
         self._ft = self.DeclareAbstractInputPort(
             "force_torque", AbstractValue.Make(Received(lcmt_force_torque()))
         )
-        self._x = self.DeclareAbstractState(AbstractValue.Make(core.link_initial_state(params, q0)))
-        self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._update)
-        prereq = {self._status.ticket(), self._ft.ticket(), self.all_state_ticket()}
+        self._x = self.DeclareDiscreteState(
+            core.link_state_to_vector(core.link_initial_state(params, q0))
+        )
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self._state_out = self.DeclareStateOutputPort("state", self._x)
+        prereq = {self._status.ticket(), self._ft.ticket(), self.xd_ticket()}
         self._step_cache = self.DeclareCacheEntry(
             description="link step",
             value_producer=ValueProducer(
@@ -175,17 +183,26 @@ class LcmLinkMonitor(LeafSystem):
 
     def set_initial_position(self, context, q0) -> None:
         """Report ``q0`` [rad] until the first valid status (per context)."""
-        context.get_mutable_abstract_state(0).set_value(core.link_initial_state(self._params, q0))
+        context.get_mutable_discrete_state(self._x).SetFromVector(
+            core.link_state_to_vector(core.link_initial_state(self._params, q0))
+        )
 
     def _calc_step(self, context, value):
-        state = context.get_abstract_state(0).get_value()
+        state = core.link_state_from_vector(
+            self._params, context.get_discrete_state(self._x).value()
+        )
         msg = self._status.Eval(context).msg
         ft = self._ft.Eval(context).msg
         F = (ft.tx, ft.ty, ft.tz, ft.fx, ft.fy, ft.fz)
         value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F))
 
-    def _update(self, context, state):
-        state.get_mutable_abstract_state(0).set_value(self._step_cache.Eval(context)[5])
+    def _update(self, context, discrete_state):
+        discrete_state.set_value(
+            self._x, core.link_state_to_vector(self._step_cache.Eval(context)[5])
+        )
+
+    def get_state_output_port(self):
+        return self._state_out
 
     def get_status_input_port(self):
         return self._status
