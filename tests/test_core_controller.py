@@ -194,3 +194,33 @@ def test_measurement_delay_compares_with_the_previous_reference():
     np.testing.assert_array_equal(out_a.reference_velocity, out_b.reference_velocity)
     with pytest.raises(ValueError, match="measurement_delay_ticks"):
         dataclasses.replace(p0, measurement_delay_ticks=2)
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig2_robust"])
+def test_outputs_from_state_rows_equal_controller_output(name):
+    """The arrays unpacked from a log of packed states are controller_output's, row by row."""
+    from drake_admittance.core.controller import (
+        controller_initial_state,
+        controller_output,
+        controller_step,
+        outputs_from_state_rows,
+        state_to_vector,
+    )
+
+    p = ControllerParams.from_config(load_scenario(name).controller, guard=True)
+    s = controller_initial_state(p, [0.5, 0.0, 0.6])
+    rng = np.random.default_rng(4)
+    rows, outs = [], []
+    for _ in range(300):
+        rows.append(state_to_vector(s))
+        outs.append(controller_output(s))
+        s = controller_step(p, s, rng.normal(size=6) * 6, rng.normal(size=6) * 0.05,
+                            rng.normal(size=6))  # fmt: skip
+    got = outputs_from_state_rows(np.array(rows))
+    assert set(got) == set(LOGGED)
+    for k in LOGGED:
+        want = np.array([getattr(o, k) for o in outs], dtype=float)
+        np.testing.assert_array_equal(got[k], want, err_msg=k)
+    assert np.ptp(got["inertia"][:, 3]) > 0 and np.ptp(got["tank_energy"]) > 0
+    with pytest.raises(ValueError, match="rows"):
+        outputs_from_state_rows(np.zeros((3, 7)))

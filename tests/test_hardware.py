@@ -188,7 +188,11 @@ def _controller(timeout_ticks=20):
 
 
 def _log(ctl, sim, key):
-    return ctl.loggers[key].FindLog(sim.get_context()).data().T
+    """The log's array ``key`` as (N, k) (the fused controller logs its packed state)."""
+    from drake_admittance.hardware.controller_diagram import shape_arrays
+
+    cols = {k: s.FindLog(sim.get_context()).data().T for k, s in ctl.loggers.items()}
+    return np.asarray(shape_arrays(cols, ctl.scenario)[key]).reshape(len(cols["q"]), -1)
 
 
 def test_bad_messages_give_fault_codes_and_finite_held_commands():

@@ -343,6 +343,35 @@ def state_from_vector(x) -> ControllerState:
     )  # fmt: skip
 
 
+def outputs_from_state_rows(X) -> dict:
+    """The logged arrays of :class:`ControllerOutput` from rows of
+    :func:`state_to_vector` (``X``: (N, :func:`state_size`)), as views where they are
+    columns: ``reference_velocity``, ``reference_acceleration`` (N, 6), ``kinetic_energy``,
+    ``psi``, ``detected``, ``tank_energy``, ``deficit``, ``port_work``, ``passivity_margin``
+    (N,), ``inertia``, ``damping`` (N, 6). Row ``n`` equals :func:`controller_output` of the
+    row's state (the same arithmetic), so a Drake log of the packed state replaces one log per
+    output."""
+    X = np.asarray(X)
+    if X.ndim != 2 or X.shape[1] not in (STATE_SIZE, STATE_SIZE + ROBUST_STATE_SIZE):
+        raise ValueError(f"X: rows of {STATE_SIZE} or {STATE_SIZE + ROBUST_STATE_SIZE}, "
+                         f"got shape {X.shape}")  # fmt: skip
+    md = 45 if X.shape[1] == STATE_SIZE else STATE_SIZE + 6  # adapter's / robust's m, d
+    K, T, W = X[:, 24], X[:, 25], X[:, 65]
+    return {
+        "reference_velocity": X[:, 0:6],
+        "reference_acceleration": X[:, 6:12],
+        "kinetic_energy": K,
+        "tank_energy": T,
+        "deficit": X[:, 26],
+        "inertia": X[:, md : md + 6],
+        "damping": X[:, md + 6 : md + 12],
+        "psi": X[:, 63],
+        "detected": X[:, 64],
+        "port_work": W,
+        "passivity_margin": W - ((K + T) - X[:, 72]),
+    }
+
+
 class AdmittanceController:
     """The controller as one mutable object: call :meth:`step` once per period.
 
@@ -385,6 +414,7 @@ __all__ = [
     "controller_initial_state",
     "controller_output",
     "controller_step",
+    "outputs_from_state_rows",
     "state_from_vector",
     "state_size",
     "state_to_vector",

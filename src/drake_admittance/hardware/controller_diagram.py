@@ -171,22 +171,14 @@ def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, c
     o = core.output
     blocks = {"ee": ee, "admittance": core, "tank": None, "detector": None, "adapter": None,
               "monitor": None, "wrench_guard": None}  # fmt: skip
+    # one log of the packed state (a state output: no Python per tick) instead of one per
+    # output; shape_arrays unpacks it (outputs_from_state_rows)
     sources = {
         "ee_velocity": ee.get_velocity_output_port(),
-        "reference_velocity": o("velocity"),
-        "reference_acceleration": o("acceleration"),
         "ee_acceleration": ee.get_acceleration_output_port(),
         "wrench": o("wrench"),
         "fault": o("fault"),
-        "psi": o("index"),
-        "detected": o("detected"),
-        "inertia": o("inertia"),
-        "damping": o("damping"),
-        "tank_energy": o("tank_energy"),
-        "deficit": o("deficit"),
-        "kinetic_energy": o("kinetic_energy"),
-        "port_work": o("port_work"),
-        "passivity_margin": o("margin"),
+        "controller_state": core.get_state_output_port(),
     }
     return blocks, sources
 
@@ -334,8 +326,16 @@ CODE_ARRAYS = ("fault", "link_fault", "command_fault")
 
 def shape_arrays(raw: dict, scenario: Scenario) -> dict:
     """Log columns (name → (N, k)) into the run.npz layout ``simulate`` writes: scalars as
-    (N,), fault codes as int8, plus ``active_dofs``, ``tuning_start`` and ``threshold``."""
+    (N,), fault codes as int8, plus ``active_dofs``, ``tuning_start`` and ``threshold``; the
+    fused controller's ``controller_state`` log becomes its arrays (reference velocity, ψ,
+    inertia, tank, passivity margin, ...)."""
     a = dict(raw)
+    if "controller_state" in a:  # the fused controller's packed state log
+        from drake_admittance.core.controller import outputs_from_state_rows
+
+        packed = outputs_from_state_rows(a.pop("controller_state"))
+        a.update({k: v[:, None] for k, v in packed.items() if v.ndim == 1})
+        a.update({k: v for k, v in packed.items() if v.ndim == 2})
     for k in SCALAR_ARRAYS:
         if k in a:
             a[k] = a[k][:, 0]

@@ -448,7 +448,9 @@ class CoreControllerSystem(LeafSystem):
 
     Input ports: ``wrench`` (6) [N·m, N] (sensed, unguarded), ``measured_velocity`` (6)
     [rad/s, m/s], ``measured_acceleration`` (6) [rad/s², m/s²].
-    Output ports (state outputs unless noted): ``pose`` (abstract ``RigidTransform``,
+    Output ports (state outputs unless noted): ``state`` (the packed state vector, logged
+    instead of the outputs below: ``outputs_from_state_rows`` gives them back),
+    ``pose`` (abstract ``RigidTransform``,
     ``X_WE``), ``pose_vector`` (12, ``[p_WE, R_WE row by row]``), ``velocity``,
     ``acceleration``, ``kinetic_energy``, ``index`` (ψ), ``detected``,
     ``inertia``, ``damping``, ``tank_energy``, ``deficit``, ``port_work``, ``margin``;
@@ -478,6 +480,9 @@ class CoreControllerSystem(LeafSystem):
             cc.state_to_vector(cc.controller_initial_state(params, p_WE, R_WE))
         )
         self.DeclarePeriodicDiscreteUpdateEvent(params.admittance.period, 0.0, self._update)
+        # the packed state as a state output (no Python per tick): what the log records
+        self._state_out = self.DeclareStateOutputPort("state", self._x)
+        self._unguarded = dataclasses.replace(params, guard=None)
         st = {self.xd_ticket()}
         self._state_cache = self.DeclareCacheEntry(
             description="controller state",
@@ -553,14 +558,20 @@ class CoreControllerSystem(LeafSystem):
         context.get_mutable_discrete_state(self._x).SetFromVector(self._cc.state_to_vector(s))
 
     def _update(self, context, discrete_state):
+        # the guard's step of this tick is the one the wrench/fault outputs already computed
+        F, fault, guard = self._guard_cache.Eval(context)
         nxt = self._cc.controller_step(
-            self._params,
+            self._unguarded,
             self._state_cache.Eval(context),
-            self._F.Eval(context),
+            F,
             self._V.Eval(context),
             self._A.Eval(context),
-        )
+        )._replace(guard=guard, fault=int(fault))
         discrete_state.set_value(self._x, self._cc.state_to_vector(nxt))
+
+    def get_state_output_port(self):
+        """The packed state (:func:`drake_admittance.core.controller.state_to_vector`)."""
+        return self._state_out
 
     def get_pose_output_port(self):
         return self._pose
