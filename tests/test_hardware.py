@@ -417,6 +417,56 @@ def test_timing_metrics_count_ticks_behind_their_slot():
     assert m["tick_time_p50_ms"] == pytest.approx(1.0)
 
 
+def test_tick_timer_paces_to_the_slots_and_logs_in_place():
+    """Own pacing: tick k's step starts no earlier than its slot (wall₀ + k h), a slow step
+    shows as lateness (> one period: a missed deadline), zero-length steps are not ticks,
+    and the preallocated log is what arrays() returns."""
+    import time
+    from types import SimpleNamespace
+
+    from drake_admittance.hardware.session import TickTimer, timing_metrics
+
+    h = 2e-3
+    timer = TickTimer(h, 1.0, capacity=64, pace=True, spin=5e-4)
+    clock = SimpleNamespace(t=0.0)
+    ctx = SimpleNamespace(get_time=lambda: clock.t)
+    starts = []
+    for k in range(30):
+        clock.t = k * h
+        if k == 20:
+            time.sleep(3 * h)  # a slow step: finishes 2 periods after its slot
+        timer.record(ctx)
+        timer.record(ctx)  # a zero-length step at the same time: not a tick
+        starts.append(time.perf_counter())
+    a = timer.arrays()
+    assert a["timing_t"].size == 30
+    np.testing.assert_allclose(a["timing_t"], np.arange(30) * h)
+    slots = a["lateness"]
+    slot = timer._wall0 + np.arange(30) * h
+    assert np.all(np.array(starts) >= slot)  # paced: no tick starts before its slot
+    assert np.all(np.array(starts[1:20]) - slot[1:20] < 0.5 * h)  # and not much after
+    assert slots[20] > h and slots[:20].max() < h
+    m = timing_metrics(a, h)
+    assert m["missed_deadlines"] >= 1 and m["tick_time_max_ms"] > 2e3 * h
+    assert timer.excess_lateness() == pytest.approx(a["lateness"][-1], abs=1e-12)
+
+
+def test_gc_pause_freezes_and_restores_and_priority_never_raises():
+    import gc
+
+    from drake_admittance.hardware.session import GcPause, apply_priority
+
+    assert gc.isenabled()
+    with GcPause() as g:
+        assert not gc.isenabled() and gc.get_freeze_count() > 0
+        g.collect()
+    assert gc.isenabled() and gc.get_freeze_count() == 0 and g.collect_time > 0
+    with GcPause(enabled=False):
+        assert gc.isenabled()
+    done = apply_priority(cpu=10**6)  # no such core: refused, reported, no exception
+    assert "cpu_refused" in done and "cpu" not in done
+
+
 def test_chunk_watch_flushes_and_stops_on_overrun_or_a_link_stop_code():
     from types import SimpleNamespace
 

@@ -39,6 +39,34 @@ def configure(parser) -> None:
         "real time than the best tick",
     )
     parser.add_argument(
+        "--pacing",
+        choices=("own", "drake"),
+        default="own",
+        help="own (default): sleep, then busy-wait the last --spin-us before each tick; "
+        "drake: Simulator.set_target_realtime_rate",
+    )
+    parser.add_argument(
+        "--spin-us",
+        type=float,
+        default=200.0,
+        help="busy-wait this long [µs] before each tick (own pacing; 0: sleep only)",
+    )
+    parser.add_argument(
+        "--no-gc-freeze",
+        action="store_true",
+        help="keep Python's cyclic garbage collector running during the loop",
+    )
+    parser.add_argument(
+        "--cpu", type=int, default=None, help="pin the process to this core (best effort)"
+    )
+    parser.add_argument(
+        "--rt-priority",
+        type=int,
+        default=0,
+        help="run under SCHED_FIFO at this priority, 1-99 (best effort, needs CAP_SYS_NICE; "
+        "default 0: the normal scheduler)",
+    )
+    parser.add_argument(
         "--late-after",
         type=float,
         default=0.005,
@@ -61,6 +89,10 @@ def run(args) -> int:
         raise InputError(f"--max-lateness: must be > 0, got {args.max_lateness}")
     if not args.status_timeout > 0:
         raise InputError(f"--status-timeout: must be > 0, got {args.status_timeout}")
+    if not args.spin_us >= 0:
+        raise InputError(f"--spin-us: must be ≥ 0, got {args.spin_us}")
+    if not 0 <= args.rt_priority <= 99:
+        raise InputError(f"--rt-priority: must lie in 0..99, got {args.rt_priority}")
     scenario = load_scenario(args.scenario)
     if scenario.controller.strategy not in STRATEGIES:
         raise InputError(
@@ -90,6 +122,11 @@ def run(args) -> int:
         log_dir=out / "chunks",
         max_lateness=args.max_lateness,
         progress=not args.quiet,
+        pacing=args.pacing,
+        spin=1e-6 * args.spin_us,
+        gc_freeze=not args.no_gc_freeze,
+        cpu=args.cpu,
+        rt_priority=args.rt_priority,
     )
     try:
         save_npz(out / "run.npz", result.arrays)
@@ -105,8 +142,10 @@ def run(args) -> int:
         print(
             f"control {scenario.name}: {m['simulated_time_s']:.2f} s in {m['wall_time_s']:.2f} s "
             f"wall; tick p50 {m.get('tick_time_p50_ms', float('nan')):.3f} ms, p99 "
-            f"{m.get('tick_time_p99_ms', float('nan')):.3f} ms, missed deadlines "
-            f"{m.get('missed_deadlines', 0)}; passivity violations "
+            f"{m.get('tick_time_p99_ms', float('nan')):.3f} ms, max "
+            f"{m.get('tick_time_max_ms', float('nan')):.3f} ms, missed deadlines "
+            f"{m.get('missed_deadlines', 0)}, CPU {m.get('cpu_per_tick_ms', float('nan')):.3f} "
+            f"ms per tick; passivity violations "
             f"{m.get('passivity_violations', 0)}, deficit {m.get('deficit', 0):.3g} J"
             + (f"; stopped: {m['stopped']}" if m.get("stopped") else "")
         )

@@ -21,6 +21,9 @@ def configure(parser) -> None:
         "lag; path: each path's own lag, the joint status one tick older (docs/hardware.md)",
     )
     parser.add_argument(
+        "--cpu", type=int, default=None, help="pin the process to this core (best effort)"
+    )
+    parser.add_argument(
         "--wait-for-command",
         type=float,
         default=0.0,
@@ -48,10 +51,12 @@ def run(args) -> int:
         progress=not args.quiet,
         wait_for_command=args.wait_for_command,
         timing=args.timing,
+        cpu=args.cpu,
     )
     if not args.quiet:
         print(
             f"hardware-sim {scenario.name}: {m['simulated_time_s']:.2f} s in "
-            f"{m['wall_time_s']:.2f} s wall (real-time factor {m['real_time_factor']:.2f})"
+            f"{m['wall_time_s']:.2f} s wall (real-time factor {m['real_time_factor']:.2f}, "
+            f"CPU {m['cpu_per_tick_ms']:.3f} ms per tick)"
         )
     return 0

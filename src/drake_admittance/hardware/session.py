@@ -199,74 +199,190 @@ def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7):
 
 
 class TickTimer:
-    """Wall-clock time of every Simulator step at a control tick, for the timing log.
+    """The controller's clock and timing log: paces the Simulator to real time and records,
+    per control tick, when its step finished.
 
-    ``record(context)`` (the Simulator monitor) stores ``(t, wall)``; :meth:`arrays` gives, per
-    tick, ``lateness`` = wall − (wall₀ + t − t₀) (how far the step finished behind the real-time
-    schedule) [s] and ``tick_time`` = the wall time between consecutive ticks' completions
-    [s]."""
+    ``record(context)`` is the Simulator monitor (called after every step; steps that do not
+    end on a tick, e.g. the zero-length ones that take in LCM messages, return at once). At
+    tick ``k`` (time ``t_k``) it stores the wall time the step finished, then, with
+    ``pace=True``, waits for the tick's slot ``wall₀ + (t_k − t₀) / rate`` (``wall₀``: when
+    the first tick finished) before the Simulator handles tick ``k``'s events; the step
+    that ends at ``t_k`` is late when it finishes after that slot. The wait is a
+    ``time.sleep`` until ``spin`` s before the slot, then a busy wait (an OS sleep wakes up
+    tens to hundreds of µs late). The log lives in preallocated arrays
+    (``capacity`` ticks; nothing is allocated per tick). :meth:`arrays` gives ``timing_t``,
+    ``lateness`` = finish − slot [s] (negative: time to spare), ``tick_time`` = wall time
+    between consecutive ticks' finishes [s] and ``compute_time`` = wall time of the tick's
+    step, from the end of the previous wait to the finish [s].
 
-    def __init__(self, period: float, rate: float = 1.0):
-        self._h = period
-        self._rate = rate
-        self._t: list[float] = []
-        self._w: list[float] = []
-        self._last_tick = -1
-        self._best = math.inf  # smallest lateness so far [s]
+    Args:
+        period: ``h`` [s].
+        rate: target real-time rate.
+        capacity: ticks to log (at most; later ticks are paced but not logged).
+        pace: do the pacing here (else the Simulator's ``set_target_realtime_rate`` does).
+        spin: busy-wait this long before each slot [s] (0: sleep only).
+    """
 
-    def excess_lateness(self) -> float:
-        """How much further behind schedule the last tick finished than the best tick so far
-        [s] (0 while the loop keeps real time)."""
-        if not self._t:
-            return 0.0
-        late = (self._w[-1] - self._w[0]) - (self._t[-1] - self._t[0]) / self._rate
-        self._best = min(self._best, late)
-        return late - self._best
-
-    def record(self, context):
+    def __init__(self, period: float, rate: float = 1.0, capacity: int = 1 << 20,
+                 pace: bool = False, spin: float = 2e-4):  # fmt: skip
         from pydrake.systems.framework import EventStatus
 
+        self._h = period
+        self._rate = rate
+        self._pace = bool(pace)
+        self._spin = float(spin)
+        self._ok = EventStatus.Succeeded()
+        self._t = np.zeros(capacity)
+        self._finish = np.zeros(capacity)
+        self._start = np.zeros(capacity)
+        self._n = 0
+        self._last_tick = -1
+        self._t0 = math.nan
+        self._wall0 = math.nan
+        self._resumed = time.perf_counter()  # end of the last wait
+
+    def excess_lateness(self) -> float:
+        """How far behind its slot the last tick finished [s] (≤ 0 while on time)."""
+        if self._n == 0:
+            return 0.0
+        i = self._n - 1
+        return float(self._finish[i] - (self._wall0 + (self._t[i] - self._t0) / self._rate))
+
+    def record(self, context):
         t = context.get_time()
         k = int(round(t / self._h))
-        if k != self._last_tick and abs(t - k * self._h) < 1e-9:
-            self._last_tick = k
-            self._t.append(t)
-            self._w.append(time.perf_counter())
-        return EventStatus.Succeeded()
+        if k == self._last_tick or abs(t - k * self._h) > 1e-9:
+            return self._ok
+        now = time.perf_counter()
+        self._last_tick = k
+        if self._n == 0:
+            self._t0, self._wall0 = t, now
+        i = self._n
+        if i < self._t.size:
+            self._t[i], self._finish[i], self._start[i] = t, now, self._resumed
+            self._n = i + 1
+        if self._pace:
+            slot = self._wall0 + (t - self._t0) / self._rate  # tick k's events start here
+            rest = slot - now - self._spin
+            if rest > 0.0:
+                time.sleep(rest)
+            while time.perf_counter() < slot:
+                pass
+        self._resumed = time.perf_counter()
+        return self._ok
 
     def arrays(self) -> dict:
-        t = np.array(self._t)
-        w = np.array(self._w)
-        if t.size < 2:
-            return {"timing_t": t, "lateness": np.zeros(t.size), "tick_time": np.zeros(t.size)}
-        lateness = (w - w[0]) - (t - t[0]) / self._rate
-        tick = np.r_[0.0, np.diff(w)]
-        return {"timing_t": t, "lateness": lateness, "tick_time": tick}
+        n = self._n
+        t, finish = self._t[:n].copy(), self._finish[:n].copy()
+        if n < 2:
+            z = np.zeros(n)
+            return {"timing_t": t, "lateness": z, "tick_time": z.copy(), "compute_time": z.copy()}
+        lateness = (finish - finish[0]) - (t - t[0]) / self._rate
+        tick = np.r_[0.0, np.diff(finish)]
+        compute = np.r_[0.0, finish[1:] - self._start[1:n]]
+        return {"timing_t": t, "lateness": lateness, "tick_time": tick, "compute_time": compute}
 
 
 def timing_metrics(timing: dict, period: float) -> dict:
-    """p50/p99/max wall time between consecutive ticks [ms] and the missed deadlines: ticks
-    that finished more than one period behind their real-time slot (lateness beyond the
-    smallest lateness so far, which is the run's constant start-up offset)."""
+    """p50/p99/max wall time between consecutive ticks and of each tick's step [ms], and the
+    missed deadlines: ticks that finished more than one period after their real-time slot
+    (``lateness`` > ``period``; the slots are anchored at the first tick's finish)."""
     tick = timing["tick_time"][1:]
     late = timing["lateness"]
     if tick.size == 0:
         return {}
-    excess = late - np.minimum.accumulate(late)
-    return {
+    out = {
         "ticks_timed": int(tick.size),
         "tick_time_p50_ms": float(np.percentile(tick, 50) * 1e3),
         "tick_time_p99_ms": float(np.percentile(tick, 99) * 1e3),
         "tick_time_max_ms": float(tick.max() * 1e3),
-        "lateness_max_ms": float(excess.max() * 1e3),
-        "missed_deadlines": int(np.sum(excess > period)),
+        "lateness_max_ms": float(late.max() * 1e3),
+        "late_ticks": int(np.sum(late > 0.0)),
+        "missed_deadlines": int(np.sum(late > period)),
     }
+    if "compute_time" in timing:
+        c = timing["compute_time"][1:]
+        out.update(
+            {
+                "compute_time_p50_ms": float(np.percentile(c, 50) * 1e3),
+                "compute_time_p99_ms": float(np.percentile(c, 99) * 1e3),
+                "compute_time_max_ms": float(c.max() * 1e3),
+            }
+        )
+    return out
 
 
-def _chunk_watch(log, timer, link, link_ctx, flush_period, max_lateness, stopped):
-    """The per-chunk callback of :func:`run_controller`: flushes the log every
-    ``flush_period`` s and returns True (stop) on an overrun of ``max_lateness`` s or a link
-    stop code, appending ``(t, reason)`` to ``stopped``."""
+def apply_priority(cpu: int | None = None, rt_priority: int = 0, nice: int = 0) -> dict:
+    """Best effort, for this process: pin it to core ``cpu`` (``os.sched_setaffinity``),
+    run it under ``SCHED_FIFO`` at ``rt_priority`` (1–99; needs CAP_SYS_NICE), lower its nice
+    value by ``nice``. Returns what was applied and, per refused request, the reason (logged
+    as a warning; never raises)."""
+    import os
+
+    done: dict = {}
+    if cpu is not None:
+        try:
+            os.sched_setaffinity(0, {int(cpu)})
+            done["cpu"] = int(cpu)
+        except (OSError, ValueError, AttributeError) as e:
+            done["cpu_refused"] = str(e)
+    if rt_priority:
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(int(rt_priority)))
+            done["sched_fifo"] = int(rt_priority)
+        except (OSError, ValueError, AttributeError) as e:
+            done["sched_fifo_refused"] = str(e)
+    if nice:
+        try:
+            done["nice"] = os.nice(-abs(int(nice)))
+        except OSError as e:
+            done["nice_refused"] = str(e)
+    for k, v in done.items():
+        if k.endswith("_refused"):
+            logger.warning("%s: %s (running without it)", k, v)
+    return done
+
+
+class GcPause:
+    """``gc.freeze()`` + ``gc.disable()`` for the real-time loop (the cyclic collector would
+    otherwise stop a tick at a random moment for a full-heap pass); :meth:`collect` runs a
+    young-generation pass between ticks (the loop calls it once per log flush). The
+    per-tick objects are freed by reference counting; only cycles wait for ``collect``."""
+
+    def __init__(self, enabled: bool = True):
+        self.enabled = bool(enabled)
+        self.collect_time = 0.0  # wall time spent in collect() [s]
+
+    def __enter__(self):
+        import gc
+
+        if self.enabled:
+            gc.collect()
+            gc.freeze()
+            gc.disable()
+        return self
+
+    def collect(self) -> None:
+        import gc
+
+        if self.enabled:
+            t0 = time.perf_counter()
+            gc.collect(1)
+            self.collect_time += time.perf_counter() - t0
+
+    def __exit__(self, *exc):
+        import gc
+
+        if self.enabled:
+            gc.enable()
+            gc.unfreeze()
+        return False
+
+
+def _chunk_watch(log, timer, link, link_ctx, flush_period, max_lateness, stopped, gc_pause=None):
+    """The per-chunk callback of :func:`run_controller`: flushes the log (and runs a young
+    garbage collection) every ``flush_period`` s and returns True (stop) on an overrun of
+    ``max_lateness`` s or a link stop code, appending ``(t, reason)`` to ``stopped``."""
     fault_port = link.get_fault_output_port()
     last_flush = [0.0]
 
@@ -274,6 +390,8 @@ def _chunk_watch(log, timer, link, link_ctx, flush_period, max_lateness, stopped
         t = context.get_time()
         if t - last_flush[0] >= flush_period - 1e-9:
             log.flush(context)
+            if gc_pause is not None:
+                gc_pause.collect()
             last_flush[0] = t
         if timer.excess_lateness() > max_lateness:
             stopped.append((t, "overrun"))
@@ -307,6 +425,11 @@ def run_controller(
     progress: bool = False,
     lcm=None,
     max_lateness: float = 0.1,
+    pacing: str = "own",
+    spin: float = 2e-4,
+    gc_freeze: bool = True,
+    cpu: int | None = None,
+    rt_priority: int = 0,
 ):
     """The controller in real time against whatever speaks on ``lcm_url``.
 
@@ -319,6 +442,11 @@ def run_controller(
     ``max_lateness`` s further behind the real-time schedule than its best tick: a controller
     that cannot keep up must not keep commanding. Returns ``(RunResult, timing)``; the
     result's arrays are memmaps of the chunk files (valid until ``result.log.close()``).
+
+    Real time: ``pacing="own"`` (default) paces in :class:`TickTimer` (sleep, then a busy
+    wait of the last ``spin`` s before each slot); ``"drake"`` uses
+    ``Simulator.set_target_realtime_rate``. ``gc_freeze`` runs the loop under
+    :class:`GcPause`. ``cpu`` / ``rt_priority``: :func:`apply_priority` (best effort).
 
     long: the start-up handshake, the real-time loop with its stop checks and the log's
     assembly share one simulator, timer and chunked log.
@@ -336,21 +464,29 @@ def run_controller(
     sim = Simulator(ctl.diagram)
     ctx = sim.get_mutable_context()
     ctl.initialize_context(ctx, q)
-    sim.set_target_realtime_rate(realtime_rate)
-    timer = TickTimer(scenario.controller.period, realtime_rate)
+    if pacing not in ("own", "drake"):
+        raise ValueError(f"pacing: must be 'own' or 'drake', got {pacing!r}")
+    priority = apply_priority(cpu, rt_priority)
+    h = scenario.controller.period
+    t_end = scenario.duration if duration is None else duration
+    sim.set_target_realtime_rate(realtime_rate if pacing == "drake" else 0.0)
+    timer = TickTimer(h, realtime_rate, int(round(t_end / h)) + 2, pacing == "own", spin)
     sim.set_monitor(timer.record)
     log = ChunkedLog(ctl.loggers, log_dir)
     sim.Initialize()
     link_ctx = ctl.link.GetMyContextFromRoot(ctx)
     stopped = []
-    on_chunk = _chunk_watch(log, timer, ctl.link, link_ctx, flush_period, max_lateness, stopped)
+    gc_pause = GcPause(gc_freeze)
+    on_chunk = _chunk_watch(
+        log, timer, ctl.link, link_ctx, flush_period, max_lateness, stopped, gc_pause
+    )
 
-    t_end = scenario.duration if duration is None else duration
     wall0 = time.perf_counter()
     cpu0 = time.process_time()
     error = None
     try:
-        _advance(sim, t_end, progress, scenario.name, chunk=0.01, on_chunk=on_chunk)
+        with gc_pause:
+            _advance(sim, t_end, progress, scenario.name, chunk=0.01, on_chunk=on_chunk)
     except Exception as e:  # keep what was logged
         error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
         logger.warning("controller stopped at t = %.4f s: %s", ctx.get_time(), error)
@@ -375,6 +511,11 @@ def run_controller(
             "cpu_time_s": cpu,
             "cpu_per_tick_ms": 1e3 * cpu / max(1, a["t"].size),
             "load_average_1min": _load(),
+            "pacing": pacing,
+            "spin_ms": 1e3 * spin if pacing == "own" else None,
+            "gc_freeze": bool(gc_freeze),
+            "gc_collect_ms": 1e3 * gc_pause.collect_time,
+            "priority": priority,
         }
     )
     result = RunResult(a, m, scenario)
@@ -402,6 +543,8 @@ def run_hardware_sim(
     progress: bool = False,
     wait_for_command: float = 0.0,
     timing: str = "loop",
+    cpu: int | None = None,
+    gc_freeze: bool = True,
 ) -> dict:
     """The simulated robot in real time on ``lcm_url`` for ``duration`` s (default: the
     scenario's). With ``wait_for_command > 0`` it publishes its initial status every 10 ms and
@@ -414,6 +557,7 @@ def run_hardware_sim(
     from drake_admittance.hardware.station import MakeHardwareSim
 
     lcm = DrakeLcm(lcm_url) if lcm_url else DrakeLcm()
+    h = scenario.controller.period
     st = MakeHardwareSim(scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks,
                          log=False, timing=timing)  # fmt: skip
     sim = Simulator(st.diagram)
@@ -434,8 +578,23 @@ def run_hardware_sim(
                 f"{wait_for_command:g} s"
             )
     sim.Initialize()
+    priority = apply_priority(cpu)
     t_end = scenario.duration if duration is None else duration
     wall0 = time.perf_counter()
-    _advance(sim, t_end, progress, scenario.name)
+    cpu0 = time.process_time()
+    gc_pause = GcPause(gc_freeze)
+
+    def on_chunk(context):
+        gc_pause.collect()
+        return False
+
+    with gc_pause:
+        _advance(sim, t_end, progress, scenario.name, chunk=1.0, on_chunk=on_chunk)
     wall = time.perf_counter() - wall0
-    return {"simulated_time_s": t_end, "wall_time_s": wall, "real_time_factor": t_end / wall}
+    return {
+        "simulated_time_s": t_end,
+        "wall_time_s": wall,
+        "real_time_factor": t_end / wall,
+        "cpu_per_tick_ms": 1e3 * (time.process_time() - cpu0) * h / t_end,
+        "priority": priority,
+    }
