@@ -3,7 +3,7 @@
 Usage::
 
     python benchmarks/hardware_realtime.py [--scenario fig2] [--duration 20] [--no-pin]
-        [--json] [-- extra control options, e.g. --spin-us 0 --pacing drake]
+        [--json] [--keep DIR] [-- extra control options, e.g. --spin-us 0 --pacing drake]
 
 Starts ``drake-admittance hardware-sim --wait-for-command`` and ``drake-admittance control``
 on ``udpm://239.241.129.92:<port>?ttl=0`` (the loopback interface; the port is picked from
@@ -35,6 +35,8 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=20.0)
     ap.add_argument("--no-pin", action="store_true", help="do not pin the processes to cores")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--keep", default=None, help="write control's output here (default: a "
+                    "temporary directory, removed)")  # fmt: skip
     ap.add_argument("control_args", nargs="*", help="extra options for control (after --)")
     args = ap.parse_args(argv)
     url = f"udpm://239.241.129.92:{20000 + os.getpid() % 5000}?ttl=0"
@@ -42,7 +44,7 @@ def main(argv=None) -> int:
     cli = [sys.executable, "-m", "drake_admittance.cli"]
     load0 = os.getloadavg()
     with tempfile.TemporaryDirectory(prefix="da_rt_") as tmp:
-        out = pathlib.Path(tmp) / "control"
+        out = pathlib.Path(args.keep) if args.keep else pathlib.Path(tmp) / "control"
         sim_cmd = cli + ["hardware-sim", "--scenario", args.scenario, "--lcm-url", url,
                          "--wait-for-command", "60",
                          "--duration", str(args.duration + 1)]  # fmt: skip

@@ -473,10 +473,11 @@ def run_controller(
     timer = TickTimer(h, realtime_rate, int(round(t_end / h)) + 2, pacing == "own", spin)
     sim.set_monitor(timer.record)
     log = ChunkedLog(ctl.loggers, log_dir)
-    sim.Initialize()
+    gc_pause = GcPause(gc_freeze)
+    gc_pause.__enter__()  # before Initialize: its full collection must not delay tick 1
+    sim.Initialize()  # records tick 0: the schedule's anchor
     link_ctx = ctl.link.GetMyContextFromRoot(ctx)
     stopped = []
-    gc_pause = GcPause(gc_freeze)
     on_chunk = _chunk_watch(
         log, timer, ctl.link, link_ctx, flush_period, max_lateness, stopped, gc_pause
     )
@@ -485,11 +486,12 @@ def run_controller(
     cpu0 = time.process_time()
     error = None
     try:
-        with gc_pause:
-            _advance(sim, t_end, progress, scenario.name, chunk=0.01, on_chunk=on_chunk)
+        _advance(sim, t_end, progress, scenario.name, chunk=0.01, on_chunk=on_chunk)
     except Exception as e:  # keep what was logged
         error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
         logger.warning("controller stopped at t = %.4f s: %s", ctx.get_time(), error)
+    finally:
+        gc_pause.__exit__(None, None, None)
     wall = time.perf_counter() - wall0
     cpu = time.process_time() - cpu0
     log.flush(ctx)
@@ -563,32 +565,34 @@ def run_hardware_sim(
     sim = Simulator(st.diagram)
     st.initialize_context(sim.get_mutable_context())
     sim.set_target_realtime_rate(realtime_rate)
-    if wait_for_command > 0:
-        heard = []
-        sub = lcm.Subscribe(channels.command, lambda data: heard.append(1))
-        t_stop = time.monotonic() + wait_for_command
-        while not heard and time.monotonic() < t_stop:
-            st.diagram.ForcedPublish(sim.get_context())  # the robot at rest, t = 0
-            lcm.HandleSubscriptions(10)
-        if hasattr(lcm, "Unsubscribe"):
-            lcm.Unsubscribe(sub)
-        if not heard:
-            raise InputError(
-                f"--wait-for-command: no lcmt_iiwa_command on {channels.command!r} within "
-                f"{wait_for_command:g} s"
-            )
-    sim.Initialize()
     priority = apply_priority(cpu)
-    t_end = scenario.duration if duration is None else duration
-    wall0 = time.perf_counter()
-    cpu0 = time.process_time()
     gc_pause = GcPause(gc_freeze)
 
     def on_chunk(context):
         gc_pause.collect()
         return False
 
+    # entered before the handshake: its full collection delays neither the first status
+    # after the first command nor a tick
     with gc_pause:
+        if wait_for_command > 0:
+            heard = []
+            sub = lcm.Subscribe(channels.command, lambda data: heard.append(1))
+            t_stop = time.monotonic() + wait_for_command
+            while not heard and time.monotonic() < t_stop:
+                st.diagram.ForcedPublish(sim.get_context())  # the robot at rest, t = 0
+                lcm.HandleSubscriptions(10)
+            if hasattr(lcm, "Unsubscribe"):
+                lcm.Unsubscribe(sub)
+            if not heard:
+                raise InputError(
+                    f"--wait-for-command: no lcmt_iiwa_command on {channels.command!r} within "
+                    f"{wait_for_command:g} s"
+                )
+        sim.Initialize()
+        t_end = scenario.duration if duration is None else duration
+        wall0 = time.perf_counter()
+        cpu0 = time.process_time()
         _advance(sim, t_end, progress, scenario.name, chunk=1.0, on_chunk=on_chunk)
     wall = time.perf_counter() - wall0
     return {
