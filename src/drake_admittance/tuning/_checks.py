@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
+
+from drake_admittance.core._validate import scalar
 
 #: Shortest log accepted by :func:`~drake_admittance.tuning.tune_threshold`, in seconds
 #: (N · sample_period).
@@ -34,13 +34,8 @@ def _as_sample(x, name: str = "x") -> np.ndarray:
 
 
 def _check_real(value, name: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {v}")
-    return v
+    """A finite float of any sign (the rule: :func:`drake_admittance.core._validate.scalar`)."""
+    return scalar(name, value, positive=False)
 
 
 def _longest_run(mask: np.ndarray) -> tuple[int, int]:
