@@ -35,8 +35,8 @@ def configure(parser) -> None:
         "--max-lateness",
         type=float,
         default=0.1,
-        help="stop (exit 1, reason overrun) once a tick finishes this much [s] further behind "
-        "real time than the best tick",
+        help="stop (exit 1, reason overrun) once a tick finishes this much [s] after its "
+        "real-time slot",
     )
     parser.add_argument(
         "--pacing",

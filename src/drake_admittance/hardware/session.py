@@ -439,7 +439,7 @@ def run_controller(
     (``status_timeout`` / ``wrench_timeout``, after ``link.timeout_ticks`` silent periods).
     The log goes to disk every ``flush_period`` s (:class:`drake_admittance.logs.ChunkedLog`
     in ``log_dir``). It also stops (reason ``overrun``) once it finishes a tick more than
-    ``max_lateness`` s further behind the real-time schedule than its best tick: a controller
+    ``max_lateness`` s after its real-time slot: a controller
     that cannot keep up must not keep commanding. Returns ``(RunResult, timing)``; the
     result's arrays are memmaps of the chunk files (valid until ``result.log.close()``).
 
