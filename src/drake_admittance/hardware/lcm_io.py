@@ -528,6 +528,10 @@ class CoreControllerSystem(LeafSystem):
             "port_work": vec("port_work", 1, lambda s: s.port_work),
             "margin": vec("margin", 1, lambda s: cc.controller_output(s).passivity_margin),
         }
+        self._declare_guard_outputs()
+
+    def _declare_guard_outputs(self):
+        """``wrench`` and ``fault``: this tick's guard step (from the input and the state)."""
         fin = {self._F.ticket(), self.xd_ticket()}
         self._guard_cache = self.DeclareCacheEntry(
             description="guard step",
