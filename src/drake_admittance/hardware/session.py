@@ -421,7 +421,7 @@ def run_controller(
     duration: float | None = None,
     realtime_rate: float = 1.0,
     log_dir=None,
-    flush_period: float = 1.0,
+    flush_period: float = 0.1,
     progress: bool = False,
     lcm=None,
     max_lateness: float = 0.1,
