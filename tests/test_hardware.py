@@ -485,3 +485,43 @@ def test_chunk_watch_flushes_and_stops_on_overrun_or_a_link_stop_code():
     assert watch(at[-1]) and stopped == [(1.0, "overrun")]
     late[0], code[0] = 0.0, next(iter(session.STOP_CODES))
     assert watch(at[-1]) and stopped[-1] == (1.0, session.LINK_FAULT_NAMES[code[0]])
+
+
+@pytest.mark.slow
+def test_control_runs_the_robust_strategy_against_hardware_sim_over_udp(tmp_path):
+    """``control --scenario fig2_robust`` (simulate's default strategy) against
+    ``hardware-sim`` in another process over UDP multicast on the loopback interface: it
+    hears the robot, runs 0.5 s, writes run.npz / metrics.json / timing.npz with every tick,
+    keeps the port passive and commands within the joint limits."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    from drake_admittance import robot
+    from drake_admittance.cli import main
+
+    url = f"udpm://239.241.129.92:{21000 + os.getpid() % 4000}?ttl=0"
+    sim = subprocess.Popen(
+        [sys.executable, "-m", "drake_admittance.cli", "hardware-sim", "--scenario",
+         "fig2_robust", "--lcm-url", url, "--wait-for-command", "60", "--duration", "3",
+         "--quiet"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    out = tmp_path / "ctl"
+    try:
+        rc = main(["control", "--scenario", "fig2_robust", "--lcm-url", url, "--duration",
+                   "0.5", "--status-timeout", "60", "--max-lateness", "1000",
+                   "--link-timeout", "1", "--out", str(out), "--quiet"])  # fmt: skip
+    finally:
+        sim.terminate()
+        sim.communicate(timeout=30)
+    assert rc == 0
+    m = json.loads((out / "metrics.json").read_text())
+    a = np.load(out / "run.npz")
+    assert a["t"].size == 501 and m["ticks_timed"] == 500
+    assert m["passivity_violations"] == 0 and m["deficit"] == 0.0
+    assert np.all(np.abs(a["command"]) <= robot.Q_LIMIT_RAD + 1e-12)
+    assert np.isfinite(a["psi"]).all() and np.all(a["inertia"] > 0)
+    assert m["link_faults"]["status_timeout_ticks"] == 0
+    assert set(np.load(out / "timing.npz").files) >= {"lateness", "tick_time", "compute_time"}
