@@ -3,6 +3,7 @@
 Usage::
 
     python benchmarks/hardware_realtime.py [--scenario fig2] [--duration 20] [--no-pin]
+        [--rt-priority P]
         [--json] [--keep DIR] [-- extra control options, e.g. --spin-us 0 --pacing drake]
 
 Starts ``drake-admittance hardware-sim --wait-for-command`` and ``drake-admittance control``
@@ -11,7 +12,8 @@ this process id so parallel runs do not hear each other), each pinned to a core 
 when the machine has two or more (``--cpu 0`` / ``--cpu 1``; ``--no-pin`` leaves it to the
 OS), runs ``--duration`` s of the scenario with the controller's overrun stop and link
 timeout relaxed (``--max-lateness 1000 --link-timeout 1``, so a slow machine still gives the
-whole timing log), and prints from the controller's ``metrics.json``: tick time p50 / p99 /
+whole timing log), both under ``SCHED_FIFO`` with ``--rt-priority P`` (best effort), and
+prints from the controller's ``metrics.json``: tick time p50 / p99 /
 max, the step's own wall time, missed deadlines (ticks finished more than one period after
 their slot), CPU per tick of both processes, and the 1-minute load average before and after
 (the machine's other work is part of the figure). Exit code 0 when no deadline was missed.
@@ -34,6 +36,8 @@ def main(argv=None) -> int:
     ap.add_argument("--scenario", default="fig2")
     ap.add_argument("--duration", type=float, default=20.0)
     ap.add_argument("--no-pin", action="store_true", help="do not pin the processes to cores")
+    ap.add_argument("--rt-priority", type=int, default=0,
+                    help="SCHED_FIFO priority for both processes (best effort; 0: normal)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--keep", default=None, help="write control's output here (default: a "
                     "temporary directory, removed)")  # fmt: skip
@@ -54,6 +58,9 @@ def main(argv=None) -> int:
         if pin:
             sim_cmd += ["--cpu", "0"]
             ctl_cmd += ["--cpu", "1"]
+        if args.rt_priority:
+            sim_cmd += ["--rt-priority", str(args.rt_priority)]
+            ctl_cmd += ["--rt-priority", str(args.rt_priority)]
         ctl_cmd += args.control_args
         sim = subprocess.Popen(sim_cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         try:

@@ -24,6 +24,12 @@ def configure(parser) -> None:
         "--cpu", type=int, default=None, help="pin the process to this core (best effort)"
     )
     parser.add_argument(
+        "--rt-priority",
+        type=int,
+        default=0,
+        help="run under SCHED_FIFO at this priority, 1-99 (best effort; default 0: normal)",
+    )
+    parser.add_argument(
         "--wait-for-command",
         type=float,
         default=0.0,
@@ -40,6 +46,8 @@ def run(args) -> int:
     check(args)
     if args.link_delay_ticks < 0:
         raise InputError(f"--link-delay-ticks: must be ≥ 0, got {args.link_delay_ticks}")
+    if not 0 <= args.rt_priority <= 99:
+        raise InputError(f"--rt-priority: must lie in 0..99, got {args.rt_priority}")
     scenario = load_scenario(args.scenario)
     m = run_hardware_sim(
         scenario,
@@ -52,6 +60,7 @@ def run(args) -> int:
         wait_for_command=args.wait_for_command,
         timing=args.timing,
         cpu=args.cpu,
+        rt_priority=args.rt_priority,
     )
     if not args.quiet:
         print(

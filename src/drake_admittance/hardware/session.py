@@ -547,6 +547,7 @@ def run_hardware_sim(
     timing: str = "loop",
     cpu: int | None = None,
     gc_freeze: bool = True,
+    rt_priority: int = 0,
 ) -> dict:
     """The simulated robot in real time on ``lcm_url`` for ``duration`` s (default: the
     scenario's). With ``wait_for_command > 0`` it publishes its initial status every 10 ms and
@@ -565,7 +566,7 @@ def run_hardware_sim(
     sim = Simulator(st.diagram)
     st.initialize_context(sim.get_mutable_context())
     sim.set_target_realtime_rate(realtime_rate)
-    priority = apply_priority(cpu)
+    priority = apply_priority(cpu, rt_priority)
     gc_pause = GcPause(gc_freeze)
 
     def on_chunk(context):
