@@ -475,7 +475,11 @@ def run_controller(
     log = ChunkedLog(ctl.loggers, log_dir)
     gc_pause = GcPause(gc_freeze)
     gc_pause.__enter__()  # before Initialize: its full collection must not delay tick 1
-    sim.Initialize()  # records tick 0: the schedule's anchor
+    try:
+        sim.Initialize()  # records tick 0: the schedule's anchor
+    except BaseException:
+        gc_pause.__exit__(None, None, None)
+        raise
     link_ctx = ctl.link.GetMyContextFromRoot(ctx)
     stopped = []
     on_chunk = _chunk_watch(
