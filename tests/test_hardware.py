@@ -188,7 +188,11 @@ def _controller(timeout_ticks=20):
 
 
 def _log(ctl, sim, key):
-    return ctl.loggers[key].FindLog(sim.get_context()).data().T
+    """The log's array ``key`` as (N, k) (the fused controller logs its packed state)."""
+    from drake_admittance.hardware.controller_diagram import shape_arrays
+
+    cols = {k: s.FindLog(sim.get_context()).data().T for k, s in ctl.loggers.items()}
+    return np.asarray(shape_arrays(cols, ctl.scenario)[key]).reshape(len(cols["q"]), -1)
 
 
 def test_bad_messages_give_fault_codes_and_finite_held_commands():
@@ -265,6 +269,23 @@ def test_control_exits_2_without_a_robot(capsys):
     assert rc == 2 and len(err) == 1 and "--status-timeout" in err[0]
 
 
+def test_control_refuses_a_strategy_it_does_not_run(capsys, tmp_path):
+    """heuristic/observer: exit 2 at once, one line naming the option, nothing written (the
+    robot is not waited for)."""
+    import time
+
+    from drake_admittance.cli import main
+
+    y = tmp_path / "h.yaml"
+    y.write_text("name: h\nduration: 1.0\ncontroller:\n  strategy: heuristic\n")
+    out = tmp_path / "out"
+    t0 = time.monotonic()
+    rc = main(["control", "--scenario", str(y), "--lcm-url", "memq://", "--out", str(out)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "--scenario" in err[0] and "heuristic" in err[0]
+    assert not out.exists() and time.monotonic() - t0 < 5.0
+
+
 def test_control_rejects_bad_timeouts(capsys):
     from drake_admittance.cli import main
 
@@ -275,42 +296,104 @@ def test_control_rejects_bad_timeouts(capsys):
 # ---------------------------------------------------------------- loop-back vs simulate
 
 
+def test_station_lags_keep_the_round_trip_or_each_path():
+    """fig2's delays (command and sensor k = 1: 2 ticks each in simulate) over a 1-tick link:
+    ``loop`` keeps the round trip (1 + 0 + 1 = 2) and the wrench's 2-tick lag behind the
+    joints (station 2 + link 1 − status 1); ``path`` keeps each path (1 + 1), the status hop
+    is extra."""
+    from drake_admittance.hardware.station import station_lags
+
+    assert station_lags(1, 1, 1, "loop") == {"command": 0, "sensor": 2, "extra": 0}
+    assert station_lags(1, 1, 1, "path") == {"command": 1, "sensor": 1, "extra": 1}
+    assert station_lags(3, 0, 1, "loop") == {"command": 2, "sensor": 0, "extra": 0}
+    assert station_lags(0, 1, 1, "loop") == {"command": 0, "sensor": 2, "extra": 2}
+    assert station_lags(1, 1, 0, "loop") == {"command": 2, "sensor": 2, "extra": 0}
+    with pytest.raises(ValueError, match="timing"):
+        station_lags(1, 1, 1, "both")
+
+
 @pytest.mark.slow
-def test_loopback_matches_simulate_but_for_one_tick_of_measured_velocity():
-    """hardware-sim + controller over memq, 0.6 s of fig2 noise-free: the command and wrench
-    paths lag exactly as in ``simulate`` (bit-identical plant state and reference); the
-    measured EE velocity and ψ are those of ``simulate`` one tick later (the status
-    message's hop)."""
+def test_loopback_is_simulate_with_the_controller_one_tick_later():
+    """hardware-sim + controller over memq, 0.6 s of fig2 noise-free, ``timing="loop"``: the
+    plant's trajectory and the human's force are ``simulate``'s bit for bit, and every
+    controller array is ``simulate``'s one tick later (the status hop), the measured EE
+    velocity and ψ to rounding (forward kinematics in the controller's own plant)."""
     from drake_admittance.hardware.session import run_loopback
     from drake_admittance.simulation import run_scenario
 
     sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
-    a = run_loopback(sc, measurement_delay_ticks=1).arrays
+    a = run_loopback(sc).arrays
     b = run_scenario(sc, progress=False).arrays
     n = min(a["t"].size, b["t"].size)
     assert n == 601
-    for k in ("q", "v", "wrench", "reference_velocity", "human_force"):
+    for k in ("q", "v", "human_force"):
         np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)
+    for k in ("wrench", "reference_velocity", "inertia", "tank_energy", "detected"):
+        np.testing.assert_array_equal(a[k][1:n], b[k][: n - 1], err_msg=k)
     np.testing.assert_allclose(a["ee_velocity"][1:n], b["ee_velocity"][: n - 1], atol=1e-15)
-    # measurement_delay_ticks=1: the detector compares the measurement with the reference of
-    # its instant, so ψ is simulate's one tick later
     np.testing.assert_allclose(a["psi"][1:n], b["psi"][: n - 1], rtol=0, atol=1e-12)
-    assert b["psi"].max() > 0.01
+    assert b["psi"].max() > 0.01 and np.abs(b["wrench"]).max() > 0.1  # the loop moved
     assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4  # it moves
     assert np.all(a["link_fault"] == 0) and math.isfinite(a["psi"].sum())
 
 
 @pytest.mark.slow
-def test_fused_controller_equals_the_separate_leaf_systems():
+@pytest.mark.parametrize("name", ["fig2", "fig2_robust"])
+def test_loopback_reproduces_simulate_stabilization_figures(name):
+    """The whole 12 s run with sensor noise: every stiff window's peak envelope, settle time,
+    residual and detection latency (metrics.py) within 10 % of ``simulate``'s, the same
+    detections, passivity kept, no deficit."""
+    from drake_admittance.hardware.session import run_loopback
+    from drake_admittance.simulation import run_scenario
+
+    sc = load_scenario(name)
+    ra, rb = run_loopback(sc), run_scenario(sc, progress=False)
+    a, b = ra.metrics, rb.metrics
+    assert len(a["windows"]) == len(b["windows"]) == 2
+    for x, y in zip(a["windows"], b["windows"], strict=True):
+        for k in ("peak_envelope_mm_s", "settle_time", "residual_mm_s", "detection_latency"):
+            if y.get(k) is None:
+                assert x.get(k) is None, k
+                continue
+            assert x[k] == pytest.approx(y[k], rel=0.10, abs=1e-3), k
+    assert a["passivity_violations"] == 0 and a["deficit"] == 0.0
+    n_a, n_b = (int(np.sum(r.arrays["detected"] > 0.5)) for r in (ra, rb))
+    assert n_b > 0 and n_a == n_b
+
+
+@pytest.mark.slow
+def test_path_timing_adds_one_tick_of_measured_velocity():
+    """``timing="path"``: the command and wrench paths lag exactly as in ``simulate``
+    (bit-identical plant state and reference); the measured EE velocity is ``simulate``'s
+    one tick later, and with ``measurement_delay_ticks=1`` so is ψ."""
+    from drake_admittance.hardware.session import run_loopback
+    from drake_admittance.simulation import run_scenario
+
+    sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
+    a = run_loopback(sc, measurement_delay_ticks=1, timing="path").arrays
+    b = run_scenario(sc, progress=False).arrays
+    n = min(a["t"].size, b["t"].size)
+    for k in ("q", "v", "wrench", "reference_velocity", "human_force"):
+        np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)
+    np.testing.assert_allclose(a["ee_velocity"][1:n], b["ee_velocity"][: n - 1], atol=1e-15)
+    np.testing.assert_allclose(a["psi"][1:n], b["psi"][: n - 1], rtol=0, atol=1e-12)
+    assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["fig2", "fig2_robust"])
+def test_fused_controller_equals_the_separate_leaf_systems(name):
     """The CoreControllerSystem (the core controller in one LeafSystem) and the separate
     WrenchGuard/AdmittanceModel/EnergyTank/OscillationDetector/ParameterAdapter/PassivityMonitor
-    give the same loop-back run, noise and the first stiff episode's detections included."""
+    (RobustAdapter for robust) give the same loop-back run, noise and the first stiff
+    episode's detections and inertia rise included."""
     from drake_admittance.hardware.session import run_loopback
 
-    sc = with_overrides(load_scenario("fig2"), duration=2.5)
+    sc = with_overrides(load_scenario(name), duration=2.6)
     a = run_loopback(sc, fused=True).arrays
     b = run_loopback(sc, fused=False).arrays
     assert b["detected"].sum() >= 1
+    assert b["inertia"][:, 3].max() > 1.5 * sc.controller.nominal_inertia[3]
     for k in ("q", "wrench", "fault", "reference_velocity", "psi", "detected", "inertia",
               "tank_energy", "deficit", "port_work", "passivity_margin", "command"):  # fmt: skip
         np.testing.assert_allclose(a[k], b[k], rtol=0, atol=1e-12, err_msg=k)
@@ -334,6 +417,56 @@ def test_timing_metrics_count_ticks_behind_their_slot():
     assert m["tick_time_p50_ms"] == pytest.approx(1.0)
 
 
+def test_tick_timer_paces_to_the_slots_and_logs_in_place():
+    """Own pacing: tick k's step starts no earlier than its slot (wall₀ + k h), a slow step
+    shows as lateness (> one period: a missed deadline), zero-length steps are not ticks,
+    and the preallocated log is what arrays() returns."""
+    import time
+    from types import SimpleNamespace
+
+    from drake_admittance.hardware.session import TickTimer, timing_metrics
+
+    h = 2e-3
+    timer = TickTimer(h, 1.0, capacity=64, pace=True, spin=5e-4)
+    clock = SimpleNamespace(t=0.0)
+    ctx = SimpleNamespace(get_time=lambda: clock.t)
+    starts = []
+    for k in range(30):
+        clock.t = k * h
+        if k == 20:
+            time.sleep(3 * h)  # a slow step: finishes 2 periods after its slot
+        timer.record(ctx)
+        timer.record(ctx)  # a zero-length step at the same time: not a tick
+        starts.append(time.perf_counter())
+    a = timer.arrays()
+    assert a["timing_t"].size == 30
+    np.testing.assert_allclose(a["timing_t"], np.arange(30) * h)
+    slots = a["lateness"]
+    slot = timer._wall0 + np.arange(30) * h
+    assert np.all(np.array(starts) >= slot)  # paced: no tick starts before its slot
+    assert np.median(np.array(starts[1:20]) - slot[1:20]) < 0.5 * h  # and not much after
+    assert slots[20] > h and np.median(slots[:20]) < 0.5 * h
+    m = timing_metrics(a, h)
+    assert m["missed_deadlines"] >= 1 and m["tick_time_max_ms"] > 2e3 * h
+    assert timer.excess_lateness() == pytest.approx(a["lateness"][-1], abs=1e-12)
+
+
+def test_gc_pause_freezes_and_restores_and_priority_never_raises():
+    import gc
+
+    from drake_admittance.hardware.session import GcPause, apply_priority
+
+    assert gc.isenabled()
+    with GcPause() as g:
+        assert not gc.isenabled() and gc.get_freeze_count() > 0
+        g.collect()
+    assert gc.isenabled() and gc.get_freeze_count() == 0 and g.collect_time > 0
+    with GcPause(enabled=False):
+        assert gc.isenabled()
+    done = apply_priority(cpu=10**6)  # no such core: refused, reported, no exception
+    assert "cpu_refused" in done and "cpu" not in done
+
+
 def test_chunk_watch_flushes_and_stops_on_overrun_or_a_link_stop_code():
     from types import SimpleNamespace
 
@@ -352,3 +485,43 @@ def test_chunk_watch_flushes_and_stops_on_overrun_or_a_link_stop_code():
     assert watch(at[-1]) and stopped == [(1.0, "overrun")]
     late[0], code[0] = 0.0, next(iter(session.STOP_CODES))
     assert watch(at[-1]) and stopped[-1] == (1.0, session.LINK_FAULT_NAMES[code[0]])
+
+
+@pytest.mark.slow
+def test_control_runs_the_robust_strategy_against_hardware_sim_over_udp(tmp_path):
+    """``control --scenario fig2_robust`` (simulate's default strategy) against
+    ``hardware-sim`` in another process over UDP multicast on the loopback interface: it
+    hears the robot, runs 0.5 s, writes run.npz / metrics.json / timing.npz with every tick,
+    keeps the port passive and commands within the joint limits."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    from drake_admittance import robot
+    from drake_admittance.cli import main
+
+    url = f"udpm://239.241.129.92:{21000 + os.getpid() % 4000}?ttl=0"
+    sim = subprocess.Popen(
+        [sys.executable, "-m", "drake_admittance.cli", "hardware-sim", "--scenario",
+         "fig2_robust", "--lcm-url", url, "--wait-for-command", "60", "--duration", "3",
+         "--quiet"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    out = tmp_path / "ctl"
+    try:
+        rc = main(["control", "--scenario", "fig2_robust", "--lcm-url", url, "--duration",
+                   "0.5", "--status-timeout", "60", "--max-lateness", "1000",
+                   "--link-timeout", "1", "--out", str(out), "--quiet"])  # fmt: skip
+    finally:
+        sim.terminate()
+        sim.communicate(timeout=30)
+    assert rc == 0
+    m = json.loads((out / "metrics.json").read_text())
+    a = np.load(out / "run.npz")
+    assert a["t"].size == 501 and m["ticks_timed"] == 500
+    assert m["passivity_violations"] == 0 and m["deficit"] == 0.0
+    assert np.all(np.abs(a["command"]) <= robot.Q_LIMIT_RAD + 1e-12)
+    assert np.isfinite(a["psi"]).all() and np.all(a["inertia"] > 0)
+    assert m["link_faults"]["status_timeout_ticks"] == 0
+    assert set(np.load(out / "timing.npz").files) >= {"lateness", "tick_time", "compute_time"}

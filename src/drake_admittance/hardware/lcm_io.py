@@ -106,8 +106,11 @@ class LcmLinkMonitor(LeafSystem):
     :mod:`drake_admittance.core.link_monitor` for the codes).
 
     Outputs at tick ``n`` are computed from the messages held at ``n`` and the state (narrow
-    prerequisites), so the monitor adds no delay; the periodic unrestricted update (offset 0)
-    stores the next state.
+    prerequisites), so the monitor adds no delay; the periodic discrete update (offset 0)
+    stores the next state (:func:`drake_admittance.core.link_monitor.link_state_to_vector`),
+    so each message is judged once and the step is computed once per tick (an unrestricted
+    update would change the state before the other blocks' discrete updates read the
+    outputs, and the step would run a second time).
 
     Input ports:
         - ``status``, ``force_torque`` (abstract :class:`Received` ``lcmt_iiwa_status`` /
@@ -118,6 +121,8 @@ class LcmLinkMonitor(LeafSystem):
         - ``wrench`` (6) [N·m, N]: the sensed wrench (zero after a wrench timeout).
         - ``fault`` (1): the link fault code.
         - ``heard`` (1): 1 once a valid status has been accepted.
+        - ``state`` (``3 n + 14``): the state (a state output: row ``n + 1`` of its log holds
+          tick ``n``'s ``q, v, torque`` and fault ``code``).
 
     Args:
         params: :class:`drake_admittance.core.link_monitor.LinkParams`.
@@ -135,9 +140,12 @@ class LcmLinkMonitor(LeafSystem):
         self._ft = self.DeclareAbstractInputPort(
             "force_torque", AbstractValue.Make(Received(lcmt_force_torque()))
         )
-        self._x = self.DeclareAbstractState(AbstractValue.Make(core.link_initial_state(params, q0)))
-        self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._update)
-        prereq = {self._status.ticket(), self._ft.ticket(), self.all_state_ticket()}
+        self._x = self.DeclareDiscreteState(
+            core.link_state_to_vector(core.link_initial_state(params, q0))
+        )
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self._state_out = self.DeclareStateOutputPort("state", self._x)
+        prereq = {self._status.ticket(), self._ft.ticket(), self.xd_ticket()}
         self._step_cache = self.DeclareCacheEntry(
             description="link step",
             value_producer=ValueProducer(
@@ -175,17 +183,26 @@ class LcmLinkMonitor(LeafSystem):
 
     def set_initial_position(self, context, q0) -> None:
         """Report ``q0`` [rad] until the first valid status (per context)."""
-        context.get_mutable_abstract_state(0).set_value(core.link_initial_state(self._params, q0))
+        context.get_mutable_discrete_state(self._x).SetFromVector(
+            core.link_state_to_vector(core.link_initial_state(self._params, q0))
+        )
 
     def _calc_step(self, context, value):
-        state = context.get_abstract_state(0).get_value()
+        state = core.link_state_from_vector(
+            self._params, context.get_discrete_state(self._x).value()
+        )
         msg = self._status.Eval(context).msg
         ft = self._ft.Eval(context).msg
         F = (ft.tx, ft.ty, ft.tz, ft.fx, ft.fy, ft.fz)
         value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F))
 
-    def _update(self, context, state):
-        state.get_mutable_abstract_state(0).set_value(self._step_cache.Eval(context)[5])
+    def _update(self, context, discrete_state):
+        discrete_state.set_value(
+            self._x, core.link_state_to_vector(self._step_cache.Eval(context)[5])
+        )
+
+    def get_state_output_port(self):
+        return self._state_out
 
     def get_status_input_port(self):
         return self._status
@@ -411,6 +428,12 @@ __all__ = [
 ]
 
 
+def _adapting(s):
+    """The part of a core ``ControllerState`` that holds ``m, d``: the adapter's, or the
+    robust strategy's."""
+    return s.adapter if s.robust is None else s.robust
+
+
 class CoreControllerSystem(LeafSystem):
     """The four controller blocks, the wrench guard and the passivity bookkeeping in one
     LeafSystem: :func:`drake_admittance.core.controller.controller_step` once per period (a
@@ -425,7 +448,9 @@ class CoreControllerSystem(LeafSystem):
 
     Input ports: ``wrench`` (6) [N·m, N] (sensed, unguarded), ``measured_velocity`` (6)
     [rad/s, m/s], ``measured_acceleration`` (6) [rad/s², m/s²].
-    Output ports (state outputs unless noted): ``pose`` (abstract ``RigidTransform``,
+    Output ports (state outputs unless noted): ``state`` (the packed state vector, logged
+    instead of the outputs below: ``outputs_from_state_rows`` gives them back),
+    ``pose`` (abstract ``RigidTransform``,
     ``X_WE``), ``pose_vector`` (12, ``[p_WE, R_WE row by row]``), ``velocity``,
     ``acceleration``, ``kinetic_energy``, ``index`` (ψ), ``detected``,
     ``inertia``, ``damping``, ``tank_energy``, ``deficit``, ``port_work``, ``margin``;
@@ -455,6 +480,9 @@ class CoreControllerSystem(LeafSystem):
             cc.state_to_vector(cc.controller_initial_state(params, p_WE, R_WE))
         )
         self.DeclarePeriodicDiscreteUpdateEvent(params.admittance.period, 0.0, self._update)
+        # the packed state as a state output (no Python per tick): what the log records
+        self._state_out = self.DeclareStateOutputPort("state", self._x)
+        self._unguarded = dataclasses.replace(params, guard=None)
         st = {self.xd_ticket()}
         self._state_cache = self.DeclareCacheEntry(
             description="controller state",
@@ -493,13 +521,17 @@ class CoreControllerSystem(LeafSystem):
             "kinetic_energy": vec("kinetic_energy", 1, lambda s: s.admittance.kinetic_energy),
             "index": vec("index", 1, lambda s: s.psi),
             "detected": vec("detected", 1, lambda s: 1.0 if s.detected else 0.0),
-            "inertia": vec("inertia", 6, lambda s: s.adapter.inertia),
-            "damping": vec("damping", 6, lambda s: s.adapter.damping),
+            "inertia": vec("inertia", 6, lambda s: _adapting(s).inertia),
+            "damping": vec("damping", 6, lambda s: _adapting(s).damping),
             "tank_energy": vec("tank_energy", 1, lambda s: s.tank.energy),
             "deficit": vec("deficit", 1, lambda s: s.tank.deficit),
             "port_work": vec("port_work", 1, lambda s: s.port_work),
             "margin": vec("margin", 1, lambda s: cc.controller_output(s).passivity_margin),
         }
+        self._declare_guard_outputs()
+
+    def _declare_guard_outputs(self):
+        """``wrench`` and ``fault``: this tick's guard step (from the input and the state)."""
         fin = {self._F.ticket(), self.xd_ticket()}
         self._guard_cache = self.DeclareCacheEntry(
             description="guard step",
@@ -530,14 +562,20 @@ class CoreControllerSystem(LeafSystem):
         context.get_mutable_discrete_state(self._x).SetFromVector(self._cc.state_to_vector(s))
 
     def _update(self, context, discrete_state):
+        # the guard's step of this tick is the one the wrench/fault outputs already computed
+        F, fault, guard = self._guard_cache.Eval(context)
         nxt = self._cc.controller_step(
-            self._params,
+            self._unguarded,
             self._state_cache.Eval(context),
-            self._F.Eval(context),
+            F,
             self._V.Eval(context),
             self._A.Eval(context),
-        )
+        )._replace(guard=guard, fault=int(fault))
         discrete_state.set_value(self._x, self._cc.state_to_vector(nxt))
+
+    def get_state_output_port(self):
+        """The packed state (:func:`drake_admittance.core.controller.state_to_vector`)."""
+        return self._state_out
 
     def get_pose_output_port(self):
         return self._pose
