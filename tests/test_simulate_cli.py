@@ -61,12 +61,13 @@ def test_simulate_prints_summary(tmp_path, capsys):
 @pytest.mark.slow
 def test_fixed_admittance_at_the_torque_limits_still_writes_its_log(tmp_path):
     """A very stiff, undamped hand destabilises the fixed admittance until the joint torques
-    saturate at the URDF effort limits; the run still writes a complete, finite log."""
+    saturate at the URDF effort limits; the run still writes a complete, finite log. (An
+    unbounded hand, ``max_force: .inf``: one at the default 150 N cannot saturate them.)"""
     yaml = tmp_path / "wild.yaml"
     yaml.write_text(
         "name: wild\nduration: 1.5\n"
         "human: {relaxed_stiffness: [0,0,0,8000,0,0], stiff_stiffness: [0,0,0,8000,0,0],"
-        " relaxed_damping: [0,0,0,0,0,0], stiff_damping: [0,0,0,0,0,0]}\n"
+        " relaxed_damping: [0,0,0,0,0,0], stiff_damping: [0,0,0,0,0,0], max_force: .inf}\n"
         "controller: {adaptation: false}\n"
     )
     out = tmp_path / "wild"
