@@ -32,6 +32,7 @@ from pydrake.systems.primitives import (
     Gain,
     LinearSystem,
     LogVectorOutput,
+    PortSwitch,
     RandomSource,
 )
 from scipy.signal import cont2discrete
@@ -189,7 +190,8 @@ def MakeSimulationPlant(scenario: Scenario) -> MultibodyPlant:
 def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts: dict):
     """Inserts a :class:`ProtectiveStop` on the position loop's desired state, between the
     reference low-pass (``parts["reference_filter"]``, the smoothed IK reference) and the
-    inverse-dynamics controller (``parts["position_controller"]``), with the URDF limits of
+    inverse-dynamics controller (``parts["position_controller"]``) — through a ``PortSwitch``
+    named ``protective_stop_switch`` that the stop's ``selector`` drives — with the URDF limits of
     ``plant`` and the scenario's margins (``robot.stop_*``). Returns the stop, or None when
     ``scenario.robot.protective_stop`` is off (nothing changes)."""
     from drake_admittance.core.protective_stop import ProtectiveStopParams
@@ -210,9 +212,18 @@ def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts:
     stop = builder.AddNamedSystem(
         "protective_stop", ProtectiveStop(params, scenario.controller.period)
     )
+    # The command is switched in C++ (reference while running, the stop's command state once
+    # tripped): the position loop's PID evaluates its desired state at every integrator stage,
+    # several times per tick, and a Python output there cost ~4 calls per tick.
+    switch = builder.AddNamedSystem(
+        "protective_stop_switch", PortSwitch(filt.get_output_port().size())
+    )
     builder.Disconnect(filt.get_output_port(), idc.get_input_port_desired_state())
     builder.Connect(filt.get_output_port(), stop.get_desired_state_input_port())
-    builder.Connect(stop.get_desired_state_output_port(), idc.get_input_port_desired_state())
+    builder.Connect(filt.get_output_port(), switch.DeclareInputPort("reference"))
+    builder.Connect(stop.get_stop_command_output_port(), switch.DeclareInputPort("stopped"))
+    builder.Connect(stop.get_selector_output_port(), switch.get_port_selector_input_port())
+    builder.Connect(switch.get_output_port(), idc.get_input_port_desired_state())
     builder.Connect(plant.get_state_output_port(), stop.get_estimated_state_input_port())
     builder.Connect(plant.get_net_actuation_output_port(), stop.get_actuation_input_port())
     return stop
