@@ -88,6 +88,7 @@ class AdapterParams:
     spend_gain_at_bound: np.ndarray = field(init=False, repr=False, compare=False)
     m_bar: np.ndarray = field(init=False, repr=False, compare=False)
     x_dot_bound: np.ndarray = field(init=False, repr=False, compare=False)
+    beta6: np.ndarray = field(init=False, repr=False, compare=False)  # β as a 6-vector
 
     def __post_init__(self):
         s = object.__setattr__
@@ -116,6 +117,7 @@ class AdapterParams:
             "spend_gain_at_bound": 2.0 * mask * np.array(self.weights) / (Xd * Xd),  # 2α_j/Ẋ_j²
             "m_bar": np.array(self.max_inertia_step),
             "x_dot_bound": Xd,
+            "beta6": np.full(6, beta),
         }
         for k, a in derived.items():
             a.setflags(write=False)
@@ -180,14 +182,16 @@ def guarded_increment(
     the deficit at 0, for every adapter that pays from the tank."""
     rise = inertia - previous_inertia
     np.maximum(rise, 0.0, out=rise)
-    unpaid = 0.5 * float(rise @ (velocity * velocity))
+    # ``.dot`` is the BLAS call of ``@`` (same bits), a numpy reduction such as ``.any()``
+    # costs ~3 elementwise operations: the booleans are tested as a Python list
+    unpaid = 0.5 * float(rise.dot(velocity * velocity))
     energy = tank_energy - min_energy - unpaid
     energy -= SAFETY * (abs(tank_energy) + min_energy)
     if energy <= 0.0:
         return np.zeros(6)
     speed = np.abs(velocity)
     fast = speed > x_dot_bound
-    if spend_gain_at_bound is not None and not fast.any():  # eq. (22), V = Ẋ on every DOF
+    if spend_gain_at_bound is not None and True not in fast.tolist():  # eq. (22), V = Ẋ
         s = spend_gain_at_bound * energy
     else:
         bound = np.where(fast, VELOCITY_MARGIN * speed, x_dot_bound)
@@ -211,7 +215,8 @@ def adapter_step(
         tank_energy: ``T_i`` [J].
         velocity: admittance velocity ``v_i`` [rad/s, m/s] (6,).
     """
-    s = inertia_increment(params, state, detected, tank_energy, velocity)
-    dm = params.forgetting_factor * state.delta_inertia + s
+    dm = params.beta6 * state.delta_inertia  # β Δm_i, the same bits as β (a float) times it
+    if detected:  # else s = 0 and β Δm_i + 0 is β Δm_i (Δm ≥ 0: no −0 to turn into +0)
+        dm += inertia_increment(params, state, detected, tank_energy, velocity)
     m = params.m0 + dm
     return AdapterState(dm, m, params.damping_ratio * m, state.inertia)

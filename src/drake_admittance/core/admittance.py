@@ -39,6 +39,10 @@ class AdmittanceParams:
     mask: np.ndarray = field(init=False, repr=False, compare=False)
     partial: bool = field(init=False, repr=False, compare=False)  # some DOF is inactive
     rotates: bool = field(init=False, repr=False, compare=False)  # some rotational DOF active
+    # h and 1/h as 6-vectors: an array × array product costs ~60 % of a Python-float × array
+    # one, and gives the same bits
+    h6: np.ndarray = field(init=False, repr=False, compare=False)
+    inv_h6: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         object.__setattr__(self, "period", _validate.scalar("period", self.period))
@@ -48,6 +52,10 @@ class AdmittanceParams:
         object.__setattr__(self, "mask", mask)
         object.__setattr__(self, "partial", not all(self.active_dofs))
         object.__setattr__(self, "rotates", any(self.active_dofs[:3]))
+        for name, value in (("h6", self.period), ("inv_h6", 1.0 / self.period)):
+            a = np.full(6, value)
+            a.setflags(write=False)
+            object.__setattr__(self, name, a)
 
 
 class AdmittanceState(NamedTuple):
@@ -74,6 +82,10 @@ def admittance_initial_state(p_WE=(0.0, 0.0, 0.0), R_WE=None) -> AdmittanceState
 def rotation_exp(w: np.ndarray) -> np.ndarray:
     """``exp([w]×)`` for a rotation vector ``w`` [rad] (Rodrigues' formula)."""
     wx, wy, wz = w.tolist()
+    return _rotation_exp(wx, wy, wz)
+
+
+def _rotation_exp(wx: float, wy: float, wz: float) -> np.ndarray:
     th2 = wx * wx + wy * wy + wz * wz
     if th2 < 1e-24:
         # Second-order series; exact to rounding for |w| < 1e-12.
@@ -108,17 +120,26 @@ def admittance_step(
         inertia: ``m_i`` [kg·m², kg] (6,), positive.
         damping: ``d_i`` [N·m·s/rad, N·s/m] (6,), non-negative.
     """
-    h = params.period
     v = state.velocity
-    # In-place arithmetic: every numpy call on a 6-vector costs ~0.3 µs, allocations as much.
+    # Few numpy calls, each on whole 6-vectors (~0.3 µs each, allocations as much): in-place
+    # arithmetic, constants as arrays, ``.dot`` (the same BLAS call as ``@``, a third of its
+    # overhead); every element sees the same operations as eq. (4) written out.
     v_next = inertia * v
-    v_next += h * wrench
-    v_next /= inertia + h * damping
+    v_next += params.h6 * wrench
+    den = params.h6 * damping
+    den += inertia
+    v_next /= den
     if params.partial:
         v_next *= params.mask
     a_next = v_next - v
-    a_next *= 1.0 / h
-    p_next = state.p_WE + h * v_next[3:]
-    R_next = rotation_exp(h * v_next[:3]) @ state.R_WE if params.rotates else state.R_WE
-    K_next = 0.5 * float(inertia @ (v_next * v_next))
+    a_next *= params.inv_h6
+    p_next = params.h6[3:] * v_next[3:]
+    p_next += state.p_WE
+    if params.rotates:
+        h = params.period
+        wx, wy, wz = v_next[:3].tolist()
+        R_next = _rotation_exp(h * wx, h * wy, h * wz).dot(state.R_WE)
+    else:
+        R_next = state.R_WE
+    K_next = 0.5 * float(inertia.dot(v_next * v_next))
     return AdmittanceState(v_next, a_next, p_next, R_next, K_next)

@@ -83,7 +83,10 @@ def detection_index(
     Returns:
         ``(ψ, detected)``.
     """
-    r = params.acceleration_gain * (reference_acceleration - measured_acceleration)
-    r += params.velocity_gain * (reference_velocity - measured_velocity)
-    psi = math.sqrt(float(r @ r))
+    r = reference_acceleration - measured_acceleration
+    r *= params.acceleration_gain
+    e = reference_velocity - measured_velocity
+    e *= params.velocity_gain
+    r += e
+    psi = math.sqrt(float(r.dot(r)))  # .dot: the BLAS call of ``@``, less overhead
     return psi, psi > params.threshold

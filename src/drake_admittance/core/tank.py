@@ -94,13 +94,14 @@ def tank_step(
     T = state.energy
     phi = 1.0 if T <= params.max_energy else 0.0
     v2 = velocity * velocity
-    P_D = float(state.previous_damping @ v2)
+    # ``.dot``: the same BLAS ddot as ``@`` (same bits) with a third of its call overhead
+    P_D = float(state.previous_damping.dot(v2))
     dm = inertia - state.previous_inertia
     # γ = 1 where the inertia grows (extraction is always booked), φ elsewhere. ΔK_j > 0
     # exactly where m grows (and v_j ≠ 0), so with φ = 0 only the positive part is booked.
     if not phi:
         np.maximum(dm, 0.0, out=dm)
-    booked = 0.5 * float(dm @ v2)
+    booked = 0.5 * float(dm.dot(v2))
     T_next = T + phi * params.period * P_D - booked
     deficit = state.deficit
     if T_next < params.min_energy:
