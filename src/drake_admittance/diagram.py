@@ -444,16 +444,12 @@ def _ConnectPose(builder: DiagramBuilder, adm, ik) -> None:
 
 def AddHumanArm(builder: DiagramBuilder, scenario: Scenario, plant, E_body, X_WE0) -> HumanArm:
     """Adds the :class:`HumanArm` holding body ``E_body`` of ``plant`` (the handle, at pose
-    ``X_WE0`` at the start), reading the plant's body poses and velocities and applying its
+    ``X_WE0`` at the start), reading the plant's state and applying its
     force to the plant; its ``wrench`` output is left for the F/T sensor."""
     human = builder.AddNamedSystem(
-        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.controller.period)
+        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.controller.period, plant=plant)
     )
-    builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
-    builder.Connect(
-        plant.get_body_spatial_velocities_output_port(),
-        human.GetInputPort("body_spatial_velocities"),
-    )
+    builder.Connect(plant.get_state_output_port(), human.GetInputPort("plant_state"))
     builder.Connect(
         human.get_applied_force_output_port(), plant.get_applied_spatial_force_input_port()
     )
@@ -464,11 +460,8 @@ def AddEndEffectorSensor(builder: DiagramBuilder, plant, E_body, det, h: float):
     """Adds the :class:`EndEffectorSensor` (measured ``V_WE`` and its backward difference,
     period ``h`` [s]) on body ``E_body`` of ``plant`` and feeds the detector ``det`` when it
     takes measured motion (every strategy but ``observer``)."""
-    sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h))
-    builder.Connect(
-        plant.get_body_spatial_velocities_output_port(),
-        sensor.GetInputPort("body_spatial_velocities"),
-    )
+    sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h, plant=plant))
+    builder.Connect(plant.get_state_output_port(), sensor.GetInputPort("plant_state"))
     if det.HasInputPort("measured_velocity"):  # not the observer strategy
         builder.Connect(sensor.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
         builder.Connect(

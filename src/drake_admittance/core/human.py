@@ -40,6 +40,42 @@ def stiff_windows(episodes) -> list[tuple[float, float]]:
     return [(e.start + e.ramp_up, e.start + e.ramp_up + e.hold) for e in episodes]
 
 
+class HandMotion:
+    """The sum of sines of :func:`hand_motion` with its constants computed once:
+    ``amplitudes`` ``A`` (K, 6) [rad, m], ``frequencies`` (K,) [Hz], ``phases`` (K,) [rad],
+    ``ramp_in`` [s]; ``omega = 2π f`` [rad/s] and ``sin_phases = sin φ`` are the numbers
+    :func:`hand_motion` computes on every call."""
+
+    __slots__ = ("amplitudes", "frequencies", "phases", "ramp_in", "omega", "sin_phases")
+
+    def __init__(self, amplitudes, frequencies, phases, ramp_in: float):
+        self.amplitudes = np.asarray(amplitudes, dtype=float)
+        self.frequencies = np.asarray(frequencies, dtype=float)
+        self.phases = np.asarray(phases, dtype=float)
+        self.ramp_in = float(ramp_in)
+        self.omega = 2.0 * math.pi * self.frequencies
+        self.sin_phases = np.sin(self.phases)
+
+
+def hand_motion_of(motion: HandMotion, t: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`hand_motion` of ``motion`` at ``t`` [s] (bit for bit)."""
+    arg = motion.omega * t
+    arg += motion.phases
+    s = np.sin(arg)
+    s -= motion.sin_phases
+    c = np.cos(arg)
+    c *= motion.omega
+    A = motion.amplitudes
+    x = s.dot(A)  # .dot: the BLAS call of ``@`` (the same bits), less overhead
+    v = c.dot(A)
+    ramp_in = motion.ramp_in
+    if ramp_in > 0.0 and t < ramp_in:
+        u = max(t, 0.0) / ramp_in
+        r, dr = u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u) / ramp_in
+        return r * x, r * v + dr * x
+    return x, v
+
+
 def hand_motion(
     amplitudes: np.ndarray, frequencies: np.ndarray, phases: np.ndarray, ramp_in: float, t: float
 ) -> tuple[np.ndarray, np.ndarray]:

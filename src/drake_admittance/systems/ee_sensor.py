@@ -15,7 +15,12 @@ class EndEffectorSensor(LeafSystem):
     spatial-acceleration output to ~1 % of the signal (feasibility study) and costs no extra
     dynamics evaluation.
 
-    Input ports:
+    Input ports (with ``plant``, as in the closed loop):
+        - ``plant_state`` (2n): the plant's ``get_state_output_port()`` ``[q, v]``; ``V_WE``
+          comes from a scratch context of ``plant`` set to it (the same numbers as the
+          plant's body velocity output, without converting every body's velocity to Python).
+
+    Without ``plant``:
         - ``body_spatial_velocities`` (abstract): the plant's
           ``get_body_spatial_velocities_output_port()``.
 
@@ -26,23 +31,38 @@ class EndEffectorSensor(LeafSystem):
     Args:
         body_index: index of the body whose origin is E (``handle_E``).
         period: ``h`` [s].
+        plant: the finalized ``MultibodyPlant``, or None for the abstract input.
     """
 
-    def __init__(self, body_index, period=1e-3):
+    def __init__(self, body_index, period=1e-3, plant=None):
         super().__init__()
         self._h = float(period)
         self._body_index = body_index
-        self._velocities = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
-        )
+        self._plant = plant
+        if plant is None:
+            self._velocities = self.DeclareAbstractInputPort(
+                "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
+            )
+        else:
+            self._body = plant.get_body(body_index)
+            self._scratch = plant.CreateDefaultContext()  # a buffer, set before every use
+            n = plant.num_positions() + plant.num_velocities()
+            self._plant_state = self.DeclareVectorInputPort("plant_state", n)
         self._v_index = self.DeclareDiscreteState(6)
         self._a_index = self.DeclareDiscreteState(6)
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
         self._v_port = self.DeclareStateOutputPort("velocity", self._v_index)
         self._a_port = self.DeclareStateOutputPort("acceleration", self._a_index)
 
+    def _velocity(self, context):
+        if self._plant is None:
+            return self._velocities.Eval(context)[self._body_index].get_coeffs()
+        plant, ctx = self._plant, self._scratch
+        plant.SetPositionsAndVelocities(ctx, self._plant_state.Eval(context))
+        return plant.EvalBodySpatialVelocityInWorld(ctx, self._body).get_coeffs()
+
     def _update(self, context, discrete_state):
-        V = self._velocities.Eval(context)[self._body_index].get_coeffs()
+        V = self._velocity(context)
         V_prev = context.get_discrete_state(self._v_index).value()
         discrete_state.set_value(self._v_index, V)
         discrete_state.set_value(self._a_index, (V - V_prev) / self._h)

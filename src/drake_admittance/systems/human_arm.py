@@ -27,7 +27,13 @@ class HumanArm(LeafSystem):
     notes: a
     computed output would be evaluated at ``x_n`` by the plant and at ``x_{n+1}`` by the rest).
 
-    Input ports:
+    Input ports (with ``plant``, the default of the closed loop):
+        - ``plant_state`` (2n): the plant's ``get_state_output_port()`` ``[q, v]`` [rad,
+          rad/s]; the handle's pose and spatial velocity come from a scratch context of
+          ``plant`` set to it (one body's kinematics, the same numbers as the plant's body
+          outputs, without converting the whole list of bodies to Python every tick).
+
+    Without ``plant``:
         - ``body_poses`` (abstract): the plant's ``get_body_poses_output_port()``.
         - ``body_spatial_velocities`` (abstract): the plant's
           ``get_body_spatial_velocities_output_port()``.
@@ -46,33 +52,49 @@ class HumanArm(LeafSystem):
             so E must be that body's origin: the massless ``handle_E`` link).
         initial_pose: ``X_WE`` at ``t = 0``, the centre of the hand's motion.
         period: ``h`` [s].
+        plant: the (finalized) ``MultibodyPlant`` the hand holds, or None for the abstract
+            body inputs.
     """
 
-    def __init__(self, params, body_index, initial_pose: RigidTransform, period=1e-3):
+    def __init__(self, params, body_index, initial_pose: RigidTransform, period=1e-3, plant=None):
         super().__init__()
         self._h = float(period)
         self._body_index = body_index
         self._episodes = tuple(params.episodes)
         self._K = (np.array(params.relaxed_stiffness), np.array(params.stiff_stiffness))
         self._D = (np.array(params.relaxed_damping), np.array(params.stiff_damping))
+        self._dK = self._K[1] - self._K[0]  # the blend's constant differences
+        self._dD = self._D[1] - self._D[0]
         m = params.motion
         self._A = np.array(m.amplitudes, dtype=float).reshape(-1, 6)
         self._f = np.array(m.frequencies, dtype=float)
         self._phi = np.array(m.phases, dtype=float)
+        self._motion = core.HandMotion(self._A, self._f, self._phi, float(m.ramp_in))
         self._ramp_in = float(m.ramp_in)
+        self._turns = bool(self._A[:, :3].any())  # else the hand's rotation offset is 0
         self._p0 = initial_pose.translation().copy()
         self._R0 = initial_pose.rotation().matrix().copy()
-        self._poses = self.DeclareAbstractInputPort(
-            "body_poses", AbstractValue.Make([RigidTransform()])
-        )
-        self._velocities = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
-        )
+        self._plant = plant
+        if plant is None:
+            self._poses = self.DeclareAbstractInputPort(
+                "body_poses", AbstractValue.Make([RigidTransform()])
+            )
+            self._velocities = self.DeclareAbstractInputPort(
+                "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
+            )
+        else:
+            self._body = plant.get_body(body_index)
+            self._scratch = plant.CreateDefaultContext()  # a buffer, set before every use
+            n = plant.num_positions() + plant.num_velocities()
+            self._plant_state = self.DeclareVectorInputPort("plant_state", n)
         K0, D0 = self._levels(0.0)
         self._F_index = self.DeclareDiscreteState(6)
         self._K_index = self.DeclareDiscreteState(K0)
         self._D_index = self.DeclareDiscreteState(D0)
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
+        self._force = ExternallyAppliedSpatialForce()  # reused: only F_Bq_W changes
+        self._force.body_index = body_index
+        self._force.p_BoBq_B = np.zeros(3)
         self._applied = self.DeclareAbstractOutputPort(
             "applied_force",
             lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
@@ -91,36 +113,43 @@ class HumanArm(LeafSystem):
 
     def _levels(self, t):
         s = core.stiffening_level(self._episodes, t)
-        K = self._K[0] + s * (self._K[1] - self._K[0])
-        D = self._D[0] + s * (self._D[1] - self._D[0])
-        return K, D
+        if s == 0.0:  # K0 + 0 (K1 − K0) is K0 itself
+            return self._K[0], self._D[0]
+        return self._K[0] + s * self._dK, self._D[0] + s * self._dD
 
     def hand(self, t):
         """The hand's intended ``(p_WH [m], R_WH, V_WH [rad/s, m/s])`` at ``t`` [s]."""
-        dx, V = core.hand_motion(self._A, self._f, self._phi, self._ramp_in, t)
-        R = rotation_exp(dx[:3]) @ self._R0 if dx[:3].any() else self._R0
+        dx, V = core.hand_motion_of(self._motion, t)
+        turned = self._turns and dx[:3].any()
+        R = rotation_exp(dx[:3]) @ self._R0 if turned else self._R0
         return self._p0 + dx[3:], R, V
+
+    def _measured(self, context):
+        """The handle's ``(p_WE [m], R_WE, V_WE [rad/s, m/s])`` from the plant."""
+        if self._plant is None:
+            X = self._poses.Eval(context)[self._body_index]
+            V = self._velocities.Eval(context)[self._body_index]
+        else:
+            plant, ctx = self._plant, self._scratch
+            plant.SetPositionsAndVelocities(ctx, self._plant_state.Eval(context))
+            X = plant.EvalBodyPoseInWorld(ctx, self._body)
+            V = plant.EvalBodySpatialVelocityInWorld(ctx, self._body)
+        return X.translation(), X.rotation().matrix(), V.get_coeffs()
 
     def _update(self, context, discrete_state):
         t = context.get_time() + self._h
-        X = self._poses.Eval(context)[self._body_index]
-        V = self._velocities.Eval(context)[self._body_index]
+        p_WE, R_WE, V_WE = self._measured(context)
         K, D = self._levels(t)
         p_h, R_h, V_h = self.hand(t)
-        F = core.human_wrench(
-            K, D, p_h, R_h, V_h, X.translation(), X.rotation().matrix(), V.get_coeffs()
-        )
+        F = core.human_wrench(K, D, p_h, R_h, V_h, p_WE, R_WE, V_WE)
         discrete_state.set_value(self._F_index, F)
         discrete_state.set_value(self._K_index, K)
         discrete_state.set_value(self._D_index, D)
 
     def _calc_applied(self, context, output):
         F = context.get_discrete_state(self._F_index).value()
-        force = ExternallyAppliedSpatialForce()
-        force.body_index = self._body_index
-        force.p_BoBq_B = np.zeros(3)
-        force.F_Bq_W = SpatialForce(F[:3], F[3:])
-        output.set_value([force])
+        self._force.F_Bq_W = SpatialForce(F[:3], F[3:])
+        output.set_value([self._force])
 
     def _calc_hand_pose(self, context, output):
         p, R, _ = self.hand(context.get_time())
