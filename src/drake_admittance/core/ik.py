@@ -61,6 +61,9 @@ class DlsParams:
     _inv_v: np.ndarray = field(init=False, repr=False, compare=False)
     _lam2: float = field(init=False, repr=False, compare=False)
     _lam2_eye: np.ndarray = field(init=False, repr=False, compare=False)  # λ² I (6×6)
+    _lo_list: tuple = field(init=False, repr=False, compare=False)  # the limits as floats
+    _hi_list: tuple = field(init=False, repr=False, compare=False)
+    _inv_v_list: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -91,28 +94,39 @@ class DlsParams:
         inv = 1.0 / v
         inv.setflags(write=False)
         set_(self, "_inv_v", inv)
+        set_(self, "_lo_list", tuple(lo.tolist()))
+        set_(self, "_hi_list", tuple(hi.tolist()))
+        set_(self, "_inv_v_list", tuple(inv.tolist()))
         set_(self, "_lam2", self.damping * self.damping)
         lam2_eye = self._lam2 * np.eye(6)
         lam2_eye.setflags(write=False)
         set_(self, "_lam2_eye", lam2_eye)
 
 
-_SKEW_A = (np.array([2, 0, 1]), np.array([1, 2, 0]))
-_SKEW_B = (np.array([1, 2, 0]), np.array([2, 0, 1]))
-
-
 def rotation_log(R: np.ndarray) -> np.ndarray:
     """The angle-axis vector ``θ k`` [rad] of a rotation matrix ``R`` (3×3), ``θ ∈ [0, π]``."""
-    c = 0.5 * (float(R.trace()) - 1.0)
-    w = R[_SKEW_A] - R[_SKEW_B]  # (R21 − R12, R02 − R20, R10 − R01) = 2 sin θ k
+    w = _rotation_log(R.tolist())
+    return w if isinstance(w, np.ndarray) else np.array(w)
+
+
+def _rotation_log(R: list):
+    """:func:`rotation_log` of ``R`` given as nested lists: a tuple of 3 floats, or an array
+    near ``θ = π``. Python floats: the same operations (and bits) as numpy on 3 elements, at
+    a fraction of the call overhead."""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+    c = 0.5 * ((r00 + r11 + r22) - 1.0)
+    w0, w1, w2 = r21 - r12, r02 - r20, r10 - r01  # = 2 sin θ k
     if c > 0.999999:  # θ < 1.4e-3 rad: sin θ / θ = 1 − θ²/6 to 3e-7
-        return 0.5 * w
+        return 0.5 * w0, 0.5 * w1, 0.5 * w2
     if c > -0.999:  # away from θ = π: w = 2 sin θ k
         theta = math.acos(c)
-        return (0.5 * theta / math.sin(theta)) * w
+        g = 0.5 * theta / math.sin(theta)
+        return g * w0, g * w1, g * w2
     # near θ = π: R = c I + (1 − c) k kᵀ + sin θ [k]×, so k from the symmetric part
+    M = np.array(R)
+    w = np.array((w0, w1, w2))
     theta = math.acos(max(-1.0, c))
-    B = (R + R.T) * 0.5 - c * np.eye(3)  # = (1 − c) k kᵀ
+    B = (M + M.T) * 0.5 - c * np.eye(3)  # = (1 − c) k kᵀ
     j = int(np.argmax(np.diag(B)))
     k = B[j] / math.sqrt(max(B[j, j], 1e-300))
     k /= np.linalg.norm(k)
@@ -124,10 +138,18 @@ def rotation_log(R: np.ndarray) -> np.ndarray:
 def pose_difference(p_c, R_c, p_d, R_d) -> np.ndarray:
     """``[log(R_d R_cᵀ), p_d − p_c]`` (6,) [rad, m]: the spatial displacement, in ``W``,
     that takes the current pose ``(p_c, R_c)`` to the desired ``(p_d, R_d)``."""
-    out = np.empty(6)
-    out[:3] = rotation_log(R_d @ R_c.T)
-    out[3:] = p_d - p_c
-    return out
+    return np.array(_pose_difference(p_c, R_c, p_d, R_d, 1.0))
+
+
+def _pose_difference(p_c, R_c, p_d, R_d, scale: float) -> list:
+    """``scale`` times :func:`pose_difference`, as a list of 6 floats (``scale = 1`` gives
+    the same bits as numpy)."""
+    wx, wy, wz = _rotation_log(R_d.dot(R_c.T).tolist())  # .dot: the BLAS call of ``@``
+    (xc, yc, zc), (xd, yd, zd) = p_c.tolist(), p_d.tolist()
+    if scale == 1.0:
+        return [wx, wy, wz, xd - xc, yd - yc, zd - zc]
+    return [wx * scale, wy * scale, wz * scale,
+            (xd - xc) * scale, (yd - yc) * scale, (zd - zc) * scale]  # fmt: skip
 
 
 def dls_velocity(params: DlsParams, J: np.ndarray, V: np.ndarray) -> np.ndarray:
@@ -138,14 +160,14 @@ def dls_velocity(params: DlsParams, J: np.ndarray, V: np.ndarray) -> np.ndarray:
         np.linalg.LinAlgError: ``J Jᵀ + λ² I`` is not positive definite (only possible with
             ``λ = 0`` at a singularity).
     """
-    A = J @ J.T
+    A = J.dot(J.T)  # .dot: the BLAS calls of ``@`` (the same bits), less overhead
     A += params._lam2_eye
-    _, x, info = dposv(A, V)
+    _, x, info = dposv(A, V, overwrite_a=1)
     if info != 0:
         raise np.linalg.LinAlgError(
             f"DLS IK: J Jᵀ + λ² I is singular (LAPACK dposv info {info}); use damping > 0"
         )
-    return J.T @ x
+    return J.T.dot(x)
 
 
 def dls_step(params: DlsParams, q: np.ndarray, J: np.ndarray, V: np.ndarray):
@@ -154,13 +176,16 @@ def dls_step(params: DlsParams, q: np.ndarray, J: np.ndarray, V: np.ndarray):
     :data:`VELOCITY_LIMITED`, :data:`POSITION_LIMITED` for ``flags``."""
     qd = dls_velocity(params, J, V)
     flags = 0
-    ratio = float((np.abs(qd) * params._inv_v).max())
+    # the limit tests on Python floats: numpy's reductions (max, any) cost several times an
+    # elementwise operation on 7 numbers; the comparisons are the same
+    ratio = max(map(float.__mul__, map(abs, qd.tolist()), params._inv_v_list))
     if ratio > 1.0:
         qd *= 1.0 / ratio
         flags |= VELOCITY_LIMITED
     h = params.period
     q_next = q + h * qd
-    if (q_next - params._hi).max() > 0.0 or (params._lo - q_next).max() > 0.0:
+    qs = q_next.tolist()
+    if any(map(float.__gt__, qs, params._hi_list)) or any(map(float.__lt__, qs, params._lo_list)):
         np.clip(q_next, params._lo, params._hi, out=q_next)
         qd = (q_next - q) / h
         flags |= POSITION_LIMITED

@@ -95,14 +95,14 @@ class DlsDifferentialIK(LeafSystem):
         target = self._pose.Eval(context)
         q = context.get_discrete_state(self._q_index).value()
         p_c, R_c, J = self.kinematics(q)
-        V = core.pose_difference(p_c, R_c, target[:3], target[3:].reshape(3, 3))
-        V *= 1.0 / self._params.period
-        if not math.isfinite(V @ V):
+        V = core._pose_difference(p_c, R_c, target[:3], target[3:].reshape(3, 3),
+                                  1.0 / self._params.period)  # fmt: skip
+        if not math.isfinite(sum(x * x for x in V)):
             raise NonFiniteInputError(
                 f"{self.get_name() or 'DlsDifferentialIK'}: input port 'pose' is not finite "
                 f"at t = {context.get_time():.6f} s: {np.asarray(target).tolist()}"
             )
-        q_next, _, flags = core.dls_step(self._params, q, J, V)
+        q_next, _, flags = core.dls_step(self._params, q, J, np.array(V))
         discrete_state.set_value(self._q_index, q_next)
         if flags:
             lim = discrete_state.get_mutable_value(self._limit_index)
