@@ -64,6 +64,8 @@ class WrenchGuardParams:
 
     _upper: np.ndarray = dataclasses.field(init=False, repr=False, compare=False)
     _lower: np.ndarray = dataclasses.field(init=False, repr=False, compare=False)
+    _upper_list: tuple = dataclasses.field(init=False, repr=False, compare=False)
+    _lower_list: tuple = dataclasses.field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         object.__setattr__(self, "limit", v.vector6("limit", self.limit))
@@ -73,6 +75,8 @@ class WrenchGuardParams:
         lower.setflags(write=False)
         object.__setattr__(self, "_upper", upper)
         object.__setattr__(self, "_lower", lower)
+        object.__setattr__(self, "_upper_list", tuple(upper.tolist()))  # as floats
+        object.__setattr__(self, "_lower_list", tuple(lower.tolist()))
         for name in ("frozen_ticks", "recovery_ticks"):
             n = getattr(self, name)
             if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 0:
@@ -100,9 +104,12 @@ def state_to_vector(s: WrenchGuardState, out: np.ndarray | None = None) -> np.nd
     return x
 
 
-def state_from_vector(x) -> WrenchGuardState:
+def state_from_vector(x, copy: bool = True) -> WrenchGuardState:
+    """The state held in ``x`` (9); ``copy=False`` keeps a view of ``x[:6]`` (for a caller
+    that is done with the state before ``x`` changes)."""
     x = np.asarray(x, dtype=float)
-    return WrenchGuardState(x[:6].copy(), int(x[6]), int(x[7]), int(x[8]))
+    repeats, latched, good = x[6:9].tolist()
+    return WrenchGuardState(x[:6].copy() if copy else x[:6], int(repeats), int(latched), int(good))
 
 
 def guard_step(params: WrenchGuardParams, state: WrenchGuardState, sample):
@@ -112,10 +119,15 @@ def guard_step(params: WrenchGuardParams, state: WrenchGuardState, sample):
     # check decides; a third of np.isfinite(F).all()'s cost on the healthy path
     if not math.isfinite(F @ F) and not np.isfinite(F).all():
         return np.zeros(6), NON_FINITE, WrenchGuardState(state.previous, 0, NON_FINITE, 0)
-    repeats = state.repeats + 1 if (F == state.previous).all() else 0
+    # the tests on Python floats (F is finite here): a numpy reduction (.all()) costs
+    # several elementwise operations on 6 numbers; the comparisons are the same
+    Fs = F.tolist()
+    repeats = state.repeats + 1 if Fs == state.previous.tolist() else 0
     if params.frozen_ticks > 0 and repeats >= params.frozen_ticks:
         return np.zeros(6), FROZEN, WrenchGuardState(F, repeats, FROZEN, 0)
-    inside = (F <= params._upper).all() and (F >= params._lower).all()
+    inside = all(map(float.__le__, Fs, params._upper_list)) and all(
+        map(float.__ge__, Fs, params._lower_list)
+    )
     out = F.copy() if inside else np.minimum(np.maximum(F, params._lower), params._upper)
     if state.latched != OK:
         good = state.good + 1

@@ -65,7 +65,9 @@ class WrenchGuard(LeafSystem):
         return self._params
 
     def _calc_step(self, context, value):
-        state = core.state_from_vector(context.get_discrete_state(self._x).value())
+        # a view of the state: the step is used (by the outputs and the update) before the
+        # context's state changes, and the cache is invalidated when it does
+        state = core.state_from_vector(context.get_discrete_state(self._x).value(), copy=False)
         value.set_value(core.guard_step(self._params, state, self._in.Eval(context)))
 
     def _step(self, context):
