@@ -16,7 +16,7 @@ def port_work_step(
     work: float, previous_wrench: np.ndarray, velocity: np.ndarray, period: float
 ) -> float:
     """``W_{n} = W_{n−1} + h F_{n−1} · v_n`` [J]."""
-    return work + period * float(previous_wrench @ velocity)
+    return work + period * float(previous_wrench.dot(velocity))  # .dot: the BLAS call of @
 
 
 def passivity_margin(work: float, storage: float, initial_storage: float) -> float:

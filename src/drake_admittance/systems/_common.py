@@ -24,7 +24,7 @@ def checked(system, port, context) -> np.ndarray:
     # v·v is finite iff every entry is (unless it overflows, |v| > 1e154: numpy then warns
     # and the exact re-check decides);
     # about half the cost of np.isfinite(v).all() on a 6-vector, and this runs ~13× a tick
-    if not math.isfinite(value @ value) and not np.isfinite(value).all():
+    if not math.isfinite(value.dot(value)) and not np.isfinite(value).all():
         raise NonFiniteInputError(
             f"{system.get_name() or type(system).__name__}: input port '{port.get_name()}' "
             f"is not finite at t = {context.get_time():.6f} s: {np.asarray(value).tolist()}"

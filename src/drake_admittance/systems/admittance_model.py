@@ -102,17 +102,25 @@ class AdmittanceModel(LeafSystem):
         F = checked(self, self._wrench, context)
         m = checked(self, self._inertia, context)
         d = checked(self, self._damping, context)
-        if not (m > 0).all() or not (d >= 0).all():
+        # finite here: Python's min on the 6 floats is cheaper than numpy's reductions
+        if not (min(m.tolist()) > 0.0 and min(d.tolist()) >= 0.0):
             raise InvalidInputError(
                 f"{self.get_name() or 'AdmittanceModel'}: inertia must be > 0 and damping ≥ 0 "
                 f"at t = {context.get_time():.6f} s, got m={m.tolist()}, d={d.tolist()}"
             )
-        nxt = core.admittance_step(self._params, self.get_state(context), F, m, d)
+        # the step reads the velocity and the pose only (each state access is a pybind call)
+        pose = context.get_discrete_state(self._pose_index).value()
+        state = core.AdmittanceState(
+            context.get_discrete_state(self._v_index).value(), None, pose[:3],
+            pose[3:].reshape(3, 3), 0.0,
+        )  # fmt: skip
+        nxt = core.admittance_step(self._params, state, F, m, d)
         discrete_state.set_value(self._v_index, nxt.velocity)
         discrete_state.set_value(self._a_index, nxt.acceleration)
         pose = discrete_state.get_mutable_value(self._pose_index)
         pose[:3] = nxt.p_WE
-        pose[3:] = nxt.R_WE.reshape(9)
+        if self._params.rotates:  # else R_WE stays as it is
+            pose[3:] = nxt.R_WE.reshape(9)
         discrete_state.set_value(self._K_index, [nxt.kinetic_energy])
 
     def get_wrench_input_port(self):

@@ -106,7 +106,13 @@ class ParameterAdapter(LeafSystem):
         detected = float(checked(self, self._detected, context)[0]) > 0.5
         T = float(checked(self, self._tank_energy, context)[0])
         v = checked(self, self._velocity, context)
-        nxt = core.adapter_step(self._params, self.get_state(context), detected, T, v)
+        g = context.get_discrete_state
+        # the step reads m_{i−1} only on a detection and d_i never (each state access is a
+        # pybind call)
+        m_prev = g(self._m_prev_index).value() if detected else None
+        state = core.AdapterState(g(self._dm_index).value(), g(self._m_index).value(), None,
+                                  m_prev)  # fmt: skip
+        nxt = core.adapter_step(self._params, state, detected, T, v)
         discrete_state.set_value(self._dm_index, nxt.delta_inertia)
         discrete_state.set_value(self._m_index, nxt.inertia)
         discrete_state.set_value(self._d_index, nxt.damping)

@@ -1,8 +1,6 @@
 """``PassivityMonitor``: port work, storage and passivity margin (docs/design.md §Energy)."""
 
-import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import LeafSystem
 
 from drake_admittance.core import passivity as core
 
@@ -42,51 +40,50 @@ class PassivityMonitor(LeafSystem):
         # memory = [W_{n−1}, F_{n−1} (6), H_0, latched]
         self._memory = self.DeclareDiscreteState(9)
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
-        prereq = {self.xd_ticket(), self._velocity.ticket(), self._K.ticket(), self._T.ticket()}
-        # One evaluation per tick, ``[W_n, H_n, margin_n]``, shared by the three outputs and
-        # the update (a cache entry with the outputs' narrow prerequisites; it ran five
-        # times per tick as separate port calculations).
-        self._cache = self.DeclareCacheEntry(
-            description="work, storage, margin",
-            value_producer=ValueProducer(
-                allocate=lambda: AbstractValue.Make(np.zeros(3)), calc=self._calc_all
-            ),
-            prerequisites_of_calc=prereq,
-        )
+        # Three Python callbacks per tick: ``port_work`` (read back as a cached port value by
+        # ``margin`` and the update), ``margin`` and the update (``storage`` only when used).
         self._work_port = self.DeclareVectorOutputPort(
-            "port_work", 1, self._calc_work, prerequisites_of_calc=prereq
+            "port_work",
+            1,
+            self._calc_work,
+            prerequisites_of_calc={self.xd_ticket(), self._velocity.ticket()},
         )
+        energy = {self._K.ticket(), self._T.ticket()}
         self._storage_port = self.DeclareVectorOutputPort(
-            "storage", 1, self._calc_storage, prerequisites_of_calc=prereq
+            "storage", 1, self._calc_storage, prerequisites_of_calc=energy
         )
         self._margin_port = self.DeclareVectorOutputPort(
-            "margin", 1, self._calc_margin, prerequisites_of_calc=prereq
+            "margin",
+            1,
+            self._calc_margin,
+            prerequisites_of_calc={self.xd_ticket(), self._velocity.ticket()} | energy,
         )
 
-    def _calc_all(self, context, value):
-        mem = context.get_discrete_state(self._memory).value()
-        W = core.port_work_step(mem[0], mem[1:7], self._velocity.Eval(context), self._h)
-        H = float(self._K.Eval(context)[0] + self._T.Eval(context)[0])
-        H0 = mem[7] if mem[8] else H
-        value.set_value(np.array([W, H, core.passivity_margin(W, H, H0)]))
+    def _storage(self, context) -> float:
+        return float(self._K.Eval(context)[0] + self._T.Eval(context)[0])
 
     def _calc_work(self, context, output):
-        output.SetAtIndex(0, self._cache.Eval(context)[0])
+        mem = context.get_discrete_state(self._memory).value()
+        output.SetAtIndex(
+            0, core.port_work_step(mem[0], mem[1:7], self._velocity.Eval(context), self._h)
+        )
 
     def _calc_storage(self, context, output):
-        output.SetAtIndex(0, self._cache.Eval(context)[1])
+        output.SetAtIndex(0, self._storage(context))
 
     def _calc_margin(self, context, output):
-        output.SetAtIndex(0, self._cache.Eval(context)[2])
+        mem = context.get_discrete_state(self._memory).value()
+        W = float(self._work_port.Eval(context)[0])
+        H = self._storage(context)
+        H0 = mem[7] if mem[8] else H
+        output.SetAtIndex(0, core.passivity_margin(W, H, H0))
 
     def _update(self, context, discrete_state):
         mem = discrete_state.get_mutable_value(self._memory)
-        old = context.get_discrete_state(self._memory).value()
-        W, H, _ = self._cache.Eval(context)
-        mem[0] = W
+        mem[0] = self._work_port.Eval(context)[0]
         mem[1:7] = self._wrench.Eval(context)
-        if not old[8]:
-            mem[7] = H
+        if not mem[8]:  # a copy of the context's memory: the flag as it was
+            mem[7] = self._storage(context)
             mem[8] = 1.0
 
     def get_port_work_output_port(self):
