@@ -96,6 +96,8 @@ class ProtectiveStopParams:
         object.__setattr__(self, "_v_bound", self.velocity_fraction * vl)
         object.__setattr__(self, "_tau_bound", self.torque_fraction * tl)
         object.__setattr__(self, "_v_limit", vl)
+        object.__setattr__(self, "_v_bound_list", tuple(self._v_bound.tolist()))  # as floats
+        object.__setattr__(self, "_tau_bound_list", tuple(self._tau_bound.tolist()))
 
     @property
     def num_joints(self) -> int:
@@ -130,6 +132,8 @@ def stop_step(params: ProtectiveStopParams, state: StopState, t: float, q, v, ta
         return state
     v = np.asarray(v, dtype=float)
     tau = np.asarray(tau, dtype=float)
+    if _quiet(params, state, v, tau):  # nothing near a limit: the usual tick
+        return StopState(RUNNING, math.nan, -1, state.q_hold, v.copy(), state.saturated_ticks)
     bound = params._v_bound
     at_limit = ~(np.abs(tau) < params._tau_bound)  # NaN counts as at the limit
     sat = state.saturated_ticks
@@ -150,6 +154,25 @@ def stop_step(params: ProtectiveStopParams, state: StopState, t: float, q, v, ta
         joint = int(np.argmax(sat))
     v_last = np.clip(np.nan_to_num(v, nan=0.0), -bound, bound)  # a ramp within the limits
     return StopState(code, float(t), joint, np.array(q, dtype=float), v_last, sat)
+
+
+def _quiet(params: ProtectiveStopParams, state: StopState, v: np.ndarray, tau) -> bool:
+    """True when the step below would neither count a torque tick nor trip: no torque at
+    its limit, none counted, and ``|v|`` and its extrapolation within the bound. The same
+    comparisons on Python floats (numpy's reductions cost several elementwise operations on
+    7 numbers); a NaN fails them and takes the full step."""
+    if not all(map(float.__lt__, map(abs, tau.tolist()), params._tau_bound_list)):
+        return False
+    if any(state.saturated_ticks.tolist()):
+        return False
+    vs, bounds = v.tolist(), params._v_bound_list
+    if not all(map(float.__le__, map(abs, vs), bounds)):
+        return False
+    last = state.v_last.tolist()
+    if math.isnan(last[0]):
+        return True
+    L = params.lookahead_ticks
+    return all(abs(x + L * (x - y)) <= b for x, y, b in zip(vs, last, bounds, strict=True))
 
 
 def command(
