@@ -20,7 +20,7 @@ class ProtectiveStop(LeafSystem):
     step gets the time ``t_n + h``; from the tick after a trip the command is the controlled
     stop — a uniform deceleration to rest over ``params.braking_time``, then a hold — for
     good (latched discrete state). The update also stores the stop's command for
-    ``t_{n+1}`` (``core.command`` at ``t_n + h``) in the ``stop_command`` state.
+    ``t_{n+1}`` (``core.command`` at ``(n + 1) h``) in the ``stop_command`` state.
 
     In the closed loop (:func:`drake_admittance.diagram.AddProtectiveStop`) the command is
     switched in C++: a ``PortSwitch`` passes the reference while ``selector`` is 0 and
@@ -116,7 +116,9 @@ class ProtectiveStop(LeafSystem):
             vec = core.state_to_vector(state)
             discrete_state.set_value(self._code, vec[:1])
             discrete_state.set_value(self._rest, vec[1:])
-        t_next = context.get_time() + self._h
+        # the time of tick n + 1 as the Simulator computes it (k h, not t_n + h: the ramp then
+        # matches a command evaluated at that tick's context time bit for bit)
+        t_next = (round(context.get_time() / self._h) + 1) * self._h
         discrete_state.set_value(
             self._command, core.command(self._params, state, None, t_next)
         )
