@@ -32,6 +32,7 @@ from pydrake.systems.primitives import (
     Gain,
     LinearSystem,
     LogVectorOutput,
+    Multiplexer,
     PortSwitch,
     RandomSource,
 )
@@ -81,7 +82,7 @@ class AdmittanceLoop:
     wrench_delay: DiscreteTimeDelay | None
     wrench_filter: LinearSystem | None
     noise: RandomSource | None
-    loggers: dict
+    loggers: dict  # key → logs.LogColumns (one sink, see AddLoggers)
     q0: np.ndarray
     X_WE0: RigidTransform
     scene_graph: object = None
@@ -498,13 +499,23 @@ def _log_sources(plant, ctl: dict, human, sensor, guard) -> dict:
 
 
 def AddLoggers(builder: DiagramBuilder, sources: dict, h: float) -> dict:
-    """Adds one ``VectorLogSink`` (period ``h`` [s]) named ``log_<key>`` per output port of
-    ``sources`` (key → port), in the dict's order; returns key → sink."""
-    loggers = {}
-    for key, port in sources.items():
-        sink = LogVectorOutput(port, builder, h)
-        sink.set_name(f"log_{key}")
-        loggers[key] = sink
+    """Logs every output port of ``sources`` (key → port, vector-valued) every ``h`` [s]:
+    one ``Multiplexer`` named ``log_mux`` stacks them, in the dict's order, into one
+    ``VectorLogSink`` named ``log`` (one publish event per tick instead of one per port).
+    Returns key → :class:`drake_admittance.logs.LogColumns`, which reads like that port's own
+    sink (``FindLog(context).data()`` holds its rows)."""
+    from drake_admittance.logs import LogColumns
+
+    sizes = [port.size() for port in sources.values()]
+    mux = builder.AddNamedSystem("log_mux", Multiplexer(sizes))
+    for k, port in enumerate(sources.values()):
+        builder.Connect(port, mux.get_input_port(k))
+    sink = LogVectorOutput(mux.get_output_port(), builder, h)
+    sink.set_name("log")
+    loggers, start = {}, 0
+    for key, size in zip(sources, sizes, strict=True):
+        loggers[key] = LogColumns(sink, start, start + size)
+        start += size
     return loggers
 
 

@@ -51,6 +51,7 @@ class ChunkedLog:
             self._files[k].write(np.ascontiguousarray(d[:, :n].T).tobytes())
             if lg.num_samples() != n:  # never expected; keep the extra samples honest
                 raise RuntimeError(f"log {k!r} has {lg.num_samples()} samples, others {n}")
+        for lg in logs.values():  # after reading all: columns of one sink share its log
             lg.Clear()
         self.rows += n
         return n
@@ -76,6 +77,45 @@ class ChunkedLog:
             shutil.rmtree(self.directory, ignore_errors=True)
 
 
+class LogColumns:
+    """Rows ``[start, stop)`` of a ``VectorLogSink`` that logs several output ports at once
+    (through a ``Multiplexer``, see :func:`drake_admittance.diagram.AddLoggers`), with the
+    sink's ``FindLog`` / ``FindMutableLog``: the returned log has ``num_samples()``,
+    ``sample_times()``, ``data()`` (only these rows) and ``Clear()`` — which clears the
+    shared log, every column at once.
+
+    One sink for every array instead of one per array: each sink is a publish event per tick
+    (~8 µs a sink in the closed loop), a ``Multiplexer`` copy is a few nanoseconds a number.
+    """
+
+    def __init__(self, sink, start: int, stop: int):
+        self.sink = sink
+        self.rows = slice(int(start), int(stop))
+
+    def FindLog(self, context):
+        return _ColumnsOfLog(self.sink.FindLog(context), self.rows)
+
+    def FindMutableLog(self, context):
+        return _ColumnsOfLog(self.sink.FindMutableLog(context), self.rows)
+
+
+class _ColumnsOfLog:
+    def __init__(self, log, rows: slice):
+        self._log, self._rows = log, rows
+
+    def num_samples(self) -> int:
+        return self._log.num_samples()
+
+    def sample_times(self):
+        return self._log.sample_times()
+
+    def data(self):
+        return self._log.data()[self._rows]
+
+    def Clear(self) -> None:
+        self._log.Clear()
+
+
 def save_npz(path, arrays: dict, *, block_rows: int = 65536) -> None:
     """``numpy.savez_compressed``-compatible ``run.npz`` written array by array in blocks of
     ``block_rows`` rows (memmaps are never loaded whole)."""
@@ -99,4 +139,4 @@ def save_npz(path, arrays: dict, *, block_rows: int = 65536) -> None:
                     f.write(np.ascontiguousarray(a[b : b + block_rows]).tobytes())
 
 
-__all__ = ["ChunkedLog", "save_npz"]
+__all__ = ["ChunkedLog", "LogColumns", "save_npz"]
