@@ -40,7 +40,7 @@ def stiff_windows(episodes) -> list[tuple[float, float]]:
     return [(e.start + e.ramp_up, e.start + e.ramp_up + e.hold) for e in episodes]
 
 
-class HandMotion:
+class HandSines:
     """The sum of sines of :func:`hand_motion` with its constants computed once:
     ``amplitudes`` ``A`` (K, 6) [rad, m], ``frequencies`` (K,) [Hz], ``phases`` (K,) [rad],
     ``ramp_in`` [s]; ``omega = 2π f`` [rad/s] and ``sin_phases = sin φ`` are the numbers
@@ -57,7 +57,7 @@ class HandMotion:
         self.sin_phases = np.sin(self.phases)
 
 
-def hand_motion_of(motion: HandMotion, t: float) -> tuple[np.ndarray, np.ndarray]:
+def hand_motion_of(motion: HandSines, t: float) -> tuple[np.ndarray, np.ndarray]:
     """:func:`hand_motion` of ``motion`` at ``t`` [s] (bit for bit)."""
     arg = motion.omega * t
     arg += motion.phases

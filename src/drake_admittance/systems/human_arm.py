@@ -69,7 +69,7 @@ class HumanArm(LeafSystem):
         self._A = np.array(m.amplitudes, dtype=float).reshape(-1, 6)
         self._f = np.array(m.frequencies, dtype=float)
         self._phi = np.array(m.phases, dtype=float)
-        self._motion = core.HandMotion(self._A, self._f, self._phi, float(m.ramp_in))
+        self._motion = core.HandSines(self._A, self._f, self._phi, float(m.ramp_in))
         self._ramp_in = float(m.ramp_in)
         self._turns = bool(self._A[:, :3].any())  # else the hand's rotation offset is 0
         self._p0 = initial_pose.translation().copy()

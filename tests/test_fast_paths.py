@@ -1,0 +1,137 @@
+"""The per-tick fast paths of docs/speed.md against the code they replace: each must give the
+same numbers bit for bit (device under test, no closed loop)."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.framework import DiagramBuilder, InputPortIndex
+from pydrake.systems.primitives import ConstantVectorSource
+
+from drake_admittance import robot
+from drake_admittance.core import human
+from drake_admittance.core import protective_stop as stop_core
+from drake_admittance.scenario import load_scenario
+from drake_admittance.systems import EndEffectorSensor, HumanArm
+from drake_admittance.systems.protective_stop import ProtectiveStop
+
+finite = st.floats(-5.0, 5.0, allow_nan=False)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(finite, min_size=12, max_size=12), st.floats(0.0, 20.0), st.floats(0.0, 2.0))
+def test_hand_sines_equal_hand_motion(values, t, ramp_in):
+    A = np.array(values).reshape(2, 6) * 0.05
+    f, phi = np.array([0.25, 0.6]), np.array([0.0, 1.0])
+    x, v = human.hand_motion(A, f, phi, ramp_in, t)
+    x2, v2 = human.hand_motion_of(human.HandSines(A, f, phi, ramp_in), t)
+    np.testing.assert_array_equal(x, x2)
+    np.testing.assert_array_equal(v, v2)
+
+
+@pytest.fixture(scope="module")
+def arm():
+    plant = MultibodyPlant(1e-3)
+    robot.AddLwr4Plus(plant)
+    plant.Finalize()
+    ctx = plant.CreateDefaultContext()
+    rng = np.random.default_rng(3)
+    plant.SetPositions(ctx, 0.5 * rng.standard_normal(7))
+    plant.SetVelocities(ctx, rng.standard_normal(7))
+    body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
+    return plant, ctx, body
+
+
+def _fix_inputs(system, plant, plant_ctx):
+    ctx = system.CreateDefaultContext()
+    if system.HasInputPort("plant_state"):
+        system.GetInputPort("plant_state").FixValue(
+            ctx, plant.get_state_output_port().Eval(plant_ctx)
+        )
+    else:
+        if system.HasInputPort("body_poses"):
+            system.GetInputPort("body_poses").FixValue(
+                ctx, plant.get_body_poses_output_port().Eval(plant_ctx)
+            )
+        system.GetInputPort("body_spatial_velocities").FixValue(
+            ctx, plant.get_body_spatial_velocities_output_port().Eval(plant_ctx)
+        )
+    ctx.SetTime(2.4)  # inside fig2's first stiffening
+    return ctx
+
+
+def test_human_reads_the_plant_state_like_the_body_outputs(arm):
+    """The scratch-context kinematics give the handle's pose and velocity of the plant's own
+    body outputs: the same wrench, bit for bit (with a rotational stiffness too)."""
+    plant, plant_ctx, body = arm
+    params = load_scenario("fig2").human
+    params.relaxed_stiffness[0] = params.stiff_stiffness[0] = 3.0  # exercise the rotation
+    X0 = RigidTransform(RollPitchYaw(0.1, -0.2, 0.3), [0.5, 0.1, 0.6])
+    updates = []
+    for p in (plant, None):
+        system = HumanArm(params, body, X0, 1e-3, plant=p)
+        ctx = _fix_inputs(system, plant, plant_ctx)
+        updates.append(system.EvalUniquePeriodicDiscreteUpdate(ctx).get_vector(0).value())
+    assert np.any(updates[0] != 0)
+    np.testing.assert_array_equal(updates[0], updates[1])
+
+
+def test_ee_sensor_reads_the_plant_state_like_the_body_outputs(arm):
+    plant, plant_ctx, body = arm
+    got = []
+    for p in (plant, None):
+        system = EndEffectorSensor(body, 1e-3, plant=p)
+        ctx = _fix_inputs(system, plant, plant_ctx)
+        got.append(system.EvalUniquePeriodicDiscreteUpdate(ctx).get_vector(1).value())
+    assert np.any(got[0] != 0)
+    np.testing.assert_array_equal(got[0], got[1])
+
+
+H = 1e-3
+
+
+def test_stop_selector_and_command_follow_the_trip():
+    """While running the selector picks the reference (input 1 of a PortSwitch); from the tick
+    after a trip input 2, the stop's command, which is core.command at that tick's time."""
+    p = stop_core.ProtectiveStopParams([2.0, 3.0], [10.0, 5.0], torque_ticks=3, braking_time=0.1)
+    system = ProtectiveStop(p, H)
+    ctx = system.CreateDefaultContext()
+    system.get_desired_state_input_port().FixValue(ctx, np.array([0.1, 0.2, 0.3, 0.4]))
+    system.get_actuation_input_port().FixValue(ctx, np.zeros(2))
+    selector = system.get_selector_output_port()
+    for k, v in enumerate([[0.0, 0.0], [2.5, 0.0], [0.0, 0.0], [0.0, 0.0]]):
+        ctx.SetTime(k * H)
+        system.get_estimated_state_input_port().FixValue(ctx, np.r_[[0.3, -0.1], v])
+        expected = 1 if k <= 1 else 2  # the trip is decided at tick 1, acts from tick 2
+        assert selector.Eval(ctx) == InputPortIndex(expected)
+        if expected == 2:
+            cmd = stop_core.command(p, system.stop_state(ctx), None, k * H)
+            np.testing.assert_array_equal(system.get_stop_command_output_port().Eval(ctx), cmd)
+            np.testing.assert_array_equal(system.get_desired_state_output_port().Eval(ctx), cmd)
+        ctx.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(ctx))
+    assert system.stop_state(ctx).code == stop_core.VELOCITY_LIMIT
+
+
+def test_one_sink_for_all_arrays_reads_like_one_sink_each():
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.diagram import AddLoggers
+    from drake_admittance.logs import LogColumns
+
+    b = DiagramBuilder()
+    a = b.AddSystem(ConstantVectorSource(np.array([1.0, 2.0, 3.0])))
+    c = b.AddSystem(ConstantVectorSource(np.array([-4.0])))
+    logs = AddLoggers(b, {"a": a.get_output_port(), "c": c.get_output_port()}, H)
+    assert all(isinstance(v, LogColumns) for v in logs.values())
+    sim = Simulator(b.Build())
+    sim.AdvanceTo(5 * H)
+    ctx = sim.get_context()
+    A, C = logs["a"].FindLog(ctx), logs["c"].FindLog(ctx)
+    assert A.num_samples() == C.num_samples() == 6
+    np.testing.assert_array_equal(A.data(), np.tile([[1.0], [2.0], [3.0]], 6))
+    np.testing.assert_array_equal(C.data(), np.full((1, 6), -4.0))
+    np.testing.assert_array_equal(A.sample_times(), np.arange(6) * H)
+    logs["a"].FindMutableLog(sim.get_mutable_context()).Clear()  # one log for both
+    assert logs["c"].FindLog(ctx).num_samples() == 0
