@@ -133,11 +133,12 @@ def admittance_step(
         v_next *= params.mask
     a_next = v_next - v
     a_next *= params.inv_h6
-    p_next = params.h6[3:] * v_next[3:]
-    p_next += state.p_WE
+    # p and R on Python floats (3 numbers: cheaper than numpy calls), the same operations
+    h = params.period
+    wx, wy, wz, vx, vy, vz = v_next.tolist()
+    x, y, z = state.p_WE.tolist()
+    p_next = np.array((h * vx + x, h * vy + y, h * vz + z))
     if params.rotates:
-        h = params.period
-        wx, wy, wz = v_next[:3].tolist()
         R_next = _rotation_exp(h * wx, h * wy, h * wz).dot(state.R_WE)
     else:
         R_next = state.R_WE
