@@ -5,8 +5,9 @@ AdmittanceModel → X_WE → differential IK (``robot.ik``: damped least squares
 DiffIK) → q̄ → command delay → reference low-pass (the real robot's finite position
 bandwidth) → InverseDynamicsController → τ → MultibodyPlant (LWR 4+, discrete 1 ms) →
 EndEffectorSensor → OscillationDetector → ParameterAdapter ↔ EnergyTank``,
-plus a :class:`PassivityMonitor` and ``VectorLogSink`` s for every docs/design.md §Logs array. The
-monitor reads the guarded wrench, the same one the admittance integrates.
+plus a :class:`PassivityMonitor` and one ``VectorLogSink`` (on a ``Multiplexer``) for every
+docs/design.md §Logs array. The monitor reads the guarded wrench, the same one the admittance
+integrates.
 
 Use :func:`MakeAdmittanceDiagram` for the whole thing, or the ``Add…`` functions to put the
 pieces into a builder of your own.
@@ -526,7 +527,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     Args:
         scenario: what to build.
         meshcat: a ``pydrake.geometry.Meshcat`` to visualize in, or None.
-        log: add a ``VectorLogSink`` (period ``h``) for every docs/design.md §Logs array.
+        log: log every docs/design.md §Logs array (period ``h``, :func:`AddLoggers`).
     """
     builder = DiagramBuilder()
     c = scenario.controller

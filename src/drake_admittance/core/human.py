@@ -139,7 +139,7 @@ def human_wrench(
     """
     err = np.empty(6)
     err[3:] = p_h - p_WE
-    if stiffness[:3].any():
+    if any(stiffness[:3].tolist()):  # a Python test: a numpy .any() costs ~3 operations
         err[:3] = rotation_log(R_h @ R_WE.T)
     else:
         err[:3] = 0.0
