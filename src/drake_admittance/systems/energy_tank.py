@@ -70,15 +70,16 @@ class EnergyTank(LeafSystem):
             m_prev, d_prev = memory[1:7], memory[7:13]
         else:
             m_prev, d_prev = m, d
+        # stepped from a zero deficit: the step only adds to it (on the floor), so the held
+        # deficit is read and written only then (each state access is a pybind call)
         state = core.TankState(
-            float(context.get_discrete_state(self._T_index).value()[0]),
-            float(context.get_discrete_state(self._deficit_index).value()[0]),
-            m_prev,
-            d_prev,
+            float(context.get_discrete_state(self._T_index).value()[0]), 0.0, m_prev, d_prev
         )
         nxt = core.tank_step(self._params, state, v, m, d)
         discrete_state.set_value(self._T_index, [nxt.energy])
-        discrete_state.set_value(self._deficit_index, [nxt.deficit])
+        if nxt.deficit != 0.0:
+            held = float(context.get_discrete_state(self._deficit_index).value()[0])
+            discrete_state.set_value(self._deficit_index, [held + nxt.deficit])
         mem = discrete_state.get_mutable_value(self._memory_index)
         mem[0] = 1.0
         mem[1:7] = m
