@@ -14,6 +14,22 @@ def configure(parser) -> None:
         "(default 1; 0 keeps them on top)",
     )
     parser.add_argument(
+        "--timing",
+        choices=("loop", "path"),
+        default="loop",
+        help="loop (default): the controller sees simulate's round trip and wrench-to-joint "
+        "lag; path: each path's own lag, the joint status one tick older (docs/hardware.md)",
+    )
+    parser.add_argument(
+        "--cpu", type=int, default=None, help="pin the process to this core (best effort)"
+    )
+    parser.add_argument(
+        "--rt-priority",
+        type=int,
+        default=0,
+        help="run under SCHED_FIFO at this priority, 1-99 (best effort; default 0: normal)",
+    )
+    parser.add_argument(
         "--wait-for-command",
         type=float,
         default=0.0,
@@ -30,6 +46,8 @@ def run(args) -> int:
     check(args)
     if args.link_delay_ticks < 0:
         raise InputError(f"--link-delay-ticks: must be ≥ 0, got {args.link_delay_ticks}")
+    if not 0 <= args.rt_priority <= 99:
+        raise InputError(f"--rt-priority: must lie in 0..99, got {args.rt_priority}")
     scenario = load_scenario(args.scenario)
     m = run_hardware_sim(
         scenario,
@@ -40,10 +58,14 @@ def run(args) -> int:
         link_delay_ticks=args.link_delay_ticks,
         progress=not args.quiet,
         wait_for_command=args.wait_for_command,
+        timing=args.timing,
+        cpu=args.cpu,
+        rt_priority=args.rt_priority,
     )
     if not args.quiet:
         print(
             f"hardware-sim {scenario.name}: {m['simulated_time_s']:.2f} s in "
-            f"{m['wall_time_s']:.2f} s wall (real-time factor {m['real_time_factor']:.2f})"
+            f"{m['wall_time_s']:.2f} s wall (real-time factor {m['real_time_factor']:.2f}, "
+            f"CPU {m['cpu_per_tick_ms']:.3f} ms per tick)"
         )
     return 0
