@@ -53,7 +53,7 @@ def main(argv=None) -> int:
 
     sc = load_scenario("fig2")
     loop = MakeAdmittanceDiagram(sc)
-    widths = {k: s.get_input_port().size() for k, s in loop.loggers.items()}
+    widths = {k: s.width for k, s in loop.loggers.items()}  # logs.LogColumns
     h = sc.controller.period
     del loop
     b = DiagramBuilder()

@@ -76,12 +76,13 @@ def soak_scenario(minutes: float):
 
 
 def log_bytes_per_second(scenario) -> float:
-    """Memory the ``VectorLogSink`` s of ``MakeAdmittanceDiagram(scenario)`` add per simulated
+    """Memory the ``VectorLogSink`` of ``MakeAdmittanceDiagram(scenario)`` adds per simulated
     second [B/s] (float64 samples plus the time stamp, one per control period)."""
     from drake_admittance.diagram import MakeAdmittanceDiagram
 
     loop = MakeAdmittanceDiagram(dataclasses.replace(scenario, duration=1.0), log=True)
-    width = sum(s.get_input_port().size() + 1 for s in loop.loggers.values())
+    # one sink (diagram.AddLoggers): every array's numbers plus one time stamp per sample
+    width = sum(s.width for s in loop.loggers.values()) + 1
     return 8.0 * width / scenario.controller.period
 
 

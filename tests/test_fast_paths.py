@@ -125,6 +125,7 @@ def test_one_sink_for_all_arrays_reads_like_one_sink_each():
     c = b.AddSystem(ConstantVectorSource(np.array([-4.0])))
     logs = AddLoggers(b, {"a": a.get_output_port(), "c": c.get_output_port()}, H)
     assert all(isinstance(v, LogColumns) for v in logs.values())
+    assert (logs["a"].width, logs["c"].width) == (3, 1)
     sim = Simulator(b.Build())
     sim.AdvanceTo(5 * H)
     ctx = sim.get_context()

@@ -92,6 +92,11 @@ class LogColumns:
         self.sink = sink
         self.rows = slice(int(start), int(stop))
 
+    @property
+    def width(self) -> int:
+        """Numbers per sample of this array (the logged port's size)."""
+        return self.rows.stop - self.rows.start
+
     def FindLog(self, context):
         return _ColumnsOfLog(self.sink.FindLog(context), self.rows)
 

@@ -251,7 +251,7 @@ def MakeAdmittanceController(
         lcm: the ``DrakeLcm`` to subscribe and publish on.
         channels: channel names (status and F/T in, command out).
         link: the link monitor's joint count and late/timeout periods.
-        log: add a ``VectorLogSink`` (period ``h``) per logged array.
+        log: log every array (period ``h``, one sink: :func:`drake_admittance.diagram.AddLoggers`).
         lcm_interface: add an ``LcmInterfaceSystem`` (False when the enclosing diagram has one
             for the same ``lcm``).
         fused: the wrench guard, the four blocks and the passivity monitor as one
