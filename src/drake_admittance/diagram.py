@@ -5,8 +5,9 @@ AdmittanceModel → X_WE → differential IK (``robot.ik``: damped least squares
 DiffIK) → q̄ → command delay → reference low-pass (the real robot's finite position
 bandwidth) → InverseDynamicsController → τ → MultibodyPlant (LWR 4+, discrete 1 ms) →
 EndEffectorSensor → OscillationDetector → ParameterAdapter ↔ EnergyTank``,
-plus a :class:`PassivityMonitor` and ``VectorLogSink`` s for every docs/design.md §Logs array. The
-monitor reads the guarded wrench, the same one the admittance integrates.
+plus a :class:`PassivityMonitor` and one ``VectorLogSink`` (on a ``Multiplexer``) for every
+docs/design.md §Logs array. The monitor reads the guarded wrench, the same one the admittance
+integrates.
 
 Use :func:`MakeAdmittanceDiagram` for the whole thing, or the ``Add…`` functions to put the
 pieces into a builder of your own.
@@ -32,6 +33,8 @@ from pydrake.systems.primitives import (
     Gain,
     LinearSystem,
     LogVectorOutput,
+    Multiplexer,
+    PortSwitch,
     RandomSource,
 )
 from scipy.signal import cont2discrete
@@ -80,7 +83,7 @@ class AdmittanceLoop:
     wrench_delay: DiscreteTimeDelay | None
     wrench_filter: LinearSystem | None
     noise: RandomSource | None
-    loggers: dict
+    loggers: dict  # key → logs.LogColumns (one sink, see AddLoggers)
     q0: np.ndarray
     X_WE0: RigidTransform
     scene_graph: object = None
@@ -189,7 +192,8 @@ def MakeSimulationPlant(scenario: Scenario) -> MultibodyPlant:
 def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts: dict):
     """Inserts a :class:`ProtectiveStop` on the position loop's desired state, between the
     reference low-pass (``parts["reference_filter"]``, the smoothed IK reference) and the
-    inverse-dynamics controller (``parts["position_controller"]``), with the URDF limits of
+    inverse-dynamics controller (``parts["position_controller"]``) — through a ``PortSwitch``
+    named ``protective_stop_switch`` that the stop's ``selector`` drives — with the URDF limits of
     ``plant`` and the scenario's margins (``robot.stop_*``). Returns the stop, or None when
     ``scenario.robot.protective_stop`` is off (nothing changes)."""
     from drake_admittance.core.protective_stop import ProtectiveStopParams
@@ -210,9 +214,18 @@ def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts:
     stop = builder.AddNamedSystem(
         "protective_stop", ProtectiveStop(params, scenario.controller.period)
     )
+    # The command is switched in C++ (reference while running, the stop's command state once
+    # tripped): the position loop's PID evaluates its desired state at every integrator stage,
+    # several times per tick, and a Python output there cost ~4 calls per tick.
+    switch = builder.AddNamedSystem(
+        "protective_stop_switch", PortSwitch(filt.get_output_port().size())
+    )
     builder.Disconnect(filt.get_output_port(), idc.get_input_port_desired_state())
     builder.Connect(filt.get_output_port(), stop.get_desired_state_input_port())
-    builder.Connect(stop.get_desired_state_output_port(), idc.get_input_port_desired_state())
+    builder.Connect(filt.get_output_port(), switch.DeclareInputPort("reference"))
+    builder.Connect(stop.get_stop_command_output_port(), switch.DeclareInputPort("stopped"))
+    builder.Connect(stop.get_selector_output_port(), switch.get_port_selector_input_port())
+    builder.Connect(switch.get_output_port(), idc.get_input_port_desired_state())
     builder.Connect(plant.get_state_output_port(), stop.get_estimated_state_input_port())
     builder.Connect(plant.get_net_actuation_output_port(), stop.get_actuation_input_port())
     return stop
@@ -433,16 +446,12 @@ def _ConnectPose(builder: DiagramBuilder, adm, ik) -> None:
 
 def AddHumanArm(builder: DiagramBuilder, scenario: Scenario, plant, E_body, X_WE0) -> HumanArm:
     """Adds the :class:`HumanArm` holding body ``E_body`` of ``plant`` (the handle, at pose
-    ``X_WE0`` at the start), reading the plant's body poses and velocities and applying its
+    ``X_WE0`` at the start), reading the plant's state and applying its
     force to the plant; its ``wrench`` output is left for the F/T sensor."""
     human = builder.AddNamedSystem(
-        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.controller.period)
+        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.controller.period, plant=plant)
     )
-    builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
-    builder.Connect(
-        plant.get_body_spatial_velocities_output_port(),
-        human.GetInputPort("body_spatial_velocities"),
-    )
+    builder.Connect(plant.get_state_output_port(), human.GetInputPort("plant_state"))
     builder.Connect(
         human.get_applied_force_output_port(), plant.get_applied_spatial_force_input_port()
     )
@@ -453,11 +462,8 @@ def AddEndEffectorSensor(builder: DiagramBuilder, plant, E_body, det, h: float):
     """Adds the :class:`EndEffectorSensor` (measured ``V_WE`` and its backward difference,
     period ``h`` [s]) on body ``E_body`` of ``plant`` and feeds the detector ``det`` when it
     takes measured motion (every strategy but ``observer``)."""
-    sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h))
-    builder.Connect(
-        plant.get_body_spatial_velocities_output_port(),
-        sensor.GetInputPort("body_spatial_velocities"),
-    )
+    sensor = builder.AddNamedSystem("ee_sensor", EndEffectorSensor(E_body, h, plant=plant))
+    builder.Connect(plant.get_state_output_port(), sensor.GetInputPort("plant_state"))
     if det.HasInputPort("measured_velocity"):  # not the observer strategy
         builder.Connect(sensor.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
         builder.Connect(
@@ -494,13 +500,23 @@ def _log_sources(plant, ctl: dict, human, sensor, guard) -> dict:
 
 
 def AddLoggers(builder: DiagramBuilder, sources: dict, h: float) -> dict:
-    """Adds one ``VectorLogSink`` (period ``h`` [s]) named ``log_<key>`` per output port of
-    ``sources`` (key → port), in the dict's order; returns key → sink."""
-    loggers = {}
-    for key, port in sources.items():
-        sink = LogVectorOutput(port, builder, h)
-        sink.set_name(f"log_{key}")
-        loggers[key] = sink
+    """Logs every output port of ``sources`` (key → port, vector-valued) every ``h`` [s]:
+    one ``Multiplexer`` named ``log_mux`` stacks them, in the dict's order, into one
+    ``VectorLogSink`` named ``log`` (one publish event per tick instead of one per port).
+    Returns key → :class:`drake_admittance.logs.LogColumns`, which reads like that port's own
+    sink (``FindLog(context).data()`` holds its rows)."""
+    from drake_admittance.logs import LogColumns
+
+    sizes = [port.size() for port in sources.values()]
+    mux = builder.AddNamedSystem("log_mux", Multiplexer(sizes))
+    for k, port in enumerate(sources.values()):
+        builder.Connect(port, mux.get_input_port(k))
+    sink = LogVectorOutput(mux.get_output_port(), builder, h)
+    sink.set_name("log")
+    loggers, start = {}, 0
+    for key, size in zip(sources, sizes, strict=True):
+        loggers[key] = LogColumns(sink, start, start + size)
+        start += size
     return loggers
 
 
@@ -511,7 +527,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
     Args:
         scenario: what to build.
         meshcat: a ``pydrake.geometry.Meshcat`` to visualize in, or None.
-        log: add a ``VectorLogSink`` (period ``h``) for every docs/design.md §Logs array.
+        log: log every docs/design.md §Logs array (period ``h``, :func:`AddLoggers`).
     """
     builder = DiagramBuilder()
     c = scenario.controller

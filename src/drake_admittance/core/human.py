@@ -40,6 +40,42 @@ def stiff_windows(episodes) -> list[tuple[float, float]]:
     return [(e.start + e.ramp_up, e.start + e.ramp_up + e.hold) for e in episodes]
 
 
+class HandSines:
+    """The sum of sines of :func:`hand_motion` with its constants computed once:
+    ``amplitudes`` ``A`` (K, 6) [rad, m], ``frequencies`` (K,) [Hz], ``phases`` (K,) [rad],
+    ``ramp_in`` [s]; ``omega = 2π f`` [rad/s] and ``sin_phases = sin φ`` are the numbers
+    :func:`hand_motion` computes on every call."""
+
+    __slots__ = ("amplitudes", "frequencies", "phases", "ramp_in", "omega", "sin_phases")
+
+    def __init__(self, amplitudes, frequencies, phases, ramp_in: float):
+        self.amplitudes = np.asarray(amplitudes, dtype=float)
+        self.frequencies = np.asarray(frequencies, dtype=float)
+        self.phases = np.asarray(phases, dtype=float)
+        self.ramp_in = float(ramp_in)
+        self.omega = 2.0 * math.pi * self.frequencies
+        self.sin_phases = np.sin(self.phases)
+
+
+def hand_motion_of(motion: HandSines, t: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`hand_motion` of ``motion`` at ``t`` [s] (bit for bit)."""
+    arg = motion.omega * t
+    arg += motion.phases
+    s = np.sin(arg)
+    s -= motion.sin_phases
+    c = np.cos(arg)
+    c *= motion.omega
+    A = motion.amplitudes
+    x = s.dot(A)  # .dot: the BLAS call of ``@`` (the same bits), less overhead
+    v = c.dot(A)
+    ramp_in = motion.ramp_in
+    if ramp_in > 0.0 and t < ramp_in:
+        u = max(t, 0.0) / ramp_in
+        r, dr = u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u) / ramp_in
+        return r * x, r * v + dr * x
+    return x, v
+
+
 def hand_motion(
     amplitudes: np.ndarray, frequencies: np.ndarray, phases: np.ndarray, ramp_in: float, t: float
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -92,19 +128,49 @@ def human_wrench(
     p_WE: np.ndarray,
     R_WE: np.ndarray,
     V_WE: np.ndarray,
+    max_force: float = math.inf,
+    max_torque: float = math.inf,
 ) -> np.ndarray:
-    """``F = K (x_h − x) + D (ẋ_h − ẋ)`` [N·m, N] (6,), rotational part first.
+    """``F = K (x_h − x) + D (ẋ_h − ẋ)`` [N·m, N] (6,), rotational part first, saturated
+    like a muscle: the translational part is scaled down to norm ``max_force`` [N] when
+    longer, the rotational part to ``max_torque`` [N·m] (:func:`saturate_wrench`).
 
     Args:
         stiffness: ``K_h`` [N·m/rad, N/m] (6,); damping: ``D_h`` [N·m·s/rad, N·s/m] (6,).
         p_h, R_h: the hand's intended position [m] (3,) and orientation (3, 3) in W.
         V_h: the hand's intended velocity [rad/s, m/s] (6,).
         p_WE, R_WE, V_WE: the handle's measured pose and spatial velocity in W.
+        max_force, max_torque: the hand's strength [N], [N·m] (default unbounded).
     """
     err = np.empty(6)
     err[3:] = p_h - p_WE
-    if stiffness[:3].any():
+    if any(stiffness[:3].tolist()):  # a Python test: a numpy .any() costs ~3 operations
         err[:3] = rotation_log(R_h @ R_WE.T)
     else:
         err[:3] = 0.0
-    return stiffness * err + damping * (V_h - V_WE)
+    return saturate_wrench(stiffness * err + damping * (V_h - V_WE), max_force, max_torque)
+
+
+def saturate_wrench(F: np.ndarray, max_force: float, max_torque: float) -> np.ndarray:
+    """``F`` [N·m, N] (6,) with its translational part scaled to norm ≤ ``max_force`` [N]
+    and its rotational part to norm ≤ ``max_torque`` [N·m], directions kept; returned
+    unchanged (the same array) when both are within the bounds.
+
+    Why (docs/safety.md): the spring-damper alone pulls with ``K_h |x_h − x|`` however far
+    the intended motion runs ahead of a handle that does not follow (a protective stop
+    holding the arm, a heavy admittance): 4000 N/m × 10 cm is 400 N, more than a hand can
+    push, and more than the arm's joints can hold at this lever. A human's maximum voluntary
+    push or pull with one hand is of the order of 100–250 N, the forearm's twist about
+    10 N·m. Scaling a spring-damper force by a factor in (0, 1] keeps it a force the hand
+    applies from outside: the port and the plant balances account it as any other.
+    """
+    f = math.sqrt(F[3] * F[3] + F[4] * F[4] + F[5] * F[5])
+    m = math.sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2])
+    if not (f > max_force or m > max_torque):
+        return F
+    F = F.copy()
+    if f > max_force:
+        F[3:] *= max_force / f
+    if m > max_torque:
+        F[:3] *= max_torque / m
+    return F

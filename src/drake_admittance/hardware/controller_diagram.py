@@ -45,6 +45,9 @@ from drake_admittance.scenario import Scenario
 
 logger = logging.getLogger(__name__)
 
+#: the strategies the LCM controller runs (those of the Drake-free core controller)
+STRATEGIES = ("paper", "fixed", "robust")
+
 
 @dataclasses.dataclass
 class AdmittanceControllerSystem:
@@ -168,22 +171,14 @@ def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, c
     o = core.output
     blocks = {"ee": ee, "admittance": core, "tank": None, "detector": None, "adapter": None,
               "monitor": None, "wrench_guard": None}  # fmt: skip
+    # one log of the packed state (a state output: no Python per tick) instead of one per
+    # output; shape_arrays unpacks it (outputs_from_state_rows)
     sources = {
         "ee_velocity": ee.get_velocity_output_port(),
-        "reference_velocity": o("velocity"),
-        "reference_acceleration": o("acceleration"),
         "ee_acceleration": ee.get_acceleration_output_port(),
         "wrench": o("wrench"),
         "fault": o("fault"),
-        "psi": o("index"),
-        "detected": o("detected"),
-        "inertia": o("inertia"),
-        "damping": o("damping"),
-        "tank_energy": o("tank_energy"),
-        "deficit": o("deficit"),
-        "kinetic_energy": o("kinetic_energy"),
-        "port_work": o("port_work"),
-        "passivity_margin": o("margin"),
+        "controller_state": core.get_state_output_port(),
     }
     return blocks, sources
 
@@ -208,6 +203,8 @@ def _add_separate(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik
     sensed = guard.get_wrench_output_port()
     builder.Connect(sensed, adm.get_wrench_input_port())
     builder.Connect(sensed, ctl["passivity_monitor"].GetInputPort("wrench"))
+    if det.HasInputPort("wrench"):  # the robust strategy
+        builder.Connect(sensed, det.GetInputPort("wrench"))
     ee = _add_ee(builder, control_plant, mon, h)
     builder.Connect(ee.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
     builder.Connect(ee.get_acceleration_output_port(), det.GetInputPort("measured_acceleration"))
@@ -254,7 +251,7 @@ def MakeAdmittanceController(
         lcm: the ``DrakeLcm`` to subscribe and publish on.
         channels: channel names (status and F/T in, command out).
         link: the link monitor's joint count and late/timeout periods.
-        log: add a ``VectorLogSink`` (period ``h``) per logged array.
+        log: log every array (period ``h``, one sink: :func:`drake_admittance.diagram.AddLoggers`).
         lcm_interface: add an ``LcmInterfaceSystem`` (False when the enclosing diagram has one
             for the same ``lcm``).
         fused: the wrench guard, the four blocks and the passivity monitor as one
@@ -269,9 +266,10 @@ def MakeAdmittanceController(
     """
     c = scenario.controller
     h = c.period
-    if c.strategy not in ("paper", "fixed"):
+    if c.strategy not in STRATEGIES:
         raise ValueError(
-            f"controller.strategy: the LCM controller runs 'paper' and 'fixed', got {c.strategy!r}"
+            f"controller.strategy: the LCM controller runs {', '.join(STRATEGIES)}, "
+            f"got {c.strategy!r}"
         )
     builder = DiagramBuilder()
     if lcm_interface:
@@ -328,8 +326,16 @@ CODE_ARRAYS = ("fault", "link_fault", "command_fault")
 
 def shape_arrays(raw: dict, scenario: Scenario) -> dict:
     """Log columns (name → (N, k)) into the run.npz layout ``simulate`` writes: scalars as
-    (N,), fault codes as int8, plus ``active_dofs``, ``tuning_start`` and ``threshold``."""
+    (N,), fault codes as int8, plus ``active_dofs``, ``tuning_start`` and ``threshold``; the
+    fused controller's ``controller_state`` log becomes its arrays (reference velocity, ψ,
+    inertia, tank, passivity margin, ...)."""
     a = dict(raw)
+    if "controller_state" in a:  # the fused controller's packed state log
+        from drake_admittance.core.controller import outputs_from_state_rows
+
+        packed = outputs_from_state_rows(a.pop("controller_state"))
+        a.update({k: v[:, None] for k, v in packed.items() if v.ndim == 1})
+        a.update({k: v for k, v in packed.items() if v.ndim == 2})
     for k in SCALAR_ARRAYS:
         if k in a:
             a[k] = a[k][:, 0]
@@ -342,4 +348,9 @@ def shape_arrays(raw: dict, scenario: Scenario) -> dict:
     return a
 
 
-__all__ = ["AdmittanceControllerSystem", "MakeAdmittanceController", "shape_arrays"]
+__all__ = [
+    "STRATEGIES",
+    "AdmittanceControllerSystem",
+    "MakeAdmittanceController",
+    "shape_arrays",
+]
