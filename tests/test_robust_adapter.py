@@ -66,6 +66,8 @@ def ex(value):
         ({"surge_delay": -0.01}, "surge_delay"),
         ({"renewal_fraction": -1.0}, "renewal_fraction"),
         ({"return_angular_acceleration": 0.0}, "return_angular_acceleration"),
+        ({"peak_memory": 0.0}, "peak_memory"),
+        ({"peak_memory": math.nan}, "peak_memory"),
     ],
 )
 def test_bad_arguments_name_the_argument(kw, name):
@@ -257,6 +259,29 @@ def test_a_step_is_repeated_only_for_an_oscillation_it_did_not_stop():
     _, off = _oscillate(params(renewal_fraction=0.0, **kw), amp, 800)
     assert len([i for i in off if i >= 300]) >= 2
     assert np.all(np.diff(starts) >= 50) and np.all(np.diff(off) >= 50)  # the hold-off
+
+
+def test_an_oscillation_that_rings_on_below_its_peak_gets_another_step():
+    """Mechanism 6's peak forgets with ``peak_memory``: after the events of a steady
+    0.3 m/s oscillation, one that drops to a third of that and rings on (ψ still above ε)
+    gets no further event while the peak never forgets, and one once ``P e^{−t/τ_P}`` has
+    fallen to its power — not before ``τ_P ln(P/p)`` (power ∝ amplitude², so ln 9 τ_P)."""
+    kw = dict(hold_off=0.05, dwell=5.0, component_time_constant=0.02, surge_ratio=1e9,
+              renewal_fraction=1.0)  # fmt: skip
+    drop = 400
+
+    def amp(i):  # 0.3 m/s, then 0.1 m/s: ψ up to 0.67 > ε = 0.2
+        return 0.3 if i < drop else 0.1
+
+    assert 10.0 / 1.5 * 0.1 > 0.2
+    _, never = _oscillate(params(peak_memory=math.inf, **kw), amp, 2000)
+    assert never and max(never) < drop
+    tau = 0.2
+    _, starts = _oscillate(params(peak_memory=tau, **kw), amp, 2000)
+    later = [i for i in starts if i >= drop]
+    assert later, starts
+    assert later[0] - drop >= 0.8 * tau * math.log(9.0) / H  # the peak had to forget first
+    assert later[0] - drop <= 3.0 * tau * math.log(9.0) / H
 
 
 def test_a_surge_starts_the_next_event_before_the_hold_off():

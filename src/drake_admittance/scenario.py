@@ -224,6 +224,9 @@ class RobustStrategyParams:
     surge_ratio: float = 2.0
     # ^ -, a band RMS ≥ this · its RMS at the last event starts an event after surge_delay
     surge_delay: float = 0.02  # s, shortest gap between events when the oscillation surges
+    peak_memory: float = 1.0
+    # ^ s, time constant with which the peak of renewal_fraction forgets (.inf: never), so an
+    # oscillation a step slowed but did not stop gets another step
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")

@@ -83,6 +83,17 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    back the peak shrinks in proportion (``P_j ← P_j Δm'_j/Δm_j``): a new stiffening while the
    last step is still returning (``unseen``: the second episode begins 2 s after the first)
    must not have to outgrow the first episode's oscillation (57 mm/s with a fixed peak).
+   The peak also **forgets** with the time constant ``peak_memory`` (1 s:
+   ``P_j ← max(P_j e^{−h/τ_P}, p_j)``): a step can stop an oscillation's growth without
+   stopping the oscillation, which then rings on below its post-event peak — ψ stays near ε,
+   so the return pauses (mechanism 5), and the power never gets back to the peak, so no step
+   follows either. Measured on the stability chart's 4000 N/m, ``m(0)`` = 0.5 kg cell: with a
+   peak that never forgets, 4.5 kg held from 0.6 s to the hold's end with 432 detections and
+   a 13.4 mm/s residual; with 1 s, a second step and 0.48 mm/s. The same lock-up left
+   ``unseen_mild`` (646 → 0 relaxed false-detection ticks) and ``unseen`` (661 → 126)
+   detecting against a robot that neither stepped nor returned. 0.3 s forgets too fast: on
+   ``rz`` (whose ψ is a tracking error, see above) the inertia climbed to its cap again
+   (687 relaxed detections).
 7. **A surge does not wait for the hold-off** (``surge_ratio``, ``surge_delay``). When the
    band's RMS reaches ``surge_ratio`` (2) times its value at the last event, the step taken
    was too small for how fast the oscillation grows, and the next event may start after
@@ -171,6 +182,8 @@ class RobustParams:
             starts an event after ``surge_delay`` instead of ``hold_off``, ≥ 1 (mechanism 7).
         surge_delay: shortest gap between events when the oscillation surges [s], ≥ 0
             (mechanism 7).
+        peak_memory: ``τ_P``, time constant with which mechanism 6's peak forgets [s], > 0
+            (``inf``: never).
     """
 
     nominal_inertia: tuple
@@ -197,6 +210,7 @@ class RobustParams:
     surge_ratio: float = 2.0
     surge_delay: float = 0.02
     return_angular_acceleration: float = 1.5
+    peak_memory: float = 1.0
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -212,6 +226,7 @@ class RobustParams:
     returned: np.ndarray = field(init=False, repr=False, compare=False)
     dwell_ticks: int = field(init=False, repr=False, compare=False)
     power_decay: float = field(init=False, repr=False, compare=False)
+    peak_decay: float = field(init=False, repr=False, compare=False)
     highpass: tuple = field(init=False, repr=False, compare=False)
 
     @classmethod
@@ -226,7 +241,7 @@ class RobustParams:
             c.active_dofs, r.hold_off, r.step_ratio, r.max_inertia, r.component_time_constant,
             r.share_floor, r.dwell, r.return_acceleration, r.oscillation_band,
             r.band_fraction, r.quiet_fraction, r.renewal_fraction, r.surge_ratio,
-            r.surge_delay, r.return_angular_acceleration,
+            r.surge_delay, r.return_angular_acceleration, r.peak_memory,
         )  # fmt: skip
 
     def __post_init__(self):
@@ -259,6 +274,8 @@ class RobustParams:
             "quiet_fraction",
         ):
             s(self, name, V.scalar(name, getattr(self, name)))
+        tau_p = float(self.peak_memory) if self.peak_memory == math.inf else None
+        s(self, "peak_memory", tau_p or V.scalar("peak_memory", self.peak_memory))
         fc = V.scalar("oscillation_band", self.oscillation_band)
         if not fc < 0.5 / self.period:
             raise ValueError(f"oscillation_band: must be below 1/(2h), got {fc} Hz")
@@ -314,6 +331,7 @@ class RobustParams:
         s(self, "dwell_ticks", int(round(self.dwell / self.period)))
         s(self, "surge_ticks", int(round(self.surge_delay / self.period)))
         s(self, "power_decay", math.exp(-self.period / self.component_time_constant))
+        s(self, "peak_decay", math.exp(-self.period / self.peak_memory))  # 1.0 for inf
         # 2nd-order Butterworth high-pass by the bilinear transform (pre-warped):
         # (b0, b1, b2, a1, a2) of y = b0 x + b1 x⁻¹ + b2 x⁻² − a1 y⁻¹ − a2 y⁻²
         k = math.tan(math.pi * fc * self.period)
@@ -442,7 +460,7 @@ def robust_step(
     band = math.sqrt(float(power.sum()))
     event_band = state.event_band
     peak = np.zeros(6) if state.peak_power is None else state.peak_power
-    peak = np.maximum(peak, power)
+    peak = np.maximum(peak * p.peak_decay, power)  # mechanism 6's forgetting peak
     in_band = band >= p.band_fraction * p.threshold
     free, candidates = event_gate(p, state, power, band)
     if detected and in_band and free:
