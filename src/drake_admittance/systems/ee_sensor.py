@@ -4,6 +4,8 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import LeafSystem
 
+from drake_admittance.systems._plant_body import PlantBodyReader
+
 
 class EndEffectorSensor(LeafSystem):
     """Samples the handle's spatial velocity every ``h`` and differentiates it.
@@ -38,16 +40,11 @@ class EndEffectorSensor(LeafSystem):
         super().__init__()
         self._h = float(period)
         self._body_index = body_index
-        self._plant = plant
+        self._reader = None if plant is None else PlantBodyReader(self, plant, body_index)
         if plant is None:
             self._velocities = self.DeclareAbstractInputPort(
                 "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
             )
-        else:
-            self._body = plant.get_body(body_index)
-            self._scratch = plant.CreateDefaultContext()  # a buffer, set before every use
-            n = plant.num_positions() + plant.num_velocities()
-            self._plant_state = self.DeclareVectorInputPort("plant_state", n)
         self._v_index = self.DeclareDiscreteState(6)
         self._a_index = self.DeclareDiscreteState(6)
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
@@ -55,11 +52,9 @@ class EndEffectorSensor(LeafSystem):
         self._a_port = self.DeclareStateOutputPort("acceleration", self._a_index)
 
     def _velocity(self, context):
-        if self._plant is None:
+        if self._reader is None:
             return self._velocities.Eval(context)[self._body_index].get_coeffs()
-        plant, ctx = self._plant, self._scratch
-        plant.SetPositionsAndVelocities(ctx, self._plant_state.Eval(context))
-        return plant.EvalBodySpatialVelocityInWorld(ctx, self._body).get_coeffs()
+        return self._reader.velocity(context).get_coeffs()
 
     def _update(self, context, discrete_state):
         V = self._velocity(context)

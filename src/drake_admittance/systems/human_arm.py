@@ -11,6 +11,7 @@ from pydrake.systems.framework import LeafSystem
 
 from drake_admittance.core import human as core
 from drake_admittance.core.admittance import rotation_exp
+from drake_admittance.systems._plant_body import PlantBodyReader
 
 
 class HumanArm(LeafSystem):
@@ -78,7 +79,7 @@ class HumanArm(LeafSystem):
         self._turns = bool(self._A[:, :3].any())  # else the hand's rotation offset is 0
         self._p0 = initial_pose.translation().copy()
         self._R0 = initial_pose.rotation().matrix().copy()
-        self._plant = plant
+        self._reader = None if plant is None else PlantBodyReader(self, plant, body_index)
         if plant is None:
             self._poses = self.DeclareAbstractInputPort(
                 "body_poses", AbstractValue.Make([RigidTransform()])
@@ -86,11 +87,6 @@ class HumanArm(LeafSystem):
             self._velocities = self.DeclareAbstractInputPort(
                 "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
             )
-        else:
-            self._body = plant.get_body(body_index)
-            self._scratch = plant.CreateDefaultContext()  # a buffer, set before every use
-            n = plant.num_positions() + plant.num_velocities()
-            self._plant_state = self.DeclareVectorInputPort("plant_state", n)
         K0, D0 = self._levels(0.0)
         self._F_index = self.DeclareDiscreteState(6)
         self._K_index = self.DeclareDiscreteState(K0)
@@ -130,14 +126,11 @@ class HumanArm(LeafSystem):
 
     def _measured(self, context):
         """The handle's ``(p_WE [m], R_WE, V_WE [rad/s, m/s])`` from the plant."""
-        if self._plant is None:
+        if self._reader is None:
             X = self._poses.Eval(context)[self._body_index]
             V = self._velocities.Eval(context)[self._body_index]
         else:
-            plant, ctx = self._plant, self._scratch
-            plant.SetPositionsAndVelocities(ctx, self._plant_state.Eval(context))
-            X = plant.EvalBodyPoseInWorld(ctx, self._body)
-            V = plant.EvalBodySpatialVelocityInWorld(ctx, self._body)
+            X, V = self._reader.pose_and_velocity(context)
         return X.translation(), X.rotation().matrix(), V.get_coeffs()
 
     def _update(self, context, discrete_state):
