@@ -114,8 +114,8 @@ class ProtectiveStop(LeafSystem):
                 out[2 + n : 2 + 2 * n] = state.v_last
                 out[2 + 2 * n :] = state.saturated_ticks
                 return
-            # tripped now: brake from the command being tracked (bumpless; docs/safety.md
-            # §4), advanced to t_{n+1} like the measurement
+            # tripped now: brake from the command being tracked, advanced to t_{n+1} like
+            # the measurement (bumpless; docs/safety.md §4)
             ref = self._desired.Eval(context)
             state = core.start_from_reference(
                 self._params, state, ref[:n] + self._h * ref[n:], ref[n:]
