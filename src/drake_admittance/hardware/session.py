@@ -165,6 +165,19 @@ def _advance(sim, t_end: float, progress: bool, name: str, chunk: float = 0.1, o
             bar.close()
 
 
+def _listen(lcm, channel: str, handler, timeout: float, done, each=None) -> None:
+    """Subscribe ``handler`` to ``channel`` and handle messages (10 ms polls; ``each()``
+    before every poll) until ``done()`` or ``timeout`` s [s] have passed, then unsubscribe."""
+    sub = lcm.Subscribe(channel, handler)
+    t_end = time.monotonic() + timeout
+    while not done() and time.monotonic() < t_end:
+        if each is not None:
+            each()
+        lcm.HandleSubscriptions(10)
+    if hasattr(lcm, "Unsubscribe"):
+        lcm.Unsubscribe(sub)
+
+
 def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7):
     """Block until a valid ``lcmt_iiwa_status`` arrives on ``channel`` (returns its joint
     positions [rad]) or ``timeout`` s pass (raises :class:`InputError`, one line)."""
@@ -184,12 +197,7 @@ def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7):
         if check_status(params, status_fields(msg), -1) == OK:
             got.append(np.array(msg.joint_position_measured))
 
-    sub = lcm.Subscribe(channel, handler)
-    t_end = time.monotonic() + timeout
-    while not got and time.monotonic() < t_end:
-        lcm.HandleSubscriptions(10)
-    if hasattr(lcm, "Unsubscribe"):
-        lcm.Unsubscribe(sub)
+    _listen(lcm, channel, handler, timeout, lambda: bool(got))
     if not got:
         raise InputError(
             f"--status-timeout: no valid lcmt_iiwa_status on channel {channel!r} within "
@@ -582,13 +590,12 @@ def run_hardware_sim(
     with gc_pause:
         if wait_for_command > 0:
             heard = []
-            sub = lcm.Subscribe(channels.command, lambda data: heard.append(1))
-            t_stop = time.monotonic() + wait_for_command
-            while not heard and time.monotonic() < t_stop:
-                st.diagram.ForcedPublish(sim.get_context())  # the robot at rest, t = 0
-                lcm.HandleSubscriptions(10)
-            if hasattr(lcm, "Unsubscribe"):
-                lcm.Unsubscribe(sub)
+            _listen(
+                lcm, channels.command, lambda data: heard.append(1), wait_for_command,
+                lambda: bool(heard),
+                # the robot at rest, t = 0, until the controller answers
+                each=lambda: st.diagram.ForcedPublish(sim.get_context()),
+            )  # fmt: skip
             if not heard:
                 raise InputError(
                     f"--wait-for-command: no lcmt_iiwa_command on {channels.command!r} within "
