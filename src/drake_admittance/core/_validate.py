@@ -26,6 +26,14 @@ def scalar(name: str, value, *, positive: bool = True, allow_zero: bool = False)
     return x
 
 
+def forgetting_factor(name: str, value) -> float:
+    """A forgetting factor ``β ∈ (0, 1]`` per period (eq. 24)."""
+    beta = scalar(name, value)
+    if not 0.0 < beta <= 1.0:
+        raise ValueError(f"{name}: β must lie in (0, 1], got {beta}")
+    return beta
+
+
 def vector6(name: str, value, *, positive: bool = True, allow_zero: bool = False) -> tuple:
     """A 6-vector of finite floats (rotational part first), as a tuple."""
     try:

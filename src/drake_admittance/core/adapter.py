@@ -98,9 +98,7 @@ class AdapterParams:
         s(self, "weights", V.weights6("weights", self.weights))
         s(self, "velocity_bounds", V.vector6("velocity_bounds", self.velocity_bounds))
         s(self, "max_inertia_step", V.vector6("max_inertia_step", self.max_inertia_step))
-        beta = V.scalar("forgetting_factor", self.forgetting_factor)
-        if not 0.0 < beta <= 1.0:
-            raise ValueError(f"forgetting_factor: β must lie in (0, 1], got {beta}")
+        beta = V.forgetting_factor("forgetting_factor", self.forgetting_factor)
         s(self, "forgetting_factor", beta)
         s(self, "min_energy", V.scalar("min_energy", self.min_energy))
         s(self, "period", V.scalar("period", self.period))

@@ -260,9 +260,7 @@ class RobustParams:
             "max_inertia",
         ):
             s(self, name, V.vector6(name, getattr(self, name)))
-        beta = V.scalar("forgetting_factor", self.forgetting_factor)
-        if not 0.0 < beta <= 1.0:
-            raise ValueError(f"forgetting_factor: β must lie in (0, 1], got {beta}")
+        beta = V.forgetting_factor("forgetting_factor", self.forgetting_factor)
         s(self, "forgetting_factor", beta)
         for name in (
             "min_energy",
