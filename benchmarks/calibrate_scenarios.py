@@ -35,8 +35,8 @@ SCENARIOS = ROOT / "src" / "drake_admittance" / "scenarios"
 #: scenario → the calibration scenario whose ψ gives its ε (same robot, DOFs, relaxed arm).
 CALIBRATION_OF = {
     "fig2": "calibration",
-    "unseen": "calibration",
-    "unseen_mild": "calibration",
+    "unseen": "unseen_calibration",
+    "unseen_mild": "unseen_calibration",
     "sweep": "calibration",
     "fig2_robust": "calibration",
     "stiff4000": "calibration",

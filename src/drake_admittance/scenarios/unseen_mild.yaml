@@ -26,5 +26,5 @@ sensor:
   seed: 4
 controller:
   threshold: 1.78  # the paper's epsilon, as fig2 (from the calibration run)
-  strategy_thresholds: {paper: 1.78, robust: 0.1272}  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
+  strategy_thresholds: {paper: 4.19, robust: 0.2585}  # tuned on `unseen_calibration` (benchmarks/calibrate_scenarios.py)
   forgetting_factor: 0.998
