@@ -227,6 +227,9 @@ class RobustStrategyParams:
     peak_memory: float = 1.0
     # ^ s, time constant with which the peak of renewal_fraction forgets (.inf: never), so an
     # oscillation a step slowed but did not stop gets another step
+    sibling_fraction: float = 0.15
+    # ^ -, while a step is held, an active DOF still at m(0) whose ψ component carries a band
+    # RMS ≥ sibling_fraction · ε gets its own step (0: off)
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")

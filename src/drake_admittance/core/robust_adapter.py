@@ -211,6 +211,7 @@ class RobustParams:
     surge_delay: float = 0.02
     return_angular_acceleration: float = 1.5
     peak_memory: float = 1.0
+    sibling_fraction: float = 0.15
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -241,7 +242,7 @@ class RobustParams:
             c.active_dofs, r.hold_off, r.step_ratio, r.max_inertia, r.component_time_constant,
             r.share_floor, r.dwell, r.return_acceleration, r.oscillation_band,
             r.band_fraction, r.quiet_fraction, r.renewal_fraction, r.surge_ratio,
-            r.surge_delay, r.return_angular_acceleration, r.peak_memory,
+            r.surge_delay, r.return_angular_acceleration, r.peak_memory, r.sibling_fraction,
         )  # fmt: skip
 
     def __post_init__(self):
@@ -278,7 +279,8 @@ class RobustParams:
         if not fc < 0.5 / self.period:
             raise ValueError(f"oscillation_band: must be below 1/(2h), got {fc} Hz")
         s(self, "oscillation_band", fc)
-        for name in ("hold_off", "dwell", "band_fraction", "renewal_fraction", "surge_delay"):
+        names = ("hold_off", "dwell", "band_fraction", "renewal_fraction", "surge_delay")
+        for name in (*names, "sibling_fraction"):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
         rho = V.scalar("step_ratio", self.step_ratio)
         if not rho > 1.0:
@@ -420,6 +422,23 @@ def event_gate(params: RobustParams, state: RobustState, power: np.ndarray, band
     return gap >= p.hold_off_ticks and bool(candidates.any()), candidates
 
 
+def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarray):
+    """The active DOFs a step left behind that now oscillate (mechanism 8), (6,) booleans:
+    while another DOF's step is held (``Δm > 5 %`` of ``m(0)``) and no event started within
+    the hold-off, each active DOF still at ``m(0)`` whose component's band RMS
+    ``sqrt(p_j)`` [-] has reached ``sibling_fraction · ε``; none when ``sibling_fraction``
+    is 0. ``power`` is this tick's component power [-] (6,)."""
+    p = params
+    none = np.zeros(6, dtype=bool)
+    if p.sibling_fraction <= 0.0 or state.since_event < p.hold_off_ticks:
+        return none
+    held = state.delta_inertia > p.returned
+    if not held.any():
+        return none
+    level = (p.sibling_fraction * p.threshold) ** 2
+    return (p.mask > 0) & ~held & (power >= level)
+
+
 def robust_step(
     params: RobustParams,
     state: RobustState,
@@ -461,7 +480,12 @@ def robust_step(
     peak = np.maximum(peak * p.peak_decay, power)  # mechanism 6's forgetting peak
     in_band = band >= p.band_fraction * p.threshold
     free, candidates = event_gate(p, state, power, band)
-    if detected and in_band and free:
+    if not (detected and in_band and free):  # mechanism 8: a DOF left behind
+        candidates = sibling_candidates(p, state, power)
+        free = bool(candidates.any())
+    else:
+        free = True
+    if free:
         top = float(np.where(candidates, power, 0.0).max())
         if top > 0.0:
             chosen = (power >= p.share_floor * top) & candidates
