@@ -230,6 +230,10 @@ class RobustStrategyParams:
     sibling_fraction: float = 0.15
     # ^ -, while a step is held, an active DOF still at m(0) whose ψ component carries a band
     # RMS ≥ sibling_fraction · ε gets its own step (0: off)
+    persist_time: float = 0.3
+    # ^ s, while a step is held, a DOF still ringing this long after the last event gets
+    # another step even below its peak
+    persist_fraction: float = 1.0  # -, ... when its band RMS is ≥ persist_fraction · ε (0: off)
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")

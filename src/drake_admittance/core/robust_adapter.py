@@ -212,6 +212,8 @@ class RobustParams:
     return_angular_acceleration: float = 1.5
     peak_memory: float = 1.0
     sibling_fraction: float = 0.15
+    persist_time: float = 0.3
+    persist_fraction: float = 1.0
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -223,6 +225,7 @@ class RobustParams:
     m_max: np.ndarray = field(init=False, repr=False, compare=False)
     hold_off_ticks: int = field(init=False, repr=False, compare=False)
     surge_ticks: int = field(init=False, repr=False, compare=False)
+    persist_ticks: int = field(init=False, repr=False, compare=False)
     return_gain: np.ndarray = field(init=False, repr=False, compare=False)
     returned: np.ndarray = field(init=False, repr=False, compare=False)
     dwell_ticks: int = field(init=False, repr=False, compare=False)
@@ -243,6 +246,7 @@ class RobustParams:
             r.share_floor, r.dwell, r.return_acceleration, r.oscillation_band,
             r.band_fraction, r.quiet_fraction, r.renewal_fraction, r.surge_ratio,
             r.surge_delay, r.return_angular_acceleration, r.peak_memory, r.sibling_fraction,
+            r.persist_time, r.persist_fraction,
         )  # fmt: skip
 
     def __post_init__(self):
@@ -280,7 +284,7 @@ class RobustParams:
             raise ValueError(f"oscillation_band: must be below 1/(2h), got {fc} Hz")
         s(self, "oscillation_band", fc)
         names = ("hold_off", "dwell", "band_fraction", "renewal_fraction", "surge_delay")
-        for name in (*names, "sibling_fraction"):
+        for name in (*names, "sibling_fraction", "persist_time", "persist_fraction"):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
         rho = V.scalar("step_ratio", self.step_ratio)
         if not rho > 1.0:
@@ -330,6 +334,7 @@ class RobustParams:
         s(self, "hold_off_ticks", int(round(self.hold_off / self.period)))
         s(self, "dwell_ticks", int(round(self.dwell / self.period)))
         s(self, "surge_ticks", int(round(self.surge_delay / self.period)))
+        s(self, "persist_ticks", int(round(self.persist_time / self.period)))
         s(self, "power_decay", math.exp(-self.period / self.component_time_constant))
         s(self, "peak_decay", math.exp(-self.period / self.peak_memory))  # 1.0 for inf
         # 2nd-order Butterworth high-pass by the bilinear transform (pre-warped):
@@ -418,7 +423,14 @@ def event_gate(params: RobustParams, state: RobustState, power: np.ndarray, band
     if gap >= p.surge_ticks and band >= p.surge_ratio * state.event_band:  # a surge (7)
         return True, candidates
     old = np.zeros(6) if state.peak_power is None else state.peak_power  # (6)
-    candidates = candidates & (power >= p.renewal_fraction**2 * old)
+    renewed = power >= p.renewal_fraction**2 * old
+    # mechanism 9: a ringing that outlasts ``persist_time`` at a band RMS ≥ persist_fraction · ε
+    ringing = (gap >= p.persist_ticks) & (power >= (p.persist_fraction * p.threshold) ** 2)
+    candidates = candidates & (renewed | (ringing & (p.persist_fraction > 0.0)))
+    # ... and that carry a share of the oscillation: a DOF back at its own small peak while
+    # another rings does not take the step the ringing one needs
+    top = float(np.where(p.mask > 0, power, 0.0).max())
+    candidates = candidates & (power >= p.share_floor * top)
     return gap >= p.hold_off_ticks and bool(candidates.any()), candidates
 
 
@@ -499,7 +511,7 @@ def robust_step(
         since = 0
         events += 1
         event_band = band
-        peak = power.copy()
+        peak = np.where(chosen, power, peak)  # each raised DOF's peak restarts from now
     b = 1.0 if since < p.dwell_ticks else p.forgetting_factor
     if b < 1.0 and psi < p.quiet_fraction * p.threshold:
         drop = (1.0 - b) * state.delta_inertia
