@@ -29,7 +29,8 @@ def params(active=X_ONLY, **kw):
         max_inertia_step=MBAR, forgetting_factor=0.99, min_energy=0.1, threshold=0.2,
         period=H, active_dofs=active, hold_off=0.01, step_ratio=3.0,
         max_inertia=(1, 1, 1, 15, 15, 15), component_time_constant=0.005, share_floor=0.25,
-        dwell=0.02, renewal_fraction=0.0,  # mechanisms 6-7 off unless a test turns them on
+        dwell=0.02, renewal_fraction=0.0,  # mechanisms 6-9 off unless a test turns them on
+        sibling_fraction=0.0, persist_fraction=0.0,
     )  # fmt: skip
     base.update(kw)
     return ra.RobustParams(**base)
@@ -282,6 +283,62 @@ def test_an_oscillation_that_rings_on_below_its_peak_gets_another_step():
     assert later, starts
     assert later[0] - drop >= 0.8 * tau * math.log(9.0) / H  # the peak had to forget first
     assert later[0] - drop <= 3.0 * tau * math.log(9.0) / H
+
+
+def test_a_ringing_that_outlasts_persist_time_gets_another_step():
+    """Mechanism 9: with a peak that never forgets, an oscillation that drops to a third and
+    rings on gets no further event (mechanism 6 alone); with ``persist_time`` 0.2 s it gets
+    one 0.2 s after the last event when its band RMS is ≥ ε on its own (0.1 m/s:
+    ≈ 0.44 > ε = 0.2), and none when it rings below ε (0.031 m/s: ψ up to 0.21 > ε, band
+    RMS ≈ 0.14)."""
+    kw = dict(hold_off=0.05, dwell=5.0, component_time_constant=0.02, surge_ratio=1e9,
+              renewal_fraction=1.0, peak_memory=math.inf, persist_time=0.2)  # fmt: skip
+    drop = 400
+
+    def amp(level):
+        return lambda i: 0.3 if i < drop else level
+
+    _, off = _oscillate(params(persist_fraction=0.0, **kw), amp(0.1), 1500)
+    assert off and max(off) < drop
+    _, on = _oscillate(params(persist_fraction=1.0, **kw), amp(0.1), 1500)
+    later = [i for i in on if i >= drop]
+    assert later, on
+    last_before = max(i for i in on if i < drop)
+    assert 200 <= later[0] - last_before <= 205  # persist_time after the last event
+    assert 10.0 / 1.5 * 0.031 > 0.2  # ψ still passes ε ...
+    _, weak = _oscillate(params(persist_fraction=1.0, **kw), amp(0.031), 1500)
+    assert not [i for i in weak if i >= drop + 100]  # ... but its band RMS is below ε
+
+
+def test_a_dof_left_behind_gets_its_own_step_below_eps():
+    """Mechanism 8: after an event raised x only, a 5 Hz oscillation on y whose ψ stays below
+    ε (0.02 m/s: ψ ≤ 0.13 < ε = 0.2) but whose band RMS passes ``sibling_fraction · ε``
+    starts an event on y alone; not with ``sibling_fraction`` 0, not for a weaker one
+    (0.003 m/s, band RMS ≈ 0.013 < 0.03), and not when no step is held."""
+    kw = dict(hold_off=0.05, dwell=5.0, component_time_constant=0.02, surge_ratio=1e9,
+              renewal_fraction=1.0, active=XYZ)  # fmt: skip
+
+    def run(p, level, first=True):
+        s = ra.robust_initial_state(p)
+        for i in range(150 if first else 0):  # x oscillates: one event on x
+            s = step(p, s, ex(0.1 * math.sin(2 * math.pi * 5.0 * i * H)), T=4.0)
+        x_events = s.events
+        for i in range(600):
+            e = np.zeros(6)
+            e[4] = level * math.sin(2 * math.pi * 5.0 * i * H)
+            s = step(p, s, e, T=4.0)
+            assert s.psi < p.threshold
+        return s, x_events
+
+    s, n = run(params(sibling_fraction=0.15, **kw), 0.02)
+    assert n >= 1 and s.inertia[3] > 1.0  # x raised first
+    assert s.events > n and s.inertia[4] > 1.0 and s.inertia[5] == pytest.approx(0.5)
+    s, n = run(params(sibling_fraction=0.0, **kw), 0.02)
+    assert s.events == n and s.inertia[4] == pytest.approx(0.5)
+    s, n = run(params(sibling_fraction=0.15, **kw), 0.003)
+    assert s.events == n and s.inertia[4] == pytest.approx(0.5)
+    s, n = run(params(sibling_fraction=0.15, **kw), 0.02, first=False)
+    assert s.events == 0 and np.allclose(s.inertia, M0)
 
 
 def test_a_surge_starts_the_next_event_before_the_hold_off():
