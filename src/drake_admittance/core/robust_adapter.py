@@ -103,6 +103,29 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    stiffening (3000 N/m in 20 ms, ``slow_sudden``) grew the band's RMS from 0.57 ε to
    2.3 ε within 30 ms of the first event; waiting 80 ms for the second step let the
    envelope reach 53 mm/s, the surge rule takes it after ~25 ms (13 mm/s).
+8. **A DOF left behind gets its own step** (``sibling_fraction``). ψ is the norm over the
+   active DOFs, and an event raises only those that oscillate then (mechanism 3). With x, y
+   and z all stiff, the DOFs the hand does not move carry no oscillation at the first
+   event, are left at ``m(0)`` and, being unstable there too, start to oscillate from rest
+   later; their component alone stays below ε until it is tens of mm/s (3-DOF chart,
+   2500 N/m, ``m(0)`` = 2 kg: z grew from 2 to 21 mm/s over 1 s before ψ passed ε = 0.153,
+   a 9.4 mm/s residual). So while a step is held on some DOF (the stiffening is already
+   detected), an active DOF still at ``m(0)`` whose component's band RMS reaches
+   ``sibling_fraction · ε`` (0.15 ε, about twice the 0.01–0.07 ε a relaxed DOF carries on
+   ``xyz``) starts an event on itself, after the hold-off, without waiting for ψ > ε
+   (that chart cell: 3.2 mm/s; 2 kg at 3000 and 4000 N/m, 4 kg at 4000 N/m: 5.7, 9.8,
+   10.6 → 0.6, 2.0, 1.0 mm/s).
+9. **A ringing that outlasts the step gets another one** (``persist_time``,
+   ``persist_fraction``). Mechanism 6 repeats a step only for an oscillation back at its
+   peak; a DOF stepped to just above its stability limit rings on, decaying slowly, with
+   ψ above ε for a second or more (3-DOF chart, 3000 N/m, ``m(0)`` = 0.5 kg: y at 4.5 kg,
+   band RMS 1–4 ε from 0.9 to 1.8 s, a 14 mm/s residual; 4000 N/m, 0.25 kg: y at 6.75 kg,
+   51 mm/s). While a step is held, a DOF whose band RMS is still ``≥ persist_fraction · ε``
+   on its own ``persist_time`` (0.3 s, about one period of the 3.6 Hz ringing) after the
+   last event is a candidate again (residuals 5.3 and 4.3 mm/s). Renewal candidates also
+   need ``share_floor`` of the largest band power over all active DOFs, and an event
+   restarts only the raised DOFs' peaks: in that 3000 N/m cell x, barely moving, was back at
+   its own small peak while y rang, and took the step (x to 13.5 kg) that y needed.
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -113,11 +136,15 @@ the sensed wrench ``F_i``)::
     B = sqrt(Σ p);  P_j = max of p_j since the last event, times Δm_j/Δm_j(event) as the
                           decay gives the step back
     C = active DOFs if Δm ≤ 5 % m(0) everywhere or (B ≥ surge_ratio · B_event and the last
-        event ≥ surge_delay ago) else {j active : p_j ≥ renewal_fraction² P_j}   (6, 7)
+        event ≥ surge_delay ago) else {j active : (p_j ≥ renewal_fraction² P_j or (the last
+        event ≥ persist_time ago and p_j ≥ (persist_fraction ε)²)) and p_j ≥ share_floor ·
+        max_active p}                                                       (6, 7, 9)
     event = ψ_i > ε and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
             (surge_delay on a surge)
+    otherwise, while some Δm_j > 5 % m(0)_j and no event in the last hold_off:
+        C = {j active : Δm_j ≤ 5 % m(0)_j, p_j ≥ (sibling_fraction ε)²}, event = C ≠ ∅  (8)
     on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p};  α'_j = p_j / Σ_O p (j ∈ O);
-                 B_event = B, P = p;
+                 B_event = B, P_j = p_j (j ∈ O);
                  Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O
     b = 1 while the last event is less than ``dwell`` ago, else β
     Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
@@ -184,6 +211,11 @@ class RobustParams:
             (mechanism 7).
         peak_memory: ``τ_P``, time constant with which mechanism 6's peak forgets [s], > 0
             (``inf``: never).
+        sibling_fraction: while a step is held, an active DOF still at ``m(0)`` with a band
+            RMS ≥ this · ε starts an event on itself, ≥ 0 (0: off; mechanism 8).
+        persist_time: a DOF still ringing this long after the last event is a candidate
+            again [s], ≥ 0 (mechanism 9).
+        persist_fraction: ... when its band RMS is ≥ this · ε, ≥ 0 (0: off; mechanism 9).
     """
 
     nominal_inertia: tuple
@@ -252,7 +284,7 @@ class RobustParams:
     def __post_init__(self):
         """Validates every field (one rule each) and derives the per-tick constants.
 
-        long: one validation rule per field of a 24-field parameter set, in one place.
+        long: one validation rule per field of a 27-field parameter set, in one place.
         """
         s = object.__setattr__
         V = _validate
@@ -284,7 +316,8 @@ class RobustParams:
             raise ValueError(f"oscillation_band: must be below 1/(2h), got {fc} Hz")
         s(self, "oscillation_band", fc)
         names = ("hold_off", "dwell", "band_fraction", "renewal_fraction", "surge_delay")
-        for name in (*names, "sibling_fraction", "persist_time", "persist_fraction"):
+        more = ("sibling_fraction", "persist_time", "persist_fraction")
+        for name in (*names, *more):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
         rho = V.scalar("step_ratio", self.step_ratio)
         if not rho > 1.0:
@@ -492,9 +525,13 @@ def robust_step(
     peak = np.maximum(peak * p.peak_decay, power)  # mechanism 6's forgetting peak
     in_band = band >= p.band_fraction * p.threshold
     free, candidates = event_gate(p, state, power, band)
+    rho = p.step_ratio
     if not (detected and in_band and free):  # mechanism 8: a DOF left behind
         candidates = sibling_candidates(p, state, power)
         free = bool(candidates.any())
+        if free:  # the step its siblings needed: their largest m / m(0)
+            held = (state.delta_inertia > p.returned) & (p.mask > 0)
+            rho = max(rho, float((state.inertia / p.m0)[held].max()))
     else:
         free = True
     if free:
@@ -506,7 +543,7 @@ def robust_step(
         w = np.where(chosen, power, 0.0)
         total = float(w.sum())
         weights = w / total if total > 0.0 else chosen / float(chosen.sum())
-        goal = np.minimum(p.step_ratio * state.inertia, p.m_max) - p.m0
+        goal = np.minimum(rho * state.inertia, p.m_max) - p.m0
         target = np.where(chosen, np.maximum(state.target, goal), state.target)
         since = 0
         events += 1
