@@ -313,8 +313,9 @@ def test_a_ringing_that_outlasts_persist_time_gets_another_step():
 def test_a_dof_left_behind_gets_its_own_step_below_eps():
     """Mechanism 8: after an event raised x only, a 5 Hz oscillation on y whose ψ stays below
     ε (0.02 m/s: ψ ≤ 0.13 < ε = 0.2) but whose band RMS passes ``sibling_fraction · ε``
-    starts an event on y alone; not with ``sibling_fraction`` 0, not for a weaker one
-    (0.003 m/s, band RMS ≈ 0.013 < 0.03), and not when no step is held."""
+    starts an event on y alone, to the inertia ratio x holds; not with ``sibling_fraction``
+    0, not for a weaker one (0.003 m/s, band RMS ≈ 0.013 < 0.03), and not when no step is
+    held."""
     kw = dict(hold_off=0.05, dwell=5.0, component_time_constant=0.02, surge_ratio=1e9,
               renewal_fraction=1.0, active=XYZ)  # fmt: skip
 
@@ -332,7 +333,8 @@ def test_a_dof_left_behind_gets_its_own_step_below_eps():
 
     s, n = run(params(sibling_fraction=0.15, **kw), 0.02)
     assert n >= 1 and s.inertia[3] > 1.0  # x raised first
-    assert s.events > n and s.inertia[4] > 1.0 and s.inertia[5] == pytest.approx(0.5)
+    assert s.events > n and s.inertia[5] == pytest.approx(0.5)
+    assert s.inertia[4] == pytest.approx(s.inertia[3])  # the ratio x holds (same m(0))
     s, n = run(params(sibling_fraction=0.0, **kw), 0.02)
     assert s.events == n and s.inertia[4] == pytest.approx(0.5)
     s, n = run(params(sibling_fraction=0.15, **kw), 0.003)

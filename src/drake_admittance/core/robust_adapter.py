@@ -114,7 +114,9 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    ``sibling_fraction · ε`` (0.15 ε, about twice the 0.01–0.07 ε a relaxed DOF carries on
    ``xyz``) starts an event on itself, after the hold-off, without waiting for ψ > ε
    (that chart cell: 3.2 mm/s; 2 kg at 3000 and 4000 N/m, 4 kg at 4000 N/m: 5.7, 9.8,
-   10.6 → 0.6, 2.0, 1.0 mm/s).
+   10.6 → 0.6, 2.0, 1.0 mm/s). Its target is the largest ``m/m(0)`` a sibling holds
+   (at least ``ρ``): the same arm stiffened, and ``ρ`` alone left z of the 3000 N/m,
+   1 kg cell at 3 kg with x at 9 kg, growing below ε for 1.2 s (10.9 mm/s; now 0.26).
 9. **A ringing that outlasts the step gets another one** (``persist_time``,
    ``persist_fraction``). Mechanism 6 repeats a step only for an oscillation back at its
    peak; a DOF stepped to just above its stability limit rings on, decaying slowly, with
@@ -142,7 +144,8 @@ the sensed wrench ``F_i``)::
     event = ψ_i > ε and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
             (surge_delay on a surge)
     otherwise, while some Δm_j > 5 % m(0)_j and no event in the last hold_off:
-        C = {j active : Δm_j ≤ 5 % m(0)_j, p_j ≥ (sibling_fraction ε)²}, event = C ≠ ∅  (8)
+        C = {j active : Δm_j ≤ 5 % m(0)_j, p_j ≥ (sibling_fraction ε)²}, event = C ≠ ∅,
+        with ρ replaced by max(ρ, max_k m_k/m(0)_k over the DOFs holding a step)     (8)
     on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p};  α'_j = p_j / Σ_O p (j ∈ O);
                  B_event = B, P_j = p_j (j ∈ O);
                  Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O

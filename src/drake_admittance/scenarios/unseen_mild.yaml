@@ -1,6 +1,8 @@
 # A held-out scenario for `drake-admittance compare`: no strategy's threshold or gain was
-# tuned on it (the paper's and the heuristic's epsilon come from `calibration`, the
-# observer's gain from fig2's first episode). Along x only, like fig2, but a stiffer arm
+# tuned on it. The paper's and robust's epsilon (strategy_thresholds) come from its own
+# calibration run, `unseen_calibration` (the same relaxed arm and hand motion, tuned by
+# `tune` in benchmarks/calibrate_scenarios.py); the heuristic's from `calibration`, the
+# observer's gain from fig2's first episode. Along x only, like fig2, but a stiffer arm
 # (1200 N/m), a different relaxed arm, timing (a fast and a slow stiffening) and a
 # three-sine hand motion. Units: s, m, rad, Hz, N/m, N*s/m, kg, J.
 name: unseen_mild
@@ -25,6 +27,6 @@ human:
 sensor:
   seed: 4
 controller:
-  threshold: 1.78  # the paper's epsilon, as fig2 (from the calibration run)
+  threshold: 1.78  # the paper's shipped epsilon, as fig2 (strategy_thresholds: tuned)
   strategy_thresholds: {paper: 4.19, robust: 0.2585}  # tuned on `unseen_calibration` (benchmarks/calibrate_scenarios.py)
   forgetting_factor: 0.998
