@@ -487,6 +487,24 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
     return (p.mask > 0) & ~held & (power >= level)
 
 
+def event_candidates(params, state, detected: bool, power: np.ndarray, band: float):
+    """``(free, candidates, ρ)`` of this tick: whether an event starts, on which DOFs (6,
+    booleans) and with which step ratio [-]. ``detected``: ψ > ε and the band's RMS ≥
+    ``band_fraction · ε`` (mechanism 1); ``power``, ``band`` as in :func:`event_gate`.
+    A detection the gate lets through (mechanisms 1, 6, 7, 9) steps by ``step_ratio``;
+    otherwise the DOFs a step left behind (mechanism 8) step to the largest ``m/m(0)`` a
+    sibling holds, at least ``step_ratio``."""
+    p = params
+    free, candidates = event_gate(p, state, power, band)
+    if detected and free:
+        return True, candidates, p.step_ratio
+    candidates = sibling_candidates(p, state, power)
+    if not candidates.any():
+        return False, candidates, p.step_ratio
+    held = (state.delta_inertia > p.returned) & (p.mask > 0)
+    return True, candidates, max(p.step_ratio, float((state.inertia / p.m0)[held].max()))
+
+
 def robust_step(
     params: RobustParams,
     state: RobustState,
@@ -527,16 +545,7 @@ def robust_step(
     peak = np.zeros(6) if state.peak_power is None else state.peak_power
     peak = np.maximum(peak * p.peak_decay, power)  # mechanism 6's forgetting peak
     in_band = band >= p.band_fraction * p.threshold
-    free, candidates = event_gate(p, state, power, band)
-    rho = p.step_ratio
-    if not (detected and in_band and free):  # mechanism 8: a DOF left behind
-        candidates = sibling_candidates(p, state, power)
-        free = bool(candidates.any())
-        if free:  # the step its siblings needed: their largest m / m(0)
-            held = (state.delta_inertia > p.returned) & (p.mask > 0)
-            rho = max(rho, float((state.inertia / p.m0)[held].max()))
-    else:
-        free = True
+    free, candidates, rho = event_candidates(p, state, detected and in_band, power, band)
     if free:
         top = float(np.where(candidates, power, 0.0).max())
         if top > 0.0:
