@@ -467,24 +467,129 @@ def test_gc_pause_freezes_and_restores_and_priority_never_raises():
     assert "cpu_refused" in done and "cpu" not in done
 
 
-def test_chunk_watch_flushes_and_stops_on_overrun_or_a_link_stop_code():
+class _FakeLog:
+    """ChunkedLog's pull / write_pending interface, recording what happens when."""
+
+    def __init__(self, files_per_pull=3):
+        self.pulls, self.writes, self.queue, self.n = [], 0, [], files_per_pull
+
+    def pull(self, context):
+        self.pulls.append(context.get_time())
+        self.queue += [1] * self.n
+
+    @property
+    def pending(self):
+        return len(self.queue)
+
+    def write_pending(self, until=None):
+        import time
+
+        while self.queue:
+            if until is not None and time.perf_counter() >= until:
+                return False
+            self.queue.pop()
+            self.writes += 1
+        return True
+
+
+def test_between_ticks_pulls_in_the_slack_and_stops_on_overrun_or_a_link_stop_code():
+    """The loop's work between ticks: the log is pulled once a flush period, only when the
+    slack before the next slot allows it (else postponed, but never more than one more
+    period), its files written while time is left; an overrun or a link stop code ends the
+    run, checked every tick."""
+    import time
     from types import SimpleNamespace
 
     from drake_admittance.hardware import session
 
-    flushed, code, late = [], [0], [0.0]
-    log = SimpleNamespace(flush=lambda ctx: flushed.append(ctx.get_time()))
+    code, late = [0], [0.0]
+    log = _FakeLog()
     timer = SimpleNamespace(excess_lateness=lambda: late[0])
     port = SimpleNamespace(Eval=lambda ctx: [code[0]])
     link = SimpleNamespace(get_fault_output_port=lambda: port)
     stopped = []
-    watch = session._chunk_watch(log, timer, link, None, 0.5, 0.1, stopped)
-    at = [SimpleNamespace(get_time=lambda t=t: t) for t in (0.2, 0.5, 0.7, 1.0)]
-    assert not any(watch(c) for c in at) and flushed == [0.5, 1.0] and not stopped
+    between = session._between_ticks(log, timer, link, None, 0.5, 0.1, stopped, period=0.1,
+                                     pull_budget=1e-3)  # fmt: skip
+    at = {t: SimpleNamespace(get_time=lambda t=t: t) for t in (0.2, 0.5, 0.7, 1.0, 1.2, 1.5)}
+    now = time.perf_counter
+    assert between(at[0.2], now() + 1.0) is None and log.pulls == []
+    assert between(at[0.5], now() + 1.0) is None and log.pulls == [0.5]  # due, slack: pull
+    assert log.writes == 3 and log.pending == 0  # and the files written in the slack
+    assert between(at[1.0], now() - 1.0) is None and log.pulls == [0.5]  # due, no slack
+    assert between(at[1.2], now() - 1.0) is None and log.pulls == [0.5]  # still postponed
+    assert between(at[1.5], now() - 1.0) is None and log.pulls == [0.5, 1.5]  # overdue: forced
+    assert log.pending == 3 and log.writes == 3  # no time left: nothing written yet
+    assert between(at[1.5], None) is None and log.pending == 0  # no pacing: all at once
+    assert not stopped
     late[0] = 0.2
-    assert watch(at[-1]) and stopped == [(1.0, "overrun")]
+    assert between(at[1.5], now() + 1.0) == "overrun" and stopped == [(1.5, "overrun")]
     late[0], code[0] = 0.0, next(iter(session.STOP_CODES))
-    assert watch(at[-1]) and stopped[-1] == (1.0, session.LINK_FAULT_NAMES[code[0]])
+    reason = between(at[1.5], now() + 1.0)
+    assert reason == session.LINK_FAULT_NAMES[code[0]] and stopped[-1] == (1.5, reason)
+
+
+def test_tick_timer_runs_between_before_the_wait_and_stops_on_its_reason():
+    """``between`` gets the busy wait's start as its deadline, its time is logged per tick,
+    and a reason it returns ends the run (ReachedTermination, its message)."""
+    import time
+    from types import SimpleNamespace
+
+    from pydrake.systems.framework import EventStatus
+
+    from drake_admittance.hardware.session import TickTimer
+
+    h, spin = 2e-3, 5e-4
+    seen = []
+
+    def between(context, until):
+        seen.append((context.get_time(), until, time.perf_counter()))
+        t_end = time.perf_counter() + 2e-4
+        while time.perf_counter() < t_end:  # 0.2 ms of work (an OS sleep may take longer)
+            pass
+        return "stop here" if context.get_time() >= 5 * h else None
+
+    timer = TickTimer(h, 1.0, capacity=16, pace=True, spin=spin, between=between)
+    clock = SimpleNamespace(t=0.0)
+    ctx = SimpleNamespace(get_time=lambda: clock.t)
+    status, returned = [], []
+    for k in range(6):
+        clock.t = k * h
+        status.append(timer.record(ctx))
+        returned.append(time.perf_counter())
+    assert all(s.severity() == EventStatus.Severity.kSucceeded for s in status[:5])
+    assert status[5].severity() == EventStatus.Severity.kReachedTermination
+    assert status[5].message() == "stop here"
+    slots = timer._wall0 + np.arange(6) * h
+    np.testing.assert_allclose([u for _, u, _ in seen], slots - spin, atol=1e-12)
+    a = timer.arrays()
+    assert np.all(a["between_time"] >= 2e-4) and a["between_time"].size == 6
+    # between ran before the wait: tick k's record returns at its slot, after between
+    assert all(w < r for (_, _, w), r in zip(seen, returned, strict=True))
+    assert all(r >= slot for r, slot in zip(returned[:5], slots[:5], strict=True))
+
+
+def test_mlockall_locks_and_unlocks_or_reports_why_not():
+    """Best effort: locked pages show in VmLck and go after munlockall; a refusal is a
+    reason, never an exception."""
+    import pathlib
+
+    from drake_admittance.hardware.session import mlockall, munlockall
+
+    def vmlck_kb():
+        for line in pathlib.Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmLck:"):
+                return int(line.split()[1])
+        return None
+
+    done = mlockall()
+    try:
+        assert set(done) <= {"mlockall", "mlockall_refused"} and len(done) == 1
+        if "mlockall" in done and vmlck_kb() is not None:
+            assert vmlck_kb() > 0
+    finally:
+        munlockall()
+    if vmlck_kb() is not None:
+        assert vmlck_kb() == 0
 
 
 @pytest.mark.slow

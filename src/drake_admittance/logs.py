@@ -3,12 +3,15 @@
 ``VectorLogSink`` keeps every sample in memory (about 0.8 MB per simulated second for the
 closed loop). :class:`ChunkedLog` moves the samples of a set of sinks to one raw file per array
 every time :meth:`ChunkedLog.flush` is called and clears the sinks, so memory holds at most one
-chunk; :meth:`ChunkedLog.columns` maps the files back (``numpy.memmap``, nothing loaded) and
+chunk (a real-time loop splits the flush: :meth:`ChunkedLog.pull` copies and clears,
+:meth:`ChunkedLog.write_pending` writes file by file in the time left between ticks);
+:meth:`ChunkedLog.columns` maps the files back (``numpy.memmap``, nothing loaded) and
 :func:`save_npz` writes a ``run.npz`` array by array.
 """
 
 from __future__ import annotations
 
+import collections
 import pathlib
 import shutil
 import tempfile
@@ -34,30 +37,67 @@ class ChunkedLog:
         self._files = {k: open(self.directory / f"{k}.f64", "wb") for k in self._loggers}
         self._files["t"] = open(self.directory / "t.f64", "wb")
         self._width: dict[str, int] = {}
-        self.rows = 0
+        self._pending: collections.deque = collections.deque()  # (file key, bytes)
+        self.rows = 0  # rows pulled (written, or queued in ``_pending``)
 
     def flush(self, context) -> int:
         """Append the sinks' samples to the files and clear the sinks; returns the rows
         written (the same for every sink: they sample at the same ticks)."""
+        n = self.pull(context)
+        self.write_pending()
+        return n
+
+    def pull(self, context) -> int:
+        """The first half of :meth:`flush`: copy the sinks' samples into memory (one bytes
+        object per file, queued for :meth:`write_pending`) and clear the sinks; no file is
+        touched. Returns the rows taken. The columns of one shared sink
+        (:class:`LogColumns`) are read from one copy of its log."""
         logs = {k: s.FindMutableLog(context) for k, s in self._loggers.items()}
-        n = min(lg.num_samples() for lg in logs.values())
+        data, owner = {}, {}
+        for k, lg in logs.items():  # one data() copy per underlying log, not per array
+            base = getattr(lg, "shared_log", lg)
+            owner[k] = id(base)
+            if id(base) not in data:
+                data[id(base)] = (base, base.num_samples(), base.data())
+        n = min(num for _, num, _ in data.values())
         if n == 0:
             return 0
-        first = next(iter(logs.values()))
-        self._files["t"].write(np.ascontiguousarray(first.sample_times()[:n]).tobytes())
+        first = next(iter(data.values()))[0]
+        self._pending.append(("t", np.ascontiguousarray(first.sample_times()[:n]).tobytes()))
         for k, lg in logs.items():
-            d = lg.data()
+            base, num, d = data[owner[k]]
+            if num != n:  # never expected; keep the extra samples honest
+                raise RuntimeError(f"log {k!r} has {num} samples, others {n}")
+            if base is not lg:
+                d = d[lg.rows]
             self._width[k] = d.shape[0]
-            self._files[k].write(np.ascontiguousarray(d[:, :n].T).tobytes())
-            if lg.num_samples() != n:  # never expected; keep the extra samples honest
-                raise RuntimeError(f"log {k!r} has {lg.num_samples()} samples, others {n}")
-        for lg in logs.values():  # after reading all: columns of one sink share its log
-            lg.Clear()
+            self._pending.append((k, np.ascontiguousarray(d[:, :n].T).tobytes()))
+        for base, _, _ in data.values():  # after reading all: columns of one sink share it
+            base.Clear()
         self.rows += n
         return n
 
+    @property
+    def pending(self) -> int:
+        """Files with pulled samples not yet written."""
+        return len(self._pending)
+
+    def write_pending(self, until: float | None = None) -> bool:
+        """Write the pulled samples, one file at a time, in the order pulled; with ``until``
+        (a ``time.perf_counter()`` value [s]) stop before starting a write once it is past.
+        Returns True when nothing is left to write."""
+        import time
+
+        while self._pending:
+            if until is not None and time.perf_counter() >= until:
+                return False
+            k, b = self._pending.popleft()
+            self._files[k].write(b)
+        return True
+
     def columns(self) -> dict:
         """name → (rows, width) read-only memmap (``t``: (rows,))."""
+        self.write_pending()
         for f in self._files.values():
             f.flush()
         out = {}
@@ -71,6 +111,7 @@ class ChunkedLog:
         return out
 
     def close(self) -> None:
+        self._pending.clear()
         for f in self._files.values():
             f.close()
         if self._own:
@@ -106,7 +147,12 @@ class LogColumns:
 
 class _ColumnsOfLog:
     def __init__(self, log, rows: slice):
-        self._log, self._rows = log, rows
+        self._log, self.rows = log, rows
+
+    @property
+    def shared_log(self):
+        """The sink's whole log (every column)."""
+        return self._log
 
     def num_samples(self) -> int:
         return self._log.num_samples()
@@ -115,7 +161,7 @@ class _ColumnsOfLog:
         return self._log.sample_times()
 
     def data(self):
-        return self._log.data()[self._rows]
+        return self._log.data()[self.rows]
 
     def Clear(self) -> None:
         self._log.Clear()

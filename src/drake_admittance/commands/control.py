@@ -57,6 +57,11 @@ def configure(parser) -> None:
         help="keep Python's cyclic garbage collector running during the loop",
     )
     parser.add_argument(
+        "--no-mlock",
+        action="store_true",
+        help="do not lock the process's memory during the loop (default: mlockall, best effort)",
+    )
+    parser.add_argument(
         "--cpu", type=int, default=None, help="pin the process to this core (best effort)"
     )
     parser.add_argument(
@@ -127,6 +132,7 @@ def run(args) -> int:
         gc_freeze=not args.no_gc_freeze,
         cpu=args.cpu,
         rt_priority=args.rt_priority,
+        lock_memory=not args.no_mlock,
     )
     try:
         save_npz(out / "run.npz", result.arrays)

@@ -144,6 +144,10 @@ def run_loopback(
 
 
 def _advance(sim, t_end: float, progress: bool, name: str, chunk: float = 0.1, on_chunk=None):
+    """``sim.AdvanceTo(t_end)`` in ``chunk``-second calls (the progress bar's steps); returns
+    early when ``on_chunk(context)`` is true or a monitor ends the run (ReachedTermination)."""
+    from pydrake.systems.analysis import SimulatorStatus
+
     bar = None
     if progress:
         from tqdm import tqdm
@@ -154,7 +158,9 @@ def _advance(sim, t_end: float, progress: bool, name: str, chunk: float = 0.1, o
         while t < t_end - 1e-12:
             k += 1
             t = min(k * chunk, t_end)
-            sim.AdvanceTo(t)
+            status = sim.AdvanceTo(t)
+            if status.reason() != SimulatorStatus.ReturnReason.kReachedBoundaryTime:
+                return  # a monitor stopped the run (ReachedTermination)
             if on_chunk is not None and on_chunk(sim.get_context()):
                 return
             if bar is not None:
@@ -212,16 +218,22 @@ class TickTimer:
 
     ``record(context)`` is the Simulator monitor (called after every step; steps that do not
     end on a tick, e.g. the zero-length ones that take in LCM messages, return at once). At
-    tick ``k`` (time ``t_k``) it stores the wall time the step finished, then, with
-    ``pace=True``, waits for the tick's slot ``wall₀ + (t_k − t₀) / rate`` (``wall₀``: when
-    the first tick finished) before the Simulator handles tick ``k``'s events; the step
-    that ends at ``t_k`` is late when it finishes after that slot. The wait is a
-    ``time.sleep`` until ``spin`` s before the slot, then a busy wait (an OS sleep wakes up
-    tens to hundreds of µs late). The log lives in preallocated arrays
-    (``capacity`` ticks; nothing is allocated per tick). :meth:`arrays` gives ``timing_t``,
-    ``lateness`` = finish − slot [s] (negative: time to spare), ``tick_time`` = wall time
-    between consecutive ticks' finishes [s] and ``compute_time`` = wall time of the tick's
-    step, from the end of the previous wait to the finish [s].
+    tick ``k`` (time ``t_k``) it stores the wall time the step finished, calls
+    ``between(context, until)`` (the loop's own work between two ticks: stop checks, the
+    log's writes; ``until`` is the wall time [s, ``time.perf_counter``] by which it should
+    be done, the start of the busy wait, or None without ``pace``; it returns a stop
+    reason or None), then, with ``pace=True``, waits for the tick's slot
+    ``wall₀ + (t_k − t₀) / rate`` (``wall₀``: when the first tick finished) before the
+    Simulator handles tick ``k``'s events; the step that ends at ``t_k`` is late when it
+    finishes after that slot. A stop reason ends the run: the monitor returns
+    ``EventStatus.ReachedTermination`` at once. The wait is a ``time.sleep`` until ``spin``
+    s before the slot, then a busy wait (an OS sleep wakes up tens to hundreds of µs late).
+    The log lives in preallocated arrays (``capacity`` ticks; nothing is allocated per tick).
+    :meth:`arrays` gives ``timing_t``, ``lateness`` = finish − slot [s] (negative: time to
+    spare), ``tick_time`` = wall time between consecutive ticks' finishes [s],
+    ``compute_time`` = wall time of the tick's step, from the end of the previous wait to
+    the finish [s] and ``between_time`` = wall time of ``between`` after the tick [s]
+    (work done in the slack: it delays the next step only when it runs past the slot).
 
     Args:
         period: ``h`` [s].
@@ -229,20 +241,24 @@ class TickTimer:
         capacity: ticks to log (at most; later ticks are paced but not logged).
         pace: do the pacing here (else the Simulator's ``set_target_realtime_rate`` does).
         spin: busy-wait this long before each slot [s] (0: sleep only).
+        between: ``between(context, until) -> str | None``, or None.
     """
 
     def __init__(self, period: float, rate: float = 1.0, capacity: int = 1 << 20,
-                 pace: bool = False, spin: float = 2e-4):  # fmt: skip
+                 pace: bool = False, spin: float = 2e-4, between=None):  # fmt: skip
         from pydrake.systems.framework import EventStatus
 
         self._h = period
         self._rate = rate
         self._pace = bool(pace)
         self._spin = float(spin)
+        self.between = between
         self._ok = EventStatus.Succeeded()
+        self._stop = EventStatus.ReachedTermination
         self._t = np.zeros(capacity)
         self._finish = np.zeros(capacity)
         self._start = np.zeros(capacity)
+        self._between_time = np.zeros(capacity)
         self._n = 0
         self._last_tick = -1
         self._t0 = math.nan
@@ -266,12 +282,20 @@ class TickTimer:
         if self._n == 0:
             self._t0, self._wall0 = t, now
         i = self._n
-        if i < self._t.size:
+        logged = i < self._t.size
+        if logged:
             self._t[i], self._finish[i], self._start[i] = t, now, self._resumed
             self._n = i + 1
+        slot = self._wall0 + (t - self._t0) / self._rate  # tick k's events start here
+        if self.between is not None:
+            reason = self.between(context, slot - self._spin if self._pace else None)
+            if logged:
+                self._between_time[i] = time.perf_counter() - now
+            if reason:
+                self._resumed = time.perf_counter()
+                return self._stop(None, str(reason))
         if self._pace:
-            slot = self._wall0 + (t - self._t0) / self._rate  # tick k's events start here
-            rest = slot - now - self._spin
+            rest = slot - time.perf_counter() - self._spin
             if rest > 0.0:
                 time.sleep(rest)
             while time.perf_counter() < slot:
@@ -282,13 +306,16 @@ class TickTimer:
     def arrays(self) -> dict:
         n = self._n
         t, finish = self._t[:n].copy(), self._finish[:n].copy()
+        between = self._between_time[:n].copy()
         if n < 2:
             z = np.zeros(n)
-            return {"timing_t": t, "lateness": z, "tick_time": z.copy(), "compute_time": z.copy()}
+            return {"timing_t": t, "lateness": z, "tick_time": z.copy(),
+                    "compute_time": z.copy(), "between_time": between}  # fmt: skip
         lateness = (finish - finish[0]) - (t - t[0]) / self._rate
         tick = np.r_[0.0, np.diff(finish)]
         compute = np.r_[0.0, finish[1:] - self._start[1:n]]
-        return {"timing_t": t, "lateness": lateness, "tick_time": tick, "compute_time": compute}
+        return {"timing_t": t, "lateness": lateness, "tick_time": tick, "compute_time": compute,
+                "between_time": between}  # fmt: skip
 
 
 def timing_metrics(timing: dict, period: float) -> dict:
@@ -387,36 +414,48 @@ class GcPause:
         return False
 
 
-def _chunk_watch(log, timer, link, link_ctx, flush_period, max_lateness, stopped, gc_pause=None):
-    """The per-chunk callback of :func:`run_controller`: flushes the log (and runs a young
-    garbage collection) every ``flush_period`` s and returns True (stop) on an overrun of
-    ``max_lateness`` s or a link stop code, appending ``(t, reason)`` to ``stopped``."""
+def _between_ticks(log, timer, link, link_ctx, flush_period, max_lateness, stopped,
+                   gc_pause=None, period=1e-3, pull_budget=3e-4):  # fmt: skip
+    """The work :func:`run_controller` does between two ticks (``TickTimer``'s ``between``),
+    in the slack before the next slot: returns a stop reason (appending ``(t, reason)`` to
+    ``stopped``) on an overrun of ``max_lateness`` s or a link stop code, checked every tick;
+    every ``flush_period`` s it takes the log's samples out of the sinks (``log.pull``, and a
+    young garbage collection) when at least ``pull_budget`` s are left before ``until``, or
+    regardless once the pull is a flush period overdue; the files are written one at a time
+    while time is left (``log.write_pending(until)``), all at once when ``until`` is None
+    (no pacing)."""
     fault_port = link.get_fault_output_port()
-    last_flush = [0.0]
+    last_pull = [0.0]
+    eps = 0.5 * period
 
-    def on_chunk(context):
+    def between(context, until):
         t = context.get_time()
-        if t - last_flush[0] >= flush_period - 1e-9:
-            log.flush(context)
-            if gc_pause is not None:
-                gc_pause.collect()
-            last_flush[0] = t
-        if timer.excess_lateness() > max_lateness:
+        late = timer.excess_lateness()
+        if late > max_lateness:
             stopped.append((t, "overrun"))
-            logger.warning(
-                "overrun: %.0f ms behind real time at t = %.3f s: stopping",
-                1e3 * timer.excess_lateness(),
-                t,
-            )
-            return True
+            logger.warning("overrun: %.0f ms behind real time at t = %.3f s: stopping",
+                           1e3 * late, t)  # fmt: skip
+            return "overrun"
         code = int(fault_port.Eval(link_ctx)[0])
         if code in STOP_CODES:
             stopped.append((t, LINK_FAULT_NAMES[code]))
             logger.warning("link fault %s at t = %.3f s: command held, stopping", stopped[-1][1], t)
-            return True
-        return False
+            return stopped[-1][1]
+        since = t - last_pull[0]
+        if since >= flush_period - eps and (
+            until is None
+            or until - time.perf_counter() >= pull_budget
+            or since >= 2 * flush_period - eps
+        ):
+            log.pull(context)
+            if gc_pause is not None:
+                gc_pause.collect()
+            last_pull[0] = t
+        if log.pending:
+            log.write_pending(until)
+        return None
 
-    return on_chunk
+    return between
 
 
 def run_controller(
@@ -438,6 +477,7 @@ def run_controller(
     gc_freeze: bool = True,
     cpu: int | None = None,
     rt_priority: int = 0,
+    lock_memory: bool = True,
 ):
     """The controller in real time against whatever speaks on ``lcm_url``.
 
@@ -455,6 +495,8 @@ def run_controller(
     wait of the last ``spin`` s before each slot); ``"drake"`` uses
     ``Simulator.set_target_realtime_rate``. ``gc_freeze`` runs the loop under
     :class:`GcPause`. ``cpu`` / ``rt_priority``: :func:`apply_priority` (best effort).
+    ``lock_memory``: :func:`mlockall` for the loop (best effort; released before the log's
+    assembly). What was applied or refused is ``metrics["priority"]``.
 
     long: the start-up handshake, the real-time loop with its stop checks and the log's
     assembly share one simulator, timer and chunked log.
@@ -478,32 +520,41 @@ def run_controller(
     h = scenario.controller.period
     t_end = scenario.duration if duration is None else duration
     sim.set_target_realtime_rate(realtime_rate if pacing == "drake" else 0.0)
-    timer = TickTimer(h, realtime_rate, int(round(t_end / h)) + 2, pacing == "own", spin)
-    sim.set_monitor(timer.record)
     log = ChunkedLog(ctl.loggers, log_dir)
+    link_ctx = ctl.link.GetMyContextFromRoot(ctx)
+    stopped = []
     gc_pause = GcPause(gc_freeze)
+    timer = TickTimer(h, realtime_rate, int(round(t_end / h)) + 2, pacing == "own", spin)
+    timer.between = _between_ticks(
+        log, timer, ctl.link, link_ctx, flush_period, max_lateness, stopped, gc_pause, h
+    )
+    sim.set_monitor(timer.record)
+    if lock_memory:
+        priority.update(mlockall())
     gc_pause.__enter__()  # before Initialize: its full collection must not delay tick 1
     try:
         sim.Initialize()  # records tick 0: the schedule's anchor
     except BaseException:
         gc_pause.__exit__(None, None, None)
+        munlockall()
         raise
-    link_ctx = ctl.link.GetMyContextFromRoot(ctx)
-    stopped = []
-    on_chunk = _chunk_watch(
-        log, timer, ctl.link, link_ctx, flush_period, max_lateness, stopped, gc_pause
-    )
 
     wall0 = time.perf_counter()
     cpu0 = time.process_time()
+    ru0 = _rusage()
     error = None
     try:
-        _advance(sim, t_end, progress, scenario.name, chunk=0.01, on_chunk=on_chunk)
+        # one AdvanceTo (a chunk a second with a progress bar): every stop check and the
+        # log's writes run in TickTimer's slack, none lands on a tick
+        _advance(sim, t_end, progress, scenario.name, chunk=1.0 if progress else t_end)
     except Exception as e:  # keep what was logged
         error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
         logger.warning("controller stopped at t = %.4f s: %s", ctx.get_time(), error)
     finally:
         gc_pause.__exit__(None, None, None)
+        ru1 = _rusage()
+        if lock_memory:
+            munlockall()  # the log's assembly maps whole files: not to be locked
     wall = time.perf_counter() - wall0
     cpu = time.process_time() - cpu0
     log.flush(ctx)
@@ -530,11 +581,60 @@ def run_controller(
             "gc_freeze": bool(gc_freeze),
             "gc_collect_ms": 1e3 * gc_pause.collect_time,
             "priority": priority,
+            # over the real-time loop: page faults (minor: no disk) and context switches
+            **{k: ru1[k] - ru0[k] for k in ru0},
         }
     )
     result = RunResult(a, m, scenario)
     result.log = log
     return result, timing
+
+
+def _rusage() -> dict:
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return {"minor_page_faults": r.ru_minflt, "major_page_faults": r.ru_majflt,
+            "voluntary_context_switches": r.ru_nvcsw,
+            "involuntary_context_switches": r.ru_nivcsw}  # fmt: skip
+
+
+def mlockall() -> dict:
+    """Best effort: lock this process's pages in memory, those resident now and those it
+    touches later (``mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT)``, without
+    ``MCL_ONFAULT`` on kernels before 4.4; needs CAP_IPC_LOCK or a large enough
+    ``RLIMIT_MEMLOCK``), so that the kernel does not reclaim a page of the loop (its code
+    included) and fault it back in from disk in the middle of a tick. ``MCL_ONFAULT``: the
+    libraries' pages never touched are not read in. Returns ``{"mlockall": True}`` or
+    ``{"mlockall_refused": reason}`` (logged as a warning; never raises)."""
+    import ctypes
+    import ctypes.util
+    import errno
+    import os
+
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or None, use_errno=True)
+        rc = libc.mlockall(1 | 2 | 4)  # MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT
+        if rc != 0 and ctypes.get_errno() == errno.EINVAL:
+            rc = libc.mlockall(1 | 2)
+        if rc != 0:
+            err = ctypes.get_errno()
+            raise OSError(err, os.strerror(err))
+    except (OSError, AttributeError) as e:
+        logger.warning("mlockall_refused: %s (running without it)", e)
+        return {"mlockall_refused": str(e)}
+    return {"mlockall": True}
+
+
+def munlockall() -> None:
+    """Undo :func:`mlockall` (best effort, silent)."""
+    import ctypes
+    import ctypes.util
+
+    try:
+        ctypes.CDLL(ctypes.util.find_library("c") or None).munlockall()
+    except (OSError, AttributeError):
+        pass
 
 
 def _load() -> float | None:
