@@ -72,6 +72,13 @@ def configure(parser) -> None:
         "default 0: the normal scheduler)",
     )
     parser.add_argument(
+        "--nice",
+        type=int,
+        default=0,
+        help="under the normal scheduler, lower the nice value by this much, 0-20 (best "
+        "effort, needs CAP_SYS_NICE; -20: the largest share of a contended core)",
+    )
+    parser.add_argument(
         "--late-after",
         type=float,
         default=0.005,
@@ -98,6 +105,8 @@ def run(args) -> int:
         raise InputError(f"--spin-us: must be ≥ 0, got {args.spin_us}")
     if not 0 <= args.rt_priority <= 99:
         raise InputError(f"--rt-priority: must lie in 0..99, got {args.rt_priority}")
+    if not 0 <= args.nice <= 20:
+        raise InputError(f"--nice: must lie in 0..20, got {args.nice}")
     scenario = load_scenario(args.scenario)
     if scenario.controller.strategy not in STRATEGIES:
         raise InputError(
@@ -132,6 +141,7 @@ def run(args) -> int:
         gc_freeze=not args.no_gc_freeze,
         cpu=args.cpu,
         rt_priority=args.rt_priority,
+        nice=args.nice,
         lock_memory=not args.no_mlock,
     )
     try:

@@ -30,6 +30,13 @@ def configure(parser) -> None:
         help="run under SCHED_FIFO at this priority, 1-99 (best effort; default 0: normal)",
     )
     parser.add_argument(
+        "--nice",
+        type=int,
+        default=0,
+        help="under the normal scheduler, lower the nice value by this much, 0-20 (best "
+        "effort, needs CAP_SYS_NICE; -20: the largest share of a contended core)",
+    )
+    parser.add_argument(
         "--wait-for-command",
         type=float,
         default=0.0,
@@ -48,6 +55,8 @@ def run(args) -> int:
         raise InputError(f"--link-delay-ticks: must be ≥ 0, got {args.link_delay_ticks}")
     if not 0 <= args.rt_priority <= 99:
         raise InputError(f"--rt-priority: must lie in 0..99, got {args.rt_priority}")
+    if not 0 <= args.nice <= 20:
+        raise InputError(f"--nice: must lie in 0..20, got {args.nice}")
     scenario = load_scenario(args.scenario)
     m = run_hardware_sim(
         scenario,
@@ -61,6 +70,7 @@ def run(args) -> int:
         timing=args.timing,
         cpu=args.cpu,
         rt_priority=args.rt_priority,
+        nice=args.nice,
     )
     if not args.quiet:
         print(

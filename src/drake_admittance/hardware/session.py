@@ -477,6 +477,7 @@ def run_controller(
     gc_freeze: bool = True,
     cpu: int | None = None,
     rt_priority: int = 0,
+    nice: int = 0,
     lock_memory: bool = True,
 ):
     """The controller in real time against whatever speaks on ``lcm_url``.
@@ -494,7 +495,8 @@ def run_controller(
     Real time: ``pacing="own"`` (default) paces in :class:`TickTimer` (sleep, then a busy
     wait of the last ``spin`` s before each slot); ``"drake"`` uses
     ``Simulator.set_target_realtime_rate``. ``gc_freeze`` runs the loop under
-    :class:`GcPause`. ``cpu`` / ``rt_priority``: :func:`apply_priority` (best effort).
+    :class:`GcPause`. ``cpu`` / ``rt_priority`` / ``nice``: :func:`apply_priority` (best
+    effort).
     ``lock_memory``: :func:`mlockall` for the loop (best effort; released before the log's
     assembly). What was applied or refused is ``metrics["priority"]``.
 
@@ -516,7 +518,7 @@ def run_controller(
     ctl.initialize_context(ctx, q)
     if pacing not in ("own", "drake"):
         raise ValueError(f"pacing: must be 'own' or 'drake', got {pacing!r}")
-    priority = apply_priority(cpu, rt_priority)
+    priority = apply_priority(cpu, rt_priority, nice)
     h = scenario.controller.period
     t_end = scenario.duration if duration is None else duration
     sim.set_target_realtime_rate(realtime_rate if pacing == "drake" else 0.0)
@@ -660,6 +662,7 @@ def run_hardware_sim(
     cpu: int | None = None,
     gc_freeze: bool = True,
     rt_priority: int = 0,
+    nice: int = 0,
 ) -> dict:
     """The simulated robot in real time on ``lcm_url`` for ``duration`` s (default: the
     scenario's). With ``wait_for_command > 0`` it publishes its initial status every 10 ms and
@@ -678,7 +681,7 @@ def run_hardware_sim(
     sim = Simulator(st.diagram)
     st.initialize_context(sim.get_mutable_context())
     sim.set_target_realtime_rate(realtime_rate)
-    priority = apply_priority(cpu, rt_priority)
+    priority = apply_priority(cpu, rt_priority, nice)
     gc_pause = GcPause(gc_freeze)
 
     def on_chunk(context):
