@@ -116,7 +116,7 @@ def main(argv=None) -> int:
             f"missed deadlines (> 1 tick late) {res['missed_deadlines']} of "
             f"{res['ticks_timed']}, late ticks {res['late_ticks']}, worst lateness "
             f"{f['lateness_max_ms']:.3f} ms; controller CPU {f['cpu_per_tick_ms']:.3f} ms per "
-            f"tick (pacing {res['pacing']}, spin {res['spin_ms']} ms, gc frozen "
+            f"tick (pacing {res['pacing']}, spin {f['spin_ms']:.3g} ms, gc frozen "
             f"{res['gc_freeze']}, {res['priority']}); real-time factor "
             f"{f['real_time_factor']:.3f}"
         )
