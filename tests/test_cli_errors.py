@@ -178,6 +178,8 @@ OTHER_SUBCOMMANDS_BAD = [
     ("tune", ["MISSING_FILE"]),
     ("tune", ["GARBAGE_NPZ"]),
     ("tune", ["BAD_YAML"]),
+    ("control", ["--nice", "21"]),
+    ("control", ["--rt-priority", "100"]),
 ]
 
 
@@ -239,3 +241,11 @@ def test_simulate_out_that_is_a_file_is_one_line(tmp_path, capsys):
     out.write_text("")
     code, lines = _simulate(["--duration", "0.02", "--out", str(out)], capsys)
     assert code == 2 and len(lines) == 1 and "a_file" in lines[0], lines
+
+
+@pytest.mark.parametrize("argv", [["--nice", "-1"], ["--rt-priority", "-3"]])
+def test_hardware_sim_rejects_a_bad_priority_in_one_line(argv, capsys):
+    """hardware-sim shares control's priority options and their checks (nothing started)."""
+    code = cli.main(["hardware-sim", *argv, "--duration", "1"])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and argv[0] in lines[0], lines

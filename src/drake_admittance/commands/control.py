@@ -9,13 +9,19 @@ import json
 import logging
 import pathlib
 
-from drake_admittance.commands._lcm_args import add_lcm_options, channels, check
+from drake_admittance.commands._lcm_args import (
+    add_lcm_options,
+    add_priority_options,
+    channels,
+    check,
+)
 
 logger = logging.getLogger(__name__)
 
 
 def configure(parser) -> None:
     add_lcm_options(parser)
+    add_priority_options(parser)
     parser.add_argument(
         "--out", default=None, help="output directory (default: ./runs/control_<scenario>)"
     )
@@ -62,23 +68,6 @@ def configure(parser) -> None:
         help="do not lock the process's memory during the loop (default: mlockall, best effort)",
     )
     parser.add_argument(
-        "--cpu", type=int, default=None, help="pin the process to this core (best effort)"
-    )
-    parser.add_argument(
-        "--rt-priority",
-        type=int,
-        default=0,
-        help="run under SCHED_FIFO at this priority, 1-99 (best effort, needs CAP_SYS_NICE; "
-        "default 0: the normal scheduler)",
-    )
-    parser.add_argument(
-        "--nice",
-        type=int,
-        default=0,
-        help="under the normal scheduler, lower the nice value by this much, 0-20 (best "
-        "effort, needs CAP_SYS_NICE; -20: the largest share of a contended core)",
-    )
-    parser.add_argument(
         "--late-after",
         type=float,
         default=0.005,
@@ -103,10 +92,6 @@ def run(args) -> int:
         raise InputError(f"--status-timeout: must be > 0, got {args.status_timeout}")
     if not args.spin_us >= 0:
         raise InputError(f"--spin-us: must be ≥ 0, got {args.spin_us}")
-    if not 0 <= args.rt_priority <= 99:
-        raise InputError(f"--rt-priority: must lie in 0..99, got {args.rt_priority}")
-    if not 0 <= args.nice <= 20:
-        raise InputError(f"--nice: must lie in 0..20, got {args.nice}")
     scenario = load_scenario(args.scenario)
     if scenario.controller.strategy not in STRATEGIES:
         raise InputError(

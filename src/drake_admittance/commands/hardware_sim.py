@@ -1,11 +1,17 @@
 """``drake-admittance hardware-sim``: the simulated robot (plant, position loop, hand, F/T
 sensor) speaking lcmt_iiwa_status / lcmt_iiwa_command / lcmt_force_torque in real time."""
 
-from drake_admittance.commands._lcm_args import add_lcm_options, channels, check
+from drake_admittance.commands._lcm_args import (
+    add_lcm_options,
+    add_priority_options,
+    channels,
+    check,
+)
 
 
 def configure(parser) -> None:
     add_lcm_options(parser)
+    add_priority_options(parser)
     parser.add_argument(
         "--link-delay-ticks",
         type=int,
@@ -19,22 +25,6 @@ def configure(parser) -> None:
         default="loop",
         help="loop (default): the controller sees simulate's round trip and wrench-to-joint "
         "lag; path: each path's own lag, the joint status one tick older (docs/hardware.md)",
-    )
-    parser.add_argument(
-        "--cpu", type=int, default=None, help="pin the process to this core (best effort)"
-    )
-    parser.add_argument(
-        "--rt-priority",
-        type=int,
-        default=0,
-        help="run under SCHED_FIFO at this priority, 1-99 (best effort; default 0: normal)",
-    )
-    parser.add_argument(
-        "--nice",
-        type=int,
-        default=0,
-        help="under the normal scheduler, lower the nice value by this much, 0-20 (best "
-        "effort, needs CAP_SYS_NICE; -20: the largest share of a contended core)",
     )
     parser.add_argument(
         "--wait-for-command",
@@ -53,10 +43,6 @@ def run(args) -> int:
     check(args)
     if args.link_delay_ticks < 0:
         raise InputError(f"--link-delay-ticks: must be ≥ 0, got {args.link_delay_ticks}")
-    if not 0 <= args.rt_priority <= 99:
-        raise InputError(f"--rt-priority: must lie in 0..99, got {args.rt_priority}")
-    if not 0 <= args.nice <= 20:
-        raise InputError(f"--nice: must lie in 0..20, got {args.nice}")
     scenario = load_scenario(args.scenario)
     m = run_hardware_sim(
         scenario,
