@@ -343,6 +343,38 @@ def test_a_dof_left_behind_gets_its_own_step_below_eps():
     assert s.events == 0 and np.allclose(s.inertia, M0)
 
 
+def test_a_dof_holding_a_smaller_step_than_its_sibling_catches_up_when_it_rings_on():
+    """Mechanism 8 for a DOF that holds a step: x holds ×9 (4.5 kg), y ×3 (1.5 kg); a y
+    oscillation below ε (0.02 m/s) but above ``sibling_fraction · ε`` starts an event that
+    takes y to x's ratio, once ``persist_time`` has passed since the last event; not before,
+    and not when y's next ×ρ step would already pass x's ratio (y at ×4)."""
+    p = params(
+        hold_off=0.05, dwell=5.0, component_time_constant=0.02, surge_ratio=1e9,
+        renewal_fraction=1.0, active=XYZ, sibling_fraction=0.15, persist_time=0.3,
+    )  # fmt: skip
+
+    def run(y_ratio, since, ticks=400):
+        s0 = ra.robust_initial_state(p)
+        m = np.array(M0)
+        m[3], m[4] = 9 * M0[3], y_ratio * M0[4]
+        s = s0._replace(delta_inertia=m - M0, inertia=m, previous_inertia=m.copy(),
+                        damping=p.damping_ratio * m, since_event=since)  # fmt: skip
+        for i in range(ticks):
+            e = np.zeros(6)
+            e[4] = 0.02 * math.sin(2 * math.pi * 5.0 * i * H)
+            s = step(p, s, e, T=4.0)
+            assert s.psi < p.threshold
+        return s
+
+    caught = run(3.0, 350)  # 0.35 s after the last event, inside the dwell
+    assert caught.events == 1 and caught.inertia[4] == pytest.approx(9 * M0[4])
+    assert caught.inertia[3] == pytest.approx(9 * M0[3]) and caught.inertia[5] == M0[5]
+    early = run(3.0, 0, 280)  # 0.28 s < persist_time: still the step's own transient
+    assert early.events == 0 and early.inertia[4] == pytest.approx(3 * M0[4])
+    close = run(4.0, 350)  # ×3 from ×4 would pass ×9: not left behind
+    assert close.events == 0 and close.inertia[4] == pytest.approx(4 * M0[4])
+
+
 def test_a_surge_starts_the_next_event_before_the_hold_off():
     """Mechanism 7: when the band's RMS reaches ``surge_ratio`` × its value at the last
     event, the next event may start after ``surge_delay`` (here 10 ticks) instead of the

@@ -117,6 +117,10 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    10.6 → 0.6, 2.0, 1.0 mm/s). Its target is the largest ``m/m(0)`` a sibling holds
    (at least ``ρ``): the same arm stiffened, and ``ρ`` alone left z of the 3000 N/m,
    1 kg cell at 3 kg with x at 9 kg, growing below ε for 1.2 s (10.9 mm/s; now 0.26).
+   A DOF that holds a step counts as left behind too once ``persist_time`` has passed
+   since the last event, if its next ×ρ would not pass the largest sibling ratio: on the
+   3000 and 3500 N/m, 0.5 kg cells one DOF went to 13.5 kg and another rang on at 4.5 kg,
+   0.15–0.9 ε, through the hold (5.3 and 16.1 → 1.3 and 3.1 mm/s).
 9. **A ringing that outlasts the step gets another one** (``persist_time``,
    ``persist_fraction``). Mechanism 6 repeats a step only for an oscillation back at its
    peak; a DOF stepped to just above its stability limit rings on, decaying slowly, with
@@ -143,9 +147,11 @@ the sensed wrench ``F_i``)::
         max_active p}                                                       (6, 7, 9)
     event = ψ_i > ε and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
             (surge_delay on a surge)
-    otherwise, while some Δm_j > 5 % m(0)_j and no event in the last hold_off:
-        C = {j active : Δm_j ≤ 5 % m(0)_j, p_j ≥ (sibling_fraction ε)²}, event = C ≠ ∅,
-        with ρ replaced by max(ρ, max_k m_k/m(0)_k over the DOFs holding a step)     (8)
+    otherwise, while some Δm_j > 5 % m(0)_j and no event in the last hold_off, with
+    r = max_k m_k/m(0)_k over the DOFs holding a step:
+        C = {j active : p_j ≥ (sibling_fraction ε)² and (Δm_j ≤ 5 % m(0)_j or (ρ m_j/m(0)_j
+            ≤ r and the last event ≥ persist_time ago))}, event = C ≠ ∅, ρ_j = max(ρ,
+            r m(0)_j/m_j)                                                            (8)
     on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p};  α'_j = p_j / Σ_O p (j ∈ O);
                  B_event = B, P_j = p_j (j ∈ O);
                  Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O
@@ -474,8 +480,10 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
     """The active DOFs a step left behind that now oscillate (mechanism 8), (6,) booleans:
     while another DOF's step is held (``Δm > 5 %`` of ``m(0)``) and no event started within
     the hold-off, each active DOF still at ``m(0)`` whose component's band RMS
-    ``sqrt(p_j)`` [-] has reached ``sibling_fraction · ε``; none when ``sibling_fraction``
-    is 0. ``power`` is this tick's component power [-] (6,)."""
+    ``sqrt(p_j)`` [-] has reached ``sibling_fraction · ε``, and so is each DOF holding a
+    step whose next ×ρ would not pass the largest ``m/m(0)`` a sibling holds, once
+    ``persist_time`` has passed since the last event; none when ``sibling_fraction`` is 0.
+    ``power`` is this tick's component power [-] (6,)."""
     p = params
     none = np.zeros(6, dtype=bool)
     if p.sibling_fraction <= 0.0 or state.since_event < p.hold_off_ticks:
@@ -484,7 +492,12 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
     if not held.any():
         return none
     level = (p.sibling_fraction * p.threshold) ** 2
-    return (p.mask > 0) & ~held & (power >= level)
+    ratio = state.inertia / p.m0
+    top = float(ratio[held & (p.mask > 0)].max()) if (held & (p.mask > 0)).any() else 1.0
+    # a DOF holding a smaller step than a sibling, still ringing persist_time after the event
+    lagging = held & (ratio * p.step_ratio <= top * (1.0 + 1e-9))
+    lagging &= state.since_event >= p.persist_ticks
+    return (p.mask > 0) & (~held | lagging) & (power >= level)
 
 
 def event_candidates(params, state, detected: bool, power: np.ndarray, band: float):
@@ -493,7 +506,7 @@ def event_candidates(params, state, detected: bool, power: np.ndarray, band: flo
     ``band_fraction · ε`` (mechanism 1); ``power``, ``band`` as in :func:`event_gate`.
     A detection the gate lets through (mechanisms 1, 6, 7, 9) steps by ``step_ratio``;
     otherwise the DOFs a step left behind (mechanism 8) step to the largest ``m/m(0)`` a
-    sibling holds, at least ``step_ratio``."""
+    sibling holds, at least ``step_ratio`` (then ``ρ`` is per DOF, (6,))."""
     p = params
     free, candidates = event_gate(p, state, power, band)
     if detected and free:
@@ -502,7 +515,8 @@ def event_candidates(params, state, detected: bool, power: np.ndarray, band: flo
     if not candidates.any():
         return False, candidates, p.step_ratio
     held = (state.delta_inertia > p.returned) & (p.mask > 0)
-    return True, candidates, max(p.step_ratio, float((state.inertia / p.m0)[held].max()))
+    top = float((state.inertia / p.m0)[held].max())  # the largest m / m(0) a sibling holds
+    return True, candidates, np.maximum(p.step_ratio, top * p.m0 / state.inertia)
 
 
 def robust_step(
