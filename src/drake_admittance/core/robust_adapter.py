@@ -396,7 +396,8 @@ class RobustState(NamedTuple):
     the flag of the previous tick's inputs; events: events so far; filter1, filter2: the
     high-pass's state per DOF (transposed direct form II); event_band: the band's RMS
     ``sqrt(Σ p)`` at the last event (0 before the first); peak_power: each DOF's largest
-    component power since the last event (6,; None: zeros).
+    component power since the last event (6,; None: zeros); raised_since: ticks since
+    each DOF was last raised by an event (6,; None: ``since_event`` for every DOF).
     """
 
     delta_inertia: np.ndarray
@@ -414,6 +415,7 @@ class RobustState(NamedTuple):
     filter2: np.ndarray
     event_band: float = 0.0
     peak_power: np.ndarray | None = None
+    raised_since: np.ndarray | None = None
 
 
 #: ``Δm ≤ RETURNED_FRACTION · m(0)`` on every DOF: no step held any more (mechanism 6) [-].
@@ -467,13 +469,22 @@ def event_gate(params: RobustParams, state: RobustState, power: np.ndarray, band
     old = np.zeros(6) if state.peak_power is None else state.peak_power  # (6)
     renewed = power >= p.renewal_fraction**2 * old
     # mechanism 9: a ringing that outlasts ``persist_time`` at a band RMS ≥ persist_fraction · ε
-    ringing = (gap >= p.persist_ticks) & (power >= (p.persist_fraction * p.threshold) ** 2)
+    ringing = (raised_ticks(state) >= p.persist_ticks) & (
+        power >= (p.persist_fraction * p.threshold) ** 2
+    )
     candidates = candidates & (renewed | (ringing & (p.persist_fraction > 0.0)))
     # ... and that carry a share of the oscillation: a DOF back at its own small peak while
     # another rings does not take the step the ringing one needs
     top = float(np.where(p.mask > 0, power, 0.0).max())
     candidates = candidates & (power >= p.share_floor * top)
     return gap >= p.hold_off_ticks and bool(candidates.any()), candidates
+
+
+def raised_ticks(state: RobustState) -> np.ndarray:
+    """Ticks since each DOF was last raised by an event (6,) (mechanisms 8 and 9)."""
+    if state.raised_since is None:
+        return np.full(6, float(state.since_event))
+    return state.raised_since
 
 
 def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarray):
@@ -496,7 +507,7 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
     top = float(ratio[held & (p.mask > 0)].max()) if (held & (p.mask > 0)).any() else 1.0
     # a DOF holding a smaller step than a sibling, still ringing persist_time after the event
     lagging = held & (ratio * p.step_ratio <= top * (1.0 + 1e-9))
-    lagging &= state.since_event >= p.persist_ticks
+    lagging &= raised_ticks(state) >= p.persist_ticks
     return (p.mask > 0) & (~held | lagging) & (power >= level)
 
 
@@ -557,6 +568,7 @@ def robust_step(
     band = math.sqrt(float(power.sum()))
     event_band = state.event_band
     peak = np.zeros(6) if state.peak_power is None else state.peak_power
+    raised = np.minimum(raised_ticks(state) + 1.0, float(NEVER))
     peak = np.maximum(peak * p.peak_decay, power)  # mechanism 6's forgetting peak
     in_band = band >= p.band_fraction * p.threshold
     free, candidates, rho = event_candidates(p, state, detected and in_band, power, band)
@@ -575,6 +587,7 @@ def robust_step(
         events += 1
         event_band = band
         peak = np.where(chosen, power, peak)  # each raised DOF's peak restarts from now
+        raised = np.where(chosen, 0.0, raised)
     b = 1.0 if since < p.dwell_ticks else p.forgetting_factor
     if b < 1.0 and psi < p.quiet_fraction * p.threshold:
         drop = (1.0 - b) * state.delta_inertia
@@ -603,5 +616,5 @@ def robust_step(
     m = p.m0 + dm
     return RobustState(
         dm, m, p.damping_ratio * m, state.inertia, b * target, weights, power, since, psi,
-        detected, events, f1, f2, event_band, peak,
+        detected, events, f1, f2, event_band, peak, raised,
     )  # fmt: skip
