@@ -346,19 +346,21 @@ def test_a_dof_left_behind_gets_its_own_step_below_eps():
 def test_a_dof_holding_a_smaller_step_than_its_sibling_catches_up_when_it_rings_on():
     """Mechanism 8 for a DOF that holds a step: x holds ×9 (4.5 kg), y ×3 (1.5 kg); a y
     oscillation below ε (0.02 m/s) but above ``sibling_fraction · ε`` starts an event that
-    takes y to x's ratio, once ``persist_time`` has passed since the last event; not before,
+    takes y to x's ratio, once ``persist_time`` has passed since y was last raised; not before,
     and not when y's next ×ρ step would already pass x's ratio (y at ×4)."""
     p = params(
         hold_off=0.05, dwell=5.0, component_time_constant=0.02, surge_ratio=1e9,
         renewal_fraction=1.0, active=XYZ, sibling_fraction=0.15, persist_time=0.3,
     )  # fmt: skip
 
-    def run(y_ratio, since, ticks=400):
+    def run(y_ratio, since, ticks=400, y_raised=None):
         s0 = ra.robust_initial_state(p)
         m = np.array(M0)
         m[3], m[4] = 9 * M0[3], y_ratio * M0[4]
         s = s0._replace(delta_inertia=m - M0, inertia=m, previous_inertia=m.copy(),
                         damping=p.damping_ratio * m, since_event=since)  # fmt: skip
+        if y_raised is not None:  # y's own last raise differs from the last event's time
+            s = s._replace(raised_since=np.r_[np.full(4, float(since)), y_raised, since])
         for i in range(ticks):
             e = np.zeros(6)
             e[4] = 0.02 * math.sin(2 * math.pi * 5.0 * i * H)
@@ -371,6 +373,9 @@ def test_a_dof_holding_a_smaller_step_than_its_sibling_catches_up_when_it_rings_
     assert caught.inertia[3] == pytest.approx(9 * M0[3]) and caught.inertia[5] == M0[5]
     early = run(3.0, 0, 280)  # 0.28 s < persist_time: still the step's own transient
     assert early.events == 0 and early.inertia[4] == pytest.approx(3 * M0[4])
+    # the wait counts from y's own last raise, not from an event on another DOF
+    assert run(3.0, 0, 280, y_raised=350).inertia[4] == pytest.approx(9 * M0[4])
+    assert run(3.0, 350, 280, y_raised=0).events == 0
     close = run(4.0, 350)  # ×3 from ×4 would pass ×9: not left behind
     assert close.events == 0 and close.inertia[4] == pytest.approx(4 * M0[4])
 

@@ -118,7 +118,7 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    (at least ``ρ``): the same arm stiffened, and ``ρ`` alone left z of the 3000 N/m,
    1 kg cell at 3 kg with x at 9 kg, growing below ε for 1.2 s (10.9 mm/s; now 0.26).
    A DOF that holds a step counts as left behind too once ``persist_time`` has passed
-   since the last event, if its next ×ρ would not pass the largest sibling ratio: on the
+   since it was last raised, if its next ×ρ would not pass the largest sibling ratio: on the
    3000 and 3500 N/m, 0.5 kg cells one DOF went to 13.5 kg and another rang on at 4.5 kg,
    0.15–0.9 ε, through the hold (5.3 and 16.1 → 1.3 and 3.1 mm/s).
 9. **A ringing that outlasts the step gets another one** (``persist_time``,
@@ -127,11 +127,14 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    ψ above ε for a second or more (3-DOF chart, 3000 N/m, ``m(0)`` = 0.5 kg: y at 4.5 kg,
    band RMS 1–4 ε from 0.9 to 1.8 s, a 14 mm/s residual; 4000 N/m, 0.25 kg: y at 6.75 kg,
    51 mm/s). While a step is held, a DOF whose band RMS is still ``≥ persist_fraction · ε``
-   on its own ``persist_time`` (0.3 s, about one period of the 3.6 Hz ringing) after the
-   last event is a candidate again (residuals 5.3 and 4.3 mm/s). Renewal candidates also
-   need ``share_floor`` of the largest band power over all active DOFs, and an event
-   restarts only the raised DOFs' peaks: in that 3000 N/m cell x, barely moving, was back at
-   its own small peak while y rang, and took the step (x to 13.5 kg) that y needed.
+   on its own ``persist_time`` (0.3 s, about one period of the 3.6 Hz ringing) after it
+   was last raised is a candidate again (residuals 5.3 and 4.3 mm/s). The time counts per
+   DOF: counted from the last event on any DOF, z of the 3500 N/m, 0.25 kg cell waited
+   0.78 s at 6.75 kg ringing at 2.7 ε while x and y took their steps (5.3 → 2.2 mm/s).
+   Renewal candidates also need ``share_floor`` of the largest band power over all active
+   DOFs, and an event restarts only the raised DOFs' peaks: in that 3000 N/m cell x, barely
+   moving, was back at its own small peak while y rang, and took the step (x to 13.5 kg)
+   that y needed.
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -142,15 +145,15 @@ the sensed wrench ``F_i``)::
     B = sqrt(Σ p);  P_j = max of p_j since the last event, times Δm_j/Δm_j(event) as the
                           decay gives the step back
     C = active DOFs if Δm ≤ 5 % m(0) everywhere or (B ≥ surge_ratio · B_event and the last
-        event ≥ surge_delay ago) else {j active : (p_j ≥ renewal_fraction² P_j or (the last
-        event ≥ persist_time ago and p_j ≥ (persist_fraction ε)²)) and p_j ≥ share_floor ·
+        event ≥ surge_delay ago) else {j active : (p_j ≥ renewal_fraction² P_j or (j last
+        raised ≥ persist_time ago and p_j ≥ (persist_fraction ε)²)) and p_j ≥ share_floor ·
         max_active p}                                                       (6, 7, 9)
     event = ψ_i > ε and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
             (surge_delay on a surge)
     otherwise, while some Δm_j > 5 % m(0)_j and no event in the last hold_off, with
     r = max_k m_k/m(0)_k over the DOFs holding a step:
         C = {j active : p_j ≥ (sibling_fraction ε)² and (Δm_j ≤ 5 % m(0)_j or (ρ m_j/m(0)_j
-            ≤ r and the last event ≥ persist_time ago))}, event = C ≠ ∅, ρ_j = max(ρ,
+            ≤ r and j last raised ≥ persist_time ago))}, event = C ≠ ∅, ρ_j = max(ρ,
             r m(0)_j/m_j)                                                            (8)
     on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p};  α'_j = p_j / Σ_O p (j ∈ O);
                  B_event = B, P_j = p_j (j ∈ O);
@@ -222,7 +225,7 @@ class RobustParams:
             (``inf``: never).
         sibling_fraction: while a step is held, an active DOF still at ``m(0)`` with a band
             RMS ≥ this · ε starts an event on itself, ≥ 0 (0: off; mechanism 8).
-        persist_time: a DOF still ringing this long after the last event is a candidate
+        persist_time: a DOF still ringing this long after it was last raised is a candidate
             again [s], ≥ 0 (mechanism 9).
         persist_fraction: ... when its band RMS is ≥ this · ε, ≥ 0 (0: off; mechanism 9).
     """
