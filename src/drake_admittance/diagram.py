@@ -134,9 +134,32 @@ def _first_order_lowpass(n: int, f_hz: float, h: float) -> LinearSystem:
     return LinearSystem(a * I, (1 - a) * I, I, np.zeros((n, n)), h)
 
 
+def control_payload(scenario: Scenario) -> tuple[float, list[float]]:
+    """The payload ``(mass [kg], principal moments about E [kg·m²])`` of the position loop's
+    model: ``scenario.robot.payload_mass`` / ``payload_inertia``, each None standing for the
+    hand the simulated plant carries at E (``human.hand_mass`` / ``hand_inertia``)."""
+    r, hu = scenario.robot, scenario.human
+    mass = hu.hand_mass if r.payload_mass is None else r.payload_mass
+    inertia = hu.hand_inertia if r.payload_inertia is None else r.payload_inertia
+    return float(mass), [float(v) for v in inertia]
+
+
+def MakeControlPlant(scenario: Scenario) -> MultibodyPlant:
+    """The position loop's model (continuous, finalized): the LWR 4+ with the handle and the
+    payload of :func:`control_payload` at E (``robot.MakeLwr4PlusPlant``)."""
+    return robot.MakeLwr4PlusPlant(0.0, *control_payload(scenario))
+
+
 def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     """Adds the plant (with SceneGraph), the control plant and the position loop
     ``q̄ → delay → low-pass → InverseDynamicsController → τ``.
+
+    The inverse-dynamics controller computes ``τ = M̂(q)(kp(q̄ − q) + kd(q̄̇ − q̇)) + Ĉ + ĝ``
+    on the control plant :func:`MakeControlPlant`; its joint stiffness is ``kp M̂``, so the
+    control plant carries the same load at E as the simulated one (by default the hand's
+    inertia, ``robot.payload_*``), as a real controller is configured with its tool's load
+    data. Without it joint 7's model inertia is 2.2e-4 instead of 2.2e-3 kg·m² and the wrist
+    holds only 7.9 N·m/rad against the hand (docs/safety.md §Position loop).
 
     Returns ``(plant, scene_graph, control_plant, q_bar_input, parts)`` where
     ``q_bar_input`` is the input port that takes the joint reference [rad] (7) and ``parts``
@@ -148,7 +171,7 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     robot.AddLwr4Plus(plant)
     AddHumanHand(plant, scenario.human)  # the hand's own inertia, welded at E
     plant.Finalize()
-    control_plant = robot.MakeLwr4PlusPlant(0.0)
+    control_plant = MakeControlPlant(scenario)
     n = plant.num_positions()
     w = 2 * math.pi * r.position_loop_frequency
     kp = np.full(n, w * w)

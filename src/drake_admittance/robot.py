@@ -46,7 +46,10 @@ __all__ = [
     "Q_HOME",
     "models_dir",
     "lwr_urdf_path",
+    "PLACEHOLDER_MASS_KG",
     "AddLwr4Plus",
+    "AddInertiaAtE",
+    "PAYLOAD_MODEL_INSTANCE_NAME",
     "MakeLwr4PlusPlant",
 ]
 
@@ -187,18 +190,76 @@ def AddLwr4Plus(
     return instance
 
 
-def MakeLwr4PlusPlant(time_step: float) -> MultibodyPlant:
-    """A finalized standalone MultibodyPlant holding only the LWR 4+ (base welded at ``W``).
+PLACEHOLDER_MASS_KG = 1e-3
+"""Mass [kg] of a body added by :func:`AddInertiaAtE` with mass 0 but a rotational inertia:
+Drake stores a body's rotational inertia per unit mass, so such a body needs a positive mass.
+1 g is 0.4 % of the arm's smallest apparent mass at E (0.28 kg along x)."""
+
+
+def AddInertiaAtE(
+    plant: MultibodyPlant,
+    name: str,
+    mass: float,
+    inertia,
+    *,
+    frame_name: str = EE_FRAME_NAME,
+) -> ModelInstanceIndex | None:
+    """Welds a rigid body with ``mass`` [kg] (centre of mass at E) and principal moments
+    ``inertia`` = ``(Ix, Iy, Iz)`` [kg·m²] about E's axes to frame E of ``plant`` (not
+    finalized), in a model instance of its own named ``name``, with gravity disabled for it:
+    an inertia that moves with the handle and whose weight the robot does not carry (the
+    human hand of ``systems.human_arm.AddHumanHand``; the controller's payload model of the
+    same hand, ``robot.payload_*`` in a scenario). A zero mass with a non-zero inertia is
+    realised as :data:`PLACEHOLDER_MASS_KG`.
+
+    Returns the model instance, or None when ``mass`` and ``inertia`` are all 0 (nothing is
+    added, the plant is unchanged).
+    """
+    from pydrake.math import RigidTransform
+    from pydrake.multibody.tree import RotationalInertia, SpatialInertia
+
+    m = float(mass)
+    Ix, Iy, Iz = (float(v) for v in inertia)
+    if m == 0.0 and Ix == Iy == Iz == 0.0:
+        return None
+    m = m if m > 0.0 else PLACEHOLDER_MASS_KG
+    instance = plant.AddModelInstance(name)
+    spatial = SpatialInertia.MakeFromCentralInertia(m, np.zeros(3), RotationalInertia(Ix, Iy, Iz))
+    body = plant.AddRigidBody(name, instance, spatial)
+    plant.WeldFrames(plant.GetFrameByName(frame_name), body.body_frame(), RigidTransform())
+    plant.gravity_field().set_enabled(instance, False)
+    return instance
+
+
+PAYLOAD_MODEL_INSTANCE_NAME = "payload"
+"""Model instance (and body) of the payload that :func:`MakeLwr4PlusPlant` adds at E."""
+
+
+def MakeLwr4PlusPlant(
+    time_step: float, payload_mass: float = 0.0, payload_inertia=(0.0, 0.0, 0.0)
+) -> MultibodyPlant:
+    """A finalized standalone MultibodyPlant holding the LWR 4+ (base welded at ``W``) and,
+    optionally, a payload at E.
 
     Useful as the internal model of controllers (e.g. ``InverseDynamicsController``,
     ``DifferentialInverseKinematicsIntegrator``). It has no SceneGraph and no geometry.
 
+    The payload is what a robot controller's load data describes beyond the URDF's handle
+    (which is in the model already): ``payload_mass`` [kg] with its centre of mass at E and
+    principal moments ``payload_inertia`` [kg·m²] about E's axes, weightless
+    (:func:`AddInertiaAtE`). An inverse-dynamics position loop built on this plant scales its
+    gains by the model's mass matrix, so a payload left out of the model makes the loop soft
+    on the joints that carry it (docs/safety.md §Position loop).
+
     Args:
         time_step: discrete update period, s (> 0 for a discrete plant, 0 for continuous).
+        payload_mass: kg, ≥ 0 (default 0: no payload).
+        payload_inertia: kg·m², 3 principal moments about E's x, y, z (default none).
     """
     if not time_step >= 0.0:
         raise ValueError(f"time_step must be >= 0 s, got {time_step!r}")
     plant = MultibodyPlant(time_step)
     AddLwr4Plus(plant, weld_base=True)
+    AddInertiaAtE(plant, PAYLOAD_MODEL_INSTANCE_NAME, payload_mass, payload_inertia)
     plant.Finalize()
     return plant

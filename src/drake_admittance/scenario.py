@@ -139,6 +139,13 @@ class RobotParams:
     )  # rad, q(0) (default: robot.Q_HOME)
     position_loop_frequency: float = 30.0  # Hz, inverse-dynamics loop: kp = (2πf)², kd = 2ζ(2πf)
     position_loop_damping_ratio: float = 0.7  # -, ζ of the inverse-dynamics loop
+    payload_mass: float | None = None
+    # ^ kg, the load data of the position loop's model beyond the URDF's 0.3 kg handle: a
+    # weightless mass at E (the robot does not carry the hand's weight). None = human.hand_mass,
+    # what the simulated plant carries at E (docs/safety.md §Position loop)
+    payload_inertia: list[float] | None = None
+    # ^ kg·m², that payload's principal moments about E's x, y, z. None = human.hand_inertia:
+    # left out, the inverse-dynamics gains of joint 7 (kp·M₇₇) drop 10× (7.9 N·m/rad)
     reference_bandwidth: float = 12.0  # Hz, 2nd-order low-pass on q̄ (the real robot's bandwidth)
     reference_damping_ratio: float = 0.7  # -, ζ of that low-pass
     command_delay_ticks: int = 1  # control periods of delay on the joint command (≥ 0)
@@ -484,6 +491,15 @@ def _check_robot(r: RobotParams) -> None:
     ):
         v = getattr(r, name)
         _need(_finite(v) and v > 0, f"robot.{name}", "must be positive", v)
+    if r.payload_mass is not None:
+        _need(
+            _finite(r.payload_mass) and r.payload_mass >= 0,
+            "robot.payload_mass",
+            "must be ≥ 0 [kg] (or null: human.hand_mass)",
+            r.payload_mass,
+        )
+    if r.payload_inertia is not None:
+        _check_principal_moments("robot.payload_inertia", r.payload_inertia)
     _need(
         r.command_delay_ticks >= 0,
         "robot.command_delay_ticks",
@@ -508,6 +524,23 @@ def _check_robot(r: RobotParams) -> None:
     _need(r.ik in IK_KINDS, "robot.ik", f"must be one of {IK_KINDS}", r.ik)
 
 
+def _check_principal_moments(name: str, inertia) -> None:
+    """Three non-negative principal moments [kg·m²] that a rigid body can have."""
+    _need(
+        len(inertia) == 3 and all(_finite(v) and v >= 0 for v in inertia),
+        name,
+        "needs 3 non-negative moments [kg·m²] about E's x, y, z",
+        inertia,
+    )
+    Ix, Iy, Iz = inertia
+    _need(
+        Ix + Iy >= Iz and Iy + Iz >= Ix and Iz + Ix >= Iy,
+        name,
+        "must satisfy the triangle inequality of principal moments",
+        inertia,
+    )
+
+
 def _check_human(h: HumanParams) -> None:
     for name in ("relaxed_stiffness", "stiff_stiffness", "relaxed_damping", "stiff_damping"):
         _check_six(f"human.{name}", getattr(h, name), nonneg=True)
@@ -517,12 +550,7 @@ def _check_human(h: HumanParams) -> None:
         "must be ≥ 0 [kg]",
         h.hand_mass,
     )
-    _need(
-        len(h.hand_inertia) == 3 and all(_finite(v) and v >= 0 for v in h.hand_inertia),
-        "human.hand_inertia",
-        "needs 3 non-negative moments [kg·m²] about E's x, y, z",
-        h.hand_inertia,
-    )
+    _check_principal_moments("human.hand_inertia", h.hand_inertia)
     for name in ("max_force", "max_torque"):
         v = getattr(h, name)
         _need(
@@ -531,13 +559,6 @@ def _check_human(h: HumanParams) -> None:
             "must be > 0 (.inf for an unbounded hand) [N, N·m]",
             v,
         )
-    Ix, Iy, Iz = h.hand_inertia
-    _need(
-        Ix + Iy >= Iz and Iy + Iz >= Ix and Iz + Ix >= Iy,
-        "human.hand_inertia",
-        "must satisfy the triangle inequality of principal moments",
-        h.hand_inertia,
-    )
     for k, e in enumerate(h.episodes):
         for name in ("start", "ramp_up", "hold", "ramp_down"):
             v = getattr(e, name)

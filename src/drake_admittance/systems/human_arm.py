@@ -9,6 +9,7 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import LeafSystem
 
+from drake_admittance import robot
 from drake_admittance.core import human as core
 from drake_admittance.core.admittance import rotation_exp
 from drake_admittance.systems._plant_body import PlantBodyReader
@@ -167,10 +168,9 @@ class HumanArm(LeafSystem):
 #: Name of the model instance (and its body) that holds the hand's own inertia.
 HAND_MODEL_INSTANCE_NAME = "human_hand"
 
-#: Mass [kg] of the hand body when ``hand_mass`` is 0 but ``hand_inertia`` is not: Drake
-#: stores a body's rotational inertia per unit mass, so a body with rotational inertia needs
-#: a positive mass. 1 g is 0.4 % of the arm's smallest apparent mass at E (0.28 kg along x).
-PLACEHOLDER_MASS_KG = 1e-3
+#: Mass [kg] of the hand body when ``hand_mass`` is 0 but ``hand_inertia`` is not (see
+#: :data:`drake_admittance.robot.PLACEHOLDER_MASS_KG`).
+PLACEHOLDER_MASS_KG = robot.PLACEHOLDER_MASS_KG
 
 
 def AddHumanHand(plant, params, frame_name: str | None = None):
@@ -204,19 +204,10 @@ def AddHumanHand(plant, params, frame_name: str | None = None):
         params: a :class:`drake_admittance.scenario.HumanParams`.
         frame_name: the grip frame (default ``robot.EE_FRAME_NAME``).
     """
-    from pydrake.multibody.tree import RotationalInertia, SpatialInertia
-
-    from drake_admittance import robot
-
-    m = float(params.hand_mass)
-    Ix, Iy, Iz = (float(v) for v in params.hand_inertia)
-    if m == 0.0 and Ix == Iy == Iz == 0.0:
-        return None
-    m = m if m > 0.0 else PLACEHOLDER_MASS_KG
-    instance = plant.AddModelInstance(HAND_MODEL_INSTANCE_NAME)
-    inertia = SpatialInertia.MakeFromCentralInertia(m, np.zeros(3), RotationalInertia(Ix, Iy, Iz))
-    body = plant.AddRigidBody(HAND_MODEL_INSTANCE_NAME, instance, inertia)
-    E = plant.GetFrameByName(frame_name or robot.EE_FRAME_NAME)
-    plant.WeldFrames(E, body.body_frame(), RigidTransform())
-    plant.gravity_field().set_enabled(instance, False)
-    return instance
+    return robot.AddInertiaAtE(
+        plant,
+        HAND_MODEL_INSTANCE_NAME,
+        params.hand_mass,
+        params.hand_inertia,
+        frame_name=frame_name or robot.EE_FRAME_NAME,
+    )
