@@ -25,5 +25,5 @@ controller:
   strategy: robust
   active_dofs: [false, false, true, false, false, false]
   weights: [0, 0, 1, 0, 0, 0]
-  threshold: 0.6768  # tuned on `rz_calibration` (benchmarks/calibrate_scenarios.py)
-  strategy_thresholds: {paper: 8.25, robust: 0.6768}  # tuned on `rz_calibration` (benchmarks/calibrate_scenarios.py)
+  threshold: 0.2321  # tuned on `rz_calibration` (benchmarks/calibrate_scenarios.py)
+  strategy_thresholds: {paper: 3, robust: 0.2321}  # tuned on `rz_calibration` (benchmarks/calibrate_scenarios.py)
