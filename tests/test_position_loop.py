@@ -1,6 +1,6 @@
 """The position loop's model (``diagram.MakeControlPlant``, ``robot.payload_*``): the
 inverse-dynamics controller's plant carries the same load at E as the simulated plant, so
-its joint stiffness ``kp M̂`` is the designed one on every joint (docs/safety.md §5)."""
+its joint stiffness ``kp M̂`` is the designed one on every joint (docs/safety.md, section 5)."""
 
 import math
 

@@ -159,7 +159,7 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     control plant carries the same load at E as the simulated one (by default the hand's
     inertia, ``robot.payload_*``), as a real controller is configured with its tool's load
     data. Without it joint 7's model inertia is 2.2e-4 instead of 2.2e-3 kg·m² and the wrist
-    holds only 7.9 N·m/rad against the hand (docs/safety.md §Position loop).
+    holds only 7.9 N·m/rad against the hand (docs/safety.md, section 5).
 
     Returns ``(plant, scene_graph, control_plant, q_bar_input, parts)`` where
     ``q_bar_input`` is the input port that takes the joint reference [rad] (7) and ``parts``

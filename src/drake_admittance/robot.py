@@ -249,7 +249,7 @@ def MakeLwr4PlusPlant(
     principal moments ``payload_inertia`` [kg·m²] about E's axes, weightless
     (:func:`AddInertiaAtE`). An inverse-dynamics position loop built on this plant scales its
     gains by the model's mass matrix, so a payload left out of the model makes the loop soft
-    on the joints that carry it (docs/safety.md §Position loop).
+    on the joints that carry it (docs/safety.md, section 5).
 
     Args:
         time_step: discrete update period, s (> 0 for a discrete plant, 0 for continuous).

@@ -142,7 +142,7 @@ class RobotParams:
     payload_mass: float | None = None
     # ^ kg, the load data of the position loop's model beyond the URDF's 0.3 kg handle: a
     # weightless mass at E (the robot does not carry the hand's weight). None = human.hand_mass,
-    # what the simulated plant carries at E (docs/safety.md §Position loop)
+    # what the simulated plant carries at E (docs/safety.md, section 5)
     payload_inertia: list[float] | None = None
     # ^ kg·m², that payload's principal moments about E's x, y, z. None = human.hand_inertia:
     # left out, the inverse-dynamics gains of joint 7 (kp·M₇₇) drop 10× (7.9 N·m/rad)

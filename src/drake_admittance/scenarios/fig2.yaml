@@ -25,5 +25,5 @@ sensor:
   seed: 0
 controller:
   threshold: 1.78
-  strategy_thresholds: {paper: 1.78, robust: 0.1272}  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
+  strategy_thresholds: {paper: 1.78, robust: 0.1277}  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
   forgetting_factor: 0.998

@@ -22,5 +22,5 @@ sensor:
   seed: 11
 controller:
   strategy: robust
-  threshold: 0.1272  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
-  strategy_thresholds: {paper: 1.78, robust: 0.1272}  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
+  threshold: 0.1277  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
+  strategy_thresholds: {paper: 1.78, robust: 0.1277}  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)

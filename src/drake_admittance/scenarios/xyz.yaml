@@ -25,5 +25,5 @@ controller:
   strategy: robust
   active_dofs: [false, false, false, true, true, true]
   weights: [0, 0, 0, 0.3333333333333333, 0.3333333333333333, 0.3333333333333334]
-  threshold: 0.1531  # tuned on `xyz_calibration` (benchmarks/calibrate_scenarios.py)
-  strategy_thresholds: {paper: 1.09, robust: 0.1531}  # tuned on `xyz_calibration` (benchmarks/calibrate_scenarios.py)
+  threshold: 0.1533  # tuned on `xyz_calibration` (benchmarks/calibrate_scenarios.py)
+  strategy_thresholds: {paper: 1.1, robust: 0.1533}  # tuned on `xyz_calibration` (benchmarks/calibrate_scenarios.py)

@@ -24,5 +24,5 @@ controller:
   strategy: robust
   active_dofs: [false, false, false, false, true, false]
   weights: [0, 0, 0, 0, 1, 0]
-  threshold: 0.1262  # tuned on `y_axis_calibration` (benchmarks/calibrate_scenarios.py)
-  strategy_thresholds: {paper: 1.76, robust: 0.1262}  # tuned on `y_axis_calibration` (benchmarks/calibrate_scenarios.py)
+  threshold: 0.1265  # tuned on `y_axis_calibration` (benchmarks/calibrate_scenarios.py)
+  strategy_thresholds: {paper: 1.78, robust: 0.1265}  # tuned on `y_axis_calibration` (benchmarks/calibrate_scenarios.py)
