@@ -340,25 +340,35 @@ def test_loopback_is_simulate_with_the_controller_one_tick_later():
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["fig2", "fig2_robust"])
 def test_loopback_reproduces_simulate_stabilization_figures(name):
-    """The whole 12 s run with sensor noise: every stiff window's peak envelope, settle time,
-    residual and detection latency (metrics.py) within 10 % of ``simulate``'s, the same
-    detections, passivity kept, no deficit."""
+    """The whole 12 s run with sensor noise: every stiff window's peak envelope, settle time
+    and residual (metrics.py) within 10 % of ``simulate``'s, its onset within one tick, every
+    detection at ``simulate``'s tick or one tick later, passivity kept, no deficit.
+
+    The detections are compared tick by tick, not through the windows' detection latency:
+    the link's measured motion reaches the detector up to one tick late (docs/hardware.md), so
+    a window that begins between a burst's first tick in ``simulate`` and in the loopback
+    (fig2_robust: 2.030 / 2.031 s) counts that burst in one run and not in the other, and the
+    latencies differ by the gap to the next burst (0.014 s) while every detection agrees."""
     from drake_admittance.hardware.session import run_loopback
     from drake_admittance.simulation import run_scenario
 
     sc = load_scenario(name)
+    h = sc.controller.period
     ra, rb = run_loopback(sc), run_scenario(sc, progress=False)
     a, b = ra.metrics, rb.metrics
     assert len(a["windows"]) == len(b["windows"]) == 2
     for x, y in zip(a["windows"], b["windows"], strict=True):
-        for k in ("peak_envelope_mm_s", "settle_time", "residual_mm_s", "detection_latency"):
+        for k in ("peak_envelope_mm_s", "settle_time", "residual_mm_s"):
             if y.get(k) is None:
                 assert x.get(k) is None, k
                 continue
             assert x[k] == pytest.approx(y[k], rel=0.10, abs=1e-3), k
+        assert abs(x["onset"] - y["onset"]) <= h + 1e-9
     assert a["passivity_violations"] == 0 and a["deficit"] == 0.0
-    n_a, n_b = (int(np.sum(r.arrays["detected"] > 0.5)) for r in (ra, rb))
-    assert n_b > 0 and n_a == n_b
+    t_a, t_b = (r.arrays["t"][r.arrays["detected"] > 0.5] for r in (ra, rb))
+    assert t_b.size > 0 and t_a.size == t_b.size
+    lag = t_a - t_b
+    assert np.all((lag > -1e-9) & (lag < h + 1e-9)), np.unique(np.round(lag / h))
 
 
 @pytest.mark.slow
