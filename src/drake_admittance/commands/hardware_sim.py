@@ -1,11 +1,17 @@
 """``drake-admittance hardware-sim``: the simulated robot (plant, position loop, hand, F/T
 sensor) speaking lcmt_iiwa_status / lcmt_iiwa_command / lcmt_force_torque in real time."""
 
-from drake_admittance.commands._lcm_args import add_lcm_options, channels, check
+from drake_admittance.commands._lcm_args import (
+    add_lcm_options,
+    add_priority_options,
+    channels,
+    check,
+)
 
 
 def configure(parser) -> None:
     add_lcm_options(parser)
+    add_priority_options(parser)
     parser.add_argument(
         "--link-delay-ticks",
         type=int,
@@ -19,15 +25,6 @@ def configure(parser) -> None:
         default="loop",
         help="loop (default): the controller sees simulate's round trip and wrench-to-joint "
         "lag; path: each path's own lag, the joint status one tick older (docs/hardware.md)",
-    )
-    parser.add_argument(
-        "--cpu", type=int, default=None, help="pin the process to this core (best effort)"
-    )
-    parser.add_argument(
-        "--rt-priority",
-        type=int,
-        default=0,
-        help="run under SCHED_FIFO at this priority, 1-99 (best effort; default 0: normal)",
     )
     parser.add_argument(
         "--wait-for-command",
@@ -46,8 +43,6 @@ def run(args) -> int:
     check(args)
     if args.link_delay_ticks < 0:
         raise InputError(f"--link-delay-ticks: must be ≥ 0, got {args.link_delay_ticks}")
-    if not 0 <= args.rt_priority <= 99:
-        raise InputError(f"--rt-priority: must lie in 0..99, got {args.rt_priority}")
     scenario = load_scenario(args.scenario)
     m = run_hardware_sim(
         scenario,
@@ -61,6 +56,7 @@ def run(args) -> int:
         timing=args.timing,
         cpu=args.cpu,
         rt_priority=args.rt_priority,
+        nice=args.nice,
     )
     if not args.quiet:
         print(
