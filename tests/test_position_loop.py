@@ -124,3 +124,25 @@ def test_the_wrist_holds_the_designed_stiffness_against_the_hand():
     k_bare = _joint_stiffness(with_overrides(s, **NO_PAYLOAD), 6)
     assert k_bare == pytest.approx(kp * _mass_matrix(robot.MakeLwr4PlusPlant(0.0), q0)[6, 6])
     assert k_bare < 0.15 * k
+
+
+@pytest.mark.slow
+def test_rz_settles_once_the_wrist_model_carries_the_hand():
+    """The rotational scenario meets the stabilization targets with the default strategy (peak
+    envelope ≤ 30 mm/s at the 0.1 m grip radius, settle ≤ 0.5 s, residual ≤ 5 mm/s, 0 relaxed
+    false detections, passive), and the same run on the light model does not settle in time:
+    the wrist's position loop, not the strategy, was what failed."""
+    from drake_admittance.simulation import run_scenario
+
+    s = load_scenario("rz")
+    assert s.controller.strategy == "robust"
+    for ov, ok in (({}, True), (NO_PAYLOAD, False)):
+        m = run_scenario(with_overrides(s, **ov), progress=False).metrics
+        (w,) = m["windows"]
+        assert m["passivity_violations"] == 0 and not m["deficit"]
+        settled = not w["still_oscillating"] and w["settle_time"] <= 0.5
+        assert settled is ok, (ov, w["settle_time"])
+        if ok:
+            assert w["peak_envelope_mm_s"] <= 30 and w["residual_mm_s"] <= 5
+            assert m["relaxed_false_detections"] == 0
+            assert m["peak_inertia"] <= s.controller.robust.max_inertia[2]
