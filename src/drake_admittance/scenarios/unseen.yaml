@@ -28,5 +28,5 @@ sensor:
   seed: 3
 controller:
   threshold: 1.78  # the paper's shipped epsilon, as fig2 (strategy_thresholds: tuned)
-  strategy_thresholds: {paper: 4.19, robust: 0.2585}  # tuned on `unseen_calibration` (benchmarks/calibrate_scenarios.py)
+  strategy_thresholds: {paper: 4.25, robust: 0.2596}  # tuned on `unseen_calibration` (benchmarks/calibrate_scenarios.py)
   forgetting_factor: 0.998
