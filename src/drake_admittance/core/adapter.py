@@ -89,6 +89,10 @@ class AdapterParams:
     m_bar: np.ndarray = field(init=False, repr=False, compare=False)
     x_dot_bound: np.ndarray = field(init=False, repr=False, compare=False)
     beta6: np.ndarray = field(init=False, repr=False, compare=False)  # β as a 6-vector
+    # the same constants as Python floats, for the steps' float paths:
+    # (Ẋ, m̄, 2α, 2α/Ẋ²) and (m(0), R_d), each a tuple of 6
+    hot_bounds: tuple = field(init=False, repr=False, compare=False)
+    hot_nominal: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         s = object.__setattr__
@@ -120,6 +124,10 @@ class AdapterParams:
         for k, a in derived.items():
             a.setflags(write=False)
             s(self, k, a)
+        t = {k: tuple(a.tolist()) for k, a in derived.items()}
+        s(self, "hot_bounds",
+          (t["x_dot_bound"], t["m_bar"], t["spend_gain"], t["spend_gain_at_bound"]))  # fmt: skip
+        s(self, "hot_nominal", (t["m0"], t["damping_ratio"]))
 
 
 class AdapterState(NamedTuple):
@@ -147,17 +155,15 @@ def inertia_increment(
     """``s`` of eq. (22) with the guards of the module docstring [kg·m², kg] (6,)."""
     if not detected:
         return np.zeros(6)
-    return guarded_increment(
-        state.inertia,
-        state.previous_inertia,
+    s = _spend(
+        state.inertia.tolist(),
+        state.previous_inertia.tolist(),
         tank_energy,
-        velocity,
+        velocity.tolist(),
         params.min_energy,
-        params.x_dot_bound,
-        params.m_bar,
-        params.spend_gain,
-        params.spend_gain_at_bound,
+        params.hot_bounds,
     )
+    return np.zeros(6) if s is None else np.array(s)
 
 
 def guarded_increment(
@@ -177,24 +183,81 @@ def guarded_increment(
     inactive DOFs) over ``V_j²``, ``V_j = Ẋ_j`` or ``κ|v_j|`` above it, capped by ``m̄``.
     ``spend_gain_at_bound = 2α/Ẋ²`` (precomputed) takes the all-``V = Ẋ`` case in one
     multiplication; None always uses the general formula. The one home of the rule that keeps
-    the deficit at 0, for every adapter that pays from the tank."""
-    rise = inertia - previous_inertia
-    np.maximum(rise, 0.0, out=rise)
-    # ``.dot`` is the BLAS call of ``@`` (same bits), a numpy reduction such as ``.any()``
-    # costs ~3 elementwise operations: the booleans are tested as a Python list
-    unpaid = 0.5 * float(rise.dot(velocity * velocity))
+    the deficit at 0, for every adapter that pays from the tank (computed by :func:`_spend`)."""
+    bounds = (
+        tuple(x_dot_bound.tolist()),
+        tuple(m_bar.tolist()),
+        tuple(spend_gain.tolist()),
+        None if spend_gain_at_bound is None else tuple(spend_gain_at_bound.tolist()),
+    )
+    s = _spend(
+        inertia.tolist(), previous_inertia.tolist(), tank_energy, velocity.tolist(),
+        min_energy, bounds,
+    )  # fmt: skip
+    return np.zeros(6) if s is None else np.array(s)
+
+
+def _spend(inertia, previous_inertia, tank_energy, velocity, min_energy, bounds):
+    """:func:`guarded_increment` on Python floats: ``inertia``, ``previous_inertia`` and
+    ``velocity`` as 6 floats each, ``bounds = (Ẋ, m̄, 2α, 2α/Ẋ² or None)`` as tuples of 6
+    floats. Returns the 6 increments as a tuple, or None when nothing can be spent (all 0).
+
+    Elementwise on floats (+, −, ×, ÷ and comparisons give the bits numpy's ufuncs would; a
+    numpy call on a 6-vector costs ~20 float operations), written out per DOF (a loop or a
+    comprehension costs more than the arithmetic); the one reduction, the unpaid energy, is
+    numpy's ``dot`` (BLAS) as before."""
+    x_dot_bound, m_bar, spend_gain, spend_gain_at_bound = bounds
+    m0, m1, m2, m3, m4, m5 = inertia
+    p0, p1, p2, p3, p4, p5 = previous_inertia
+    v0, v1, v2, v3, v4, v5 = velocity
+    r0, r1, r2, r3, r4, r5 = m0 - p0, m1 - p1, m2 - p2, m3 - p3, m4 - p4, m5 - p5
+    # ``rise`` = max(m − m_prev, 0), NaN kept like np.maximum. A DOF that did not rise adds
+    # exactly 0 to the BLAS dot (±0 · v² summed from +0 is +0: the sign of a zero rise does
+    # not matter), so the dot runs only when some DOF rose (or is NaN)
+    if r0 <= 0.0 and r1 <= 0.0 and r2 <= 0.0 and r3 <= 0.0 and r4 <= 0.0 and r5 <= 0.0:
+        unpaid = 0.0
+    else:
+        rise = np.array((
+            r0 if not r0 < 0.0 else 0.0, r1 if not r1 < 0.0 else 0.0,
+            r2 if not r2 < 0.0 else 0.0, r3 if not r3 < 0.0 else 0.0,
+            r4 if not r4 < 0.0 else 0.0, r5 if not r5 < 0.0 else 0.0,
+        ))  # fmt: skip
+        vsq = np.array((v0 * v0, v1 * v1, v2 * v2, v3 * v3, v4 * v4, v5 * v5))
+        unpaid = 0.5 * float(rise.dot(vsq))
     energy = tank_energy - min_energy - unpaid
     energy -= SAFETY * (abs(tank_energy) + min_energy)
     if energy <= 0.0:
-        return np.zeros(6)
-    speed = np.abs(velocity)
-    fast = speed > x_dot_bound
-    if spend_gain_at_bound is not None and True not in fast.tolist():  # eq. (22), V = Ẋ
-        s = spend_gain_at_bound * energy
-    else:
-        bound = np.where(fast, VELOCITY_MARGIN * speed, x_dot_bound)
-        s = spend_gain * energy / (bound * bound)
-    return np.minimum(s, m_bar, out=s)
+        return None
+    X0, X1, X2, X3, X4, X5 = x_dot_bound
+    # |v_j| > Ẋ_j without abs(): v_j > Ẋ_j or −v_j > Ẋ_j (both False for NaN, like numpy)
+    if spend_gain_at_bound is not None and not (
+        v0 > X0 or -v0 > X0 or v1 > X1 or -v1 > X1 or v2 > X2 or -v2 > X2
+        or v3 > X3 or -v3 > X3 or v4 > X4 or -v4 > X4 or v5 > X5 or -v5 > X5
+    ):  # eq. (22), V = Ẋ
+        g0, g1, g2, g3, g4, g5 = spend_gain_at_bound
+        s0, s1, s2 = g0 * energy, g1 * energy, g2 * energy
+        s3, s4, s5 = g3 * energy, g4 * energy, g5 * energy
+    else:  # V_j = κ|v_j| where |v_j| > Ẋ_j
+        k = VELOCITY_MARGIN
+        a0, a1, a2, a3, a4, a5 = abs(v0), abs(v1), abs(v2), abs(v3), abs(v4), abs(v5)
+        b0 = k * a0 if a0 > X0 else X0
+        b1 = k * a1 if a1 > X1 else X1
+        b2 = k * a2 if a2 > X2 else X2
+        b3 = k * a3 if a3 > X3 else X3
+        b4 = k * a4 if a4 > X4 else X4
+        b5 = k * a5 if a5 > X5 else X5
+        g0, g1, g2, g3, g4, g5 = spend_gain
+        s0, s1, s2 = g0 * energy / (b0 * b0), g1 * energy / (b1 * b1), g2 * energy / (b2 * b2)
+        s3, s4, s5 = g3 * energy / (b3 * b3), g4 * energy / (b4 * b4), g5 * energy / (b5 * b5)
+    # np.minimum(s, m̄): s where s ≤ m̄ or s is NaN, else m̄
+    c0, c1, c2, c3, c4, c5 = m_bar
+    return (
+        s0 if not s0 > c0 else c0, s1 if not s1 > c1 else c1, s2 if not s2 > c2 else c2,
+        s3 if not s3 > c3 else c3, s4 if not s4 > c4 else c4, s5 if not s5 > c5 else c5,
+    )  # fmt: skip
+
+
+_new_state = tuple.__new__  # AdapterState(...) without the NamedTuple's Python __new__
 
 
 def adapter_step(
@@ -212,9 +275,30 @@ def adapter_step(
         detected: the detector's flag at tick ``i``.
         tank_energy: ``T_i`` [J].
         velocity: admittance velocity ``v_i`` [rad/s, m/s] (6,).
+
+    On a detection the returned ``Δm``, ``m``, ``d`` are views of one new array.
     """
-    dm = params.beta6 * state.delta_inertia  # β Δm_i, the same bits as β (a float) times it
-    if detected:  # else s = 0 and β Δm_i + 0 is β Δm_i (Δm ≥ 0: no −0 to turn into +0)
-        dm += inertia_increment(params, state, detected, tank_energy, velocity)
-    m = params.m0 + dm
-    return AdapterState(dm, m, params.damping_ratio * m, state.inertia)
+    if not detected:  # s = 0: β Δm_i + 0 is β Δm_i (Δm ≥ 0: no −0 to turn into +0)
+        dm = params.beta6 * state.delta_inertia  # the same bits as β (a float) times it
+        m = params.m0 + dm
+        return _new_state(AdapterState, (dm, m, params.damping_ratio * m, state.inertia))
+    s = _spend(
+        state.inertia.tolist(), state.previous_inertia.tolist(), tank_energy,
+        velocity.tolist(), params.min_energy, params.hot_bounds,
+    )  # fmt: skip
+    if s is None:  # nothing spendable: s = 0, as on a tick without a detection
+        dm = params.beta6 * state.delta_inertia
+        m = params.m0 + dm
+        return _new_state(AdapterState, (dm, m, params.damping_ratio * m, state.inertia))
+    s0, s1, s2, s3, s4, s5 = s
+    beta = params.forgetting_factor
+    (M0, M1, M2, M3, M4, M5), (R0, R1, R2, R3, R4, R5) = params.hot_nominal
+    q0, q1, q2, q3, q4, q5 = state.delta_inertia.tolist()
+    q0, q1, q2 = beta * q0 + s0, beta * q1 + s1, beta * q2 + s2
+    q3, q4, q5 = beta * q3 + s3, beta * q4 + s4, beta * q5 + s5
+    n0, n1, n2, n3, n4, n5 = M0 + q0, M1 + q1, M2 + q2, M3 + q3, M4 + q4, M5 + q5
+    out = np.array(
+        (q0, q1, q2, q3, q4, q5, n0, n1, n2, n3, n4, n5,
+         R0 * n0, R1 * n1, R2 * n2, R3 * n3, R4 * n4, R5 * n5)
+    )  # fmt: skip
+    return _new_state(AdapterState, (out[0:6], out[6:12], out[12:18], state.inertia))

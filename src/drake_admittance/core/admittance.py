@@ -39,10 +39,8 @@ class AdmittanceParams:
     mask: np.ndarray = field(init=False, repr=False, compare=False)
     partial: bool = field(init=False, repr=False, compare=False)  # some DOF is inactive
     rotates: bool = field(init=False, repr=False, compare=False)  # some rotational DOF active
-    # h and 1/h as 6-vectors: an array × array product costs ~60 % of a Python-float × array
-    # one, and gives the same bits
-    h6: np.ndarray = field(init=False, repr=False, compare=False)
-    inv_h6: np.ndarray = field(init=False, repr=False, compare=False)
+    # (h, 1/h, partial, rotates, the mask as 6 floats): the step's constants in one lookup
+    hot: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         object.__setattr__(self, "period", _validate.scalar("period", self.period))
@@ -52,10 +50,8 @@ class AdmittanceParams:
         object.__setattr__(self, "mask", mask)
         object.__setattr__(self, "partial", not all(self.active_dofs))
         object.__setattr__(self, "rotates", any(self.active_dofs[:3]))
-        for name, value in (("h6", self.period), ("inv_h6", 1.0 / self.period)):
-            a = np.full(6, value)
-            a.setflags(write=False)
-            object.__setattr__(self, name, a)
+        hot = (self.period, 1.0 / self.period, self.partial, self.rotates, tuple(mask.tolist()))
+        object.__setattr__(self, "hot", hot)
 
 
 class AdmittanceState(NamedTuple):
@@ -86,22 +82,30 @@ def rotation_exp(w: np.ndarray) -> np.ndarray:
 
 
 def _rotation_exp(wx: float, wy: float, wz: float) -> np.ndarray:
-    th2 = wx * wx + wy * wy + wz * wz
+    return np.array(_rotation_exp_entries(wx, wy, wz)).reshape(3, 3)
+
+
+def _rotation_exp_entries(wx: float, wy: float, wz: float) -> tuple:
+    """The nine entries of ``exp([w]×)``, row by row, as Python floats."""
+    xx, yy, zz = wx * wx, wy * wy, wz * wz
+    th2 = xx + yy + zz
     if th2 < 1e-24:
         # Second-order series; exact to rounding for |w| < 1e-12.
-        return np.array((1.0, -wz, wy, wz, 1.0, -wx, -wy, wx, 1.0)).reshape(3, 3)
+        return (1.0, -wz, wy, wz, 1.0, -wx, -wy, wx, 1.0)
     th = math.sqrt(th2)
     a = math.sin(th) / th
     b = (1.0 - math.cos(th)) / th2
-    bxy, bxz, byz = b * wx * wy, b * wx * wz, b * wy * wz
+    bx = b * wx
+    bxy, bxz, byz = bx * wy, bx * wz, b * wy * wz
     ax, ay, az = a * wx, a * wy, a * wz
-    return np.array(
-        (
-            1.0 - b * (wy * wy + wz * wz), bxy - az, bxz + ay,
-            bxy + az, 1.0 - b * (wx * wx + wz * wz), byz - ax,
-            bxz - ay, byz + ax, 1.0 - b * (wx * wx + wy * wy),
-        )
-    ).reshape(3, 3)  # fmt: skip
+    return (
+        1.0 - b * (yy + zz), bxy - az, bxz + ay,
+        bxy + az, 1.0 - b * (xx + zz), byz - ax,
+        bxz - ay, byz + ax, 1.0 - b * (xx + yy),
+    )  # fmt: skip
+
+
+_new_state = tuple.__new__  # AdmittanceState(...) without the NamedTuple's Python __new__
 
 
 def admittance_step(
@@ -119,28 +123,40 @@ def admittance_step(
         wrench: ``F_i``, the human's wrench on the robot at E, in W [N·m, N] (6,).
         inertia: ``m_i`` [kg·m², kg] (6,), positive.
         damping: ``d_i`` [N·m·s/rad, N·s/m] (6,), non-negative.
+
+    The returned velocity, acceleration and position are views of one new array.
     """
-    v = state.velocity
-    # Few numpy calls, each on whole 6-vectors (~0.3 µs each, allocations as much): in-place
-    # arithmetic, constants as arrays, ``.dot`` (the same BLAS call as ``@``, a third of its
-    # overhead); every element sees the same operations as eq. (4) written out.
-    v_next = inertia * v
-    v_next += params.h6 * wrench
-    den = params.h6 * damping
-    den += inertia
-    v_next /= den
-    if params.partial:
-        v_next *= params.mask
-    a_next = v_next - v
-    a_next *= params.inv_h6
-    # p and R on Python floats (3 numbers: cheaper than numpy calls), the same operations
-    h = params.period
-    wx, wy, wz, vx, vy, vz = v_next.tolist()
+    # The elementwise part on Python floats: a numpy call on a 6-vector costs ~0.25 µs, a
+    # float operation ~0.015 µs, and IEEE +, −, ×, ÷ give the same bits either way. The
+    # reductions stay numpy's (BLAS, whose summation order a Python sum does not reproduce).
+    h, ih, partial, rotates, factors = params.hot
+    v0, v1, v2, v3, v4, v5 = state.velocity.tolist()
+    F0, F1, F2, F3, F4, F5 = wrench.tolist()
+    m0, m1, m2, m3, m4, m5 = inertia.tolist()
+    d0, d1, d2, d3, d4, d5 = damping.tolist()
+    n0 = (m0 * v0 + h * F0) / (h * d0 + m0)
+    n1 = (m1 * v1 + h * F1) / (h * d1 + m1)
+    n2 = (m2 * v2 + h * F2) / (h * d2 + m2)
+    n3 = (m3 * v3 + h * F3) / (h * d3 + m3)
+    n4 = (m4 * v4 + h * F4) / (h * d4 + m4)
+    n5 = (m5 * v5 + h * F5) / (h * d5 + m5)
+    if partial:  # × 0.0, not = 0.0: the same bits as the masked array (−0.0 included)
+        k0, k1, k2, k3, k4, k5 = factors
+        n0, n1, n2, n3, n4, n5 = n0 * k0, n1 * k1, n2 * k2, n3 * k3, n4 * k4, n5 * k5
     x, y, z = state.p_WE.tolist()
-    p_next = np.array((h * vx + x, h * vy + y, h * vz + z))
-    if params.rotates:
-        R_next = _rotation_exp(h * wx, h * wy, h * wz).dot(state.R_WE)
+    values = (
+        n0, n1, n2, n3, n4, n5,
+        (n0 - v0) * ih, (n1 - v1) * ih, (n2 - v2) * ih,
+        (n3 - v3) * ih, (n4 - v4) * ih, (n5 - v5) * ih,
+        n0 * n0, n1 * n1, n2 * n2, n3 * n3, n4 * n4, n5 * n5,
+        h * n3 + x, h * n4 + y, h * n5 + z,
+    )  # fmt: skip
+    if rotates:
+        out = np.array(values + _rotation_exp_entries(h * n0, h * n1, h * n2))
+        R_next = out[21:30].reshape(3, 3).dot(state.R_WE)
     else:
+        out = np.array(values)
         R_next = state.R_WE
-    K_next = 0.5 * float(inertia.dot(v_next * v_next))
-    return AdmittanceState(v_next, a_next, p_next, R_next, K_next)
+    v_next = out[0:6]
+    K_next = 0.5 * float(inertia.dot(out[12:18]))  # ½ Σ m v², BLAS as before
+    return _new_state(AdmittanceState, (v_next, out[6:12], out[18:21], R_next, K_next))

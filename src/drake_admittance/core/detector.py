@@ -41,6 +41,8 @@ class DetectorParams:
     active_dofs: tuple = (True,) * 6
     velocity_gain: np.ndarray = field(init=False, repr=False, compare=False)
     acceleration_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    # (acceleration_gain, velocity_gain) as tuples of Python floats, for the step
+    hot_gains: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         s = object.__setattr__
@@ -62,6 +64,7 @@ class DetectorParams:
             a.setflags(write=False)
         s(self, "velocity_gain", vel_gain)
         s(self, "acceleration_gain", acc_gain)
+        s(self, "hot_gains", (tuple(acc_gain.tolist()), tuple(vel_gain.tolist())))
 
 
 def detection_index(
@@ -83,10 +86,17 @@ def detection_index(
     Returns:
         ``(ψ, detected)``.
     """
-    r = reference_acceleration - measured_acceleration
-    r *= params.acceleration_gain
-    e = reference_velocity - measured_velocity
-    e *= params.velocity_gain
-    r += e
-    psi = math.sqrt(float(r.dot(r)))  # .dot: the BLAS call of ``@``, less overhead
+    # r = Δẍ ⊙ (mask/Ẍ) + Δẋ ⊙ (mask R_d/Ẋ) on Python floats (the same IEEE operations as
+    # numpy's, 30 of them cost about as much as 2 numpy calls), ψ = √(r·r) by numpy's dot (BLAS)
+    A0, A1, A2, A3, A4, A5 = reference_acceleration.tolist()
+    B0, B1, B2, B3, B4, B5 = measured_acceleration.tolist()
+    V0, V1, V2, V3, V4, V5 = reference_velocity.tolist()
+    W0, W1, W2, W3, W4, W5 = measured_velocity.tolist()
+    (a0, a1, a2, a3, a4, a5), (g0, g1, g2, g3, g4, g5) = params.hot_gains
+    r = np.array((
+        (A0 - B0) * a0 + (V0 - W0) * g0, (A1 - B1) * a1 + (V1 - W1) * g1,
+        (A2 - B2) * a2 + (V2 - W2) * g2, (A3 - B3) * a3 + (V3 - W3) * g3,
+        (A4 - B4) * a4 + (V4 - W4) * g4, (A5 - B5) * a5 + (V5 - W5) * g5,
+    ))  # fmt: skip
+    psi = math.sqrt(float(r.dot(r)))
     return psi, psi > params.threshold

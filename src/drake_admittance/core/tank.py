@@ -108,4 +108,7 @@ def tank_step(
         deficit += params.min_energy - T_next
         T_next = params.min_energy
     # The next state keeps references to ``inertia`` and ``damping``: callers pass fresh arrays.
-    return TankState(T_next, deficit, inertia, damping)
+    return _new_state(TankState, (T_next, deficit, inertia, damping))
+
+
+_new_state = tuple.__new__  # TankState(...) without the NamedTuple's Python __new__
