@@ -43,6 +43,7 @@ Units: inertia kg·m² or kg, damping N·m·s/rad or N·s/m, energy J, velocity 
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -217,12 +218,12 @@ def _spend(inertia, previous_inertia, tank_energy, velocity, min_energy, bounds)
     if r0 <= 0.0 and r1 <= 0.0 and r2 <= 0.0 and r3 <= 0.0 and r4 <= 0.0 and r5 <= 0.0:
         unpaid = 0.0
     else:
-        rise = np.array((
+        rise = _frombuffer(_pack6(
             r0 if not r0 < 0.0 else 0.0, r1 if not r1 < 0.0 else 0.0,
             r2 if not r2 < 0.0 else 0.0, r3 if not r3 < 0.0 else 0.0,
             r4 if not r4 < 0.0 else 0.0, r5 if not r5 < 0.0 else 0.0,
         ))  # fmt: skip
-        vsq = np.array((v0 * v0, v1 * v1, v2 * v2, v3 * v3, v4 * v4, v5 * v5))
+        vsq = _frombuffer(_pack6(v0 * v0, v1 * v1, v2 * v2, v3 * v3, v4 * v4, v5 * v5))
         unpaid = 0.5 * float(rise.dot(vsq))
     energy = tank_energy - min_energy - unpaid
     energy -= SAFETY * (abs(tank_energy) + min_energy)
@@ -258,6 +259,11 @@ def _spend(inertia, previous_inertia, tank_energy, velocity, min_energy, bounds)
 
 
 _new_state = tuple.__new__  # AdapterState(...) without the NamedTuple's Python __new__
+# Python floats → float64 arrays as packed bytes (np.array of a tuple costs ~330 instructions
+# per element to discover its type, this ~60); a bytearray where the array is returned
+_pack6 = struct.Struct("6d").pack
+_pack18 = struct.Struct("18d").pack
+_frombuffer = np.frombuffer
 
 
 def adapter_step(
@@ -297,8 +303,8 @@ def adapter_step(
     q0, q1, q2 = beta * q0 + s0, beta * q1 + s1, beta * q2 + s2
     q3, q4, q5 = beta * q3 + s3, beta * q4 + s4, beta * q5 + s5
     n0, n1, n2, n3, n4, n5 = M0 + q0, M1 + q1, M2 + q2, M3 + q3, M4 + q4, M5 + q5
-    out = np.array(
-        (q0, q1, q2, q3, q4, q5, n0, n1, n2, n3, n4, n5,
-         R0 * n0, R1 * n1, R2 * n2, R3 * n3, R4 * n4, R5 * n5)
-    )  # fmt: skip
+    out = _frombuffer(bytearray(_pack18(
+        q0, q1, q2, q3, q4, q5, n0, n1, n2, n3, n4, n5,
+        R0 * n0, R1 * n1, R2 * n2, R3 * n3, R4 * n4, R5 * n5,
+    )))  # fmt: skip
     return _new_state(AdapterState, (out[0:6], out[6:12], out[12:18], state.inertia))

@@ -17,6 +17,7 @@ N·m·s/rad, N·s/m (damping), J (energy).
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -106,6 +107,11 @@ def _rotation_exp_entries(wx: float, wy: float, wz: float) -> tuple:
 
 
 _new_state = tuple.__new__  # AdmittanceState(...) without the NamedTuple's Python __new__
+# Python floats → one float64 array: packed bytes, then a view (np.array of a tuple costs
+# ~330 instructions per element to discover its type, this ~60); a bytearray keeps it writable
+_pack_plain = struct.Struct("21d").pack  # v (6), a (6), v² (6), p (3)
+_pack_rotating = struct.Struct("30d").pack  # ... and exp(h[ω]×) (9)
+_frombuffer = np.frombuffer
 
 
 def admittance_step(
@@ -144,18 +150,26 @@ def admittance_step(
         k0, k1, k2, k3, k4, k5 = factors
         n0, n1, n2, n3, n4, n5 = n0 * k0, n1 * k1, n2 * k2, n3 * k3, n4 * k4, n5 * k5
     x, y, z = state.p_WE.tolist()
-    values = (
-        n0, n1, n2, n3, n4, n5,
-        (n0 - v0) * ih, (n1 - v1) * ih, (n2 - v2) * ih,
-        (n3 - v3) * ih, (n4 - v4) * ih, (n5 - v5) * ih,
-        n0 * n0, n1 * n1, n2 * n2, n3 * n3, n4 * n4, n5 * n5,
-        h * n3 + x, h * n4 + y, h * n5 + z,
-    )  # fmt: skip
     if rotates:
-        out = np.array(values + _rotation_exp_entries(h * n0, h * n1, h * n2))
+        values = _pack_rotating(
+            n0, n1, n2, n3, n4, n5,
+            (n0 - v0) * ih, (n1 - v1) * ih, (n2 - v2) * ih,
+            (n3 - v3) * ih, (n4 - v4) * ih, (n5 - v5) * ih,
+            n0 * n0, n1 * n1, n2 * n2, n3 * n3, n4 * n4, n5 * n5,
+            h * n3 + x, h * n4 + y, h * n5 + z,
+            *_rotation_exp_entries(h * n0, h * n1, h * n2),
+        )  # fmt: skip
+        out = _frombuffer(bytearray(values))
         R_next = out[21:30].reshape(3, 3).dot(state.R_WE)
     else:
-        out = np.array(values)
+        values = _pack_plain(
+            n0, n1, n2, n3, n4, n5,
+            (n0 - v0) * ih, (n1 - v1) * ih, (n2 - v2) * ih,
+            (n3 - v3) * ih, (n4 - v4) * ih, (n5 - v5) * ih,
+            n0 * n0, n1 * n1, n2 * n2, n3 * n3, n4 * n4, n5 * n5,
+            h * n3 + x, h * n4 + y, h * n5 + z,
+        )  # fmt: skip
+        out = _frombuffer(bytearray(values))
         R_next = state.R_WE
     v_next = out[0:6]
     K_next = 0.5 * float(inertia.dot(out[12:18]))  # ½ Σ m v², BLAS as before

@@ -13,6 +13,7 @@ rad/s or m/s, accelerations in rad/s² or m/s², ``R_d`` in 1/s; ψ is dimension
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -93,10 +94,14 @@ def detection_index(
     V0, V1, V2, V3, V4, V5 = reference_velocity.tolist()
     W0, W1, W2, W3, W4, W5 = measured_velocity.tolist()
     (a0, a1, a2, a3, a4, a5), (g0, g1, g2, g3, g4, g5) = params.hot_gains
-    r = np.array((
+    r = _frombuffer(_pack6(
         (A0 - B0) * a0 + (V0 - W0) * g0, (A1 - B1) * a1 + (V1 - W1) * g1,
         (A2 - B2) * a2 + (V2 - W2) * g2, (A3 - B3) * a3 + (V3 - W3) * g3,
         (A4 - B4) * a4 + (V4 - W4) * g4, (A5 - B5) * a5 + (V5 - W5) * g5,
-    ))  # fmt: skip
+    ))  # packed bytes: cheaper than np.array of a tuple; read-only, used here only
     psi = math.sqrt(float(r.dot(r)))
     return psi, psi > params.threshold
+
+
+_pack6 = struct.Struct("6d").pack
+_frombuffer = np.frombuffer
