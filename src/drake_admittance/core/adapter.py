@@ -205,26 +205,27 @@ def _spend(inertia, previous_inertia, tank_energy, velocity, min_energy, bounds)
 
     Elementwise on floats (+, −, ×, ÷ and comparisons give the bits numpy's ufuncs would; a
     numpy call on a 6-vector costs ~20 float operations), written out per DOF (a loop or a
-    comprehension costs more than the arithmetic); the one reduction, the unpaid energy, is
-    numpy's ``dot`` (BLAS) as before."""
+    comprehension costs more than the arithmetic); the one sum, the unpaid energy, in order from
+    +0 (not BLAS's fused multiply-adds: see docs/speed.md; the same bits with one active
+    DOF)."""
     x_dot_bound, m_bar, spend_gain, spend_gain_at_bound = bounds
     m0, m1, m2, m3, m4, m5 = inertia
     p0, p1, p2, p3, p4, p5 = previous_inertia
     v0, v1, v2, v3, v4, v5 = velocity
     r0, r1, r2, r3, r4, r5 = m0 - p0, m1 - p1, m2 - p2, m3 - p3, m4 - p4, m5 - p5
     # ``rise`` = max(m − m_prev, 0), NaN kept like np.maximum. A DOF that did not rise adds
-    # exactly 0 to the BLAS dot (±0 · v² summed from +0 is +0: the sign of a zero rise does
-    # not matter), so the dot runs only when some DOF rose (or is NaN)
+    # exactly 0 to the sum (±0 · v² summed from +0 is +0), so it runs only when some DOF rose
     if r0 <= 0.0 and r1 <= 0.0 and r2 <= 0.0 and r3 <= 0.0 and r4 <= 0.0 and r5 <= 0.0:
         unpaid = 0.0
     else:
-        rise = _frombuffer(_pack6(
-            r0 if not r0 < 0.0 else 0.0, r1 if not r1 < 0.0 else 0.0,
-            r2 if not r2 < 0.0 else 0.0, r3 if not r3 < 0.0 else 0.0,
-            r4 if not r4 < 0.0 else 0.0, r5 if not r5 < 0.0 else 0.0,
-        ))  # fmt: skip
-        vsq = _frombuffer(_pack6(v0 * v0, v1 * v1, v2 * v2, v3 * v3, v4 * v4, v5 * v5))
-        unpaid = 0.5 * float(rise.dot(vsq))
+        r0, r1, r2 = (r0 if not r0 < 0.0 else 0.0, r1 if not r1 < 0.0 else 0.0,
+                      r2 if not r2 < 0.0 else 0.0)  # fmt: skip
+        r3, r4, r5 = (r3 if not r3 < 0.0 else 0.0, r4 if not r4 < 0.0 else 0.0,
+                      r5 if not r5 < 0.0 else 0.0)  # fmt: skip
+        unpaid = 0.5 * (
+            0.0 + r0 * (v0 * v0) + r1 * (v1 * v1) + r2 * (v2 * v2)
+            + r3 * (v3 * v3) + r4 * (v4 * v4) + r5 * (v5 * v5)
+        )  # fmt: skip
     energy = tank_energy - min_energy - unpaid
     energy -= SAFETY * (abs(tank_energy) + min_energy)
     if energy <= 0.0:
@@ -261,7 +262,6 @@ def _spend(inertia, previous_inertia, tank_energy, velocity, min_energy, bounds)
 _new_state = tuple.__new__  # AdapterState(...) without the NamedTuple's Python __new__
 # Python floats → float64 arrays as packed bytes (np.array of a tuple costs ~330 instructions
 # per element to discover its type, this ~60); a bytearray where the array is returned
-_pack6 = struct.Struct("6d").pack
 _pack18 = struct.Struct("18d").pack
 _frombuffer = np.frombuffer
 

@@ -109,8 +109,8 @@ def _rotation_exp_entries(wx: float, wy: float, wz: float) -> tuple:
 _new_state = tuple.__new__  # AdmittanceState(...) without the NamedTuple's Python __new__
 # Python floats → one float64 array: packed bytes, then a view (np.array of a tuple costs
 # ~330 instructions per element to discover its type, this ~60); a bytearray keeps it writable
-_pack_plain = struct.Struct("21d").pack  # v (6), a (6), v² (6), p (3)
-_pack_rotating = struct.Struct("30d").pack  # ... and exp(h[ω]×) (9)
+_pack_plain = struct.Struct("15d").pack  # v (6), a (6), p (3)
+_pack_rotating = struct.Struct("24d").pack  # ... and exp(h[ω]×) (9)
 _frombuffer = np.frombuffer
 
 
@@ -131,10 +131,15 @@ def admittance_step(
         damping: ``d_i`` [N·m·s/rad, N·s/m] (6,), non-negative.
 
     The returned velocity, acceleration and position are views of one new array.
+
+    Sums of products (``Σ m v²`` here, and in the tank, detector and adapter) are written out
+    in order from +0 on floats: numpy's ``dot`` would call BLAS, which fuses each multiply-add
+    (FMA) and so can differ in the last bit when two or more DOFs are non-zero; with one
+    active DOF both give the same bits (docs/speed.md).
     """
-    # The elementwise part on Python floats: a numpy call on a 6-vector costs ~0.25 µs, a
-    # float operation ~0.015 µs, and IEEE +, −, ×, ÷ give the same bits either way. The
-    # reductions stay numpy's (BLAS, whose summation order a Python sum does not reproduce).
+    # On Python floats: a numpy call on a 6-vector costs as much as ~25 float operations,
+    # and IEEE +, −, ×, ÷ give the same bits either way. The rotation's 3×3 product stays
+    # numpy's (.dot); the sum Σ m v² is written out (see the docstring).
     h, ih, partial, rotates, factors = params.hot
     v0, v1, v2, v3, v4, v5 = state.velocity.tolist()
     F0, F1, F2, F3, F4, F5 = wrench.tolist()
@@ -155,22 +160,24 @@ def admittance_step(
             n0, n1, n2, n3, n4, n5,
             (n0 - v0) * ih, (n1 - v1) * ih, (n2 - v2) * ih,
             (n3 - v3) * ih, (n4 - v4) * ih, (n5 - v5) * ih,
-            n0 * n0, n1 * n1, n2 * n2, n3 * n3, n4 * n4, n5 * n5,
             h * n3 + x, h * n4 + y, h * n5 + z,
             *_rotation_exp_entries(h * n0, h * n1, h * n2),
         )  # fmt: skip
         out = _frombuffer(bytearray(values))
-        R_next = out[21:30].reshape(3, 3).dot(state.R_WE)
+        R_next = out[15:24].reshape(3, 3).dot(state.R_WE)
     else:
         values = _pack_plain(
             n0, n1, n2, n3, n4, n5,
             (n0 - v0) * ih, (n1 - v1) * ih, (n2 - v2) * ih,
             (n3 - v3) * ih, (n4 - v4) * ih, (n5 - v5) * ih,
-            n0 * n0, n1 * n1, n2 * n2, n3 * n3, n4 * n4, n5 * n5,
             h * n3 + x, h * n4 + y, h * n5 + z,
         )  # fmt: skip
         out = _frombuffer(bytearray(values))
         R_next = state.R_WE
     v_next = out[0:6]
-    K_next = 0.5 * float(inertia.dot(out[12:18]))  # ½ Σ m v², BLAS as before
-    return _new_state(AdmittanceState, (v_next, out[6:12], out[18:21], R_next, K_next))
+    # K = ½ Σ m v², summed in order from +0 (see the docstring)
+    K_next = 0.5 * (
+        0.0 + m0 * (n0 * n0) + m1 * (n1 * n1) + m2 * (n2 * n2)
+        + m3 * (n3 * n3) + m4 * (n4 * n4) + m5 * (n5 * n5)
+    )  # fmt: skip
+    return _new_state(AdmittanceState, (v_next, out[6:12], out[12:15], R_next, K_next))

@@ -13,7 +13,6 @@ rad/s or m/s, accelerations in rad/s² or m/s², ``R_d`` in 1/s; ψ is dimension
 from __future__ import annotations
 
 import math
-import struct
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -87,21 +86,20 @@ def detection_index(
     Returns:
         ``(ψ, detected)``.
     """
-    # r = Δẍ ⊙ (mask/Ẍ) + Δẋ ⊙ (mask R_d/Ẋ) on Python floats (the same IEEE operations as
-    # numpy's, 30 of them cost about as much as 2 numpy calls), ψ = √(r·r) by numpy's dot (BLAS)
+    # r = Δẍ ⊙ (mask/Ẍ) + Δẋ ⊙ (mask R_d/Ẋ) and ψ = √(Σ r²) on Python floats: the same IEEE
+    # operations as numpy's elementwise ones, the sum in order from +0 (not BLAS's fused
+    # multiply-adds: see docs/speed.md; the same bits with one active DOF)
     A0, A1, A2, A3, A4, A5 = reference_acceleration.tolist()
     B0, B1, B2, B3, B4, B5 = measured_acceleration.tolist()
     V0, V1, V2, V3, V4, V5 = reference_velocity.tolist()
     W0, W1, W2, W3, W4, W5 = measured_velocity.tolist()
     (a0, a1, a2, a3, a4, a5), (g0, g1, g2, g3, g4, g5) = params.hot_gains
-    r = _frombuffer(_pack6(
-        (A0 - B0) * a0 + (V0 - W0) * g0, (A1 - B1) * a1 + (V1 - W1) * g1,
-        (A2 - B2) * a2 + (V2 - W2) * g2, (A3 - B3) * a3 + (V3 - W3) * g3,
-        (A4 - B4) * a4 + (V4 - W4) * g4, (A5 - B5) * a5 + (V5 - W5) * g5,
-    ))  # packed bytes: cheaper than np.array of a tuple; read-only, used here only
-    psi = math.sqrt(float(r.dot(r)))
+    r0 = (A0 - B0) * a0 + (V0 - W0) * g0
+    r1 = (A1 - B1) * a1 + (V1 - W1) * g1
+    r2 = (A2 - B2) * a2 + (V2 - W2) * g2
+    r3 = (A3 - B3) * a3 + (V3 - W3) * g3
+    r4 = (A4 - B4) * a4 + (V4 - W4) * g4
+    r5 = (A5 - B5) * a5 + (V5 - W5) * g5
+    psi = math.sqrt(0.0 + r0 * r0 + r1 * r1 + r2 * r2 + r3 * r3 + r4 * r4 + r5 * r5)
     return psi, psi > params.threshold
 
-
-_pack6 = struct.Struct("6d").pack
-_frombuffer = np.frombuffer

@@ -93,15 +93,24 @@ def tank_step(
     """
     T = state.energy
     phi = 1.0 if T <= params.max_energy else 0.0
-    v2 = velocity * velocity
-    # ``.dot``: the same BLAS ddot as ``@`` (same bits) with a third of its call overhead
-    P_D = float(state.previous_damping.dot(v2))
-    dm = inertia - state.previous_inertia
+    # On Python floats (a numpy call on a 6-vector costs as much as ~25 float operations),
+    # the sums written out in order from +0: numpy's ``dot`` would call BLAS, whose fused
+    # multiply-adds can differ in the last bit when two or more DOFs move (docs/speed.md)
+    v0, v1, v2, v3, v4, v5 = velocity.tolist()
+    d0, d1, d2, d3, d4, d5 = state.previous_damping.tolist()
+    m0, m1, m2, m3, m4, m5 = inertia.tolist()
+    p0, p1, p2, p3, p4, p5 = state.previous_inertia.tolist()
+    q0, q1, q2, q3, q4, q5 = v0 * v0, v1 * v1, v2 * v2, v3 * v3, v4 * v4, v5 * v5
+    P_D = 0.0 + d0 * q0 + d1 * q1 + d2 * q2 + d3 * q3 + d4 * q4 + d5 * q5
+    k0, k1, k2, k3, k4, k5 = m0 - p0, m1 - p1, m2 - p2, m3 - p3, m4 - p4, m5 - p5
     # γ = 1 where the inertia grows (extraction is always booked), φ elsewhere. ΔK_j > 0
     # exactly where m grows (and v_j ≠ 0), so with φ = 0 only the positive part is booked.
     if not phi:
-        np.maximum(dm, 0.0, out=dm)
-    booked = 0.5 * float(dm.dot(v2))
+        k0, k1, k2 = (k0 if not k0 < 0.0 else 0.0, k1 if not k1 < 0.0 else 0.0,
+                      k2 if not k2 < 0.0 else 0.0)  # fmt: skip
+        k3, k4, k5 = (k3 if not k3 < 0.0 else 0.0, k4 if not k4 < 0.0 else 0.0,
+                      k5 if not k5 < 0.0 else 0.0)  # fmt: skip
+    booked = 0.5 * (0.0 + k0 * q0 + k1 * q1 + k2 * q2 + k3 * q3 + k4 * q4 + k5 * q5)
     T_next = T + phi * params.period * P_D - booked
     deficit = state.deficit
     if T_next < params.min_energy:
