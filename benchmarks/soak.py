@@ -91,12 +91,13 @@ def run_soak(minutes: float, step: float = 0.1, progress: bool = True, log: bool
     ``log`` the loggers are built too, so ``rss_mb`` shows their growth."""
     from pydrake.systems.analysis import Simulator
 
-    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.diagram import ConfigureSimulator, MakeAdmittanceDiagram
 
     scenario = soak_scenario(minutes)
     rss_before_build = rss_mib()
     loop = MakeAdmittanceDiagram(scenario, log=log)
     simulator = Simulator(loop.diagram)
+    ConfigureSimulator(simulator, scenario)
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
     simulator.Initialize()

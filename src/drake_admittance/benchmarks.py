@@ -180,7 +180,7 @@ def measure_breakdown(scenario=None, duration: float = 2.0) -> dict:
 
     from pydrake.systems.analysis import Simulator
 
-    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.diagram import ConfigureSimulator, MakeAdmittanceDiagram
     from drake_admittance.scenario import load_scenario, with_overrides
 
     scenario = load_scenario("fig2") if scenario is None else scenario
@@ -218,6 +218,7 @@ def measure_breakdown(scenario=None, duration: float = 2.0) -> dict:
         for cls, attr, fn in saved:
             setattr(cls, attr, fn)
     simulator = Simulator(loop.diagram)
+    ConfigureSimulator(simulator, scenario)
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
     simulator.Initialize()
@@ -258,7 +259,7 @@ def measure_plant_only(scenario=None, duration: float | None = None, chunk: floa
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
 
-    from drake_admittance.diagram import AddLwr4PlusWithPositionControl
+    from drake_admittance.diagram import AddLwr4PlusWithPositionControl, ConfigureSimulator
     from drake_admittance.scenario import load_scenario
 
     scenario = scenario if scenario is not None else load_scenario("fig2")
@@ -270,6 +271,7 @@ def measure_plant_only(scenario=None, duration: float | None = None, chunk: floa
     builder.Connect(source.get_output_port(), q_bar_input)
     diagram = builder.Build()
     simulator = Simulator(diagram)
+    ConfigureSimulator(simulator, scenario)  # as in the closed loop
     context = simulator.get_mutable_context()
     plant_ctx = plant.GetMyMutableContextFromRoot(context)
     plant.SetPositions(plant_ctx, q0)
@@ -311,13 +313,14 @@ def measure_full_loop(scenario=None, duration: float | None = None, chunk: float
     """
     from pydrake.systems.analysis import Simulator
 
-    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.diagram import ConfigureSimulator, MakeAdmittanceDiagram
     from drake_admittance.scenario import load_scenario
 
     scenario = scenario if scenario is not None else load_scenario("fig2")
     t_end = float(scenario.duration if duration is None else duration)
     loop = MakeAdmittanceDiagram(scenario)
     simulator = Simulator(loop.diagram)
+    ConfigureSimulator(simulator, scenario)
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
     simulator.Initialize()

@@ -177,6 +177,22 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     return plant, scene_graph, control_plant, q_bar_input, parts
 
 
+def ConfigureSimulator(simulator, scenario: Scenario):
+    """Sets the integrator of ``simulator``, whose diagram holds
+    :func:`AddLwr4PlusWithPositionControl`'s position loop: explicit Euler, at most one step
+    per control period ``h``. Returns the integrator.
+
+    The loop's only continuous state is the InverseDynamicsController's PID integral, and its
+    gain is zero: no output depends on it, so the scheme cannot change a result (fig2's arrays
+    are bit-identical with either). Drake's default, error-controlled RK3, evaluates three
+    stages per step, and each stage moves the context's time and continuous state, which
+    invalidates every cache entry that depends on them across the whole diagram; Euler does
+    that once (docs/speed.md)."""
+    from pydrake.systems.analysis import ResetIntegratorFromFlags
+
+    return ResetIntegratorFromFlags(simulator, "explicit_euler", scenario.controller.period)
+
+
 def MakeSimulationPlant(scenario: Scenario) -> MultibodyPlant:
     """A finalized discrete plant with the same model as the loop's simulated plant (the
     LWR 4+ and the hand's inertia of ``scenario.human``, see :func:`AddHumanHand`), without

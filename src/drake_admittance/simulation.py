@@ -139,11 +139,12 @@ def run_scenario(
     """
     from pydrake.systems.analysis import Simulator
 
-    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.diagram import ConfigureSimulator, MakeAdmittanceDiagram
 
     if loop is None:
         loop = MakeAdmittanceDiagram(scenario, meshcat=meshcat)
     simulator = Simulator(loop.diagram)
+    ConfigureSimulator(simulator, scenario)
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
     simulator.Initialize()
