@@ -115,13 +115,13 @@ def state_from_vector(x, copy: bool = True) -> WrenchGuardState:
 def guard_step(params: WrenchGuardParams, state: WrenchGuardState, sample):
     """One tick: ``(wrench (6), code, next_state)`` for the sensed ``sample`` (6)."""
     F = np.asarray(sample, dtype=float).reshape(6)
-    # F·F is finite iff every entry is, unless it overflows (|F| > 1e154): then the exact
-    # check decides; a third of np.isfinite(F).all()'s cost on the healthy path
-    if not math.isfinite(F @ F) and not np.isfinite(F).all():
+    Fs = F.tolist()
+    # Σ F is finite if every entry is (NaN and ±inf propagate; a finite sum that overflows
+    # goes to the exact check): far cheaper than np.isfinite(F).all() on the healthy path
+    if not math.isfinite(sum(Fs)) and not np.isfinite(F).all():
         return np.zeros(6), NON_FINITE, WrenchGuardState(state.previous, 0, NON_FINITE, 0)
     # the tests on Python floats (F is finite here): a numpy reduction (.all()) costs
     # several elementwise operations on 6 numbers; the comparisons are the same
-    Fs = F.tolist()
     repeats = state.repeats + 1 if Fs == state.previous.tolist() else 0
     if params.frozen_ticks > 0 and repeats >= params.frozen_ticks:
         return np.zeros(6), FROZEN, WrenchGuardState(F, repeats, FROZEN, 0)

@@ -21,10 +21,10 @@ def checked(system, port, context) -> np.ndarray:
     """``port.Eval(context)``, raising :class:`NonFiniteInputError` naming the system, the
     port and the time when any entry is not finite."""
     value = port.Eval(context)
-    # v·v is finite iff every entry is (unless it overflows, |v| > 1e154: numpy then warns
-    # and the exact re-check decides);
-    # about half the cost of np.isfinite(v).all() on a 6-vector, and this runs ~13× a tick
-    if not math.isfinite(value.dot(value)) and not np.isfinite(value).all():
+    # Σ v is finite if every entry is (NaN and ±inf propagate; a finite sum that overflows,
+    # |Σ v| > 1.8e308, goes to the exact re-check): a list and a Python sum cost about a
+    # third of a numpy dot, a sixth of np.isfinite(v).all(), and this runs ~13× a tick
+    if not math.isfinite(sum(value.tolist())) and not np.isfinite(value).all():
         raise NonFiniteInputError(
             f"{system.get_name() or type(system).__name__}: input port '{port.get_name()}' "
             f"is not finite at t = {context.get_time():.6f} s: {np.asarray(value).tolist()}"
