@@ -136,3 +136,77 @@ def test_one_sink_for_all_arrays_reads_like_one_sink_each():
     np.testing.assert_array_equal(A.sample_times(), np.arange(6) * H)
     logs["a"].FindMutableLog(sim.get_mutable_context()).Clear()  # one log for both
     assert logs["c"].FindLog(ctx).num_samples() == 0
+
+
+# --- the core's sums on Python floats (docs/speed.md, round three) ---------------------------
+
+vec6 = st.lists(st.floats(-3.0, 3.0, allow_nan=False), min_size=6, max_size=6)
+pos6 = st.lists(st.floats(0.05, 5.0), min_size=6, max_size=6)
+
+
+def _numpy_reference(h, active, v, F, m, d, m_prev, d_prev, T, ra, ma, rv, mv, gains):
+    """The sums as BLAS computes them (numpy's dot), from the equations written out with
+    numpy arrays: ``(K_{i+1}, T_{i+1}, ψ)``."""
+    mask = np.array(active, dtype=float)
+    v_next = (m * v + h * F) / (h * d + m) * mask
+    K = 0.5 * float(np.dot(m, v_next * v_next))
+    v2 = v * v
+    T_next = T + h * float(np.dot(d_prev, v2)) - 0.5 * float(np.dot(m - m_prev, v2))
+    r = (ra - ma) * gains[0] + (rv - mv) * gains[1]
+    return K, T_next, float(np.sqrt(np.dot(r, r)))
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(-1, 5), vec6, vec6, pos6, pos6, pos6, pos6, vec6, vec6, vec6, vec6)
+def test_core_sums_match_blas_bitwise_with_one_active_dof(j, v, F, m, d, m_prev, d_prev, ra,
+                                                          ma, rv, mv):  # fmt: skip
+    """j ≥ 0: only DOF j active — the core's ordered float sums give BLAS's bits (every other
+    term an exact zero); j = −1: all six, equal to a few ulps."""
+    from drake_admittance import core
+
+    h = 1e-3
+    active = tuple(k == j for k in range(6)) if j >= 0 else (True,) * 6
+    v, F, m, d, m_prev, d_prev, ra, ma, rv, mv = map(
+        np.array, (v, F, m, d, m_prev, d_prev, ra, ma, rv, mv)
+    )
+    mask = np.array(active, dtype=float)
+    v, ra, rv = v * mask, ra * mask, rv * mask  # an inactive DOF never moves
+    pa = core.AdmittanceParams(h, active)
+    pt = core.TankParams(initial_energy=1e3, min_energy=0.01, max_energy=1e6, period=h)
+    pd = core.DetectorParams(1.0, (1.0,) * 6, (10.0,) * 6, (10.0,) * 6, h, active)
+    adm = core.admittance_initial_state()._replace(velocity=v)
+    K = core.admittance_step(pa, adm, F, m, d).kinetic_energy
+    T = core.tank_step(pt, core.TankState(1e3, 0.0, m_prev, d_prev), v, m, d).energy
+    psi, _ = core.detection_index(pd, rv, ra, mv, ma)
+    gains = (pd.acceleration_gain, pd.velocity_gain)
+    ref = _numpy_reference(h, active, v, F, m, d, m_prev, d_prev, 1e3, ra, ma, rv, mv, gains)
+    if j >= 0:
+        assert (K, T, psi) == ref
+    else:
+        np.testing.assert_allclose((K, T, psi), ref, rtol=1e-14, atol=1e-300)
+
+
+@pytest.mark.slow
+def test_euler_integrator_gives_the_loop_rk3s_bits():
+    """diagram.ConfigureSimulator's one-stage integrator: the PID integral it integrates has
+    zero gain, so fig2's logged arrays are those of Drake's default RK3, bit for bit."""
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.diagram import ConfigureSimulator, MakeAdmittanceDiagram
+    from drake_admittance.scenario import with_overrides
+
+    s = with_overrides(load_scenario("fig2"), duration=0.4)
+    logs = []
+    for euler in (False, True):
+        loop = MakeAdmittanceDiagram(s)
+        sim = Simulator(loop.diagram)
+        if euler:
+            assert "RungeKutta3" not in type(ConfigureSimulator(sim, s)).__name__
+        ctx = sim.get_mutable_context()
+        loop.initialize_context(ctx)
+        sim.Initialize()
+        sim.AdvanceTo(s.duration)
+        logs.append({k: np.array(v.FindLog(ctx).data()) for k, v in loop.loggers.items()})
+    assert next(iter(logs[0].values())).shape[1] > 300  # the rows of 0.4 s at 1 kHz
+    for key, rows in logs[0].items():
+        assert np.array_equal(rows, logs[1][key], equal_nan=True), key
