@@ -247,7 +247,8 @@ def measure_plant_only(scenario=None, duration: float | None = None, chunk: floa
     InverseDynamicsController`` as :func:`drake_admittance.diagram.AddLwr4PlusWithPositionControl`
     builds for ``scenario`` (default ``fig2``), with a constant reference ``q̄ = q(0)``
     (``ConstantVectorSource``), no Python system and no logger, simulated for ``duration``
-    (default the scenario's) in ``chunk`` s steps like :func:`~drake_admittance.simulation
+    (default the scenario's) in ``chunk`` s steps with the loop's integrator
+    (:func:`drake_admittance.diagram.ConfigureSimulator`) like :func:`~drake_admittance.simulation
     .run_scenario`. Imports pydrake.
 
     Returns:
