@@ -156,12 +156,13 @@ def admittance_step(
         n0, n1, n2, n3, n4, n5 = n0 * k0, n1 * k1, n2 * k2, n3 * k3, n4 * k4, n5 * k5
     x, y, z = state.p_WE.tolist()
     if rotates:
+        e0, e1, e2, e3, e4, e5, e6, e7, e8 = _rotation_exp_entries(h * n0, h * n1, h * n2)
         values = _pack_rotating(
             n0, n1, n2, n3, n4, n5,
             (n0 - v0) * ih, (n1 - v1) * ih, (n2 - v2) * ih,
             (n3 - v3) * ih, (n4 - v4) * ih, (n5 - v5) * ih,
             h * n3 + x, h * n4 + y, h * n5 + z,
-            *_rotation_exp_entries(h * n0, h * n1, h * n2),
+            e0, e1, e2, e3, e4, e5, e6, e7, e8,
         )  # fmt: skip
         out = _frombuffer(bytearray(values))
         R_next = out[15:24].reshape(3, 3).dot(state.R_WE)
