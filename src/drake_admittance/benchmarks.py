@@ -180,7 +180,7 @@ def measure_breakdown(scenario=None, duration: float = 2.0) -> dict:
 
     from pydrake.systems.analysis import Simulator
 
-    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.diagram import ConfigureSimulator, MakeAdmittanceDiagram
     from drake_admittance.scenario import load_scenario, with_overrides
 
     scenario = load_scenario("fig2") if scenario is None else scenario
@@ -218,6 +218,7 @@ def measure_breakdown(scenario=None, duration: float = 2.0) -> dict:
         for cls, attr, fn in saved:
             setattr(cls, attr, fn)
     simulator = Simulator(loop.diagram)
+    ConfigureSimulator(simulator, scenario)
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
     simulator.Initialize()
@@ -246,7 +247,8 @@ def measure_plant_only(scenario=None, duration: float | None = None, chunk: floa
     InverseDynamicsController`` as :func:`drake_admittance.diagram.AddLwr4PlusWithPositionControl`
     builds for ``scenario`` (default ``fig2``), with a constant reference ``q̄ = q(0)``
     (``ConstantVectorSource``), no Python system and no logger, simulated for ``duration``
-    (default the scenario's) in ``chunk`` s steps like :func:`~drake_admittance.simulation
+    (default the scenario's) in ``chunk`` s steps with the loop's integrator
+    (:func:`drake_admittance.diagram.ConfigureSimulator`) like :func:`~drake_admittance.simulation
     .run_scenario`. Imports pydrake.
 
     Returns:
@@ -258,7 +260,7 @@ def measure_plant_only(scenario=None, duration: float | None = None, chunk: floa
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
 
-    from drake_admittance.diagram import AddLwr4PlusWithPositionControl
+    from drake_admittance.diagram import AddLwr4PlusWithPositionControl, ConfigureSimulator
     from drake_admittance.scenario import load_scenario
 
     scenario = scenario if scenario is not None else load_scenario("fig2")
@@ -270,6 +272,7 @@ def measure_plant_only(scenario=None, duration: float | None = None, chunk: floa
     builder.Connect(source.get_output_port(), q_bar_input)
     diagram = builder.Build()
     simulator = Simulator(diagram)
+    ConfigureSimulator(simulator, scenario)  # as in the closed loop
     context = simulator.get_mutable_context()
     plant_ctx = plant.GetMyMutableContextFromRoot(context)
     plant.SetPositions(plant_ctx, q0)
@@ -311,13 +314,14 @@ def measure_full_loop(scenario=None, duration: float | None = None, chunk: float
     """
     from pydrake.systems.analysis import Simulator
 
-    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.diagram import ConfigureSimulator, MakeAdmittanceDiagram
     from drake_admittance.scenario import load_scenario
 
     scenario = scenario if scenario is not None else load_scenario("fig2")
     t_end = float(scenario.duration if duration is None else duration)
     loop = MakeAdmittanceDiagram(scenario)
     simulator = Simulator(loop.diagram)
+    ConfigureSimulator(simulator, scenario)
     context = simulator.get_mutable_context()
     loop.initialize_context(context)
     simulator.Initialize()
