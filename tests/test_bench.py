@@ -27,7 +27,7 @@ def test_plant_only_holds_the_constant_reference():
 def test_bench_json_reports_every_figure(capsys):
     argv = ["bench", "--json", "--duration", "0.3", "--no-statsmodels"]
     argv += ["--ticks", "2000", "--tune-samples", "60000", "--breakdown-duration", "0.2"]
-    assert main(argv) == 0
+    assert main(argv + ["--repeats", "2"]) == 0
     fig = json.loads(capsys.readouterr().out)
     for key in (
         "rtf_full",
@@ -48,6 +48,14 @@ def test_bench_json_reports_every_figure(capsys):
     assert fig["statsmodels"] == "skipped (--no-statsmodels)"
     assert fig["completed"] is True and fig["ik"] == "dls"
     assert fig["overhead_ratio_cpu"] == pytest.approx(fig["cpu_full_s"] / fig["cpu_plant_only_s"])
+    # each side's figure is its fastest of the interleaved repeats, recomputed from the runs
+    assert fig["repeats"] == 2 and len(fig["wall_full_s_runs"]) == 2
+    assert fig["wall_full_s"] == min(fig["wall_full_s_runs"])
+    assert fig["wall_plant_only_s"] == min(fig["wall_plant_only_s_runs"])
+    assert fig["cpu_plant_only_s"] == min(fig["cpu_plant_only_s_runs"])
+    assert fig["overhead_ratio"] == pytest.approx(
+        min(fig["wall_full_s_runs"]) / min(fig["wall_plant_only_s_runs"])
+    )
     b = fig["breakdown"]
     assert b["ticks"] == 200
     # every Python system of the loop has its share, and the shares add up to the tick
@@ -87,6 +95,8 @@ def test_breakdown_instrumentation_is_removed_afterwards():
 def test_bench_rejects_bad_arguments(capsys):
     assert main(["bench", "--ticks", "0"]) == 2
     assert "--ticks" in capsys.readouterr().err
+    assert main(["bench", "--repeats", "0"]) == 2
+    assert "--repeats" in capsys.readouterr().err
 
 
 @pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")

@@ -7,7 +7,11 @@
   (:func:`drake_admittance.benchmarks.measure_plant_only`), the floor.
 - ``overhead_ratio``: wall full / wall plant-only for the same simulated time, measured one
   after the other; ``overhead_ratio_cpu`` the same with process CPU time (less sensitive to
-  other processes on a shared machine).
+  other processes on a shared machine). With ``--repeats N`` (default 3) the pair is measured
+  N times, interleaved, and each side's figure is its fastest run (as :mod:`timeit` advises:
+  the other runs measure what else the machine did; on this project's 2-core virtual machine
+  single runs of the same code spread 1.1–1.9 s for 3 simulated s). Every run's figures are
+  in ``wall_full_s_runs``, ``wall_plant_only_s_runs`` and the CPU equivalents.
 - ``core_tick_us_median``, ``core_tick_us_p99``: one tick of the four pure-numpy core
   functions with a detection on every tick (the slow path;
   :func:`drake_admittance.benchmarks.measure_core_tick`).
@@ -51,6 +55,12 @@ def configure(parser) -> None:
         "--ticks", type=int, default=200_000, help="core ticks timed per case (default 200000)"
     )
     parser.add_argument(
+        "--repeats",
+        type=int,
+        default=3,
+        help="interleaved full/plant-only pairs; each side's fastest counts (default 3)",
+    )
+    parser.add_argument(
         "--breakdown-duration",
         type=float,
         default=3.0,
@@ -87,8 +97,14 @@ def measure(args) -> dict:
     s = load_scenario(args.scenario)
     if args.duration is not None:
         s = with_overrides(s, duration=args.duration)
-    full = measure_full_loop(s)
-    plant = measure_plant_only(s, full["simulated_s"])
+    fulls, plants = [], []
+    for _ in range(args.repeats):
+        fulls.append(measure_full_loop(s))
+        plants.append(measure_plant_only(s, fulls[-1]["simulated_s"]))
+    full = min(fulls, key=lambda r: r["wall_s"])
+    plant = min(plants, key=lambda r: r["wall_s"])
+    cpu_full = min(r["cpu_s"] for r in fulls)
+    cpu_plant = min(r["cpu_s"] for r in plants)
     core = measure_core_tick(args.ticks)
     breakdown = None
     if args.breakdown_duration > 0:
@@ -101,12 +117,17 @@ def measure(args) -> dict:
         "simulated_s": full["simulated_s"],
         "wall_full_s": full["wall_s"],
         "wall_plant_only_s": plant["wall_s"],
-        "cpu_full_s": full["cpu_s"],
-        "cpu_plant_only_s": plant["cpu_s"],
+        "cpu_full_s": cpu_full,
+        "cpu_plant_only_s": cpu_plant,
+        "repeats": args.repeats,
+        "wall_full_s_runs": [r["wall_s"] for r in fulls],
+        "wall_plant_only_s_runs": [r["wall_s"] for r in plants],
+        "cpu_full_s_runs": [r["cpu_s"] for r in fulls],
+        "cpu_plant_only_s_runs": [r["cpu_s"] for r in plants],
         "rtf_full": full["real_time_factor"],
         "rtf_plant_only": plant["real_time_factor"],
         "overhead_ratio": full["wall_s"] / plant["wall_s"],
-        "overhead_ratio_cpu": full["cpu_s"] / plant["cpu_s"] if plant["cpu_s"] > 0 else None,
+        "overhead_ratio_cpu": cpu_full / cpu_plant if cpu_plant > 0 else None,
         "core_tick_us_median": core["detection_every_tick"]["median_us"],
         "core_tick_us_p99": core["detection_every_tick"]["p99_us"],
         "core_tick_no_detection_us_median": core["no_detection"]["median_us"],
@@ -118,8 +139,8 @@ def measure(args) -> dict:
         "statsmodels": status,
         "tune_samples": tune["n"],
         "core_ticks": core["n_ticks"],
-        "completed": full["completed"],
-        "error": full["error"],
+        "completed": all(r["completed"] for r in fulls),
+        "error": next((r["error"] for r in fulls if r["error"]), None),
     }
 
 
@@ -134,6 +155,8 @@ def _verdict(key, value) -> str:
 def run(args) -> int:
     if args.duration is not None and not args.duration > 0:
         raise ValueError(f"--duration: must be positive, got {args.duration}")
+    if args.repeats < 1:
+        raise ValueError(f"--repeats: must be ≥ 1, got {args.repeats}")
     if args.ticks < 1:
         raise ValueError(f"--ticks: must be ≥ 1, got {args.ticks}")
     if args.tune_samples < 1000:
