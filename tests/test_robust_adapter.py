@@ -628,3 +628,48 @@ def test_a_low_epsilon_no_longer_runs_the_inertia_away():
     assert out["paper"][0] > 30.0  # kg: the lock-up of issue 14
     assert out["robust"][0] <= 15.0
     assert out["robust"][1] <= 40.0  # mm/s (the fixed admittance reaches ~600 here)
+
+
+def test_an_event_during_the_decay_restores_the_step_the_decay_gave_back():
+    """Mechanism 10: once the dwell has ended and the inertia decays, an event (the
+    oscillation is back: the arm is still stiff) climbs back to the step held when the decay
+    began (4.5 kg from two ×3 events), where without it the target is ``ρ m`` of the decayed
+    inertia (3 × 1.1 kg); each tick still within eq. (22)'s ``2(T − δ)/Ẋ²``. Once the step
+    is given back (``Δm ≤ 5 %`` of ``m(0)``) the held step is forgotten: the next event is
+    ``ρ m(0)`` again."""
+    kw = dict(hold_off=0.05, dwell=0.3, forgetting_factor=0.99, component_time_constant=0.02,
+              surge_ratio=1e9)  # fmt: skip
+    most = 2.0 * (4.0 - 0.1) / 1.5**2  # eq. (22) with one DOF, T = 4 J, δ = 0.1 J [kg]
+    out = {}
+    for fraction in (0.0, 1.0):
+        p = params(restore_fraction=fraction, **kw)
+        s, starts = _oscillate(p, lambda i: 0.3, 80)
+        assert len(starts) == 2
+        s, _ = _oscillate(p, lambda i: 0.0, 60, s)
+        assert s.inertia[3] == pytest.approx(4.5)
+        while s.inertia[3] > 1.1:  # quiet: past the dwell, the decay
+            s = step(p, s, T=4.0)
+        m_event, ms = None, [s.inertia[3]]
+        for i in range(45):  # the oscillation is back
+            before = s.events
+            e = ex(0.3 * math.sin(2 * math.pi * 5.0 * i * H)) if i < 40 else None
+            s = step(p, s, e, T=4.0)
+            if s.events > before:
+                assert m_event is None  # one event
+                m_event = ms[-1]  # the inertia the event started from
+            ms.append(s.inertia[3])
+        assert m_event is not None
+        out[fraction] = (m_event, s.inertia[3])
+        assert np.all(np.diff(ms) <= most + 1e-12)
+    m_off, top_off = out[0.0]
+    m_on, top_on = out[1.0]
+    assert top_off == pytest.approx(3.0 * m_off, rel=1e-3) and top_off < 3.5
+    assert top_on == pytest.approx(4.5, rel=1e-3)
+    # back at m(0): the held step is forgotten, the next event is ρ m(0)
+    p = params(restore_fraction=1.0, **kw)
+    s, _ = _oscillate(p, lambda i: 0.3, 80)
+    while np.any(s.delta_inertia > 0.05 * np.array(M0)):
+        s = step(p, s, T=4.0)
+    assert np.all(s.held_step == 0.0)
+    s, again = _oscillate(p, lambda i: 0.3, 40, s)
+    assert again and 1.5 <= s.inertia[3] <= 3.0 * 1.05 * 0.5 + 1e-9  # ρ m, m ≤ 1.05 m(0)

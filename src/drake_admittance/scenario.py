@@ -241,6 +241,9 @@ class RobustStrategyParams:
     # ^ s, while a step is held, a DOF still ringing this long after the last event gets
     # another step even below its peak
     persist_fraction: float = 1.0  # -, ... when its band RMS is ≥ persist_fraction · ε (0: off)
+    restore_fraction: float = 1.0
+    # ^ -, an event while the step decays climbs back to at least restore_fraction · the step
+    # held when the decay began (0: off)
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")

@@ -135,6 +135,16 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    DOFs, and an event restarts only the raised DOFs' peaks: in that 3000 N/m cell x, barely
    moving, was back at its own small peak while y rang, and took the step (x to 13.5 kg)
    that y needed.
+10. **A decay the oscillation interrupts gives the step back** (``restore_fraction``). The
+   arm's relaxation cannot be observed, so the decay may start while the arm is still stiff
+   (mechanism 4): ``slow_sudden``'s first episode (1.5 s ramp, 1.5 s hold, last event at
+   2.0 s) decayed 4.5 → 1.0 kg from 4.0 s at 3000 N/m, the oscillation came back and the
+   event's ``ρ m`` was 3.0 kg, which rang on at 10–13 mm/s as the arm relaxed (residual
+   5.1 mm/s). The step that kept that arm quiet is known (4.5 kg: 0.3 mm/s), so an event
+   that starts while the step decays climbs back to at least ``restore_fraction`` (1) times
+   the step held when the decay began — within eq. (22), like every climb (residual
+   4.5 mm/s). The held step is forgotten once ``Δm ≤ 5 %`` of ``m(0)``: a new stiffening
+   after a full return starts from ``ρ m(0)`` again.
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -157,12 +167,14 @@ the sensed wrench ``F_i``)::
             r m(0)_j/m_j)                                                            (8)
     on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p};  α'_j = p_j / Σ_O p (j ∈ O);
                  B_event = B, P_j = p_j (j ∈ O);
-                 Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O
+                 Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O, and at
+                 least restore_fraction · S_j if the dwell had ended                  (10)
     b = 1 while the last event is less than ``dwell`` ago, else β
     Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
             (Δm'_j = Δm_j, no decay, on a tick with ψ_i ≥ quiet_fraction · ε)
     s_j = clip(Δm*_j − Δm'_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
     Δm ← Δm' + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m       (eq. 24–25)
+    S_j ← Δm_j while b = 1, kept while b < 1, 0 once Δm_j ≤ 5 % m(0)_j  (the held step, 10)
 
 with ``E = T_i − δ − ½ Σ_j max(0, m_i,j − m_i−1,j) v_i,j²`` and ``V_j = Ẋ_j`` or
 ``κ|v_j|`` exactly as in :func:`drake_admittance.core.adapter.inertia_increment`. Since
@@ -228,6 +240,8 @@ class RobustParams:
         persist_time: a DOF still ringing this long after it was last raised is a candidate
             again [s], ≥ 0 (mechanism 9).
         persist_fraction: ... when its band RMS is ≥ this · ε, ≥ 0 (0: off; mechanism 9).
+        restore_fraction: an event while the step decays targets at least this · the step
+            held when the decay began, ≥ 0 (0: off; mechanism 10).
     """
 
     nominal_inertia: tuple
@@ -258,6 +272,7 @@ class RobustParams:
     sibling_fraction: float = 0.15
     persist_time: float = 0.3
     persist_fraction: float = 1.0
+    restore_fraction: float = 1.0
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -290,13 +305,13 @@ class RobustParams:
             r.share_floor, r.dwell, r.return_acceleration, r.oscillation_band,
             r.band_fraction, r.quiet_fraction, r.renewal_fraction, r.surge_ratio,
             r.surge_delay, r.return_angular_acceleration, r.peak_memory, r.sibling_fraction,
-            r.persist_time, r.persist_fraction,
+            r.persist_time, r.persist_fraction, r.restore_fraction,
         )  # fmt: skip
 
     def __post_init__(self):
         """Validates every field (one rule each) and derives the per-tick constants.
 
-        long: one validation rule per field of a 27-field parameter set, in one place.
+        long: one validation rule per field of a 28-field parameter set, in one place.
         """
         s = object.__setattr__
         V = _validate
@@ -328,7 +343,7 @@ class RobustParams:
             raise ValueError(f"oscillation_band: must be below 1/(2h), got {fc} Hz")
         s(self, "oscillation_band", fc)
         names = ("hold_off", "dwell", "band_fraction", "renewal_fraction", "surge_delay")
-        more = ("sibling_fraction", "persist_time", "persist_fraction")
+        more = ("sibling_fraction", "persist_time", "persist_fraction", "restore_fraction")
         for name in (*names, *more):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
         rho = V.scalar("step_ratio", self.step_ratio)
@@ -400,7 +415,8 @@ class RobustState(NamedTuple):
     high-pass's state per DOF (transposed direct form II); event_band: the band's RMS
     ``sqrt(Σ p)`` at the last event (0 before the first); peak_power: each DOF's largest
     component power since the last event (6,; None: zeros); raised_since: ticks since
-    each DOF was last raised by an event (6,; None: ``since_event`` for every DOF).
+    each DOF was last raised by an event (6,; None: ``since_event`` for every DOF);
+    held_step: ``Δm`` when the decay began, 0 once back at ``m(0)`` (6,; None: zeros).
     """
 
     delta_inertia: np.ndarray
@@ -419,6 +435,7 @@ class RobustState(NamedTuple):
     event_band: float = 0.0
     peak_power: np.ndarray | None = None
     raised_since: np.ndarray | None = None
+    held_step: np.ndarray | None = None
 
 
 #: ``Δm ≤ RETURNED_FRACTION · m(0)`` on every DOF: no step held any more (mechanism 6) [-].
@@ -585,6 +602,9 @@ def robust_step(
         total = float(w.sum())
         weights = w / total if total > 0.0 else chosen / float(chosen.sum())
         goal = np.minimum(rho * state.inertia, p.m_max) - p.m0
+        if state.since_event >= p.dwell_ticks and state.held_step is not None:  # (10)
+            back = np.minimum(p.restore_fraction * state.held_step, p.m_max - p.m0)
+            goal = np.maximum(goal, back)
         target = np.where(chosen, np.maximum(state.target, goal), state.target)
         since = 0
         events += 1
@@ -617,7 +637,10 @@ def robust_step(
     else:
         dm = held
     m = p.m0 + dm
+    # mechanism 10: the step held when the decay began, forgotten once back at m(0)
+    kept = np.zeros(6) if state.held_step is None else state.held_step
+    kept = np.where(dm <= p.returned, 0.0, dm if b == 1.0 else kept)
     return RobustState(
         dm, m, p.damping_ratio * m, state.inertia, b * target, weights, power, since, psi,
-        detected, events, f1, f2, event_band, peak, raised,
+        detected, events, f1, f2, event_band, peak, raised, kept,
     )  # fmt: skip

@@ -63,8 +63,10 @@ class RobustAdapter(LeafSystem):
         self._events = self.DeclareDiscreteState(1)
         self._since = self.DeclareDiscreteState([float(core.NEVER)])
         # the band's RMS at the last event, each DOF's peak component power since, and the
-        # ticks since each DOF was last raised
-        self._band = self.DeclareDiscreteState(np.r_[0.0, np.zeros(6), np.full(6, core.NEVER)])
+        # ticks since each DOF was last raised, and the step held when the decay began
+        self._band = self.DeclareDiscreteState(
+            np.r_[0.0, np.zeros(6), np.full(6, core.NEVER), np.zeros(6)]
+        )
         self.DeclarePeriodicDiscreteUpdateEvent(p.period, 0.0, self._update)
         self._inertia_port = self.DeclareStateOutputPort("inertia", self._m)
         self._damping_port = self.DeclareStateOutputPort("damping", self._d)
@@ -91,6 +93,7 @@ class RobustAdapter(LeafSystem):
             g(self._flag).GetAtIndex(0) > 0.5, int(g(self._events).GetAtIndex(0)),
             v[30:36].copy(), v[36:42].copy(), float(g(self._band).GetAtIndex(0)),
             g(self._band).value()[1:7].copy(), g(self._band).value()[7:13].copy(),
+            g(self._band).value()[13:19].copy(),
         )  # fmt: skip
 
     def _update(self, context, discrete_state):
@@ -127,7 +130,7 @@ class RobustAdapter(LeafSystem):
         discrete_state.set_value(self._since, [float(nxt.since_event)])
         discrete_state.set_value(self._events, [float(nxt.events)])
         discrete_state.set_value(
-            self._band, np.r_[nxt.event_band, nxt.peak_power, nxt.raised_since]
+            self._band, np.r_[nxt.event_band, nxt.peak_power, nxt.raised_since, nxt.held_step]
         )
 
     def get_reference_velocity_input_port(self):
