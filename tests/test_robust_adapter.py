@@ -29,8 +29,8 @@ def params(active=X_ONLY, **kw):
         max_inertia_step=MBAR, forgetting_factor=0.99, min_energy=0.1, threshold=0.2,
         period=H, active_dofs=active, hold_off=0.01, step_ratio=3.0,
         max_inertia=(1, 1, 1, 15, 15, 15), component_time_constant=0.005, share_floor=0.25,
-        dwell=0.02, renewal_fraction=0.0,  # mechanisms 6-9 off unless a test turns them on
-        sibling_fraction=0.0, persist_fraction=0.0,
+        dwell=0.02, renewal_fraction=0.0,  # mechanisms 6-9, 11 off unless a test turns them on
+        sibling_fraction=0.0, persist_fraction=0.0, ring_fraction=0.0,
     )  # fmt: skip
     base.update(kw)
     return ra.RobustParams(**base)
@@ -673,3 +673,33 @@ def test_an_event_during_the_decay_restores_the_step_the_decay_gave_back():
     assert np.all(s.held_step == 0.0)
     s, again = _oscillate(p, lambda i: 0.3, 40, s)
     assert again and 1.5 <= s.inertia[3] <= 3.0 * 1.05 * 0.5 + 1e-9  # ρ m, m ≤ 1.05 m(0)
+
+
+def test_a_ringing_that_does_not_decay_gets_another_step_below_eps():
+    """Mechanism 11: after the events of a 0.3 m/s oscillation, one that drops to 0.03 m/s
+    and rings on steadily (band RMS ≈ 0.14 / 0.2 = 0.7 ε averaged over ``persist_time``, ψ
+    up to 0.2 = ε: no detection, so mechanisms 6 and 9 cannot step it) gets one more event
+    ``2 · persist_time`` after the DOF was last raised with ``ring_fraction`` 0.3, and none
+    with 0 (off); one that decays (e^(−i/50)) gets none; past the dwell, none either."""
+    kw = dict(hold_off=0.05, dwell=1.5, component_time_constant=0.02, surge_ratio=1e9,
+              renewal_fraction=1.0, peak_memory=math.inf, persist_time=0.1)  # fmt: skip
+    drop = 300
+
+    def steady(i):
+        return 0.3 if i < drop else 0.03
+
+    def decaying(i):
+        return 0.3 if i < drop else 0.03 * math.exp(-(i - drop) / 50.0)
+
+    assert 10.0 / 1.5 * 0.03 <= 0.2  # ψ ≤ ε after the drop
+    _, off = _oscillate(params(ring_fraction=0.0, **kw), steady, 1200)
+    assert off and max(off) < drop
+    _, on = _oscillate(params(ring_fraction=0.3, **kw), steady, 1200)
+    later = [i for i in on if i >= drop]
+    assert len(later) >= 1, on
+    assert later[0] - max(i for i in on if i < drop) >= 200  # 2 · persist_time after
+    _, dec = _oscillate(params(ring_fraction=0.3, **kw), decaying, 1200)
+    assert not [i for i in dec if i >= drop]
+    # past the dwell (0.25 s) the decay runs: a steady ringing starts no event
+    _, late = _oscillate(params(ring_fraction=0.3, **{**kw, "dwell": 0.25}), steady, 1200)
+    assert not [i for i in late if i >= drop + 260]

@@ -244,6 +244,9 @@ class RobustStrategyParams:
     restore_fraction: float = 1.0
     # ^ -, an event while the step decays climbs back to at least restore_fraction · the step
     # held when the decay began (0: off)
+    ring_fraction: float = 0.3
+    # ^ -, within the dwell, a DOF whose band RMS averaged over persist_time stays ≥
+    # ring_fraction · ε, not decaying, gets another step (0: off)
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")

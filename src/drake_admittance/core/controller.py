@@ -279,7 +279,7 @@ def controller_step(
 #: length of :func:`state_to_vector`'s vector (without the robust strategy)
 STATE_SIZE = 95
 #: how many more entries the robust strategy's state adds
-ROBUST_STATE_SIZE = 77
+ROBUST_STATE_SIZE = 83
 
 
 def state_size(params: ControllerParams) -> int:
@@ -294,6 +294,7 @@ def _robust_to_vector(r: _robust.RobustState) -> list:
         [float(r.since_event), r.psi, 1.0 if r.detected else 0.0, float(r.events)],
         [r.event_band], np.zeros(6) if r.peak_power is None else r.peak_power,
         _robust.raised_ticks(r), np.zeros(6) if r.held_step is None else r.held_step,
+        np.zeros(6) if r.slow_power is None else r.slow_power,
     ]  # fmt: skip
 
 
@@ -302,7 +303,7 @@ def _robust_from_vector(x) -> _robust.RobustState:
     return _robust.RobustState(
         v[0], v[1], v[2], v[3], v[4], v[5], v[6], int(x[54]), float(x[55]), bool(x[56] > 0.5),
         int(x[57]), v[7], v[8], float(x[58]), np.array(x[59:65]), np.array(x[65:71]),
-        np.array(x[71:77]),
+        np.array(x[71:77]), np.array(x[77:83]),
     )  # fmt: skip
 
 
@@ -311,7 +312,8 @@ def state_to_vector(s: ControllerState) -> np.ndarray:
     ``[v a p R(9) K | T deficit m_prev d_prev | Δm m d m_prev | ψ detected W F_prev H₀ |
     guard previous repeats latched good | fault | v_{n−1} a_{n−1}]`` and, with the robust
     strategy, ``[Δm m d m_prev Δm* α' p filter1 filter2 | since ψ detected events |
-    event_band peak_power(6) raised_since(6) held_step(6)]``;
+    event_band peak_power(6) raised_since(6) held_step(6)
+    slow_power(6)]``;
     exact round trip with :func:`state_from_vector`."""
     a, t, d, g = s.admittance, s.tank, s.adapter, s.guard
     tail = [] if s.robust is None else _robust_to_vector(s.robust)

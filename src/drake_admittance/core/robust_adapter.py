@@ -145,6 +145,21 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    the step held when the decay began — within eq. (22), like every climb (residual
    4.5 mm/s). The held step is forgotten once ``Δm ≤ 5 %`` of ``m(0)``: a new stiffening
    after a full return starts from ``ρ m(0)`` again.
+11. **A ringing that does not decay gets another step, even below ε** (``ring_fraction``).
+   A DOF stepped to just above its stability limit can ring on through the hold below ε
+   and below mechanism 9's ``persist_fraction · ε`` (stability chart, x, 3500 N/m,
+   ``m(0)`` = 0.5 kg: 4.5 kg, envelope 5–14 mm/s, band RMS 0.1–0.5 ε at 20 ms; x, y, z,
+   4000 N/m, 2 kg: 6 kg; residuals 5.06 and 5.5 mm/s): ψ never passes ε again, so
+   nothing stepped it. Within the dwell, a DOF holding a step below its cap, raised at
+   least ``2 · persist_time`` ago (the average has filled since the step), whose band
+   power averaged over ``persist_time`` (``slow_power``, about one period of the ringing)
+   is ``≥ (ring_fraction · ε)²`` and not decaying (its 20 ms power at or above that
+   average) starts an event on itself with ``ρ``. Measured averaged band RMS: 0.29–0.38 ε
+   through that x cell's hold, 0.04–0.09 ε after its arm relaxed; 0.3 ε: residuals
+   5.06 → 0.31 and 5.5 → 4.4 mm/s, every chart cell ≤ 4.4 mm/s. Without the "not
+   decaying" test fig2's first episode went to 13.5 kg (return 3.06 s) and ``unseen``
+   never returned; outside the dwell (an event on the decay) ``rz`` returned in 3.25 s
+   instead of 1.74: hence both conditions, and no figure of ``compare`` moves.
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -160,6 +175,9 @@ the sensed wrench ``F_i``)::
         max_active p}                                                       (6, 7, 9)
     event = ψ_i > ε and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
             (surge_delay on a surge)
+    otherwise, within the dwell and after the hold-off, C = {j active : Δm_j > 5 % m(0)_j,
+        m_j < m_max,j, j last raised ≥ 2 persist_time ago, p_j ≥ q_j ≥ (ring_fraction ε)²},
+        event = C ≠ ∅, ρ                       (11; q: p's average over persist_time)
     otherwise, while some Δm_j > 5 % m(0)_j and no event in the last hold_off, with
     r = max_k m_k/m(0)_k over the DOFs holding a step:
         C = {j active : p_j ≥ (sibling_fraction ε)² and (Δm_j ≤ 5 % m(0)_j or (ρ m_j/m(0)_j
@@ -242,6 +260,9 @@ class RobustParams:
         persist_fraction: ... when its band RMS is ≥ this · ε, ≥ 0 (0: off; mechanism 9).
         restore_fraction: an event while the step decays targets at least this · the step
             held when the decay began, ≥ 0 (0: off; mechanism 10).
+        ring_fraction: within the dwell, a DOF whose band RMS averaged over
+            ``persist_time`` stays ≥ this · ε and does not decay gets another step, ≥ 0
+            (0: off; mechanism 11).
     """
 
     nominal_inertia: tuple
@@ -273,6 +294,7 @@ class RobustParams:
     persist_time: float = 0.3
     persist_fraction: float = 1.0
     restore_fraction: float = 1.0
+    ring_fraction: float = 0.3
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -289,6 +311,7 @@ class RobustParams:
     returned: np.ndarray = field(init=False, repr=False, compare=False)
     dwell_ticks: int = field(init=False, repr=False, compare=False)
     power_decay: float = field(init=False, repr=False, compare=False)
+    slow_decay: float = field(init=False, repr=False, compare=False)
     peak_decay: float = field(init=False, repr=False, compare=False)
     highpass: tuple = field(init=False, repr=False, compare=False)
 
@@ -305,13 +328,13 @@ class RobustParams:
             r.share_floor, r.dwell, r.return_acceleration, r.oscillation_band,
             r.band_fraction, r.quiet_fraction, r.renewal_fraction, r.surge_ratio,
             r.surge_delay, r.return_angular_acceleration, r.peak_memory, r.sibling_fraction,
-            r.persist_time, r.persist_fraction, r.restore_fraction,
+            r.persist_time, r.persist_fraction, r.restore_fraction, r.ring_fraction,
         )  # fmt: skip
 
     def __post_init__(self):
         """Validates every field (one rule each) and derives the per-tick constants.
 
-        long: one validation rule per field of a 28-field parameter set, in one place.
+        long: one validation rule per field of a 29-field parameter set, in one place.
         """
         s = object.__setattr__
         V = _validate
@@ -343,7 +366,8 @@ class RobustParams:
             raise ValueError(f"oscillation_band: must be below 1/(2h), got {fc} Hz")
         s(self, "oscillation_band", fc)
         names = ("hold_off", "dwell", "band_fraction", "renewal_fraction", "surge_delay")
-        more = ("sibling_fraction", "persist_time", "persist_fraction", "restore_fraction")
+        more = ("sibling_fraction", "persist_time", "persist_fraction", "restore_fraction",
+                "ring_fraction")
         for name in (*names, *more):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
         rho = V.scalar("step_ratio", self.step_ratio)
@@ -396,6 +420,8 @@ class RobustParams:
         s(self, "surge_ticks", int(round(self.surge_delay / self.period)))
         s(self, "persist_ticks", int(round(self.persist_time / self.period)))
         s(self, "power_decay", math.exp(-self.period / self.component_time_constant))
+        # mechanism 11's slower band power, averaged over persist_time (at least one tick)
+        s(self, "slow_decay", math.exp(-self.period / max(self.persist_time, self.period)))
         s(self, "peak_decay", math.exp(-self.period / self.peak_memory))  # 1.0 for inf
         # 2nd-order Butterworth high-pass by the bilinear transform (pre-warped):
         # (b0, b1, b2, a1, a2) of y = b0 x + b1 x⁻¹ + b2 x⁻² − a1 y⁻¹ − a2 y⁻²
@@ -416,7 +442,8 @@ class RobustState(NamedTuple):
     ``sqrt(Σ p)`` at the last event (0 before the first); peak_power: each DOF's largest
     component power since the last event (6,; None: zeros); raised_since: ticks since
     each DOF was last raised by an event (6,; None: ``since_event`` for every DOF);
-    held_step: ``Δm`` when the decay began, 0 once back at ``m(0)`` (6,; None: zeros).
+    held_step: ``Δm`` when the decay began, 0 once back at ``m(0)`` (6,; None: zeros);
+    slow_power: the component power averaged over ``persist_time`` (6,; None: zeros).
     """
 
     delta_inertia: np.ndarray
@@ -436,6 +463,7 @@ class RobustState(NamedTuple):
     peak_power: np.ndarray | None = None
     raised_since: np.ndarray | None = None
     held_step: np.ndarray | None = None
+    slow_power: np.ndarray | None = None
 
 
 #: ``Δm ≤ RETURNED_FRACTION · m(0)`` on every DOF: no step held any more (mechanism 6) [-].
@@ -531,6 +559,25 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
     return (p.mask > 0) & (~held | lagging) & (power >= level)
 
 
+def ringing_candidates(params: RobustParams, state: RobustState) -> np.ndarray:
+    """The DOFs whose ringing does not decay (mechanism 11), (6,) booleans: within the
+    dwell and after the hold-off, each active DOF holding a step below its cap, raised at
+    least ``2 · persist_time`` ago, whose band power averaged over ``persist_time``
+    (``slow_power``) is ``≥ (ring_fraction · ε)²`` and no larger than its 20 ms power (not
+    decaying); none when ``ring_fraction`` is 0."""
+    p = params
+    none = np.zeros(6, dtype=bool)
+    if p.ring_fraction <= 0.0 or state.slow_power is None:
+        return none
+    if not p.hold_off_ticks <= state.since_event < p.dwell_ticks:
+        return none
+    held = (state.delta_inertia > p.returned) & (state.inertia < p.m_max * (1.0 - 1e-9))
+    waited = raised_ticks(state) >= 2 * p.persist_ticks
+    slow = state.slow_power
+    steady = (state.power >= slow) & (slow >= (p.ring_fraction * p.threshold) ** 2)
+    return (p.mask > 0) & held & waited & steady
+
+
 def event_candidates(params, state, detected: bool, power: np.ndarray, band: float):
     """``(free, candidates, ρ)`` of this tick: whether an event starts, on which DOFs (6,
     booleans) and with which step ratio [-]. ``detected``: ψ > ε and the band's RMS ≥
@@ -542,6 +589,9 @@ def event_candidates(params, state, detected: bool, power: np.ndarray, band: flo
     free, candidates = event_gate(p, state, power, band)
     if detected and free:
         return True, candidates, p.step_ratio
+    ring = ringing_candidates(p, state)
+    if ring.any():
+        return True, ring, p.step_ratio
     candidates = sibling_candidates(p, state, power)
     if not candidates.any():
         return False, candidates, p.step_ratio
@@ -583,6 +633,8 @@ def robust_step(
     f2 = b2 * r - a2 * y
     lam = p.power_decay
     power = lam * state.power + (1.0 - lam) * (y * y)
+    slow = np.zeros(6) if state.slow_power is None else state.slow_power
+    slow = p.slow_decay * slow + (1.0 - p.slow_decay) * (y * y)  # mechanism 11
     since = state.since_event + 1 if state.since_event < NEVER else NEVER
     target, weights, events = state.target, state.weights, state.events
     band = math.sqrt(float(power.sum()))
@@ -642,5 +694,5 @@ def robust_step(
     kept = np.where(dm <= p.returned, 0.0, dm if b == 1.0 else kept)
     return RobustState(
         dm, m, p.damping_ratio * m, state.inertia, b * target, weights, power, since, psi,
-        detected, events, f1, f2, event_band, peak, raised, kept,
+        detected, events, f1, f2, event_band, peak, raised, kept, slow,
     )  # fmt: skip

@@ -63,9 +63,10 @@ class RobustAdapter(LeafSystem):
         self._events = self.DeclareDiscreteState(1)
         self._since = self.DeclareDiscreteState([float(core.NEVER)])
         # the band's RMS at the last event, each DOF's peak component power since, and the
-        # ticks since each DOF was last raised, and the step held when the decay began
+        # ticks since each DOF was last raised, the step held when the decay began and the
+        # slow band power (mechanisms 10, 11)
         self._band = self.DeclareDiscreteState(
-            np.r_[0.0, np.zeros(6), np.full(6, core.NEVER), np.zeros(6)]
+            np.r_[0.0, np.zeros(6), np.full(6, core.NEVER), np.zeros(12)]
         )
         self.DeclarePeriodicDiscreteUpdateEvent(p.period, 0.0, self._update)
         self._inertia_port = self.DeclareStateOutputPort("inertia", self._m)
@@ -93,7 +94,7 @@ class RobustAdapter(LeafSystem):
             g(self._flag).GetAtIndex(0) > 0.5, int(g(self._events).GetAtIndex(0)),
             v[30:36].copy(), v[36:42].copy(), float(g(self._band).GetAtIndex(0)),
             g(self._band).value()[1:7].copy(), g(self._band).value()[7:13].copy(),
-            g(self._band).value()[13:19].copy(),
+            g(self._band).value()[13:19].copy(), g(self._band).value()[19:25].copy(),
         )  # fmt: skip
 
     def _update(self, context, discrete_state):
@@ -130,7 +131,9 @@ class RobustAdapter(LeafSystem):
         discrete_state.set_value(self._since, [float(nxt.since_event)])
         discrete_state.set_value(self._events, [float(nxt.events)])
         discrete_state.set_value(
-            self._band, np.r_[nxt.event_band, nxt.peak_power, nxt.raised_since, nxt.held_step]
+            self._band, np.r_[
+                nxt.event_band, nxt.peak_power, nxt.raised_since, nxt.held_step, nxt.slow_power
+            ]
         )
 
     def get_reference_velocity_input_port(self):
