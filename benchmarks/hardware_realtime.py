@@ -38,10 +38,18 @@ def main(argv=None) -> int:
     ap.add_argument("--scenario", default="fig2")
     ap.add_argument("--duration", type=float, default=20.0)
     ap.add_argument("--no-pin", action="store_true", help="do not pin the processes to cores")
-    ap.add_argument("--rt-priority", type=int, default=0,
-                    help="SCHED_FIFO priority for both processes (best effort; 0: normal)")
-    ap.add_argument("--nice", type=int, default=0,
-                    help="lower both processes' nice value by this much (normal scheduler)")
+    ap.add_argument(
+        "--rt-priority",
+        type=int,
+        default=0,
+        help="SCHED_FIFO priority for both processes (best effort; 0: normal)",
+    )
+    ap.add_argument(
+        "--nice",
+        type=int,
+        default=0,
+        help="lower both processes' nice value by this much (normal scheduler)",
+    )
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--keep", default=None, help="write control's output here (default: a "
                     "temporary directory, removed)")  # fmt: skip

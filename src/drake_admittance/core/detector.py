@@ -102,4 +102,3 @@ def detection_index(
     r5 = (A5 - B5) * a5 + (V5 - W5) * g5
     psi = math.sqrt(0.0 + r0 * r0 + r1 * r1 + r2 * r2 + r3 * r3 + r4 * r4 + r5 * r5)
     return psi, psi > params.threshold
-

@@ -159,9 +159,7 @@ def stop_step(params: ProtectiveStopParams, state: StopState, t: float, q, v, ta
     return StopState(code, float(t), joint, np.array(q, dtype=float), v_last, sat)
 
 
-def start_from_reference(
-    params: ProtectiveStopParams, state: StopState, q_ref, v_ref
-) -> StopState:
+def start_from_reference(params: ProtectiveStopParams, state: StopState, q_ref, v_ref) -> StopState:
     """A freshly tripped ``state`` whose controlled stop starts from the position loop's
     reference ``q_ref`` [rad], ``v_ref`` [rad/s] (n,) — the command the loop was tracking at
     the trip — instead of the measured ``q_n, v_n`` (``v_ref`` clipped to the margin). A

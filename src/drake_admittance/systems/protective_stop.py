@@ -126,9 +126,7 @@ class ProtectiveStop(LeafSystem):
         # the time of tick n + 1 as the Simulator computes it (k h, not t_n + h: the ramp then
         # matches a command evaluated at that tick's context time bit for bit)
         t_next = (round(context.get_time() / self._h) + 1) * self._h
-        discrete_state.set_value(
-            self._command, core.command(self._params, state, None, t_next)
-        )
+        discrete_state.set_value(self._command, core.command(self._params, state, None, t_next))
 
     def _calc_command(self, context, output):
         if context.get_discrete_state(self._code).value()[0] == core.RUNNING:
