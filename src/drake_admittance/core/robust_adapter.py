@@ -366,8 +366,13 @@ class RobustParams:
             raise ValueError(f"oscillation_band: must be below 1/(2h), got {fc} Hz")
         s(self, "oscillation_band", fc)
         names = ("hold_off", "dwell", "band_fraction", "renewal_fraction", "surge_delay")
-        more = ("sibling_fraction", "persist_time", "persist_fraction", "restore_fraction",
-                "ring_fraction")
+        more = (
+            "sibling_fraction",
+            "persist_time",
+            "persist_fraction",
+            "restore_fraction",
+            "ring_fraction",
+        )
         for name in (*names, *more):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
         rho = V.scalar("step_ratio", self.step_ratio)

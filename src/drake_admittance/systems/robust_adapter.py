@@ -131,9 +131,8 @@ class RobustAdapter(LeafSystem):
         discrete_state.set_value(self._since, [float(nxt.since_event)])
         discrete_state.set_value(self._events, [float(nxt.events)])
         discrete_state.set_value(
-            self._band, np.r_[
-                nxt.event_band, nxt.peak_power, nxt.raised_since, nxt.held_step, nxt.slow_power
-            ]
+            self._band,
+            np.r_[nxt.event_band, nxt.peak_power, nxt.raised_since, nxt.held_step, nxt.slow_power],
         )
 
     def get_reference_velocity_input_port(self):
