@@ -605,6 +605,17 @@ def event_candidates(params, state, detected: bool, power: np.ndarray, band: flo
     return True, candidates, np.maximum(p.step_ratio, top * p.m0 / state.inertia)
 
 
+def _held_and_slow(params: RobustParams, state: RobustState, y, dm, holding: bool):
+    """Mechanism 10's held step [kg·m², kg] (6,): ``Δm`` while ``holding`` (within the
+    dwell), kept during the decay, 0 once back at ``m(0)``; and mechanism 11's band power
+    ``y²`` [-] (6,) averaged over ``persist_time``."""
+    p = params
+    kept = np.zeros(6) if state.held_step is None else state.held_step
+    kept = np.where(dm <= p.returned, 0.0, dm if holding else kept)
+    slow = np.zeros(6) if state.slow_power is None else state.slow_power
+    return kept, p.slow_decay * slow + (1.0 - p.slow_decay) * (y * y)
+
+
 def robust_step(
     params: RobustParams,
     state: RobustState,
@@ -638,8 +649,6 @@ def robust_step(
     f2 = b2 * r - a2 * y
     lam = p.power_decay
     power = lam * state.power + (1.0 - lam) * (y * y)
-    slow = np.zeros(6) if state.slow_power is None else state.slow_power
-    slow = p.slow_decay * slow + (1.0 - p.slow_decay) * (y * y)  # mechanism 11
     since = state.since_event + 1 if state.since_event < NEVER else NEVER
     target, weights, events = state.target, state.weights, state.events
     band = math.sqrt(float(power.sum()))
@@ -694,9 +703,7 @@ def robust_step(
     else:
         dm = held
     m = p.m0 + dm
-    # mechanism 10: the step held when the decay began, forgotten once back at m(0)
-    kept = np.zeros(6) if state.held_step is None else state.held_step
-    kept = np.where(dm <= p.returned, 0.0, dm if b == 1.0 else kept)
+    kept, slow = _held_and_slow(p, state, y, dm, b == 1.0)
     return RobustState(
         dm, m, p.damping_ratio * m, state.inertia, b * target, weights, power, since, psi,
         detected, events, f1, f2, event_band, peak, raised, kept, slow,
