@@ -70,14 +70,11 @@ class HumanArm(LeafSystem):
         self._dK = self._K[1] - self._K[0]  # the blend's constant differences
         self._dD = self._D[1] - self._D[0]
         m = params.motion
-        self._A = np.array(m.amplitudes, dtype=float).reshape(-1, 6)
-        self._f = np.array(m.frequencies, dtype=float)
-        self._phi = np.array(m.phases, dtype=float)
-        self._motion = core.HandSines(self._A, self._f, self._phi, float(m.ramp_in))
-        self._ramp_in = float(m.ramp_in)
+        A = np.array(m.amplitudes, dtype=float).reshape(-1, 6)
+        self._motion = core.HandSines(A, m.frequencies, m.phases, float(m.ramp_in))
         self._max_force = float(params.max_force)  # N, the hand's strength (docs/safety.md)
         self._max_torque = float(params.max_torque)  # N·m
-        self._turns = bool(self._A[:, :3].any())  # else the hand's rotation offset is 0
+        self._turns = bool(A[:, :3].any())  # else the hand's rotation offset is 0
         self._p0 = initial_pose.translation().copy()
         self._R0 = initial_pose.rotation().matrix().copy()
         self._reader = None if plant is None else PlantBodyReader(self, plant, body_index)
