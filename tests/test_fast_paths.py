@@ -25,10 +25,20 @@ finite = st.floats(-5.0, 5.0, allow_nan=False)
 def test_hand_sines_equal_hand_motion(values, t, ramp_in):
     A = np.array(values).reshape(2, 6) * 0.05
     f, phi = np.array([0.25, 0.6]), np.array([0.0, 1.0])
-    x, v = human.hand_motion(A, f, phi, ramp_in, t)
+    # the equation as written before the constants were precomputed (the code replaced)
+    w = 2.0 * np.pi * f
+    arg = w * t + phi
+    x, v = (np.sin(arg) - np.sin(phi)) @ A, (w * np.cos(arg)) @ A
+    if ramp_in > 0.0 and t < ramp_in:
+        u = max(t, 0.0) / ramp_in
+        r, dr = u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u) / ramp_in
+        x, v = r * x, r * v + dr * x
     x2, v2 = human.hand_motion_of(human.HandSines(A, f, phi, ramp_in), t)
     np.testing.assert_array_equal(x, x2)
     np.testing.assert_array_equal(v, v2)
+    x3, v3 = human.hand_motion(A, f, phi, ramp_in, t)
+    np.testing.assert_array_equal(x3, x2)
+    np.testing.assert_array_equal(v3, v2)
 
 
 @pytest.fixture(scope="module")

@@ -41,10 +41,10 @@ def stiff_windows(episodes) -> list[tuple[float, float]]:
 
 
 class HandSines:
-    """The sum of sines of :func:`hand_motion` with its constants computed once:
+    """The sum of sines of :func:`hand_motion` with its constants computed once (the one
+    home of the equation, evaluated by :func:`hand_motion_of`):
     ``amplitudes`` ``A`` (K, 6) [rad, m], ``frequencies`` (K,) [Hz], ``phases`` (K,) [rad],
-    ``ramp_in`` [s]; ``omega = 2π f`` [rad/s] and ``sin_phases = sin φ`` are the numbers
-    :func:`hand_motion` computes on every call."""
+    ``ramp_in`` [s]; ``omega = 2π f`` [rad/s] and ``sin_phases = sin φ``."""
 
     __slots__ = ("amplitudes", "frequencies", "phases", "ramp_in", "omega", "sin_phases")
 
@@ -58,7 +58,7 @@ class HandSines:
 
 
 def hand_motion_of(motion: HandSines, t: float) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`hand_motion` of ``motion`` at ``t`` [s] (bit for bit)."""
+    """:func:`hand_motion` of ``motion`` at ``t`` [s], without rebuilding its constants."""
     arg = motion.omega * t
     arg += motion.phases
     s = np.sin(arg)
@@ -89,17 +89,7 @@ def hand_motion(
         amplitudes: ``A`` (K, 6) [rad, m]; frequencies: ``f`` (K,) [Hz]; phases: ``φ`` (K,)
         [rad]; ramp_in: fade-in time [s]; t: time [s].
     """
-    w = 2.0 * math.pi * frequencies
-    arg = w * t + phases
-    s = np.sin(arg) - np.sin(phases)
-    c = w * np.cos(arg)
-    x = s @ amplitudes
-    v = c @ amplitudes
-    if ramp_in > 0.0 and t < ramp_in:
-        u = max(t, 0.0) / ramp_in
-        r, dr = u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u) / ramp_in
-        return r * x, r * v + dr * x
-    return x, v
+    return hand_motion_of(HandSines(amplitudes, frequencies, phases, ramp_in), t)
 
 
 def rotation_log(R: np.ndarray) -> np.ndarray:
