@@ -557,11 +557,19 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
         return none
     level = (p.sibling_fraction * p.threshold) ** 2
     ratio = state.inertia / p.m0
-    top = float(ratio[held & (p.mask > 0)].max()) if (held & (p.mask > 0)).any() else 1.0
+    top = largest_held_ratio(p, state)
     # a DOF holding a smaller step than a sibling, still ringing persist_time after the event
     lagging = held & (ratio * p.step_ratio <= top * (1.0 + 1e-9))
     lagging &= raised_ticks(state) >= p.persist_ticks
     return (p.mask > 0) & (~held | lagging) & (power >= level)
+
+
+def largest_held_ratio(params: RobustParams, state: RobustState) -> float:
+    """The largest ``m_j / m(0)_j`` [-] over the active DOFs holding a step (``Δm_j > 5 %``
+    of ``m(0)_j``), 1 when none does: the ratio mechanism 8 brings a DOF left behind to."""
+    p = params
+    held = (state.delta_inertia > p.returned) & (p.mask > 0)
+    return float((state.inertia / p.m0)[held].max()) if held.any() else 1.0
 
 
 def ringing_candidates(params: RobustParams, state: RobustState) -> np.ndarray:
@@ -600,8 +608,7 @@ def event_candidates(params, state, detected: bool, power: np.ndarray, band: flo
     candidates = sibling_candidates(p, state, power)
     if not candidates.any():
         return False, candidates, p.step_ratio
-    held = (state.delta_inertia > p.returned) & (p.mask > 0)
-    top = float((state.inertia / p.m0)[held].max())  # the largest m / m(0) a sibling holds
+    top = largest_held_ratio(p, state)
     return True, candidates, np.maximum(p.step_ratio, top * p.m0 / state.inertia)
 
 
