@@ -284,15 +284,12 @@ def adapter_step(
 
     On a detection the returned ``Δm``, ``m``, ``d`` are views of one new array.
     """
-    if not detected:  # s = 0: β Δm_i + 0 is β Δm_i (Δm ≥ 0: no −0 to turn into +0)
-        dm = params.beta6 * state.delta_inertia  # the same bits as β (a float) times it
-        m = params.m0 + dm
-        return _new_state(AdapterState, (dm, m, params.damping_ratio * m, state.inertia))
-    s = _spend(
+    s = None if not detected else _spend(
         state.inertia.tolist(), state.previous_inertia.tolist(), tank_energy,
         velocity.tolist(), params.min_energy, params.hot_bounds,
     )  # fmt: skip
-    if s is None:  # nothing spendable: s = 0, as on a tick without a detection
+    if s is None:  # no detection, or nothing spendable: s = 0, and β Δm_i + 0 is β Δm_i
+        # (Δm ≥ 0: no −0 to turn into +0); β as a 6-vector gives the bits of β (a float) times it
         dm = params.beta6 * state.delta_inertia
         m = params.m0 + dm
         return _new_state(AdapterState, (dm, m, params.damping_ratio * m, state.inertia))
