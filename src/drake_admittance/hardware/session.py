@@ -610,12 +610,11 @@ def mlockall() -> dict:
     libraries' pages never touched are not read in. Returns ``{"mlockall": True}`` or
     ``{"mlockall_refused": reason}`` (logged as a warning; never raises)."""
     import ctypes
-    import ctypes.util
     import errno
     import os
 
     try:
-        libc = ctypes.CDLL(ctypes.util.find_library("c") or None, use_errno=True)
+        libc = _libc()
         rc = libc.mlockall(1 | 2 | 4)  # MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT
         if rc != 0 and ctypes.get_errno() == errno.EINVAL:
             rc = libc.mlockall(1 | 2)
@@ -630,13 +629,18 @@ def mlockall() -> dict:
 
 def munlockall() -> None:
     """Undo :func:`mlockall` (best effort, silent)."""
+    try:
+        _libc().munlockall()
+    except (OSError, AttributeError):
+        pass
+
+
+def _libc():
+    """The C library, with ``errno`` kept for ``ctypes.get_errno`` (mlockall, munlockall)."""
     import ctypes
     import ctypes.util
 
-    try:
-        ctypes.CDLL(ctypes.util.find_library("c") or None).munlockall()
-    except (OSError, AttributeError):
-        pass
+    return ctypes.CDLL(ctypes.util.find_library("c") or None, use_errno=True)
 
 
 def _load() -> float | None:
