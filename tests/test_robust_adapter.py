@@ -29,8 +29,8 @@ def params(active=X_ONLY, **kw):
         max_inertia_step=MBAR, forgetting_factor=0.99, min_energy=0.1, threshold=0.2,
         period=H, active_dofs=active, hold_off=0.01, step_ratio=3.0,
         max_inertia=(1, 1, 1, 15, 15, 15), component_time_constant=0.005, share_floor=0.25,
-        dwell=0.02, renewal_fraction=0.0,  # mechanisms 6-9, 11 off unless a test turns them on
-        sibling_fraction=0.0, persist_fraction=0.0, ring_fraction=0.0,
+        dwell=0.02, renewal_fraction=0.0,  # mechanisms 6-9, 11, 12 off unless a test turns them on
+        sibling_fraction=0.0, persist_fraction=0.0, ring_fraction=0.0, probe_time=0.0,
     )  # fmt: skip
     base.update(kw)
     return ra.RobustParams(**base)

@@ -247,6 +247,13 @@ class RobustStrategyParams:
     ring_fraction: float = 0.3
     # ^ -, within the dwell, a DOF whose band RMS averaged over persist_time stays ≥
     # ring_fraction · ε, not decaying, gets another step (0: off)
+    probe_time: float = 0.15
+    # ^ s, the decay stops this long at one step_ratio below the held step to see whether the
+    # oscillation wakes up (0: off)
+    wake_ratio: float = 2.0
+    # ^ -, ... it has when the band RMS reaches wake_ratio · its smallest since the decay began
+    wake_fraction: float = 0.1  # -, ... and wake_fraction · ε; then the held step comes back
+    wake_hold: float = 0.3  # s, ... and is held this long before the decay (and probe) resume
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")

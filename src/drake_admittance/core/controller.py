@@ -279,7 +279,7 @@ def controller_step(
 #: length of :func:`state_to_vector`'s vector (without the robust strategy)
 STATE_SIZE = 95
 #: how many more entries the robust strategy's state adds
-ROBUST_STATE_SIZE = 83
+ROBUST_STATE_SIZE = 95
 
 
 def state_size(params: ControllerParams) -> int:
@@ -295,6 +295,8 @@ def _robust_to_vector(r: _robust.RobustState) -> list:
         [r.event_band], np.zeros(6) if r.peak_power is None else r.peak_power,
         _robust.raised_ticks(r), np.zeros(6) if r.held_step is None else r.held_step,
         np.zeros(6) if r.slow_power is None else r.slow_power,
+        np.full(6, -1.0) if r.probe is None else r.probe,
+        np.zeros(6) if r.decay_power is None else r.decay_power,
     ]  # fmt: skip
 
 
@@ -303,7 +305,7 @@ def _robust_from_vector(x) -> _robust.RobustState:
     return _robust.RobustState(
         v[0], v[1], v[2], v[3], v[4], v[5], v[6], int(x[54]), float(x[55]), bool(x[56] > 0.5),
         int(x[57]), v[7], v[8], float(x[58]), np.array(x[59:65]), np.array(x[65:71]),
-        np.array(x[71:77]), np.array(x[77:83]),
+        np.array(x[71:77]), np.array(x[77:83]), np.array(x[83:89]), np.array(x[89:95]),
     )  # fmt: skip
 
 
@@ -313,7 +315,7 @@ def state_to_vector(s: ControllerState) -> np.ndarray:
     guard previous repeats latched good | fault | v_{n−1} a_{n−1}]`` and, with the robust
     strategy, ``[Δm m d m_prev Δm* α' p filter1 filter2 | since ψ detected events |
     event_band peak_power(6) raised_since(6) held_step(6)
-    slow_power(6)]``;
+    slow_power(6) probe(6) decay_power(6)]``;
     exact round trip with :func:`state_from_vector`."""
     a, t, d, g = s.admittance, s.tank, s.adapter, s.guard
     tail = [] if s.robust is None else _robust_to_vector(s.robust)

@@ -295,6 +295,10 @@ class RobustParams:
     persist_fraction: float = 1.0
     restore_fraction: float = 1.0
     ring_fraction: float = 0.3
+    probe_time: float = 0.15
+    wake_ratio: float = 2.0
+    wake_fraction: float = 0.1
+    wake_hold: float = 0.3
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -307,6 +311,8 @@ class RobustParams:
     hold_off_ticks: int = field(init=False, repr=False, compare=False)
     surge_ticks: int = field(init=False, repr=False, compare=False)
     persist_ticks: int = field(init=False, repr=False, compare=False)
+    probe_ticks: int = field(init=False, repr=False, compare=False)
+    wake_hold_ticks: int = field(init=False, repr=False, compare=False)
     return_gain: np.ndarray = field(init=False, repr=False, compare=False)
     returned: np.ndarray = field(init=False, repr=False, compare=False)
     dwell_ticks: int = field(init=False, repr=False, compare=False)
@@ -329,6 +335,7 @@ class RobustParams:
             r.band_fraction, r.quiet_fraction, r.renewal_fraction, r.surge_ratio,
             r.surge_delay, r.return_angular_acceleration, r.peak_memory, r.sibling_fraction,
             r.persist_time, r.persist_fraction, r.restore_fraction, r.ring_fraction,
+            r.probe_time, r.wake_ratio, r.wake_fraction, r.wake_hold,
         )  # fmt: skip
 
     def __post_init__(self):
@@ -372,6 +379,9 @@ class RobustParams:
             "persist_fraction",
             "restore_fraction",
             "ring_fraction",
+            "probe_time",
+            "wake_fraction",
+            "wake_hold",
         )
         for name in (*names, *more):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
@@ -383,6 +393,10 @@ class RobustParams:
         if not surge >= 1.0:
             raise ValueError(f"surge_ratio: must be ≥ 1, got {surge}")
         s(self, "surge_ratio", surge)
+        wake = V.scalar("wake_ratio", self.wake_ratio)
+        if not wake >= 1.0:
+            raise ValueError(f"wake_ratio: must be ≥ 1, got {wake}")
+        s(self, "wake_ratio", wake)
         floor = V.scalar("share_floor", self.share_floor)
         if not floor <= 1.0:
             raise ValueError(f"share_floor: must lie in (0, 1], got {floor}")
@@ -421,9 +435,13 @@ class RobustParams:
             a.setflags(write=False)
             s(self, k, a)
         s(self, "hold_off_ticks", int(round(self.hold_off / self.period)))
-        s(self, "dwell_ticks", int(round(self.dwell / self.period)))
+        # mechanism 12's probe pause comes out of the dwell: a return that wakes nothing
+        # takes as long as without the probe
+        s(self, "dwell_ticks", int(round(max(self.dwell - self.probe_time, 0.0) / self.period)))
         s(self, "surge_ticks", int(round(self.surge_delay / self.period)))
         s(self, "persist_ticks", int(round(self.persist_time / self.period)))
+        s(self, "probe_ticks", int(round(self.probe_time / self.period)))
+        s(self, "wake_hold_ticks", min(int(round(self.wake_hold / self.period)), self.dwell_ticks))
         s(self, "power_decay", math.exp(-self.period / self.component_time_constant))
         # mechanism 11's slower band power, averaged over persist_time (at least one tick)
         s(self, "slow_decay", math.exp(-self.period / max(self.persist_time, self.period)))
@@ -448,7 +466,10 @@ class RobustState(NamedTuple):
     component power since the last event (6,; None: zeros); raised_since: ticks since
     each DOF was last raised by an event (6,; None: ``since_event`` for every DOF);
     held_step: ``Δm`` when the decay began, 0 once back at ``m(0)`` (6,; None: zeros);
-    slow_power: the component power averaged over ``persist_time`` (6,; None: zeros).
+    slow_power: the component power averaged over ``persist_time`` (6,; None: zeros);
+    probe: mechanism 12's probe per DOF, ticks left while probing, −1 while armed (no probe
+    yet in this decay), 0 once done (6,; None: −1); decay_power: the smallest
+    ``slow_power`` since the decay began (6,; None: zeros).
     """
 
     delta_inertia: np.ndarray
@@ -469,6 +490,8 @@ class RobustState(NamedTuple):
     raised_since: np.ndarray | None = None
     held_step: np.ndarray | None = None
     slow_power: np.ndarray | None = None
+    probe: np.ndarray | None = None
+    decay_power: np.ndarray | None = None
 
 
 #: ``Δm ≤ RETURNED_FRACTION · m(0)`` on every DOF: no step held any more (mechanism 6) [-].
@@ -591,6 +614,51 @@ def ringing_candidates(params: RobustParams, state: RobustState) -> np.ndarray:
     return (p.mask > 0) & held & waited & steady
 
 
+def wake_candidates(params: RobustParams, state: RobustState, power: np.ndarray):
+    """The DOFs whose probe shows the oscillation the decay woke up (mechanism 12), (6,)
+    booleans: each active DOF still holding a step and probing (its decay paused at the probe
+    level), whose component power ``p_j`` [-] has reached ``wake_ratio²`` times the smallest
+    ``slow_power`` since the decay began and ``(wake_fraction · ε)²``; none when
+    ``probe_time`` is 0. ``power`` is this tick's component power [-] (6,)."""
+    p = params
+    none = np.zeros(6, dtype=bool)
+    if p.probe_ticks <= 0 or state.probe is None or state.decay_power is None:
+        return none
+    if state.held_step is None:
+        return none
+    probing = (state.probe > 0.0) & (state.held_step > p.returned)
+    floor = np.maximum(p.wake_ratio**2 * state.decay_power, (p.wake_fraction * p.threshold) ** 2)
+    return (p.mask > 0) & probing & (power >= floor)
+
+
+def probe_level(params: RobustParams, held_step: np.ndarray) -> np.ndarray:
+    """Mechanism 12's probe level ``Δm_p`` [kg·m², kg] (6,): one ``step_ratio`` below the
+    held step, ``(m(0) + S_j)/ρ − m(0)``, the inertia the last ×ρ step started from."""
+    return (params.m0 + held_step) / params.step_ratio - params.m0
+
+
+def _probe(params: RobustParams, state: RobustState, held, decaying: bool):
+    """Mechanism 12 on the decay: ``(held, probe, decay_power)``. Within the dwell the probe
+    is armed (−1) and ``decay_power`` follows ``slow_power``; during the decay it keeps the
+    smallest ``slow_power`` [-] (6,), a DOF whose ``held`` [kg·m², kg] (6,) reaches its probe
+    level (above 5 % of ``m(0)``) stops there for ``probe_ticks``, and a probing DOF does
+    not decay (its ``held`` is ``state.delta_inertia``)."""
+    p = params
+    n = len(held)
+    probe = np.full(n, -1.0) if state.probe is None else state.probe.copy()
+    low = np.zeros(n) if state.decay_power is None else state.decay_power
+    slow = np.zeros(n) if state.slow_power is None else state.slow_power
+    if p.probe_ticks <= 0 or not decaying or state.held_step is None:
+        return held, np.full(n, -1.0), slow.copy()
+    level = probe_level(p, state.held_step)
+    probing = probe > 0.0
+    held = np.where(probing, state.delta_inertia, held)
+    start = (probe < 0.0) & (level > p.returned) & (held <= level) & (state.held_step > p.returned)
+    held = np.where(start, np.maximum(held, level), held)
+    probe = np.where(start, float(p.probe_ticks), np.where(probing, probe - 1.0, probe))
+    return held, probe, np.minimum(low, slow)
+
+
 def event_candidates(params, state, detected: bool, power: np.ndarray, band: float):
     """``(free, candidates, ρ)`` of this tick: whether an event starts, on which DOFs (6,
     booleans) and with which step ratio [-]. ``detected``: ψ > ε and the band's RMS ≥
@@ -605,6 +673,9 @@ def event_candidates(params, state, detected: bool, power: np.ndarray, band: flo
     ring = ringing_candidates(p, state)
     if ring.any():
         return True, ring, p.step_ratio
+    wake = wake_candidates(p, state, power)
+    if wake.any():  # mechanism 12: back to the held step (ρ m = m(0) + S on those DOFs)
+        return True, wake, np.maximum((p.m0 + state.held_step) / state.inertia, 1.0)
     candidates = sibling_candidates(p, state, power)
     if not candidates.any():
         return False, candidates, p.step_ratio
@@ -665,6 +736,8 @@ def robust_step(
     peak = np.maximum(peak * p.peak_decay, power)  # mechanism 6's forgetting peak
     in_band = band >= p.band_fraction * p.threshold
     free, candidates, rho = event_candidates(p, state, detected and in_band, power, band)
+    woke = free and bool(np.array_equal(candidates, wake_candidates(p, state, power)))
+    woke = woke and not (detected and in_band)
     if free:
         top = float(np.where(candidates, power, 0.0).max())
         if top > 0.0:
@@ -679,7 +752,8 @@ def robust_step(
             back = np.minimum(p.restore_fraction * state.held_step, p.m_max - p.m0)
             goal = np.maximum(goal, back)
         target = np.where(chosen, np.maximum(state.target, goal), state.target)
-        since = 0
+        # mechanism 12: a wake holds the step back for wake_hold only, then probes again
+        since = p.dwell_ticks - p.wake_hold_ticks if woke else 0
         events += 1
         event_band = band
         peak = np.where(chosen, power, peak)  # each raised DOF's peak restarts from now
@@ -697,6 +771,7 @@ def robust_step(
         held = state.delta_inertia - drop
     else:
         held = state.delta_inertia.copy()
+    held, probe, decay_power = _probe(p, state, held, b < 1.0)  # mechanism 12
     # mechanism 6's reference shrinks with the step given back: P_j ← P_j Δm'_j / Δm_j
     giving = (held < state.delta_inertia) & (state.delta_inertia > 0.0)
     if giving.any():
@@ -713,5 +788,5 @@ def robust_step(
     kept, slow = _held_and_slow(p, state, y, dm, b == 1.0)
     return RobustState(
         dm, m, p.damping_ratio * m, state.inertia, b * target, weights, power, since, psi,
-        detected, events, f1, f2, event_band, peak, raised, kept, slow,
+        detected, events, f1, f2, event_band, peak, raised, kept, slow, probe, decay_power,
     )  # fmt: skip

@@ -64,10 +64,12 @@ class RobustAdapter(LeafSystem):
         self._since = self.DeclareDiscreteState([float(core.NEVER)])
         # the band's RMS at the last event, each DOF's peak component power since, and the
         # ticks since each DOF was last raised, the step held when the decay began and the
-        # slow band power (mechanisms 10, 11)
+        # slow band power (mechanisms 10, 11), the probe and the decay's smallest slow band
+        # power (mechanism 12)
         self._band = self.DeclareDiscreteState(
-            np.r_[0.0, np.zeros(6), np.full(6, core.NEVER), np.zeros(12)]
-        )
+            np.r_[0.0, np.zeros(6), np.full(6, core.NEVER), np.zeros(12), np.full(6, -1.0),
+                  np.zeros(6)]
+        )  # fmt: skip
         self.DeclarePeriodicDiscreteUpdateEvent(p.period, 0.0, self._update)
         self._inertia_port = self.DeclareStateOutputPort("inertia", self._m)
         self._damping_port = self.DeclareStateOutputPort("damping", self._d)
@@ -95,6 +97,7 @@ class RobustAdapter(LeafSystem):
             v[30:36].copy(), v[36:42].copy(), float(g(self._band).GetAtIndex(0)),
             g(self._band).value()[1:7].copy(), g(self._band).value()[7:13].copy(),
             g(self._band).value()[13:19].copy(), g(self._band).value()[19:25].copy(),
+            g(self._band).value()[25:31].copy(), g(self._band).value()[31:37].copy(),
         )  # fmt: skip
 
     def _update(self, context, discrete_state):
@@ -132,7 +135,15 @@ class RobustAdapter(LeafSystem):
         discrete_state.set_value(self._events, [float(nxt.events)])
         discrete_state.set_value(
             self._band,
-            np.r_[nxt.event_band, nxt.peak_power, nxt.raised_since, nxt.held_step, nxt.slow_power],
+            np.r_[
+                nxt.event_band,
+                nxt.peak_power,
+                nxt.raised_since,
+                nxt.held_step,
+                nxt.slow_power,
+                nxt.probe,
+                nxt.decay_power,
+            ],
         )
 
     def get_reference_velocity_input_port(self):
