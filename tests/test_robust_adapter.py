@@ -703,3 +703,79 @@ def test_a_ringing_that_does_not_decay_gets_another_step_below_eps():
     # past the dwell (0.25 s) the decay runs: a steady ringing starts no event
     _, late = _oscillate(params(ring_fraction=0.3, **{**kw, "dwell": 0.25}), steady, 1200)
     assert not [i for i in late if i >= drop + 260]
+
+
+def _held_then_quiet(p):
+    """Two events of a 0.3 m/s, 5 Hz oscillation (0.5 → 1.5 → 4.5 kg), then quiet until
+    the inertia, past the dwell, decays: returns the state on the first quiet tick."""
+    s, starts = _oscillate(p, lambda i: 0.3, 80)
+    assert len(starts) == 2
+    s, _ = _oscillate(p, lambda i: 0.0, 60, s)
+    assert s.inertia[3] == pytest.approx(4.5)
+    return s
+
+
+def test_the_decay_stops_at_the_probe_level_for_probe_time():
+    """Mechanism 12: with ``probe_time`` 0.05 s the decay of a held 4.5 kg (Δm 4 kg, ρ 3)
+    stops at one ``ρ`` below it, ``(m(0) + Δm)/ρ = 1.5`` kg, for 50 ticks, then goes on to
+    ``m(0)`` with no event (a quiet probe wakes nothing); with 0 (off) the decay passes
+    1.5 kg without stopping. The pause comes out of the dwell: the quiet probe is over by
+    the tick the decay without it reaches 1.5 kg plus 50, not later."""
+    kw = dict(hold_off=0.05, dwell=0.3, forgetting_factor=0.99, component_time_constant=0.02,
+              surge_ratio=1e9, wake_fraction=0.1, wake_hold=0.1, persist_time=0.05)  # fmt: skip
+    traces = {}
+    for probe in (0.0, 0.05):
+        p = params(probe_time=probe, **kw)
+        s = _held_then_quiet(p)
+        events, ms = s.events, []
+        for _ in range(1000):
+            s = step(p, s, T=4.0)
+            ms.append(s.inertia[3])
+        assert s.events == events  # no wake, no event
+        assert s.inertia[3] < 0.5 * 1.05  # back at m(0)
+        traces[probe] = np.array(ms)
+    on, off = traces[0.05], traces[0.0]
+    at_level = np.flatnonzero(np.isclose(on, 1.5, rtol=0, atol=1e-12))
+    assert at_level.size == 50 + 1 and np.all(np.diff(at_level) == 1)  # 50 ticks held
+    assert not np.any(np.isclose(off, 1.5, rtol=0, atol=1e-9))  # no stop without it
+    assert np.all(np.diff(off[off < 4.4]) < 0.0)  # off: strictly decaying
+    first_below = lambda m: int(np.flatnonzero(m < 1.5)[0])  # noqa: E731
+    assert first_below(on) <= first_below(off) + 50 + 1
+
+
+def test_an_oscillation_the_decay_wakes_gets_the_held_step_back_below_eps():
+    """Mechanism 12: at the probe (1.5 kg, decaying from a held 4.5 kg) an 8 Hz tracking
+    error of 0.02 m/s (ψ ≤ 10 · 0.02 / 1.5 = 0.13 < ε = 0.2: no detection; its band RMS
+    passes ``wake_fraction`` 0.1 ε within 40 ticks) is the oscillation the decay woke up:
+    the inertia climbs back to the held 4.5 kg within eq. (22)'s ``2(T − δ)/Ẋ²`` per tick and
+    holds it for ``wake_hold`` (0.1 s), not a whole dwell (0.25 s), before decaying again;
+    with the probe off (``probe_time`` 0) the same input starts no event and the decay goes on."""
+    kw = dict(hold_off=0.05, dwell=0.3, forgetting_factor=0.99, component_time_constant=0.02,
+              surge_ratio=1e9, wake_fraction=0.1, wake_hold=0.1, persist_time=0.02)  # fmt: skip
+    most = 2.0 * (4.0 - 0.1) / 1.5**2  # eq. (22) with one DOF, T = 4 J, δ = 0.1 J [kg]
+    assert 10.0 * 0.02 / 1.5 < 0.2
+    out = {}
+    for probe in (0.0, 0.05):
+        p = params(probe_time=probe, **kw)
+        s = _held_then_quiet(p)
+        while s.inertia[3] > 1.5 + 1e-9:  # quiet decay down to the probe level
+            s = step(p, s, T=4.0)
+        events, ms, wake = s.events, [s.inertia[3]], None
+        for i in range(400):
+            e = ex(0.02 * math.sin(2 * math.pi * 8.0 * i * H)) if i < 40 else None
+            s = step(p, s, e, T=4.0)
+            assert not s.detected
+            if s.events > events and wake is None:
+                wake = i
+            ms.append(s.inertia[3])
+        out[probe] = (s.events - events, wake, np.array(ms))
+    n_off, _, m_off = out[0.0]
+    assert n_off == 0 and m_off.max() <= 1.5 + 1e-9 and m_off[-1] < 0.55
+    n_on, wake, m_on = out[0.05]
+    assert n_on == 1 and wake is not None and wake < 40
+    assert m_on.max() == pytest.approx(4.5, rel=1e-9)  # the held step
+    assert np.all(np.diff(m_on) <= most + 1e-12)
+    top = np.flatnonzero(np.isclose(m_on, 4.5, rtol=1e-9))
+    held_for = top[-1] - top[0]
+    assert 100 - 5 <= held_for <= 100 + 5  # wake_hold, then the decay again
+    assert m_on[-1] < 4.5

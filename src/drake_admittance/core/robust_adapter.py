@@ -160,6 +160,38 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    decaying" test fig2's first episode went to 13.5 kg (return 3.06 s) and ``unseen``
    never returned; outside the dwell (an event on the decay) ``rz`` returned in 3.25 s
    instead of 1.74: hence both conditions, and no figure of ``compare`` moves.
+12. **A decay that wakes the oscillation stops and gives the step back** (``probe_time``,
+   ``wake_ratio``, ``wake_fraction``, ``wake_hold``). A stiff hold longer than the dwell
+   lets the decay start while the arm is still stiff (mechanism 4): ``slow_sudden``'s first
+   episode (1.5 s ramp to 3000 N/m, 1.5 s hold, last event at 2.0 s) decayed 4.5 → 1.0 kg
+   from 4.0 s, the band showed the oscillation only at 4.26 s (at 1.6 kg: the decay is
+   faster than the oscillation grows), ψ passed ε at 4.50 s and mechanism 10's 4.5 kg came
+   with the envelope already at 10–13 mm/s (settle 2.64 s). The band can't tell that
+   oscillation from a relaxed return while the inertia is falling: over every relaxed decay
+   of ``compare`` the band's RMS reached 0.10–0.19 ε (0.9 ε on ``rz``) and 2–4.6 times
+   its smallest since the decay began, for 70–170 ticks in a row — the same figures the
+   woken oscillation had at 1.6 kg. So the decay **stops** once, for ``probe_time``
+   (0.15 s), at one ``ρ`` below the held step ``S_j`` (``Δm_j = (m(0) + S_j)/ρ − m(0)``,
+   the inertia the last ×ρ step started from, which the arm is known to have shaken at
+   less stiffness), and watches there: a probing DOF whose band RMS reaches
+   ``wake_fraction · ε`` (0.1) and ``wake_ratio`` (2) times its smallest since the decay
+   began starts an event on itself back to ``S_j`` (eq. 22's rate, like every climb),
+   held for ``wake_hold`` (0.3 s, about one period of the ringing) before the decay and its
+   probe run again. Measured on ``slow_sudden``: the probe at 1.5 kg from 4.16 s found
+   the band already at 0.13 ε (2.7 times its low), 4.5 kg back within a few ticks with the
+   envelope at 3.2 mm/s, and the next probe (5.35 s, the arm relaxing) quiet: settle
+   2.64 → 0.01 s, residual 4.49 → 1.58 mm/s, peak envelope after the first step 13 → 3.2
+   mm/s. The probe's pause comes out of the dwell (the decay starts ``probe_time``
+   earlier), so a return that wakes nothing takes as long as before: ``unseen``'s second
+   return ends 0.03 s before its run does, and with the pause added to the dwell it did
+   not (0.53 kg at 10 s). At a constant inertia the relaxed band still rose to
+   0.06–0.11 ε at a probe (the hand running ahead of a robot that stopped getting
+   lighter); measured with the pause added to the dwell: with ``wake_fraction`` 0.04 or
+   0.06 a relaxed probe of ``slow_sudden`` woke, and with a whole dwell held after a wake
+   its robot stayed heavy to the end of the run; with 0.1 its second episode's relaxed
+   probe still woke once (0.107 ε), which a whole dwell turned into the same failure and
+   ``wake_hold`` 0.3 s into a 2.69 s return (1.75 s without the probe). ``probe_time``
+   0: off.
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -187,9 +219,15 @@ the sensed wrench ``F_i``)::
                  B_event = B, P_j = p_j (j ∈ O);
                  Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O, and at
                  least restore_fraction · S_j if the dwell had ended                  (10)
-    b = 1 while the last event is less than ``dwell`` ago, else β
+    otherwise, during the decay, C = {j active probing : Δm_j > 5 % m(0)_j, p_j ≥ max(
+        wake_ratio² q_min,j, (wake_fraction ε)²)}, event = C ≠ ∅, ρ_j = (m(0)_j + S_j)/m_j,
+        and the dwell then ends after wake_hold           (12; q_min: smallest q since the
+        decay began)
+    b = 1 while the last event is less than ``dwell − probe_time`` ago, else β
     Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
             (Δm'_j = Δm_j, no decay, on a tick with ψ_i ≥ quiet_fraction · ε)
+    probe (12): once per decay, Δm'_j ≤ (m(0)_j + S_j)/ρ − m(0)_j stops the decay of j
+            there for probe_time (Δm'_j = Δm_j while probing)
     s_j = clip(Δm*_j − Δm'_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
     Δm ← Δm' + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m       (eq. 24–25)
     S_j ← Δm_j while b = 1, kept while b < 1, 0 once Δm_j ≤ 5 % m(0)_j  (the held step, 10)
@@ -263,6 +301,13 @@ class RobustParams:
         ring_fraction: within the dwell, a DOF whose band RMS averaged over
             ``persist_time`` stays ≥ this · ε and does not decay gets another step, ≥ 0
             (0: off; mechanism 11).
+        probe_time: the decay stops this long once, one ``ρ`` below the held step, to
+            watch the band [s], ≥ 0; it comes out of the dwell (0: off; mechanism 12).
+        wake_ratio: a probing DOF wakes when its band RMS is ≥ this · its smallest since
+            the decay began, ≥ 1 (mechanism 12).
+        wake_fraction: ... and ≥ this · ε, ≥ 0 (mechanism 12).
+        wake_hold: after a wake the held step is kept this long before the decay resumes
+            [s], ≥ 0, at most the dwell (mechanism 12).
     """
 
     nominal_inertia: tuple
@@ -341,7 +386,7 @@ class RobustParams:
     def __post_init__(self):
         """Validates every field (one rule each) and derives the per-tick constants.
 
-        long: one validation rule per field of a 29-field parameter set, in one place.
+        long: one validation rule per field of a 33-field parameter set, in one place.
         """
         s = object.__setattr__
         V = _validate
