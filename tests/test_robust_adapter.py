@@ -69,6 +69,10 @@ def ex(value):
         ({"return_angular_acceleration": 0.0}, "return_angular_acceleration"),
         ({"peak_memory": 0.0}, "peak_memory"),
         ({"peak_memory": math.nan}, "peak_memory"),
+        ({"probe_time": -0.1}, "probe_time"),
+        ({"wake_ratio": 0.5}, "wake_ratio"),
+        ({"wake_fraction": -1.0}, "wake_fraction"),
+        ({"wake_hold": math.nan}, "wake_hold"),
     ],
 )
 def test_bad_arguments_name_the_argument(kw, name):
@@ -481,6 +485,9 @@ def loops(draw):
         forgetting_factor=draw(st.floats(0.9, 1.0)),
         share_floor=draw(st.floats(0.01, 1.0)),
         max_inertia=(1, 1, 1, 50, 50, 50),
+        probe_time=draw(st.sampled_from([0.0, 0.005, 0.02])),  # mechanism 12 off / on
+        wake_fraction=draw(st.floats(0.0, 0.5)),
+        wake_hold=draw(st.floats(0.0, 0.05)),
     )
     return p, F, vm, draw(st.floats(0.2, 4.0))
 
