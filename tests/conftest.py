@@ -108,22 +108,51 @@ def adapter(**kw):
 
 # --- shared closed-loop runs -------------------------------------------------------------
 
+#: Length [s] of each shipped scenario's short whole-loop run, shared by test_closed_loop
+#: (passivity at every tick), test_passivity_monitor (the logged energy arrays) and
+#: test_core_controller (the core object replays the log): 2.5 s covers the first
+#: stiffening where there is one; fig2 and fig2_robust run 3 s (the stiff hold begins at
+#: 2.3 s, the adapter draws at 2.31 s: the first episode's detections and inertia rise; 3 s
+#: of fig2 is also the stored reference run), sensor-faults its whole 4 s (all four faults).
+SHORT_RUN = {"fig2": 3.0, "fig2_robust": 3.0, "sensor-faults": 4.0}
+DEFAULT_SHORT_RUN = 2.5
+
+
+def scenario_run(name: str, duration: float | None = None, adaptation: bool | None = None):
+    """The shipped scenario ``name`` (cut to ``duration`` s and with ``controller.adaptation``
+    set when given), simulated once per test session and shared by every test that needs
+    that very run. Its arrays are read-only; treat its metrics and scenario as such too."""
+    from drake_admittance.scenario import load_scenario
+
+    s = load_scenario(name)
+    d = s.duration if duration is None else float(duration)
+    a = s.controller.adaptation if adaptation is None else bool(adaptation)
+    return _scenario_run(name, d, a)
+
+
+def short_run(name: str, adaptation: bool):
+    """``name``'s short shared run (:data:`SHORT_RUN`), with or without adaptation."""
+    return scenario_run(name, SHORT_RUN.get(name, DEFAULT_SHORT_RUN), adaptation)
+
 
 def fig2_run(duration: float, adaptation: bool = True):
-    """The shipped ``fig2`` cut to ``duration`` s, simulated once per test session and shared
-    by every module that needs that very run (treat its arrays as read-only)."""
-    return _fig2_run(float(duration), bool(adaptation))
+    """The shipped ``fig2`` cut to ``duration`` s (:func:`scenario_run`)."""
+    return scenario_run("fig2", duration, adaptation)
 
 
 @functools.cache
-def _fig2_run(duration: float, adaptation: bool):
+def _scenario_run(name: str, duration: float, adaptation: bool):
     from drake_admittance.scenario import load_scenario, with_overrides
     from drake_admittance.simulation import run_scenario
 
     s = with_overrides(
-        load_scenario("fig2"), duration=duration, **{"controller.adaptation": adaptation}
+        load_scenario(name), duration=duration, **{"controller.adaptation": adaptation}
     )
-    return run_scenario(s, progress=False)
+    r = run_scenario(s, progress=False)
+    for v in r.arrays.values():
+        if isinstance(v, np.ndarray):
+            v.flags.writeable = False  # shared: a test that writes into it fails loudly
+    return r
 
 
 # --- every closed-loop test is marked slow -----------------------------------------------

@@ -3,23 +3,23 @@ scenarios."""
 
 import numpy as np
 import pytest
+from conftest import short_run
 
 from drake_admittance.core.passivity import is_passive
 from drake_admittance.scenario import load_scenario, shipped_scenarios, with_overrides
 from drake_admittance.simulation import highpass_velocity, run_scenario
 
-SHORT = 3.2  # s: fig2's first stiffening starts at 2.0 s, its stiff hold at 2.3 s
-
 
 @pytest.fixture(scope="module")
 def adaptive():
-    return run_scenario(with_overrides(load_scenario("fig2"), duration=SHORT), progress=False)
+    # fig2's first 3 s (its first stiffening starts at 2.0 s, its stiff hold at 2.3 s),
+    # shared with the other modules that need this run
+    return short_run("fig2", True)
 
 
 @pytest.fixture(scope="module")
 def fixed():
-    s = with_overrides(load_scenario("fig2"), duration=SHORT, **{"controller.adaptation": False})
-    return run_scenario(s, progress=False)
+    return short_run("fig2", False)
 
 
 def test_shipped_scenarios_load():
@@ -102,10 +102,10 @@ def test_relaxed_arm_is_stable_with_the_nominal_admittance():
 @pytest.mark.parametrize("name", sorted(shipped_scenarios()))
 def test_every_shipped_scenario_is_passive(name, adaptation):
     """Issue 5: the margin is ≥ 0 at every tick of every shipped scenario, with and without
-    adaptation (first 2.5 s of each, which covers the first stiffening where there is one)."""
-    s = load_scenario(name)
-    s = with_overrides(s, duration=min(s.duration, 2.5), **{"controller.adaptation": adaptation})
-    r = run_scenario(s, progress=False)
+    adaptation (the first 2.5 s of each, which covers the first stiffening where there is
+    one; fig2 and fig2_robust 3 s, sensor-faults all 4 s: conftest.SHORT_RUN, the runs
+    test_passivity_monitor checks too)."""
+    r = short_run(name, adaptation)
     a = r.arrays
     H = a["kinetic_energy"] + a["tank_energy"]
     assert is_passive(a["port_work"], H, H[0]).all()

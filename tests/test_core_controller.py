@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import short_run
 
 from drake_admittance.core.controller import AdmittanceController, ControllerParams
 from drake_admittance.scenario import load_scenario, with_overrides
@@ -39,12 +40,9 @@ def test_core_controller_reproduces_the_diagram_log(name, adaptation):
     """3 s of fig2 with the paper's and the robust strategy (the first stiff episode, its
     detections and inertia rise included): every array the diagram logs for the four blocks
     (the RobustAdapter for robust) and the monitor, to 1e-12."""
-    from drake_admittance.simulation import run_scenario
-
-    sc = with_overrides(load_scenario(name), duration=3.0)
-    if not adaptation:
-        sc = with_overrides(sc, **{"controller.adaptation": False})
-    result = run_scenario(sc, progress=False)
+    result = short_run(name, adaptation)  # shared with test_closed_loop and others
+    sc = result.scenario
+    assert sc.duration == 3.0
     a = result.arrays
     from drake_admittance.diagram import MakeAdmittanceDiagram
 

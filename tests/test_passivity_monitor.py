@@ -4,18 +4,17 @@ loop.
 Device under test: a default context, ``FixValue`` sequences on the four inputs and
 ``EvalUniquePeriodicDiscreteUpdate`` ticks; the outputs must be ``W_n = Σ_{k<n} h F_k·v_{k+1}``,
 ``H_n = K_n + T_n`` and ``W_n − (H_n − H_0)`` with ``H_0`` latched at the first update.
-Whole loop: short runs of every shipped scenario, with and without adaptation, whose logged
-arrays must reproduce docs/design.md §Energy from the other arrays and stay passive at every tick;
-and a
-deliberately broken tank that the monitor must catch.
+Whole loop: short runs of every shipped scenario, with and without adaptation (conftest's
+``short_run``, shared with test_closed_loop), whose logged arrays must reproduce docs/design.md
+§Energy from the other arrays and stay passive at every tick; and a deliberately broken tank
+that the monitor must catch.
 """
 
-import functools
 import math
 
 import numpy as np
 import pytest
-from conftest import fig2_run, fix, out1, tick
+from conftest import SHORT_RUN, fix, out1, short_run, tick
 
 from drake_admittance.core import tank as tank_core
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
@@ -25,8 +24,6 @@ from drake_admittance.simulation import run_scenario
 from drake_admittance.systems import PassivityMonitor
 
 H = 1e-3
-SHORT = {"fig2": 3.0}  # s: fig2's first stiff hold starts at 2.3 s, the adapter draws at 2.31 s
-DEFAULT_SHORT = 2.0  # s, for the other shipped scenarios (calibration: relaxed throughout)
 
 
 # --- device under test ------------------------------------------------------------------
@@ -126,19 +123,6 @@ def test_period_scales_the_work():
 # --- whole loop ---------------------------------------------------------------------------
 
 
-@functools.cache
-def short_run(name: str, adaptation: bool):
-    if name == "fig2":
-        return fig2_run(SHORT[name], adaptation)  # shared with the other modules
-    s = load_scenario(name)
-    s = with_overrides(
-        s,
-        duration=SHORT.get(name, DEFAULT_SHORT),
-        **{"controller.adaptation": adaptation},
-    )
-    return run_scenario(s, progress=False)
-
-
 CASES = [(name, adapt) for name in sorted(shipped_scenarios()) for adapt in (True, False)]
 
 
@@ -198,7 +182,7 @@ def test_monitor_catches_a_tank_that_books_no_inertia_change(monkeypatch):
         return nxt._replace(previous_inertia=inertia)
 
     monkeypatch.setattr(tank_core, "tank_step", free_inertia)
-    s = with_overrides(load_scenario("fig2"), duration=SHORT["fig2"])
+    s = with_overrides(load_scenario("fig2"), duration=SHORT_RUN["fig2"])
     r = run_scenario(s, progress=False)
     a, m = r.arrays, r.metrics
     tol = PASSIVITY_TOLERANCE * (1.0 + np.abs(a["port_work"]))
