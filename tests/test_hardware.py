@@ -3,6 +3,7 @@ run against the all-in-one simulation (in-process, ``DrakeLcm("memq://")``)."""
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -312,6 +313,24 @@ def test_station_lags_keep_the_round_trip_or_each_path():
         station_lags(1, 1, 1, "both")
 
 
+def _quiet_fig2():
+    """0.6 s of fig2 without sensor noise."""
+    return with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
+
+
+@functools.cache
+def _quiet_fig2_simulate():
+    """``simulate``'s run of :func:`_quiet_fig2`, shared by the two loop-back timing tests
+    (read-only arrays)."""
+    from drake_admittance.simulation import run_scenario
+
+    r = run_scenario(_quiet_fig2(), progress=False)
+    for v in r.arrays.values():
+        if isinstance(v, np.ndarray):
+            v.flags.writeable = False
+    return r
+
+
 @pytest.mark.slow
 def test_loopback_is_simulate_with_the_controller_one_tick_later():
     """hardware-sim + controller over memq, 0.6 s of fig2 noise-free, ``timing="loop"``: the
@@ -319,11 +338,10 @@ def test_loopback_is_simulate_with_the_controller_one_tick_later():
     controller array is ``simulate``'s one tick later (the status hop), the measured EE
     velocity and ψ to rounding (forward kinematics in the controller's own plant)."""
     from drake_admittance.hardware.session import run_loopback
-    from drake_admittance.simulation import run_scenario
 
-    sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
+    sc = _quiet_fig2()
     a = run_loopback(sc).arrays
-    b = run_scenario(sc, progress=False).arrays
+    b = _quiet_fig2_simulate().arrays
     n = min(a["t"].size, b["t"].size)
     assert n == 601
     for k in ("q", "v", "human_force"):
@@ -349,12 +367,15 @@ def test_loopback_reproduces_simulate_stabilization_figures(name):
     a window that begins between a burst's first tick in ``simulate`` and in the loopback
     (fig2_robust: 2.030 / 2.031 s) counts that burst in one run and not in the other, and the
     latencies differ by the gap to the next burst (0.014 s) while every detection agrees."""
+    from conftest import scenario_run
+
     from drake_admittance.hardware.session import run_loopback
-    from drake_admittance.simulation import run_scenario
 
     sc = load_scenario(name)
     h = sc.controller.period
-    ra, rb = run_loopback(sc), run_scenario(sc, progress=False)
+    rb = scenario_run(name)  # simulate's whole run, shared with test_metrics (fig2)
+    assert rb.scenario == sc
+    ra = run_loopback(sc)
     a, b = ra.metrics, rb.metrics
     assert len(a["windows"]) == len(b["windows"]) == 2
     for x, y in zip(a["windows"], b["windows"], strict=True):
@@ -377,11 +398,10 @@ def test_path_timing_adds_one_tick_of_measured_velocity():
     (bit-identical plant state and reference); the measured EE velocity is ``simulate``'s
     one tick later, and with ``measurement_delay_ticks=1`` so is ψ."""
     from drake_admittance.hardware.session import run_loopback
-    from drake_admittance.simulation import run_scenario
 
-    sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
+    sc = _quiet_fig2()
     a = run_loopback(sc, measurement_delay_ticks=1, timing="path").arrays
-    b = run_scenario(sc, progress=False).arrays
+    b = _quiet_fig2_simulate().arrays
     n = min(a["t"].size, b["t"].size)
     for k in ("q", "v", "wrench", "reference_velocity", "human_force"):
         np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)

@@ -208,10 +208,14 @@ def test_dls_and_diffik_loops_agree_on_a_short_fig2():
     """1.5 s of fig2 with either IK: the joint references and EE velocities agree closely
     (both integrate the same pose error; DLS with λ = 0.01 is the minimum-norm solution to
     0.3 % at the home pose), and DiffIK's run is a real, different computation."""
+    from conftest import fig2_run
+
     from drake_admittance.simulation import run_scenario
 
     base = with_overrides(load_scenario("fig2"), duration=1.5)
-    runs = {k: run_scenario(with_overrides(base, **{"robot.ik": k}), progress=False)
+    # fig2's own IK is the 1.5 s run test_logs shares; the other one is run here
+    runs = {k: fig2_run(1.5) if k == base.robot.ik
+            else run_scenario(with_overrides(base, **{"robot.ik": k}), progress=False)
             for k in ("dls", "diffik")}  # fmt: skip
     a, b = runs["dls"].arrays, runs["diffik"].arrays
     assert runs["dls"].metrics["completed"] and runs["diffik"].metrics["completed"]

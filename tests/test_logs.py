@@ -29,12 +29,13 @@ def test_save_npz_reads_back_like_savez(tmp_path):
 def test_chunked_run_equals_the_in_memory_run(tmp_path):
     """1.5 s of fig2 flushed every 0.3 s: every array identical to the in-memory log's; the
     sinks hold at most one flush period of samples."""
+    from conftest import fig2_run
+
     from drake_admittance.diagram import MakeAdmittanceDiagram
-    from drake_admittance.scenario import load_scenario, with_overrides
     from drake_admittance.simulation import run_scenario
 
-    sc = with_overrides(load_scenario("fig2"), duration=1.5)
-    ref = run_scenario(sc, progress=False).arrays
+    shared = fig2_run(1.5)  # the in-memory run, shared with test_ik
+    sc, ref = shared.scenario, shared.arrays
     loop = MakeAdmittanceDiagram(sc)
     seen = []
 

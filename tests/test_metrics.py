@@ -338,9 +338,9 @@ def test_fig2_settles_within_a_second_of_onset_in_both_windows():
     """The shipped fig2 run, paper strategy and threshold: each stiff window settles ≤ 1 s
     after the oscillation's onset with a residual ≤ 5 mm/s; the figures agree with an
     independent envelope computed here from the log."""
-    from drake_admittance.simulation import run_scenario
+    from conftest import scenario_run
 
-    r = run_scenario(load_scenario("fig2"), progress=False)
+    r = scenario_run("fig2")  # the whole 12 s, shared with test_hardware's loop-back
     a, m = r.arrays, r.metrics
     t = a["t"]
     e = reference_envelope(t, a["ee_velocity"][:, [X]])

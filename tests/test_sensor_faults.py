@@ -203,10 +203,9 @@ def test_injector_and_guard_in_a_diagram():
 
 @pytest.fixture(scope="module")
 def faults_run():
-    from drake_admittance.scenario import load_scenario
-    from drake_admittance.simulation import run_scenario
+    from conftest import scenario_run
 
-    return run_scenario(load_scenario("sensor-faults"), progress=False)
+    return scenario_run("sensor-faults")  # the whole 4 s, shared with test_closed_loop
 
 
 @pytest.mark.slow
