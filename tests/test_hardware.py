@@ -355,6 +355,19 @@ def test_loopback_is_simulate_with_the_controller_one_tick_later():
     assert np.all(a["link_fault"] == 0) and math.isfinite(a["psi"].sum())
 
 
+@functools.cache
+def _whole_loopback(name):
+    """The shipped scenario's whole loop-back run (the fused controller, ``run_loopback``'s
+    default), shared by the two tests below (read-only arrays)."""
+    from drake_admittance.hardware.session import run_loopback
+
+    r = run_loopback(load_scenario(name), fused=True)
+    for v in r.arrays.values():
+        if isinstance(v, np.ndarray):
+            v.flags.writeable = False
+    return r
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["fig2", "fig2_robust"])
 def test_loopback_reproduces_simulate_stabilization_figures(name):
@@ -369,13 +382,11 @@ def test_loopback_reproduces_simulate_stabilization_figures(name):
     latencies differ by the gap to the next burst (0.014 s) while every detection agrees."""
     from conftest import scenario_run
 
-    from drake_admittance.hardware.session import run_loopback
-
     sc = load_scenario(name)
     h = sc.controller.period
     rb = scenario_run(name)  # simulate's whole run, shared with test_metrics (fig2)
     assert rb.scenario == sc
-    ra = run_loopback(sc)
+    ra = _whole_loopback(name)
     a, b = ra.metrics, rb.metrics
     assert len(a["windows"]) == len(b["windows"]) == 2
     for x, y in zip(a["windows"], b["windows"], strict=True):
@@ -416,17 +427,22 @@ def test_fused_controller_equals_the_separate_leaf_systems(name):
     """The CoreControllerSystem (the core controller in one LeafSystem) and the separate
     WrenchGuard/AdmittanceModel/EnergyTank/OscillationDetector/ParameterAdapter/PassivityMonitor
     (RobustAdapter for robust) give the same loop-back run, noise and the first stiff
-    episode's detections and inertia rise included."""
+    episode's detections and inertia rise included: the separate systems' first 2.6 s
+    against the same ticks of the fused controller's whole run (the test above's; a run's
+    first ticks do not depend on how long it goes on)."""
     from drake_admittance.hardware.session import run_loopback
 
     sc = with_overrides(load_scenario(name), duration=2.6)
-    a = run_loopback(sc, fused=True).arrays
     b = run_loopback(sc, fused=False).arrays
+    n = b["t"].size
+    assert n == round(sc.duration / sc.controller.period) + 1  # the separate run completed
+    a = _whole_loopback(name).arrays
+    np.testing.assert_array_equal(a["t"][:n], b["t"])
     assert b["detected"].sum() >= 1
     assert b["inertia"][:, 3].max() > 1.5 * sc.controller.nominal_inertia[3]
     for k in ("q", "wrench", "fault", "reference_velocity", "psi", "detected", "inertia",
               "tank_energy", "deficit", "port_work", "passivity_margin", "command"):  # fmt: skip
-        np.testing.assert_allclose(a[k], b[k], rtol=0, atol=1e-12, err_msg=k)
+        np.testing.assert_allclose(a[k][:n], b[k], rtol=0, atol=1e-12, err_msg=k)
 
 
 def test_timing_metrics_count_ticks_behind_their_slot():
