@@ -131,14 +131,22 @@ def test_rz_settles_once_the_wrist_model_carries_the_hand():
     """The rotational scenario meets the stabilization targets with the default strategy (peak
     envelope ≤ 30 mm/s at the 0.1 m grip radius, settle ≤ 0.5 s, residual ≤ 5 mm/s, 0 relaxed
     false detections, passive), and the same run on the light model does not settle in time:
-    the wrist's position loop, not the strategy, was what failed."""
+    the wrist's position loop, not the strategy, was what failed.
+
+    The light model's run ends 0.2 s after its stiff window (the episode's end plus the
+    window's extension: 5 s, not 8 s), which is all its claim needs; the window must not be
+    cut short, and its figures are then the 8 s run's (the zero-phase high-pass sees 0.2 s
+    past it: measured, the same onset, settle time and peak envelope, the residual to 1e-6)."""
+    from drake_admittance.metrics import WINDOW_EXTENSION_S, episode_spans
     from drake_admittance.simulation import run_scenario
 
     s = load_scenario("rz")
     assert s.controller.strategy == "robust"
-    for ov, ok in (({}, True), (NO_PAYLOAD, False)):
+    light = {**NO_PAYLOAD, "duration": episode_spans(s)[-1][1] + WINDOW_EXTENSION_S + 0.2}
+    for ov, ok in (({}, True), (light, False)):
         m = run_scenario(with_overrides(s, **ov), progress=False).metrics
         (w,) = m["windows"]
+        assert not w["truncated"]
         assert m["passivity_violations"] == 0 and not m["deficit"]
         settled = not w["still_oscillating"] and w["settle_time"] <= 0.5
         assert settled is ok, (ov, w["settle_time"])
