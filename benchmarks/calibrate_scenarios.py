@@ -49,7 +49,7 @@ CALIBRATION_OF = {
 THRESHOLD_LINE = re.compile(r"^(\s+threshold:\s*)([-+0-9.eE]+)(.*)$", re.MULTILINE)
 STRATEGY_THRESHOLDS_LINE = re.compile(r"^\s+strategy_thresholds:.*\n", re.MULTILINE)
 #: strategy → the threshold model of its own tuning (the paper's is eq. 11's lognormal).
-MODEL_OF = {"paper": "lognormal", "robust": "tail"}
+MODEL_OF = {"paper": "lognormal", "robust": "tail"}  # = tuning.models.STRATEGY_OF_MODEL inverted
 
 
 def simulate(cal: str, out: pathlib.Path, reuse: bool) -> pathlib.Path:
@@ -73,11 +73,15 @@ def tune(log: pathlib.Path, extra: list[str]) -> dict:
 
 def write_threshold(name: str, eps: dict, cal: str, dry_run: bool) -> str:
     """Write each strategy's ε (``eps``: strategy → ε) as ``controller.strategy_thresholds``
-    and, for a scenario whose strategy is ``robust``, its ε as ``controller.threshold`` (a
-    ``paper`` scenario keeps its shipped threshold: the reproduction must not move)."""
+    and, for a scenario whose strategy is ``robust`` (stated, or the schema's default), its ε
+    as ``controller.threshold`` (a ``paper`` scenario keeps its shipped threshold: the
+    reproduction must not move)."""
+    from drake_admittance.scenario import load_scenario
+
     path = SCENARIOS / f"{name}.yaml"
     text = STRATEGY_THRESHOLDS_LINE.sub("", path.read_text())
-    robust = re.search(r"^\s+strategy:\s*robust\b", text, re.MULTILINE) is not None
+    # the strategy the scenario runs, its schema default (robust) included when it has no line
+    robust = load_scenario(path).controller.strategy == "robust"
     # 3 significant digits for the paper's ε, as fig2 ships it (1.78), 4 for the tail model's
     flow = ", ".join(f"{k}: {v:.{3 if k == 'paper' else 4}g}" for k, v in sorted(eps.items()))
     note = f"  # tuned on `{cal}` (benchmarks/calibrate_scenarios.py)"

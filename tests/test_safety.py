@@ -342,6 +342,8 @@ human:
     phases: [0.0]
     ramp_in: 1.0
 controller:
+  strategy: paper  # the strategy and ε these checks were written against
+  threshold: 1.78
   active_dofs: [false, false, true, false, false, false]
   weights: [0, 0, 1, 0, 0, 0]
 """

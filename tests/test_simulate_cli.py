@@ -68,7 +68,7 @@ def test_fixed_admittance_at_the_torque_limits_still_writes_its_log(tmp_path):
         "name: wild\nduration: 1.5\n"
         "human: {relaxed_stiffness: [0,0,0,8000,0,0], stiff_stiffness: [0,0,0,8000,0,0],"
         " relaxed_damping: [0,0,0,0,0,0], stiff_damping: [0,0,0,0,0,0], max_force: .inf}\n"
-        "controller: {adaptation: false}\n"
+        "controller: {strategy: paper, threshold: 1.78, adaptation: false}\n"
     )
     out = tmp_path / "wild"
     assert main(["simulate", "--scenario", str(yaml), "--out", str(out), "--quiet"]) == 0

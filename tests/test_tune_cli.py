@@ -348,3 +348,46 @@ def test_too_few_samples_above_the_tail_threshold(tmp_path, capsys):
     assert "--model tail" in line and "at least 100 samples" in line and "70" in line
     assert not png.exists()
     assert main(["tune", log, "--model", "lognormal"]) == 0  # eq. 11 needs no tail
+
+
+# -----------------------------------------------------------------------------------------
+# whose ε it is, and a log whose M, D moved
+# -----------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("argv", "strategy", "line"),
+    [
+        ([], "robust", "for strategy       robust (the default): write epsilon into"),
+        (["--model", "lognormal"], "paper", "threshold, with controller.strategy: paper"),
+    ],
+)
+def test_report_names_the_strategy_whose_threshold_it_is(tmp_path, capsys, argv, strategy, line):
+    t, psi = make_log(5)
+    log = write_npz(tmp_path / "run.npz", t, psi)
+    assert main(["tune", log, *argv]) == 0
+    out = capsys.readouterr().out.splitlines()
+    k = next(i for i, s in enumerate(out) if s.startswith("threshold          epsilon ="))
+    assert line in out[k + 1]  # right under the ε
+    assert main(["tune", log, "--json", *argv]) == 0
+    assert json.loads(capsys.readouterr().out)["strategy"] == strategy
+
+
+def test_a_log_whose_inertia_moved_is_tuned_with_a_warning(tmp_path, capsys):
+    t, psi = make_log(6)
+    inertia = np.full((t.size, 6), 0.5)
+    damping = np.full((t.size, 6), 5.0)
+    held = write_npz(tmp_path / "held.npz", t, psi, inertia=inertia, damping=damping)
+    assert main(["tune", held, "--json"]) == 0
+    out, err = capsys.readouterr()
+    assert json.loads(out)["n_adapted"] == 0 and err == ""
+    damping[7000:7040, 3] = 9.0  # 40 samples with a raised damping
+    moved = write_npz(tmp_path / "moved.npz", t, psi, inertia=inertia, damping=damping)
+    assert main(["tune", moved, "--json", "--start", "10"]) == 0
+    out, err = capsys.readouterr()
+    assert json.loads(out)["n_adapted"] == 40
+    assert "warning" in err and "40 of the samples" in err and "adaptation: false" in err
+    # outside the window: silent (60 s hold too few samples above u for the tail model)
+    assert main(["tune", moved, "--json", "--end", "60", "--model", "lognormal"]) == 0
+    out, err = capsys.readouterr()
+    assert json.loads(out)["n_adapted"] == 0 and err == ""

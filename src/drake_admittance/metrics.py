@@ -300,8 +300,9 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
     h = c.period
     out: dict = {
         "scenario": scenario.name,
+        "strategy": c.strategy,  # what adapted M, D (with ``adaptation``)
         "adaptation": bool(c.adaptation),
-        "threshold": c.threshold,
+        "threshold": c.threshold,  # -, the ε the strategy's detector compared ψ against
         "ticks": int(t.size),
     }
     if t.size == 0:

@@ -268,7 +268,11 @@ class ControllerParams:
     # ^ m(0): kg·m² (rotational), kg (translational)
     nominal_damping: list[float] = field(default_factory=lambda: _six(0.5, 0.5, 0.5, 5, 5, 5))
     # ^ d(0): N·m·s/rad, N·s/m
-    threshold: float = 1.78  # -, ε of eq. (9), tuned from the calibration scenario (Section III)
+    threshold: float = 0.1277
+    # ^ -, ε of eq. (9) that the selected ``strategy``'s detector compares ψ against: the
+    # default is the ``robust`` ε that ``drake-admittance tune`` (tail model, 6 false alarms
+    # per minute) prints for the shipped ``calibration`` run (benchmarks/calibrate_scenarios.py).
+    # A new arm or motion needs its own: calibration run → ``tune`` → this field
     velocity_bounds: list[float] = field(default_factory=lambda: _six(3, 3, 3, 1.5, 1.5, 1.5))
     # ^ Ẋ: rad/s, m/s (Assumption 1)
     acceleration_bounds: list[float] = field(default_factory=lambda: _six(30, 30, 30, 15, 15, 15))
@@ -290,11 +294,13 @@ class ControllerParams:
     fault_recovery_ticks: int = 100
     # ^ periods of good samples after a non-finite/frozen fault over which the wrench fades
     # back in linearly from zero (the fault code stays raised meanwhile)
-    strategy: str = "paper"
+    strategy: str = "robust"
     # ^ fixed | heuristic | observer | paper | robust: what adapts M, D (``drake-admittance
-    # compare``); ``fixed``, like ``adaptation: false`` with any strategy, keeps M = M(0),
-    # D = D(0). ``threshold`` is the ε the selected strategy's detector compares ψ against
-    # (``paper``, ``robust``, ``fixed``'s flag), the ε ``drake-admittance tune`` prints
+    # compare``; default ``robust``, the paper's literal eq. 20–25 is ``paper``); ``fixed``,
+    # like ``adaptation: false`` with any strategy, keeps M = M(0), D = D(0). ``threshold``
+    # is the ε the selected strategy's detector compares ψ against (``paper``, ``robust``,
+    # ``fixed``'s flag), the ε ``drake-admittance tune`` prints (``--model tail``, its
+    # default, for ``robust``; ``--model lognormal`` for ``paper``)
     heuristic: HeuristicParams = field(default_factory=HeuristicParams)
     observer: ObserverParams = field(default_factory=ObserverParams)
     robust: RobustStrategyParams = field(default_factory=RobustStrategyParams)

@@ -95,7 +95,7 @@ def run(args) -> int:
     m = result.metrics
     if not args.quiet:
         print(
-            f"{scenario.name} ({'adaptive' if scenario.controller.adaptation else 'fixed'}): "
+            f"{scenario.name} ({_controller(scenario.controller)}): "
             f"{m['simulated_time_s']:.2f} s simulated in {m['wall_time_s']:.2f} s "
             f"(real-time factor {m['real_time_factor']:.2f}); peak inertia "
             f"{_num(m.get('peak_inertia'), '.2f')}; relaxed false detections "
@@ -115,6 +115,17 @@ def run(args) -> int:
         print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'}, {out / 'fig2.png'}")
     logger.debug("metrics: %s", json.dumps(m))
     return 0
+
+
+def _controller(c) -> str:
+    """``robust, epsilon 0.1277``: the strategy that adapts M, D and the threshold its
+    detector compares against (``controller.threshold``; the heuristic's and the observer's
+    own), or ``fixed admittance, ...`` when nothing adapts."""
+    eps = {"heuristic": c.heuristic.threshold, "observer": c.observer.threshold}
+    eps = eps.get(c.strategy, c.threshold)
+    if not c.adaptation or c.strategy == "fixed":
+        return f"fixed admittance, {c.strategy}'s detector at epsilon {eps:g}"
+    return f"{c.strategy}, epsilon {eps:g}"
 
 
 def _num(x, spec: str) -> str:

@@ -17,20 +17,25 @@ the samples above it and its upper-tail fit.  The requested exceedance is ``--co
 (``1 − C = R · sample_period / 60``).
 
 Prints the report of :func:`drake_admittance.tuning.tune_threshold` (or JSON with
-``--json``); ``--plot FILE`` draws the histogram of ψ with the model fits, the
+``--json``), naming the strategy whose ``controller.threshold`` the ε is (``tail`` →
+``robust``, the schema's default strategy; ``lognormal`` → ``paper``; JSON key
+``strategy``); ``--plot FILE`` draws the histogram of ψ with the model fits, the
 adjusted-boxplot fences and each ε.  Exit code 0 if the log is valid for tuning, 1 if not (the
 report is still printed), 2 on bad input (one line naming the option and the rule, nothing
-written).  No pydrake import.  See docs/tuning.md.
+written).  A ``run.npz`` whose logged M or D left the nominal on the samples used (the run
+adapted) gets a warning on stderr (JSON: ``n_adapted``): a calibration run holds m(0), d(0).
+No pydrake import.  See docs/tuning.md.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import sys
 
 from drake_admittance.errors import InputError
 from drake_admittance.tuning.io import load_log, plot_tuning
-from drake_admittance.tuning.models import DEFAULT_MODEL, MODELS
+from drake_admittance.tuning.models import DEFAULT_MODEL, MODELS, STRATEGY_OF_MODEL
 
 __all__ = ["configure", "load_log", "plot_tuning", "run"]
 
@@ -145,11 +150,20 @@ def run(args) -> int:
         raise InputError(f"--model tail: {e}") from None
     except ValueError as e:
         raise InputError(f"{args.log}: {e}") from None
+    if log.get("n_adapted"):  # ψ of a loop whose M, D moved: not the relaxed nominal loop's
+        print(
+            f"drake-admittance tune: warning: {args.log}: M or D left m(0), d(0) on"
+            f" {log['n_adapted']} of the samples used (the run adapted); tune on a calibration"
+            " run with controller.adaptation: false",
+            file=sys.stderr,
+        )
     if args.json:
         d = result.to_dict()
         d["t_first"] = log["t_first"]
         d["n_dropped"] = log["n_dropped"]
         d["n_outside_window"] = log["n_outside_window"]
+        d["strategy"] = STRATEGY_OF_MODEL[result.model]  # whose controller.threshold it is
+        d["n_adapted"] = log["n_adapted"]
         print(json.dumps(d, indent=2))
     else:
         head = f"{args.log}: times below count from t = {log['t_first']:g} s of the log"
@@ -158,7 +172,7 @@ def run(args) -> int:
         if log["n_outside_window"]:
             head += f" ({log['n_outside_window']} samples outside --start/--end dropped)"
         print(head)
-        print(result.summary())
+        print(result.summary(strategy=STRATEGY_OF_MODEL[result.model]))
     if args.plot:
         plot_tuning(psi, result, args.plot)
         if not args.json:

@@ -23,4 +23,4 @@ human:
 sensor:
   seed: 1
 controller:
-  adaptation: true
+  adaptation: false  # M, D held at m(0), d(0): psi of eq. (9) does not depend on the strategy

@@ -24,6 +24,7 @@ human:
 sensor:
   seed: 0
 controller:
+  strategy: paper  # the paper's eq. (20)-(25) (the schema's default is robust)
   threshold: 1.78
   strategy_thresholds: {paper: 1.78, robust: 0.1277}  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
   forgetting_factor: 0.998

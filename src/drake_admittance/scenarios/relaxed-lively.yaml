@@ -24,4 +24,4 @@ human:
 sensor:
   seed: 4
 controller:
-  adaptation: true
+  adaptation: false  # M, D held at m(0), d(0), as the calibration run

@@ -25,4 +25,4 @@ human:
 sensor:
   seed: 2
 controller:
-  adaptation: true
+  adaptation: false  # M, D held at m(0), d(0), as the calibration run

@@ -29,6 +29,7 @@ human:
 sensor:
   seed: 0
 controller:
+  strategy: paper  # as fig2
   threshold: 1.78  # fig2's epsilon
   forgetting_factor: 0.998
   wrench_limit: [10, 10, 10, 100, 100, 100]

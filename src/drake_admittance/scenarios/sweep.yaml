@@ -21,6 +21,7 @@ human:
 sensor:
   seed: 0
 controller:
+  strategy: paper  # as fig2; `sweep` and `stress` switch strategy and epsilon per run
   threshold: 1.78  # the paper's epsilon, as fig2 (from the calibration run)
   strategy_thresholds: {paper: 1.78, robust: 0.1277}  # tuned on `calibration` (benchmarks/calibrate_scenarios.py)
   forgetting_factor: 0.998

@@ -4,7 +4,8 @@
 # `tune` in benchmarks/calibrate_scenarios.py); the heuristic's from `calibration`, the
 # observer's gain from fig2's first episode. Along x only, like fig2, but a stiffer arm
 # (2500 N/m), a different relaxed arm, timing (a fast and a slow stiffening) and a
-# three-sine hand motion. Units: s, m, rad, Hz, N/m, N*s/m, kg, J.
+# three-sine hand motion. `simulate` runs it with the robust strategy on its own tuned
+# epsilon (`compare` switches both per strategy). Units: s, m, rad, Hz, N/m, N*s/m, kg, J.
 name: unseen
 description: held-out stiff (2500 N/m) arm, fast and slow stiffening, three-sine motion
 duration: 10.0
@@ -27,6 +28,7 @@ human:
 sensor:
   seed: 3
 controller:
-  threshold: 1.78  # the paper's shipped epsilon, as fig2 (strategy_thresholds: tuned)
+  strategy: robust
+  threshold: 0.2596  # tuned on `unseen_calibration` (benchmarks/calibrate_scenarios.py)
   strategy_thresholds: {paper: 4.25, robust: 0.2596}  # tuned on `unseen_calibration` (benchmarks/calibrate_scenarios.py)
   forgetting_factor: 0.998

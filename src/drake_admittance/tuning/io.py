@@ -22,6 +22,7 @@ def _load_npz(path: pathlib.Path):
             psi = np.asarray(data["psi"])
             t = np.asarray(data["t"]) if "t" in names else None
             start = np.asarray(data["tuning_start"]) if "tuning_start" in names else None
+            moved = _moved(data, names, psi.shape)
     except InputError:
         raise
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as e:
@@ -32,7 +33,22 @@ def _load_npz(path: pathlib.Path):
         start = float(start.reshape(()))
         if not math.isfinite(start):
             raise InputError(f"{path}: 'tuning_start' is not finite")
-    return t, psi, start
+    return t, psi, start, moved
+
+
+def _moved(data, names, shape) -> np.ndarray | None:
+    """Per sample: the admittance's M or D differs from the log's first row (the nominal
+    m(0), d(0)), i.e. something adapted during the run; None when the log has no such rows."""
+    moved = None
+    for key in ("inertia", "damping"):
+        if key not in names:
+            continue
+        x = np.asarray(data[key])
+        if x.ndim != 2 or x.shape[:1] != shape or not np.issubdtype(x.dtype, np.number):
+            continue  # not a run.npz of ours: nothing to say
+        m = np.any(x != x[:1], axis=1)
+        moved = m if moved is None else moved | m
+    return moved
 
 
 def _load_csv(path: pathlib.Path):
@@ -54,7 +70,7 @@ def _load_csv(path: pathlib.Path):
         raise InputError(f"{path}: malformed CSV ({msg})") from None
     psi = data[:, 0]
     t = data[:, 1] if len(use) > 1 else None
-    return t, psi, None
+    return t, psi, None, None
 
 
 def load_log(
@@ -67,9 +83,11 @@ def load_log(
 
     Returns a dict: ``psi`` (the samples used), ``t`` (their log times, s), ``sample_period``
     [s], ``t_first`` (log time of the first sample used, s; 0 without ``t``), ``n_dropped``
-    (samples before the npz's ``tuning_start``) and ``n_outside_window``.  ``start`` and
-    ``end`` [s, log time] keep only the samples with ``start ≤ t < end`` (``t = index ·
-    sample_period`` for a log without ``t``), on top of ``tuning_start``.  Raises
+    (samples before the npz's ``tuning_start``), ``n_outside_window`` and ``n_adapted`` (used
+    samples whose logged inertia or damping is not the log's first row, i.e. something adapted
+    M, D: a calibration run holds m(0), d(0); None when the log has no ``inertia``/``damping``).
+    ``start`` and ``end`` [s, log time] keep only the samples with ``start ≤ t < end``
+    (``t = index · sample_period`` for a log without ``t``), on top of ``tuning_start``.  Raises
     :class:`~drake_admittance.errors.InputError` with a one-line message on a missing or
     unreadable file, missing ``psi``/``t``, mismatched lengths, an unusable time base, a
     window with ``end ≤ start`` or no samples in it.
@@ -84,7 +102,7 @@ def load_log(
         raise InputError(f"{path}: no such file")
     if not path.is_file():
         raise InputError(f"{path}: not a file")
-    t, psi, tstart = _load_npz(path) if path.suffix.lower() == ".npz" else _load_csv(path)
+    t, psi, tstart, moved = _load_npz(path) if path.suffix.lower() == ".npz" else _load_csv(path)
     if psi.ndim != 1:
         raise InputError(f"{path}: 'psi' must be 1-D, got shape {psi.shape}")
     if not np.issubdtype(psi.dtype, np.number) or np.issubdtype(psi.dtype, np.complexfloating):
@@ -108,6 +126,7 @@ def load_log(
         keep = t >= tstart - 1e-12
         n_dropped = int(psi.size - np.count_nonzero(keep))
         t, psi = t[keep], psi[keep]
+        moved = None if moved is None else moved[keep]
     if t.size == 0:
         raise InputError(f"{path}: no samples at t >= tuning_start = {tstart:g} s")
     if start is not None or end is not None:
@@ -126,8 +145,11 @@ def load_log(
             )
         n_outside = int(t.size - np.count_nonzero(keep))
         t, psi = t[keep], psi[keep]
+        moved = None if moved is None else moved[keep]
     info = {"psi": psi, "t": t, "t_first": float(t[0]), "n_dropped": n_dropped}
     info["n_outside_window"] = n_outside
+    # samples whose M or D was not the nominal (None: the log does not say)
+    info["n_adapted"] = None if moved is None else int(np.count_nonzero(moved))
     if sample_period is not None:
         return {**info, "sample_period": float(sample_period)}
     if t.size < 2:

@@ -45,6 +45,10 @@ from scipy.special import ndtr, ndtri
 MODELS = ("tail", "lognormal")
 #: the model :func:`~drake_admittance.tuning.tune_threshold` uses unless told otherwise
 DEFAULT_MODEL = "tail"
+#: threshold model → the controller strategy whose ε of eq. (9) it tunes (the shipped
+#: scenarios' ``controller.strategy_thresholds``): the paper's eq. (11) for ``paper``, the tail
+#: model for ``robust``, the schema's default strategy
+STRATEGY_OF_MODEL = {"tail": "robust", "lognormal": "paper"}
 #: the tail model's threshold u: this empirical quantile of ψ
 TAIL_LEVEL = 0.99
 #: the levels of u the tail model's stability check also fits

@@ -113,8 +113,10 @@ class TuningResult:
         d["fits"] = [f.to_dict() for f in self.fits]
         return d
 
-    def summary(self) -> str:
-        """Human-readable multi-line report."""
+    def summary(self, strategy: str | None = None) -> str:
+        """Human-readable multi-line report. ``strategy``: the controller strategy whose
+        ``controller.threshold`` this ε is for (``drake-admittance tune``: ψ of eq. 9), named
+        on the line after the threshold's."""
         run = (
             f"{self.longest_outlier_run:.3f} s ({self.longest_outlier_run_samples} samples"
             f" from t = {self.longest_outlier_run_start:.3f} s)"
@@ -127,6 +129,7 @@ class TuningResult:
             f"threshold          epsilon = {self.epsilon:.6g}"
             f"  (model {self.model}, confidence {self.confidence:.10g},"
             f" Phi^-1 = {float(ndtri(self.confidence)):.6f})",
+            *_strategy_line(strategy, self.valid),
             f"false alarms       {self.false_alarms_per_minute:.6g} per minute promised"
             f" (1 - confidence = {1 - self.confidence:.3g} of the samples)",
             f"lognormal fit      mu = {self.mu:.6g}, sigma = {self.sigma:.6g}  (of ln psi)",
@@ -167,6 +170,20 @@ class TuningResult:
             ]
         lines += [f"  not fitted: {r}" for r in self.unfitted]
         return "\n".join(lines)
+
+
+def _strategy_line(strategy: str | None, valid: bool) -> list[str]:
+    """The report's line naming whose ``controller.threshold`` the ε is (none without one)."""
+    if strategy is None:
+        return []
+    if not valid:
+        return [f"for strategy       {strategy}: the log is not valid for tuning (see below)"]
+    if strategy == "robust":  # the schema's default: a scenario needs no strategy line
+        return ["for strategy       robust (the default): write epsilon into controller.threshold"]
+    return [
+        f"for strategy       {strategy}: write epsilon into controller.threshold, with"
+        f" controller.strategy: {strategy}"
+    ]
 
 
 def _requested_confidence(confidence, false_alarms_per_minute, dt: float) -> float:
