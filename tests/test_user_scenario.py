@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from drake_admittance.cli import main
-from drake_admittance.scenario import ControllerParams, load_scenario
+from drake_admittance.scenario import ControllerParams, load_scenario, shipped_scenarios
 
 # A relaxed arm and hand motion of the user's own (no shipped scenario has them): 60 s after a
 # 2 s fade-in, the shortest log `tune` accepts. Units: s, m, N/m, N·s/m, Hz, rad.
@@ -68,6 +68,24 @@ def test_the_schema_defaults_to_robust_on_the_calibration_runs_epsilon(tmp_path)
     path = tmp_path / "bare.yaml"
     path.write_text("name: bare\n")
     assert load_scenario(path).controller.strategy == "robust"
+
+
+@pytest.mark.parametrize("name", sorted(shipped_scenarios()))
+def test_every_shipped_scenario_runs_its_strategy_on_that_strategys_epsilon(name):
+    """A shipped scenario that adapts states its strategy (none relies on the schema's
+    default), and its ``controller.threshold`` is that strategy's tuned ε (from its
+    ``strategy_thresholds``; fig2's where it carries none); a calibration or
+    relaxed run holds M, D (its ψ is the same whatever the strategy)."""
+    from pydrake.common.yaml import yaml_load
+
+    raw = yaml_load(filename=str(shipped_scenarios()[name])).get("controller", {})
+    c = load_scenario(name).controller
+    if not c.adaptation:
+        assert not load_scenario(name).human.episodes  # relaxed guiding only
+        return
+    assert "strategy" in raw, f"{name}.yaml adapts: it must say which strategy"
+    eps = c.strategy_thresholds.get(c.strategy)  # sensor-faults carries fig2's ε only
+    assert c.threshold == (eps if eps is not None else load_scenario("fig2").controller.threshold)
 
 
 @pytest.mark.slow
