@@ -494,7 +494,10 @@ def test_tick_timer_paces_to_the_slots_and_logs_in_place():
     assert slots[20] > h and np.median(slots[:20]) < 0.5 * h
     m = timing_metrics(a, h)
     assert m["missed_deadlines"] >= 1 and m["tick_time_max_ms"] > 2e3 * h
-    assert timer.excess_lateness() == pytest.approx(a["lateness"][-1], abs=1e-12)
+    # the same figure to the resolution of the perf_counter stamps it is made of (one ulp of
+    # the clock: 1e-12 s is finer than that once the machine has been up ~2 h)
+    ulp = math.ulp(timer._wall0)
+    assert timer.excess_lateness() == pytest.approx(a["lateness"][-1], abs=max(1e-12, 4 * ulp))
 
 
 def test_gc_pause_freezes_and_restores_and_priority_never_raises():
