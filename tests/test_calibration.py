@@ -5,17 +5,18 @@ the same run (issue 12)."""
 
 import numpy as np
 import pytest
+from conftest import scenario_run
 from scipy import stats
 
 from drake_admittance.scenario import load_scenario
-from drake_admittance.simulation import run_scenario, tuning_samples
+from drake_admittance.simulation import tuning_samples
 from drake_admittance.tuning import tune_threshold
 
 
 @pytest.mark.slow
 def test_calibration_run_tunes_the_lognormal_quantile():
     scenario = load_scenario("calibration")
-    run = run_scenario(scenario, progress=False)
+    run = scenario_run("calibration")  # shared with test_user_scenario (62 s, once)
     assert run.metrics["completed"]
     psi = tuning_samples(run.arrays)
     h = scenario.controller.period

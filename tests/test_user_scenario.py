@@ -8,42 +8,22 @@ import json
 
 import numpy as np
 import pytest
+from conftest import scenario_run
 
 from drake_admittance.cli import main
+from drake_admittance.logs import save_npz
 from drake_admittance.scenario import ControllerParams, load_scenario, shipped_scenarios
 
-# A relaxed arm and hand motion of the user's own (no shipped scenario has them): 60 s after a
-# 2 s fade-in, the shortest log `tune` accepts. Units: s, m, N/m, N·s/m, Hz, rad.
-CALIBRATION = """\
-name: my_calibration
-duration: 62.0
-human:
-  relaxed_stiffness: [0, 0, 0, 280, 0, 0]
-  stiff_stiffness: [0, 0, 0, 280, 0, 0]
-  relaxed_damping: [0, 0, 0, 18, 0, 0]
-  stiff_damping: [0, 0, 0, 18, 0, 0]
-  motion:
-    amplitudes:
-      - [0, 0, 0, 0.07, 0, 0]
-      - [0, 0, 0, 0.03, 0, 0]
-      - [0, 0, 0, 0.012, 0, 0]
-    frequencies: [0.2, 0.45, 0.95]
-    phases: [0.3, 1.7, 3.1]
-    ramp_in: 2.0
-sensor:
-  seed: 11
-controller:
-  adaptation: false
-"""
-
-# The same arm stiffening once to 2200 N/m; THRESHOLD is where the user pastes tune's ε.
+# The user's own stiffening (no shipped scenario has it): the relaxed arm of the shipped
+# `calibration` run, whose log the user tunes on, stiffening once to 2200 N/m; THRESHOLD is
+# where the user pastes tune's ε. Units: s, m, N/m, N·s/m, Hz, rad.
 STIFFENING = """\
 name: my_stiffening
 duration: 4.0
 human:
-  relaxed_stiffness: [0, 0, 0, 280, 0, 0]
+  relaxed_stiffness: [0, 0, 0, 250, 0, 0]
   stiff_stiffness: [0, 0, 0, 2200, 0, 0]
-  relaxed_damping: [0, 0, 0, 18, 0, 0]
+  relaxed_damping: [0, 0, 0, 15, 0, 0]
   stiff_damping: [0, 0, 0, 45, 0, 0]
   episodes:
     - {start: 1.5, ramp_up: 0.2, hold: 1.5, ramp_down: 0.3}
@@ -90,11 +70,11 @@ def test_every_shipped_scenario_runs_its_strategy_on_that_strategys_epsilon(name
 
 @pytest.mark.slow
 def test_calibrate_tune_paste_simulate(tmp_path, capsys):
-    cal = tmp_path / "my_calibration.yaml"
-    cal.write_text(CALIBRATION)
-    argv = ["simulate", "--scenario", str(cal), "--out", str(tmp_path / "cal"), "--quiet"]
-    assert main(argv) == 0
+    # the calibration run's log, as `simulate --scenario calibration` writes it (the 62 s
+    # run is shared with test_calibration: simulated once per session)
+    (tmp_path / "cal").mkdir()
     log = str(tmp_path / "cal" / "run.npz")
+    save_npz(log, scenario_run("calibration").arrays)
     capsys.readouterr()
 
     # the report says whose ε it is and where it goes
