@@ -29,8 +29,8 @@ def params(active=X_ONLY, **kw):
         max_inertia_step=MBAR, forgetting_factor=0.99, min_energy=0.1, threshold=0.2,
         period=H, active_dofs=active, hold_off=0.01, step_ratio=3.0,
         max_inertia=(1, 1, 1, 15, 15, 15), component_time_constant=0.005, share_floor=0.25,
-        dwell=0.02, renewal_fraction=0.0,  # mechanisms 6-9, 11 off unless a test turns them on
-        sibling_fraction=0.0, persist_fraction=0.0, ring_fraction=0.0,
+        dwell=0.02, renewal_fraction=0.0,  # mechanisms 6-9, 11, 12 off unless a test turns them on
+        sibling_fraction=0.0, persist_fraction=0.0, ring_fraction=0.0, onset_fraction=0.0,
     )  # fmt: skip
     base.update(kw)
     return ra.RobustParams(**base)
@@ -308,6 +308,42 @@ def test_a_ringing_that_outlasts_persist_time_gets_another_step():
     assert 10.0 / 1.5 * 0.031 > 0.2  # ψ still passes ε ...
     _, weak = _oscillate(params(persist_fraction=1.0, **kw), amp(0.031), 1500)
     assert not [i for i in weak if i >= drop + 100]  # ... but its band RMS is below ε
+
+
+def test_an_oscillation_below_eps_is_detected_by_its_band_rms_when_no_step_is_held():
+    """Mechanism 12: a 5 Hz tracking error whose ψ never passes ε (0.02 m/s: ψ ≤ 0.134 < ε =
+    0.2) but whose band RMS reaches ``onset_fraction · ε`` = 0.08 (≈ 0.134 · 0.94 / √2 =
+    0.089: the high-pass passes 94 % at 5 Hz) is detected and starts an event; not with
+    ``onset_fraction`` 0, not for a weaker one (0.01 m/s: band RMS ≈ 0.044), and not while a
+    step is held (the band is then the step's own ringing)."""
+    kw = dict(hold_off=0.05, dwell=5.0, component_time_constant=0.02, surge_ratio=1e9)
+
+    def run(p, a, s=None):
+        s = ra.robust_initial_state(p) if s is None else s
+        flags, psi, starts = [], [], []
+        for i in range(400):
+            before = s.events
+            s = step(p, s, ex(a * math.sin(2 * math.pi * 5.0 * i * H)), T=4.0)
+            flags.append(s.detected)
+            psi.append(s.psi)
+            if s.events > before:
+                starts.append(i)
+        return s, flags, max(psi), starts
+
+    _, flags, psi_max, on = run(params(onset_fraction=0.4, **kw), 0.02)
+    assert psi_max < 0.2  # ψ never passed ε ...
+    assert on and any(flags)  # ... yet the band detected it and an event started
+    _, flags, _, off = run(params(onset_fraction=0.0, **kw), 0.02)
+    assert not off and not any(flags)
+    _, flags, _, weak = run(params(onset_fraction=0.4, **kw), 0.01)
+    assert not weak and not any(flags)
+    p = params(onset_fraction=0.4, **kw)
+    s0 = ra.robust_initial_state(p)
+    m = np.array(M0)
+    m[3] = 3 * M0[3]  # a step held on x
+    held = s0._replace(delta_inertia=m - M0, inertia=m, previous_inertia=m.copy(), since_event=0)
+    _, flags, _, starts = run(p, 0.02, held)
+    assert not starts and not any(flags)
 
 
 def test_a_dof_left_behind_gets_its_own_step_below_eps():

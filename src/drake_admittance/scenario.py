@@ -247,6 +247,9 @@ class RobustStrategyParams:
     ring_fraction: float = 0.3
     # ^ -, within the dwell, a DOF whose band RMS averaged over persist_time stays ≥
     # ring_fraction · ε, not decaying, gets another step (0: off)
+    onset_fraction: float = 0.4
+    # ^ -, the ψ components' band RMS ≥ onset_fraction · ε is a detection even while ψ ≤ ε
+    # (0: off): an oscillation growing under a lively hand's tracking error
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")

@@ -160,6 +160,23 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    decaying" test fig2's first episode went to 13.5 kg (return 3.06 s) and ``unseen``
    never returned; outside the dwell (an event on the decay) ``rz`` returned in 3.25 s
    instead of 1.74: hence both conditions, and no figure of ``compare`` moves.
+12. **An oscillation that grows under a lively hand's tracking error** (``onset_fraction``).
+   ψ is dominated by the slow tracking error of the hand's own motion, and ε is tuned on
+   it: a livelier hand gets a higher ε (``unseen``'s three-sine hand: 0.26 against fig2's
+   0.128). As an oscillation grows, its part of ψ need not add to the slow error: on
+   ``unseen``'s second stiffening ψ *fell* from 0.76 ε to 0.07 ε while the envelope rose
+   from 4 to 11 mm/s, and ψ passed ε only at 33 mm/s (a 49 mm/s peak, 1.10 s settle). The
+   band's RMS ``sqrt(Σ p)`` (mechanism 1) is that oscillatory part alone: it rose from 0.05 ε
+   to 0.44 ε over the same 50 ms. So with no step held, the band's RMS reaching
+   ``onset_fraction · ε`` (0.4) is a detection too (the ``detected`` flag says so, and the
+   relaxed-false-detection count sees it). Measured over every shipped calibration and
+   relaxed run (after their first 5 s; 62–302 s each, five hands), the band's RMS never
+   exceeded 0.148 ε — 0.4 ε keeps a factor 2.7 — while ψ itself passed ε on 0.007–0.018 %
+   of their ticks, by the tuning's design. While a step is held the rule is off: there the
+   band is the step's own ringing, which mechanisms 6–11 judge (counting it as a detection
+   there sent ``unseen`` and ``slow_sudden`` to the 15 kg cap). ``unseen``'s second
+   stiffening: 19 mm/s, settle 0.23 s, residual 1.5 mm/s; no other ``compare`` row moved
+   except fig2's second stiffening (16.4 → 18.5 mm/s, settle 0.14 → 0.17 s).
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -173,7 +190,8 @@ the sensed wrench ``F_i``)::
         event ≥ surge_delay ago) else {j active : (p_j ≥ renewal_fraction² P_j or (j last
         raised ≥ persist_time ago and p_j ≥ (persist_fraction ε)²)) and p_j ≥ share_floor ·
         max_active p}                                                       (6, 7, 9)
-    event = ψ_i > ε and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
+    detected = ψ_i > ε or (B ≥ onset_fraction · ε and Δm ≤ 5 % m(0) everywhere)      (12)
+    event = detected and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
             (surge_delay on a surge)
     otherwise, within the dwell and after the hold-off, C = {j active : Δm_j > 5 % m(0)_j,
         m_j < m_max,j, j last raised ≥ 2 persist_time ago, p_j ≥ q_j ≥ (ring_fraction ε)²},
@@ -263,6 +281,8 @@ class RobustParams:
         ring_fraction: within the dwell, a DOF whose band RMS averaged over
             ``persist_time`` stays ≥ this · ε and does not decay gets another step, ≥ 0
             (0: off; mechanism 11).
+        onset_fraction: with no step held, the band's RMS ≥ this · ε is a detection even
+            while ψ ≤ ε, ≥ 0 (0: off; mechanism 12).
     """
 
     nominal_inertia: tuple
@@ -295,6 +315,7 @@ class RobustParams:
     persist_fraction: float = 1.0
     restore_fraction: float = 1.0
     ring_fraction: float = 0.3
+    onset_fraction: float = 0.4
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -329,6 +350,7 @@ class RobustParams:
             r.band_fraction, r.quiet_fraction, r.renewal_fraction, r.surge_ratio,
             r.surge_delay, r.return_angular_acceleration, r.peak_memory, r.sibling_fraction,
             r.persist_time, r.persist_fraction, r.restore_fraction, r.ring_fraction,
+            r.onset_fraction,
         )  # fmt: skip
 
     def __post_init__(self):
@@ -372,6 +394,7 @@ class RobustParams:
             "persist_fraction",
             "restore_fraction",
             "ring_fraction",
+            "onset_fraction",
         )
         for name in (*names, *more):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
@@ -593,8 +616,9 @@ def ringing_candidates(params: RobustParams, state: RobustState) -> np.ndarray:
 
 def event_candidates(params, state, detected: bool, power: np.ndarray, band: float):
     """``(free, candidates, ρ)`` of this tick: whether an event starts, on which DOFs (6,
-    booleans) and with which step ratio [-]. ``detected``: ψ > ε and the band's RMS ≥
-    ``band_fraction · ε`` (mechanism 1); ``power``, ``band`` as in :func:`event_gate`.
+    booleans) and with which step ratio [-]. ``detected``: ψ > ε (or mechanism 12's onset)
+    and the band's RMS ≥ ``band_fraction · ε`` (mechanism 1); ``power``, ``band`` as in
+    :func:`event_gate`.
     A detection the gate lets through (mechanisms 1, 6, 7, 9) steps by ``step_ratio``;
     otherwise the DOFs a step left behind (mechanism 8) step to the largest ``m/m(0)`` a
     sibling holds, at least ``step_ratio`` (then ``ρ`` is per DOF, (6,))."""
@@ -649,7 +673,6 @@ def robust_step(
     r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
     r += p.velocity_gain * (reference_velocity - measured_velocity)
     psi = math.sqrt(float(r @ r))
-    detected = psi > p.threshold
     b0, b1, b2, a1, a2 = p.highpass
     y = b0 * r + state.filter1
     f1 = b1 * r - a1 * y + state.filter2
@@ -664,6 +687,11 @@ def robust_step(
     raised = np.minimum(raised_ticks(state) + 1.0, float(NEVER))
     peak = np.maximum(peak * p.peak_decay, power)  # mechanism 6's forgetting peak
     in_band = band >= p.band_fraction * p.threshold
+    # mechanism 12: with no step held, ψ's oscillatory part alone passing onset_fraction · ε
+    # is a detection too
+    onset = p.onset_fraction > 0.0 and band >= p.onset_fraction * p.threshold
+    onset = onset and bool(np.all(state.delta_inertia <= p.returned))
+    detected = psi > p.threshold or onset
     free, candidates, rho = event_candidates(p, state, detected and in_band, power, band)
     if free:
         top = float(np.where(candidates, power, 0.0).max())
