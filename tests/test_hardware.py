@@ -3,6 +3,7 @@ run against the all-in-one simulation (in-process, ``DrakeLcm("memq://")``)."""
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -312,6 +313,24 @@ def test_station_lags_keep_the_round_trip_or_each_path():
         station_lags(1, 1, 1, "both")
 
 
+def _quiet_fig2():
+    """0.6 s of fig2 without sensor noise."""
+    return with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
+
+
+@functools.cache
+def _quiet_fig2_simulate():
+    """``simulate``'s run of :func:`_quiet_fig2`, shared by the two loop-back timing tests
+    (read-only arrays)."""
+    from drake_admittance.simulation import run_scenario
+
+    r = run_scenario(_quiet_fig2(), progress=False)
+    for v in r.arrays.values():
+        if isinstance(v, np.ndarray):
+            v.flags.writeable = False
+    return r
+
+
 @pytest.mark.slow
 def test_loopback_is_simulate_with_the_controller_one_tick_later():
     """hardware-sim + controller over memq, 0.6 s of fig2 noise-free, ``timing="loop"``: the
@@ -319,11 +338,10 @@ def test_loopback_is_simulate_with_the_controller_one_tick_later():
     controller array is ``simulate``'s one tick later (the status hop), the measured EE
     velocity and ψ to rounding (forward kinematics in the controller's own plant)."""
     from drake_admittance.hardware.session import run_loopback
-    from drake_admittance.simulation import run_scenario
 
-    sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
+    sc = _quiet_fig2()
     a = run_loopback(sc).arrays
-    b = run_scenario(sc, progress=False).arrays
+    b = _quiet_fig2_simulate().arrays
     n = min(a["t"].size, b["t"].size)
     assert n == 601
     for k in ("q", "v", "human_force"):
@@ -335,6 +353,19 @@ def test_loopback_is_simulate_with_the_controller_one_tick_later():
     assert b["psi"].max() > 0.01 and np.abs(b["wrench"]).max() > 0.1  # the loop moved
     assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4  # it moves
     assert np.all(a["link_fault"] == 0) and math.isfinite(a["psi"].sum())
+
+
+@functools.cache
+def _whole_loopback(name):
+    """The shipped scenario's whole loop-back run (the fused controller, ``run_loopback``'s
+    default), shared by the two tests below (read-only arrays)."""
+    from drake_admittance.hardware.session import run_loopback
+
+    r = run_loopback(load_scenario(name), fused=True)
+    for v in r.arrays.values():
+        if isinstance(v, np.ndarray):
+            v.flags.writeable = False
+    return r
 
 
 @pytest.mark.slow
@@ -349,12 +380,13 @@ def test_loopback_reproduces_simulate_stabilization_figures(name):
     a window that begins between a burst's first tick in ``simulate`` and in the loopback
     (fig2_robust: 2.030 / 2.031 s) counts that burst in one run and not in the other, and the
     latencies differ by the gap to the next burst (0.014 s) while every detection agrees."""
-    from drake_admittance.hardware.session import run_loopback
-    from drake_admittance.simulation import run_scenario
+    from conftest import scenario_run
 
     sc = load_scenario(name)
     h = sc.controller.period
-    ra, rb = run_loopback(sc), run_scenario(sc, progress=False)
+    rb = scenario_run(name)  # simulate's whole run, shared with test_metrics (fig2)
+    assert rb.scenario == sc
+    ra = _whole_loopback(name)
     a, b = ra.metrics, rb.metrics
     assert len(a["windows"]) == len(b["windows"]) == 2
     for x, y in zip(a["windows"], b["windows"], strict=True):
@@ -377,11 +409,10 @@ def test_path_timing_adds_one_tick_of_measured_velocity():
     (bit-identical plant state and reference); the measured EE velocity is ``simulate``'s
     one tick later, and with ``measurement_delay_ticks=1`` so is ψ."""
     from drake_admittance.hardware.session import run_loopback
-    from drake_admittance.simulation import run_scenario
 
-    sc = with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
+    sc = _quiet_fig2()
     a = run_loopback(sc, measurement_delay_ticks=1, timing="path").arrays
-    b = run_scenario(sc, progress=False).arrays
+    b = _quiet_fig2_simulate().arrays
     n = min(a["t"].size, b["t"].size)
     for k in ("q", "v", "wrench", "reference_velocity", "human_force"):
         np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)
@@ -396,17 +427,22 @@ def test_fused_controller_equals_the_separate_leaf_systems(name):
     """The CoreControllerSystem (the core controller in one LeafSystem) and the separate
     WrenchGuard/AdmittanceModel/EnergyTank/OscillationDetector/ParameterAdapter/PassivityMonitor
     (RobustAdapter for robust) give the same loop-back run, noise and the first stiff
-    episode's detections and inertia rise included."""
+    episode's detections and inertia rise included: the separate systems' first 2.6 s
+    against the same ticks of the fused controller's whole run (the test above's; a run's
+    first ticks do not depend on how long it goes on)."""
     from drake_admittance.hardware.session import run_loopback
 
     sc = with_overrides(load_scenario(name), duration=2.6)
-    a = run_loopback(sc, fused=True).arrays
     b = run_loopback(sc, fused=False).arrays
+    n = b["t"].size
+    assert n == round(sc.duration / sc.controller.period) + 1  # the separate run completed
+    a = _whole_loopback(name).arrays
+    np.testing.assert_array_equal(a["t"][:n], b["t"])
     assert b["detected"].sum() >= 1
     assert b["inertia"][:, 3].max() > 1.5 * sc.controller.nominal_inertia[3]
     for k in ("q", "wrench", "fault", "reference_velocity", "psi", "detected", "inertia",
               "tank_energy", "deficit", "port_work", "passivity_margin", "command"):  # fmt: skip
-        np.testing.assert_allclose(a[k], b[k], rtol=0, atol=1e-12, err_msg=k)
+        np.testing.assert_allclose(a[k][:n], b[k], rtol=0, atol=1e-12, err_msg=k)
 
 
 def test_timing_metrics_count_ticks_behind_their_slot():
@@ -458,7 +494,10 @@ def test_tick_timer_paces_to_the_slots_and_logs_in_place():
     assert slots[20] > h and np.median(slots[:20]) < 0.5 * h
     m = timing_metrics(a, h)
     assert m["missed_deadlines"] >= 1 and m["tick_time_max_ms"] > 2e3 * h
-    assert timer.excess_lateness() == pytest.approx(a["lateness"][-1], abs=1e-12)
+    # the same figure to the resolution of the perf_counter stamps it is made of (one ulp of
+    # the clock: 1e-12 s is finer than that once the machine has been up ~2 h)
+    ulp = math.ulp(timer._wall0)
+    assert timer.excess_lateness() == pytest.approx(a["lateness"][-1], abs=max(1e-12, 4 * ulp))
 
 
 def test_gc_pause_freezes_and_restores_and_priority_never_raises():

@@ -160,7 +160,24 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    decaying" test fig2's first episode went to 13.5 kg (return 3.06 s) and ``unseen``
    never returned; outside the dwell (an event on the decay) ``rz`` returned in 3.25 s
    instead of 1.74: hence both conditions, and no figure of ``compare`` moves.
-12. **A decay that wakes the oscillation stops and gives the step back** (``probe_time``,
+12. **An oscillation that grows under a lively hand's tracking error** (``onset_fraction``).
+   ψ is dominated by the slow tracking error of the hand's own motion, and ε is tuned on
+   it: a livelier hand gets a higher ε (``unseen``'s three-sine hand: 0.26 against fig2's
+   0.128). As an oscillation grows, its part of ψ need not add to the slow error: on
+   ``unseen``'s second stiffening ψ *fell* from 0.76 ε to 0.07 ε while the envelope rose
+   from 4 to 11 mm/s, and ψ passed ε only at 33 mm/s (a 49 mm/s peak, 1.10 s settle). The
+   band's RMS ``sqrt(Σ p)`` (mechanism 1) is that oscillatory part alone: it rose from 0.05 ε
+   to 0.44 ε over the same 50 ms. So with no step held, the band's RMS reaching
+   ``onset_fraction · ε`` (0.4) is a detection too (the ``detected`` flag says so, and the
+   relaxed-false-detection count sees it). Measured over every shipped calibration and
+   relaxed run (after their first 5 s; 62–302 s each, five hands), the band's RMS never
+   exceeded 0.148 ε — 0.4 ε keeps a factor 2.7 — while ψ itself passed ε on 0.007–0.018 %
+   of their ticks, by the tuning's design. While a step is held the rule is off: there the
+   band is the step's own ringing, which mechanisms 6–11 judge (counting it as a detection
+   there sent ``unseen`` and ``slow_sudden`` to the 15 kg cap). ``unseen``'s second
+   stiffening: 19 mm/s, settle 0.23 s, residual 1.5 mm/s; no other ``compare`` row moved
+   except fig2's second stiffening (16.4 → 18.5 mm/s, settle 0.14 → 0.17 s).
+13. **A decay that wakes the oscillation stops and gives the step back** (``probe_time``,
    ``wake_ratio``, ``wake_fraction``, ``wake_hold``). A stiff hold longer than the dwell
    lets the decay start while the arm is still stiff (mechanism 4): ``slow_sudden``'s first
    episode (1.5 s ramp to 3000 N/m, 1.5 s hold, last event at 2.0 s) decayed 4.5 → 1.0 kg
@@ -205,7 +222,8 @@ the sensed wrench ``F_i``)::
         event ≥ surge_delay ago) else {j active : (p_j ≥ renewal_fraction² P_j or (j last
         raised ≥ persist_time ago and p_j ≥ (persist_fraction ε)²)) and p_j ≥ share_floor ·
         max_active p}                                                       (6, 7, 9)
-    event = ψ_i > ε and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
+    detected = ψ_i > ε or (B ≥ onset_fraction · ε and Δm ≤ 5 % m(0) everywhere)      (12)
+    event = detected and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
             (surge_delay on a surge)
     otherwise, within the dwell and after the hold-off, C = {j active : Δm_j > 5 % m(0)_j,
         m_j < m_max,j, j last raised ≥ 2 persist_time ago, p_j ≥ q_j ≥ (ring_fraction ε)²},
@@ -221,12 +239,12 @@ the sensed wrench ``F_i``)::
                  least restore_fraction · S_j if the dwell had ended                  (10)
     otherwise, during the decay, C = {j active probing : Δm_j > 5 % m(0)_j, p_j ≥ max(
         wake_ratio² q_min,j, (wake_fraction ε)²)}, event = C ≠ ∅, ρ_j = (m(0)_j + S_j)/m_j,
-        and the dwell then ends after wake_hold           (12; q_min: smallest q since the
+        and the dwell then ends after wake_hold           (13; q_min: smallest q since the
         decay began)
     b = 1 while the last event is less than ``dwell − probe_time`` ago, else β
     Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
             (Δm'_j = Δm_j, no decay, on a tick with ψ_i ≥ quiet_fraction · ε)
-    probe (12): once per decay, Δm'_j ≤ (m(0)_j + S_j)/ρ − m(0)_j stops the decay of j
+    probe (13): once per decay, Δm'_j ≤ (m(0)_j + S_j)/ρ − m(0)_j stops the decay of j
             there for probe_time (Δm'_j = Δm_j while probing)
     s_j = clip(Δm*_j − Δm'_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
     Δm ← Δm' + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m       (eq. 24–25)
@@ -301,13 +319,15 @@ class RobustParams:
         ring_fraction: within the dwell, a DOF whose band RMS averaged over
             ``persist_time`` stays ≥ this · ε and does not decay gets another step, ≥ 0
             (0: off; mechanism 11).
+        onset_fraction: with no step held, the band's RMS ≥ this · ε is a detection even
+            while ψ ≤ ε, ≥ 0 (0: off; mechanism 12).
         probe_time: the decay stops this long once, one ``ρ`` below the held step, to
-            watch the band [s], ≥ 0; it comes out of the dwell (0: off; mechanism 12).
+            watch the band [s], ≥ 0; it comes out of the dwell (0: off; mechanism 13).
         wake_ratio: a probing DOF wakes when its band RMS is ≥ this · its smallest since
-            the decay began, ≥ 1 (mechanism 12).
-        wake_fraction: ... and ≥ this · ε, ≥ 0 (mechanism 12).
+            the decay began, ≥ 1 (mechanism 13).
+        wake_fraction: ... and ≥ this · ε, ≥ 0 (mechanism 13).
         wake_hold: after a wake the held step is kept this long before the decay resumes
-            [s], ≥ 0, at most the dwell (mechanism 12).
+            [s], ≥ 0, at most the dwell (mechanism 13).
     """
 
     nominal_inertia: tuple
@@ -340,6 +360,7 @@ class RobustParams:
     persist_fraction: float = 1.0
     restore_fraction: float = 1.0
     ring_fraction: float = 0.3
+    onset_fraction: float = 0.4
     probe_time: float = 0.15
     wake_ratio: float = 2.0
     wake_fraction: float = 0.1
@@ -380,13 +401,14 @@ class RobustParams:
             r.band_fraction, r.quiet_fraction, r.renewal_fraction, r.surge_ratio,
             r.surge_delay, r.return_angular_acceleration, r.peak_memory, r.sibling_fraction,
             r.persist_time, r.persist_fraction, r.restore_fraction, r.ring_fraction,
+            r.onset_fraction,
             r.probe_time, r.wake_ratio, r.wake_fraction, r.wake_hold,
         )  # fmt: skip
 
     def __post_init__(self):
         """Validates every field (one rule each) and derives the per-tick constants.
 
-        long: one validation rule per field of a 33-field parameter set, in one place.
+        long: one validation rule per field of a 34-field parameter set, in one place.
         """
         s = object.__setattr__
         V = _validate
@@ -424,6 +446,7 @@ class RobustParams:
             "persist_fraction",
             "restore_fraction",
             "ring_fraction",
+            "onset_fraction",
             "probe_time",
             "wake_fraction",
             "wake_hold",
@@ -480,7 +503,7 @@ class RobustParams:
             a.setflags(write=False)
             s(self, k, a)
         s(self, "hold_off_ticks", int(round(self.hold_off / self.period)))
-        # mechanism 12's probe pause comes out of the dwell: a return that wakes nothing
+        # mechanism 13's probe pause comes out of the dwell: a return that wakes nothing
         # takes as long as without the probe
         s(self, "dwell_ticks", int(round(max(self.dwell - self.probe_time, 0.0) / self.period)))
         s(self, "surge_ticks", int(round(self.surge_delay / self.period)))
@@ -512,7 +535,7 @@ class RobustState(NamedTuple):
     each DOF was last raised by an event (6,; None: ``since_event`` for every DOF);
     held_step: ``Δm`` when the decay began, 0 once back at ``m(0)`` (6,; None: zeros);
     slow_power: the component power averaged over ``persist_time`` (6,; None: zeros);
-    probe: mechanism 12's probe per DOF, ticks left while probing, −1 while armed (no probe
+    probe: mechanism 13's probe per DOF, ticks left while probing, −1 while armed (no probe
     yet in this decay), 0 once done (6,; None: −1); decay_power: the smallest
     ``slow_power`` since the decay began (6,; None: zeros).
     """
@@ -660,7 +683,7 @@ def ringing_candidates(params: RobustParams, state: RobustState) -> np.ndarray:
 
 
 def wake_candidates(params: RobustParams, state: RobustState, power: np.ndarray):
-    """The DOFs whose probe shows the oscillation the decay woke up (mechanism 12), (6,)
+    """The DOFs whose probe shows the oscillation the decay woke up (mechanism 13), (6,)
     booleans: each active DOF still holding a step and probing (its decay paused at the probe
     level), whose component power ``p_j`` [-] has reached ``wake_ratio²`` times the smallest
     ``slow_power`` since the decay began and ``(wake_fraction · ε)²``; none when
@@ -677,13 +700,13 @@ def wake_candidates(params: RobustParams, state: RobustState, power: np.ndarray)
 
 
 def probe_level(params: RobustParams, held_step: np.ndarray) -> np.ndarray:
-    """Mechanism 12's probe level ``Δm_p`` [kg·m², kg] (6,): one ``step_ratio`` below the
+    """Mechanism 13's probe level ``Δm_p`` [kg·m², kg] (6,): one ``step_ratio`` below the
     held step, ``(m(0) + S_j)/ρ − m(0)``, the inertia the last ×ρ step started from."""
     return (params.m0 + held_step) / params.step_ratio - params.m0
 
 
 def _probe(params: RobustParams, state: RobustState, held, decaying: bool):
-    """Mechanism 12 on the decay: ``(held, probe, decay_power)``. Within the dwell the probe
+    """Mechanism 13 on the decay: ``(held, probe, decay_power)``. Within the dwell the probe
     is armed (−1) and ``decay_power`` follows ``slow_power``; during the decay it keeps the
     smallest ``slow_power`` [-] (6,), a DOF whose ``held`` [kg·m², kg] (6,) reaches its probe
     level (above 5 % of ``m(0)``) stops there for ``probe_ticks``, and a probing DOF does
@@ -706,8 +729,9 @@ def _probe(params: RobustParams, state: RobustState, held, decaying: bool):
 
 def event_candidates(params, state, detected: bool, power: np.ndarray, band: float):
     """``(free, candidates, ρ)`` of this tick: whether an event starts, on which DOFs (6,
-    booleans) and with which step ratio [-]. ``detected``: ψ > ε and the band's RMS ≥
-    ``band_fraction · ε`` (mechanism 1); ``power``, ``band`` as in :func:`event_gate`.
+    booleans) and with which step ratio [-]. ``detected``: ψ > ε (or mechanism 12's onset)
+    and the band's RMS ≥ ``band_fraction · ε`` (mechanism 1); ``power``, ``band`` as in
+    :func:`event_gate`.
     A detection the gate lets through (mechanisms 1, 6, 7, 9) steps by ``step_ratio``;
     otherwise the DOFs a step left behind (mechanism 8) step to the largest ``m/m(0)`` a
     sibling holds, at least ``step_ratio`` (then ``ρ`` is per DOF, (6,))."""
@@ -719,7 +743,7 @@ def event_candidates(params, state, detected: bool, power: np.ndarray, band: flo
     if ring.any():
         return True, ring, p.step_ratio
     wake = wake_candidates(p, state, power)
-    if wake.any():  # mechanism 12: back to the held step (ρ m = m(0) + S on those DOFs)
+    if wake.any():  # mechanism 13: back to the held step (ρ m = m(0) + S on those DOFs)
         return True, wake, np.maximum((p.m0 + state.held_step) / state.inertia, 1.0)
     candidates = sibling_candidates(p, state, power)
     if not candidates.any():
@@ -765,7 +789,6 @@ def robust_step(
     r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
     r += p.velocity_gain * (reference_velocity - measured_velocity)
     psi = math.sqrt(float(r @ r))
-    detected = psi > p.threshold
     b0, b1, b2, a1, a2 = p.highpass
     y = b0 * r + state.filter1
     f1 = b1 * r - a1 * y + state.filter2
@@ -780,6 +803,11 @@ def robust_step(
     raised = np.minimum(raised_ticks(state) + 1.0, float(NEVER))
     peak = np.maximum(peak * p.peak_decay, power)  # mechanism 6's forgetting peak
     in_band = band >= p.band_fraction * p.threshold
+    # mechanism 12: with no step held, ψ's oscillatory part alone passing onset_fraction · ε
+    # is a detection too
+    onset = p.onset_fraction > 0.0 and band >= p.onset_fraction * p.threshold
+    onset = onset and bool(np.all(state.delta_inertia <= p.returned))
+    detected = psi > p.threshold or onset
     free, candidates, rho = event_candidates(p, state, detected and in_band, power, band)
     woke = free and bool(np.array_equal(candidates, wake_candidates(p, state, power)))
     woke = woke and not (detected and in_band)
@@ -797,7 +825,7 @@ def robust_step(
             back = np.minimum(p.restore_fraction * state.held_step, p.m_max - p.m0)
             goal = np.maximum(goal, back)
         target = np.where(chosen, np.maximum(state.target, goal), state.target)
-        # mechanism 12: a wake holds the step back for wake_hold only, then probes again
+        # mechanism 13: a wake holds the step back for wake_hold only, then probes again
         since = p.dwell_ticks - p.wake_hold_ticks if woke else 0
         events += 1
         event_band = band
@@ -816,7 +844,7 @@ def robust_step(
         held = state.delta_inertia - drop
     else:
         held = state.delta_inertia.copy()
-    held, probe, decay_power = _probe(p, state, held, b < 1.0)  # mechanism 12
+    held, probe, decay_power = _probe(p, state, held, b < 1.0)  # mechanism 13
     # mechanism 6's reference shrinks with the step given back: P_j ← P_j Δm'_j / Δm_j
     giving = (held < state.delta_inertia) & (state.delta_inertia > 0.0)
     if giving.any():

@@ -33,7 +33,8 @@ class RobustAdapter(LeafSystem):
         - ``inertia`` (6): ``m_i`` [kg·m², kg].
         - ``damping`` (6): ``d_i = R_d m_i`` [N·m·s/rad, N·s/m].
         - ``index`` (1): ψ (dimensionless).
-        - ``detected`` (1): 1.0 when ψ > ε, else 0.0 (every detection, not only events).
+        - ``detected`` (1): 1.0 when ψ > ε (or, with no step held, the band RMS of ψ's
+          components ≥ ``onset_fraction`` · ε), else 0.0 (every detection, not only events).
         - ``events`` (1): number of events so far.
 
     Args:
@@ -65,7 +66,7 @@ class RobustAdapter(LeafSystem):
         # the band's RMS at the last event, each DOF's peak component power since, and the
         # ticks since each DOF was last raised, the step held when the decay began and the
         # slow band power (mechanisms 10, 11), the probe and the decay's smallest slow band
-        # power (mechanism 12)
+        # power (mechanism 13)
         self._band = self.DeclareDiscreteState(
             np.r_[0.0, np.zeros(6), np.full(6, core.NEVER), np.zeros(12), np.full(6, -1.0),
                   np.zeros(6)]
