@@ -763,6 +763,25 @@ def _held_and_slow(params: RobustParams, state: RobustState, y, dm, holding: boo
     return kept, p.slow_decay * slow + (1.0 - p.slow_decay) * (y * y)
 
 
+def _decayed(params: RobustParams, state: RobustState, b: float, psi: float, wrench):
+    """``Δm'`` [kg·m², kg] (6,) after this period's decay (mechanisms 4 and 5): ``Δm`` less
+    ``(1 − b) Δm``, each DOF's drop limited to ``a_r h R_d m² / |F|`` (no limit where
+    ``F = 0`` or without a wrench); no decay while ``b = 1`` (the dwell) or ``ψ`` [-] ≥
+    ``quiet_fraction · ε``."""
+    p = params
+    if not (b < 1.0 and psi < p.quiet_fraction * p.threshold):
+        return state.delta_inertia.copy()
+    drop = (1.0 - b) * state.delta_inertia
+    if wrench is not None:
+        F = np.abs(wrench)
+        m = state.inertia
+        limit = p.return_gain * m * m
+        np.divide(limit, F, out=limit, where=F > 0.0)
+        limit[F <= 0.0] = np.inf
+        np.minimum(drop, limit, out=drop)
+    return state.delta_inertia - drop
+
+
 def robust_step(
     params: RobustParams,
     state: RobustState,
@@ -832,18 +851,7 @@ def robust_step(
         peak = np.where(chosen, power, peak)  # each raised DOF's peak restarts from now
         raised = np.where(chosen, 0.0, raised)
     b = 1.0 if since < p.dwell_ticks else p.forgetting_factor
-    if b < 1.0 and psi < p.quiet_fraction * p.threshold:
-        drop = (1.0 - b) * state.delta_inertia
-        if wrench is not None:
-            F = np.abs(wrench)
-            m = state.inertia
-            limit = p.return_gain * m * m
-            np.divide(limit, F, out=limit, where=F > 0.0)
-            limit[F <= 0.0] = np.inf
-            np.minimum(drop, limit, out=drop)
-        held = state.delta_inertia - drop
-    else:
-        held = state.delta_inertia.copy()
+    held = _decayed(p, state, b, psi, wrench)
     held, probe, decay_power = _probe(p, state, held, b < 1.0)  # mechanism 13
     # mechanism 6's reference shrinks with the step given back: P_j ← P_j Δm'_j / Δm_j
     giving = (held < state.delta_inertia) & (state.delta_inertia > 0.0)
