@@ -225,7 +225,7 @@ class RobustStrategyParams:
     band_fraction: float = 0.15
     # ^ -, an event needs the ψ components' RMS above oscillation_band ≥ band_fraction · ε
     quiet_fraction: float = 0.75  # -, the return to m(0) pauses while ψ ≥ quiet_fraction · ε
-    renewal_fraction: float = 1.0
+    renewal_fraction: float = 0.9
     # ^ -, while a step is held (dwell), a new event needs the band RMS ≥ this · its RMS at
     # the last event (an oscillation the step did not stop)
     surge_ratio: float = 2.0

@@ -93,7 +93,13 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    ``unseen_mild`` (646 → 0 relaxed false-detection ticks) and ``unseen`` (661 → 126)
    detecting against a robot that neither stepped nor returned. 0.3 s forgets too fast: on
    ``rz`` (whose ψ is a tracking error, see above) the inertia climbed to its cap again
-   (687 relaxed detections).
+   (687 relaxed detections). "Back at" means ``renewal_fraction`` = 0.9 of the peak's RMS:
+   on ``unseen``'s first, fast stiffening (2500 N/m in 0.15 s) the 1.5 kg oscillation's band
+   RMS was at 0.26 ε against a peak of 0.27 ε when the hold-off ended (1.64 s, ψ at
+   1.53 ε, the arm still stiffening), dipped, and the step came only at 1.71 s with the band
+   at 1.1 ε: 47 mm/s, settle 1.01 s. With 0.9 the step comes at 1.64 s: 29.5 mm/s, settle
+   0.67 s, residual 2.3 mm/s; ``xyz`` takes a third step (4.5 → 13.5 kg; 22.5 → 21.5 mm/s,
+   settle 0.48 → 0.35 s); no other ``compare`` figure moves.
 7. **A surge does not wait for the hold-off** (``surge_ratio``, ``surge_delay``). When the
    band's RMS reaches ``surge_ratio`` (2) times its value at the last event, the step taken
    was too small for how fast the oscillation grows, and the next event may start after
@@ -350,7 +356,7 @@ class RobustParams:
     oscillation_band: float = 3.0
     band_fraction: float = 0.15
     quiet_fraction: float = 0.75
-    renewal_fraction: float = 1.0
+    renewal_fraction: float = 0.9
     surge_ratio: float = 2.0
     surge_delay: float = 0.02
     return_angular_acceleration: float = 1.5
