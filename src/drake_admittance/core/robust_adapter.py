@@ -124,9 +124,13 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    (at least ``ρ``): the same arm stiffened, and ``ρ`` alone left z of the 3000 N/m,
    1 kg cell at 3 kg with x at 9 kg, growing below ε for 1.2 s (10.9 mm/s; now 0.26).
    A DOF that holds a step counts as left behind too once ``persist_time`` has passed
-   since it was last raised, if its next ×ρ would not pass the largest sibling ratio: on the
+   since it was last raised, if it holds a smaller ratio than the largest sibling: on the
    3000 and 3500 N/m, 0.5 kg cells one DOF went to 13.5 kg and another rang on at 4.5 kg,
-   0.15–0.9 ε, through the hold (5.3 and 16.1 → 1.3 and 3.1 mm/s).
+   0.15–0.9 ε, through the hold (5.3 and 16.1 → 1.3 and 3.1 mm/s). (Until
+   ``renewal_fraction`` 0.9, only a DOF whose next ×ρ would not pass that ratio: then the
+   3500 N/m, 0.25 kg cell left z at 6.75 kg ringing at 5–19 mm/s through the hold while y
+   held 15 kg, a 7.97 mm/s residual; with any smaller ratio 0.91 mm/s, and the chart's
+   highest residual 4.41 → 2.69 mm/s.) Such a DOF steps by at least ρ.
 9. **A ringing that outlasts the step gets another one** (``persist_time``,
    ``persist_fraction``). Mechanism 6 repeats a step only for an oscillation back at its
    peak; a DOF stepped to just above its stability limit rings on, decaying slowly, with
@@ -236,8 +240,8 @@ the sensed wrench ``F_i``)::
         event = C ≠ ∅, ρ                       (11; q: p's average over persist_time)
     otherwise, while some Δm_j > 5 % m(0)_j and no event in the last hold_off, with
     r = max_k m_k/m(0)_k over the DOFs holding a step:
-        C = {j active : p_j ≥ (sibling_fraction ε)² and (Δm_j ≤ 5 % m(0)_j or (ρ m_j/m(0)_j
-            ≤ r and j last raised ≥ persist_time ago))}, event = C ≠ ∅, ρ_j = max(ρ,
+        C = {j active : p_j ≥ (sibling_fraction ε)² and (Δm_j ≤ 5 % m(0)_j or (m_j/m(0)_j
+            < r and j last raised ≥ persist_time ago))}, event = C ≠ ∅, ρ_j = max(ρ,
             r m(0)_j/m_j)                                                            (8)
     on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p};  α'_j = p_j / Σ_O p (j ∈ O);
                  B_event = B, P_j = p_j (j ∈ O);
@@ -642,8 +646,8 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
     while another DOF's step is held (``Δm > 5 %`` of ``m(0)``) and no event started within
     the hold-off, each active DOF still at ``m(0)`` whose component's band RMS
     ``sqrt(p_j)`` [-] has reached ``sibling_fraction · ε``, and so is each DOF holding a
-    step whose next ×ρ would not pass the largest ``m/m(0)`` a sibling holds, once
-    ``persist_time`` has passed since the last event; none when ``sibling_fraction`` is 0.
+    smaller ``m/m(0)`` than the largest a sibling holds, once ``persist_time`` has passed
+    since it was last raised; none when ``sibling_fraction`` is 0.
     ``power`` is this tick's component power [-] (6,)."""
     p = params
     none = np.zeros(6, dtype=bool)
@@ -656,7 +660,7 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
     ratio = state.inertia / p.m0
     top = largest_held_ratio(p, state)
     # a DOF holding a smaller step than a sibling, still ringing persist_time after the event
-    lagging = held & (ratio * p.step_ratio <= top * (1.0 + 1e-9))
+    lagging = held & (ratio < top * (1.0 - 1e-9))
     lagging &= raised_ticks(state) >= p.persist_ticks
     return (p.mask > 0) & (~held | lagging) & (power >= level)
 
