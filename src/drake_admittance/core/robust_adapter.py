@@ -616,7 +616,7 @@ def event_gate(params: RobustParams, state: RobustState, power: np.ndarray, band
     its peak since the last event, after the hold-off."""
     p, gap = params, state.since_event
     candidates = p.mask > 0
-    if np.all(state.delta_inertia <= p.returned):  # no step held
+    if no_step_held(p, state):
         return gap >= p.hold_off_ticks, candidates
     if gap >= p.surge_ticks and band >= p.surge_ratio * state.event_band:  # a surge (7)
         return True, candidates
@@ -632,6 +632,12 @@ def event_gate(params: RobustParams, state: RobustState, power: np.ndarray, band
     top = float(np.where(p.mask > 0, power, 0.0).max())
     candidates = candidates & (power >= p.share_floor * top)
     return gap >= p.hold_off_ticks and bool(candidates.any()), candidates
+
+
+def no_step_held(params: RobustParams, state: RobustState) -> bool:
+    """Whether every DOF is back at ``m(0)``: ``Δm ≤ 5 %`` of ``m(0)`` everywhere
+    (mechanisms 6, 7 and 12)."""
+    return bool(np.all(state.delta_inertia <= params.returned))
 
 
 def raised_ticks(state: RobustState) -> np.ndarray:
@@ -738,28 +744,30 @@ def _probe(params: RobustParams, state: RobustState, held, decaying: bool):
 
 
 def event_candidates(params, state, detected: bool, power: np.ndarray, band: float):
-    """``(free, candidates, ρ)`` of this tick: whether an event starts, on which DOFs (6,
-    booleans) and with which step ratio [-]. ``detected``: ψ > ε (or mechanism 12's onset)
-    and the band's RMS ≥ ``band_fraction · ε`` (mechanism 1); ``power``, ``band`` as in
-    :func:`event_gate`.
+    """``(free, candidates, ρ, woke)`` of this tick: whether an event starts, on which DOFs
+    (6, booleans), with which step ratio [-], and whether it is mechanism 13's wake.
+    ``detected``: ψ > ε (or mechanism 12's onset) and the band's RMS ≥ ``band_fraction · ε``
+    (mechanism 1); ``power``, ``band`` as in :func:`event_gate`.
     A detection the gate lets through (mechanisms 1, 6, 7, 9) steps by ``step_ratio``;
     otherwise the DOFs a step left behind (mechanism 8) step to the largest ``m/m(0)`` a
-    sibling holds, at least ``step_ratio`` (then ``ρ`` is per DOF, (6,))."""
+    sibling holds, at least ``step_ratio`` (then ``ρ`` is per DOF, (6,)). ``woke`` is
+    False on a tick with a detection, even one the gate held back."""
     p = params
     free, candidates = event_gate(p, state, power, band)
     if detected and free:
-        return True, candidates, p.step_ratio
+        return True, candidates, p.step_ratio, False
     ring = ringing_candidates(p, state)
     if ring.any():
-        return True, ring, p.step_ratio
+        return True, ring, p.step_ratio, False
     wake = wake_candidates(p, state, power)
     if wake.any():  # mechanism 13: back to the held step (ρ m = m(0) + S on those DOFs)
-        return True, wake, np.maximum((p.m0 + state.held_step) / state.inertia, 1.0)
+        rho = np.maximum((p.m0 + state.held_step) / state.inertia, 1.0)
+        return True, wake, rho, not detected
     candidates = sibling_candidates(p, state, power)
     if not candidates.any():
-        return False, candidates, p.step_ratio
+        return False, candidates, p.step_ratio, False
     top = largest_held_ratio(p, state)
-    return True, candidates, np.maximum(p.step_ratio, top * p.m0 / state.inertia)
+    return True, candidates, np.maximum(p.step_ratio, top * p.m0 / state.inertia), False
 
 
 def _held_and_slow(params: RobustParams, state: RobustState, y, dm, holding: bool):
@@ -835,11 +843,9 @@ def robust_step(
     # mechanism 12: with no step held, ψ's oscillatory part alone passing onset_fraction · ε
     # is a detection too
     onset = p.onset_fraction > 0.0 and band >= p.onset_fraction * p.threshold
-    onset = onset and bool(np.all(state.delta_inertia <= p.returned))
+    onset = onset and no_step_held(p, state)
     detected = psi > p.threshold or onset
-    free, candidates, rho = event_candidates(p, state, detected and in_band, power, band)
-    woke = free and bool(np.array_equal(candidates, wake_candidates(p, state, power)))
-    woke = woke and not (detected and in_band)
+    free, candidates, rho, woke = event_candidates(p, state, detected and in_band, power, band)
     if free:
         top = float(np.where(candidates, power, 0.0).max())
         if top > 0.0:

@@ -90,15 +90,15 @@ class RobustAdapter(LeafSystem):
         """The core state held in ``context``."""
         g = context.get_discrete_state
         v = g(self._vec).value()
+        b = g(self._band).value()
         return core.RobustState(
             v[0:6].copy(), g(self._m).value().copy(), g(self._d).value().copy(),
             v[6:12].copy(), v[12:18].copy(), v[18:24].copy(), v[24:30].copy(),
             int(g(self._since).GetAtIndex(0)), float(g(self._psi).GetAtIndex(0)),
             g(self._flag).GetAtIndex(0) > 0.5, int(g(self._events).GetAtIndex(0)),
-            v[30:36].copy(), v[36:42].copy(), float(g(self._band).GetAtIndex(0)),
-            g(self._band).value()[1:7].copy(), g(self._band).value()[7:13].copy(),
-            g(self._band).value()[13:19].copy(), g(self._band).value()[19:25].copy(),
-            g(self._band).value()[25:31].copy(), g(self._band).value()[31:37].copy(),
+            v[30:36].copy(), v[36:42].copy(), float(b[0]),
+            b[1:7].copy(), b[7:13].copy(), b[13:19].copy(), b[19:25].copy(),
+            b[25:31].copy(), b[31:37].copy(),
         )  # fmt: skip
 
     def _update(self, context, discrete_state):
