@@ -32,7 +32,11 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource, Multiplexer, VectorLogSink
 
 from drake_admittance.benchmarks import _advance, measure_plant_only
-from drake_admittance.diagram import AddLwr4PlusWithPositionControl, ConfigureSimulator
+from drake_admittance.diagram import (
+    AddLwr4PlusWithPositionControl,
+    ConfigureSimulator,
+    SetPositionLoopAtRest,
+)
 from drake_admittance.scenario import load_scenario
 
 #: (name, 6-vector inputs read per tick, state size written per tick) of the four blocks
@@ -83,12 +87,7 @@ def measure_floor(scenario, duration: float, logger: bool = True) -> dict:
     simulator = Simulator(diagram)
     ConfigureSimulator(simulator, scenario)
     context = simulator.get_mutable_context()
-    plant.SetPositions(plant.GetMyMutableContextFromRoot(context), q0)
-    filt = parts["reference_filter"].GetMyMutableContextFromRoot(context)
-    filt.SetDiscreteState(np.concatenate([q0, np.zeros_like(q0)]))
-    if parts["command_delay"] is not None:
-        ctx = parts["command_delay"].GetMyMutableContextFromRoot(context)
-        ctx.SetDiscreteState(np.tile(q0, ctx.get_discrete_state_vector().size() // q0.size))
+    SetPositionLoopAtRest(context, plant, parts["reference_filter"], parts["command_delay"], q0)
     simulator.Initialize()
     wall, cpu = _advance(simulator, duration, 0.1)
     return {"wall_s": wall, "cpu_s": cpu}

@@ -260,7 +260,11 @@ def measure_plant_only(scenario=None, duration: float | None = None, chunk: floa
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
 
-    from drake_admittance.diagram import AddLwr4PlusWithPositionControl, ConfigureSimulator
+    from drake_admittance.diagram import (
+        AddLwr4PlusWithPositionControl,
+        ConfigureSimulator,
+        SetPositionLoopAtRest,
+    )
     from drake_admittance.scenario import load_scenario
 
     scenario = scenario if scenario is not None else load_scenario("fig2")
@@ -275,12 +279,7 @@ def measure_plant_only(scenario=None, duration: float | None = None, chunk: floa
     ConfigureSimulator(simulator, scenario)  # as in the closed loop
     context = simulator.get_mutable_context()
     plant_ctx = plant.GetMyMutableContextFromRoot(context)
-    plant.SetPositions(plant_ctx, q0)
-    filt = parts["reference_filter"].GetMyMutableContextFromRoot(context)
-    filt.SetDiscreteState(np.concatenate([q0, np.zeros_like(q0)]))
-    if parts["command_delay"] is not None:
-        ctx = parts["command_delay"].GetMyMutableContextFromRoot(context)
-        ctx.SetDiscreteState(np.tile(q0, ctx.get_discrete_state_vector().size() // q0.size))
+    SetPositionLoopAtRest(context, plant, parts["reference_filter"], parts["command_delay"], q0)
     simulator.Initialize()
     wall, cpu = _advance(simulator, t_end, chunk)
     err = float(np.max(np.abs(plant.GetPositions(plant_ctx) - q0)))

@@ -99,16 +99,8 @@ class AdmittanceLoop:
         if self.noise is not None:
             self.diagram.SetRandomContext(context, RandomGenerator(int(seed)))
         q0 = self.q0
-        plant_ctx = self.plant.GetMyMutableContextFromRoot(context)
-        self.plant.SetPositions(plant_ctx, q0)
-        self.plant.SetVelocities(plant_ctx, np.zeros_like(q0))
+        SetPositionLoopAtRest(context, self.plant, self.reference_filter, self.command_delay, q0)
         self.diffik.SetPositions(self.diffik.GetMyMutableContextFromRoot(context), q0)
-        filt_ctx = self.reference_filter.GetMyMutableContextFromRoot(context)
-        filt_ctx.SetDiscreteState(np.concatenate([q0, np.zeros_like(q0)]))
-        if self.command_delay is not None:
-            ctx = self.command_delay.GetMyMutableContextFromRoot(context)
-            n = ctx.get_discrete_state_vector().size() // q0.size
-            ctx.SetDiscreteState(np.tile(q0, n))
         self.admittance.set_initial_pose(
             self.admittance.GetMyMutableContextFromRoot(context), self.X_WE0
         )
@@ -148,6 +140,23 @@ def MakeControlPlant(scenario: Scenario) -> MultibodyPlant:
     """The position loop's model (continuous, finalized): the LWR 4+ with the handle and the
     payload of :func:`control_payload` at E (``robot.MakeLwr4PlusPlant``)."""
     return robot.MakeLwr4PlusPlant(0.0, *control_payload(scenario))
+
+
+def SetPositionLoopAtRest(context, plant, reference_filter, command_delay, q0) -> None:
+    """Puts the arm and its position loop (what :func:`AddLwr4PlusWithPositionControl`
+    adds: ``plant``, the ``reference_filter``, the ``command_delay`` or None) at rest at
+    ``q0`` [rad] (7,) in the root ``context``: plant positions ``q0`` and velocities 0, the
+    filter's state ``[q0, 0]`` and every slot of the delay ``q0``, so that a constant
+    ``q̄ = q0`` holds the pose from the first tick."""
+    plant_ctx = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_ctx, q0)
+    plant.SetVelocities(plant_ctx, np.zeros_like(q0))
+    filt_ctx = reference_filter.GetMyMutableContextFromRoot(context)
+    filt_ctx.SetDiscreteState(np.concatenate([q0, np.zeros_like(q0)]))
+    if command_delay is not None:
+        ctx = command_delay.GetMyMutableContextFromRoot(context)
+        n = ctx.get_discrete_state_vector().size() // q0.size
+        ctx.SetDiscreteState(np.tile(q0, n))
 
 
 def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):

@@ -58,6 +58,7 @@ from drake_admittance.diagram import (
     AddLoggers,
     AddLwr4PlusWithPositionControl,
     AddProtectiveStop,
+    SetPositionLoopAtRest,
 )
 from drake_admittance.hardware.lcm_io import Channels, WrenchToForceTorque
 from drake_admittance.scenario import Scenario, with_overrides
@@ -92,16 +93,9 @@ class HardwareSim:
             self.diagram.SetRandomContext(
                 self.diagram.GetMyMutableContextFromRoot(root_context), RandomGenerator(int(seed))
             )
-        q0 = self.q0
-        pc = self.plant.GetMyMutableContextFromRoot(root_context)
-        self.plant.SetPositions(pc, q0)
-        self.plant.SetVelocities(pc, np.zeros_like(q0))
-        fc = self.reference_filter.GetMyMutableContextFromRoot(root_context)
-        fc.SetDiscreteState(np.concatenate([q0, np.zeros_like(q0)]))
-        if self.command_delay is not None:
-            ctx = self.command_delay.GetMyMutableContextFromRoot(root_context)
-            n = ctx.get_discrete_state_vector().size() // q0.size
-            ctx.SetDiscreteState(np.tile(q0, n))
+        SetPositionLoopAtRest(
+            root_context, self.plant, self.reference_filter, self.command_delay, self.q0
+        )
 
 
 def _sim_lag(delay_ticks: int) -> int:
