@@ -9,8 +9,10 @@ overridden by keyword). Test modules import them: ``from conftest import fix, ti
 from __future__ import annotations
 
 import functools
+import os
 
 import numpy as np
+import pytest
 
 from drake_admittance.systems import (
     AdmittanceModel,
@@ -184,3 +186,69 @@ def pytest_configure(config):
         return original(*args, **kwargs)
 
     diagram.AddLwr4PlusWithPositionControl = guarded
+
+
+# --- both cores for the whole suite (pytest-xdist, the dev extra) --------------------------
+
+#: Test modules that share a simulation through :func:`scenario_run` (or time something and
+#: so should not run beside another module that does): each set runs in one xdist group, on
+#: one worker, so no shared run is computed twice and no two timed tests overlap. Every
+#: other module is a group of its own (its module-scoped fixtures are computed once).
+SHARED_GROUPS = {
+    "short_runs": (
+        "test_closed_loop.py",  # every shipped scenario's short run, fixed and adaptive
+        "test_core_controller.py",
+        "test_passivity_monitor.py",
+        "test_energy.py",
+        "test_reference_log.py",
+        "test_sensor_faults.py",  # sensor-faults' whole 4 s = its short run
+    ),
+    "fig2_12s": ("test_hardware.py", "test_metrics.py"),  # fig2's whole run (hardware: timers)
+    "calibration": ("test_calibration.py", "test_user_scenario.py"),  # the 62 s calibration run
+    "fig2_1_5s": ("test_ik.py", "test_logs.py"),
+    "timed": ("test_bench.py", "test_tuning.py"),  # wall-clock ratios measured in one run
+}
+_GROUP_OF = {module: group for group, modules in SHARED_GROUPS.items() for module in modules}
+#: Groups handed out first (the longest: ≈ 40–75 s each serially), so that neither worker is
+#: left with a long group at the end while the other idles.
+FIRST = ("calibration", "short_runs", "fig2_12s")
+
+
+def _is_worker(config) -> bool:
+    return hasattr(config, "workerinput") or "PYTEST_XDIST_WORKER" in os.environ
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_cmdline_main(config):
+    """``python -m pytest`` with no paths (the whole suite, or ``-m "not slow"``) runs on
+    ``-n auto`` workers with ``--dist loadgroup`` when pytest-xdist is installed; naming files
+    or tests, ``-n``/``--dist``, ``-p no:xdist`` or ``--pdb`` keeps pytest's own choice."""
+    if _is_worker(config):  # a worker never starts workers of its own
+        if getattr(config, "workerinput", {}).get("drake_admittance_loadgroup"):
+            config.option.loadgroup = True  # send the groups, as with --dist loadgroup
+        return
+    if not config.pluginmanager.hasplugin("xdist") or config.getoption("usepdb", False):
+        return
+    if config.args_source != pytest.Config.ArgsSource.TESTPATHS:
+        return
+    o = config.option
+    if o.numprocesses is None and o.dist == "no" and not o.tx and not o.distload:
+        o.numprocesses, o.dist, o.loadscopereorder = "auto", "loadgroup", False
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_configure_node(node):
+    """Tell the workers that the controller chose ``--dist loadgroup`` itself."""
+    node.workerinput["drake_admittance_loadgroup"] = node.config.option.dist == "loadgroup"
+
+
+def pytest_collection_modifyitems(config, items):
+    """On xdist workers: mark each test with its group (:data:`SHARED_GROUPS`, else its
+    module) and put the :data:`FIRST` groups first. A serial run is left as it is."""
+    if not _is_worker(config):
+        return
+    for item in items:
+        module = item.path.name
+        item.add_marker(pytest.mark.xdist_group(_GROUP_OF.get(module, module)))
+    rank = {g: i for i, g in enumerate(FIRST)}
+    items.sort(key=lambda it: rank.get(_GROUP_OF.get(it.path.name), len(FIRST)))
