@@ -316,13 +316,16 @@ def test_against_statsmodels():
             assert medcouple(x) == pytest.approx(ref, abs=1e-12)
 
 
-@pytest.mark.slow
-def best_time(fn, repeats: int = 3) -> float:
-    best = math.inf
+def best_times(*fns, repeats: int = 3) -> list[float]:
+    """Each function's fastest of ``repeats`` calls [s], the calls interleaved (a, b, a, b,
+    …) so a change in the machine's load (another xdist worker, another process) hits every
+    side of a ratio alike."""
+    best = [math.inf] * len(fns)
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
+        for i, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            best[i] = min(best[i], time.perf_counter() - t0)
     return best
 
 
@@ -332,8 +335,7 @@ def test_600k_is_fast_and_linear_memory():
     less than the 100× of an O(n²) method."""
     rng = np.random.default_rng(8)
     x = rng.lognormal(size=600_000)
-    big = best_time(lambda: medcouple(x))
-    small = best_time(lambda: medcouple(x[:60_000]))
+    big, small = best_times(lambda: medcouple(x), lambda: medcouple(x[:60_000]))
     assert big < 30 * small, f"600k: {big:.3f} s, 60k: {small:.3f} s"
     tracemalloc.start()
     try:
@@ -514,5 +516,5 @@ def test_tune_600k_speed():
     """Both models and the screening cost a few medcouples (a ratio in one run)."""
     psi = np.random.default_rng(12).lognormal(MU, SIGMA, size=600_000)
     tune_threshold(psi, DT)  # imports
-    tune, mc = best_time(lambda: tune_threshold(psi, DT)), best_time(lambda: medcouple(psi))
+    tune, mc = best_times(lambda: tune_threshold(psi, DT), lambda: medcouple(psi))
     assert tune < 5 * mc, f"tune_threshold {tune:.3f} s, medcouple {mc:.3f} s on 600k samples"
