@@ -1,0 +1,238 @@
+"""Issue 14's held-out check: stiffening scenarios and calibration runs nobody tuned on.
+
+Each pair in ``benchmarks/heldout/`` (``NAME.yaml`` and ``NAME_calibration.yaml``, the same
+relaxed arm and hand motion) is run as a user would run their own arm (docs/strategies.md,
+"Your own scenario"):
+
+1. ``drake-admittance simulate --scenario NAME_calibration.yaml`` (62 s, ``adaptation: false``);
+2. ``drake-admittance tune run.npz --json --model tail`` (robust's ε) and ``--model lognormal``
+   (the paper's ε); both go into NAME.yaml (``threshold``: robust's, ``strategy_thresholds``);
+3. ``drake-admittance simulate --scenario NAME.yaml`` (the default strategy, ``robust``) and
+   the same file with ``strategy: paper`` and the paper's ε;
+4. a table per stiff window against issue 14's targets, robust beside paper.
+
+    python benchmarks/heldout.py                 # everything (2 simulations at a time)
+    python benchmarks/heldout.py --reuse         # reuse runs/heldout/*/{calibration,robust,paper}
+    python benchmarks/heldout.py --only h03_rx --markdown OUT.md
+
+Nothing is tuned by hand. Runs go to ``runs/heldout/NAME/{calibration,robust,paper}/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import pathlib
+import re
+import subprocess
+import sys
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+PAIRS = ROOT / "benchmarks" / "heldout"
+MODEL_OF = {"paper": "lognormal", "robust": "tail"}
+THRESHOLD_LINE = re.compile(r"^(\s+threshold:\s*)([-+0-9.eE]+)(.*)$", re.MULTILINE)
+STRATEGY_THRESHOLDS_LINE = re.compile(r"^\s+strategy_thresholds:.*\n", re.MULTILINE)
+STRATEGY_LINE = re.compile(r"^\s+strategy:.*\n", re.MULTILINE)
+ROTATIONAL = (0, 1, 2)
+#: issue 14's targets (mm/s, s, mm/s, kg | kg·m², s)
+PEAK_ENV, SETTLE, RESIDUAL, RETURN = 30.0, 0.5, 5.0, 3.0
+
+
+def cli(*args, capture=False):
+    cmd = [sys.executable, "-m", "drake_admittance.cli", *map(str, args)]
+    return subprocess.run(cmd, capture_output=capture, text=True, check=not capture)
+
+
+def simulate(scenario: pathlib.Path, out: pathlib.Path, reuse: bool) -> pathlib.Path:
+    if not (reuse and (out / "metrics.json").is_file()):
+        cli("simulate", "--scenario", scenario, "--out", out, "--quiet")
+    return out
+
+
+def tune(log: pathlib.Path, model: str) -> dict:
+    done = cli("tune", log, "--json", "--model", model, capture=True)
+    if done.returncode == 2:
+        raise SystemExit(f"tune {log}: {done.stderr.strip()}")
+    return json.loads(done.stdout)
+
+
+def write_thresholds(path: pathlib.Path, eps: dict) -> None:
+    """Robust's ε as ``controller.threshold`` and both as ``strategy_thresholds``, in place."""
+    text = STRATEGY_THRESHOLDS_LINE.sub("", path.read_text())
+    flow = ", ".join(f"{k}: {v:.4g}" for k, v in sorted(eps.items()))
+
+    def line(m):
+        indent = m.group(1)[: len(m.group(1)) - len(m.group(1).lstrip())]
+        first = f"{m.group(1)}{eps['robust']:.4g}{m.group(3)}"
+        return f"{first}\n{indent}strategy_thresholds: {{{flow}}}"
+
+    new, n = THRESHOLD_LINE.subn(line, text)
+    if n != 1:
+        raise SystemExit(f"{path}: expected one 'threshold:' line, found {n}")
+    path.write_text(new)
+
+
+def paper_variant(path: pathlib.Path, eps_paper: float, out: pathlib.Path) -> pathlib.Path:
+    """The same scenario with ``strategy: paper`` and the paper's own (lognormal) ε."""
+    text = STRATEGY_LINE.sub("", path.read_text())
+    text = THRESHOLD_LINE.sub(lambda m: f"{m.group(1)}{eps_paper:.4g}\n  strategy: paper", text)
+    out.mkdir(parents=True, exist_ok=True)
+    p = out / f"{path.stem}_paper.yaml"
+    p.write_text(text)
+    return p
+
+
+def window_extras(run: pathlib.Path) -> list[dict]:
+    """Per window, from run.npz: the peak inertia per active DOF, the inertia return after the
+    arm relaxes ignoring the next window (s; None: never), and the inertia steps taken."""
+    m = json.loads((run / "metrics.json").read_text())
+    d = np.load(run / "run.npz")
+    t, M, act = d["t"], d["inertia"], d["active_dofs"].astype(bool)
+    m0 = M[0]
+    out = []
+    for w in m["windows"]:
+        sel = (t >= w["begin"]) & (t <= w["end"])
+        peak = {k: float(M[sel, k].max()) for k in np.flatnonzero(act)}
+        back = np.all(np.abs(M[:, act] - m0[act]) <= 0.05 * m0[act], axis=1)
+        after = np.flatnonzero((t >= w["stiff_end"]) & back)
+        ret = float(t[after[0]] - w["stiff_end"]) if after.size else None
+        dm = np.diff(M[:, act], axis=0).max(axis=1) > 1e-9
+        rises = np.flatnonzero(dm & ~np.r_[False, dm[:-1]]) + 1  # first tick of each climb
+        steps = [
+            (round(float(t[i]), 3), round(float(M[min(i + 40, len(t) - 1), act].max()), 3))
+            for i in rises
+            if w["begin"] - 0.5 <= t[i] <= w["end"]
+        ]
+        out.append({"peak_by_dof": peak, "return_any": ret, "steps": steps})
+    return out
+
+
+def verdicts(w: dict, extra: dict, caps: dict, next_gap: float | None) -> list[str]:
+    miss = []
+    if w["peak_envelope_mm_s"] > PEAK_ENV:
+        miss.append("env")
+    if w.get("protective_stop"):
+        miss.append("STOP")
+    if w["settle_time"] is None or w["settle_time"] > SETTLE:
+        miss.append("settle")
+    if w["residual_mm_s"] is not None and w["residual_mm_s"] > RESIDUAL:
+        miss.append("resid")
+    if any(v > caps[k] + 1e-9 for k, v in extra["peak_by_dof"].items()):
+        miss.append("m")
+    r = w["inertia_return_after_relaxed"]
+    if r is None or r > RETURN:
+        # not back before the next window: a miss only if that window came ≥ 3 s later
+        if next_gap is None or next_gap >= RETURN or (extra["return_any"] or 99) > RETURN:
+            miss.append("return")
+    return miss
+
+
+def fmt(v, spec=".1f"):
+    return "—" if v is None else format(v, spec)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reuse", action="store_true", help="reuse existing runs")
+    ap.add_argument("--workers", type=int, default=2, help="simulations at once")
+    ap.add_argument("--out", default=str(ROOT / "runs" / "heldout"), help="run directory")
+    ap.add_argument("--only", action="append", default=None, help="only these pairs")
+    ap.add_argument("--markdown", default=None, help="also write the table to this file")
+    args = ap.parse_args(argv)
+    names = sorted(p.stem for p in PAIRS.glob("*.yaml") if not p.stem.endswith("_calibration"))
+    names = [n for n in names if not args.only or n in args.only]
+    out = pathlib.Path(args.out)
+    with concurrent.futures.ThreadPoolExecutor(max(1, args.workers)) as ex:
+        cal = dict(
+            zip(
+                names,
+                ex.map(
+                    lambda n: simulate(
+                        PAIRS / f"{n}_calibration.yaml", out / n / "calibration", args.reuse
+                    ),
+                    names,
+                ),
+                strict=True,
+            )
+        )
+        eps = {}
+        for n in names:
+            tuned = {s: tune(cal[n] / "run.npz", mdl) for s, mdl in MODEL_OF.items()}
+            for s, r in tuned.items():
+                if not r["valid"]:
+                    print(f"{n}: {s}'s tuning invalid: {r['reasons']}", file=sys.stderr)
+            eps[n] = {s: float(r["epsilon"]) for s, r in tuned.items()}
+            write_thresholds(PAIRS / f"{n}.yaml", eps[n])
+        jobs = [(n, "robust", PAIRS / f"{n}.yaml") for n in names] + [
+            (n, "paper", paper_variant(PAIRS / f"{n}.yaml", eps[n]["paper"], out / n))
+            for n in names
+        ]
+        runs = dict(
+            zip(
+                [(n, s) for n, s, _ in jobs],
+                ex.map(lambda j: simulate(j[2], out / j[0] / j[1], args.reuse), jobs),
+                strict=True,
+            )
+        )
+    lines = [
+        "| scenario | ε robust / paper | win | strategy | peak env | settle | residual | peak m "
+        "(per DOF) | return | false det. | passivity viol. / deficit | stop | misses |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    from drake_admittance.scenario import DOF_NAMES, load_scenario
+
+    worse = []
+    for n in names:
+        sc = load_scenario(PAIRS / f"{n}.yaml")
+        caps = {k: sc.controller.robust.max_inertia[k] for k in range(6)}
+        starts = [e.start for e in sc.human.episodes]
+        per = {}
+        for s in ("robust", "paper"):
+            m = json.loads((runs[(n, s)] / "metrics.json").read_text())
+            ex_ = window_extras(runs[(n, s)])
+            per[s] = (m, ex_)
+            for i, (w, e) in enumerate(zip(m["windows"], ex_, strict=True)):
+                nxt = [b for b in starts if b > w["stiff_end"] + 1e-6]
+                gap = (min(nxt) - w["stiff_end"]) if nxt else None
+                miss = verdicts(w, e, caps, gap) if s == "robust" else []
+                if i == 0:
+                    if m["relaxed_false_detections"] and s == "robust":
+                        miss.append("falsedet")
+                    if m["passivity_violations"] or m["deficit"] > 0:
+                        miss.append("PASSIVITY")
+                pk = "/".join(f"{DOF_NAMES[k]} {v:.2f}" for k, v in e["peak_by_dof"].items())
+                ret = fmt(w["inertia_return_after_relaxed"], ".2f")
+                if w["inertia_return_after_relaxed"] is None:
+                    ret += f" ({fmt(e['return_any'], '.2f')})"
+                lines.append(
+                    f"| `{n}` | {eps[n]['robust']:.4g} / {eps[n]['paper']:.3g} | {i + 1} | {s} "
+                    f"| {w['peak_envelope_mm_s']:.1f} | {fmt(w['settle_time'], '.2f')} "
+                    f"| {fmt(w['residual_mm_s'])} | {pk} | {ret} "
+                    f"| {m['relaxed_false_detections'] if i == 0 else ''} "
+                    f"| {m['passivity_violations']} / {m['deficit']:.1g} "
+                    f"| {fmt(m['protective_stop_time'], '.2f')} | {' '.join(miss)} |"
+                )
+        for i, (wr, wp) in enumerate(
+            zip(per["robust"][0]["windows"], per["paper"][0]["windows"], strict=True)
+        ):
+            for key in ("peak_envelope_mm_s", "residual_mm_s"):
+                if wr[key] is not None and wp[key] is not None and wr[key] > wp[key] * 1.05 + 0.5:
+                    r, p = wr[key], wp[key]
+                    worse.append(f"{n} window {i + 1}: robust {key} {r:.1f} > paper {p:.1f}")
+    text = "\n".join(lines)
+    text += "\n\nrobust worse than paper: " + ("; ".join(worse) if worse else "none") + "\n"
+    text += "\nInertia steps (robust; tick a climb starts, max active m 40 ms later):\n"
+    for n in names:
+        for i, e in enumerate(window_extras(runs[(n, "robust")])):
+            text += f"- {n} w{i + 1}: {e['steps']}\n"
+    print(text)
+    if args.markdown:
+        pathlib.Path(args.markdown).write_text(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
