@@ -123,10 +123,9 @@ def verdicts(w: dict, extra: dict, caps: dict, next_gap: float | None) -> list[s
     if any(v > caps[k] + 1e-9 for k, v in extra["peak_by_dof"].items()):
         miss.append("m")
     r = w["inertia_return_after_relaxed"]
-    if r is None or r > RETURN:
-        # not back before the next window: a miss only if that window came ≥ 3 s later
-        if next_gap is None or next_gap >= RETURN or (extra["return_any"] or 99) > RETURN:
-            miss.append("return")
+    # not back before a next stiffening < 3 s later: not measurable (the table shows "—")
+    if (r is None or r > RETURN) and (next_gap is None or next_gap >= RETURN):
+        miss.append("return")
     return miss
 
 

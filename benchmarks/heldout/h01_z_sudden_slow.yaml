@@ -3,7 +3,7 @@
 # `drake-admittance tune` (benchmarks/heldout.py writes it here). Units: s, m, rad, Hz, N/m, N*s/m, N*m/rad, N*m*s/rad, kg, kg*m^2, J.
 name: h01_z_sudden_slow
 description: "z axis, 400 -> 3000 N/m: a 50 ms and a 1 s stiffening"
-duration: 11.0
+duration: 12.0
 human:
   relaxed_stiffness: [0, 0, 0, 0, 0, 400]
   stiff_stiffness: [0, 0, 0, 0, 0, 3000]

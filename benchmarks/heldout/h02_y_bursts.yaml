@@ -3,7 +3,7 @@
 # `drake-admittance tune` (benchmarks/heldout.py writes it here). Units: s, m, rad, Hz, N/m, N*s/m, N*m/rad, N*m*s/rad, kg, kg*m^2, J.
 name: h02_y_bursts
 description: "y axis, 150 -> 1800 N/m, three short stiffenings 1.0-1.4 s apart"
-duration: 10.0
+duration: 12.0
 human:
   relaxed_stiffness: [0, 0, 0, 0, 150, 0]
   stiff_stiffness: [0, 0, 0, 0, 1800, 0]

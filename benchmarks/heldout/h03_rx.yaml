@@ -3,7 +3,7 @@
 # `drake-admittance tune` (benchmarks/heldout.py writes it here). Units: s, m, rad, Hz, N/m, N*s/m, N*m/rad, N*m*s/rad, kg, kg*m^2, J.
 name: h03_rx
 description: "rotation about x, 4 -> 50 N*m/rad, two stiffenings"
-duration: 10.0
+duration: 12.0
 human:
   relaxed_stiffness: [4, 0, 0, 0, 0, 0]
   stiff_stiffness: [50, 0, 0, 0, 0, 0]

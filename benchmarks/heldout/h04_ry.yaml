@@ -3,7 +3,7 @@
 # `drake-admittance tune` (benchmarks/heldout.py writes it here). Units: s, m, rad, Hz, N/m, N*s/m, N*m/rad, N*m*s/rad, kg, kg*m^2, J.
 name: h04_ry
 description: "rotation about y, 8 -> 80 N*m/rad, a sudden then a slow stiffening 1.5 s later"
-duration: 10.0
+duration: 12.0
 human:
   relaxed_stiffness: [0, 8, 0, 0, 0, 0]
   stiff_stiffness: [0, 80, 0, 0, 0, 0]

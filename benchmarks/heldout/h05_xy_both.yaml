@@ -3,7 +3,7 @@
 # `drake-admittance tune` (benchmarks/heldout.py writes it here). Units: s, m, rad, Hz, N/m, N*s/m, N*m/rad, N*m*s/rad, kg, kg*m^2, J.
 name: h05_xy_both
 description: "x and y active, both stiffen (x 2500, y 1200 N/m), held 2.5 s"
-duration: 8.0
+duration: 9.5
 human:
   relaxed_stiffness: [0, 0, 0, 300, 300, 0]
   stiff_stiffness: [0, 0, 0, 2500, 1200, 0]

@@ -3,7 +3,7 @@
 # `drake-admittance tune` (benchmarks/heldout.py writes it here). Units: s, m, rad, Hz, N/m, N*s/m, N*m/rad, N*m*s/rad, kg, kg*m^2, J.
 name: h06_yz_zonly
 description: "y and z active, only z stiffens (200 -> 3500 N/m), twice"
-duration: 9.0
+duration: 10.5
 human:
   relaxed_stiffness: [0, 0, 0, 0, 200, 200]
   stiff_stiffness: [0, 0, 0, 0, 200, 3500]

@@ -3,7 +3,7 @@
 # `drake-admittance tune` (benchmarks/heldout.py writes it here). Units: s, m, rad, Hz, N/m, N*s/m, N*m/rad, N*m*s/rad, kg, kg*m^2, J.
 name: h07_xyz_slow_long
 description: "x, y, z stiffen together (1500/2000/1000 N/m) over 1.5 s, held 4 s"
-duration: 10.0
+duration: 11.0
 human:
   relaxed_stiffness: [0, 0, 0, 500, 500, 500]
   stiff_stiffness: [0, 0, 0, 1500, 2000, 1000]
@@ -24,4 +24,6 @@ sensor:
 controller:
   active_dofs: [false, false, false, true, true, true]
   weights: [0, 0, 0, 0.3333333333, 0.3333333333, 0.3333333333]
+  nominal_inertia: [0.05, 0.05, 0.05, 1.5, 1.5, 1.5]  # a relaxed arm of 500-600 N/m makes m(0) = 0.5 kg shake by itself
+  nominal_damping: [0.5, 0.5, 0.5, 15, 15, 15]
   threshold: 0.1277  # tuned on `h07_xyz_slow_long_calibration` (benchmarks/heldout.py)

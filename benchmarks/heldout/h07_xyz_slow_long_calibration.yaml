@@ -22,4 +22,6 @@ sensor:
 controller:
   active_dofs: [false, false, false, true, true, true]
   weights: [0, 0, 0, 0.3333333333, 0.3333333333, 0.3333333333]
+  nominal_inertia: [0.05, 0.05, 0.05, 1.5, 1.5, 1.5]  # a relaxed arm of 500-600 N/m makes m(0) = 0.5 kg shake by itself
+  nominal_damping: [0.5, 0.5, 0.5, 15, 15, 15]
   adaptation: false

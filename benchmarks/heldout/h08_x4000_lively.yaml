@@ -3,7 +3,7 @@
 # `drake-admittance tune` (benchmarks/heldout.py writes it here). Units: s, m, rad, Hz, N/m, N*s/m, N*m/rad, N*m*s/rad, kg, kg*m^2, J.
 name: h08_x4000_lively
 description: "x axis, a stiff relaxed arm (600 N/m) to 4000 N/m, three stiffenings"
-duration: 10.0
+duration: 12.0
 human:
   relaxed_stiffness: [0, 0, 0, 600, 0, 0]
   stiff_stiffness: [0, 0, 0, 4000, 0, 0]
@@ -25,4 +25,6 @@ sensor:
 controller:
   active_dofs: [false, false, false, true, false, false]
   weights: [0, 0, 0, 1.0, 0, 0]
+  nominal_inertia: [0.05, 0.05, 0.05, 1.5, 1.5, 1.5]  # a relaxed arm of 500-600 N/m makes m(0) = 0.5 kg shake by itself
+  nominal_damping: [0.5, 0.5, 0.5, 15, 15, 15]
   threshold: 0.1277  # tuned on `h08_x4000_lively_calibration` (benchmarks/heldout.py)

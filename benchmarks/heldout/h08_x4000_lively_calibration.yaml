@@ -21,4 +21,6 @@ sensor:
 controller:
   active_dofs: [false, false, false, true, false, false]
   weights: [0, 0, 0, 1.0, 0, 0]
+  nominal_inertia: [0.05, 0.05, 0.05, 1.5, 1.5, 1.5]  # a relaxed arm of 500-600 N/m makes m(0) = 0.5 kg shake by itself
+  nominal_damping: [0.5, 0.5, 0.5, 15, 15, 15]
   adaptation: false
