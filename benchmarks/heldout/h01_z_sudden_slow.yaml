@@ -24,4 +24,5 @@ sensor:
 controller:
   active_dofs: [false, false, false, false, false, true]
   weights: [0, 0, 0, 0, 0, 1.0]
-  threshold: 0.1277  # tuned on `h01_z_sudden_slow_calibration` (benchmarks/heldout.py)
+  threshold: 0.1049  # tuned on `h01_z_sudden_slow_calibration` (benchmarks/heldout.py)
+  strategy_thresholds: {paper: 1.162, robust: 0.1049}

@@ -25,4 +25,5 @@ sensor:
 controller:
   active_dofs: [false, false, false, false, true, false]
   weights: [0, 0, 0, 0, 1.0, 0]
-  threshold: 0.1277  # tuned on `h02_y_bursts_calibration` (benchmarks/heldout.py)
+  threshold: 0.08008  # tuned on `h02_y_bursts_calibration` (benchmarks/heldout.py)
+  strategy_thresholds: {paper: 0.9042, robust: 0.08008}

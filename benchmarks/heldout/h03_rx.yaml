@@ -24,4 +24,5 @@ sensor:
 controller:
   active_dofs: [true, false, false, false, false, false]
   weights: [1.0, 0, 0, 0, 0, 0]
-  threshold: 0.1277  # tuned on `h03_rx_calibration` (benchmarks/heldout.py)
+  threshold: 0.2177  # tuned on `h03_rx_calibration` (benchmarks/heldout.py)
+  strategy_thresholds: {paper: 2.655, robust: 0.2177}

@@ -25,4 +25,5 @@ sensor:
 controller:
   active_dofs: [false, true, false, false, false, false]
   weights: [0, 1.0, 0, 0, 0, 0]
-  threshold: 0.1277  # tuned on `h04_ry_calibration` (benchmarks/heldout.py)
+  threshold: 0.2893  # tuned on `h04_ry_calibration` (benchmarks/heldout.py)
+  strategy_thresholds: {paper: 3.397, robust: 0.2893}

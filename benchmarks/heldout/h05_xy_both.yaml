@@ -23,4 +23,5 @@ sensor:
 controller:
   active_dofs: [false, false, false, true, true, false]
   weights: [0, 0, 0, 0.5, 0.5, 0]
-  threshold: 0.1277  # tuned on `h05_xy_both_calibration` (benchmarks/heldout.py)
+  threshold: 0.1224  # tuned on `h05_xy_both_calibration` (benchmarks/heldout.py)
+  strategy_thresholds: {paper: 1.083, robust: 0.1224}

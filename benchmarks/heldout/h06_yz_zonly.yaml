@@ -24,4 +24,5 @@ sensor:
 controller:
   active_dofs: [false, false, false, false, true, true]
   weights: [0, 0, 0, 0, 0.5, 0.5]
-  threshold: 0.1277  # tuned on `h06_yz_zonly_calibration` (benchmarks/heldout.py)
+  threshold: 0.21  # tuned on `h06_yz_zonly_calibration` (benchmarks/heldout.py)
+  strategy_thresholds: {paper: 1.482, robust: 0.21}

@@ -26,4 +26,5 @@ controller:
   weights: [0, 0, 0, 0.3333333333, 0.3333333333, 0.3333333333]
   nominal_inertia: [0.05, 0.05, 0.05, 1.5, 1.5, 1.5]  # a relaxed arm of 500-600 N/m makes m(0) = 0.5 kg shake by itself
   nominal_damping: [0.5, 0.5, 0.5, 15, 15, 15]
-  threshold: 0.1277  # tuned on `h07_xyz_slow_long_calibration` (benchmarks/heldout.py)
+  threshold: 0.1063  # tuned on `h07_xyz_slow_long_calibration` (benchmarks/heldout.py)
+  strategy_thresholds: {paper: 0.6725, robust: 0.1063}

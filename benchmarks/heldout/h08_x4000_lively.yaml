@@ -27,4 +27,5 @@ controller:
   weights: [0, 0, 0, 1.0, 0, 0]
   nominal_inertia: [0.05, 0.05, 0.05, 1.5, 1.5, 1.5]  # a relaxed arm of 500-600 N/m makes m(0) = 0.5 kg shake by itself
   nominal_damping: [0.5, 0.5, 0.5, 15, 15, 15]
-  threshold: 0.1277  # tuned on `h08_x4000_lively_calibration` (benchmarks/heldout.py)
+  threshold: 0.1826  # tuned on `h08_x4000_lively_calibration` (benchmarks/heldout.py)
+  strategy_thresholds: {paper: 2.481, robust: 0.1826}

@@ -23,4 +23,5 @@ sensor:
 controller:
   active_dofs: [false, false, true, true, false, false]
   weights: [0, 0, 0.5, 0.5, 0, 0]
-  threshold: 0.1277  # tuned on `h09_x_rz_calibration` (benchmarks/heldout.py)
+  threshold: 0.1685  # tuned on `h09_x_rz_calibration` (benchmarks/heldout.py)
+  strategy_thresholds: {paper: 0.5538, robust: 0.1685}

@@ -25,4 +25,5 @@ sensor:
 controller:
   active_dofs: [false, false, false, false, true, false]
   weights: [0, 0, 0, 0, 1.0, 0]
-  threshold: 0.1277  # tuned on `h10_y_gentle_calibration` (benchmarks/heldout.py)
+  threshold: 0.1255  # tuned on `h10_y_gentle_calibration` (benchmarks/heldout.py)
+  strategy_thresholds: {paper: 1.626, robust: 0.1255}
