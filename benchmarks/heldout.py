@@ -85,9 +85,56 @@ def paper_variant(path: pathlib.Path, eps_paper: float, out: pathlib.Path) -> pa
     return p
 
 
+def robust_events(run: pathlib.Path, scenario: pathlib.Path) -> list[str]:
+    """Replay the ``robust`` core on the run's logged inputs (row i feeds tick i+1; the
+    replayed inertia must match the log) and name the path of each event: ``det`` (ψ > ε
+    through the gate; ``/onset12`` when ψ ≤ ε), ``ring11``, ``wake13``, ``sibling8``, with
+    ``+restore10`` when it came after the dwell with a step held."""
+    from drake_admittance.core import robust_adapter as ra
+    from drake_admittance.params import robust_params
+    from drake_admittance.scenario import DOF_NAMES, load_scenario
+
+    p = robust_params(load_scenario(scenario))
+    d = dict(np.load(run / "run.npz"))
+    act = d["active_dofs"].astype(bool)
+    s, out, err = ra.robust_initial_state(p), [], 0.0
+    for i in range(1, len(d["t"])):
+        j, prev = i - 1, s
+        s = ra.robust_step(
+            p, s, d["reference_velocity"][j], d["reference_acceleration"][j],
+            d["ee_velocity"][j], d["ee_acceleration"][j], float(d["tank_energy"][j]),
+            d["wrench"][j],
+        )  # fmt: skip
+        err = max(err, float(np.abs(s.inertia - d["inertia"][i])[act].max()))
+        if s.events == prev.events:
+            continue
+        band, eps = float(np.sqrt(s.power.sum())), p.threshold
+        free, _ = ra.event_gate(p, prev, s.power, band)
+        if s.detected and band >= p.band_fraction * eps and free:
+            kind = "det" + ("/onset12" if s.psi <= eps else "")
+        elif ra.ringing_candidates(p, prev).any():
+            kind = "ring11"
+        elif ra.wake_candidates(p, prev, s.power).any():
+            kind = "wake13"
+        else:
+            kind = "sibling8"
+        held = prev.held_step is not None and bool(np.any(prev.held_step > 0))
+        if prev.since_event >= p.dwell_ticks and held:
+            kind += "+restore10"
+        up = [DOF_NAMES[k] for k in np.flatnonzero((s.target > prev.target + 1e-12) & act)]
+        goal = np.round((p.m0 + s.target)[act], 3).tolist()
+        out.append(
+            f"{d['t'][i]:.3f} {kind} ψ={s.psi / eps:.2f}ε band={band / eps:.2f}ε {up} "
+            f"m={np.round(prev.inertia[act], 3).tolist()} → {goal}"
+        )
+    if err > 1e-9:
+        out.append(f"(replay differs from the log by {err:.3g}: read these with care)")
+    return out
+
+
 def window_extras(run: pathlib.Path) -> list[dict]:
     """Per window, from run.npz: the peak inertia per active DOF, the inertia return after the
-    arm relaxes ignoring the next window (s; None: never), and the inertia steps taken."""
+    arm relaxes ignoring the next window (s; None: never)."""
     m = json.loads((run / "metrics.json").read_text())
     d = np.load(run / "run.npz")
     t, M, act = d["t"], d["inertia"], d["active_dofs"].astype(bool)
@@ -99,14 +146,7 @@ def window_extras(run: pathlib.Path) -> list[dict]:
         back = np.all(np.abs(M[:, act] - m0[act]) <= 0.05 * m0[act], axis=1)
         after = np.flatnonzero((t >= w["stiff_end"]) & back)
         ret = float(t[after[0]] - w["stiff_end"]) if after.size else None
-        dm = np.diff(M[:, act], axis=0).max(axis=1) > 1e-9
-        rises = np.flatnonzero(dm & ~np.r_[False, dm[:-1]]) + 1  # first tick of each climb
-        steps = [
-            (round(float(t[i]), 3), round(float(M[min(i + 40, len(t) - 1), act].max()), 3))
-            for i in rises
-            if w["begin"] - 0.5 <= t[i] <= w["end"]
-        ]
-        out.append({"peak_by_dof": peak, "return_any": ret, "steps": steps})
+        out.append({"peak_by_dof": peak, "return_any": ret})
     return out
 
 
@@ -223,10 +263,13 @@ def main(argv=None) -> int:
                     worse.append(f"{n} window {i + 1}: robust {key} {r:.1f} > paper {p:.1f}")
     text = "\n".join(lines)
     text += "\n\nrobust worse than paper: " + ("; ".join(worse) if worse else "none") + "\n"
-    text += "\nInertia steps (robust; tick a climb starts, max active m 40 ms later):\n"
+    text += "\nrobust's events, replayed from each log (mechanism numbers: docs/strategies.md):\n"
     for n in names:
-        for i, e in enumerate(window_extras(runs[(n, "robust")])):
-            text += f"- {n} w{i + 1}: {e['steps']}\n"
+        try:
+            events = robust_events(runs[(n, "robust")], PAIRS / f"{n}.yaml")
+        except (AttributeError, TypeError) as e:  # the core's internals moved
+            events = [f"(replay unavailable: {e})"]
+        text += f"- `{n}`: " + "; ".join(events) + "\n"
     print(text)
     if args.markdown:
         pathlib.Path(args.markdown).write_text(text)
