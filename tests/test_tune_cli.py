@@ -391,3 +391,43 @@ def test_a_log_whose_inertia_moved_is_tuned_with_a_warning(tmp_path, capsys):
     assert main(["tune", moved, "--json", "--end", "60", "--model", "lognormal"]) == 0
     out, err = capsys.readouterr()
     assert json.loads(out)["n_adapted"] == 0 and err == ""
+
+
+def _guiding(t, seed=7, ringing=0.0, f=4.0):
+    """An EE velocity along x [m/s] (N×6): slow guiding (0.3 Hz, 0.1 m/s) plus a ``ringing``
+    [m/s] amplitude at ``f`` Hz from t = 100 s on."""
+    v = np.zeros((t.size, 6))
+    v[:, 3] = 0.1 * np.sin(2 * np.pi * 0.3 * t)
+    v[:, 3] += ringing * np.sin(2 * np.pi * f * t) * (t >= 100.0)
+    return v
+
+
+def test_a_calibration_run_that_oscillated_or_stopped_is_not_valid(tmp_path, capsys):
+    """ψ of a loop that oscillated or was braked is no sample of relaxed guiding: exit 1 with
+    the reason. The envelope of a 4 Hz ringing of amplitude A: the zero-phase 3 Hz high-pass
+    passes 1/(1 + (3/4)^8) = 0.91 of it, and a 50 ms mean of its square at 100 Hz (5 samples,
+    a fifth of a period) lies between its RMS and its peak: 0.91 A/√2 .. 0.91 A."""
+    t, psi = make_log(8)
+    act = np.array([0, 0, 0, 1, 0, 0], dtype=bool)
+    calm = write_npz(tmp_path / "calm.npz", t, psi, ee_velocity=_guiding(t), active_dofs=act)
+    assert main(["tune", calm, "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["valid"] and d["protective_stop_t"] is None and d["envelope_max_mm_s"] < 1.0
+    shaky = _guiding(t, ringing=0.03)  # 30 mm/s at 4 Hz from 100 s
+    bad = write_npz(tmp_path / "osc.npz", t, psi, ee_velocity=shaky, active_dofs=act)
+    assert main(["tune", bad, "--json"]) == 1
+    d = json.loads(capsys.readouterr().out)
+    assert not d["valid"] and "oscillated" in d["reasons"][0]
+    gain = 1.0 / (1.0 + (3.0 / 4.0) ** 8)
+    assert 30.0 * gain / np.sqrt(2) < d["envelope_max_mm_s"] < 30.0 * gain * 1.02
+    assert d["envelope_max_t"] >= 99.9
+    # the same log, tuned on its first 100 s only, is calm again
+    assert main(["tune", bad, "--json", "--end", "100", "--model", "lognormal"]) == 0
+    capsys.readouterr()
+    stop = np.zeros(t.size)
+    stop[3000:] = 1.0  # braked from t = 30 s
+    braked = write_npz(tmp_path / "stop.npz", t, psi, protective_stop=stop)
+    assert main(["tune", braked]) == 1
+    out = capsys.readouterr().out
+    assert "valid for tuning   NO" in out and "protective stop tripped at t = 30 s" in out
+    assert "not valid for tuning" in out and "nominal_inertia" in out

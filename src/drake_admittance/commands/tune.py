@@ -24,17 +24,22 @@ adjusted-boxplot fences and each ε.  Exit code 0 if the log is valid for tuning
 report is still printed), 2 on bad input (one line naming the option and the rule, nothing
 written).  A ``run.npz`` whose logged M or D left the nominal on the samples used (the run
 adapted) gets a warning on stderr (JSON: ``n_adapted``): a calibration run holds m(0), d(0).
+A ``run.npz`` whose robot oscillated (oscillation envelope above 10 mm/s on a sample used) or
+tripped its protective stop is not valid for tuning (exit code 1, the reason in the report;
+JSON: ``protective_stop_t``, ``envelope_max_mm_s``): ψ of an unstable loop is no sample of
+relaxed guiding, and the fix is a heavier m(0).
 No pydrake import.  See docs/tuning.md.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import sys
 
 from drake_admittance.errors import InputError
-from drake_admittance.tuning.io import load_log, plot_tuning
+from drake_admittance.tuning.io import calm_guiding_reasons, load_log, plot_tuning
 from drake_admittance.tuning.models import DEFAULT_MODEL, MODELS, STRATEGY_OF_MODEL
 
 __all__ = ["configure", "load_log", "plot_tuning", "run"]
@@ -150,6 +155,9 @@ def run(args) -> int:
         raise InputError(f"--model tail: {e}") from None
     except ValueError as e:
         raise InputError(f"{args.log}: {e}") from None
+    calm = calm_guiding_reasons(log)  # a loop that oscillated or stopped: no calibration
+    if calm:
+        result = dataclasses.replace(result, valid=False, reasons=(*calm, *result.reasons))
     if log.get("n_adapted"):  # ψ of a loop whose M, D moved: not the relaxed nominal loop's
         print(
             f"drake-admittance tune: warning: {args.log}: M or D left m(0), d(0) on"
@@ -164,6 +172,8 @@ def run(args) -> int:
         d["n_outside_window"] = log["n_outside_window"]
         d["strategy"] = STRATEGY_OF_MODEL[result.model]  # whose controller.threshold it is
         d["n_adapted"] = log["n_adapted"]
+        for k in ("protective_stop_t", "envelope_max_mm_s", "envelope_max_t"):
+            d[k] = log[k]
         print(json.dumps(d, indent=2))
     else:
         head = f"{args.log}: times below count from t = {log['t_first']:g} s of the log"

@@ -23,6 +23,7 @@ def _load_npz(path: pathlib.Path):
             t = np.asarray(data["t"]) if "t" in names else None
             start = np.asarray(data["tuning_start"]) if "tuning_start" in names else None
             moved = _moved(data, names, psi.shape)
+            motion = _motion(data, names, psi.shape)
     except InputError:
         raise
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as e:
@@ -33,7 +34,25 @@ def _load_npz(path: pathlib.Path):
         start = float(start.reshape(()))
         if not math.isfinite(start):
             raise InputError(f"{path}: 'tuning_start' is not finite")
-    return t, psi, start, moved
+    return t, psi, start, moved, motion
+
+
+def _motion(data, names, shape) -> dict | None:
+    """The run's ``protective_stop`` flags (N,) and the oscillation envelope [mm/s] (N,) of its
+    ``ee_velocity`` on its ``active_dofs`` (:mod:`drake_admittance.envelope`); None for the
+    parts the log lacks (not a run.npz of ours)."""
+    out = {"stop": None, "envelope": None}
+    if "protective_stop" in names:
+        x = np.asarray(data["protective_stop"])
+        if x.shape[:1] == shape and np.issubdtype(x.dtype, np.number):
+            out["stop"] = (x.reshape(shape[0], -1) > 0.5).any(axis=1)
+    if {"ee_velocity", "active_dofs", "t"} <= names:
+        v, act, t = (np.asarray(data[k]) for k in ("ee_velocity", "active_dofs", "t"))
+        if v.shape == (shape[0], 6) and act.size == 6 and t.shape == shape and t.size > 1:
+            from drake_admittance.envelope import oscillation_envelope
+
+            out["envelope"] = oscillation_envelope(t, v, act.reshape(6).astype(bool))
+    return out
 
 
 def _moved(data, names, shape) -> np.ndarray | None:
@@ -91,6 +110,12 @@ def load_log(
     :class:`~drake_admittance.errors.InputError` with a one-line message on a missing or
     unreadable file, missing ``psi``/``t``, mismatched lengths, an unusable time base, a
     window with ``end ≤ start`` or no samples in it.
+
+    Of a run.npz it also says whether the loop it records was guiding calmly (see
+    :func:`calm_guiding_reasons`): ``protective_stop_t`` (log time [s] of the first tick with
+    the protective stop tripped, anywhere in the run; None if none or not logged),
+    ``envelope_max_mm_s`` and ``envelope_max_t`` (the oscillation envelope's peak over the
+    samples used and its log time [s]; None without ``ee_velocity``/``active_dofs``).
     """
     for name, v in (("--start", start), ("--end", end)):
         if v is not None and not math.isfinite(v):
@@ -102,7 +127,14 @@ def load_log(
         raise InputError(f"{path}: no such file")
     if not path.is_file():
         raise InputError(f"{path}: not a file")
-    t, psi, tstart, moved = _load_npz(path) if path.suffix.lower() == ".npz" else _load_csv(path)
+    if path.suffix.lower() == ".npz":
+        t, psi, tstart, moved, motion = _load_npz(path)
+    else:
+        (t, psi, tstart, moved), motion = _load_csv(path), None
+    stop_t = None  # a protective stop anywhere in the run: the loop it records was unstable
+    if motion is not None and motion["stop"] is not None and motion["stop"].any() and t is not None:
+        stop_t = float(t[np.argmax(motion["stop"])])
+    envelope = None if motion is None else motion["envelope"]
     if psi.ndim != 1:
         raise InputError(f"{path}: 'psi' must be 1-D, got shape {psi.shape}")
     if not np.issubdtype(psi.dtype, np.number) or np.issubdtype(psi.dtype, np.complexfloating):
@@ -127,6 +159,7 @@ def load_log(
         n_dropped = int(psi.size - np.count_nonzero(keep))
         t, psi = t[keep], psi[keep]
         moved = None if moved is None else moved[keep]
+        envelope = None if envelope is None else envelope[keep]
     if t.size == 0:
         raise InputError(f"{path}: no samples at t >= tuning_start = {tstart:g} s")
     if start is not None or end is not None:
@@ -146,10 +179,18 @@ def load_log(
         n_outside = int(t.size - np.count_nonzero(keep))
         t, psi = t[keep], psi[keep]
         moved = None if moved is None else moved[keep]
+        envelope = None if envelope is None else envelope[keep]
     info = {"psi": psi, "t": t, "t_first": float(t[0]), "n_dropped": n_dropped}
     info["n_outside_window"] = n_outside
     # samples whose M or D was not the nominal (None: the log does not say)
     info["n_adapted"] = None if moved is None else int(np.count_nonzero(moved))
+    # what says the loop did not guide calmly: a protective stop [s], the envelope's peak
+    info["protective_stop_t"] = stop_t
+    if envelope is not None and envelope.size:
+        k = int(np.argmax(envelope))
+        info["envelope_max_mm_s"], info["envelope_max_t"] = float(envelope[k]), float(t[k])
+    else:
+        info["envelope_max_mm_s"] = info["envelope_max_t"] = None
     if sample_period is not None:
         return {**info, "sample_period": float(sample_period)}
     if t.size < 2:
@@ -158,6 +199,31 @@ def load_log(
     if not dt > 0:
         raise InputError(f"{path}: cannot infer a positive sample period from 't' (got {dt})")
     return {**info, "sample_period": dt}
+
+
+def calm_guiding_reasons(log: dict) -> tuple[str, ...]:
+    """Why a log from :func:`load_log` is not relaxed guiding of a stable loop, one line each
+    (empty when it is, or when the log does not say): ε is a quantile of ψ while the loop is
+    stable at m(0), d(0), and ψ of a loop that oscillated, or was braked by its protective stop,
+    is no sample of that. A protective stop anywhere in the run counts (ψ after it is the
+    braked robot's); the oscillation envelope above
+    :data:`~drake_admittance.envelope.OSCILLATION_ONSET_MM_S` on a sample used counts."""
+    from drake_admittance.envelope import OSCILLATION_ONSET_MM_S as ONSET
+
+    fix = (
+        "the nominal admittance m(0), d(0) is unstable with this arm: raise"
+        " controller.nominal_inertia (keeping d(0)/m(0)) and record the calibration run again"
+    )
+    out = []
+    if log.get("protective_stop_t") is not None:
+        out.append(f"the protective stop tripped at t = {log['protective_stop_t']:g} s: {fix}")
+    peak = log.get("envelope_max_mm_s")
+    if peak is not None and peak > ONSET:
+        out.append(
+            f"the EE velocity oscillated: envelope {peak:.3g} mm/s at t ="
+            f" {log['envelope_max_t']:g} s (above {ONSET:g} mm/s): {fix}"
+        )
+    return tuple(out)
 
 
 # -----------------------------------------------------------------------------------------
