@@ -92,7 +92,8 @@ def test_psi_is_eq9():
     assert s.psi == pytest.approx(float(np.linalg.norm(r)), rel=1e-12)
     dp = core.DetectorParams(0.2, XD, XDD, Rd, H, XYZ)
     assert s.psi == pytest.approx(core.detection_index(dp, va, aa, vm, am)[0], rel=1e-12)
-    assert s.detected == (s.psi > 0.2)
+    band = math.sqrt(float(s.power.sum()))  # the detector also asks for band content
+    assert s.detected == (s.psi > 0.2 and band >= p.band_fraction * 0.2)
 
 
 def test_the_band_filter_is_butterworth():
@@ -105,16 +106,18 @@ def test_the_band_filter_is_butterworth():
 
 @pytest.mark.parametrize("freq, expect_event", [(0.5, False), (5.0, True)])
 def test_only_a_detection_in_the_oscillation_band_starts_an_event(freq, expect_event):
-    """The same ψ amplitude (≈ 2.7 ε) from a 0.5 Hz tracking error starts no event, from a
-    5 Hz oscillation it does; both are flagged as detections."""
+    """The same ψ amplitude (≈ 2.7 ε) from a 0.5 Hz tracking error starts no event and is no
+    detection (ψ passes ε without oscillatory content), from a 5 Hz oscillation it is both."""
     p = params(hold_off=0.0, dwell=1.0, component_time_constant=0.02)
     s = ra.robust_initial_state(p)
-    n_det = 0
+    n_det = n_above = 0
     for i in range(1500):
         e = 0.08 * math.sin(2 * math.pi * freq * i * H)
         s = step(p, s, ex(e))
         n_det += s.detected
-    assert n_det > 100
+        n_above += s.psi > p.threshold
+    assert n_above > 100
+    assert (n_det > 100) == expect_event and (n_det == 0) == (not expect_event)
     assert (s.events > 0) == expect_event
 
 

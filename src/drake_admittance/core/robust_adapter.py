@@ -23,7 +23,12 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    robot catching up with the hand while its inertia returns, raises it at < 1.5 Hz without
    any oscillation. Measured at the first tick of each detection run (fig2_robust,
    slow_sudden, stiff4000 at ε = 0.127): the band's RMS was 0.22–2.1 ε at every stiffening,
-   0.06 ε at the one relaxed detection (fig2, the robot returning from 15 kg).
+   0.06 ε at the one relaxed detection (fig2, the robot returning from 15 kg). So the
+   band is part of what this detector reports: ``detected`` is ψ > ε *with* the band's RMS
+   ≥ ``band_fraction · ε``. On held-out runs written after the tuning (x, y; z; x and rz)
+   ψ passed ε by 0–7 % on 21–44 relaxed ticks while a robot 2–4 times ``m(0)`` returned
+   and the hand ran ahead of it (envelope 0.6–4.6 mm/s, band below the gate): no
+   oscillation, no event, and no longer counted as a detection.
 2. **A step sized to the oscillation** (``step_ratio``). An event sets a *target*
    ``m* = ρ m`` on the DOFs that oscillate. The oscillation of an admittance coupled to a
    stiff arm is set by ``K_h/m`` (its frequency is ``≈ sqrt(K_h/m)``), so what stops it is a
@@ -232,8 +237,9 @@ the sensed wrench ``F_i``)::
         event ≥ surge_delay ago) else {j active : (p_j ≥ renewal_fraction² P_j or (j last
         raised ≥ persist_time ago and p_j ≥ (persist_fraction ε)²)) and p_j ≥ share_floor ·
         max_active p}                                                       (6, 7, 9)
-    detected = ψ_i > ε or (B ≥ onset_fraction · ε and Δm ≤ 5 % m(0) everywhere)      (12)
-    event = detected and B ≥ band_fraction · ε and C ≠ ∅ and no event in the last hold_off
+    detected = (ψ_i > ε or (B ≥ onset_fraction · ε and Δm ≤ 5 % m(0) everywhere))  (12)
+               and B ≥ band_fraction · ε                                              (1)
+    event = detected and C ≠ ∅ and no event in the last hold_off
             (surge_delay on a surge)
     otherwise, within the dwell and after the hold-off, C = {j active : Δm_j > 5 % m(0)_j,
         m_j < m_max,j, j last raised ≥ 2 persist_time ago, p_j ≥ q_j ≥ (ring_fraction ε)²},
@@ -844,8 +850,9 @@ def robust_step(
     # is a detection too
     onset = p.onset_fraction > 0.0 and band >= p.onset_fraction * p.threshold
     onset = onset and no_step_held(p, state)
-    detected = psi > p.threshold or onset
-    free, candidates, rho, woke = event_candidates(p, state, detected and in_band, power, band)
+    # what the detector reports (mechanism 1): ψ past ε with oscillatory content, or the onset
+    detected = (psi > p.threshold or onset) and in_band
+    free, candidates, rho, woke = event_candidates(p, state, detected, power, band)
     if free:
         top = float(np.where(candidates, power, 0.0).max())
         if top > 0.0:

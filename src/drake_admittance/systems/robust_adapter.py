@@ -34,7 +34,8 @@ class RobustAdapter(LeafSystem):
         - ``damping`` (6): ``d_i = R_d m_i`` [N·m·s/rad, N·s/m].
         - ``index`` (1): ψ (dimensionless).
         - ``detected`` (1): 1.0 when ψ > ε (or, with no step held, the band RMS of ψ's
-          components ≥ ``onset_fraction`` · ε), else 0.0 (every detection, not only events).
+          components ≥ ``onset_fraction`` · ε) and that band RMS is ≥ ``band_fraction`` · ε
+          (ψ carries oscillatory content), else 0.0 (every detection, not only events).
         - ``events`` (1): number of events so far.
 
     Args:
