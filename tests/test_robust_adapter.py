@@ -391,8 +391,8 @@ def test_a_dof_holding_a_smaller_step_than_its_sibling_catches_up_when_it_rings_
     """Mechanism 8 for a DOF that holds a step: x holds ×9 (4.5 kg), y ×3 (1.5 kg); a y
     oscillation below ε (0.02 m/s) but above ``sibling_fraction · ε`` starts an event that
     takes y to x's ratio, once ``persist_time`` has passed since y was last raised; not before,
-    and not when y already holds x's ratio. A y at ×4 (whose ×ρ would pass ×9) steps by ρ,
-    to ×12 — at least x's ratio."""
+    not when y already holds x's ratio, and not once the dwell has ended (the steps decay).
+    A y at ×4 (whose ×ρ would pass ×9) steps by ρ, to ×12 — at least x's ratio."""
     p = params(
         hold_off=0.05, dwell=5.0, component_time_constant=0.02, surge_ratio=1e9,
         renewal_fraction=1.0, active=XYZ, sibling_fraction=0.15, persist_time=0.3,
@@ -425,6 +425,9 @@ def test_a_dof_holding_a_smaller_step_than_its_sibling_catches_up_when_it_rings_
     assert close.events == 1 and close.inertia[4] == pytest.approx(12 * M0[4])
     level = run(9.0, 350)  # y already holds x's ratio: not left behind
     assert level.events == 0 and level.inertia[4] == pytest.approx(9 * M0[4])
+    # past the dwell both decay, each at its own rate: a smaller ratio is no DOF left behind
+    decaying = run(3.0, 5100)
+    assert decaying.events == 0 and decaying.inertia[4] < 3 * M0[4]
 
 
 def test_a_surge_starts_the_next_event_before_the_hold_off():

@@ -135,7 +135,12 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    ``renewal_fraction`` 0.9, only a DOF whose next ×ρ would not pass that ratio: then the
    3500 N/m, 0.25 kg cell left z at 6.75 kg ringing at 5–19 mm/s through the hold while y
    held 15 kg, a 7.97 mm/s residual; with any smaller ratio 0.91 mm/s, and the chart's
-   highest residual 4.41 → 2.69 mm/s.) Such a DOF steps by at least ρ.
+   highest residual 4.41 → 2.69 mm/s.) Such a DOF steps by at least ρ. Only within the
+   dwell: once the steps decay, each DOF returns at its own rate (mechanism 5), so a smaller
+   ``m/m(0)`` is no DOF left behind. On a held-out x + rz run the relaxed return took rz
+   from 0.08 back to its 1 kg·m² cap this way (a 1.1 ε band spike of the hand's reversal at
+   a 4.6 mm/s envelope, then mechanism 10's restore), and the robot was not back by the
+   run's end, 3.8 s after the arm relaxed; within the dwell only, 1.84 s.
 9. **A ringing that outlasts the step gets another one** (``persist_time``,
    ``persist_fraction``). Mechanism 6 repeats a step only for an oscillation back at its
    peak; a DOF stepped to just above its stability limit rings on, decaying slowly, with
@@ -244,7 +249,8 @@ the sensed wrench ``F_i``)::
     otherwise, within the dwell and after the hold-off, C = {j active : Δm_j > 5 % m(0)_j,
         m_j < m_max,j, j last raised ≥ 2 persist_time ago, p_j ≥ q_j ≥ (ring_fraction ε)²},
         event = C ≠ ∅, ρ                       (11; q: p's average over persist_time)
-    otherwise, while some Δm_j > 5 % m(0)_j and no event in the last hold_off, with
+    otherwise, within the dwell, while some Δm_j > 5 % m(0)_j and no event in the last
+    hold_off, with
     r = max_k m_k/m(0)_k over the DOFs holding a step:
         C = {j active : p_j ≥ (sibling_fraction ε)² and (Δm_j ≤ 5 % m(0)_j or (m_j/m(0)_j
             < r and j last raised ≥ persist_time ago))}, event = C ≠ ∅, ρ_j = max(ρ,
@@ -656,14 +662,16 @@ def raised_ticks(state: RobustState) -> np.ndarray:
 def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarray):
     """The active DOFs a step left behind that now oscillate (mechanism 8), (6,) booleans:
     while another DOF's step is held (``Δm > 5 %`` of ``m(0)``) and no event started within
-    the hold-off, each active DOF still at ``m(0)`` whose component's band RMS
-    ``sqrt(p_j)`` [-] has reached ``sibling_fraction · ε``, and so is each DOF holding a
+    the hold-off, within the dwell, each active DOF still at ``m(0)`` whose component's band
+    RMS ``sqrt(p_j)`` [-] has reached ``sibling_fraction · ε``, and so is each DOF holding a
     smaller ``m/m(0)`` than the largest a sibling holds, once ``persist_time`` has passed
     since it was last raised; none when ``sibling_fraction`` is 0.
     ``power`` is this tick's component power [-] (6,)."""
     p = params
     none = np.zeros(6, dtype=bool)
     if p.sibling_fraction <= 0.0 or state.since_event < p.hold_off_ticks:
+        return none
+    if state.since_event >= p.dwell_ticks:  # the decay: DOFs return at their own rates
         return none
     held = state.delta_inertia > p.returned
     if not held.any():
