@@ -92,7 +92,8 @@ def test_psi_is_eq9():
     assert s.psi == pytest.approx(float(np.linalg.norm(r)), rel=1e-12)
     dp = core.DetectorParams(0.2, XD, XDD, Rd, H, XYZ)
     assert s.psi == pytest.approx(core.detection_index(dp, va, aa, vm, am)[0], rel=1e-12)
-    assert s.detected == (s.psi > 0.2)
+    band = math.sqrt(float(s.power.sum()))  # the detector also asks for band content
+    assert s.detected == (s.psi > 0.2 and band >= p.band_fraction * 0.2)
 
 
 def test_the_band_filter_is_butterworth():
@@ -105,16 +106,18 @@ def test_the_band_filter_is_butterworth():
 
 @pytest.mark.parametrize("freq, expect_event", [(0.5, False), (5.0, True)])
 def test_only_a_detection_in_the_oscillation_band_starts_an_event(freq, expect_event):
-    """The same ψ amplitude (≈ 2.7 ε) from a 0.5 Hz tracking error starts no event, from a
-    5 Hz oscillation it does; both are flagged as detections."""
+    """The same ψ amplitude (≈ 2.7 ε) from a 0.5 Hz tracking error starts no event and is no
+    detection (ψ passes ε without oscillatory content), from a 5 Hz oscillation it is both."""
     p = params(hold_off=0.0, dwell=1.0, component_time_constant=0.02)
     s = ra.robust_initial_state(p)
-    n_det = 0
+    n_det = n_above = 0
     for i in range(1500):
         e = 0.08 * math.sin(2 * math.pi * freq * i * H)
         s = step(p, s, ex(e))
         n_det += s.detected
-    assert n_det > 100
+        n_above += s.psi > p.threshold
+    assert n_above > 100
+    assert (n_det > 100) == expect_event and (n_det == 0) == (not expect_event)
     assert (s.events > 0) == expect_event
 
 
@@ -388,8 +391,8 @@ def test_a_dof_holding_a_smaller_step_than_its_sibling_catches_up_when_it_rings_
     """Mechanism 8 for a DOF that holds a step: x holds ×9 (4.5 kg), y ×3 (1.5 kg); a y
     oscillation below ε (0.02 m/s) but above ``sibling_fraction · ε`` starts an event that
     takes y to x's ratio, once ``persist_time`` has passed since y was last raised; not before,
-    and not when y already holds x's ratio. A y at ×4 (whose ×ρ would pass ×9) steps by ρ,
-    to ×12 — at least x's ratio."""
+    not when y already holds x's ratio, and not once the dwell has ended (the steps decay).
+    A y at ×4 (whose ×ρ would pass ×9) steps by ρ, to ×12 — at least x's ratio."""
     p = params(
         hold_off=0.05, dwell=5.0, component_time_constant=0.02, surge_ratio=1e9,
         renewal_fraction=1.0, active=XYZ, sibling_fraction=0.15, persist_time=0.3,
@@ -422,6 +425,9 @@ def test_a_dof_holding_a_smaller_step_than_its_sibling_catches_up_when_it_rings_
     assert close.events == 1 and close.inertia[4] == pytest.approx(12 * M0[4])
     level = run(9.0, 350)  # y already holds x's ratio: not left behind
     assert level.events == 0 and level.inertia[4] == pytest.approx(9 * M0[4])
+    # past the dwell both decay, each at its own rate: a smaller ratio is no DOF left behind
+    decaying = run(3.0, 5100)
+    assert decaying.events == 0 and decaying.inertia[4] < 3 * M0[4]
 
 
 def test_a_surge_starts_the_next_event_before_the_hold_off():
