@@ -255,7 +255,7 @@ class RobustStrategyParams:
     # oscillation wakes up (0: off)
     wake_ratio: float = 2.0
     # ^ -, ... it has when the band RMS reaches wake_ratio · its smallest since the decay began
-    wake_fraction: float = 0.1  # -, ... and wake_fraction · ε; then the held step comes back
+    wake_fraction: float = 0.2  # -, ... and wake_fraction · ε; then the held step comes back
     wake_hold: float = 0.3  # s, ... and is held this long before the decay (and probe) resume
 
 

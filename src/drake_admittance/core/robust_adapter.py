@@ -211,7 +211,7 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    (0.15 s), at one ``ρ`` below the held step ``S_j`` (``Δm_j = (m(0) + S_j)/ρ − m(0)``,
    the inertia the last ×ρ step started from, which the arm is known to have shaken at
    less stiffness), and watches there: a probing DOF whose band RMS reaches
-   ``wake_fraction · ε`` (0.1) and ``wake_ratio`` (2) times its smallest since the decay
+   ``wake_fraction · ε`` (0.2) and ``wake_ratio`` (2) times its smallest since the decay
    began starts an event on itself back to ``S_j`` (eq. 22's rate, like every climb),
    held for ``wake_hold`` (0.3 s, about one period of the ringing) before the decay and its
    probe run again. Measured on ``slow_sudden``: the probe at 1.5 kg from 4.16 s found
@@ -227,8 +227,13 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    0.06 a relaxed probe of ``slow_sudden`` woke, and with a whole dwell held after a wake
    its robot stayed heavy to the end of the run; with 0.1 its second episode's relaxed
    probe still woke once (0.107 ε), which a whole dwell turned into the same failure and
-   ``wake_hold`` 0.3 s into a 2.69 s return (1.75 s without the probe). ``probe_time``
-   0: off.
+   ``wake_hold`` 0.3 s into a 2.69 s return (1.75 s without the probe). And 0.1 was too
+   low for an arm the tuning never saw: on a held-out x + y run a relaxed probe at 1.5 kg
+   woke at 0.19 ε (envelope 5 mm/s), the restored 4.5 kg made the return 3.05 s; with 0.2
+   it does not wake (return 0.88 s), while ``slow_sudden``'s woken oscillation passes
+   0.2 ε 30 ms after 0.1 ε (the probe at 1.5 kg, 4.17 s): settle 0.02 s either way,
+   residual 1.59 → 0.90 mm/s, return 0.89 → 0.93 s; no other ``compare`` row moves.
+   ``probe_time`` 0: off.
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -385,7 +390,7 @@ class RobustParams:
     onset_fraction: float = 0.4
     probe_time: float = 0.15
     wake_ratio: float = 2.0
-    wake_fraction: float = 0.1
+    wake_fraction: float = 0.2
     wake_hold: float = 0.3
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
