@@ -832,3 +832,32 @@ def test_an_oscillation_the_decay_wakes_gets_the_held_step_back_below_eps():
     held_for = top[-1] - top[0]
     assert 100 - 5 <= held_for <= 100 + 5  # wake_hold, then the decay again
     assert m_on[-1] < 4.5
+
+
+def test_on_the_decay_a_detection_needs_the_band_at_the_wake_level():
+    """Mechanism 1's gate on the decay (the dwell over, a step held) is ``wake_fraction · ε``
+    when that is higher than ``band_fraction · ε``: the same 5 Hz oscillation (ψ ≫ ε) is a
+    detection and an event with the gate at 0.2 ε, neither with the gate at 50 ε; within
+    the dwell the wake level does not matter."""
+
+    def run(wake_fraction, since):
+        p = params(hold_off=0.01, dwell=1.0, component_time_constant=0.02,
+                   wake_fraction=wake_fraction)  # fmt: skip
+        m = np.array(M0)
+        m[3] = 3 * M0[3]
+        s = ra.robust_initial_state(p)._replace(
+            delta_inertia=m - M0, inertia=m, previous_inertia=m.copy(),
+            damping=p.damping_ratio * m, since_event=since)  # fmt: skip
+        flags = []
+        for i in range(100):
+            s = step(p, s, ex(0.1 * math.sin(2 * math.pi * 5.0 * i * H)), T=4.0)
+            flags.append(s.detected)
+        return s, any(flags)
+
+    assert ra.band_gate(params(wake_fraction=0.2), ra.robust_initial_state(params())) == 0.15
+    s, flagged = run(0.2, 1500)  # on the decay, gate 0.2 ε
+    assert flagged and s.events >= 1
+    s, flagged = run(50.0, 1500)  # on the decay, gate 50 ε: nothing passes
+    assert not flagged and s.events == 0
+    s, flagged = run(50.0, 100)  # within the dwell: band_fraction's gate
+    assert flagged and s.events >= 1

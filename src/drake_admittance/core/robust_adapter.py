@@ -28,7 +28,12 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    ≥ ``band_fraction · ε``. On held-out runs written after the tuning (x, y; z; x and rz)
    ψ passed ε by 0–7 % on 21–44 relaxed ticks while a robot 2–4 times ``m(0)`` returned
    and the hand ran ahead of it (envelope 0.6–4.6 mm/s, band below the gate): no
-   oscillation, no event, and no longer counted as a detection.
+   oscillation, no event, and no longer counted as a detection. On the decay (a step held,
+   the dwell over) the gate is ``wake_fraction · ε`` (mechanism 13's level, 0.2) if that is
+   higher: a relaxed decay's band reaches 0.10–0.19 ε by itself, and on a held-out 600 →
+   4000 N/m arm (m(0) = 1.5 kg) a relaxed detection at ψ = 1.03 ε with the band at 0.15 ε,
+   1 s after the last relaxation, sent the robot back to 15 kg (mechanism 10) and it was
+   not back by the end of the run; with the gate, 2.52 s. No ``compare`` row moves.
 2. **A step sized to the oscillation** (``step_ratio``). An event sets a *target*
    ``m* = ρ m`` on the DOFs that oscillate. The oscillation of an admittance coupled to a
    stiff arm is set by ``K_h/m`` (its frequency is ``≈ sqrt(K_h/m)``), so what stops it is a
@@ -248,7 +253,8 @@ the sensed wrench ``F_i``)::
         raised ≥ persist_time ago and p_j ≥ (persist_fraction ε)²)) and p_j ≥ share_floor ·
         max_active p}                                                       (6, 7, 9)
     detected = (ψ_i > ε or (B ≥ onset_fraction · ε and Δm ≤ 5 % m(0) everywhere))  (12)
-               and B ≥ band_fraction · ε                                              (1)
+               and B ≥ g ε,  g = band_fraction, or max(band_fraction, wake_fraction)
+               on the decay (the dwell over, a step held)                        (1, 13)
     event = detected and C ≠ ∅ and no event in the last hold_off
             (surge_delay on a surge)
     otherwise, within the dwell and after the hold-off, C = {j active : Δm_j > 5 % m(0)_j,
@@ -651,6 +657,17 @@ def event_gate(params: RobustParams, state: RobustState, power: np.ndarray, band
     return gap >= p.hold_off_ticks and bool(candidates.any()), candidates
 
 
+def band_gate(params: RobustParams, state: RobustState) -> float:
+    """The band RMS [in units of ε] a detection needs (mechanism 1): ``band_fraction``, and
+    on the decay (a step held, the dwell over) at least ``wake_fraction``, the level at which
+    mechanism 13's probe calls the oscillation back: a relaxed decay's own band reaches
+    0.10–0.19 ε, so a detection there with less is the return's tracking error."""
+    p = params
+    if state.since_event >= p.dwell_ticks and not no_step_held(p, state):
+        return max(p.band_fraction, p.wake_fraction)
+    return p.band_fraction
+
+
 def no_step_held(params: RobustParams, state: RobustState) -> bool:
     """Whether every DOF is back at ``m(0)``: ``Δm ≤ 5 %`` of ``m(0)`` everywhere
     (mechanisms 6, 7 and 12)."""
@@ -858,7 +875,7 @@ def robust_step(
     peak = np.zeros(6) if state.peak_power is None else state.peak_power
     raised = np.minimum(raised_ticks(state) + 1.0, float(NEVER))
     peak = np.maximum(peak * p.peak_decay, power)  # mechanism 6's forgetting peak
-    in_band = band >= p.band_fraction * p.threshold
+    in_band = band >= band_gate(p, state) * p.threshold  # mechanism 1 (13 on the decay)
     # mechanism 12: with no step held, ψ's oscillatory part alone passing onset_fraction · ε
     # is a detection too
     onset = p.onset_fraction > 0.0 and band >= p.onset_fraction * p.threshold
