@@ -38,14 +38,16 @@ def _load_npz(path: pathlib.Path):
 
 
 def _motion(data, names, shape) -> dict | None:
-    """The run's ``protective_stop`` flags (N,) and the oscillation envelope [mm/s] (N,) of its
+    """The log time [s] of the run's first ``protective_stop`` tick and the oscillation
+    envelope [mm/s] (N,) of its
     ``ee_velocity`` on its ``active_dofs`` (:mod:`drake_admittance.envelope`); None for the
     parts the log lacks (not a run.npz of ours)."""
-    out = {"stop": None, "envelope": None}
-    if "protective_stop" in names:
-        x = np.asarray(data["protective_stop"])
-        if x.shape[:1] == shape and np.issubdtype(x.dtype, np.number):
-            out["stop"] = (x.reshape(shape[0], -1) > 0.5).any(axis=1)
+    out = {"stop_t": None, "envelope": None}
+    if {"protective_stop", "t"} <= names:  # a stop anywhere in the run: the loop was unstable
+        x, t = np.asarray(data["protective_stop"]), np.asarray(data["t"])
+        if x.shape[:1] == shape == t.shape and np.issubdtype(x.dtype, np.number):
+            stop = (x.reshape(shape[0], -1) > 0.5).any(axis=1)
+            out["stop_t"] = float(t[np.argmax(stop)]) if stop.any() else None
     if {"ee_velocity", "active_dofs", "t"} <= names:
         v, act, t = (np.asarray(data[k]) for k in ("ee_velocity", "active_dofs", "t"))
         if v.shape == (shape[0], 6) and act.size == 6 and t.shape == shape and t.size > 1:
@@ -131,10 +133,7 @@ def load_log(
         t, psi, tstart, moved, motion = _load_npz(path)
     else:
         (t, psi, tstart, moved), motion = _load_csv(path), None
-    stop_t = None  # a protective stop anywhere in the run: the loop it records was unstable
-    if motion is not None and motion["stop"] is not None and motion["stop"].any() and t is not None:
-        stop_t = float(t[np.argmax(motion["stop"])])
-    envelope = None if motion is None else motion["envelope"]
+    stop_t, envelope = (None, None) if motion is None else (motion["stop_t"], motion["envelope"])
     if psi.ndim != 1:
         raise InputError(f"{path}: 'psi' must be 1-D, got shape {psi.shape}")
     if not np.issubdtype(psi.dtype, np.number) or np.issubdtype(psi.dtype, np.complexfloating):
@@ -157,9 +156,7 @@ def load_log(
     if tstart is not None:
         keep = t >= tstart - 1e-12
         n_dropped = int(psi.size - np.count_nonzero(keep))
-        t, psi = t[keep], psi[keep]
-        moved = None if moved is None else moved[keep]
-        envelope = None if envelope is None else envelope[keep]
+        t, psi, moved, envelope = _rows(keep, t, psi, moved, envelope)
     if t.size == 0:
         raise InputError(f"{path}: no samples at t >= tuning_start = {tstart:g} s")
     if start is not None or end is not None:
@@ -177,20 +174,12 @@ def load_log(
                 f" (its usable samples span t = {t_lo:g} .. {t_hi:g} s)"
             )
         n_outside = int(t.size - np.count_nonzero(keep))
-        t, psi = t[keep], psi[keep]
-        moved = None if moved is None else moved[keep]
-        envelope = None if envelope is None else envelope[keep]
+        t, psi, moved, envelope = _rows(keep, t, psi, moved, envelope)
     info = {"psi": psi, "t": t, "t_first": float(t[0]), "n_dropped": n_dropped}
     info["n_outside_window"] = n_outside
     # samples whose M or D was not the nominal (None: the log does not say)
     info["n_adapted"] = None if moved is None else int(np.count_nonzero(moved))
-    # what says the loop did not guide calmly: a protective stop [s], the envelope's peak
-    info["protective_stop_t"] = stop_t
-    if envelope is not None and envelope.size:
-        k = int(np.argmax(envelope))
-        info["envelope_max_mm_s"], info["envelope_max_t"] = float(envelope[k]), float(t[k])
-    else:
-        info["envelope_max_mm_s"] = info["envelope_max_t"] = None
+    info.update(_calm_info(stop_t, envelope, t))
     if sample_period is not None:
         return {**info, "sample_period": float(sample_period)}
     if t.size < 2:
@@ -199,6 +188,21 @@ def load_log(
     if not dt > 0:
         raise InputError(f"{path}: cannot infer a positive sample period from 't' (got {dt})")
     return {**info, "sample_period": dt}
+
+
+def _rows(keep: np.ndarray, *arrays):
+    """Each per-sample array at the ``keep`` rows (None stays None)."""
+    return tuple(None if a is None else a[keep] for a in arrays)
+
+
+def _calm_info(stop_t, envelope, t) -> dict:
+    """What says whether the loop guided calmly: the protective stop's time [s] and the
+    envelope's peak [mm/s] over the samples used, with its log time [s] (None: not logged)."""
+    if envelope is None or not envelope.size:
+        return {"protective_stop_t": stop_t, "envelope_max_mm_s": None, "envelope_max_t": None}
+    k = int(np.argmax(envelope))
+    peak = {"envelope_max_mm_s": float(envelope[k]), "envelope_max_t": float(t[k])}
+    return {"protective_stop_t": stop_t, **peak}
 
 
 def calm_guiding_reasons(log: dict) -> tuple[str, ...]:
