@@ -54,9 +54,9 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    inertia down on the very next tick, while the arm is still stiff: the oscillation
    returns, is detected again, and hovers at the detection level (a 5–7 mm/s residual and
    a 1–1.7 s settle with the paper's adapter at a low ε). Here ``Δm`` is held for ``dwell``
-   seconds after the last event and only then decays by ``β`` per period back to ``m(0)``. ``dwell`` plus
-   the decay is what keeps the robot heavy after the arm relaxes, so both are chosen to bring
-   ``m`` back within 5 % of ``m(0)`` in under 3 s after a stiffening ends.
+   seconds after the last event and only then decays by ``β`` per period back to ``m(0)``.
+   ``dwell`` plus the decay is what keeps the robot heavy after the arm relaxes, so both are
+   chosen to bring ``m`` back within 5 % of ``m(0)`` in under 3 s after a stiffening ends.
 5. **A return the user does not feel as a jolt** (``return_acceleration``). While the robot
    is heavy the hand runs ahead of it and holds a force ``F`` (12 N with a relaxed 250 N/m arm
    on fig2); as ``m`` falls, the admittance's steady speed ``F/(R_d m)`` rises and the robot
