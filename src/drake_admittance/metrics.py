@@ -30,14 +30,10 @@ import numpy as np
 from drake_admittance.core.human import stiffening_level
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
 from drake_admittance.energy import plant_balance_metrics
-from drake_admittance.envelope import (  # noqa: F401  (re-exported: the run's figures use them)
-    ENVELOPE_WINDOW_S,
-    GRIP_RADIUS_M,
+from drake_admittance.envelope import (  # noqa: F401  (OSCILLATION_BAND_HZ: re-exported)
     OSCILLATION_BAND_HZ,
     OSCILLATION_ONSET_MM_S,
-    _period,
     active_velocity,
-    centred_mean,
     highpass_velocity,
     oscillation_envelope,
 )

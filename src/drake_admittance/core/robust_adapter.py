@@ -782,7 +782,7 @@ def _probe(params: RobustParams, state: RobustState, held, decaying: bool):
 def event_candidates(params, state, detected: bool, power: np.ndarray, band: float):
     """``(free, candidates, ρ, woke)`` of this tick: whether an event starts, on which DOFs
     (6, booleans), with which step ratio [-], and whether it is mechanism 13's wake.
-    ``detected``: ψ > ε (or mechanism 12's onset) and the band's RMS ≥ ``band_fraction · ε``
+    ``detected``: ψ > ε (or mechanism 12's onset) and the band's RMS ≥ :func:`band_gate` · ε
     (mechanism 1); ``power``, ``band`` as in :func:`event_gate`.
     A detection the gate lets through (mechanisms 1, 6, 7, 9) steps by ``step_ratio``;
     otherwise the DOFs a step left behind (mechanism 8) step to the largest ``m/m(0)`` a

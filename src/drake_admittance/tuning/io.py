@@ -37,11 +37,11 @@ def _load_npz(path: pathlib.Path):
     return t, psi, start, moved, motion
 
 
-def _motion(data, names, shape) -> dict | None:
-    """The log time [s] of the run's first ``protective_stop`` tick and the oscillation
-    envelope [mm/s] (N,) of its
-    ``ee_velocity`` on its ``active_dofs`` (:mod:`drake_admittance.envelope`); None for the
-    parts the log lacks (not a run.npz of ours)."""
+def _motion(data, names, shape) -> dict:
+    """``stop_t``, the log time [s] of the run's first ``protective_stop`` tick, and
+    ``envelope``, the oscillation envelope [mm/s] (N,) of its ``ee_velocity`` on its
+    ``active_dofs`` (:mod:`drake_admittance.envelope`); None for what the log lacks (not a
+    run.npz of ours) or, for ``stop_t``, when the stop never tripped."""
     out = {"stop_t": None, "envelope": None}
     if {"protective_stop", "t"} <= names:  # a stop anywhere in the run: the loop was unstable
         x, t = np.asarray(data["protective_stop"]), np.asarray(data["t"])
