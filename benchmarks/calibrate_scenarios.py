@@ -79,12 +79,23 @@ def write_threshold(name: str, eps: dict, cal: str, dry_run: bool) -> str:
     from drake_admittance.scenario import load_scenario
 
     path = SCENARIOS / f"{name}.yaml"
-    text = STRATEGY_THRESHOLDS_LINE.sub("", path.read_text())
     # the strategy the scenario runs, its schema default (robust) included when it has no line
     robust = load_scenario(path).controller.strategy == "robust"
-    # 3 significant digits for the paper's ε, as fig2 ships it (1.78), 4 for the tail model's
-    flow = ", ".join(f"{k}: {v:.{3 if k == 'paper' else 4}g}" for k, v in sorted(eps.items()))
     note = f"  # tuned on `{cal}` (benchmarks/calibrate_scenarios.py)"
+    # 3 significant digits for the paper's ε, as fig2 ships it (1.78), 4 for the tail model's
+    return set_thresholds(path, eps, robust=robust, note=note, paper_digits=3, dry_run=dry_run)
+
+
+def set_thresholds(
+    path: pathlib.Path, eps: dict, *, robust: bool, note: str, paper_digits: int, dry_run: bool
+) -> str:
+    """Rewrite the YAML at ``path`` in place: ``controller.strategy_thresholds`` from ``eps``
+    (strategy → ε; the paper's to ``paper_digits`` significant digits, the others to 4) on
+    the line after ``threshold:``, followed by ``note``, and robust's ε as the ``threshold``
+    itself when ``robust``. Returns the flow mapping written."""
+    text = STRATEGY_THRESHOLDS_LINE.sub("", path.read_text())
+    digits = {"paper": paper_digits}
+    flow = ", ".join(f"{k}: {v:.{digits.get(k, 4)}g}" for k, v in sorted(eps.items()))
 
     def line(m):
         value = f"{eps['robust']:.4g}{m.group(3)}" if robust else f"{m.group(2)}{m.group(3)}"

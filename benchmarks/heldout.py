@@ -25,54 +25,27 @@ import concurrent.futures
 import json
 import pathlib
 import re
-import subprocess
 import sys
 
 import numpy as np
+from calibrate_scenarios import MODEL_OF, THRESHOLD_LINE, set_thresholds, simulate, tune
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 PAIRS = ROOT / "benchmarks" / "heldout"
-MODEL_OF = {"paper": "lognormal", "robust": "tail"}
-THRESHOLD_LINE = re.compile(r"^(\s+threshold:\s*)([-+0-9.eE]+)(.*)$", re.MULTILINE)
-STRATEGY_THRESHOLDS_LINE = re.compile(r"^\s+strategy_thresholds:.*\n", re.MULTILINE)
 STRATEGY_LINE = re.compile(r"^\s+strategy:.*\n", re.MULTILINE)
 ROTATIONAL = (0, 1, 2)
 #: issue 14's targets (mm/s, s, mm/s, kg | kg·m², s)
 PEAK_ENV, SETTLE, RESIDUAL, RETURN = 30.0, 0.5, 5.0, 3.0
 
 
-def cli(*args, capture=False):
-    cmd = [sys.executable, "-m", "drake_admittance.cli", *map(str, args)]
-    return subprocess.run(cmd, capture_output=capture, text=True, check=not capture)
-
-
-def simulate(scenario: pathlib.Path, out: pathlib.Path, reuse: bool) -> pathlib.Path:
-    if not (reuse and (out / "metrics.json").is_file()):
-        cli("simulate", "--scenario", scenario, "--out", out, "--quiet")
-    return out
-
-
-def tune(log: pathlib.Path, model: str) -> dict:
-    done = cli("tune", log, "--json", "--model", model, capture=True)
-    if done.returncode == 2:
-        raise SystemExit(f"tune {log}: {done.stderr.strip()}")
-    return json.loads(done.stdout)
+def run_dir(scenario: pathlib.Path, out: pathlib.Path, reuse: bool) -> pathlib.Path:
+    """``simulate`` (calibrate_scenarios') into ``out``; the run's directory."""
+    return simulate(scenario, out, reuse).parent
 
 
 def write_thresholds(path: pathlib.Path, eps: dict) -> None:
     """Robust's ε as ``controller.threshold`` and both as ``strategy_thresholds``, in place."""
-    text = STRATEGY_THRESHOLDS_LINE.sub("", path.read_text())
-    flow = ", ".join(f"{k}: {v:.4g}" for k, v in sorted(eps.items()))
-
-    def line(m):
-        indent = m.group(1)[: len(m.group(1)) - len(m.group(1).lstrip())]
-        first = f"{m.group(1)}{eps['robust']:.4g}{m.group(3)}"
-        return f"{first}\n{indent}strategy_thresholds: {{{flow}}}"
-
-    new, n = THRESHOLD_LINE.subn(line, text)
-    if n != 1:
-        raise SystemExit(f"{path}: expected one 'threshold:' line, found {n}")
-    path.write_text(new)
+    set_thresholds(path, eps, robust=True, note="", paper_digits=4, dry_run=False)
 
 
 def paper_variant(path: pathlib.Path, eps_paper: float, out: pathlib.Path) -> pathlib.Path:
@@ -110,7 +83,7 @@ def robust_events(run: pathlib.Path, scenario: pathlib.Path) -> list[str]:
             continue
         band, eps = float(np.sqrt(s.power.sum())), p.threshold
         free, _ = ra.event_gate(p, prev, s.power, band)
-        if s.detected and band >= p.band_fraction * eps and free:
+        if s.detected and free:  # detected includes the band gate (mechanism 1)
             kind = "det" + ("/onset12" if s.psi <= eps else "")
         elif ra.ringing_candidates(p, prev).any():
             kind = "ring11"
@@ -189,7 +162,7 @@ def main(argv=None) -> int:
             zip(
                 names,
                 ex.map(
-                    lambda n: simulate(
+                    lambda n: run_dir(
                         PAIRS / f"{n}_calibration.yaml", out / n / "calibration", args.reuse
                     ),
                     names,
@@ -199,7 +172,7 @@ def main(argv=None) -> int:
         )
         eps = {}
         for n in names:
-            tuned = {s: tune(cal[n] / "run.npz", mdl) for s, mdl in MODEL_OF.items()}
+            tuned = {s: tune(cal[n] / "run.npz", ["--model", mdl]) for s, mdl in MODEL_OF.items()}
             for s, r in tuned.items():
                 if not r["valid"]:
                     print(f"{n}: {s}'s tuning invalid: {r['reasons']}", file=sys.stderr)
@@ -212,7 +185,7 @@ def main(argv=None) -> int:
         runs = dict(
             zip(
                 [(n, s) for n, s, _ in jobs],
-                ex.map(lambda j: simulate(j[2], out / j[0] / j[1], args.reuse), jobs),
+                ex.map(lambda j: run_dir(j[2], out / j[0] / j[1], args.reuse), jobs),
                 strict=True,
             )
         )
