@@ -158,8 +158,27 @@ def test_the_target_is_capped_by_max_inertia():
     s = ra.robust_initial_state(p)
     for _ in range(50):
         s = step(p, s, ex(1.0), T=4.0)
-    assert s.events == 50
     assert s.inertia[3] == pytest.approx(2.0)
+    assert s.events < 50  # at the cap a detection starts no event (mechanism 14)
+
+
+def test_a_dof_at_its_cap_takes_no_step_and_does_not_restart_the_dwell():
+    """Mechanism 14: once x sits at ``max_inertia``, detections go on (ψ ≫ ε) but start no
+    event, so the dwell counts from the last step and the decay begins ``dwell`` after it,
+    not after the last detection."""
+    p = params(hold_off=0.0, max_inertia=(1, 1, 1, 2.0, 15, 15), dwell=0.05)
+    s = ra.robust_initial_state(p)
+    capped_at = None
+    for i in range(100):
+        s = step(p, s, ex(1.0), T=4.0)
+        if capped_at is None and s.inertia[3] >= 2.0 - 1e-12:
+            capped_at, events = i, s.events
+    assert capped_at is not None and capped_at < 10
+    assert s.detected and s.events == events  # detections, no event at the cap
+    assert s.since_event >= 100 - capped_at - 1 > p.dwell_ticks
+    for _ in range(20):  # the error stops: the dwell is already over, the decay starts at once
+        s = step(p, s, None, T=4.0)
+    assert s.inertia[3] == pytest.approx(0.5 + 1.5 * 0.99**20, rel=1e-9)
 
 
 def test_held_for_the_dwell_then_forgotten_by_beta():
@@ -254,7 +273,8 @@ def test_a_step_is_repeated_only_for_an_oscillation_it_did_not_stop():
     RMS is back at its peak since the last event. An oscillation that grows gets an event per
     hold-off; once it decays (amplitude 0.2 m/s at tick 138, then e^(−i/200): ψ stays above
     ε for hundreds of ticks) it gets none, where without the mechanism every hold-off adds one."""
-    kw = dict(hold_off=0.05, dwell=1.0, component_time_constant=0.02, surge_ratio=1e9)
+    kw = dict(hold_off=0.05, dwell=1.0, component_time_constant=0.02, surge_ratio=1e9,
+              max_inertia=(1, 1, 1, 1e6, 15, 15))  # fmt: skip  (no cap: mechanism 14 off)
     top = 138
 
     def amp(i):
@@ -276,7 +296,7 @@ def test_an_oscillation_that_rings_on_below_its_peak_gets_another_step():
     gets no further event while the peak never forgets, and one once ``P e^{−t/τ_P}`` has
     fallen to its power — not before ``τ_P ln(P/p)`` (power ∝ amplitude², so ln 9 τ_P)."""
     kw = dict(hold_off=0.05, dwell=5.0, component_time_constant=0.02, surge_ratio=1e9,
-              renewal_fraction=1.0)  # fmt: skip
+              renewal_fraction=1.0, max_inertia=(1, 1, 1, 1e6, 15, 15))  # fmt: skip
     drop = 400
 
     def amp(i):  # 0.3 m/s, then 0.1 m/s: ψ up to 0.67 > ε = 0.2

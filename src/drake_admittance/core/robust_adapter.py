@@ -239,6 +239,19 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    0.2 ε 30 ms after 0.1 ε (the probe at 1.5 kg, 4.17 s): settle 0.02 s either way,
    residual 1.59 → 0.90 mm/s, return 0.89 → 0.93 s; no other ``compare`` row moves.
    ``probe_time`` 0: off.
+14. **A DOF at its cap takes no step, and an event that raises nothing is none.** An
+   event restarts the dwell (mechanism 4), so a detection whose chosen DOFs all sit at
+   ``max_inertia`` would hold the robot heavy without making it any heavier. On a held-out
+   y + rz run (300 → 2500 N/m and 5 → 50 N·m/rad) rz reached its 1 kg·m² cap, where its ψ
+   component is a tracking error (the wrist yields to the hand, envelope 0.0–0.4 mm/s) that
+   stayed at 2–4.6 ε: eleven such events in each stiff hold restarted the dwell; y, at
+   13.5 kg, still held 12.5 kg when the next stiffening began 1.9 s after the arm relaxed,
+   and had not returned 3.7 s after the second (the run's end). The DOFs an event chooses
+   (by ``share_floor``, mechanism 3) are therefore cleared of those at their cap; if none is
+   left there is no event: the dwell runs from the last step and y returned 3.15 s after
+   the second relaxation; the second stiffening met a robot back at ``m(0)`` (20.6 mm/s,
+   settle 0.50 s, where the still-heavy robot had given 12.5 mm/s, 0.03 s). No ``compare``
+   row and no stability-chart cell moves.
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -266,7 +279,8 @@ the sensed wrench ``F_i``)::
         C = {j active : p_j ≥ (sibling_fraction ε)² and (Δm_j ≤ 5 % m(0)_j or (m_j/m(0)_j
             < r and j last raised ≥ persist_time ago))}, event = C ≠ ∅, ρ_j = max(ρ,
             r m(0)_j/m_j)                                                            (8)
-    on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p};  α'_j = p_j / Σ_O p (j ∈ O);
+    on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p, m_j < m_max,j}, no event if
+                 O = ∅ (14);  α'_j = p_j / Σ_O p (j ∈ O);
                  B_event = B, P_j = p_j (j ∈ O);
                  Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O, and at
                  least restore_fraction · S_j if the dwell had ended                  (10)
@@ -889,6 +903,10 @@ def robust_step(
             chosen = (power >= p.share_floor * top) & candidates
         else:  # no power yet (cannot happen after a detection, kept for safety)
             chosen = candidates
+        # mechanism 14: a DOF at its cap takes no step; an event that raises nothing is none
+        chosen = chosen & (state.inertia < p.m_max * (1.0 - 1e-9))
+        free = bool(chosen.any())
+    if free:
         w = np.where(chosen, power, 0.0)
         total = float(w.sum())
         weights = w / total if total > 0.0 else chosen / float(chosen.sum())
