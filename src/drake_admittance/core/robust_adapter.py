@@ -721,6 +721,13 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
     return (p.mask > 0) & (~held | lagging) & (power >= level)
 
 
+def below_cap(params: RobustParams, state: RobustState) -> np.ndarray:
+    """The DOFs whose inertia is below ``max_inertia`` (6,) booleans, with a relative margin
+    of 1e-9 for a climb that stopped at the cap: only those can take a step (mechanisms 11
+    and 14)."""
+    return state.inertia < params.m_max * (1.0 - 1e-9)
+
+
 def largest_held_ratio(params: RobustParams, state: RobustState) -> float:
     """The largest ``m_j / m(0)_j`` [-] over the active DOFs holding a step (``Δm_j > 5 %``
     of ``m(0)_j``), 1 when none does: the ratio mechanism 8 brings a DOF left behind to."""
@@ -741,7 +748,7 @@ def ringing_candidates(params: RobustParams, state: RobustState) -> np.ndarray:
         return none
     if not p.hold_off_ticks <= state.since_event < p.dwell_ticks:
         return none
-    held = (state.delta_inertia > p.returned) & (state.inertia < p.m_max * (1.0 - 1e-9))
+    held = (state.delta_inertia > p.returned) & below_cap(p, state)
     waited = raised_ticks(state) >= 2 * p.persist_ticks
     slow = state.slow_power
     steady = (state.power >= slow) & (slow >= (p.ring_fraction * p.threshold) ** 2)
@@ -850,6 +857,19 @@ def _decayed(params: RobustParams, state: RobustState, b: float, psi: float, wre
     return state.delta_inertia - drop
 
 
+def raised_by_event(params: RobustParams, state: RobustState, candidates, power) -> np.ndarray:
+    """The DOFs an event raises (6,) booleans: of the ``candidates`` (6, booleans), those
+    holding at least ``share_floor`` of the largest candidate's band power ``power`` [-] (6,)
+    (mechanism 3), less those at their cap, which take no step (mechanism 14). The share is
+    taken before the cap: a DOF at its cap does not hand its step to a quieter one."""
+    top = float(np.where(candidates, power, 0.0).max())
+    if top > 0.0:
+        chosen = (power >= params.share_floor * top) & candidates
+    else:  # no power yet (cannot happen after a detection, kept for safety)
+        chosen = candidates
+    return chosen & below_cap(params, state)
+
+
 def robust_step(
     params: RobustParams,
     state: RobustState,
@@ -897,16 +917,8 @@ def robust_step(
     # what the detector reports (mechanism 1): ψ past ε with oscillatory content, or the onset
     detected = (psi > p.threshold or onset) and in_band
     free, candidates, rho, woke = event_candidates(p, state, detected, power, band)
-    if free:
-        top = float(np.where(candidates, power, 0.0).max())
-        if top > 0.0:
-            chosen = (power >= p.share_floor * top) & candidates
-        else:  # no power yet (cannot happen after a detection, kept for safety)
-            chosen = candidates
-        # mechanism 14: a DOF at its cap takes no step; an event that raises nothing is none
-        chosen = chosen & (state.inertia < p.m_max * (1.0 - 1e-9))
-        free = bool(chosen.any())
-    if free:
+    chosen = raised_by_event(p, state, candidates, power) if free else None
+    if free and chosen.any():  # mechanism 14: an event that raises nothing is none
         w = np.where(chosen, power, 0.0)
         total = float(w.sum())
         weights = w / total if total > 0.0 else chosen / float(chosen.sum())
