@@ -8,8 +8,8 @@ it independently of the envelope's band: it takes the EE velocity minus the hand
 scripted velocity (``core.human.hand_motion``, which the robot follows when the arm is stiff),
 high-passes it at 3, 1.5 and 1 Hz, and prints the RMS over the last 40 % of each stiff hold
 (where the residual is measured) and over the relaxed second before the first stiffening
-(the same hand at ``m(0)``: what that band holds without any ringing), for each shipped
-stiffening scenario and the strategies given.
+(the same hand at ``m(0)``: what that band holds without any ringing), for each scenario
+``compare`` runs by default and the strategies given.
 
     python benchmarks/low_band.py                       # robust on the shipped scenarios
     python benchmarks/low_band.py --strategies robust,paper fig2 y_axis
@@ -24,22 +24,19 @@ import concurrent.futures
 
 import numpy as np
 
-from drake_admittance.core.human import HandSines, hand_motion_of
+from drake_admittance.compare import DEFAULT_SCENARIOS
+from drake_admittance.core.human import HandSines, hand_motion_of, stiff_windows
 from drake_admittance.envelope import active_velocity, highpass_velocity
 from drake_admittance.scenario import load_scenario, with_strategy
 from drake_admittance.simulation import run_scenario
 
-SHIPPED = ("fig2", "unseen", "unseen_mild", "y_axis", "xyz", "stiff4000", "slow_sudden", "rz")
 CUTOFFS_HZ = (3.0, 1.5, 1.0)
 
 
 def hand_velocity(scenario, t: np.ndarray) -> np.ndarray:
     """The hand's scripted velocity ``ẋ_h`` [rad/s, m/s] (N×6) at the times ``t`` [s]."""
     m = scenario.human.motion
-    sines = HandSines(
-        np.asarray(m.amplitudes, float), np.asarray(m.frequencies, float),
-        np.asarray(m.phases, float), m.ramp_in,
-    )  # fmt: skip
+    sines = HandSines(np.reshape(m.amplitudes, (-1, 6)), m.frequencies, m.phases, m.ramp_in)
     return np.array([hand_motion_of(sines, float(ti))[1] for ti in t])
 
 
@@ -61,9 +58,8 @@ def measure(name: str, strategy: str) -> dict:
     t, act = a["t"], np.asarray(a["active_dofs"], bool)
     u = active_velocity(a["ee_velocity"] - hand_velocity(s, t), act)
     holds = []
-    for e in s.human.episodes:
-        begin = e.start + e.ramp_up
-        holds.append(band_rms(t, u, (t >= begin + 0.6 * e.hold) & (t <= begin + e.hold)))
+    for begin, end in stiff_windows(s.human.episodes):  # the held part of each episode
+        holds.append(band_rms(t, u, (t >= end - 0.4 * (end - begin)) & (t <= end)))
     first = s.human.episodes[0].start
     relaxed = band_rms(t, u, (t >= first - 1.0) & (t < first))
     return {
@@ -74,7 +70,7 @@ def measure(name: str, strategy: str) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("scenarios", nargs="*", default=list(SHIPPED))
+    ap.add_argument("scenarios", nargs="*", default=list(DEFAULT_SCENARIOS))
     ap.add_argument("--strategies", default="robust", help="comma-separated")
     ap.add_argument("--workers", type=int, default=2, help="simulations at once")
     args = ap.parse_args(argv)
