@@ -48,3 +48,27 @@ def test_relative_links_resolve_inside_the_repository(path):
         resolved = (path.parent / target).resolve()
         assert resolved.is_relative_to(ROOT), target
         assert resolved.exists() or resolved in PENDING, target
+
+
+def _heading_anchors(text):
+    """The anchors a Markdown renderer gives a page's headings (GitHub's rule: lower case,
+    punctuation other than ``-`` and ``_`` dropped, spaces to hyphens)."""
+    anchors = set()
+    for heading in re.findall(r"^#{1,6}\s+(.+?)\s*$", text, flags=re.M):
+        slug = re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+        anchors.add(slug)
+    return anchors
+
+
+@pytest.mark.parametrize("path", DOCS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_link_fragments_name_a_heading_of_their_page(path):
+    for target, fragment in re.findall(r"\]\(([^)\s#]*)#([^)\s]+)\)", path.read_text()):
+        page = (path.parent / target).resolve() if target else path
+        if page.suffix != ".md" or not page.exists():
+            continue
+        assert fragment in _heading_anchors(page.read_text()), f"{target}#{fragment}"
+
+
+def test_heading_anchors_follow_the_renderers_rule():
+    text = "# The trade-off: early detection\n## `robust`'s limits\n"
+    assert _heading_anchors(text) == {"the-trade-off-early-detection", "robusts-limits"}
