@@ -1,6 +1,7 @@
 """Scenario dataclasses: ``with_overrides`` returns an independent copy."""
 
 import dataclasses
+import math
 
 import pytest
 
@@ -90,6 +91,22 @@ def test_core_rules_are_reported_with_the_dotted_scenario_field(changes, message
     with pytest.raises(ValueError) as e:
         with_overrides(s, **changes)
     assert str(e.value).startswith(message), str(e.value)
+
+
+def test_weights_written_as_rounded_thirds_mean_thirds():
+    """``[0.3333] * 3`` is what a user writes for three DOFs: accepted, and normalized so that
+    eq. (22) never spends more than the tank's energy (Σα = 1); a sum off by more than
+    rounding is a mistake."""
+    from drake_admittance.params import core_params
+
+    s = with_overrides(
+        load_scenario("xyz"), **{"controller.weights": [0, 0, 0, 0.3333, 0.3333, 0.3333]}
+    )
+    w = core_params(s).adapter.weights
+    assert math.isclose(math.fsum(w), 1.0, abs_tol=1e-15)
+    assert w[3] == w[4] == w[5] and w[:3] == (0, 0, 0)
+    with pytest.raises(ValueError, match="controller.weights: must sum to 1"):
+        with_overrides(s, **{"controller.weights": [0, 0, 0, 0.33, 0.33, 0.33]})
 
 
 def test_fault_event_rules_name_the_event():

@@ -74,10 +74,22 @@ def bools6(name: str, value: Sequence) -> tuple:
     return tuple(out)
 
 
+#: how far from 1 the weights may sum, as written: thirds rounded to 4 decimals sum to 0.9999
+WEIGHT_SUM_TOLERANCE = 1e-3
+
+
 def weights6(name: str, value) -> tuple:
-    """Six non-negative weights that sum to 1 (eq. 19)."""
+    """Six non-negative weights that sum to 1 (eq. 19), returned divided by their sum.
+
+    A sum within ``WEIGHT_SUM_TOLERANCE`` of 1 is accepted and normalized, so that a user's
+    ``[0.3333, 0.3333, 0.3333]`` means thirds; the normalized weights sum to 1 (to rounding),
+    which is what eq. (22)'s budget argument (Σα ≤ 1) needs. Anything farther is a mistake
+    (a weight on a DOF left out, a missing one) and raises.
+    """
     w = vector6(name, value, positive=True, allow_zero=True)
     total = math.fsum(w)
-    if abs(total - 1.0) > 1e-9:
-        raise ValueError(f"{name}: must sum to 1 (eq. 19), got sum {total!r}")
-    return w
+    if abs(total - 1.0) > WEIGHT_SUM_TOLERANCE:
+        raise ValueError(
+            f"{name}: must sum to 1 (eq. 19; within {WEIGHT_SUM_TOLERANCE:g}), got sum {total!r}"
+        )
+    return tuple(x / total for x in w)
