@@ -38,6 +38,24 @@ ROTATIONAL = (0, 1, 2)
 PEAK_ENV, SETTLE, RESIDUAL, RETURN = 30.0, 0.5, 5.0, 3.0
 
 
+HEADER = """# Held-out pairs
+
+Written by `python benchmarks/heldout.py --workers 2 --markdown docs/heldout.md`: every pair
+in `benchmarks/heldout/` (a stiffening scenario and its relaxed calibration run, written
+after the strategy was tuned), calibrated, tuned by `drake-admittance tune` (the tail model
+for `robust`, the lognormal for `paper`) and run with each strategy. A window misses when
+`robust` peaks above 30 mm/s, settles after 0.5 s (or never), leaves more than 5 mm/s in the
+stiff hold, goes above 15 kg (1 kg·m²), or is not back within 5 % of m(0) 3 s after the arm
+relaxed (unless the next stiffening came sooner: then the return reads "—", followed in
+parentheses by when, after the arm relaxed, the inertia was first back at all); a run misses
+on any relaxed false detection, passivity violation or deficit.
+Envelope and residual in mm/s, times in s, inertia in kg (kg·m² on rotational DOFs).
+
+**{met} of {n} pairs meet every target.** Misses: {missed}.
+
+"""
+
+
 def run_dir(scenario: pathlib.Path, out: pathlib.Path, reuse: bool) -> pathlib.Path:
     """``simulate`` (calibrate_scenarios') into ``out``; the run's directory."""
     return simulate(scenario, out, reuse).parent
@@ -196,7 +214,7 @@ def main(argv=None) -> int:
     ]
     from drake_admittance.scenario import DOF_NAMES, load_scenario
 
-    worse = []
+    worse, missed = [], set()
     for n in names:
         sc = load_scenario(PAIRS / f"{n}.yaml")
         caps = {k: sc.controller.robust.max_inertia[k] for k in range(6)}
@@ -215,6 +233,8 @@ def main(argv=None) -> int:
                         miss.append("falsedet")
                     if m["passivity_violations"] or m["deficit"] > 0:
                         miss.append("PASSIVITY")
+                if miss and s == "robust":
+                    missed.add(n)
                 pk = "/".join(f"{DOF_NAMES[k]} {v:.2f}" for k, v in e["peak_by_dof"].items())
                 ret = fmt(w["inertia_return_after_relaxed"], ".2f")
                 if w["inertia_return_after_relaxed"] is None:
@@ -234,7 +254,12 @@ def main(argv=None) -> int:
                 if wr[key] is not None and wp[key] is not None and wr[key] > wp[key] * 1.05 + 0.5:
                     r, p = wr[key], wp[key]
                     worse.append(f"{n} window {i + 1}: robust {key} {r:.1f} > paper {p:.1f}")
-    text = "\n".join(lines)
+    text = HEADER.format(
+        met=len(names) - len(missed),
+        n=len(names),
+        missed=", ".join(f"`{m}`" for m in sorted(missed)) or "none",
+    )
+    text += "\n".join(lines)
     text += "\n\nrobust worse than paper: " + ("; ".join(worse) if worse else "none") + "\n"
     text += "\nrobust's events, replayed from each log (mechanism numbers: docs/strategies.md):\n"
     for n in names:
