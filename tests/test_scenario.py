@@ -109,6 +109,43 @@ def test_weights_written_as_rounded_thirds_mean_thirds():
         with_overrides(s, **{"controller.weights": [0, 0, 0, 0.33, 0.33, 0.33]})
 
 
+def test_weights_default_to_an_equal_split_over_the_active_dofs():
+    from drake_admittance.params import core_params
+
+    s = with_overrides(
+        load_scenario("fig2"), **{"controller.active_dofs": [False, False, True, True, True, False]}
+    )
+    assert s.controller.weights is None
+    assert core_params(s).adapter.weights == (0, 0, 1 / 3, 1 / 3, 1 / 3, 0)
+
+
+def test_weights_that_eq_22_cannot_use_are_logged_once(caplog):
+    from drake_admittance.core import adapter
+    from drake_admittance.params import core_params
+
+    adapter._warn_unspent_weights.cache_clear()
+
+    base = load_scenario("fig2")
+    s = with_overrides(
+        base,
+        **{
+            "controller.active_dofs": [False, False, False, True, True, False],
+            "controller.weights": [0, 0, 0, 0.5, 0, 0.5],
+        },
+    )
+    with caplog.at_level("WARNING", logger="drake_admittance.core.adapter"):
+        core_params(s)
+        core_params(s)
+    messages = [r.getMessage() for r in caplog.records]
+    assert any("z 0.5 on inactive DOFs" in m for m in messages), messages
+    assert any("active DOF(s) y have weight 0" in m for m in messages), messages
+    assert len(messages) <= 2  # once per distinct weights and active DOFs, not per build
+    caplog.clear()
+    with caplog.at_level("WARNING", logger="drake_admittance.core.adapter"):
+        core_params(base)
+    assert not caplog.records
+
+
 def test_fault_event_rules_name_the_event():
     from drake_admittance.scenario import FaultEvent
 

@@ -287,8 +287,9 @@ class ControllerParams:
     # ^ Ẋ: rad/s, m/s (Assumption 1)
     acceleration_bounds: list[float] = field(default_factory=lambda: _six(30, 30, 30, 15, 15, 15))
     # ^ Ẍ: rad/s², m/s²
-    weights: list[float] = field(default_factory=lambda: _six(0, 0, 0, 1, 0, 0))
-    # ^ α of eq. (19): non-negative, sum 1 (within 1e-3, then divided by the sum)
+    weights: list[float] | None = None
+    # ^ -, α of eq. (19): non-negative, sum 1 (within 1e-3, then divided by the sum);
+    # None (the default): equal over active_dofs
     max_inertia_step: list[float] = field(default_factory=lambda: _six(0.5, 0.5, 0.5, 5, 5, 5))
     # ^ m̄ of eq. (21): kg·m², kg per period
     forgetting_factor: float = 0.995  # -, β of eq. (24), per period

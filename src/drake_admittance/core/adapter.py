@@ -43,6 +43,8 @@ Units: inertia kg·m² or kg, damping N·m·s/rad or N·s/m, energy J, velocity 
 
 from __future__ import annotations
 
+import functools
+import logging
 import struct
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -51,10 +53,32 @@ import numpy as np
 
 from drake_admittance.core import _validate
 
+logger = logging.getLogger(__name__)
+
 #: ``κ``: velocity bound used when ``|v_j| > Ẋ_j`` is ``κ |v_j|`` (see module docstring).
 VELOCITY_MARGIN = 1.2
 #: Relative safety on the spendable energy, against floating-point rounding [-].
 SAFETY = 1e-12
+
+
+_DOF = ("rx", "ry", "rz", "x", "y", "z")
+
+
+@functools.cache
+def _warn_unspent_weights(weights: tuple, active_dofs: tuple) -> None:
+    """Logs, once per distinct pair, the weights that cannot do what eq. (22) gives them (see
+    ``AdapterParams``)."""
+    idle = [f"{_DOF[k]} {w:g}" for k, w in enumerate(weights) if w > 0.0 and not active_dofs[k]]
+    if idle:
+        logger.warning(
+            "weights: %s on inactive DOFs: that share of the tank is never spent", ", ".join(idle)
+        )
+    starved = [_DOF[k] for k, w in enumerate(weights) if w == 0.0 and active_dofs[k]]
+    if starved:
+        logger.warning(
+            "weights: active DOF(s) %s have weight 0: the paper's adapter never raises their "
+            "inertia", ", ".join(starved)
+        )
 
 
 @dataclass(frozen=True)
@@ -64,7 +88,9 @@ class AdapterParams:
     Attributes:
         nominal_inertia: ``m(0)`` [kg·m², kg] (6,), positive.
         nominal_damping: ``d(0)`` [N·m·s/rad, N·s/m] (6,), positive.
-        weights: ``α`` (6,), non-negative, summing to 1 (eq. 19).
+        weights: ``α`` (6,), non-negative, summing to 1 (eq. 19); ``None``: equal weights
+            over the active DOFs. A weight on an inactive DOF is budget eq. (22) never spends,
+            and an active DOF with weight 0 never adapts: both are logged as warnings.
         velocity_bounds: ``Ẋ`` [rad/s, m/s] (6,), positive.
         max_inertia_step: ``m̄`` [kg·m², kg] (6,), positive (eq. 21).
         forgetting_factor: ``β ∈ (0, 1]`` per period (eq. 24).
@@ -100,7 +126,6 @@ class AdapterParams:
         V = _validate
         s(self, "nominal_inertia", V.vector6("nominal_inertia", self.nominal_inertia))
         s(self, "nominal_damping", V.vector6("nominal_damping", self.nominal_damping))
-        s(self, "weights", V.weights6("weights", self.weights))
         s(self, "velocity_bounds", V.vector6("velocity_bounds", self.velocity_bounds))
         s(self, "max_inertia_step", V.vector6("max_inertia_step", self.max_inertia_step))
         beta = V.forgetting_factor("forgetting_factor", self.forgetting_factor)
@@ -109,6 +134,10 @@ class AdapterParams:
         s(self, "period", V.scalar("period", self.period))
         s(self, "active_dofs", V.bools6("active_dofs", self.active_dofs))
         mask = np.array(self.active_dofs, dtype=float)
+        if self.weights is None:  # equal over the active DOFs
+            s(self, "weights", tuple(float(x) for x in mask / mask.sum()))
+        s(self, "weights", V.weights6("weights", self.weights))
+        _warn_unspent_weights(self.weights, self.active_dofs)
         m0 = np.array(self.nominal_inertia)
         d0 = np.array(self.nominal_damping)
         Xd = np.array(self.velocity_bounds)

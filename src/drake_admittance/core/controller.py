@@ -125,7 +125,7 @@ class ControllerParams:
             adapter=_adapter.AdapterParams(
                 tuple(m0),
                 tuple(d0),
-                tuple(c.weights),
+                None if c.weights is None else tuple(c.weights),
                 tuple(c.velocity_bounds),
                 tuple(c.max_inertia_step),
                 c.forgetting_factor,
