@@ -181,6 +181,46 @@ def test_a_dof_at_its_cap_takes_no_step_and_does_not_restart_the_dwell():
     assert s.inertia[3] == pytest.approx(0.5 + 1.5 * 0.99**20, rel=1e-9)
 
 
+def _climb_to_cap(p):
+    """Detections until x sits at its cap; the state and the tick count since the last event."""
+    s = ra.robust_initial_state(p)
+    for _ in range(50):
+        s = step(p, s, ex(1.0), T=40.0)
+        if s.inertia[3] >= p.m_max[3] - 1e-12:
+            return s
+    raise AssertionError("did not reach the cap")
+
+
+def test_a_third_rung_is_given_back_after_the_heavy_dwell_down_to_the_second():
+    """Mechanism 15: held above ρ² m(0), the robot decays after ``heavy_dwell``, only down to
+    ρ² m(0) (with 5 %) until the ordinary dwell ends; the held step of mechanism 10 keeps
+    the third rung. Off (heavy_dwell 0), nothing decays before the dwell ends."""
+    kw = dict(hold_off=0.0, max_inertia=(1, 1, 1, 13.5, 15, 15), dwell=0.06,
+              forgetting_factor=0.9)  # fmt: skip
+    traces = {}
+    for heavy in (0.03, 0.0):
+        p = params(heavy_dwell=heavy, **kw)
+        s = _climb_to_cap(p)
+        start, m, held = s.since_event, [], []
+        for _ in range(100):
+            s = step(p, s, None, T=40.0)
+            m.append(s.inertia[3])
+            held.append(s.held_step[3])
+        traces[heavy] = (start, np.array(m), np.array(held))
+    start, m, held = traces[0.03]
+    ordinary = 60 - start  # ticks until the ordinary dwell ends
+    first = int(np.flatnonzero(m < 13.5 - 1e-9)[0])
+    assert abs(first - (30 - start)) <= 1  # the heavy dwell's end (to the tick)
+    # not below ρ² m(0) (with 5 %) in the dwell, but for the one tick of β that crosses it
+    assert np.all(m[: ordinary - 1] >= 0.9 * 1.05 * 9 * 0.5 - 1e-9)
+    assert m[ordinary - 2] < 1.05 * 9 * 0.5
+    assert m[ordinary - 5] == pytest.approx(m[ordinary - 2])  # held there
+    assert m[-1] < 1.0  # and returned after the dwell
+    assert np.all(held[: ordinary - 1] == pytest.approx(13.0))  # the third rung is remembered
+    start0, m0_trace, _ = traces[0.0]
+    assert np.all(m0_trace[: 60 - start0 - 1] == 13.5)
+
+
 def test_held_for_the_dwell_then_forgotten_by_beta():
     p = params(hold_off=1.0, dwell=0.02, forgetting_factor=0.9)
     s = step(p, ra.robust_initial_state(p), ex(1.0), T=4.0)

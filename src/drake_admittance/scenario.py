@@ -257,6 +257,9 @@ class RobustStrategyParams:
     # ^ -, ... it has when the band RMS reaches wake_ratio · its smallest since the decay began
     wake_fraction: float = 0.2  # -, ... and wake_fraction · ε; then the held step comes back
     wake_hold: float = 0.3  # s, ... and is held this long before the decay (and probe) resume
+    heavy_dwell: float = 1.6
+    # ^ s, the dwell while some active DOF holds more than step_ratio² · m(0) (a third rung):
+    # its longer decay starts sooner (0: off)
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")

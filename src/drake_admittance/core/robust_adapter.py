@@ -252,6 +252,23 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    the second relaxation; the second stiffening met a robot back at ``m(0)`` (20.6 mm/s,
    settle 0.50 s, where the still-heavy robot had given 12.5 mm/s, 0.03 s). No ``compare``
    row and no stability-chart cell moves.
+15. **A heavy robot gives its top rung back sooner** (``heavy_dwell``). The dwell is a
+   guess at how long the arm stays stiff, the same whatever the robot holds; but the return
+   from a third rung (``ρ³ m(0)``, 13.5 kg from 0.5 kg) takes about a second longer than
+   from ``ρ² m(0)`` (the decay is limited by mechanism 5 and pauses at mechanism 13's
+   probe), so on held-out arms those returns missed the 3 s by 0.15–0.3 s (3.15, 3.25,
+   3.29, 3.29 s on four pairs) while every 4.5 kg return made it. So while some active DOF
+   holds more than ``ρ²`` times its ``m(0)`` (with the 5 % of mechanism 6) the dwell is
+   ``heavy_dwell`` (1.6 s): the top rung decays 0.4 s sooner, and once the robot is back
+   below ``ρ² m(0)`` the ordinary dwell holds it there until it ends. The held step of
+   mechanism 10 keeps the top rung (it is the largest ``Δm`` of the dwell), so an arm still
+   or again stiff gets it back: without that, a held-out y + z arm stiffening again 1.6 s
+   after relaxing (3500 N/m) got 4.7 kg back instead of 13.5 and settled in 0.81 s instead
+   of 0.17 s. Measured on the 8 shipped scenarios and 22 held-out pairs: those four returns
+   2.08–2.98 s; returns from 13.5 kg on `y_axis` 2.57 → 2.35 s and `xyz` 2.49 → 2.22 s
+   (`rz`, from its 1 kg·m² cap, 1.75 → 1.91 s); residuals within 0.6 mm/s of before
+   (`xyz` 0.4 → 1.0 mm/s); runs missing a target 7 → 6 of 30, and none misses a return.
+   Neither stability chart moves (their holds end before it matters).
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
@@ -288,14 +305,15 @@ the sensed wrench ``F_i``)::
         wake_ratio² q_min,j, (wake_fraction ε)²)}, event = C ≠ ∅, ρ_j = (m(0)_j + S_j)/m_j,
         and the dwell then ends after wake_hold           (13; q_min: smallest q since the
         decay began)
-    b = 1 while the last event is less than ``dwell − probe_time`` ago, else β
+    b = 1 while the last event is less than ``dwell − probe_time`` ago, else β   (dwell:
+          heavy_dwell while some active m_j > 1.05 ρ² m(0)_j, 15)
     Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
             (Δm'_j = Δm_j, no decay, on a tick with ψ_i ≥ quiet_fraction · ε)
     probe (13): once per decay, Δm'_j ≤ (m(0)_j + S_j)/ρ − m(0)_j stops the decay of j
             there for probe_time (Δm'_j = Δm_j while probing)
     s_j = clip(Δm*_j − Δm'_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
     Δm ← Δm' + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m       (eq. 24–25)
-    S_j ← Δm_j while b = 1, kept while b < 1, 0 once Δm_j ≤ 5 % m(0)_j  (the held step, 10)
+    S_j ← max(S_j, Δm_j) while b = 1, kept while b < 1, 0 once Δm_j ≤ 5 % m(0)_j   (10)
 
 with ``E = T_i − δ − ½ Σ_j max(0, m_i,j − m_i−1,j) v_i,j²`` and ``V_j = Ẋ_j`` or
 ``κ|v_j|`` exactly as in :func:`drake_admittance.core.adapter.inertia_increment`. Since
@@ -308,6 +326,7 @@ acceleration rad/s² or m/s², times s; ψ, ε, ρ, shares dimensionless.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -375,6 +394,8 @@ class RobustParams:
         wake_fraction: ... and ≥ this · ε, ≥ 0 (mechanism 13).
         wake_hold: after a wake the held step is kept this long before the decay resumes
             [s], ≥ 0, at most the dwell (mechanism 13).
+        heavy_dwell: the dwell [s] while an active DOF holds more than ``ρ²`` times its
+            ``m(0)`` (a third rung), ≥ 0; 0 or ≥ ``dwell``: off (mechanism 15).
     """
 
     nominal_inertia: tuple
@@ -412,6 +433,7 @@ class RobustParams:
     wake_ratio: float = 2.0
     wake_fraction: float = 0.2
     wake_hold: float = 0.3
+    heavy_dwell: float = 1.6
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -426,6 +448,8 @@ class RobustParams:
     persist_ticks: int = field(init=False, repr=False, compare=False)
     probe_ticks: int = field(init=False, repr=False, compare=False)
     wake_hold_ticks: int = field(init=False, repr=False, compare=False)
+    heavy: RobustParams | None = field(init=False, repr=False, compare=False)
+    heavy_ratio: float = field(init=False, repr=False, compare=False)
     return_gain: np.ndarray = field(init=False, repr=False, compare=False)
     returned: np.ndarray = field(init=False, repr=False, compare=False)
     dwell_ticks: int = field(init=False, repr=False, compare=False)
@@ -449,7 +473,7 @@ class RobustParams:
             r.surge_delay, r.return_angular_acceleration, r.peak_memory, r.sibling_fraction,
             r.persist_time, r.persist_fraction, r.restore_fraction, r.ring_fraction,
             r.onset_fraction,
-            r.probe_time, r.wake_ratio, r.wake_fraction, r.wake_hold,
+            r.probe_time, r.wake_ratio, r.wake_fraction, r.wake_hold, r.heavy_dwell,
         )  # fmt: skip
 
     def __post_init__(self):
@@ -497,6 +521,7 @@ class RobustParams:
             "probe_time",
             "wake_fraction",
             "wake_hold",
+            "heavy_dwell",
         )
         for name in (*names, *more):
             s(self, name, V.scalar(name, getattr(self, name), allow_zero=True))
@@ -567,6 +592,13 @@ class RobustParams:
         n = 1.0 / (1.0 + math.sqrt(2.0) * k + k * k)
         hp = (n, -2.0 * n, n, 2.0 * (k * k - 1.0) * n, (1.0 - math.sqrt(2.0) * k + k * k) * n)
         s(self, "highpass", hp)
+        # mechanism 15: the same constants with the heavy robot's dwell, and the m/m(0)
+        # above which it applies (two ×ρ rungs, with the 5 % of "back at m(0)")
+        heavy = None
+        if 0.0 < self.heavy_dwell < self.dwell:
+            heavy = dataclasses.replace(self, dwell=self.heavy_dwell, heavy_dwell=0.0)
+        s(self, "heavy", heavy)
+        s(self, "heavy_ratio", (1.0 + RETURNED_FRACTION) * rho * rho)
 
 
 class RobustState(NamedTuple):
@@ -828,12 +860,14 @@ def event_candidates(params, state, detected: bool, power: np.ndarray, band: flo
 
 
 def _held_and_slow(params: RobustParams, state: RobustState, y, dm, holding: bool):
-    """Mechanism 10's held step [kg·m², kg] (6,): ``Δm`` while ``holding`` (within the
-    dwell), kept during the decay, 0 once back at ``m(0)``; and mechanism 11's band power
-    ``y²`` [-] (6,) averaged over ``persist_time``."""
+    """Mechanism 10's held step [kg·m², kg] (6,): the largest ``Δm`` while ``holding``
+    (within the dwell), kept during the decay, 0 once back at ``m(0)``; and mechanism 11's
+    band power ``y²`` [-] (6,) averaged over ``persist_time``. (Within the ordinary dwell
+    ``Δm`` never falls, so "largest" only matters after mechanism 15 gave a third rung back:
+    the step that held the arm is still the one to restore.)"""
     p = params
     kept = np.zeros(6) if state.held_step is None else state.held_step
-    kept = np.where(dm <= p.returned, 0.0, dm if holding else kept)
+    kept = np.where(dm <= p.returned, 0.0, np.maximum(dm, kept) if holding else kept)
     slow = np.zeros(6) if state.slow_power is None else state.slow_power
     return kept, p.slow_decay * slow + (1.0 - p.slow_decay) * (y * y)
 
@@ -893,6 +927,11 @@ def robust_step(
         wrench: sensed ``F_i`` [N·m, N] (6,); None: zero (no limit on the decay).
     """
     p = params
+    if p.heavy is not None and state.since_event >= p.heavy.dwell_ticks:
+        # mechanism 15: a robot held above ρ² m(0) on some DOF has the shorter dwell (the
+        # two dwells agree on everything before the shorter one ends)
+        if float(np.max(state.inertia * p.mask / p.m0)) > p.heavy_ratio:
+            p = p.heavy
     r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
     r += p.velocity_gain * (reference_velocity - measured_velocity)
     psi = math.sqrt(float(r @ r))
