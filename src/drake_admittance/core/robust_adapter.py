@@ -268,7 +268,9 @@ answers a measurement (the figures are in ``docs/strategies.md``):
    2.08–2.98 s; returns from 13.5 kg on `y_axis` 2.57 → 2.35 s and `xyz` 2.49 → 2.22 s
    (`rz`, from its 1 kg·m² cap, 1.75 → 1.91 s); residuals within 0.6 mm/s of before
    (`xyz` 0.4 → 1.0 mm/s); runs missing a target 7 → 6 of 30, and none misses a return.
-   Neither stability chart moves (their holds end before it matters).
+   It is sensitive: with 1.5 s a held-out ry + z return took 3.71 s, with 1.7 s h13's
+   took 3.00 s (the same six misses). Neither stability chart moves (their holds end
+   before it matters).
 
 Per tick ``i`` (inputs: the admittance's ``v_i, a_i``, the measured ``ẋ_i, ẍ_i``, ``T_i``,
 the sensed wrench ``F_i``)::
