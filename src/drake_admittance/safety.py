@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from drake_admittance.core._validate import DOF_NAMES
 from drake_admittance.core.protective_stop import STOP_REASONS, TORQUE_LIMIT, VELOCITY_LIMIT
 from drake_admittance.energy import plant_balance_metrics
 
@@ -235,14 +236,13 @@ def warn_if_hand_coupling_unstable(plant, scenario) -> np.ndarray:
     )
     bad = np.flatnonzero(ratio >= 1.0)
     if bad.size:
-        names = ("rx", "ry", "rz", "x", "y", "z")
         logger.warning(
             "%s: the hand's damping is explicit-unstable or ringing at h = %g s: h·D_h·μ = %s "
             "(stable below 2; raise human.hand_inertia/hand_mass or lower the damping; "
             "docs/safety.md)",
             scenario.name,
             scenario.robot.time_step,
-            ", ".join(f"{names[k]} {ratio[k]:.2f}" for k in bad),
+            ", ".join(f"{DOF_NAMES[k]} {ratio[k]:.2f}" for k in bad),
         )
     return ratio
 

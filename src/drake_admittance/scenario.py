@@ -17,6 +17,7 @@ import math
 import pathlib
 from dataclasses import dataclass, field
 
+from drake_admittance.core import _validate
 from drake_admittance.params import core_params
 
 SIX_ZERO = [0.0] * 6
@@ -26,7 +27,7 @@ def _six(*values) -> list[float]:
     return [float(v) for v in values]
 
 
-DOF_NAMES = ("rx", "ry", "rz", "x", "y", "z")  # the 6-vector order (docs/design.md §Conventions)
+DOF_NAMES = _validate.DOF_NAMES  # the 6-vector order (docs/design.md §Conventions)
 
 
 def first_active_dof(active_dofs) -> int:

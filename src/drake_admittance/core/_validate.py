@@ -74,6 +74,10 @@ def bools6(name: str, value: Sequence) -> tuple:
     return tuple(out)
 
 
+#: the names of the six components, in the 6-vector order (rotation first, as Drake's
+#: SpatialVelocity and SpatialForce)
+DOF_NAMES = ("rx", "ry", "rz", "x", "y", "z")
+
 #: how far from 1 the weights may sum, as written: thirds rounded to 4 decimals sum to 0.9999
 WEIGHT_SUM_TOLERANCE = 1e-3
 

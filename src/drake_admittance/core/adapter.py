@@ -61,23 +61,22 @@ VELOCITY_MARGIN = 1.2
 SAFETY = 1e-12
 
 
-_DOF = ("rx", "ry", "rz", "x", "y", "z")
-
-
 @functools.cache
 def _warn_unspent_weights(weights: tuple, active_dofs: tuple) -> None:
     """Logs, once per distinct pair, the weights that cannot do what eq. (22) gives them (see
     ``AdapterParams``)."""
-    idle = [f"{_DOF[k]} {w:g}" for k, w in enumerate(weights) if w > 0.0 and not active_dofs[k]]
+    names = _validate.DOF_NAMES
+    idle = [f"{names[k]} {w:g}" for k, w in enumerate(weights) if w > 0.0 and not active_dofs[k]]
     if idle:
         logger.warning(
             "weights: %s on inactive DOFs: that share of the tank is never spent", ", ".join(idle)
         )
-    starved = [_DOF[k] for k, w in enumerate(weights) if w == 0.0 and active_dofs[k]]
+    starved = [names[k] for k, w in enumerate(weights) if w == 0.0 and active_dofs[k]]
     if starved:
         logger.warning(
             "weights: active DOF(s) %s have weight 0: the paper's adapter never raises their "
-            "inertia", ", ".join(starved)
+            "inertia",
+            ", ".join(starved),
         )
 
 
