@@ -451,7 +451,7 @@ class RobustParams:
     probe_ticks: int = field(init=False, repr=False, compare=False)
     wake_hold_ticks: int = field(init=False, repr=False, compare=False)
     heavy: RobustParams | None = field(init=False, repr=False, compare=False)
-    heavy_ratio: float = field(init=False, repr=False, compare=False)
+    heavy_inertia: np.ndarray = field(init=False, repr=False, compare=False)
     return_gain: np.ndarray = field(init=False, repr=False, compare=False)
     returned: np.ndarray = field(init=False, repr=False, compare=False)
     dwell_ticks: int = field(init=False, repr=False, compare=False)
@@ -594,13 +594,16 @@ class RobustParams:
         n = 1.0 / (1.0 + math.sqrt(2.0) * k + k * k)
         hp = (n, -2.0 * n, n, 2.0 * (k * k - 1.0) * n, (1.0 - math.sqrt(2.0) * k + k * k) * n)
         s(self, "highpass", hp)
-        # mechanism 15: the same constants with the heavy robot's dwell, and the m/m(0)
-        # above which it applies (two ×ρ rungs, with the 5 % of "back at m(0)")
+        # mechanism 15: the same constants with the heavy robot's dwell, and the inertia
+        # above which it applies [kg·m², kg] (6,): two ×ρ rungs over m(0), with the 5 % of
+        # "back at m(0)"; never on an inactive DOF
         heavy = None
         if 0.0 < self.heavy_dwell < self.dwell:
             heavy = dataclasses.replace(self, dwell=self.heavy_dwell, heavy_dwell=0.0)
         s(self, "heavy", heavy)
-        s(self, "heavy_ratio", (1.0 + RETURNED_FRACTION) * rho * rho)
+        heavy_inertia = np.where(mask > 0, (1.0 + RETURNED_FRACTION) * rho * rho * m0, np.inf)
+        heavy_inertia.setflags(write=False)
+        s(self, "heavy_inertia", heavy_inertia)
 
 
 class RobustState(NamedTuple):
@@ -932,7 +935,7 @@ def robust_step(
     if p.heavy is not None and state.since_event >= p.heavy.dwell_ticks:
         # mechanism 15: a robot held above ρ² m(0) on some DOF has the shorter dwell (the
         # two dwells agree on everything before the shorter one ends)
-        if float(np.max(state.inertia * p.mask / p.m0)) > p.heavy_ratio:
+        if (state.inertia > p.heavy_inertia).any():
             p = p.heavy
     r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
     r += p.velocity_gain * (reference_velocity - measured_velocity)
