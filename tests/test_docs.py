@@ -41,9 +41,15 @@ def test_nothing_shipped_cites_the_internal_spec_or_outside_files(path):
     assert "/work/" not in text
 
 
+#: a Markdown link's target: (path, fragment), either may be empty
+LINK = re.compile(r"\]\(([^)\s#]*)(?:#([^)]*))?\)")
+
+
 @pytest.mark.parametrize("path", DOCS, ids=lambda p: str(p.relative_to(ROOT)))
 def test_relative_links_resolve_inside_the_repository(path):
-    for target in re.findall(r"\]\(([^)\s#]+)(?:#[^)]*)?\)", path.read_text()):
+    for target, _ in LINK.findall(path.read_text()):
+        if not target:
+            continue
         assert not target.startswith(("http:", "https:", "file:", "/")), target
         resolved = (path.parent / target).resolve()
         assert resolved.is_relative_to(ROOT), target
@@ -62,9 +68,9 @@ def _heading_anchors(text):
 
 @pytest.mark.parametrize("path", DOCS, ids=lambda p: str(p.relative_to(ROOT)))
 def test_link_fragments_name_a_heading_of_their_page(path):
-    for target, fragment in re.findall(r"\]\(([^)\s#]*)#([^)\s]+)\)", path.read_text()):
+    for target, fragment in LINK.findall(path.read_text()):
         page = (path.parent / target).resolve() if target else path
-        if page.suffix != ".md" or not page.exists():
+        if not fragment or page.suffix != ".md" or not page.exists():
             continue
         assert fragment in _heading_anchors(page.read_text()), f"{target}#{fragment}"
 
