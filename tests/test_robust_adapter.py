@@ -921,3 +921,147 @@ def test_on_the_decay_a_detection_needs_the_band_at_the_wake_level():
     assert not flagged and s.events == 0
     s, flagged = run(50.0, 100)  # within the dwell: band_fraction's gate
     assert flagged and s.events >= 1
+
+
+# -- defects found reading robust against eq. (22) -----------------------------------------
+
+
+def _osc(p, s, dof, amplitude, ticks, T=4.0, freq=5.0):
+    """``ticks`` steps of a ``freq`` Hz tracking error of ``amplitude`` [m/s] on ``dof``."""
+    for i in range(ticks):
+        e = np.zeros(6)
+        e[dof] = amplitude * math.sin(2 * math.pi * freq * i * H)
+        s = step(p, s, e, T=T)
+    return s
+
+
+def test_a_probe_rearmed_below_its_level_does_not_lift_the_inertia():
+    """Mechanism 13 and eq. (22): x steps to 4.5 kg, decays through its probe to 0.6 kg; an
+    event on y alone (α' = e_y) re-arms x's probe while x lies below its level (1.5 kg). When
+    y's dwell ends, x must not jump to the probe level: with the tank at δ nothing may rise.
+    (Before the fix x went 0.596 → 1.5 kg on a zero budget.)"""
+    p = params(active=XYZ, hold_off=0.05, dwell=0.3, forgetting_factor=0.99,
+               component_time_constant=0.02, surge_ratio=1e9, wake_fraction=0.1,
+               wake_hold=0.1, persist_time=0.05, probe_time=0.05)  # fmt: skip
+    s = _osc(p, ra.robust_initial_state(p), 3, 0.3, 80)
+    assert s.inertia[3] == pytest.approx(4.5)
+    while s.inertia[3] > 0.6:  # quiet decay, through x's probe at 1.5 kg
+        s = step(p, s, T=4.0)
+    assert s.probe[3] == 0.0 and s.held_step[3] == pytest.approx(4.0)  # probed, done
+    events = s.events
+    s = _osc(p, s, 4, 0.3, 30)
+    assert s.events == events + 1 and s.weights[3] == 0.0  # y's event alone
+    x_before = s.inertia[3]
+    for _ in range(800):  # quiet, the tank at δ: no budget at all
+        nxt = step(p, s, T=p.min_energy)
+        assert np.all(nxt.inertia <= s.inertia + 1e-15), "a rise with no budget"
+        s = nxt
+    assert s.inertia[3] < x_before
+
+
+def test_a_wake_on_a_top_rung_holds_for_wake_hold():
+    """Mechanisms 13 and 15: the decay of a held 13.5 kg (Δm 13, third rung) probes at one ρ
+    below, 4.5 kg; an oscillation there wakes it and the climb restores 13.5 kg. The restored
+    top rung runs on mechanism 15's shorter dwell, and the hold after the wake must still be
+    ``wake_hold`` (100 ticks), not skipped because the wake's tick count was taken against
+    the ordinary dwell. (Before the fix the decay began on the tick 13.5 kg was reached.)"""
+    p = params(hold_off=0.05, dwell=0.3, heavy_dwell=0.2, forgetting_factor=0.99,
+               component_time_constant=0.02, surge_ratio=1e9, wake_fraction=0.1,
+               wake_hold=0.1, persist_time=0.02, probe_time=0.05)  # fmt: skip
+    m = np.array(M0)
+    m[3] = 4.5
+    held = np.zeros(6)
+    held[3] = 13.0
+    probe = np.full(6, -1.0)
+    probe[3] = 50.0
+    s = ra.robust_initial_state(p)._replace(
+        delta_inertia=m - M0, inertia=m, previous_inertia=m.copy(), damping=p.damping_ratio * m,
+        since_event=p.dwell_ticks + 200, held_step=held, probe=probe, decay_power=np.zeros(6),
+        slow_power=np.zeros(6), events=3)  # fmt: skip
+    trace = []
+    for i in range(600):
+        e = ex(0.02 * math.sin(2 * math.pi * 8.0 * i * H)) if i < 40 else None
+        s = step(p, s, e, T=40.0)
+        assert not s.detected
+        trace.append(s.inertia[3])
+    trace = np.array(trace)
+    top = np.flatnonzero(np.isclose(trace, 13.5, rtol=1e-9))
+    assert top.size > 0, "the wake restores the third rung"
+    assert 100 - 5 <= top[-1] - top[0] <= 100 + 5  # wake_hold, then the decay
+    assert trace[-1] < 13.5
+
+
+def test_a_dof_still_climbing_keeps_climbing_when_another_dof_steps():
+    """Mechanism 3 and eq. (22): x's event sets its target (1.5 kg) and it climbs at the
+    budget's rate; 30 ticks in, y's event (α' would be e_y) must not stop x's climb: both
+    reach their targets, each tick within eq. (22) with weights summing to 1. (Before the
+    fix x stayed where it was once y's event set α' = e_y.)"""
+    p = params(active=XYZ, hold_off=0.01, dwell=1.0, component_time_constant=0.005)
+    T = p.min_energy + 0.01  # a nearly empty tank: the climb takes ~110 ticks
+    rate = 2.0 * 0.01 / 1.5**2  # eq. (22) with all the weight on one DOF [kg per tick]
+    s = step(p, ra.robust_initial_state(p), ex(1.0), T=T)
+    assert s.target[3] == pytest.approx(1.0) and s.weights[3] == 1.0
+    for _ in range(30):
+        s = step(p, s, T=T)
+    x_mid = s.inertia[3]
+    assert 0.55 < x_mid < 1.4  # still climbing
+    e = np.zeros(6)
+    e[4] = 1.0
+    s = step(p, s, e, T=T)  # y's event
+    assert s.target[4] == pytest.approx(1.0)
+    rises = []
+    for _ in range(400):
+        nxt = step(p, s, T=T)
+        rise = np.maximum(nxt.inertia - s.inertia, 0.0)
+        rises.append(rise.sum())
+        s = nxt
+    assert s.inertia[3] == pytest.approx(1.5, rel=1e-9)
+    assert s.inertia[4] == pytest.approx(1.5, rel=1e-9)
+    assert max(rises) <= rate * (1 + 1e-9)  # Σ_j of the per-DOF rises within one budget
+
+
+def test_with_the_adaptation_off_the_flag_is_the_band_gated_detector():
+    """``adaptation: false`` holds m, d but keeps the detector whole: a slow (0.5 Hz) tracking
+    error with ψ > ε on most ticks carries no oscillation band and is no detection, as with
+    the adaptation on (before the fix the band filter never advanced: each tick's band was a
+    fresh step response, ≈ 0.2 ψ, and the flag was ψ > ε alone)."""
+    from drake_admittance.systems import RobustAdapter
+
+    # gate 0.5 ε: the sine's start transient reaches 0.22 ε in the band, a frozen filter's
+    # one-tick step response ≈ 0.22 ψ passes it wherever ψ > 2.3 ε
+    p = params(hold_off=0.0, component_time_constant=0.02, band_fraction=0.5)
+    flags, psis = {}, {}
+    for enabled in (True, False):
+        sys_ = RobustAdapter(p, enabled=enabled)
+        ctx = sys_.CreateDefaultContext()
+        z = np.zeros(6)
+        for port, val in [
+            (sys_.get_reference_acceleration_input_port(), z),
+            (sys_.get_measured_velocity_input_port(), z),
+            (sys_.get_measured_acceleration_input_port(), z),
+            (sys_.get_tank_energy_input_port(), [2.0]),
+            (sys_.get_wrench_input_port(), z),
+        ]:
+            port.FixValue(ctx, val)
+        got, psi = [], []
+        for i in range(2000):
+            v = ex(0.1 * math.sin(2 * math.pi * 0.5 * i * H))  # ψ up to 0.67, ε = 0.2
+            sys_.get_reference_velocity_input_port().FixValue(ctx, v)
+            ctx.SetDiscreteState(sys_.EvalUniquePeriodicDiscreteUpdate(ctx))
+            got.append(sys_.get_detected_output_port().Eval(ctx)[0])
+            psi.append(sys_.get_index_output_port().Eval(ctx)[0])
+        flags[enabled], psis[enabled] = np.array(got), np.array(psi)
+        assert np.array_equal(sys_.get_inertia_output_port().Eval(ctx), np.array(M0))
+    assert np.mean(psis[False] > 2.3 * p.threshold) > 0.3  # ψ far past ε on many ticks
+    assert flags[False].sum() == 0 == flags[True].sum()  # no band: no detection, on or off
+
+
+def test_the_core_controller_with_the_adaptation_off_runs_the_whole_detector():
+    """The same for the Drake-free controller: its robust state keeps the band filter running
+    while m, d stay at m(0), d(0)."""
+    s0 = ra.robust_initial_state(params())
+    nxt = step(params(), s0, ex(0.5), T=2.0)
+    kept = ra.detector_only(s0, nxt)
+    assert np.array_equal(kept.filter1, nxt.filter1) and np.any(kept.filter1 != 0.0)
+    assert np.array_equal(kept.power, nxt.power) and kept.psi == nxt.psi
+    assert np.array_equal(kept.inertia, s0.inertia) and kept.events == s0.events

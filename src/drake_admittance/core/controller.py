@@ -259,8 +259,8 @@ def controller_step(
             params.robust, state.robust, ref_v, ref_a, xd, xdd, tank.energy, F
         )
         psi, detected = rob_next.psi, rob_next.detected
-        if not params.adaptation:  # ψ runs, the rest of the state holds (RobustAdapter)
-            rob_next = state.robust._replace(psi=psi, detected=detected)
+        if not params.adaptation:  # the detector runs, m and d hold (RobustAdapter)
+            rob_next = _robust.detector_only(state.robust, rob_next)
     else:
         psi, detected = _detector.detection_index(params.detector, ref_v, ref_a, xd, xdd)
         if params.adaptation:

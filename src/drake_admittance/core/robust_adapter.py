@@ -299,7 +299,8 @@ the sensed wrench ``F_i``)::
             < r and j last raised ≥ persist_time ago))}, event = C ≠ ∅, ρ_j = max(ρ,
             r m(0)_j/m_j)                                                            (8)
     on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p, m_j < m_max,j}, no event if
-                 O = ∅ (14);  α'_j = p_j / Σ_O p (j ∈ O);
+                 O = ∅ (14);  α'_j = p_j / Σ_U p on U = O ∪ {j : Δm*_j > Δm_j} (the DOFs
+                 raised and those still climbing);
                  B_event = B, P_j = p_j (j ∈ O);
                  Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O, and at
                  least restore_fraction · S_j if the dwell had ended                  (10)
@@ -311,9 +312,11 @@ the sensed wrench ``F_i``)::
           heavy_dwell while some active m_j > 1.05 ρ² m(0)_j, 15)
     Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
             (Δm'_j = Δm_j, no decay, on a tick with ψ_i ≥ quiet_fraction · ε)
-    probe (13): once per decay, Δm'_j ≤ (m(0)_j + S_j)/ρ − m(0)_j stops the decay of j
-            there for probe_time (Δm'_j = Δm_j while probing)
-    s_j = clip(Δm*_j − Δm'_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
+    probe (13): once per decay, where this tick's decay crosses Δm_p,j = (m(0)_j + S_j)/ρ −
+            m(0)_j from above, Δm'_j = Δm_p,j, held there for probe_time (Δm'_j = Δm_j while
+            probing); never a rise
+    s_j = clip(Δm*_j − Δm'_j, 0, min(2 α''_j E⁺ / V_j², m̄_j))                (eq. 22 bound)
+          (α'' = α' renormalised over the DOFs with Δm*_j > Δm'_j)
     Δm ← Δm' + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m       (eq. 24–25)
     S_j ← max(S_j, Δm_j) while b = 1, kept while b < 1, 0 once Δm_j ≤ 5 % m(0)_j   (10)
 
@@ -652,6 +655,10 @@ RETURNED_FRACTION = 0.05
 #: ``since_event`` before any event: beyond every hold-off and dwell [ticks].
 NEVER = 2**40
 
+#: a DOF whose target exceeds its ``Δm`` by more than this fraction of ``m(0)`` is still
+#: climbing (an event keeps its share of the budget); below it is rounding [-].
+CLIMB_TOLERANCE = 1e-9
+
 
 def robust_initial_state(params: RobustParams) -> RobustState:
     """``Δm = 0``, ``m = m(0)``, ``d = d(0)``, no event yet, ψ = 0."""
@@ -831,7 +838,13 @@ def _probe(params: RobustParams, state: RobustState, held, decaying: bool):
     level = probe_level(p, state.held_step)
     probing = probe > 0.0
     held = np.where(probing, state.delta_inertia, held)
+    # a probe starts where this tick's decay crosses the level from above, and stops the
+    # decay there: ``max(held, level)`` then lies between the new and the old ``Δm``, never
+    # above the old one. A probe re-armed (by an event on another DOF) while this DOF is
+    # already below its level does not start: lifting it to the level would raise the
+    # inertia without the tank paying.
     start = (probe < 0.0) & (level > p.returned) & (held <= level) & (state.held_step > p.returned)
+    start &= state.delta_inertia >= level
     held = np.where(start, np.maximum(held, level), held)
     probe = np.where(start, float(p.probe_ticks), np.where(probing, probe - 1.0, probe))
     return held, probe, np.minimum(low, slow)
@@ -909,6 +922,62 @@ def raised_by_event(params: RobustParams, state: RobustState, candidates, power)
     return chosen & below_cap(params, state)
 
 
+def detector_only(state: RobustState, nxt: RobustState) -> RobustState:
+    """``state`` with only the detector's part of ``nxt`` taken over: ψ, the flag, the band
+    filter and the component power (what ``adaptation: false`` keeps running). Everything
+    the adaptation owns — ``Δm``, ``m``, ``d``, the targets, events, peaks, held step and
+    probe — stays as in ``state``, so the flag is the one this detector reports at a
+    constant ``m(0)``: ψ > ε with the band's RMS past its gate (a band frozen at rest would
+    leave ψ > ε alone)."""
+    return state._replace(
+        psi=nxt.psi, detected=nxt.detected, filter1=nxt.filter1, filter2=nxt.filter2,
+        power=nxt.power,
+    )  # fmt: skip
+
+
+def _event(params, p, state: RobustState, chosen, rho, woke: bool, power):
+    """An event's ``(α', Δm*, since_event)`` (mechanisms 2, 3, 10, 13 and 15): ``params``
+    the strategy's constants, ``p`` those of this tick (mechanism 15's when heavy);
+    ``chosen`` (6, booleans) the DOFs it raises to ``rho`` [-] (a float or (6,)) times
+    their inertia; ``woke`` whether it is mechanism 13's wake; ``power`` [-] (6,)."""
+    # α' over the DOFs this event raises and those still climbing to an earlier target,
+    # by their band power: a later event must not stop a climb it did not raise
+    climbing = state.target - state.delta_inertia > CLIMB_TOLERANCE * p.m0
+    share = chosen | climbing
+    w = np.where(share, power, 0.0)
+    total = float(w.sum())
+    weights = w / total if total > 0.0 else share / float(share.sum())
+    goal = np.minimum(rho * state.inertia, p.m_max) - p.m0
+    if state.since_event >= p.dwell_ticks and state.held_step is not None:  # (10)
+        back = np.minimum(p.restore_fraction * state.held_step, p.m_max - p.m0)
+        goal = np.maximum(goal, back)
+    target = np.where(chosen, np.maximum(state.target, goal), state.target)
+    if not woke:
+        return weights, target, 0
+    # mechanism 13: a wake holds the step back for wake_hold only, then probes again —
+    # counted against the dwell that will apply once the step is back (mechanism 15's when
+    # it restores a top rung), so the hold is wake_hold either way
+    q = params
+    if q.heavy is not None and bool((q.m0 + target > q.heavy_inertia).any()):
+        q = q.heavy
+    return weights, target, q.dwell_ticks - q.wake_hold_ticks
+
+
+def _climb(p: RobustParams, state: RobustState, want, weights, tank_energy, velocity):
+    """This tick's rise toward the targets [kg·m², kg] (6,): ``want = Δm* − Δm'`` where
+    positive, within eq. (22)'s budget (:func:`budget`) with the weights α' renormalised
+    over the DOFs that still climb — a DOF that reached its target hands its share to the
+    others, and Σ α ≤ 1 still holds."""
+    want = np.maximum(want, 0.0)
+    if not want.any():
+        return want
+    climbing = want > 0.0
+    climb = np.where(climbing, weights, 0.0)
+    total = float(climb.sum())
+    climb = climb / total if total > 0.0 else climbing / float(climbing.sum())
+    return np.minimum(want, budget(p, state, climb, tank_energy, velocity))
+
+
 def robust_step(
     params: RobustParams,
     state: RobustState,
@@ -963,16 +1032,7 @@ def robust_step(
     free, candidates, rho, woke = event_candidates(p, state, detected, power, band)
     chosen = raised_by_event(p, state, candidates, power) if free else None
     if free and chosen.any():  # mechanism 14: an event that raises nothing is none
-        w = np.where(chosen, power, 0.0)
-        total = float(w.sum())
-        weights = w / total if total > 0.0 else chosen / float(chosen.sum())
-        goal = np.minimum(rho * state.inertia, p.m_max) - p.m0
-        if state.since_event >= p.dwell_ticks and state.held_step is not None:  # (10)
-            back = np.minimum(p.restore_fraction * state.held_step, p.m_max - p.m0)
-            goal = np.maximum(goal, back)
-        target = np.where(chosen, np.maximum(state.target, goal), state.target)
-        # mechanism 13: a wake holds the step back for wake_hold only, then probes again
-        since = p.dwell_ticks - p.wake_hold_ticks if woke else 0
+        weights, target, since = _event(params, p, state, chosen, rho, woke, power)
         events += 1
         event_band = band
         peak = np.where(chosen, power, peak)  # each raised DOF's peak restarts from now
@@ -986,12 +1046,7 @@ def robust_step(
         ratio = np.ones(6)
         np.divide(held, state.delta_inertia, out=ratio, where=giving)
         peak = peak * ratio
-    want = np.maximum(target - held, 0.0)
-    if want.any():
-        s = np.minimum(want, budget(p, state, weights, tank_energy, reference_velocity))
-        dm = held + s
-    else:
-        dm = held
+    dm = held + _climb(p, state, target - held, weights, tank_energy, reference_velocity)
     m = p.m0 + dm
     kept, slow = _held_and_slow(p, state, y, dm, b == 1.0)
     return RobustState(

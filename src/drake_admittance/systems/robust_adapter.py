@@ -40,7 +40,8 @@ class RobustAdapter(LeafSystem):
 
     Args:
         params: a :class:`drake_admittance.core.robust_adapter.RobustParams`.
-        enabled: when False ``m, d`` stay ``m(0), d(0)`` (``adaptation: false``); ψ still runs.
+        enabled: when False ``m, d`` stay ``m(0), d(0)`` (``adaptation: false``); ψ, its band
+            filter and the ``detected`` flag still run.
     """
 
     def __init__(self, params: core.RobustParams, enabled: bool = True):
@@ -115,7 +116,9 @@ class RobustAdapter(LeafSystem):
         )
         discrete_state.set_value(self._psi, [nxt.psi])
         discrete_state.set_value(self._flag, [1.0 if nxt.detected else 0.0])
-        if not self._enabled:
+        if not self._enabled:  # the detector's band filter and power run, m and d hold
+            v = discrete_state.get_mutable_value(self._vec)
+            v[24:30], v[30:36], v[36:42] = nxt.power, nxt.filter1, nxt.filter2
             return
         discrete_state.set_value(
             self._vec,
