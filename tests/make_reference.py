@@ -1,5 +1,6 @@
 """Regenerate ``tests/data/fig2_reference.npz``, the stored log that
-``tests/test_reference_log.py`` compares bit for bit.
+``tests/test_reference_log.py`` compares within a measured tolerance (and, opt-in on the
+machine that wrote it, bit for bit).
 
 Run it ON PURPOSE only, when a change is meant to alter the closed loop's behaviour, and
 say so in the commit message::
