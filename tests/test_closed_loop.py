@@ -101,9 +101,11 @@ def test_relaxed_arm_is_stable_with_the_nominal_admittance():
 @pytest.mark.parametrize("adaptation", [True, False], ids=["adaptive", "fixed"])
 @pytest.mark.parametrize("name", sorted(shipped_scenarios()))
 def test_every_shipped_scenario_is_passive(name, adaptation):
-    """Issue 5: the margin is ≥ 0 at every tick of every shipped scenario, with and without
-    adaptation (the first 2.5 s of each, which covers the first stiffening where there is
-    one; fig2 and fig2_robust 3 s, sensor-faults all 4 s: conftest.SHORT_RUN, the runs
+    """The margin is ≥ 0 at every tick of every shipped scenario, with and without
+    adaptation, and every inertia increase stays within eq. (22)'s per-tick budget, checked
+    from the log's ``inertia``, ``reference_velocity`` and ``tank_energy`` alone (the first
+    2.5 s of each, which covers the first stiffening where there is one; fig2 and
+    fig2_robust 3 s, sensor-faults all 4 s: conftest.SHORT_RUN, the runs
     test_passivity_monitor checks too)."""
     r = short_run(name, adaptation)
     a = r.arrays
@@ -111,3 +113,7 @@ def test_every_shipped_scenario_is_passive(name, adaptation):
     assert is_passive(a["port_work"], H, H[0]).all()
     assert r.metrics["passivity_violations"] == 0
     assert np.all(a["deficit"] == 0.0)
+    assert r.metrics["budget_violations"] == 0
+    if adaptation and r.scenario.controller.strategy in ("paper", "robust"):
+        rose = np.any(np.diff(a["inertia"], axis=0) > 0.0)
+        assert (r.metrics["budget_margin_min"] is not None) == bool(rose)

@@ -611,7 +611,7 @@ def test_tank_stays_above_delta_and_the_port_is_passive(case):
 
 def test_a_budget_that_ignores_the_tank_is_caught(monkeypatch):
     """Sanity of the property above: spending without eq. (22)'s budget leaves a deficit."""
-    monkeypatch.setattr(ra, "budget", lambda p, s, w, T, v: np.full(6, 100.0))
+    monkeypatch.setattr(ra, "budget", lambda *args: np.full(6, 100.0))
     p = params(
         hold_off=0.0, dwell=1.0, step_ratio=10.0, max_inertia=(1, 1, 1, 500, 500, 500),
         threshold=20.0,
@@ -644,9 +644,11 @@ def test_system_update_is_the_core_step():
     sys_.get_tank_energy_input_port().FixValue(ctx, [1.5])
     F = rng.normal(size=6)
     sys_.get_wrench_input_port().FixValue(ctx, F)
+    vb = rng.normal(size=6)  # the admittance's own velocity, booked by the tank
+    sys_.get_velocity_input_port().FixValue(ctx, vb)
     expected = ra.robust_initial_state(p)
     for _ in range(3):
-        expected = ra.robust_step(p, expected, va, aa, vm, am, 1.5, F)
+        expected = ra.robust_step(p, expected, va, aa, vm, am, 1.5, F, vb)
         nxt = sys_.EvalUniquePeriodicDiscreteUpdate(ctx)
         ctx.SetDiscreteState(nxt)
     got = sys_.get_state(ctx)
@@ -676,6 +678,7 @@ def test_disabled_system_keeps_the_nominal_admittance():
         (sys_.get_measured_acceleration_input_port(), z),
         (sys_.get_tank_energy_input_port(), [2.0]),
         (sys_.get_wrench_input_port(), z),
+        (sys_.get_velocity_input_port(), ex(1.0)),
     ]:
         port.FixValue(ctx, val)
     ctx.SetDiscreteState(sys_.EvalUniquePeriodicDiscreteUpdate(ctx))
@@ -694,6 +697,7 @@ def test_system_rejects_a_non_finite_input():
     sys_.get_measured_velocity_input_port().FixValue(ctx, z)
     sys_.get_measured_acceleration_input_port().FixValue(ctx, z)
     sys_.get_wrench_input_port().FixValue(ctx, z)
+    sys_.get_velocity_input_port().FixValue(ctx, z)
     sys_.get_tank_energy_input_port().FixValue(ctx, [math.nan])
     with pytest.raises(NonFiniteInputError, match="tank_energy"):
         sys_.EvalUniquePeriodicDiscreteUpdate(ctx)
@@ -1041,6 +1045,7 @@ def test_with_the_adaptation_off_the_flag_is_the_band_gated_detector():
             (sys_.get_measured_acceleration_input_port(), z),
             (sys_.get_tank_energy_input_port(), [2.0]),
             (sys_.get_wrench_input_port(), z),
+            (sys_.get_velocity_input_port(), z),
         ]:
             port.FixValue(ctx, val)
         got, psi = [], []

@@ -372,6 +372,7 @@ def _ConnectController(builder: DiagramBuilder, adm, tank, det, adapt, mon) -> N
         C(adm.get_velocity_output_port(), adapt.get_velocity_input_port())
     elif det.HasInputPort("tank_energy"):  # robust: detector and tank-paid adapter in one
         C(tank.get_energy_output_port(), det.GetInputPort("tank_energy"))
+        C(adm.get_velocity_output_port(), det.GetInputPort("velocity"))
     C(adm.get_velocity_output_port(), mon.GetInputPort("velocity"))
     C(adm.get_kinetic_energy_output_port(), mon.GetInputPort("kinetic_energy"))
     C(tank.get_energy_output_port(), mon.GetInputPort("tank_energy"))

@@ -101,6 +101,50 @@ def tank_booking(arrays: dict) -> dict:
     return {"damping_power": P_D, "inertia_cost": cost, "adaptation_draw": draw}
 
 
+#: relative tolerance of :func:`adaptation_budget`'s check against rounding [-]
+BUDGET_TOLERANCE = 1e-9
+
+
+def adaptation_budget(arrays: dict, min_energy: float) -> dict:
+    """Eq. (22)'s promise, checked at every tick from the logged ``inertia``,
+    ``reference_velocity`` (N, 6) and ``tank_energy`` (N,) alone, for any strategy.
+
+    The increase an adapter decides at tick ``i`` (``m_i → m_{i+1}``) is booked by the tank
+    one tick later, at the velocity the admittance then has, so it costs
+    ``cost_i = ½ Σ_j (m_{i+1,j} − m_{i,j})⁺ v_{i+1,j}²`` [J]; what tick ``i`` may spend is the
+    tank above its floor less the increase of the tick before, which ``T_i`` does not hold
+    yet: ``budget_i = T_i − δ − cost_{i−1}`` [J]. The promise is ``cost_i ≤ budget_i`` on
+    every tick (an inertia decrease frees energy, but is not counted on). A tick breaks it when
+    ``cost_i − budget_i > BUDGET_TOLERANCE (1 + |T_i|)``.
+
+    Args:
+        arrays: a run's arrays.
+        min_energy: the tank's floor ``δ`` [J] (``controller.min_energy``).
+
+    Returns:
+        ``cost`` and ``budget`` (N − 1,) [J], ``violations`` (the number of ticks that break
+        the promise) and ``margin_min`` = ``min(budget_i − cost_i)`` over the ticks whose
+        inertia rose [J] (None when it never rose).
+    """
+    m = np.asarray(arrays["inertia"], dtype=float)
+    v = np.asarray(arrays["reference_velocity"], dtype=float)
+    T = np.asarray(arrays["tank_energy"], dtype=float).reshape(-1)
+    if m.shape[0] < 2:
+        return {"cost": np.zeros(0), "budget": np.zeros(0), "violations": 0, "margin_min": None}
+    rise = np.maximum(m[1:] - m[:-1], 0.0)
+    cost = 0.5 * np.sum(rise * v[1:] * v[1:], axis=1)
+    budget = T[:-1] - float(min_energy) - np.r_[0.0, cost[:-1]]
+    over = cost - budget > BUDGET_TOLERANCE * (1.0 + np.abs(T[:-1]))
+    rose = np.any(rise > 0.0, axis=1)
+    margin = budget - cost
+    return {
+        "cost": cost,
+        "budget": budget,
+        "violations": int(np.sum(over | ~np.isfinite(margin))),
+        "margin_min": float(margin[rose].min()) if rose.any() else None,
+    }
+
+
 def adaptation_draw_per_episode(arrays: dict, spans) -> list[float]:
     """Energy [J] the adaptation drew from the tank within each ``(begin, end)`` span [s]
     (``tank_booking(...)["adaptation_draw"]`` summed over the rows with

@@ -18,7 +18,9 @@ oscillation is measured (see ``docs/metrics.md``):
   time), detections, peak inertia, inertia return;
 - per run: **relaxed false detections** (detection ticks more than 1 s from every stiff
   tick), passivity violations and the margin's minimum over ticks ``n ≥ 1`` (at ``n = 0`` it
-  is 0 by construction), tank minimum and deficit.
+  is 0 by construction), tank minimum and deficit, and the ticks whose inertia increase
+  exceeds eq. (22)'s budget (``budget_violations``,
+  :func:`drake_admittance.energy.adaptation_budget`).
 
 Times in s, velocities in m/s (mm/s where a name says so), energies in J.
 """
@@ -29,7 +31,7 @@ import numpy as np
 
 from drake_admittance.core.human import stiffening_level
 from drake_admittance.core.passivity import PASSIVITY_TOLERANCE
-from drake_admittance.energy import plant_balance_metrics
+from drake_admittance.energy import adaptation_budget, plant_balance_metrics
 from drake_admittance.envelope import (  # noqa: F401  (OSCILLATION_BAND_HZ: re-exported)
     OSCILLATION_BAND_HZ,
     OSCILLATION_ONSET_MM_S,
@@ -222,7 +224,9 @@ def window_metrics(
 def compute_metrics(a: dict, scenario: Scenario) -> dict:
     """Figures of a run (module docstring; ``docs/metrics.md``): per stiff window
     (``windows``) and for the run. Times in s, velocities in mm/s where named, inertia in
-    kg (kg·m² for a rotational DOF), energies in J."""
+    kg (kg·m² for a rotational DOF), energies in J.
+
+    long: one dict of every run figure, in the order metrics.json lists them."""
     c = scenario.controller
     t = np.asarray(a["t"], dtype=float)
     h = c.period
@@ -291,6 +295,7 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
             "passivity_margin_min": _margin_min(a),
             "passivity_violations": int(np.sum(margin < -tol)),
             "port_work_final": float(W[-1]),
+            **budget_metrics(a, c.min_energy),
         }
     )
     if "tau" in a:
@@ -302,6 +307,17 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
     out.update(safety_metrics(a, scenario))  # plant-side plausibility, protective stop
     _mark_protective_stop(out)
     return out
+
+
+def budget_metrics(a: dict, min_energy: float) -> dict:
+    """``budget_violations`` (ticks whose inertia increase exceeds eq. (22)'s budget) and
+    ``budget_margin_min`` [J] (:func:`drake_admittance.energy.adaptation_budget`, from the
+    ``inertia``, ``reference_velocity`` and ``tank_energy`` rows; ``min_energy`` is ``δ`` [J]);
+    empty for arrays without them."""
+    if not {"inertia", "reference_velocity", "tank_energy"} <= set(a):
+        return {}
+    b = adaptation_budget(a, min_energy)
+    return {"budget_violations": b["violations"], "budget_margin_min": b["margin_min"]}
 
 
 def _mark_protective_stop(out: dict) -> None:

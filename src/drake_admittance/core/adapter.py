@@ -205,14 +205,19 @@ def guarded_increment(
     m_bar: np.ndarray,
     spend_gain: np.ndarray,
     spend_gain_at_bound: np.ndarray | None = None,
+    booking_velocity: np.ndarray | None = None,
 ) -> np.ndarray:
     """The spend of eq. (22) with this module's guards [kg·m², kg] (6,): the tank energy
     ``T`` [J] above ``δ = min_energy`` [J], less the previous increase not yet booked
-    (``½ Σ max(m − m_prev, 0) v²``) and a rounding safety, times ``spend_gain = 2 α`` (0 on
-    inactive DOFs) over ``V_j²``, ``V_j = Ẋ_j`` or ``κ|v_j|`` above it, capped by ``m̄``.
-    ``spend_gain_at_bound = 2α/Ẋ²`` (precomputed) takes the all-``V = Ẋ`` case in one
-    multiplication; None always uses the general formula. The one home of the rule that keeps
-    the deficit at 0, for every adapter that pays from the tank (computed by :func:`_spend`)."""
+    (``½ Σ max(m − m_prev, 0) v²``, at the admittance's ``velocity`` [rad/s, m/s] (6,)) and a
+    rounding safety, times ``spend_gain = 2 α`` (0 on inactive DOFs) over ``V_j²``,
+    ``V_j = Ẋ_j`` or ``κ|v_j|`` above it, capped by ``m̄``. An adapter that knows the
+    velocity at which the tank will book this increase, ``v_{i+1}`` (``booking_velocity``
+    (6,): it reads the wrench the admittance integrates), uses ``V_j = max(Ẋ_j, |v_{i+1,j}|)``
+    instead: exact, so no wrench can leave a deficit. ``spend_gain_at_bound = 2α/Ẋ²``
+    (precomputed) takes the all-``V = Ẋ`` case in one multiplication; None always uses the
+    general formula. The one home of the rule that keeps the deficit at 0, for every adapter
+    that pays from the tank (computed by :func:`_spend`)."""
     bounds = (
         tuple(x_dot_bound.tolist()),
         tuple(m_bar.tolist()),
@@ -221,15 +226,17 @@ def guarded_increment(
     )
     s = _spend(
         inertia.tolist(), previous_inertia.tolist(), tank_energy, velocity.tolist(),
-        min_energy, bounds,
+        min_energy, bounds, None if booking_velocity is None else booking_velocity.tolist(),
     )  # fmt: skip
     return np.zeros(6) if s is None else np.array(s)
 
 
-def _spend(inertia, previous_inertia, tank_energy, velocity, min_energy, bounds):
+def _spend(inertia, previous_inertia, tank_energy, velocity, min_energy, bounds, booking=None):
     """:func:`guarded_increment` on Python floats: ``inertia``, ``previous_inertia`` and
     ``velocity`` as 6 floats each, ``bounds = (Ẋ, m̄, 2α, 2α/Ẋ² or None)`` as tuples of 6
-    floats. Returns the 6 increments as a tuple, or None when nothing can be spent (all 0).
+    floats, ``booking`` the booking velocity as 6 floats or None (then ``velocity`` with the
+    margin ``κ``). Returns the 6 increments as a tuple, or None when nothing can be spent
+    (all 0).
 
     Elementwise on floats (+, −, ×, ÷ and comparisons give the bits numpy's ufuncs would; a
     numpy call on a 6-vector costs ~20 float operations), written out per DOF (a loop or a
@@ -259,6 +266,10 @@ def _spend(inertia, previous_inertia, tank_energy, velocity, min_energy, bounds)
     if energy <= 0.0:
         return None
     X0, X1, X2, X3, X4, X5 = x_dot_bound
+    k = VELOCITY_MARGIN
+    if booking is not None:  # the exact booking velocity: no margin needed
+        v0, v1, v2, v3, v4, v5 = booking
+        k = 1.0
     # |v_j| > Ẋ_j without abs(): v_j > Ẋ_j or −v_j > Ẋ_j (both False for NaN, like numpy)
     if spend_gain_at_bound is not None and not (
         v0 > X0 or -v0 > X0 or v1 > X1 or -v1 > X1 or v2 > X2 or -v2 > X2
@@ -268,7 +279,6 @@ def _spend(inertia, previous_inertia, tank_energy, velocity, min_energy, bounds)
         s0, s1, s2 = g0 * energy, g1 * energy, g2 * energy
         s3, s4, s5 = g3 * energy, g4 * energy, g5 * energy
     else:  # V_j = κ|v_j| where |v_j| > Ẋ_j
-        k = VELOCITY_MARGIN
         a0, a1, a2, a3, a4, a5 = abs(v0), abs(v1), abs(v2), abs(v3), abs(v4), abs(v5)
         b0 = k * a0 if a0 > X0 else X0
         b1 = k * a1 if a1 > X1 else X1

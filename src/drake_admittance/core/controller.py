@@ -256,7 +256,7 @@ def controller_step(
     adapt_next, rob_next = adapt, None
     if state.robust is not None:
         rob_next = _robust.robust_step(
-            params.robust, state.robust, ref_v, ref_a, xd, xdd, tank.energy, F
+            params.robust, state.robust, ref_v, ref_a, xd, xdd, tank.energy, F, adm.velocity
         )
         psi, detected = rob_next.psi, rob_next.detected
         if not params.adaptation:  # the detector runs, m and d hold (RobustAdapter)

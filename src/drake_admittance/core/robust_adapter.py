@@ -320,10 +320,13 @@ the sensed wrench ``F_i``)::
     Δm ← Δm' + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m       (eq. 24–25)
     S_j ← max(S_j, Δm_j) while b = 1, kept while b < 1, 0 once Δm_j ≤ 5 % m(0)_j   (10)
 
-with ``E = T_i − δ − ½ Σ_j max(0, m_i,j − m_i−1,j) v_i,j²`` and ``V_j = Ẋ_j`` or
-``κ|v_j|`` exactly as in :func:`drake_admittance.core.adapter.inertia_increment`. Since
-``s_j`` never exceeds what that function would spend with weights α' (and α' is a valid weight
-vector), the adapter's deficit-free argument carries over unchanged.
+with ``E = T_i − δ − ½ Σ_j max(0, m_i,j − m_i−1,j) v_i,j²`` (``v_i`` the admittance's own
+velocity) and ``V_j = max(Ẋ_j, |v_i+1,j|)``, ``v_{i+1} = (m_i v_i + h F_i)/(m_i + h d_i)`` the
+velocity at which the tank books this tick's increase (eq. 4 from the wrench this block reads:
+:func:`drake_admittance.core.adapter.guarded_increment`). So ``½ Σ_j s_j v_i+1,j² ≤ E`` on
+every tick, for any wrench: the tank never has a deficit, and no inertia rises but through
+``s`` (the decay and the probe only lower ``Δm``). Without a wrench ``V_j = Ẋ_j`` or
+``κ|v_i,j|``, the paper adapter's rule.
 
 Units: inertia kg·m² or kg, damping N·m·s/rad or N·s/m, energy J, velocity rad/s or m/s,
 acceleration rad/s² or m/s², times s; ψ, ε, ρ, shares dimensionless.
@@ -669,11 +672,13 @@ def robust_initial_state(params: RobustParams) -> RobustState:
     )  # fmt: skip
 
 
-def budget(params: RobustParams, state: RobustState, weights, tank_energy, velocity):
+def budget(params: RobustParams, state: RobustState, weights, tank_energy, velocity,
+           booking_velocity=None):  # fmt: skip
     """Largest increase per DOF this tick may spend [kg·m², kg] (6,): eq. (22) with weights
-    ``weights`` and the guards of :func:`drake_admittance.core.adapter.inertia_increment`
-    (previous increase still unpaid, ``V_j = κ|v_j|`` above ``Ẋ_j``), capped by ``m̄``:
-    :func:`drake_admittance.core.adapter.guarded_increment`."""
+    ``weights`` and the guards of :func:`drake_admittance.core.adapter.guarded_increment`
+    (previous increase still unpaid at the admittance's ``velocity`` ``v_i``; ``V_j`` the
+    larger of ``Ẋ_j`` and the ``booking_velocity`` ``|v_{i+1,j}|`` at which the tank books
+    this increase, or ``κ|v_i,j|`` without it), capped by ``m̄``."""
     return guarded_increment(
         state.inertia,
         state.previous_inertia,
@@ -683,7 +688,19 @@ def budget(params: RobustParams, state: RobustState, weights, tank_energy, veloc
         params.x_dot_bound,
         params.m_bar,
         2.0 * params.mask * weights,
+        booking_velocity=booking_velocity,
     )
+
+
+def booking_velocity(params: RobustParams, state: RobustState, velocity, wrench):
+    """``v_{i+1}`` [rad/s, m/s] (6,): the admittance's next velocity, at which the tank books
+    this tick's increase — eq. (4) from its ``velocity`` ``v_i``, the ``wrench`` ``F_i`` it
+    integrates [N·m, N] and this strategy's ``m_i, d_i`` (0 on inactive DOFs); None without a
+    wrench."""
+    if wrench is None:
+        return None
+    m, d = state.inertia, state.damping
+    return params.mask * (m * velocity + params.period * wrench) / (m + params.period * d)
 
 
 def event_gate(params: RobustParams, state: RobustState, power: np.ndarray, band: float):
@@ -807,9 +824,9 @@ def wake_candidates(params: RobustParams, state: RobustState, power: np.ndarray)
     ``probe_time`` is 0. ``power`` is this tick's component power [-] (6,)."""
     p = params
     none = np.zeros(6, dtype=bool)
-    if p.probe_ticks <= 0 or state.probe is None or state.decay_power is None:
-        return none
-    if state.held_step is None:
+    if p.probe_ticks <= 0 or state.probe is None or state.decay_power is None or (
+        state.held_step is None
+    ):  # (the initial state has none of the three)
         return none
     probing = (state.probe > 0.0) & (state.held_step > p.returned)
     floor = np.maximum(p.wake_ratio**2 * state.decay_power, (p.wake_fraction * p.threshold) ** 2)
@@ -914,11 +931,8 @@ def raised_by_event(params: RobustParams, state: RobustState, candidates, power)
     holding at least ``share_floor`` of the largest candidate's band power ``power`` [-] (6,)
     (mechanism 3), less those at their cap, which take no step (mechanism 14). The share is
     taken before the cap: a DOF at its cap does not hand its step to a quieter one."""
-    top = float(np.where(candidates, power, 0.0).max())
-    if top > 0.0:
-        chosen = (power >= params.share_floor * top) & candidates
-    else:  # no power yet (cannot happen after a detection, kept for safety)
-        chosen = candidates
+    top = float(np.where(candidates, power, 0.0).max())  # 0: every candidate has p ≥ 0
+    chosen = (power >= params.share_floor * top) & candidates
     return chosen & below_cap(params, state)
 
 
@@ -963,11 +977,11 @@ def _event(params, p, state: RobustState, chosen, rho, woke: bool, power):
     return weights, target, q.dwell_ticks - q.wake_hold_ticks
 
 
-def _climb(p: RobustParams, state: RobustState, want, weights, tank_energy, velocity):
+def _climb(p: RobustParams, state: RobustState, want, weights, tank_energy, velocity, wrench):
     """This tick's rise toward the targets [kg·m², kg] (6,): ``want = Δm* − Δm'`` where
-    positive, within eq. (22)'s budget (:func:`budget`) with the weights α' renormalised
-    over the DOFs that still climb — a DOF that reached its target hands its share to the
-    others, and Σ α ≤ 1 still holds."""
+    positive, within eq. (22)'s budget (:func:`budget`, booked at :func:`booking_velocity`)
+    with the weights α' renormalised over the DOFs that still climb — a DOF that reached its
+    target hands its share to the others, and Σ α ≤ 1 still holds."""
     want = np.maximum(want, 0.0)
     if not want.any():
         return want
@@ -975,7 +989,8 @@ def _climb(p: RobustParams, state: RobustState, want, weights, tank_energy, velo
     climb = np.where(climbing, weights, 0.0)
     total = float(climb.sum())
     climb = climb / total if total > 0.0 else climbing / float(climbing.sum())
-    return np.minimum(want, budget(p, state, climb, tank_energy, velocity))
+    v_next = booking_velocity(p, state, velocity, wrench)
+    return np.minimum(want, budget(p, state, climb, tank_energy, velocity, v_next))
 
 
 def robust_step(
@@ -987,6 +1002,7 @@ def robust_step(
     measured_acceleration: np.ndarray,
     tank_energy: float,
     wrench: np.ndarray | None = None,
+    admittance_velocity: np.ndarray | None = None,
 ) -> RobustState:
     """One period; returns the state at tick ``i+1`` (see the module docstring).
 
@@ -998,7 +1014,11 @@ def robust_step(
         measured_velocity: ``ẋ_i`` at E [rad/s, m/s] (6,).
         measured_acceleration: ``ẍ_i`` at E [rad/s², m/s²] (6,).
         tank_energy: ``T_i`` [J].
-        wrench: sensed ``F_i`` [N·m, N] (6,); None: zero (no limit on the decay).
+        wrench: sensed ``F_i`` [N·m, N] (6,), the one the admittance integrates; None: zero
+            (no limit on the decay, and the budget's ``V = κ|v|`` rule above ``Ẋ``).
+        admittance_velocity: the admittance's own ``v_i`` [rad/s, m/s] (6,), at which the
+            tank books (None: ``reference_velocity``; they differ when the reference is
+            delayed to the measurement's instant).
     """
     p = params
     if p.heavy is not None and state.since_event >= p.heavy.dwell_ticks:
@@ -1046,7 +1066,8 @@ def robust_step(
         ratio = np.ones(6)
         np.divide(held, state.delta_inertia, out=ratio, where=giving)
         peak = peak * ratio
-    dm = held + _climb(p, state, target - held, weights, tank_energy, reference_velocity)
+    v = reference_velocity if admittance_velocity is None else admittance_velocity
+    dm = held + _climb(p, state, target - held, weights, tank_energy, v, wrench)
     m = p.m0 + dm
     kept, slow = _held_and_slow(p, state, y, dm, b == 1.0)
     return RobustState(

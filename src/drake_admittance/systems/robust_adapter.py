@@ -27,7 +27,11 @@ class RobustAdapter(LeafSystem):
         - ``measured_velocity`` (6): ``ẋ`` at E [rad/s, m/s].
         - ``measured_acceleration`` (6): ``ẍ`` at E [rad/s², m/s²].
         - ``tank_energy`` (1): ``T_i`` [J].
-        - ``wrench`` (6): the sensed ``F_i`` [N·m, N] (limits the decay's acceleration).
+        - ``wrench`` (6): the sensed ``F_i`` [N·m, N] the admittance integrates (limits the
+          decay's acceleration; gives the velocity at which the tank books an increase).
+        - ``velocity`` (6): the admittance's own ``v_i`` [rad/s, m/s], as the tank books it
+          (the same as ``reference_velocity`` unless that is delayed to the measurement's
+          instant).
 
     Output ports:
         - ``inertia`` (6): ``m_i`` [kg·m², kg].
@@ -57,6 +61,7 @@ class RobustAdapter(LeafSystem):
         self._meas_a = self.DeclareVectorInputPort("measured_acceleration", 6)
         self._tank = self.DeclareVectorInputPort("tank_energy", 1)
         self._wrench = self.DeclareVectorInputPort("wrench", 6)
+        self._velocity = self.DeclareVectorInputPort("velocity", 6)
         self._m = self.DeclareDiscreteState(p.m0)
         self._d = self.DeclareDiscreteState(p.d0)
         # [Δm, m_{i−1}, Δm*, α', p, filter1, filter2]: 7 × 6
@@ -113,6 +118,7 @@ class RobustAdapter(LeafSystem):
             checked(self, self._meas_a, context),
             float(checked(self, self._tank, context)[0]),
             checked(self, self._wrench, context),
+            checked(self, self._velocity, context),
         )
         discrete_state.set_value(self._psi, [nxt.psi])
         discrete_state.set_value(self._flag, [1.0 if nxt.detected else 0.0])
@@ -168,6 +174,9 @@ class RobustAdapter(LeafSystem):
 
     def get_wrench_input_port(self):
         return self._wrench
+
+    def get_velocity_input_port(self):
+        return self._velocity
 
     def get_inertia_output_port(self):
         return self._inertia_port
