@@ -62,6 +62,19 @@ class HandMotion:
 
 
 @dataclass
+class ViaPoint:
+    """One pose the hand guides the handle to (``human.via_points``): reached from the
+    previous one (the start pose for the first) by a minimum-jerk move, then held
+    (:mod:`drake_admittance.core.viapoints`)."""
+
+    offset: list[float] = field(default_factory=lambda: list(SIX_ZERO))
+    # ^ rad (rotation vector in W), m: the pose's offset [rx, ry, rz, x, y, z] from the start
+    # pose (orientation exp(offset[:3]) R_0, position p_0 + offset[3:])
+    move: float = 1.0  # s, duration of the minimum-jerk move to this pose (> 0)
+    dwell: float = 1.0  # s, how long the hand holds this pose before the next move (≥ 0)
+
+
+@dataclass
 class HumanParams:
     """Spring-damper hand F = K_h(t)(x_h(t) − x) + D_h(t)(ẋ_h(t) − ẋ) (docs/design.md §Closed
     loop)."""
@@ -76,6 +89,9 @@ class HumanParams:
     # ^ N·m·s/rad, N·s/m
     episodes: list[Episode] = field(default_factory=list)  # stiffening episodes
     motion: HandMotion = field(default_factory=HandMotion)
+    via_points: list[ViaPoint] = field(default_factory=list)
+    # ^ when not empty, the hand's intended motion goes through these poses instead of
+    # ``motion``'s sines (then leave ``motion`` out): a teaching hand (``drake-admittance teach``)
     hand_mass: float = 0.0
     # ^ kg, mass of the hand gripping the handle, its centre of mass at E (moves with the
     # handle; the human carries its weight). 0 = the massless hand of the calibrated loop
@@ -610,6 +626,24 @@ def _check_human(h: HumanParams) -> None:
     for f in m.frequencies:
         _need(_finite(f) and f >= 0, "human.motion.frequencies", "must be ≥ 0 [Hz]", m.frequencies)
     _need(_finite(m.ramp_in) and m.ramp_in >= 0, "human.motion.ramp_in", "must be ≥ 0", m.ramp_in)
+    _check_via_points(h)
+
+
+def _check_via_points(h: HumanParams) -> None:
+    if not h.via_points:
+        return
+    _need(
+        h.motion == HandMotion(),
+        "human.motion",
+        "human.via_points replaces the sine motion: leave human.motion out",
+        h.motion,
+    )
+    for k, v in enumerate(h.via_points):
+        _check_six(f"human.via_points[{k}].offset", v.offset)
+        _need(_finite(v.move) and v.move > 0, f"human.via_points[{k}].move", "must be > 0 [s]",
+              v.move)  # fmt: skip
+        _need(_finite(v.dwell) and v.dwell >= 0, f"human.via_points[{k}].dwell",
+              "must be ≥ 0 [s]", v.dwell)  # fmt: skip
 
 
 def _check_sensor(se: SensorParams) -> None:

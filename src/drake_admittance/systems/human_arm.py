@@ -11,6 +11,7 @@ from pydrake.systems.framework import LeafSystem
 
 from drake_admittance import robot
 from drake_admittance.core import human as core
+from drake_admittance.core import viapoints
 from drake_admittance.core.admittance import rotation_exp
 from drake_admittance.systems._plant_body import PlantBodyReader
 
@@ -22,7 +23,8 @@ class HumanArm(LeafSystem):
     hand's strength ``params.max_force`` [N] / ``params.max_torque`` [N·m], with ``K_h, D_h``
     blended between relaxed and stiff levels by the scheduled episodes
     (relaxed → ramp → stiff → ramp → relaxed) and ``x_h(t)`` a sum of sines about the initial
-    handle pose.
+    handle pose, or, when ``params.via_points`` is not empty, minimum-jerk moves through those
+    poses with a dwell at each (:mod:`drake_admittance.core.viapoints`).
 
     The system is discrete (period ``h``): at tick ``n`` it reads the handle's pose and
     velocity from the plant (which has already stepped to ``x_{n+1}``), computes ``F`` for
@@ -75,6 +77,12 @@ class HumanArm(LeafSystem):
         self._max_force = float(params.max_force)  # N, the hand's strength (docs/safety.md)
         self._max_torque = float(params.max_torque)  # N·m
         self._turns = bool(A[:, :3].any())  # else the hand's rotation offset is 0
+        self._via = None  # the via-point motion, which replaces the sines when given
+        if params.via_points:
+            v = params.via_points
+            self._via = viapoints.ViaPointPlan(
+                [p.offset for p in v], [p.move for p in v], [p.dwell for p in v]
+            )
         self._p0 = initial_pose.translation().copy()
         self._R0 = initial_pose.rotation().matrix().copy()
         self._reader = None if plant is None else PlantBodyReader(self, plant, body_index)
@@ -117,6 +125,9 @@ class HumanArm(LeafSystem):
 
     def hand(self, t):
         """The hand's intended ``(p_WH [m], R_WH, V_WH [rad/s, m/s])`` at ``t`` [s]."""
+        if self._via is not None:
+            dp, Q, V = viapoints.via_point_motion(self._via, t)
+            return self._p0 + dp, Q @ self._R0, V
         dx, V = core.hand_motion_of(self._motion, t)
         turned = self._turns and dx[:3].any()
         R = rotation_exp(dx[:3]) @ self._R0 if turned else self._R0
