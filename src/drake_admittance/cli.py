@@ -31,6 +31,8 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "sweep": ("drake_admittance.commands.sweep", "stability chart: human stiffness x inertia"),
     "bench": ("drake_admittance.commands.bench", "measure speed figures in one run"),
     "stress": ("drake_admittance.commands.stress", "many randomized runs, checked for passivity"),
+    "teach": ("drake_admittance.commands.teach", "guide the robot and record the path it took"),
+    "replay": ("drake_admittance.commands.replay", "the robot replays a taught path alone"),
     "control": ("drake_admittance.commands.control", "run the controller on an LCM robot link"),
     "hardware-sim": (
         "drake_admittance.commands.hardware_sim",
