@@ -44,6 +44,8 @@ CALIBRATION_OF = {
     "y_axis": "y_axis_calibration",
     "xyz": "xyz_calibration",
     "rz": "rz_calibration",
+    "teach_xyz": "xyz_calibration",
+    "teach_wrist": "teach_wrist_calibration",
 }
 
 THRESHOLD_LINE = re.compile(r"^(\s+threshold:\s*)([-+0-9.eE]+)(.*)$", re.MULTILINE)
