@@ -207,11 +207,12 @@ SHARED_GROUPS = {
     "calibration": ("test_calibration.py", "test_user_scenario.py"),  # the 62 s calibration run
     "fig2_1_5s": ("test_ik.py", "test_logs.py"),
     "timed": ("test_bench.py", "test_tuning.py"),  # wall-clock ratios measured in one run
+    "teach_shipped": ("test_teach_shipped.py",),  # two whole 13 s lessons, then their replays
 }
 _GROUP_OF = {module: group for group, modules in SHARED_GROUPS.items() for module in modules}
 #: Groups handed out first (the longest: ≈ 40–75 s each serially), so that neither worker is
 #: left with a long group at the end while the other idles.
-FIRST = ("calibration", "short_runs", "fig2_12s")
+FIRST = ("calibration", "short_runs", "fig2_12s", "teach_shipped")
 
 
 def _is_worker(config) -> bool:

@@ -200,14 +200,20 @@ def plan_replay(path: TaughtPath, limits: ReplayLimits | None = None, h: float =
     n = int(math.ceil((start + settle) / h - 1e-9)) + 1
     t = h * np.arange(n)
     q = np.full((n, q_keys.shape[1]), np.nan)
+    ends = {}  # the tick after each piece → the piece's end (Toppra's s(T) falls short by ~1e-6)
     for t0, duration, seg_path, s_of_t in segments:
-        inside = (t >= t0) & (t <= t0 + duration)
+        inside = np.flatnonzero((t >= t0) & (t < t0 + duration))
         s = s_of_t.vector_values((t[inside] - t0 + s_of_t.start_time()).tolist())[0]
         s = np.clip(s, seg_path.start_time(), seg_path.end_time())
         q[inside] = seg_path.vector_values(s.tolist()).T
+        ends[int(inside[-1]) + 1 if inside.size else int(np.searchsorted(t, t0))] = (
+            seg_path.value(seg_path.end_time()).ravel()
+        )
     held = q_keys[0] if start_q is None else np.asarray(start_q, dtype=float)
-    for i in np.flatnonzero(np.isnan(q[:, 0])):  # between pieces and after: hold the last
-        q[i] = q[i - 1] if i > 0 else held
+    for i in range(n):  # between the pieces and after them: hold where the last one ended
+        held = ends.get(i, held)
+        if np.isnan(q[i, 0]):
+            q[i] = held
     return ReplayPlan(t, q, q_keys, segments, start - approach, limits, h, approach)
 
 

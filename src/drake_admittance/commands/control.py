@@ -73,6 +73,16 @@ def configure(parser) -> None:
         default=0.005,
         help="flag status_late after this long [s] without a valid status",
     )
+    from drake_admittance.commands.replay import add_limit_options
+
+    parser.add_argument(
+        "--replay",
+        default=None,
+        metavar="PATH",
+        help="instead of the admittance, replay this taught path (drake-admittance teach) "
+        "within the limits below",
+    )
+    add_limit_options(parser)
 
 
 def run(args) -> int:
@@ -85,6 +95,10 @@ def run(args) -> int:
     from drake_admittance.logs import save_npz
     from drake_admittance.scenario import load_scenario, with_overrides
 
+    if args.replay is not None:  # a taught path instead of the admittance
+        from drake_admittance.commands.replay import run_on_lcm
+
+        return run_on_lcm(args)
     check(args)
     if not args.max_lateness > 0:
         raise InputError(f"--max-lateness: must be > 0, got {args.max_lateness}")

@@ -104,3 +104,51 @@ def _stiff_windows(path) -> list:
         return stiff_windows(path.scenario().human.episodes)
     except ValueError:
         return []
+
+
+def run_on_lcm(args) -> int:
+    """``control --replay PATH``: the replay on an LCM robot link (the options of
+    ``control``; ``--scenario`` and ``--duration`` are the path file's), writing
+    ``replay.npz`` and ``metrics.json`` into ``--out``. Exit 1 when the link stopped it."""
+    from drake_admittance.commands._lcm_args import channels, check
+    from drake_admittance.core.link_monitor import LinkParams
+    from drake_admittance.errors import InputError
+    from drake_admittance.hardware.replay_link import run_replay_on_lcm
+    from drake_admittance.teach import TaughtPath
+
+    check(args)
+    limits = limits_of(args)
+    if not args.status_timeout > 0:
+        raise InputError(f"--status-timeout: must be > 0, got {args.status_timeout}")
+    path = TaughtPath.load(args.replay)
+    h = path.scenario().controller.period
+    late, timeout = round(args.late_after / h), round(args.link_timeout / h)
+    if late < 1 or timeout < late:
+        raise InputError(
+            f"--link-timeout/--late-after: need ≥ one period ({h:g} s) and "
+            f"--link-timeout ≥ --late-after, got {args.link_timeout}, {args.late_after}"
+        )
+    out = pathlib.Path(args.out) if args.out else pathlib.Path("runs") / "control_replay"
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out: {out} exists and is not a directory")
+    arrays, m = run_replay_on_lcm(
+        path, limits, lcm_url=args.lcm_url, channels=channels(args),
+        link=LinkParams(late_ticks=late, timeout_ticks=timeout),
+        startup_timeout=args.status_timeout, realtime_rate=args.realtime_rate,
+        progress=not args.quiet,
+    )  # fmt: skip
+    import numpy as np
+
+    out.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(out / "replay.npz", **arrays)
+    (out / "metrics.json").write_text(json.dumps(m, indent=2) + "\n")
+    if not args.quiet:
+        print(
+            f"control --replay: {len(path.keyframe_index)} keyframes in {m['duration_s']:.3f} s "
+            f"(approach {m['approach_s']:.2f} s); max distance to the taught path "
+            f"{m['max_path_error_mm']:.3f} mm, {m['max_angle_error_deg']:.3f} deg; max "
+            f"|q̇|/limit {m['max_joint_velocity_ratio']:.3f}"
+            + (f"; stopped: {m['stopped']}" if m.get("stopped") else "")
+        )
+        print(f"wrote {out / 'replay.npz'}, {out / 'metrics.json'}")
+    return 1 if m.get("stopped") else 0
