@@ -108,7 +108,7 @@ def test_via_points_load_from_yaml(tmp_path):
     ("via", "extra", "message"),
     [
         ("{offset: [0, 0, 0.1], move: 1}", "", r"human\.via_points\[0\]\.offset: must have 6"),
-        ("{offset: [0, 0, 0, 0.1, 0, 0], move: 0}", "", r"human\.via_points\[0\]\.move: must be > 0"),
+        ("{offset: [0, 0, 0, 0.1, 0, 0], move: 0}", "", r"via_points\[0\]\.move: must be > 0"),
         ("{offset: [0, 0, 0, 0.1, 0, 0], dwell: -1}", "", r"via_points\[0\]\.dwell: must be ≥ 0"),
         ("{offset: [0, 0, 0, 0.1, 0, 0]}", "  motion: {frequencies: [0.5]}\n",
          r"human\.motion: human\.via_points replaces the sine motion"),

@@ -548,4 +548,21 @@ def run_replay(path: TaughtPath, limits: ReplayLimits | None = None, *, progress
             out = pathlib.Path(html)
             out.parent.mkdir(parents=True, exist_ok=True)
             out.write_text(meshcat.StaticHtml(), encoding="utf-8")
+        if live:
+            _serve_until_enter(meshcat)
     return ReplayResult(plan, arrays, metrics, series, scenario)
+
+
+def _serve_until_enter(meshcat) -> None:
+    """Keep a live view up after the run (its Animations panel replays it) until Enter or
+    Ctrl-C, when standard input is a terminal."""
+    import sys
+
+    if sys.stdin is None or not sys.stdin.isatty():
+        return
+    print(f"Meshcat: {meshcat.web_url()} (the replay replays from its Animations panel); "
+          "press Enter or Ctrl-C to quit", flush=True)  # fmt: skip
+    try:
+        sys.stdin.readline()
+    except KeyboardInterrupt:
+        pass

@@ -85,6 +85,12 @@ def configure(parser) -> None:
     add_limit_options(parser)
 
 
+def _replay(args) -> int:
+    from drake_admittance.commands.replay import run_on_lcm
+
+    return run_on_lcm(args)
+
+
 def run(args) -> int:
     import numpy as np
 
@@ -96,9 +102,7 @@ def run(args) -> int:
     from drake_admittance.scenario import load_scenario, with_overrides
 
     if args.replay is not None:  # a taught path instead of the admittance
-        from drake_admittance.commands.replay import run_on_lcm
-
-        return run_on_lcm(args)
+        return _replay(args)
     check(args)
     if not args.max_lateness > 0:
         raise InputError(f"--max-lateness: must be > 0, got {args.max_lateness}")
