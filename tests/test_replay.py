@@ -173,6 +173,30 @@ def test_the_lcm_commander_sends_the_plan_and_holds_on_a_link_stop(path, plan):
     np.testing.assert_allclose(np.array(sent[-5].joint_position), last)  # ... the command held
 
 
+def test_the_reference_follows_the_clock_it_is_given(plan):
+    """Device under test: the context's time picks the tick's sample; with a clock (the
+    wall clock on a robot), the time since ``start_clock`` does, whatever the context's
+    time, so a late tick sends the sample of its real time; clipped to the plan's end."""
+    from drake_admittance.hardware.replay_link import ReplayReference
+
+    sim_time = ReplayReference(plan)
+    ctx = sim_time.CreateDefaultContext()
+    for k in (0, 1, 731, len(plan.q) - 1, len(plan.q) + 50):
+        ctx.SetTime(k * plan.h)
+        q = sim_time.get_output_port().Eval(ctx)
+        np.testing.assert_array_equal(q, plan.q[min(k, len(plan.q) - 1)])
+    now = [100.0]
+    wall = ReplayReference(plan, clock=lambda: now[0])
+    ctx = wall.CreateDefaultContext()
+    np.testing.assert_array_equal(wall.get_output_port().Eval(ctx), plan.q[0])  # not started
+    wall.start_clock()
+    for dt, t_ctx in ((0.0, 0.0), (0.25, 0.1), (1.5, 0.101), (1e3, 0.2)):
+        now[0] = 100.0 + dt
+        ctx.SetTime(t_ctx)  # the context lags: the clock decides
+        k = min(int(round(dt / plan.h)), len(plan.q) - 1)
+        np.testing.assert_array_equal(wall.get_output_port().Eval(ctx), plan.q[k])
+
+
 # --- bad input ----------------------------------------------------------------------------
 
 

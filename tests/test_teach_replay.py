@@ -132,3 +132,54 @@ def test_the_replay_over_lcm_follows_the_path(taught):
     assert sum(v for k, v in m["link_faults"].items() if k != "ok") == 0
     assert np.all(np.abs(a["command"]) <= robot.Q_LIMIT_RAD)
     np.testing.assert_allclose(a["command"], a["q_ref"], atol=1e-12)  # nothing clamped
+
+
+def test_control_replays_against_hardware_sim_over_udp(taught, tmp_path):
+    """``control --replay`` in real time against ``hardware-sim`` (the robot without a hand)
+    in another process over UDP multicast on the loopback interface: it hears the robot,
+    sends the whole plan, in order and in real time, and writes its log and figures."""
+    import os
+    import subprocess
+    import sys
+
+    from pydrake.common.yaml import yaml_dump_typed
+
+    from drake_admittance.replay import replay_scenario
+    from drake_admittance.scenario import Scenario
+
+    path = TaughtPath.load(taught / "path.npz")
+    robot_yaml = tmp_path / "robot.yaml"
+    robot_yaml.write_text(yaml_dump_typed(replay_scenario(path.scenario(), path.q[0], 30.0),
+                                          schema=Scenario))  # fmt: skip
+    url = f"udpm://239.241.129.93:{21000 + os.getpid() % 4000}?ttl=0"
+    sim = subprocess.Popen(
+        [sys.executable, "-m", "drake_admittance.cli", "hardware-sim", "--scenario",
+         str(robot_yaml), "--lcm-url", url, "--wait-for-command", "60", "--quiet"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    out = tmp_path / "ctl"
+    try:
+        rc = main(["control", "--replay", str(taught / "path.npz"), "--lcm-url", url,
+                   "--status-timeout", "60", "--link-timeout", "1", "--max-lateness", "1000",
+                   "--out", str(out), "--quiet"])  # fmt: skip
+    finally:
+        sim.terminate()
+        sim.communicate(timeout=30)
+    assert rc == 0
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["stopped"] is None and m["link_faults"]["status_timeout"] == 0
+    a = np.load(out / "replay.npz")
+    assert set(a.files) >= {"t", "q_ref", "command", "q", "v", "link_fault"}
+    # the stream sent is the plan's reference in order (of its real time: samples skipped
+    # when a tick runs late, none repeated backwards), within the joint limits
+    from drake_admittance.replay import plan_replay
+
+    plan = plan_replay(path, start_q=path.q[0])
+    k = np.array([np.argmin(np.abs(plan.q - q).sum(axis=1)) for q in a["q_ref"]])
+    np.testing.assert_allclose(a["q_ref"], plan.q[k], atol=1e-12)
+    assert np.all(np.diff(k) >= 0)
+    np.testing.assert_array_equal(a["q_ref"][-1], plan.q[-1])  # to the end
+    np.testing.assert_allclose(a["command"], a["q_ref"], atol=1e-12)
+    # how well the robot followed depends on both processes keeping real time on this
+    # machine: the path figures are the memq test's (deterministic); here only a bound
+    assert m["max_path_error_mm"] < 20.0

@@ -118,8 +118,10 @@ def run_on_lcm(args) -> int:
 
     check(args)
     limits = limits_of(args)
-    if not args.status_timeout > 0:
-        raise InputError(f"--status-timeout: must be > 0, got {args.status_timeout}")
+    for flag, v in (("--status-timeout", args.status_timeout),
+                    ("--max-lateness", args.max_lateness)):  # fmt: skip
+        if not v > 0:
+            raise InputError(f"{flag}: must be > 0, got {v}")
     path = TaughtPath.load(args.replay)
     h = path.scenario().controller.period
     late, timeout = round(args.late_after / h), round(args.link_timeout / h)
@@ -135,7 +137,7 @@ def run_on_lcm(args) -> int:
         path, limits, lcm_url=args.lcm_url, channels=channels(args),
         link=LinkParams(late_ticks=late, timeout_ticks=timeout),
         startup_timeout=args.status_timeout, realtime_rate=args.realtime_rate,
-        progress=not args.quiet,
+        max_lateness=args.max_lateness, progress=not args.quiet,
     )  # fmt: skip
     import numpy as np
 

@@ -4,7 +4,9 @@ The replay's joint reference (:func:`drake_admittance.replay.plan_replay`, the s
 Toppra timing and limits as ``replay``) is the command stream: a ``TrajectorySource`` →
 :class:`~drake_admittance.hardware.lcm_io.JointCommandGuard` (joint limits, hold on a link
 stop) → ``IiwaCommandSender`` → ``lcmt_iiwa_command``, the messages and channels of
-``control``. The robot's status comes in through the
+``control``. The reference follows the wall clock on a real robot (:class:`ReplayReference`): a tick
+that runs late sends the sample of its real time, so the robot never sees the path faster
+than planned. The robot's status comes in through the
 :class:`~drake_admittance.hardware.lcm_io.LcmLinkMonitor` as in ``control`` (it also watches
 the F/T channel: a silent sensor is a link fault there too). When the arm is not at the
 path's start, the replay first moves it there along a straight joint line, timed by Toppra
@@ -21,10 +23,8 @@ import time
 import numpy as np
 from drake import lcmt_force_torque, lcmt_iiwa_command, lcmt_iiwa_status
 from pydrake.manipulation import IiwaCommandSender, IiwaControlMode
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.lcm import LcmInterfaceSystem, LcmPublisherSystem, LcmSubscriberSystem
-from pydrake.systems.primitives import TrajectorySource
-from pydrake.trajectories import PiecewisePolynomial
 
 from drake_admittance import robot
 from drake_admittance.core.link_monitor import LINK_FAULT_NAMES, STOP_CODES, LinkParams
@@ -38,6 +38,43 @@ from drake_admittance.hardware.lcm_io import (
 logger = logging.getLogger(__name__)
 
 
+class ReplayReference(LeafSystem):
+    """The replay's joint reference, one sample of ``plan.q`` [rad] (N, n) per tick.
+
+    Output ``joint_positions`` (n) [rad]: the sample of time ``τ`` (clipped to the plan's
+    end), ``τ`` the context's time, or with ``clock`` (a function returning seconds, e.g.
+    ``time.perf_counter``) the time since :meth:`start_clock` (before it: the first
+    sample). On a robot in real time the wall clock makes a late tick send the sample of
+    its real time instead of the ones it missed in a burst.
+
+    Args:
+        plan: a :class:`~drake_admittance.replay.ReplayPlan` (``q`` every ``h`` [s]).
+        clock: None (the context's time) or a clock [s].
+    """
+
+    def __init__(self, plan, clock=None):
+        super().__init__()
+        self._q = np.asarray(plan.q, dtype=float)
+        self._h = float(plan.h)
+        self._clock = clock
+        self._t0 = None
+        self.DeclareVectorOutputPort("joint_positions", self._q.shape[1], self._calc,
+                                     prerequisites_of_calc={self.time_ticket()})  # fmt: skip
+
+    def start_clock(self) -> None:
+        """Sample ``τ = 0`` is now (with a ``clock``)."""
+        if self._clock is not None:
+            self._t0 = self._clock()
+
+    def _calc(self, context, output):
+        if self._clock is None:
+            tau = context.get_time()
+        else:
+            tau = 0.0 if self._t0 is None else self._clock() - self._t0
+        k = min(max(int(round(tau / self._h)), 0), len(self._q) - 1)
+        output.SetFromVector(self._q[k])
+
+
 @dataclasses.dataclass
 class ReplayCommander:
     """Handles to a built LCM replay (all systems belong to ``diagram``)."""
@@ -46,6 +83,7 @@ class ReplayCommander:
     plan: object
     link: LcmLinkMonitor
     command_guard: JointCommandGuard
+    reference: ReplayReference
     loggers: dict
 
     def initialize_context(self, root_context, q) -> None:
@@ -60,10 +98,11 @@ class ReplayCommander:
 
 def MakeReplayCommander(plan, lcm, *, channels: Channels = Channels(),  # noqa: B008
                         link: LinkParams = LinkParams(), lcm_interface: bool = True,  # noqa: B008
-                        log: bool = True) -> ReplayCommander:  # fmt: skip
+                        log: bool = True, clock=None) -> ReplayCommander:  # fmt: skip
     """The replay of ``plan`` (a :class:`~drake_admittance.replay.ReplayPlan`) as an
     ``lcmt_iiwa_command`` stream on ``lcm`` (module docstring), logged every tick:
-    ``q_ref``, ``command``, ``command_fault``, ``link_fault`` and the measured ``q``, ``v``."""
+    ``q_ref``, ``command``, ``command_fault``, ``link_fault`` and the measured ``q``, ``v``.
+    ``clock``: :class:`ReplayReference`'s (None: simulated time)."""
     h = plan.h
     q0 = plan.q[0]
     builder = DiagramBuilder()
@@ -80,9 +119,7 @@ def MakeReplayCommander(plan, lcm, *, channels: Channels = Channels(),  # noqa: 
     mon = builder.AddNamedSystem("link_monitor", LcmLinkMonitor(link, h, q0))
     builder.Connect(status_sub.get_output_port(), mon.get_status_input_port())
     builder.Connect(ft_sub.get_output_port(), mon.get_force_torque_input_port())
-    source = builder.AddNamedSystem(
-        "replay_reference", TrajectorySource(PiecewisePolynomial.FirstOrderHold(plan.t, plan.q.T))
-    )
+    source = builder.AddNamedSystem("replay_reference", ReplayReference(plan, clock))
     guard = builder.AddNamedSystem(
         "command_guard", JointCommandGuard(-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD, h, q0)
     )
@@ -113,7 +150,7 @@ def MakeReplayCommander(plan, lcm, *, channels: Channels = Channels(),  # noqa: 
         }, h)  # fmt: skip
     diagram = builder.Build()
     diagram.set_name("replay_commander")
-    return ReplayCommander(diagram, plan, mon, guard, loggers)
+    return ReplayCommander(diagram, plan, mon, guard, source, loggers)
 
 
 def _arrays(loggers: dict, context) -> dict:
@@ -179,12 +216,14 @@ def replay_loopback(path, limits=None, *, lcm_url: str = "memq://", link_delay_t
 def run_replay_on_lcm(path, limits=None, *, lcm_url: str | None = None,
                       channels: Channels = Channels(), link: LinkParams = LinkParams(),  # noqa: B008
                       startup_timeout: float = 10.0, realtime_rate: float = 1.0,
-                      progress: bool = False, lcm=None):  # fmt: skip
+                      max_lateness: float = 0.1, progress: bool = False, lcm=None):  # fmt: skip
     """Replay ``path`` on whatever robot speaks on ``lcm_url``, in real time: waits up to
     ``startup_timeout`` s for its status (else ``InputError``), plans from the measured
-    joints (an approach move first when they are not the path's start), commands until the
-    plan ends or the link monitor raises a stop code (command held). Returns ``(arrays,
-    metrics)`` as :func:`replay_loopback`, with ``stopped`` (the stop reason or None)."""
+    joints (an approach move first when they are not the path's start), commands the
+    wall-clock reference until the plan ends, the link monitor raises a stop code, or a
+    tick finishes more than ``max_lateness`` [s] behind real time (``overrun``); a stop
+    holds the command. Returns ``(arrays, metrics)`` as :func:`replay_loopback`, with
+    ``stopped`` (the stop reason or None)."""
     from pydrake.lcm import DrakeLcm
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import EventStatus
@@ -196,31 +235,35 @@ def run_replay_on_lcm(path, limits=None, *, lcm_url: str | None = None,
         lcm = DrakeLcm(lcm_url) if lcm_url else DrakeLcm()
     q = wait_for_status(lcm, channels.status, startup_timeout, link.num_joints)
     plan = plan_replay(path, limits, path.scenario().controller.period, start_q=q)
-    commander = MakeReplayCommander(plan, lcm, channels=channels, link=link)
+    rate = float(realtime_rate)
+    commander = MakeReplayCommander(plan, lcm, channels=channels, link=link,
+                                    clock=lambda: rate * time.perf_counter())  # fmt: skip
     sim = Simulator(commander.diagram)
     ctx = sim.get_mutable_context()
     commander.initialize_context(ctx, q)
     link_ctx = commander.link.GetMyContextFromRoot(ctx)
     fault = commander.link.get_fault_output_port()
-    stopped = []
+    stopped, wall0 = [], [0.0]
 
     def monitor(context):
         code = int(fault.Eval(link_ctx)[0])
-        if code in STOP_CODES:
-            stopped.append(LINK_FAULT_NAMES[code])
+        late = (time.perf_counter() - wall0[0]) - context.get_time() / rate
+        if code in STOP_CODES or late > max_lateness:
+            stopped.append(LINK_FAULT_NAMES[code] if code in STOP_CODES else "overrun")
             return EventStatus.ReachedTermination(None, stopped[-1])
         return EventStatus.Succeeded()
 
     sim.set_monitor(monitor)
-    sim.set_target_realtime_rate(realtime_rate)
+    sim.set_target_realtime_rate(rate)
+    commander.reference.start_clock()
+    wall0[0] = time.perf_counter()
     sim.Initialize()
-    wall0 = time.perf_counter()
     _advance(sim, plan.t[-1], progress, "replay")
-    wall = time.perf_counter() - wall0
+    wall = time.perf_counter() - wall0[0]
     a = _arrays(commander.loggers, ctx)
     m = _figures(path, plan, a)
     m.update({"stopped": stopped[0] if stopped else None, "wall_time_s": wall,
               "real_time_factor": float(a["t"][-1]) / wall if wall > 0 else math.nan})  # fmt: skip
     if stopped:
-        logger.warning("link fault %s: command held, replay stopped", stopped[0])
+        logger.warning("%s: command held, replay stopped", stopped[0])
     return a, m
