@@ -26,7 +26,7 @@ import numpy as np
 
 from drake_admittance import robot
 from drake_admittance.core.taught_path import arc_length, distance_to_path, rotation_angles
-from drake_admittance.teach import TaughtPath, ee_poses, joint_path, knots
+from drake_admittance.teach import MIN_KNOT_SPACING, TaughtPath, ee_poses, joint_path, knots
 
 logger = logging.getLogger(__name__)
 
@@ -219,8 +219,6 @@ def plan_replay(path: TaughtPath, limits: ReplayLimits | None = None, h: float =
 
 def _merge_repeats(q_keys: np.ndarray) -> np.ndarray:
     """``q_keys`` without a keyframe that repeats the previous one's joints."""
-    from drake_admittance.teach import MIN_KNOT_SPACING
-
     s = knots(q_keys)
     keep = np.concatenate([[True], np.diff(s) >= MIN_KNOT_SPACING])
     return q_keys[keep]
@@ -405,7 +403,10 @@ def plot_replay(path: TaughtPath, t_replay, series: dict, metrics: dict, out,
     plt = _plt()
     fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(14, 4.2), constrained_layout=True)
     p0 = path.p_WE[0]
-    mm = lambda p: 1e3 * (np.asarray(p) - p0)  # noqa: E731
+
+    def mm(p):  # m in W → mm from the start
+        return 1e3 * (np.asarray(p) - p0)
+
     taught, kp = mm(path.p_WE), mm(path.keyframe_p_WE)
     ax1.plot(taught[:, 0], taught[:, 1], color="0.6", lw=4, label="taught (measured)")
     if path.hand_p_WH is not None:
