@@ -42,11 +42,18 @@ def fix(system, context, **values):
         system.GetInputPort(name).FixValue(context, np.atleast_1d(np.asarray(value, float)))
 
 
+#: The optional inputs that hold a block while a protective stop holds the arm: unconnected
+#: means running (docs/safety.md, section 3).
+HOLD_INPUTS = ("stopped", "measured_pose")
+
+
 def fix_random(system, context, rng):
-    """Fix every input port to uniform values in [0.5, 1.5)."""
+    """Fix every input port but the optional :data:`HOLD_INPUTS` (left unconnected: running)
+    to uniform values in [0.5, 1.5)."""
     for i in range(system.num_input_ports()):
         port = system.get_input_port(i)
-        port.FixValue(context, rng.uniform(0.5, 1.5, port.size()))
+        if port.get_name() not in HOLD_INPUTS:
+            port.FixValue(context, rng.uniform(0.5, 1.5, port.size()))
 
 
 def tick(system, context, period: float = H):

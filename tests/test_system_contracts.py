@@ -33,7 +33,7 @@ from pydrake.systems.framework import PortDataType
 PORTS = {
     "admittance": (
         admittance,
-        [("wrench", 6), ("inertia", 6), ("damping", 6)],
+        [("wrench", 6), ("inertia", 6), ("damping", 6), ("stopped", 1), ("measured_pose", 12)],
         [
             ("pose", None),
             ("pose_vector", 12),
@@ -54,12 +54,13 @@ PORTS = {
             ("reference_acceleration", 6),
             ("measured_velocity", 6),
             ("measured_acceleration", 6),
+            ("stopped", 1),
         ],
         [("index", 1), ("detected", 1)],
     ),
     "adapter": (
         adapter,
-        [("detected", 1), ("tank_energy", 1), ("velocity", 6)],
+        [("detected", 1), ("tank_energy", 1), ("velocity", 6), ("stopped", 1)],
         [("inertia", 6), ("damping", 6)],
     ),
 }

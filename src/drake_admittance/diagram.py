@@ -279,6 +279,31 @@ def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts:
     return stop
 
 
+def ConnectStopToController(builder: DiagramBuilder, stop, ctl: dict, sensor) -> None:
+    """Holds the controller with the arm while the protective stop ``stop`` holds it
+    (:mod:`drake_admittance.core.hold`): the stop's latched ``protective_stop`` code goes to
+    the ``stopped`` input of every block of ``ctl`` (:func:`AddAdmittanceController`'s dict)
+    that has one — the admittance, the detector and the adapter (or the strategy's block
+    that is both) — and the measured ``X_WE`` (``sensor``'s ``pose_vector``, an
+    :class:`EndEffectorSensor` on the plant) to the admittance's ``measured_pose``, which it
+    reads only while stopped. The tank and the passivity monitor need no input: with the
+    admittance at rest they book nothing and see no work.
+
+    The code is a state output latched at the trip's update, so the blocks hold from the
+    next tick on — the tick the stop's controlled braking starts. Per tick it costs each
+    connected block one evaluation of that port; the pose is computed only while held."""
+    code = stop.get_protective_stop_output_port()
+    seen = set()
+    for block in ctl.values():
+        if id(block) in seen or not block.HasInputPort("stopped"):
+            continue
+        seen.add(id(block))
+        builder.Connect(code, block.GetInputPort("stopped"))
+    builder.Connect(
+        sensor.get_pose_vector_output_port(), ctl["admittance"].get_measured_pose_input_port()
+    )
+
+
 def AddAdmittanceController(builder: DiagramBuilder, scenario: Scenario, X_WE0: RigidTransform):
     """Adds the four controller blocks and the passivity monitor, wired to each other.
 
@@ -604,6 +629,8 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         builder.Connect(sensed, det.GetInputPort("wrench"))
 
     sensor = AddEndEffectorSensor(builder, plant, E_body, det, h)
+    if stop is not None:  # the controller holds with the arm (docs/safety.md, section 3)
+        ConnectStopToController(builder, stop, ctl, sensor)
 
     loggers = {}
     if log:

@@ -8,6 +8,7 @@ parameter dataclass and an immutable state tuple, like ``scipy.signal.lfilter(b,
 - :mod:`.detector` — eq. (6)–(9), the detection index ψ.
 - :mod:`.adapter` — eq. (20)–(25), the inertia/damping adaptation.
 - :mod:`.controller` — the four in the diagram's order, one object for any 1 kHz loop.
+- :mod:`.hold` — what each block does while a protective stop holds the arm.
 """
 
 from drake_admittance.core.adapter import (

@@ -28,6 +28,13 @@ detector and the adapter are one block (:func:`drake_admittance.core.robust_adap
 as the diagram's ``RobustAdapter``), which also reads ``T_n`` and the guarded ``F_n``::
 
     robust_{n+1} = robust_step(robust_n, v_n, a_n, ẋ_n, ẍ_n, T_n, F_n)   (m_n, d_n its state)
+
+**Hold** (a protective stop holds the arm; :mod:`drake_admittance.core.hold`): a tick with
+``hold=True`` and the measured pose ``X_WE`` steps no block but the guard and the tank: the
+reference becomes ``X_WE`` with ``v = a = K = 0``, ψ = 0 and nothing detected, ``m, d`` held,
+and the tank's step on ``v_n`` (0 from the second held tick on, so ``T`` stays). The next
+tick without ``hold`` integrates from that pose at rest: the arm where it is. This is what
+the diagram's blocks do with their ``stopped`` inputs fed from the protective stop.
 """
 
 from __future__ import annotations
@@ -40,6 +47,7 @@ import numpy as np
 from drake_admittance.core import adapter as _adapter
 from drake_admittance.core import admittance as _admittance
 from drake_admittance.core import detector as _detector
+from drake_admittance.core import hold as _hold
 from drake_admittance.core import passivity as _passivity
 from drake_admittance.core import robust_adapter as _robust
 from drake_admittance.core import tank as _tank
@@ -220,6 +228,9 @@ def controller_step(
     wrench: np.ndarray,
     measured_velocity: np.ndarray,
     measured_acceleration: np.ndarray,
+    *,
+    hold: bool = False,
+    X_WE=None,
 ) -> ControllerState:
     """One tick (see the module docstring); returns the state of tick ``n + 1``.
 
@@ -230,6 +241,11 @@ def controller_step(
             ``params.guard`` is set, else used as given and required finite).
         measured_velocity: ``ẋ_n``, measured ``V_WE`` [rad/s, m/s] (6).
         measured_acceleration: ``ẍ_n`` [rad/s², m/s²] (6).
+        hold: a protective stop holds the arm: hold every block (module docstring,
+            :mod:`drake_admittance.core.hold`) instead of stepping it.
+        X_WE: with ``hold``, the measured pose of E in W the reference follows: a 4×4
+            homogeneous transform (``[[R_WE, p_WE], [0, 1]]``, p in m) or the 12-vector
+            ``[p_WE, R_WE row by row]``; None keeps the reference's own pose.
 
     Raises:
         ValueError: a non-finite input (the state is not advanced).
@@ -247,6 +263,8 @@ def controller_step(
             raise ValueError(f"{name}: must be finite, got {x.tolist()}")
     adm, tank, adapt = state.admittance, state.tank, state.adapter
     m, d = _inertia_damping(state)
+    if hold:
+        return _held(params, state, F, guard, fault, X_WE)
     adm_next = _admittance.admittance_step(params.admittance, adm, F, m, d)
     tank_next = _tank.tank_step(params.tank, tank, adm.velocity, m, d)
     if params.measurement_delay_ticks:
@@ -273,6 +291,40 @@ def controller_step(
     return ControllerState(
         adm_next, tank_next, adapt_next, psi, bool(detected), work, F, state.initial_storage,
         guard, int(fault), adm.velocity, adm.acceleration, rob_next,
+    )  # fmt: skip
+
+
+def _measured_pose(X_WE, adm: _admittance.AdmittanceState):
+    """``(p_WE, R_WE)`` of ``X_WE`` (4×4 or 12-vector; None: the reference's own pose)."""
+    if X_WE is None:
+        return adm.p_WE, adm.R_WE
+    X = np.asarray(X_WE, dtype=float)
+    if X.shape == (4, 4):
+        p, R = X[:3, 3].copy(), X[:3, :3].copy()
+    elif X.size == 12:
+        p, R = _hold.pose_from_vector(X)
+    else:
+        raise ValueError(f"X_WE: expected a 4×4 transform or a 12-vector, got shape {X.shape}")
+    if not (np.isfinite(p).all() and np.isfinite(R).all()):
+        raise ValueError(f"X_WE: must be finite, got {X.tolist()}")
+    return p, R
+
+
+def _held(params, state: ControllerState, F, guard, fault, X_WE) -> ControllerState:
+    """The state after a held tick (module docstring): reference at the measured pose, at
+    rest; the tank steps on ``v_n`` (nothing to book once ``v`` is 0); ψ = 0, not detected;
+    ``m, d`` held; no port work (``v_{n+1} = 0``)."""
+    adm = state.admittance
+    m, d = _inertia_damping(state)
+    adm_next = _hold.admittance_hold(*_measured_pose(X_WE, adm))
+    tank_next = _tank.tank_step(params.tank, state.tank, adm.velocity, m, d)
+    rob_next = None if state.robust is None else _hold.robust_hold(state.robust)
+    work = _passivity.port_work_step(
+        state.port_work, F, adm_next.velocity, params.admittance.period
+    )
+    return ControllerState(
+        adm_next, tank_next, _hold.adapter_hold(state.adapter), 0.0, False, work, F,
+        state.initial_storage, guard, int(fault), adm.velocity, adm.acceleration, rob_next,
     )  # fmt: skip
 
 
@@ -406,11 +458,17 @@ class AdmittanceController:
         """The current tick's values (the diagram's log row for this tick)."""
         return controller_output(self.state)
 
-    def step(self, wrench, measured_velocity, measured_acceleration) -> ControllerOutput:
-        """Advance one period from ``(F_n, ẋ_n, ẍ_n)``; returns the output of tick ``n + 1``."""
+    def step(
+        self, wrench, measured_velocity, measured_acceleration, *, hold=False, X_WE=None
+    ) -> ControllerOutput:
+        """Advance one period from ``(F_n, ẋ_n, ẍ_n)``; returns the output of tick ``n + 1``.
+        ``hold=True`` while a protective stop holds the arm, with the measured pose ``X_WE``
+        (4×4 or ``[p, R row by row]``): the reference follows the arm at rest and nothing
+        adapts (:func:`controller_step`); the first step without it starts from there."""
         self.state = controller_step(
-            self.params, self.state, wrench, measured_velocity, measured_acceleration
-        )
+            self.params, self.state, wrench, measured_velocity, measured_acceleration,
+            hold=hold, X_WE=X_WE,
+        )  # fmt: skip
         return controller_output(self.state)
 
 

@@ -26,6 +26,10 @@ class PlantBodyReader:
         """``V_WB`` (a ``SpatialVelocity``) in ``context`` (the owning system's context)."""
         return self._plant.EvalBodySpatialVelocityInWorld(self._context(context), self._body)
 
+    def pose(self, context):
+        """``X_WB`` (a ``RigidTransform``) in ``context`` (the owning system's context)."""
+        return self._plant.EvalBodyPoseInWorld(self._context(context), self._body)
+
     def pose_and_velocity(self, context):
         """``(X_WB, V_WB)`` (``RigidTransform``, ``SpatialVelocity``) in ``context``."""
         ctx = self._context(context)

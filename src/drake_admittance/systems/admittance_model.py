@@ -8,6 +8,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from drake_admittance.core import admittance as core
+from drake_admittance.core import hold
 from drake_admittance.systems._common import InvalidInputError, checked
 
 
@@ -22,6 +23,13 @@ class AdmittanceModel(LeafSystem):
           ``[τx, τy, τz, fx, fy, fz]`` [N·m, N].
         - ``inertia`` (6): ``m_i`` [kg·m², kg], positive.
         - ``damping`` (6): ``d_i`` [N·m·s/rad, N·s/m], non-negative.
+        - ``stopped`` (1, optional): non-zero (the protective stop's code) holds the
+          admittance with the arm (:mod:`drake_admittance.core.hold`): the reference becomes
+          ``measured_pose`` with ``v = a = K = 0`` and ``F`` is not integrated; unconnected:
+          running. The first update that reads 0 again integrates from that pose at rest.
+        - ``measured_pose`` (12, optional): the measured ``X_WE`` as ``[p_WE (3) [m], R_WE row
+          by row (9)]`` (the end-effector sensor's ``pose_vector``), read only while
+          ``stopped``; unconnected, a held reference keeps its own pose.
 
     Output ports:
         - ``pose`` (abstract ``RigidTransform``): ``X_WE`` reference.
@@ -50,6 +58,8 @@ class AdmittanceModel(LeafSystem):
         self._wrench = self.DeclareVectorInputPort("wrench", 6)
         self._inertia = self.DeclareVectorInputPort("inertia", 6)
         self._damping = self.DeclareVectorInputPort("damping", 6)
+        self._stopped = self.DeclareVectorInputPort("stopped", 1)
+        self._measured_pose = self.DeclareVectorInputPort("measured_pose", 12)
         self._v_index = self.DeclareDiscreteState(6)
         self._a_index = self.DeclareDiscreteState(6)
         self._pose_index = self.DeclareDiscreteState(self._pose_to_vector(initial_pose))
@@ -99,6 +109,10 @@ class AdmittanceModel(LeafSystem):
         output.set_value(RigidTransform(RotationMatrix(pose[3:].reshape(3, 3)), pose[:3]))
 
     def _update(self, context, discrete_state):
+        stopped = self._stopped
+        if stopped.HasValue(context) and stopped.Eval(context)[0] != 0.0:
+            self._hold(context, discrete_state)
+            return
         F = checked(self, self._wrench, context)
         m = checked(self, self._inertia, context)
         d = checked(self, self._damping, context)
@@ -123,6 +137,18 @@ class AdmittanceModel(LeafSystem):
             pose[3:] = nxt.R_WE.reshape(9)
         discrete_state.set_value(self._K_index, [nxt.kinetic_energy])
 
+    def _hold(self, context, discrete_state):
+        """A held tick: the reference at the measured pose, at rest (core.hold)."""
+        if self._measured_pose.HasValue(context):
+            pose = checked(self, self._measured_pose, context)
+        else:
+            pose = context.get_discrete_state(self._pose_index).value()
+        held = hold.admittance_hold(*hold.pose_from_vector(pose))
+        discrete_state.set_value(self._v_index, held.velocity)
+        discrete_state.set_value(self._a_index, held.acceleration)
+        discrete_state.set_value(self._pose_index, np.r_[held.p_WE, held.R_WE.reshape(9)])
+        discrete_state.set_value(self._K_index, [held.kinetic_energy])
+
     def get_wrench_input_port(self):
         return self._wrench
 
@@ -131,6 +157,12 @@ class AdmittanceModel(LeafSystem):
 
     def get_damping_input_port(self):
         return self._damping
+
+    def get_stopped_input_port(self):
+        return self._stopped
+
+    def get_measured_pose_input_port(self):
+        return self._measured_pose
 
     def get_pose_output_port(self):
         return self._pose_port

@@ -1,5 +1,6 @@
 """``EndEffectorSensor``: measured ``V_WE`` and its backward-difference acceleration."""
 
+import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import LeafSystem
@@ -29,6 +30,10 @@ class EndEffectorSensor(LeafSystem):
     Output ports:
         - ``velocity`` (6): measured ``V_WE`` in W [rad/s, m/s].
         - ``acceleration`` (6): measured ``A_WE`` in W [rad/s², m/s²].
+        - ``pose_vector`` (12, with ``plant`` only): the measured ``X_WE`` of the
+          ``plant_state`` input as ``[p_WE (3) [m], R_WE row by row (9)]``, computed when
+          evaluated (not a state: nothing runs per tick unless something reads it; the
+          admittance reads it while a protective stop holds the arm).
 
     Args:
         body_index: index of the body whose origin is E (``handle_E``).
@@ -50,6 +55,12 @@ class EndEffectorSensor(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
         self._v_port = self.DeclareStateOutputPort("velocity", self._v_index)
         self._a_port = self.DeclareStateOutputPort("acceleration", self._a_index)
+        self._pose_port = None
+        if self._reader is not None:
+            self._pose_port = self.DeclareVectorOutputPort(
+                "pose_vector", 12, self._calc_pose,
+                prerequisites_of_calc={self._reader.port.ticket()},
+            )  # fmt: skip
 
     def _velocity(self, context):
         if self._reader is None:
@@ -62,8 +73,16 @@ class EndEffectorSensor(LeafSystem):
         discrete_state.set_value(self._v_index, V)
         discrete_state.set_value(self._a_index, (V - V_prev) / self._h)
 
+    def _calc_pose(self, context, output):
+        X = self._reader.pose(context)
+        output.SetFromVector(np.r_[X.translation(), X.rotation().matrix().reshape(9)])
+
     def get_velocity_output_port(self):
         return self._v_port
 
     def get_acceleration_output_port(self):
         return self._a_port
+
+    def get_pose_vector_output_port(self):
+        """The ``pose_vector`` output (None without ``plant``)."""
+        return self._pose_port

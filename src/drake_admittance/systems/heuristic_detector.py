@@ -23,6 +23,9 @@ class HeuristicDetector(LeafSystem):
         - ``damping`` (6): current ``d`` [N·m·s/rad, N·s/m].
         - ``measured_velocity`` (6): the robot's ``ẋ`` = measured ``V_WE`` [rad/s, m/s].
         - ``measured_acceleration`` (6): the robot's ``ẍ`` [rad/s², m/s²].
+        - ``stopped`` (1, optional): non-zero (the protective stop's code) holds the
+          detector: ``index`` 0, not detected (:mod:`drake_admittance.core.hold`);
+          unconnected: running.
 
     Output ports:
         - ``index`` (1): ``‖F − M ẍ − D ẋ‖₂`` over the active DOFs [N (N·m)].
@@ -43,6 +46,7 @@ class HeuristicDetector(LeafSystem):
         self._damping = self.DeclareVectorInputPort("damping", 6)
         self._meas_v = self.DeclareVectorInputPort("measured_velocity", 6)
         self._meas_a = self.DeclareVectorInputPort("measured_acceleration", 6)
+        self._stopped = self.DeclareVectorInputPort("stopped", 1)
         self._index_index = self.DeclareDiscreteState(1)
         self._flag_index = self.DeclareDiscreteState(1)
         self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
@@ -54,6 +58,11 @@ class HeuristicDetector(LeafSystem):
         return self._params
 
     def _update(self, context, discrete_state):
+        stopped = self._stopped
+        if stopped.HasValue(context) and stopped.Eval(context)[0] != 0.0:
+            discrete_state.set_value(self._index_index, [0.0])
+            discrete_state.set_value(self._flag_index, [0.0])
+            return
         index, detected = core.model_residual(
             self._params,
             checked(self, self._wrench, context),
@@ -79,6 +88,9 @@ class HeuristicDetector(LeafSystem):
 
     def get_measured_acceleration_input_port(self):
         return self._meas_a
+
+    def get_stopped_input_port(self):
+        return self._stopped
 
     def get_index_output_port(self):
         return self._index_port

@@ -20,6 +20,9 @@ class OscillationDetector(LeafSystem):
         - ``reference_acceleration`` (6): ``ẍ̄`` [rad/s², m/s²].
         - ``measured_velocity`` (6): ``ẋ`` = measured ``V_WE`` [rad/s, m/s].
         - ``measured_acceleration`` (6): ``ẍ`` [rad/s², m/s²].
+        - ``stopped`` (1, optional): non-zero (the protective stop's code) holds the
+          detector: ``index`` 0, not detected (:mod:`drake_admittance.core.hold`);
+          unconnected: running.
 
     Output ports:
         - ``index`` (1): ψ (dimensionless).
@@ -51,6 +54,7 @@ class OscillationDetector(LeafSystem):
         self._ref_a = self.DeclareVectorInputPort("reference_acceleration", 6)
         self._meas_v = self.DeclareVectorInputPort("measured_velocity", 6)
         self._meas_a = self.DeclareVectorInputPort("measured_acceleration", 6)
+        self._stopped = self.DeclareVectorInputPort("stopped", 1)
         self._psi_index = self.DeclareDiscreteState(1)
         self._flag_index = self.DeclareDiscreteState(1)
         self.DeclarePeriodicDiscreteUpdateEvent(self._params.period, 0.0, self._update)
@@ -62,6 +66,11 @@ class OscillationDetector(LeafSystem):
         return self._params
 
     def _update(self, context, discrete_state):
+        stopped = self._stopped
+        if stopped.HasValue(context) and stopped.Eval(context)[0] != 0.0:
+            discrete_state.set_value(self._psi_index, [0.0])
+            discrete_state.set_value(self._flag_index, [0.0])
+            return
         psi, detected = core.detection_index(
             self._params,
             checked(self, self._ref_v, context),
@@ -83,6 +92,9 @@ class OscillationDetector(LeafSystem):
 
     def get_measured_acceleration_input_port(self):
         return self._meas_a
+
+    def get_stopped_input_port(self):
+        return self._stopped
 
     def get_index_output_port(self):
         return self._index_port

@@ -26,6 +26,9 @@ class ParameterAdapter(LeafSystem):
         - ``detected`` (1): the detector's flag (> 0.5 means detected).
         - ``tank_energy`` (1): ``T_i`` [J].
         - ``velocity`` (6): admittance velocity ``v_i`` [rad/s, m/s].
+        - ``stopped`` (1, optional): non-zero (the protective stop's code) holds ``Δm``,
+          ``m``, ``d`` — no step, no decay — and sets the remembered ``m_{i−1}`` to ``m_i``
+          (:func:`drake_admittance.core.hold.adapter_hold`); unconnected: running.
 
     Output ports:
         - ``inertia`` (6): ``m_i`` [kg·m², kg].
@@ -75,6 +78,7 @@ class ParameterAdapter(LeafSystem):
         self._detected = self.DeclareVectorInputPort("detected", 1)
         self._tank_energy = self.DeclareVectorInputPort("tank_energy", 1)
         self._velocity = self.DeclareVectorInputPort("velocity", 6)
+        self._stopped = self.DeclareVectorInputPort("stopped", 1)
         self._m_index = self.DeclareDiscreteState(p.m0)
         self._d_index = self.DeclareDiscreteState(p.d0)
         self._dm_index = self.DeclareDiscreteState(6)
@@ -103,6 +107,12 @@ class ParameterAdapter(LeafSystem):
         )
 
     def _update(self, context, discrete_state):
+        stopped = self._stopped
+        if stopped.HasValue(context) and stopped.Eval(context)[0] != 0.0:
+            # core.hold.adapter_hold: Δm, m, d as they are, m_{i−1} = m_i
+            discrete_state.set_value(self._m_prev_index, context.get_discrete_state(
+                self._m_index).value())  # fmt: skip
+            return
         detected = float(checked(self, self._detected, context)[0]) > 0.5
         T = float(checked(self, self._tank_energy, context)[0])
         v = checked(self, self._velocity, context)
@@ -126,6 +136,9 @@ class ParameterAdapter(LeafSystem):
 
     def get_velocity_input_port(self):
         return self._velocity
+
+    def get_stopped_input_port(self):
+        return self._stopped
 
     def get_inertia_output_port(self):
         return self._inertia_port

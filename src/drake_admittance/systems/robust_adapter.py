@@ -28,6 +28,10 @@ class RobustAdapter(LeafSystem):
         - ``measured_acceleration`` (6): ``ẍ`` at E [rad/s², m/s²].
         - ``tank_energy`` (1): ``T_i`` [J].
         - ``wrench`` (6): the sensed ``F_i`` [N·m, N] (limits the decay's acceleration).
+        - ``stopped`` (1, optional): non-zero (the protective stop's code) holds the whole
+          state — ``m``, ``d``, the steps, filters and timers — with ``m_{i−1} = m_i``,
+          ``index`` 0 and not detected (:func:`drake_admittance.core.hold.robust_hold`);
+          unconnected: running.
 
     Output ports:
         - ``inertia`` (6): ``m_i`` [kg·m², kg].
@@ -56,6 +60,7 @@ class RobustAdapter(LeafSystem):
         self._meas_a = self.DeclareVectorInputPort("measured_acceleration", 6)
         self._tank = self.DeclareVectorInputPort("tank_energy", 1)
         self._wrench = self.DeclareVectorInputPort("wrench", 6)
+        self._stopped = self.DeclareVectorInputPort("stopped", 1)
         self._m = self.DeclareDiscreteState(p.m0)
         self._d = self.DeclareDiscreteState(p.d0)
         # [Δm, m_{i−1}, Δm*, α', p, filter1, filter2]: 7 × 6
@@ -103,6 +108,10 @@ class RobustAdapter(LeafSystem):
         )  # fmt: skip
 
     def _update(self, context, discrete_state):
+        stopped = self._stopped
+        if stopped.HasValue(context) and stopped.Eval(context)[0] != 0.0:
+            self._hold(context, discrete_state)
+            return
         nxt = core.robust_step(
             self._params,
             self.get_state(context),
@@ -148,6 +157,15 @@ class RobustAdapter(LeafSystem):
             ],
         )
 
+    def _hold(self, context, discrete_state):
+        """A held tick (core.hold.robust_hold): ψ 0, not detected, m_{i−1} = m_i, the rest as
+        it is."""
+        discrete_state.set_value(self._psi, [0.0])
+        discrete_state.set_value(self._flag, [0.0])
+        if self._enabled:  # disabled, m_{i−1} stays m(0) = m
+            vec = discrete_state.get_mutable_value(self._vec)
+            vec[6:12] = context.get_discrete_state(self._m).value()
+
     def get_reference_velocity_input_port(self):
         return self._ref_v
 
@@ -165,6 +183,9 @@ class RobustAdapter(LeafSystem):
 
     def get_wrench_input_port(self):
         return self._wrench
+
+    def get_stopped_input_port(self):
+        return self._stopped
 
     def get_inertia_output_port(self):
         return self._inertia_port

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
+from drake_admittance.core import hold
 from drake_admittance.core import observer as core
 from drake_admittance.systems._common import checked
 
@@ -23,6 +24,10 @@ class StabilityObserver(LeafSystem):
 
     Input ports:
         - ``wrench`` (6): sensed ``F`` [N·m, N].
+        - ``stopped`` (1, optional): non-zero (the protective stop's code) holds the
+          observer: window, ``m``, ``d`` as they are, ``I_s`` 0 (its memory restarts at the
+          resume) and not detected (:func:`drake_admittance.core.hold.observer_hold`);
+          unconnected: running.
 
     Output ports:
         - ``inertia`` (6): ``m = m(0)`` [kg·m², kg].
@@ -44,6 +49,7 @@ class StabilityObserver(LeafSystem):
         p = params
         k = p.active_index.size
         self._wrench = self.DeclareVectorInputPort("wrench", 6)
+        self._stopped = self.DeclareVectorInputPort("stopped", 1)
         self._buffer_index = self.DeclareDiscreteState(p.window * k)
         # scalars = [head, I_s, detected]
         self._scalars_index = self.DeclareDiscreteState(3)
@@ -77,6 +83,11 @@ class StabilityObserver(LeafSystem):
         )
 
     def _update(self, context, discrete_state):
+        stopped = self._stopped
+        if stopped.HasValue(context) and stopped.Eval(context)[0] != 0.0:
+            held = hold.observer_hold(self.get_state(context))
+            discrete_state.set_value(self._scalars_index, [float(held.head), held.index, 0.0])
+            return
         F = checked(self, self._wrench, context)
         nxt, m, d, detected = core.observer_step(self._params, self.get_state(context), F)
         discrete_state.set_value(self._buffer_index, nxt.buffer.reshape(-1))
@@ -95,6 +106,9 @@ class StabilityObserver(LeafSystem):
 
     def get_wrench_input_port(self):
         return self._wrench
+
+    def get_stopped_input_port(self):
+        return self._stopped
 
     def get_inertia_output_port(self):
         return self._inertia_port
