@@ -374,3 +374,40 @@ def test_a_protective_stop_leaves_no_settle_time():
     del a["protective_stop"]
     m = compute_metrics(a, scenario_for(10.0))
     assert not m["windows"][0]["protective_stop"] and m["settle_time_max"] > 0
+
+
+def test_after_a_stop_false_detections_count_before_it_and_the_rest_is_told_apart():
+    """Relaxed false detections count before the stop (after it nobody guides the held arm);
+    passivity counts every tick; ``after_stop`` reports the part after the stop on its own
+    and each window says whether it lies wholly after it."""
+    a = make_log(10.0, stiff=((4.0, 5.0), (7.0, 7.5)))
+    t = a["t"]
+    a["protective_stop"] = np.where(t > 2.5 - 1e-9, 1, 0).astype(np.int8)  # trips at 2.5 s
+    a["reference_velocity"] = np.zeros((t.size, 6))
+    a["reference_velocity"][(t > 2.6) & (t < 2.7), X] = 0.4  # m/s, after the stop
+    a["detected"][(t >= 1.0) & (t < 1.005)] = 1.0  # 5 relaxed ticks before the stop
+    a["detected"][(t >= 2.7) & (t < 2.71)] = 1.0  # 10 relaxed ticks after it
+    a["inertia"][t > 6.0, X] = 0.7  # kg: moved after the stop (0.5 at the trip)
+    a["tank_energy"][t > 8.0] = 1.5  # J
+    a["passivity_margin"][8000:8003] = -0.01  # J: 3 violations after the stop (t = 8 s)
+    m = compute_metrics(a, scenario_for(10.0))
+    assert m["protective_stop_time"] == pytest.approx(2.5)
+    assert m["relaxed_false_detections"] == 5 and m["relaxed_false_detection_events"] == 1
+    assert m["passivity_violations"] == 3  # the whole run: the hold must keep it too
+    s = m["after_stop"]
+    assert s["begin"] == pytest.approx(2.5) and s["duration_s"] == pytest.approx(7.5)
+    assert s["ticks"] == np.sum(t > 2.5 + 1e-9)
+    assert s["detections"] == 10 and s["relaxed_false_detections"] == 10
+    assert s["passivity_violations"] == 3 and s["passivity_margin_min"] == pytest.approx(-0.01)
+    assert s["inertia_change_max"] == pytest.approx(0.2)
+    assert s["tank_energy_range_J"] == pytest.approx(0.5)
+    assert s["reference_velocity_max"] == pytest.approx(0.4)
+    assert [w["after_stop"] for w in m["windows"]] == [True, True]
+    assert all(w["protective_stop"] for w in m["windows"])  # "stop" in compare, as before
+    a["protective_stop"][:] = np.where(t > 4.5 - 1e-9, 1, 0)  # inside the first window
+    m = compute_metrics(a, scenario_for(10.0))
+    assert [w["after_stop"] for w in m["windows"]] == [False, True]
+    del a["protective_stop"]
+    m = compute_metrics(a, scenario_for(10.0))
+    assert m["after_stop"] is None and not any(w["after_stop"] for w in m["windows"])
+    assert m["relaxed_false_detections"] == 15

@@ -17,8 +17,12 @@ oscillation is measured (see ``docs/metrics.md``):
   40 % of the stiff hold), **detection span** (last − first detection: *not* a stabilization
   time), detections, peak inertia, inertia return;
 - per run: **relaxed false detections** (detection ticks more than 1 s from every stiff
-  tick), passivity violations and the margin's minimum over ticks ``n ≥ 1`` (at ``n = 0`` it
-  is 0 by construction), tank minimum and deficit.
+  tick, before a protective stop), passivity violations and the margin's minimum over ticks
+  ``n ≥ 1`` (at ``n = 0`` it is 0 by construction; every tick, after a stop too), tank
+  minimum and deficit;
+- **after a protective stop** (the rows after the trip's, where the controller holds with
+  the arm): each window says whether it lies wholly after the stop (``after_stop``), and
+  ``after_stop`` sums up that part of the run (:func:`after_stop_metrics`).
 
 Times in s, velocities in m/s (mm/s where a name says so), energies in J.
 """
@@ -219,26 +223,15 @@ def window_metrics(
     return out
 
 
-def compute_metrics(a: dict, scenario: Scenario) -> dict:
-    """Figures of a run (module docstring; ``docs/metrics.md``): per stiff window
-    (``windows``) and for the run. Times in s, velocities in mm/s where named, inertia in
-    kg (kg·m² for a rotational DOF), energies in J."""
-    c = scenario.controller
+def _window_rows(a: dict, scenario: Scenario, det, m, stop):
+    """``(rows, near_stiff)``: :func:`window_metrics` of each stiff window with its peak
+    inertia (``m``: the active DOFs' inertia, N×k), inertia returns and ``after_stop`` (the
+    window begins after the protective stop at ``stop`` [s], None: none; then no
+    undetected oscillation: the detector was held with the arm), and the ticks within
+    :data:`FALSE_DETECTION_GAP_S` of a stiff one."""
     t = np.asarray(a["t"], dtype=float)
-    h = c.period
-    out: dict = {
-        "scenario": scenario.name,
-        "strategy": c.strategy,  # what adapted M, D (with ``adaptation``)
-        "adaptation": bool(c.adaptation),
-        "threshold": c.threshold,  # -, the ε the strategy's detector compared ψ against
-        "ticks": int(t.size),
-    }
-    if t.size == 0:
-        return out
-    active = np.asarray(c.active_dofs, dtype=bool)
-    det = np.asarray(a["detected"]) > 0.5
-    m = np.asarray(a["inertia"])[:, active]
-    speeds = active_velocity(a["ee_velocity"], active)
+    h = scenario.controller.period
+    speeds = active_velocity(a["ee_velocity"], np.asarray(scenario.controller.active_dofs, bool))
     hf_norm = np.linalg.norm(highpass_velocity(speeds, h), axis=1)
     env = oscillation_envelope(h, speeds)
     windows = stiff_windows_of_run(a, scenario)
@@ -252,17 +245,47 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
         r["peak_inertia"] = float(m[win].max()) if win.any() and m.size else None
         r["inertia_return_time"] = back
         r["inertia_return_after_relaxed"] = back_relaxed
+        r["after_stop"] = stop is not None and w["begin"] > stop + 1e-12
+        if r["after_stop"]:
+            r["undetected_oscillation"] = False
         rows.append(r)
         near_stiff |= (t >= w["stiff_begin"] - FALSE_DETECTION_GAP_S) & (
             t <= w["stiff_end"] + FALSE_DETECTION_GAP_S
         )
-    relaxed = ~near_stiff
+    return rows, near_stiff
+
+
+def compute_metrics(a: dict, scenario: Scenario) -> dict:
+    """Figures of a run (module docstring; ``docs/metrics.md``): per stiff window
+    (``windows``) and for the run. Times in s, velocities in mm/s where named, inertia in
+    kg (kg·m² for a rotational DOF), energies in J."""
+    c = scenario.controller
+    t = np.asarray(a["t"], dtype=float)
+    out: dict = {
+        "scenario": scenario.name,
+        "strategy": c.strategy,  # what adapted M, D (with ``adaptation``)
+        "adaptation": bool(c.adaptation),
+        "threshold": c.threshold,  # -, the ε the strategy's detector compared ψ against
+        "ticks": int(t.size),
+    }
+    if t.size == 0:
+        return out
+    safety = safety_metrics(a, scenario)  # plant-side plausibility, protective stop
+    stop = safety["protective_stop_time"]
+    active = np.asarray(c.active_dofs, dtype=bool)
+    det = np.asarray(a["detected"]) > 0.5
+    m = np.asarray(a["inertia"])[:, active]
+    rows, near_stiff = _window_rows(a, scenario, det, m, stop)
+    after = np.zeros(t.size, dtype=bool) if stop is None else t > stop + 1e-12
+    relaxed = ~near_stiff & ~after  # guiding, not held by a stop
     false_ticks = det & relaxed
     margin = np.asarray(a["passivity_margin"])
     W = np.asarray(a["port_work"])
     tol = PASSIVITY_TOLERANCE * (1.0 + np.abs(W))
     settle = [r["settle_time"] for r in rows]
-    latency = [r["detection_latency"] for r in rows if r["onset"] is not None]
+    latency = [
+        r["detection_latency"] for r in rows if r["onset"] is not None and not r["after_stop"]
+    ]
     out.update(
         {
             "windows": rows,
@@ -299,9 +322,53 @@ def compute_metrics(a: dict, scenario: Scenario) -> dict:
         out["faults"] = fault_metrics(a["t"], a["fault"])
     if "plant_balance_residual" in a:  # added by run_scenario (energy.plant_energy_balance)
         out.update(plant_balance_metrics(a))
-    out.update(safety_metrics(a, scenario))  # plant-side plausibility, protective stop
+    out.update(safety)
     _mark_protective_stop(out)
+    out["after_stop"] = after_stop_metrics(a, scenario, stop, near_stiff)
     return out
+
+
+def after_stop_metrics(a: dict, scenario: Scenario, stop, near_stiff=None) -> dict | None:
+    """The part of a run after its protective stop at ``stop`` [s] (the rows after the
+    trip's, where the controller holds with the arm: docs/safety.md, section 3); None
+    without a stop.
+
+    Returns ``begin`` [s] (the stop), ``duration_s`` and ``ticks`` of that part,
+    ``detections`` and ``relaxed_false_detections`` in it (ticks; ``near_stiff`` marks the
+    ticks within 1 s of a stiff one), ``passivity_violations`` and
+    ``passivity_margin_min`` [J] in it, ``inertia_change_max`` (the largest ``|m − m_stop|``
+    over the active DOFs [kg, kg·m²], ``m_stop`` the inertia of the trip's row),
+    ``tank_energy_range_J`` (max − min of ``T`` after the stop) and
+    ``reference_velocity_max`` (the largest ``|v|`` component of the admittance over the
+    active DOFs [m/s, rad/s]; None without a logged ``reference_velocity``). With the hold
+    all of them but the passivity margin are 0."""
+    if stop is None:
+        return None
+    t = np.asarray(a["t"], dtype=float)
+    after = t > stop + 1e-12
+    k = int(np.searchsorted(t, stop - 1e-12))  # the trip's row
+    active = np.asarray(scenario.controller.active_dofs, dtype=bool)
+    det = np.asarray(a["detected"])[after] > 0.5
+    margin = np.asarray(a["passivity_margin"], dtype=float)[after]
+    W = np.asarray(a["port_work"], dtype=float)[after]
+    m = np.asarray(a["inertia"], dtype=float)[:, active]
+    T = np.asarray(a["tank_energy"], dtype=float)[after]
+    v = a.get("reference_velocity")
+    v = None if v is None else np.asarray(v, dtype=float)[after][:, active]
+    relaxed = ~np.asarray(near_stiff, dtype=bool)[after] if near_stiff is not None else True
+    some = bool(after.any())
+    return {
+        "begin": float(stop),
+        "duration_s": float(t[-1] - stop) if some else 0.0,
+        "ticks": int(after.sum()),
+        "detections": int(det.sum()),
+        "relaxed_false_detections": int(np.sum(det & relaxed)),
+        "passivity_violations": int(np.sum(margin < -PASSIVITY_TOLERANCE * (1.0 + np.abs(W)))),
+        "passivity_margin_min": float(margin.min()) if some else None,
+        "inertia_change_max": float(np.abs(m[after] - m[k]).max()) if some and m.size else 0.0,
+        "tank_energy_range_J": float(np.ptp(T)) if some else 0.0,
+        "reference_velocity_max": None if v is None else float(np.abs(v).max(initial=0.0)),
+    }
 
 
 def _mark_protective_stop(out: dict) -> None:
