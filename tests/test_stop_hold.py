@@ -415,3 +415,101 @@ def test_the_sensor_pose_is_the_plant_pose_of_E():
     got = sensor.get_pose_vector_output_port().Eval(ctx)
     np.testing.assert_allclose(got[:3], X_WE.translation(), rtol=0, atol=1e-15)
     np.testing.assert_allclose(got[3:], X_WE.rotation().matrix().reshape(9), rtol=0, atol=1e-15)
+
+
+# ---------------------------------------------------------------- the whole loop
+
+
+def _run_sampling_the_reference(scenario, chunk=0.005):
+    """Run ``scenario``; every ``chunk`` s sample ``(t, |p_ref − p_arm| [m], angle between
+    R_ref and R_arm [rad])``, the admittance's reference against the plant's E."""
+    from pydrake.math import RotationMatrix
+
+    from drake_admittance import robot
+    from drake_admittance.diagram import MakeAdmittanceDiagram
+    from drake_admittance.simulation import run_scenario
+
+    loop = MakeAdmittanceDiagram(scenario)
+    E = loop.plant.GetFrameByName(robot.EE_FRAME_NAME)
+    samples = []
+
+    def sample(ctx):
+        ref = loop.admittance.get_state(loop.admittance.GetMyContextFromRoot(ctx))
+        X = E.CalcPoseInWorld(loop.plant.GetMyContextFromRoot(ctx))
+        R = RotationMatrix(np.asarray(ref.R_WE)).multiply(X.rotation().inverse())
+        samples.append((ctx.get_time(), np.linalg.norm(ref.p_WE - X.translation()),
+                        R.ToAngleAxis().angle()))  # fmt: skip
+
+    r = run_scenario(scenario, loop=loop, progress=False, chunk=chunk, on_chunk=sample)
+    return r, np.array(samples)
+
+
+def _assert_held_after_the_stop(r, samples):
+    """After the trip's row: the reference on the arm (≤ 1 mm, ≤ 1 mrad) at rest, nothing
+    detected, no inertia and (from the row after) no tank energy moving, still passive."""
+    a, m = r.arrays, r.metrics
+    t_stop = m["protective_stop_time"]
+    k = int(np.flatnonzero(a["protective_stop"] != 0)[0])
+    assert a["t"][k] == pytest.approx(t_stop)
+    later = samples[samples[:, 0] > t_stop + 1e-9]
+    assert later.shape[0] >= 50
+    assert later[:, 1].max() <= 1e-3 and later[:, 2].max() <= 1e-3
+    assert not a["reference_velocity"][k + 1 :].any()
+    assert not a["kinetic_energy"][k + 1 :].any()
+    assert not a["psi"][k + 1 :].any() and not a["detected"][k + 1 :].any()
+    assert np.ptp(a["inertia"][k:], axis=0).max() == 0.0  # no inertia moves
+    assert np.ptp(a["tank_energy"][k + 1 :]) == 0.0
+    assert np.ptp(a["port_work"][k + 1 :]) == 0.0  # v = 0: the hand does no work on it
+    assert m["passivity_violations"] == 0 and m["deficit"] == 0.0
+    assert np.all(np.diff(a["passivity_margin"][k:]) >= 0.0)
+    s = m["after_stop"]
+    assert s["detections"] == 0 and s["reference_velocity_max"] == 0.0
+    assert s["inertia_change_max"] == 0.0 and s["passivity_violations"] == 0
+    return k
+
+
+@pytest.mark.slow
+def test_fixed_fig2_holds_its_reference_on_the_braked_arm():
+    """fig2 with the fixed admittance trips at ≈ 2.41 s (joint 4); before the hold its
+    reference ran to 20 m/s and 14 m away from the held arm."""
+    from drake_admittance.scenario import with_overrides, with_strategy
+
+    s = with_overrides(with_strategy(load_scenario("fig2"), "fixed"), duration=3.0)
+    r, samples = _run_sampling_the_reference(s)
+    assert 2.35 < r.metrics["protective_stop_time"] < 2.5
+    k = _assert_held_after_the_stop(r, samples)
+    before = samples[samples[:, 0] < r.metrics["protective_stop_time"]]
+    assert before[:, 1].max() > 2e-3  # the check can fail: running, the arm lags the reference
+    assert np.abs(r.arrays["reference_velocity"][k - 50 : k, X]).max() > 0.1
+    assert r.metrics["physically_plausible"]
+
+
+@pytest.mark.slow
+def test_an_adapting_run_that_trips_holds_its_raised_inertia():
+    """``unseen`` with the paper's strategy trips at ≈ 2.62 s with its inertia raised; from
+    the trip on no inertia moves (before the hold it climbed 22 kg more)."""
+    from drake_admittance.scenario import with_overrides, with_strategy
+
+    s = with_overrides(with_strategy(load_scenario("unseen"), "paper"), duration=3.0)
+    r, samples = _run_sampling_the_reference(s)
+    assert 2.5 < r.metrics["protective_stop_time"] < 2.75
+    k = _assert_held_after_the_stop(r, samples)
+    m0 = s.controller.nominal_inertia[X]
+    assert r.arrays["inertia"][k, X] > 2 * m0  # raised, and held there
+
+
+@pytest.mark.slow
+def test_a_run_that_never_trips_is_unchanged_by_the_hold(monkeypatch):
+    """fig2 (paper strategy) through its first detections: with the stop's code wired to the
+    blocks (reading 0 every tick) the same arrays, to the bit in one process, as without."""
+    from drake_admittance import diagram
+    from drake_admittance.scenario import with_overrides
+    from drake_admittance.simulation import run_scenario
+
+    s = with_overrides(load_scenario("fig2"), duration=2.6)
+    wired = run_scenario(s, progress=False)
+    assert wired.metrics["protective_stop_time"] is None and wired.arrays["detected"].any()
+    monkeypatch.setattr(diagram, "ConnectStopToController", lambda *args: None)
+    unwired = run_scenario(s, progress=False)
+    for key, value in wired.arrays.items():
+        np.testing.assert_array_equal(value, unwired.arrays[key], err_msg=key)
