@@ -30,8 +30,9 @@ Per tick ``n`` (period ``h``) with the measured joint velocities ``v_n`` [rad/s]
   joint 6 to 1.3× its velocity limit for ~10 ms (docs/safety.md).
 
 Before the trip :func:`command` passes the reference through unchanged (bit for bit).
-The stop acts on the position loop only: the admittance, the tank and the passivity monitor
-keep running, so the port's invariants are untouched.
+The stop commands the position loop; its latched code also holds the controller's blocks
+with the arm (:mod:`drake_admittance.core.hold`), so the admittance does not integrate the
+hand's force behind the held arm.
 """
 
 from __future__ import annotations
