@@ -15,19 +15,39 @@ LOGGED = (
 )  # fmt: skip
 
 
+def _measured_poses(arrays, scenario):
+    """The measured ``X_WE`` (4×4) of every logged row: forward kinematics of its ``q`` on the
+    simulated plant (what the diagram's end-effector sensor gives the held admittance)."""
+    from drake_admittance import robot
+    from drake_admittance.diagram import MakeSimulationPlant
+
+    plant = MakeSimulationPlant(scenario)
+    ctx = plant.CreateDefaultContext()
+    E = plant.GetFrameByName(robot.EE_FRAME_NAME)
+    poses = []
+    for q in arrays["q"]:
+        plant.SetPositions(ctx, q)
+        poses.append(E.CalcPoseInWorld(ctx).GetAsMatrix4())
+    return poses
+
+
 def _replay(arrays, scenario, X_WE0):
-    """Feed the logged (wrench, ee_velocity, ee_acceleration) rows to the core object; return
-    its rows with row 0 = the initial output (the diagram's row convention)."""
+    """Feed the logged (wrench, ee_velocity, ee_acceleration) rows to the core object, held
+    where the log's protective stop code is set (with the pose of the row it produces, as
+    the diagram's blocks, whose plant outputs already hold the next row's state); return its
+    rows with row 0 = the initial output (the diagram's row convention)."""
     ctl = AdmittanceController(
         ControllerParams.from_config(scenario.controller),
         X_WE0.translation(),
         X_WE0.rotation().matrix(),
     )
+    stopped = np.asarray(arrays.get("protective_stop", np.zeros(arrays["t"].size))) != 0
+    poses = _measured_poses(arrays, scenario) if stopped.any() else None
     rows = [ctl.output]
     for n in range(arrays["t"].size - 1):
-        rows.append(
-            ctl.step(arrays["wrench"][n], arrays["ee_velocity"][n], arrays["ee_acceleration"][n])
-        )
+        hold = bool(stopped[n])
+        F, V, A = arrays["wrench"][n], arrays["ee_velocity"][n], arrays["ee_acceleration"][n]
+        rows.append(ctl.step(F, V, A, hold=hold, X_WE=poses[n + 1] if hold else None))
     return {k: np.array([getattr(r, k) for r in rows], dtype=float) for k in LOGGED}, rows
 
 
@@ -39,7 +59,8 @@ def _replay(arrays, scenario, X_WE0):
 def test_core_controller_reproduces_the_diagram_log(name, adaptation):
     """3 s of fig2 with the paper's and the robust strategy (the first stiff episode, its
     detections and inertia rise included): every array the diagram logs for the four blocks
-    (the RobustAdapter for robust) and the monitor, to 1e-12."""
+    (the RobustAdapter for robust) and the monitor, to 1e-12. Without adaptation the
+    protective stop trips at ≈ 2.41 s: from there the core controller holds too."""
     result = short_run(name, adaptation)  # shared with test_closed_loop and others
     sc = result.scenario
     assert sc.duration == 3.0
@@ -53,10 +74,17 @@ def test_core_controller_reproduces_the_diagram_log(name, adaptation):
     if adaptation:  # the run exercised the adaptation, so the comparison covered it
         assert a["detected"].sum() >= 1
         assert a["inertia"][:, 3].max() > 2 * sc.controller.nominal_inertia[3]
-    # the reference pose integrates the reference velocity (x only moves along x here)
+    # the reference pose integrates the reference velocity (x only moves along x here) up to
+    # a protective stop, then sits on the arm (the held rows' measured pose)
     p = np.array([r.p_WE for r in rows])
-    dx = np.cumsum(a["reference_velocity"][1:, 3]) * sc.controller.period
-    np.testing.assert_allclose(p[1:, 0] - p[0, 0], dx, atol=1e-12)
+    code = a.get("protective_stop", np.zeros(a["t"].size))
+    run = np.flatnonzero(code != 0)[0] + 1 if np.any(code != 0) else a["t"].size
+    assert (run < a["t"].size) == (not adaptation)  # the fixed admittance trips the stop
+    dx = np.cumsum(a["reference_velocity"][1:run, 3]) * sc.controller.period
+    np.testing.assert_allclose(p[1:run, 0] - p[0, 0], dx, atol=1e-12)
+    if run < a["t"].size:
+        arm = _measured_poses({"q": a["q"][run:]}, sc)
+        np.testing.assert_allclose(p[run:], [X[:3, 3] for X in arm], rtol=0, atol=1e-12)
 
 
 def test_one_step_matches_the_block_functions():
