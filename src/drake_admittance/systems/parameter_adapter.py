@@ -110,8 +110,8 @@ class ParameterAdapter(LeafSystem):
         stopped = self._stopped
         if stopped.HasValue(context) and stopped.Eval(context)[0] != 0.0:
             # core.hold.adapter_hold: Δm, m, d as they are, m_{i−1} = m_i
-            discrete_state.set_value(self._m_prev_index, context.get_discrete_state(
-                self._m_index).value())  # fmt: skip
+            m = context.get_discrete_state(self._m_index).value()
+            discrete_state.set_value(self._m_prev_index, m)
             return
         detected = float(checked(self, self._detected, context)[0]) > 0.5
         T = float(checked(self, self._tank_energy, context)[0])
