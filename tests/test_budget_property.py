@@ -26,6 +26,7 @@ from drake_admittance.core import admittance as adm
 from drake_admittance.core import controller as ctl
 from drake_admittance.core import detector as det
 from drake_admittance.core import robust_adapter as ra
+from drake_admittance.core import scheduled as sch
 from drake_admittance.core import tank as tk
 from drake_admittance.energy import adaptation_budget
 
@@ -40,7 +41,7 @@ DOF_SETS = [
 ]
 
 #: every strategy that raises inertia, and how to build its controller
-STRATEGIES = ("paper", "robust")
+STRATEGIES = ("paper", "robust", "scheduled")
 
 
 def controller_params(strategy: str, case: dict) -> ctl.ControllerParams:
@@ -61,10 +62,48 @@ def controller_params(strategy: str, case: dict) -> ctl.ControllerParams:
             tuple(m0), tuple(d0), tuple(XD), tuple(XDD), tuple(case["m_bar"]), case["beta"],
             delta, eps, H, active, max_inertia=tuple(case["m_max"]), **case["robust"],
         )  # fmt: skip
+    if strategy == "scheduled":
+        g = case["scheduled"]
+        return sch.ScheduledParams(
+            tuple(m0), tuple(d0), tuple(XD), tuple(XDD), tuple(case["m_bar"]), delta, eps,
+            g["loop_lag"], tuple(case["m_max"]), H, active, case["beta"], g["margin"],
+            g["estimator_time"], g["estimator_band"], g["return_acceleration"],
+            g["probe_amplitude"], g["probe_frequency"], g["sensor_cutoff"], g["sensor_delay"],
+        ), (admittance, tank)  # fmt: skip
     return ctl.ControllerParams(
-        adm.AdmittanceParams(H, active) if admittance is None else admittance, tank, detector,
-        adapter, measurement_delay_ticks=case["delay"], robust=robust,
+        admittance, tank, detector, adapter, measurement_delay_ticks=case["delay"],
+        robust=robust,
     )  # fmt: skip
+
+
+class ScheduledLoop:
+    """The ``scheduled`` strategy wired to the admittance and the tank as the diagram wires
+    them (each updates at tick i from the values held at tick i), with the interface of
+    :class:`drake_admittance.core.controller.AdmittanceController` that :func:`run` uses."""
+
+    def __init__(self, params):
+        self.p, (self.pa, self.pt) = params
+        self.adm = adm.admittance_initial_state()
+        self.sch = sch.scheduled_initial_state(self.p)
+        self.tank = tk.tank_initial_state(self.pt, self.sch.inertia, self.sch.damping)
+        self.state = self
+
+    @property
+    def output(self):
+        from types import SimpleNamespace
+
+        return SimpleNamespace(
+            inertia=self.sch.inertia, reference_velocity=self.adm.velocity,
+            reference_acceleration=self.adm.acceleration, tank_energy=self.tank.energy,
+            deficit=self.tank.deficit,
+        )  # fmt: skip
+
+    def step(self, F, xd, xdd):
+        a, t, s = self.adm, self.tank, self.sch
+        self.adm = adm.admittance_step(self.pa, a, F, s.inertia, s.damping)
+        self.tank = tk.tank_step(self.pt, t, a.velocity, s.inertia, s.damping)
+        self.sch = sch.scheduled_step(self.p, s, a.velocity, a.acceleration, xd, xdd, t.energy,
+                                      np.asarray(F, float), a.velocity)  # fmt: skip
 
 
 def error_signal(case: dict, n: int) -> np.ndarray:
@@ -110,6 +149,7 @@ class SpendAudit:
 
         monkeypatch.setattr(ad, "_spend", spend)
         monkeypatch.setattr(ra, "guarded_increment", guarded)
+        monkeypatch.setattr(sch, "guarded_increment", guarded)
 
     def take(self) -> np.ndarray:
         """The largest grant per DOF since the last call [kg·m², kg] (6,)."""
@@ -124,7 +164,7 @@ def run(strategy: str, case: dict, until=None, audit: SpendAudit | None = None) 
     for which it holds. With an ``audit`` the arrays hold ``granted`` (N, 6): what the budget
     granted on each tick."""
     p = controller_params(strategy, case)
-    c = ctl.AdmittanceController(p, np.zeros(3))
+    c = ScheduledLoop(p) if strategy == "scheduled" else ctl.AdmittanceController(p, np.zeros(3))
     n = case["ticks"]
     rng = np.random.default_rng(case["seed"])
     # the hand: a slow random push within |F_j| ≤ d0_j Ẋ_j, smoothed over ~50 ms
@@ -200,6 +240,16 @@ def cases(draw):
         beta=draw(st.floats(0.9, 1.0)), delay=draw(st.sampled_from([0, 1])),
         ticks=sum(s[1] for s in segs), segments=segs, seed=draw(st.integers(0, 2**31 - 1)),
         force_scale=draw(st.one_of(st.floats(0.0, 1.0), st.floats(1.0, 4.0))), robust=robust,
+        scheduled=dict(
+            loop_lag=(draw(st.floats(0.005, 0.05)), draw(st.floats(0.005, 0.05))),
+            margin=draw(st.floats(1.0, 3.0)), estimator_time=draw(st.floats(0.02, 0.3)),
+            estimator_band=draw(st.floats(1.0, 8.0)),
+            return_acceleration=draw(st.floats(0.05, 2.0)),
+            probe_amplitude=draw(st.sampled_from([0.0, 20e-6, 1e-3])),
+            probe_frequency=draw(st.floats(8.0, 20.0)),
+            sensor_cutoff=draw(st.sampled_from([0.0, 200.0])),
+            sensor_delay=draw(st.integers(0, 3)),
+        ),
     )  # fmt: skip
 
 
@@ -257,6 +307,8 @@ STEP_FUNCTIONS = {
              "_probe", "event_candidates", "_held_and_slow", "_decayed", "raised_by_event"),
         ad: ("guarded_increment", "_spend"),
     },  # fmt: skip
+    "scheduled": {sch: ("scheduled_step", "estimate_step", "_biquad"),
+                  ad: ("guarded_increment", "_spend")},  # fmt: skip
 }
 
 
@@ -398,6 +450,9 @@ def _paper_case(**kw):
         segments=[("quiet", 100, [3], 0.0, 1.0), ("sine", 300, [3], 0.2, 6.0),
                   ("quiet", 200, [3], 0.0, 1.0)],
         seed=1, force_scale=0.8, robust={},
+        scheduled=dict(loop_lag=(0.015, 0.015), margin=1.5, estimator_time=0.1,
+                       estimator_band=4.0, return_acceleration=0.15, probe_amplitude=20e-6,
+                       probe_frequency=13.0, sensor_cutoff=200.0, sensor_delay=3),
     )  # fmt: skip
     case.update(kw)
     return case

@@ -353,6 +353,12 @@ def _AddDetectorAndAdapter(builder: DiagramBuilder, scenario: Scenario, p: CoreP
 
         det = builder.AddNamedSystem("detector", RobustAdapter(p.robust, c.adaptation))
         return det, det
+    if c.strategy == "scheduled":
+        from drake_admittance.params import scheduled_params
+        from drake_admittance.systems.scheduled_adapter import ScheduledAdapter
+
+        det = ScheduledAdapter(scheduled_params(scenario), c.adaptation)
+        return builder.AddNamedSystem("detector", det), det
     if c.strategy == "heuristic":
         det = HeuristicDetector(p.heuristic.threshold, p.admittance.period, p.heuristic.active_dofs)
     else:
@@ -509,12 +515,25 @@ def AddDifferentialIK(
     return diffik, X_WE0
 
 
-def _ConnectPose(builder: DiagramBuilder, adm, ik) -> None:
+def _ConnectPose(builder: DiagramBuilder, adm, ik, det=None) -> None:
     """The admittance's reference pose into the IK (a 12-vector for DLS, a RigidTransform
-    for DiffIK)."""
+    for DiffIK); with a detector that has a ``probe`` output (the ``scheduled`` strategy) and
+    the DLS IK, through a :class:`~drake_admittance.systems.scheduled_adapter.ProbedPose`
+    that adds the probe."""
     if isinstance(ik, DlsDifferentialIK):
-        builder.Connect(adm.get_pose_vector_output_port(), ik.get_pose_input_port())
+        pose = adm.get_pose_vector_output_port()
+        if det is not None and det.HasOutputPort("probe") and det.params.probe_amplitude > 0:
+            from drake_admittance.systems.scheduled_adapter import ProbedPose
+
+            probed = builder.AddNamedSystem("probed_pose", ProbedPose())
+            builder.Connect(pose, probed.get_pose_input_port())
+            builder.Connect(det.get_probe_output_port(), probed.get_probe_input_port())
+            pose = probed.get_pose_output_port()
+        builder.Connect(pose, ik.get_pose_input_port())
     else:
+        if det is not None and det.HasOutputPort("probe") and det.params.probe_amplitude > 0:
+            raise ValueError("robot.ik: the scheduled strategy's probe needs the dls IK "
+                             "(or controller.scheduled.probe_amplitude: 0)")  # fmt: skip
         builder.Connect(adm.get_pose_output_port(), ik.GetInputPort("X_AE_desired"))
 
 
@@ -617,7 +636,7 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
 
     ctl = AddAdmittanceController(builder, scenario, X_WE0)
     adm, det, mon = ctl["admittance"], ctl["detector"], ctl["passivity_monitor"]
-    _ConnectPose(builder, adm, diffik)
+    _ConnectPose(builder, adm, diffik, det)
 
     E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
     human = AddHumanArm(builder, scenario, plant, E_body, X_WE0)
@@ -638,6 +657,9 @@ def MakeAdmittanceDiagram(scenario: Scenario, *, meshcat=None, log: bool = True)
         sources = _log_sources(plant, ctl, human, sensor, guard)
         if stop is not None:
             sources["protective_stop"] = stop.get_protective_stop_output_port()
+        if det.HasOutputPort("arm_stiffness"):  # the scheduled strategy's estimate
+            sources["arm_stiffness"] = det.GetOutputPort("arm_stiffness")
+            sources["stiffness_confidence"] = det.GetOutputPort("stiffness_confidence")
         loggers = AddLoggers(builder, sources, h)
 
     if meshcat is not None:

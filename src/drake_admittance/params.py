@@ -126,6 +126,40 @@ def robust_params(scenario) -> RobustParams:
         return RobustParams.from_controller(scenario.controller)
 
 
+#: the loop's identified lag [s] (rotational, translational) until a scenario carries one
+DEFAULT_LOOP_LAG = (0.015, 0.015)
+
+
+def scheduled_params(scenario):
+    """The ``scheduled`` strategy's core parameters: the controller's ε, bounds, ``m(0),
+    d(0)``, ``m̄``, ``δ``, ``controller.scheduled``, the robot's ``loop_lag`` and the F/T
+    sensor's low-pass and delay (errors named by the scenario field)."""
+    from drake_admittance.core.scheduled import ScheduledParams
+
+    c, g = scenario.controller, scenario.controller.scheduled
+    lag = getattr(scenario.robot, "loop_lag", DEFAULT_LOOP_LAG)
+    renames = {k: f"controller.{k}" for k in _ROBUST_FROM_CONTROLLER}
+    renames.update(loop_lag="robot.loop_lag", sensor_cutoff="sensor.cutoff_frequency",
+                   sensor_delay_ticks="sensor.delay_ticks")  # fmt: skip
+    with _fields("controller.scheduled.", renames):
+        return ScheduledParams(
+            c.nominal_inertia, c.nominal_damping, c.velocity_bounds, c.acceleration_bounds,
+            c.max_inertia_step, c.min_energy, c.threshold, tuple(lag), g.max_inertia,
+            c.period, c.active_dofs, c.forgetting_factor, g.stability_margin, g.estimator_time,
+            g.estimator_band,
+            g.return_acceleration, g.probe_amplitude, g.probe_frequency,
+            scenario.sensor.cutoff_frequency, sensed_wrench_delay_ticks(scenario),
+        )  # fmt: skip
+
+
+def sensed_wrench_delay_ticks(scenario) -> int:
+    """Periods by which the wrench the controller reads lags the measured motion of the same
+    tick in the simulated loop: the sensor's ``delay_ticks``, one for its low-pass (a state
+    output) when it has one, and one for the wrench guard (a state output)."""
+    se = scenario.sensor
+    return int(se.delay_ticks) + (1 if se.cutoff_frequency > 0 else 0) + 1
+
+
 def _check_sample_rate(sample_rate, period: float) -> None:
     """The observer samples every ``1/(sample_rate h)`` control ticks: a whole number ≥ 1."""
     ok = isinstance(sample_rate, int | float) and sample_rate > 0

@@ -279,7 +279,28 @@ class RobustStrategyParams:
     # its longer decay starts sooner (0: off)
 
 
-STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust")
+@dataclass
+class ScheduledStrategyParams:
+    """The ``scheduled`` strategy: the inertia kept at ``stability_margin`` times the critical
+    inertia of the arm's stiffness, estimated online, behind the loop's measured lag
+    ``robot.loop_lag`` (:mod:`drake_admittance.core.scheduled`; it uses the controller's ε,
+    bounds, ``m̄``, ``δ`` and the F/T sensor's low-pass and delay)."""
+
+    stability_margin: float = 1.5  # -, ρ: the inertia kept, in critical inertias K̂ T / R_d
+    estimator_time: float = 0.1  # s, the stiffness estimator's memory
+    estimator_band: float = 4.0  # Hz, the high-pass below which the hand's own motion lies
+    return_acceleration: float = 0.15
+    # ^ m/s²: a fall changes the admittance's steady speed F/(R_d m) by at most this per second
+    # (10× in rad/s² on rotational DOFs: the same at a 0.1 m grip radius)
+    probe_amplitude: float = 20e-6
+    # ^ m: a sinusoid on the reference pose of each active DOF (10× in rad on rotational ones),
+    # the motion the estimator reads the arm from (0: off)
+    probe_frequency: float = 13.0  # Hz, the probe's frequency (above the loop's own mode)
+    max_inertia: list[float] = field(default_factory=lambda: _six(1, 1, 1, 15, 15, 15))
+    # ^ kg·m², kg: cap of the scheduled inertia (≥ nominal_inertia)
+
+
+STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust", "scheduled")
 IK_KINDS = ("dls", "diffik")
 
 
@@ -335,6 +356,7 @@ class ControllerParams:
     heuristic: HeuristicParams = field(default_factory=HeuristicParams)
     observer: ObserverParams = field(default_factory=ObserverParams)
     robust: RobustStrategyParams = field(default_factory=RobustStrategyParams)
+    scheduled: ScheduledStrategyParams = field(default_factory=ScheduledStrategyParams)
     strategy_thresholds: dict[str, float] = field(default_factory=dict)
     # ^ -, strategy name → the ε that strategy's detector uses when this scenario is switched to
     # it (``compare``, ``sweep``, ``stress``, :func:`with_strategy`): each strategy keeps its own

@@ -1,0 +1,476 @@
+"""The ``scheduled`` strategy: the inertia the arm's estimated stiffness needs, paid from the tank.
+
+An admittance of inertia ``m`` and damping ``d = R_d m`` (eq. 25) behind a position loop of
+effective lag ``T`` (measured once per robot by ``drake-admittance identify``), held by an
+arm of stiffness ``K_h``, stays stable while ``d > K_h T``: the critical inertia grows
+linearly with the arm's stiffness, ``m_c = K_h T / R_d``. This strategy estimates ``K_h``
+online on every active DOF and keeps the inertia at ``ρ m_c`` (never below ``m(0)``), so
+the oscillation a stiffening arm would start does not start:
+
+    K̂_j, D̂_j  = argmin Σ_k λ^k (F_b − (−K x_b − D ẋ_b))²       (the arm, per DOF)
+    m*_j       = clip(ρ K̂_j⁺ T_j / R_d,j, m(0)_j, m_max,j)         (the schedule)
+    rise:  Δm_j += min(m*_j − m_j, s_j),  s from eq. (22)'s budget with its guards
+    fall:  Δm_j −= min(m_j − m*_j, a_r h R_d,j m_j² / |F_j|)         (a return not felt)
+    d = R_d ⊙ m                                                      (eq. 25)
+
+**The estimator.** The arm is a spring-damper on the hand's intended motion,
+``F = K_h (x_h − x) + D_h (ẋ_h − ẋ)``; the intended motion is slow (below ~2 Hz), so above
+the ``estimator_band`` the force answers the end-effector's own motion alone:
+``F_b = −K_h x_b − D_h ẋ_b``. The measured velocity is integrated to a displacement, and the
+displacement, the velocity and the sensed wrench all pass the same 4th-order Butterworth
+high-pass (2nd order leaves enough of a 0.6 Hz, 30 mm voluntary motion to bias ``K̂`` by a
+factor 2); the regressors then pass the F/T sensor's own low-pass and delay, so that force and
+motion are compared at the same instant. An exponentially weighted least squares with time
+constant ``estimator_time`` gives ``K̂, D̂``. A growing oscillation is no problem for the
+time-domain fit (a frequency-domain ratio at the peak frequency reads ``K + D σ`` for a
+growth rate ``σ``).
+
+**Excitation: the probe.** With nothing moving in the band, the only motion there is the one
+the sensor's noise drives through the admittance itself, and the fit then returns the
+controller's own impedance (8–30 N/m for a 250 N/m arm), not the arm. A sinusoidal probe of
+``probe_amplitude`` [m] (``/ 0.1 m`` rad on a rotational DOF) at ``probe_frequency`` added to
+the reference pose (not to the admittance's state: the port's energy accounting is
+unchanged) is motion the arm answers and the noise does not drive: with 20 µm at 13 Hz the
+fit reads a relaxed 250 N/m arm at 170–340 N/m and sees a stiffening before the loop rings.
+At 7 Hz it shook the loop's own mode; 13 Hz lies above it and within the position loop's
+bandwidth. ``probe_amplitude`` 0 turns it off.
+
+**The guarantee.** Every increase goes through
+:func:`drake_admittance.core.adapter.guarded_increment` with weights over the DOFs that
+climb, at the velocity the tank books it (``v_{i+1}`` from the wrench this block reads), so no
+tick spends more than eq. (22) allows and the tank never has a deficit. Decreases free energy
+(the tank books them with ``φ``). ψ (eq. 9) is computed and compared against the tuned ε as the
+paper's detector: the ``detected`` flag (logged, and counted by the metrics) is that detector's;
+the schedule does not use it.
+
+Units: inertia kg·m² or kg, damping N·m·s/rad or N·s/m, stiffness N·m/rad or N/m, energy J,
+velocity rad/s or m/s, times s, frequencies Hz; ψ, ε, ρ dimensionless.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from drake_admittance.core import _validate
+from drake_admittance.core.adapter import guarded_increment
+
+#: the quality factor of the estimator's two band-passes at the probe frequency [-]: an 8 Hz
+#: ringing of the loop beside a 13 Hz probe passes at a tenth
+PROBE_Q = 2.0
+
+#: the least-squares estimator's prior (no probe), in motion [m]: one tick of it, toward
+#: K = D = 0
+PRIOR_MOTION_M = 1e-6
+
+#: the grip radius [m] at which a rotational DOF's probe and return limit match the
+#: translational ones (the metrics' 0.1 m: ω × 0.1 m is the speed a hand feels)
+GRIP_RADIUS_M = 0.1
+
+
+def butterworth_lowpass2(fc: float, h: float) -> tuple:
+    """One biquad ``(b0, b1, b2, a1, a2)`` of a 2nd-order Butterworth low-pass at ``fc`` [Hz]
+    for period ``h`` [s] (bilinear transform, pre-warped)."""
+    k = math.tan(math.pi * fc * h)
+    n = 1.0 / (1.0 + math.sqrt(2.0) * k + k * k)
+    return (k * k * n, 2.0 * k * k * n, k * k * n, 2.0 * (k * k - 1.0) * n,
+            (1.0 - math.sqrt(2.0) * k + k * k) * n)  # fmt: skip
+
+
+def resonant_bandpass2(fc: float, q: float, h: float) -> tuple:
+    """One biquad ``(b0, b1, b2, a1, a2)`` of a 2nd-order band-pass of unit peak gain at
+    ``fc`` [Hz] with quality factor ``q`` for period ``h`` [s] (bilinear, pre-warped)."""
+    k = math.tan(math.pi * fc * h)
+    n = 1.0 / (1.0 + k / q + k * k)
+    return (k / q * n, 0.0, -k / q * n, 2.0 * (k * k - 1.0) * n, (1.0 - k / q + k * k) * n)
+
+
+def noise_bandwidth(biquads, h: float) -> float:
+    """``∫₀^{1/(2h)} |H(f)|² df`` [Hz] of a cascade of biquads ``(b0, b1, b2, a1, a2)``."""
+    f = np.linspace(0.0, 0.5 / h, 20001)
+    z = np.exp(-2j * np.pi * f * h)
+    H = np.ones_like(z)
+    for b0, b1, b2, a1, a2 in biquads:
+        H *= (b0 + b1 * z + b2 * z * z) / (1.0 + a1 * z + a2 * z * z)
+    return float(np.trapezoid(np.abs(H) ** 2, f))
+
+
+def butterworth_highpass4(fc: float, h: float) -> tuple:
+    """Two biquads ``((b0, b1, b2, a1, a2), ...)`` of a 4th-order Butterworth high-pass at
+    ``fc`` [Hz] for period ``h`` [s] (bilinear transform, pre-warped), for
+    ``y = b0 x + b1 x⁻¹ + b2 x⁻² − a1 y⁻¹ − a2 y⁻²``."""
+    k = math.tan(math.pi * fc * h)
+    out = []
+    for q in (1.0 / (2.0 * math.cos(math.pi / 8)), 1.0 / (2.0 * math.cos(3 * math.pi / 8))):
+        n = 1.0 / (1.0 + k / q + k * k)
+        out.append((n, -2.0 * n, n, 2.0 * (k * k - 1.0) * n, (1.0 - k / q + k * k) * n))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class ScheduledParams:
+    """Constant parameters of the ``scheduled`` strategy.
+
+    Attributes:
+        nominal_inertia: ``m(0)`` [kg·m², kg] (6,), positive.
+        nominal_damping: ``d(0)`` [N·m·s/rad, N·s/m] (6,), positive; ``R_d = d(0)/m(0)``.
+        velocity_bounds: ``Ẋ`` [rad/s, m/s] (6,), positive (eq. 6 and 22).
+        acceleration_bounds: ``Ẍ`` [rad/s², m/s²] (6,), positive (eq. 7).
+        max_inertia_step: ``m̄`` [kg·m², kg] (6,), positive: at most this per period (eq. 21).
+        min_energy: tank floor ``δ`` [J], positive.
+        threshold: ``ε`` of eq. (9), positive (the ``detected`` flag).
+        loop_lag: ``T`` [s] (rotational, translational), positive: the position loop's
+            effective lag, from ``drake-admittance identify``.
+        max_inertia: ``m_max`` [kg·m², kg] (6,), ≥ ``m(0)``: the schedule's cap.
+        period: control period ``h`` [s].
+        active_dofs: six booleans; inactive DOFs never adapt and do not enter ψ.
+        forgetting_factor: ``β ∈ (0, 1]`` per period (eq. 24): a fall closes ``1 − β`` of
+            the gap to the target per period.
+        stability_margin: ``ρ`` ≥ 1: the inertia kept, in critical inertias [-].
+        estimator_time: the estimator's memory [s], > 0.
+        estimator_band: the high-pass below which the hand's own motion lies [Hz], in
+            (0, 1/(2h)).
+        return_acceleration: ``a_r`` [m/s²], > 0: a fall changes the admittance's steady
+            speed ``F/(R_d m)`` by at most this per second (``a_r / 0.1 m`` rad/s² rotational).
+        probe_amplitude: the probe's amplitude [m] on the reference pose of each active DOF
+            (``/ 0.1 m`` rad rotational), ≥ 0 (0: off).
+        probe_frequency: the probe's frequency [Hz], in (0, 1/(2h)).
+        sensor_cutoff: the F/T sensor's first-order low-pass [Hz] (0: none), ≥ 0.
+        sensor_delay_ticks: the F/T sensor's delay [periods], ≥ 0.
+    """
+
+    nominal_inertia: tuple
+    nominal_damping: tuple
+    velocity_bounds: tuple
+    acceleration_bounds: tuple
+    max_inertia_step: tuple
+    min_energy: float
+    threshold: float
+    loop_lag: tuple
+    max_inertia: tuple = (1.0, 1.0, 1.0, 15.0, 15.0, 15.0)
+    period: float = 1e-3
+    active_dofs: tuple = (True,) * 6
+    forgetting_factor: float = 0.995
+    stability_margin: float = 1.5
+    estimator_time: float = 0.1
+    estimator_band: float = 4.0
+    return_acceleration: float = 0.15
+    probe_amplitude: float = 20e-6
+    probe_frequency: float = 13.0
+    sensor_cutoff: float = 0.0
+    sensor_delay_ticks: int = 0
+    m0: np.ndarray = field(init=False, repr=False, compare=False)
+    d0: np.ndarray = field(init=False, repr=False, compare=False)
+    damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
+    mask: np.ndarray = field(init=False, repr=False, compare=False)
+    velocity_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    acceleration_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    x_dot_bound: np.ndarray = field(init=False, repr=False, compare=False)
+    m_bar: np.ndarray = field(init=False, repr=False, compare=False)
+    m_max: np.ndarray = field(init=False, repr=False, compare=False)
+    critical_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    nominal_stiffness: np.ndarray = field(init=False, repr=False, compare=False)
+    return_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    probe: np.ndarray = field(init=False, repr=False, compare=False)
+    highpass: tuple = field(init=False, repr=False, compare=False)
+    forget: float = field(init=False, repr=False, compare=False)
+    sensor_pole: float = field(init=False, repr=False, compare=False)
+    prior: tuple = field(init=False, repr=False, compare=False)
+    probe_step: float = field(init=False, repr=False, compare=False)
+    instrument_power: float = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        """Validates every field and derives the per-tick constants.
+
+        long: one validation rule per field, then the derived constants, in one place."""
+        s = object.__setattr__
+        V = _validate
+        for name in ("nominal_inertia", "nominal_damping", "velocity_bounds",
+                     "acceleration_bounds", "max_inertia_step", "max_inertia"):  # fmt: skip
+            s(self, name, V.vector6(name, getattr(self, name)))
+        s(self, "forgetting_factor", V.forgetting_factor("forgetting_factor",
+                                                         self.forgetting_factor))  # fmt: skip
+        for name in ("min_energy", "threshold", "period", "estimator_time",
+                     "return_acceleration"):  # fmt: skip
+            s(self, name, V.scalar(name, getattr(self, name)))
+        s(self, "probe_amplitude", V.scalar("probe_amplitude", self.probe_amplitude,
+                                            allow_zero=True))  # fmt: skip
+        s(self, "sensor_cutoff", V.scalar("sensor_cutoff", self.sensor_cutoff, allow_zero=True))
+        nyquist = 0.5 / self.period
+        for name in ("estimator_band", "probe_frequency"):
+            f = V.scalar(name, getattr(self, name))
+            if not f < nyquist:
+                raise ValueError(f"{name}: must be below 1/(2h) = {nyquist:g} Hz, got {f} Hz")
+            s(self, name, f)
+        rho = V.scalar("stability_margin", self.stability_margin)
+        if not rho >= 1.0:
+            raise ValueError(f"stability_margin: ρ must be ≥ 1, got {rho}")
+        s(self, "stability_margin", rho)
+        lag = tuple(V.scalar("loop_lag", x) for x in self.loop_lag)
+        if len(lag) != 2:
+            raise ValueError(f"loop_lag: expected 2 numbers (rotational, translational), "
+                             f"got {self.loop_lag!r}")  # fmt: skip
+        s(self, "loop_lag", lag)
+        n = self.sensor_delay_ticks
+        if isinstance(n, bool) or not (isinstance(n, int | np.integer) and n >= 0):
+            raise ValueError(f"sensor_delay_ticks: must be an integer ≥ 0, got {n!r}")
+        s(self, "active_dofs", V.bools6("active_dofs", self.active_dofs))
+        m0, d0 = np.array(self.nominal_inertia), np.array(self.nominal_damping)
+        m_max = np.array(self.max_inertia)
+        if np.any(m_max < m0):
+            raise ValueError(f"max_inertia: every component must be ≥ nominal_inertia "
+                             f"{m0.tolist()}, got {m_max.tolist()}")  # fmt: skip
+        mask = np.array(self.active_dofs, dtype=float)
+        rot = np.arange(6) < 3
+        T = np.where(rot, lag[0], lag[1])
+        derived = {
+            "m0": m0,
+            "d0": d0,
+            "damping_ratio": d0 / m0,
+            "mask": mask,
+            "velocity_gain": mask * (d0 / m0) / np.array(self.velocity_bounds),
+            "acceleration_gain": mask / np.array(self.acceleration_bounds),
+            "x_dot_bound": np.array(self.velocity_bounds),
+            "m_bar": np.array(self.max_inertia_step),
+            "m_max": m_max,
+            # m* = ρ K̂ T / R_d: the critical inertia per unit stiffness, times ρ
+            "critical_gain": mask * rho * T / (d0 / m0),
+            # the stiffness m(0) holds with the margin ρ [N·m/rad, N/m]
+            "nominal_stiffness": m0 * (d0 / m0) / (rho * T),
+            # |Δm| ≤ return_gain m² / |F| per tick: a_r h R_d (a_r / r on rotational DOFs)
+            "return_gain": np.where(rot, self.return_acceleration / GRIP_RADIUS_M,
+                                    self.return_acceleration) * self.period * (d0 / m0),
+            "probe": mask * np.where(rot, self.probe_amplitude / GRIP_RADIUS_M,
+                                     self.probe_amplitude),
+        }  # fmt: skip
+        for k, a in derived.items():
+            a.setflags(write=False)
+            s(self, k, a)
+        high = butterworth_highpass4(self.estimator_band, self.period)
+        if self.probe_amplitude > 0.0:  # and two resonant band-passes at the probe
+            bp = resonant_bandpass2(self.probe_frequency, PROBE_Q, self.period)
+            s(self, "highpass", high + (bp, bp))
+        else:
+            lowpass = min(2.0 * self.probe_frequency, 0.45 / self.period)
+            s(self, "highpass", high + (butterworth_lowpass2(lowpass, self.period),) * 2)
+        w_p = 2.0 * math.pi * self.probe_frequency
+        prior = np.where(rot, PRIOR_MOTION_M / GRIP_RADIUS_M, PRIOR_MOTION_M) ** 2
+        s(self, "prior", (prior, prior * w_p * w_p))
+        s(self, "probe_step", w_p * self.period)  # the probe's phase per tick [rad]
+        lam = math.exp(-self.period / self.estimator_time)
+        # Σ λ^{2k} z² ≈ 1 / (2 (1 − λ²)), times 1 / (B h) for the residual's band: the sum of
+        # a narrow-band noise of variance σ² has the variance of white noise of density
+        # σ² / B, B = ∫ |H|² df the estimator's noise bandwidth [Hz]
+        B = noise_bandwidth(self.highpass, self.period)
+        s(self, "instrument_power", 1.0 / (2.0 * (1.0 - lam * lam) * B * self.period))
+        s(self, "forget", math.exp(-self.period / self.estimator_time))
+        pole = math.exp(-2.0 * math.pi * self.sensor_cutoff * self.period)
+        s(self, "sensor_pole", pole if self.sensor_cutoff > 0.0 else 0.0)
+
+
+#: estimator state per DOF: x and the probe's phase, the band-pass states of x, ẋ, F (4 biquads
+#: × 2 each), the regressors' sensor low-pass (x, ẋ), and the fit's sums (7)
+_EST_ROWS = 2 + 24 + 2 + 7 + 4
+
+
+class ScheduledState(NamedTuple):
+    """State at tick ``i`` (6-vectors; units of :class:`ScheduledParams`):
+
+    delta_inertia ``Δm_i``; inertia ``m_i``; damping ``d_i``; previous_inertia ``m_{i−1}``;
+    stiffness ``K̂_i`` and arm_damping ``D̂_i`` (0 on inactive DOFs); confidence: the fit's
+    share of the band force it explains, in [0, 1]; target ``m*_i``; psi, detected: ψ and
+    ψ > ε of the previous tick's inputs; estimator: ``(_EST_ROWS, 6)`` filter and sum states;
+    delay: ``(2 × sensor_delay_ticks, 6)`` the regressors' delay line (oldest first)."""
+
+    delta_inertia: np.ndarray
+    inertia: np.ndarray
+    damping: np.ndarray
+    previous_inertia: np.ndarray
+    stiffness: np.ndarray
+    arm_damping: np.ndarray
+    confidence: np.ndarray
+    target: np.ndarray
+    psi: float
+    detected: bool
+    estimator: np.ndarray
+    delay: np.ndarray
+
+
+def scheduled_initial_state(params: ScheduledParams) -> ScheduledState:
+    """At rest at ``m(0)``: nothing estimated yet."""
+    z = np.zeros(6)
+    return ScheduledState(
+        z, params.m0.copy(), params.d0.copy(), params.m0.copy(), z.copy(), z.copy(), z.copy(),
+        params.m0.copy(), 0.0, False, np.zeros((_EST_ROWS, 6)),
+        np.zeros((2 * params.sensor_delay_ticks, 6)),
+    )  # fmt: skip
+
+
+def probe_offset(params: ScheduledParams, t: float) -> np.ndarray:
+    """The probe on the reference pose at ``t`` [s]: ``[θ (3) rad, p (3) m]`` (6,)."""
+    return params.probe * math.sin(2.0 * math.pi * params.probe_frequency * t)
+
+
+def _biquad(c, x, s1, s2):
+    """One transposed direct-form II biquad step on 6-vectors: ``(y, s1', s2')``."""
+    b0, b1, b2, a1, a2 = c
+    y = b0 * x + s1
+    return y, b1 * x - a1 * y + s2, b2 * x - a2 * y
+
+
+def estimate_step(params: ScheduledParams, est: np.ndarray, delay: np.ndarray,
+                  measured_velocity, wrench):  # fmt: skip
+    """One period of the stiffness estimator: ``(est', delay', K̂, D̂, confidence)`` from the
+    measured ``ẋ_i`` [rad/s, m/s] and the sensed ``F_i`` [N·m, N] (6,) (module docstring).
+
+    With the probe on, an instrumental-variable fit: the force and the motion are projected
+    on the probe's own ``sin``/``cos`` (the probe is known and the sensor's noise is not in
+    it), so neither the noise the admittance turns into motion nor a force transient that
+    does not come from the probe biases ``K̂, D̂``; ``confidence`` is the share of the band
+    motion that is the probe's. Without it, least squares on all the band's content
+    (``confidence``: the share of the band force it explains)."""
+    p = params
+    e = est.copy()
+    x = e[0] + p.period * measured_velocity  # as the discrete plant integrates: x at t_i
+    e[0] = x
+    outs = []
+    for k, signal in enumerate((x, measured_velocity, wrench)):
+        r = 2 + 8 * k
+        y = signal
+        for j, c in enumerate(p.highpass):  # the high-pass, then the band around the probe
+            y, e[r + 2 * j], e[r + 2 * j + 1] = _biquad(c, y, e[r + 2 * j], e[r + 2 * j + 1])
+        outs.append(y)
+    xb, vb, Fb = outs
+    a = p.sensor_pole  # the regressors through the sensor's low-pass ...
+    if a > 0.0:
+        e[26] = a * e[26] + (1.0 - a) * xb
+        e[27] = a * e[27] + (1.0 - a) * vb
+        xb, vb = e[26], e[27]
+    d = delay
+    if d.shape[0]:  # ... and its delay (the line holds the last sensor_delay_ticks ticks)
+        d, xb, vb = np.vstack([d[2:], xb, vb]), d[0], d[1]
+    lam = p.forget
+    px, pv = -xb, -vb  # F_b = K px + D pv
+    if p.probe_amplitude > 0.0:
+        phase = e[1, 0]
+        z1, z2 = math.sin(phase), math.cos(phase)
+        e[1] = (phase + p.probe_step) % (2.0 * math.pi)
+        e[28] = lam * e[28] + z1 * px
+        e[29] = lam * e[29] + z1 * pv
+        e[30] = lam * e[30] + z2 * px
+        e[31] = lam * e[31] + z2 * pv
+        e[32] = lam * e[32] + z1 * Fb
+        e[33] = lam * e[33] + z2 * Fb
+        e[34] = lam * e[34] + px * px
+        A11, A12, A21, A22, b1, b2 = e[28], e[29], e[30], e[31], e[32], e[33]
+        # the a-priori residual's mean square, with the last estimate: what the probe's
+        # answer does not explain (noise, other motion), the estimate's own uncertainty
+        res = Fb - (e[35] * px + e[36] * pv)
+        e[37] = lam * e[37] + (1.0 - lam) * res * res
+        det = A11 * A22 - A12 * A21
+        coherent = 2.0 * (1.0 - lam) * (A11 * A11 + A21 * A21)  # the probe's share of px²
+        conf = np.clip(coherent / np.where(e[34] > 0.0, e[34], np.inf), 0.0, 1.0)
+        # a response at the probe's frequency alone has det = |A₁| |A₂|; far below, other
+        # motion beats with the probe in the sums: keep the last estimate
+        scale = np.hypot(A11, A21) * np.hypot(A12, A22)
+        ok = (det > 0.5 * scale) & (scale > 0.0) & (p.mask > 0)
+        safe = np.where(ok, det, 1.0)
+        K = np.where(ok, (A22 * b1 - A12 * b2) / safe, e[35])
+        D = np.where(ok, (A11 * b2 - A21 * b1) / safe, e[36])
+        e[35], e[36] = K, D
+        # standard error of K̂: σ_r² · [A⁻¹ S A⁻ᵀ]₁₁, S = Σ λ^{2k} z zᵀ ≈ I / (2 (1 − λ²))
+        e[38] = np.where(ok, np.sqrt(e[37] * (A22 * A22 + A12 * A12) * p.instrument_power)
+                         / np.abs(safe), e[38])  # fmt: skip
+        return e, d, K, D, conf * (p.mask > 0)
+    e[28] = lam * e[28] + px * px
+    e[29] = lam * e[29] + px * pv
+    e[30] = lam * e[30] + pv * pv
+    e[31] = lam * e[31] + px * Fb
+    e[32] = lam * e[32] + pv * Fb
+    e[33] = lam * e[33] + Fb * Fb
+    Rxx, Rxv, Rvv, rx, rv, rFF = e[28], e[29], e[30], e[31], e[32], e[33]
+    # a prior of one tick of 1 µm of motion, toward K = D = 0: with nothing in the band (the
+    # first ticks) the fit reads no arm instead of dividing noise by noise
+    Rxx, Rvv = Rxx + p.prior[0], Rvv + p.prior[1]
+    det = Rxx * Rvv - Rxv * Rxv
+    ok = (det > 1e-300) & (p.mask > 0)
+    safe = np.where(ok, det, 1.0)
+    K = np.where(ok, (Rvv * rx - Rxv * rv) / safe, 0.0)
+    D = np.where(ok, (Rxx * rv - Rxv * rx) / safe, 0.0)
+    explained = K * rx + D * rv  # θᵀ r: the fitted share of Σ λ^k F_b²
+    conf = np.where(ok & (rFF > 0.0), np.clip(explained / np.where(rFF > 0, rFF, 1.0), 0, 1), 0)
+    return e, d, K, D, conf
+
+
+def scheduled_step(
+    params: ScheduledParams,
+    state: ScheduledState,
+    reference_velocity: np.ndarray,
+    reference_acceleration: np.ndarray,
+    measured_velocity: np.ndarray,
+    measured_acceleration: np.ndarray,
+    tank_energy: float,
+    wrench: np.ndarray,
+    admittance_velocity: np.ndarray | None = None,
+) -> ScheduledState:
+    """One period; returns the state at tick ``i+1`` (see the module docstring).
+
+    Args:
+        params: constants.
+        state: state at tick ``i``.
+        reference_velocity, reference_acceleration: the admittance's ``v_i, a_i`` [rad/s,
+            m/s; rad/s², m/s²] (6,) for ψ (delayed to the measurement's instant, if it is).
+        measured_velocity, measured_acceleration: ``ẋ_i, ẍ_i`` at E (6,).
+        tank_energy: ``T_i`` [J].
+        wrench: the sensed ``F_i`` [N·m, N] (6,) the admittance integrates.
+        admittance_velocity: the admittance's own ``v_i`` (None: ``reference_velocity``).
+    """
+    p = params
+    r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
+    r += p.velocity_gain * (reference_velocity - measured_velocity)
+    psi = math.sqrt(float(r @ r))
+    est, delay, K, D, conf = estimate_step(p, state.estimator, state.delay,
+                                           measured_velocity, wrench)  # fmt: skip
+    m = state.inertia
+    # the schedule follows K̂ where the arm is stiffer than m(0) holds by two standard errors
+    # of K̂ (the noise of a relaxed arm's estimate makes the robot no heavier), and wherever
+    # ψ > ε (the paper's detector: an oscillation the estimate has not caught up with)
+    sure = K - 2.0 * est[38] > p.nominal_stiffness
+    use = sure | (psi > p.threshold) | (p.probe_amplitude <= 0.0)
+    target = np.clip(p.critical_gain * np.maximum(np.where(use, K, 0.0), 0.0), p.m0, p.m_max)
+    dm = state.delta_inertia
+    # fall: toward the target by the forgetting factor β (eq. 24), the admittance's steady
+    # speed F/(R_d m) changing slowly
+    F = np.abs(wrench)
+    limit = np.where(F > 0.0, p.return_gain * m * m / np.where(F > 0.0, F, 1.0), np.inf)
+    fall = np.minimum((1.0 - p.forgetting_factor) * np.maximum(m - target, 0.0), limit)
+    held = dm - fall
+    # rise: toward the target within eq. (22)'s budget, booked at v_{i+1}
+    want = np.maximum(target - (p.m0 + held), 0.0) * p.mask
+    if want.any():
+        v = reference_velocity if admittance_velocity is None else admittance_velocity
+        weights = want / float(want.sum())
+        v_next = p.mask * (m * v + p.period * wrench) / (m + p.period * state.damping)
+        budget = guarded_increment(
+            m, state.previous_inertia, tank_energy, v, p.min_energy, p.x_dot_bound, p.m_bar,
+            2.0 * p.mask * weights, booking_velocity=v_next,
+        )  # fmt: skip
+        held = held + np.minimum(want, budget)
+    new_m = p.m0 + held
+    return ScheduledState(
+        held, new_m, p.damping_ratio * new_m, m, K, D, conf, target, psi,
+        psi > p.threshold, est, delay,
+    )  # fmt: skip
+
+
+__all__ = [
+    "ScheduledParams",
+    "ScheduledState",
+    "estimate_step",
+    "probe_offset",
+    "scheduled_initial_state",
+    "scheduled_step",
+]

@@ -1,0 +1,209 @@
+"""The ``scheduled`` strategy: its stiffness estimator against a known arm, its schedule, its
+LeafSystems (device under test) and a short closed loop."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from drake_admittance.core import scheduled as sc
+
+H = 1e-3
+X = 3
+M0 = (0.05, 0.05, 0.05, 0.5, 0.5, 0.5)
+D0 = (0.5, 0.5, 0.5, 5.0, 5.0, 5.0)
+
+
+def params(**kw):
+    base = dict(
+        nominal_inertia=M0, nominal_damping=D0, velocity_bounds=(3, 3, 3, 1.5, 1.5, 1.5),
+        acceleration_bounds=(30, 30, 30, 15, 15, 15), max_inertia_step=(0.5,) * 3 + (5,) * 3,
+        min_energy=0.1, threshold=0.2, loop_lag=(0.015, 0.015),
+        active_dofs=(False, False, False, True, False, False), sensor_cutoff=200.0,
+        sensor_delay_ticks=3,
+    )  # fmt: skip
+    base.update(kw)
+    return sc.ScheduledParams(**base)
+
+
+def arm_log(K, D, seconds=2.0, noise=0.02, seed=0, probe=13e-6, f_p=13.0, delay=3, cut=200.0):
+    """A hand of stiffness ``K`` [N/m] and damping ``D`` [N·s/m] on x holding a handle that
+    follows a slow voluntary motion (50 mm at 0.3 Hz, tracked with a 20 ms lag) plus a probe
+    response of ``probe`` [m] at ``f_p`` [Hz]; the force as an F/T sensor gives it (first-order
+    low-pass at ``cut`` Hz, ``delay`` ticks, white noise ``noise`` [N]). Returns ``(v, F)``
+    (N, 6): the measured velocity and the sensed wrench, row by row as the block reads them."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(int(seconds / H)) * H
+    xh = 0.05 * np.sin(2 * math.pi * 0.3 * t)
+    vh = 0.05 * 2 * math.pi * 0.3 * np.cos(2 * math.pi * 0.3 * t)
+    x = 0.05 * np.sin(2 * math.pi * 0.3 * (t - 0.02)) + probe * np.sin(2 * math.pi * f_p * t + 0.7)
+    v = np.r_[0.0, np.diff(x) / H]  # the plant's semi-implicit Euler: x_n = x_{n−1} + h v_n
+    x = np.cumsum(v) * H + x[0]
+    F = K * (xh - x) + D * (vh - v)
+    a = math.exp(-2 * math.pi * cut * H)
+    Fs = np.zeros_like(F)
+    for i in range(1, len(F)):
+        Fs[i] = a * Fs[i - 1] + (1 - a) * F[i]
+    Fs = np.r_[np.zeros(delay), Fs[: len(F) - delay]] + noise * rng.normal(size=len(F))
+    V, W = np.zeros((len(t), 6)), np.zeros((len(t), 6))
+    V[:, X], W[:, X] = v, Fs
+    return V, W
+
+
+def estimate(p, V, W):
+    e = np.zeros((sc._EST_ROWS, 6))
+    d = np.zeros((2 * p.sensor_delay_ticks, 6))
+    out = []
+    for v, F in zip(V, W, strict=True):
+        e, d, K, D, conf = sc.estimate_step(p, e, d, v, F)
+        out.append((K[X], D[X], conf[X], e[38, X]))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("K, D", [(250.0, 15.0), (1500.0, 50.0), (4000.0, 60.0)])
+def test_the_estimator_reads_the_arm_through_the_sensor(K, D):
+    """IV fit on the probe: within 12 % of K and D over the last second (the noise of a
+    0.02 N sensor through 0.1 s of memory), the scatter it reports covering what it shows."""
+    p = params()
+    est = estimate(p, *arm_log(K, D))
+    last = est[1000:]
+    assert abs(np.mean(last[:, 0]) - K) < 0.12 * K + 30.0
+    assert abs(np.mean(last[:, 1]) - D) < 0.12 * D + 2.0
+    assert np.median(last[:, 3]) > 0.5 * np.std(last[:, 0])  # σ_K is not overconfident
+    assert np.median(last[:, 2]) > 0.5  # most of the band motion is the probe
+
+
+def test_without_the_sensor_model_the_estimate_is_biased():
+    """The regressors must pass the sensor's low-pass and delay: without them (a 4 ms phase
+    error at 13 Hz) a 1500 N/m, 50 N·s/m arm reads over 30 % stiff; noise-free."""
+    V, W = arm_log(1500.0, 50.0, noise=0.0)
+    good = estimate(params(), V, W)[1000:, 0].mean()
+    bad = estimate(params(sensor_cutoff=0.0, sensor_delay_ticks=0), V, W)[1000:, 0].mean()
+    assert abs(good - 1500.0) < 0.02 * 1500.0
+    assert bad > 1.3 * 1500.0
+
+
+def test_the_schedule_keeps_rho_critical_inertias_within_the_budget():
+    """A stiff arm (1500 N/m): the inertia goes to ρ K T / R_d = 1.5 · 1500 · 0.015 / 10
+    = 3.4 kg (within the estimate's scatter), every rise within eq. (22)'s budget at
+    ``2 (T − δ)/Ẋ²`` per tick; a relaxed arm (250 N/m, below what m(0) holds with the
+    margin: 222 N/m · (10 / 0.015 / 1.5) ... i.e. ``nominal_stiffness``) leaves m at m(0)."""
+    p = params()
+    assert p.nominal_stiffness[X] == pytest.approx(0.5 * 10.0 / (1.5 * 0.015))
+    for K, D, expect in ((1500.0, 50.0, 1.5 * 1500.0 * 0.015 / 10.0), (150.0, 15.0, 0.5)):
+        V, W = arm_log(K, D, seconds=1.5)
+        s = sc.scheduled_initial_state(p)
+        z = np.zeros(6)
+        most = 2.0 * (2.0 - 0.1) / 1.5**2
+        for v, F in zip(V, W, strict=True):
+            nxt = sc.scheduled_step(p, s, z, z, v, z, 2.0, F, z)
+            assert np.all(nxt.inertia - s.inertia <= most + 1e-12)
+            s = nxt
+        assert s.inertia[X] == pytest.approx(expect, rel=0.25), (K, s.inertia[X])
+
+
+def test_a_fall_closes_one_minus_beta_of_the_gap():
+    """Above its target the inertia falls by ``(1 − β)`` of the gap per tick (no wrench: no
+    limit on the return)."""
+    p = params(forgetting_factor=0.99)
+    s = sc.scheduled_initial_state(p)
+    m = np.array(M0)
+    m[X] = 3.0
+    s = s._replace(delta_inertia=m - M0, inertia=m, previous_inertia=m.copy(),
+                   damping=p.damping_ratio * m)  # fmt: skip
+    z = np.zeros(6)
+    nxt = sc.scheduled_step(p, s, z, z, z, z, 2.0, z, z)
+    assert nxt.inertia[X] == pytest.approx(3.0 - 0.01 * 2.5)
+
+
+def test_bad_arguments_name_the_argument():
+    for kw, name in [({"stability_margin": 0.9}, "stability_margin"),
+                     ({"loop_lag": (0.01,)}, "loop_lag"), ({"probe_frequency": 600.0},
+                     "probe_frequency"), ({"sensor_delay_ticks": -1}, "sensor_delay_ticks"),
+                     ({"max_inertia": (1, 1, 1, 0.1, 15, 15)}, "max_inertia")]:  # fmt: skip
+        with pytest.raises(ValueError, match=f"^{name}"):
+            params(**kw)
+
+
+def _system(**kw):
+    from drake_admittance.systems.scheduled_adapter import ScheduledAdapter
+
+    p = params(**kw)
+    sys_ = ScheduledAdapter(p)
+    ctx = sys_.CreateDefaultContext()
+    return p, sys_, ctx
+
+
+def test_system_update_is_the_core_step():
+    p, sys_, ctx = _system()
+    V, W = arm_log(1500.0, 50.0, seconds=1.0)
+    z = np.zeros(6)
+    for name in ("reference_velocity", "reference_acceleration", "measured_acceleration",
+                 "velocity"):  # fmt: skip
+        sys_.GetInputPort(name).FixValue(ctx, z)
+    sys_.GetInputPort("tank_energy").FixValue(ctx, [2.0])
+    s = sc.scheduled_initial_state(p)
+    for v, F in zip(V, W, strict=True):
+        sys_.GetInputPort("measured_velocity").FixValue(ctx, v)
+        sys_.GetInputPort("wrench").FixValue(ctx, F)
+        ctx.SetDiscreteState(sys_.EvalUniquePeriodicDiscreteUpdate(ctx))
+        ctx.SetTime(ctx.get_time() + H)
+        s = sc.scheduled_step(p, s, z, z, v, z, 2.0, F, z)
+    got = sys_.get_state(ctx)
+    np.testing.assert_allclose(got.inertia, s.inertia, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(got.stiffness, s.stiffness, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(sys_.GetOutputPort("arm_stiffness").Eval(ctx), s.stiffness,
+                               rtol=1e-12, atol=1e-9)  # fmt: skip
+    assert got.inertia[X] > 1.0  # the stiff arm raised it
+    probe = sys_.GetOutputPort("probe").Eval(ctx)
+    np.testing.assert_allclose(probe, sc.probe_offset(p, ctx.get_time()), atol=1e-15)
+    # stopped: nothing moves, nothing is detected
+    sys_.GetInputPort("stopped").FixValue(ctx, [1.0])
+    m = sys_.GetOutputPort("inertia").Eval(ctx).copy()
+    for _ in range(20):
+        ctx.SetDiscreteState(sys_.EvalUniquePeriodicDiscreteUpdate(ctx))
+    np.testing.assert_array_equal(sys_.GetOutputPort("inertia").Eval(ctx), m)
+    assert sys_.GetOutputPort("detected").Eval(ctx)[0] == 0.0
+
+
+def test_probed_pose_adds_the_probe():
+    from drake_admittance.core.admittance import rotation_exp
+    from drake_admittance.systems.scheduled_adapter import ProbedPose
+
+    sys_ = ProbedPose()
+    ctx = sys_.CreateDefaultContext()
+    R = rotation_exp(np.array([0.1, -0.2, 0.3]))
+    pose = np.r_[0.4, 0.1, 0.6, R.reshape(9)]
+    probe = np.r_[1e-3, 0.0, -2e-3, 1e-5, -2e-5, 3e-5]
+    sys_.get_pose_input_port().FixValue(ctx, pose)
+    sys_.get_probe_input_port().FixValue(ctx, probe)
+    out = sys_.get_pose_output_port().Eval(ctx)
+    np.testing.assert_allclose(out[:3], pose[:3] + probe[3:], atol=1e-15)
+    np.testing.assert_allclose(out[3:].reshape(3, 3), rotation_exp(probe[:3]) @ R, atol=1e-15)
+
+
+@pytest.mark.slow
+def test_fig2_scheduled_reads_the_arm_and_stays_passive():
+    """fig2 with ``scheduled`` (ε 0.13): the logged estimate is within 25 % of the scripted
+    arm over each stiff hold's last 0.8 s, the inertia rises while the arm is stiff and is
+    back near m(0) by the run's end, and the port is passive with no tick over budget."""
+    from drake_admittance.scenario import load_scenario, with_overrides
+    from drake_admittance.simulation import run_scenario
+
+    s = with_overrides(load_scenario("fig2"), **{"controller.strategy": "scheduled",
+                       "controller.threshold": 0.13})  # fmt: skip
+    r = run_scenario(s, progress=False)
+    a, m = r.arrays, r.metrics
+    t = a["t"]
+    for begin, end in ((2.7, 3.5), (7.4, 8.2)):
+        w = (t > begin) & (t < end)
+        ratio = np.mean(a["arm_stiffness"][w, X]) / np.mean(a["human_stiffness"][w, X])
+        assert 0.75 < ratio < 1.25, ratio
+        assert a["inertia"][w, X].min() > 1.2  # heavier while stiff (2.4× m(0))
+    assert a["inertia"][-1, X] < 1.1 * 0.5
+    assert m["passivity_violations"] == 0 and m["deficit"] == 0.0
+    assert m["budget_violations"] == 0
+    assert dataclasses.is_dataclass(r.scenario)
