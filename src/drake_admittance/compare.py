@@ -75,6 +75,7 @@ COLUMNS = [
     ("passivity_violations", "violations", "{:d}"),
     ("passivity_margin_min", "margin min [J]", "{:.2e}"),
     ("deficit", "deficit [J]", "{:.1e}"),
+    ("budget_violations", "over budget", "{:d}"),
     ("protective_stop_time", "protective stop", "{:.3f}"),
 ]
 #: Per-window figures copied from the metrics into a row's ``windows``.
@@ -115,6 +116,7 @@ RUN_KEYS = (
     "passivity_margin_min",
     "passivity_violations",
     "deficit",
+    "budget_violations",
     "completed",
     "error",
     "wall_time_s",
@@ -337,6 +339,7 @@ def summary_table(result: dict, strategies=("paper", "robust")) -> str:
         lines.append("| " + " | ".join(cells) + " |")
     viol = sum(int(r.get("passivity_violations") or 0) for r in result["rows"])
     deficit = sum(float(r.get("deficit") or 0.0) for r in result["rows"])
+    over = sum(int(r.get("budget_violations") or 0) for r in result["rows"])
     lines.append("")
     lines.append(
         f'Envelope and residual in mm/s, settle in s ("osc.": still oscillating, "stop": '
@@ -344,7 +347,7 @@ def summary_table(result: dict, strategies=("paper", "robust")) -> str:
         "false det.: detection ticks more than 1 s from every stiff window. "
         f"Over all {len(result['rows'])} runs "
         f"({', '.join(result['strategies'])}): {viol} passivity violations, deficit "
-        f"{deficit:.1e} J."
+        f"{deficit:.1e} J, {over} ticks over eq. (22)'s budget."
     )
     return "\n".join(lines)
 
