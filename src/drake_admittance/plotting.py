@@ -33,9 +33,13 @@ def plot_fig2(
     j = first_active_dof(active)
     axis = DOF_NAMES[j]
     unit = "rad/s" if j < 3 else "m/s"
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, constrained_layout=True)
+    estimate = "arm_stiffness" in arrays  # the scheduled strategy: (c) the arm, estimated
+    rows = 3 if estimate else 2
+    fig, axes = plt.subplots(rows, 1, figsize=(10, 6.5 + 2.5 * estimate), sharex=True,
+                             constrained_layout=True)  # fmt: skip
+    ax1, ax2 = axes[0], axes[1]
     windows = stiff_windows_of_run(arrays, scenario) if t.size else []
-    for ax in (ax1, ax2):
+    for ax in axes:
         for w in windows:
             ax.axvspan(w["stiff_begin"], w["stiff_end"], color="gold", alpha=0.25, lw=0)
             ax.axvspan(w["stiff_end"], w["end"], color="gold", alpha=0.1, lw=0)
@@ -105,8 +109,30 @@ def plot_fig2(
     h1, l1 = ax2.get_legend_handles_labels()
     h2, l2 = ax3.get_legend_handles_labels()
     ax2.legend(h1 + h2, l1 + l2, loc="upper right", fontsize=8)
+    if estimate:
+        _plot_estimate(axes[2], arrays, j)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _plot_estimate(ax, arrays: dict, j: int) -> None:
+    """(c) of :func:`plot_fig2`: the arm's stiffness on DOF ``j`` as scripted and as the
+    ``scheduled`` strategy estimated it, beside the inertia it scheduled."""
+    t = arrays["t"]
+    unit = "N·m/rad" if j < 3 else "N/m"
+    ax.plot(t, arrays["human_stiffness"][:, j], color="k", lw=1.0, label="arm K_h (scripted)")
+    ax.plot(t, arrays["arm_stiffness"][:, j], color="tab:orange", lw=0.8,
+            label="arm K̂_h (estimated)")  # fmt: skip
+    top = float(np.nanmax(arrays["human_stiffness"][:, j])) * 1.5 + 1e-9
+    ax.set_ylim(-0.1 * top, top)
+    ax.set_ylabel(f"arm stiffness [{unit}]")
+    ax.set_xlabel("t [s]")
+    ax4 = ax.twinx()
+    ax4.plot(t, arrays["inertia"][:, j], color="tab:blue", lw=1.0, label="inertia m")
+    ax4.set_ylabel("inertia [kg]" if j >= 3 else "inertia [kg·m²]", color="tab:blue")
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax4.get_legend_handles_labels()
+    ax.legend(h1 + h2, l1 + l2, loc="upper right", fontsize=8)
 
 
 def _window_figures(arrays: dict, scenario) -> list:

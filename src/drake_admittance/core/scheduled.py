@@ -180,6 +180,7 @@ class ScheduledParams:
     sensor_pole: float = field(init=False, repr=False, compare=False)
     prior: tuple = field(init=False, repr=False, compare=False)
     probe_step: float = field(init=False, repr=False, compare=False)
+    active: tuple = field(init=False, repr=False, compare=False)  # indices of active DOFs
     instrument_power: float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -260,6 +261,7 @@ class ScheduledParams:
         prior = np.where(rot, PRIOR_MOTION_M / GRIP_RADIUS_M, PRIOR_MOTION_M) ** 2
         s(self, "prior", (prior, prior * w_p * w_p))
         s(self, "probe_step", w_p * self.period)  # the probe's phase per tick [rad]
+        s(self, "active", tuple(k for k in range(6) if self.active_dofs[k]))
         lam = math.exp(-self.period / self.estimator_time)
         # Σ λ^{2k} z² ≈ 1 / (2 (1 − λ²)), times 1 / (B h) for the residual's band: the sum of
         # a narrow-band noise of variance σ² has the variance of white noise of density
@@ -272,7 +274,8 @@ class ScheduledParams:
 
 
 #: estimator state per DOF: x and the probe's phase, the band-pass states of x, ẋ, F (4 biquads
-#: × 2 each), the regressors' sensor low-pass (x, ẋ), and the fit's sums (7)
+#: × 2 states × 3 signals), the regressors' sensor low-pass (x, ẋ), the fit's sums (7), the
+#: last estimate (K̂, D̂), the residual's mean square and K̂'s standard error
 _EST_ROWS = 2 + 24 + 2 + 7 + 4
 
 
@@ -333,17 +336,18 @@ def estimate_step(params: ScheduledParams, est: np.ndarray, delay: np.ndarray,
     motion that is the probe's. Without it, least squares on all the band's content
     (``confidence``: the share of the band force it explains)."""
     p = params
+    if p.probe_amplitude > 0.0:
+        return _estimate_probe(p, est, delay, measured_velocity, wrench)
     e = est.copy()
     x = e[0] + p.period * measured_velocity  # as the discrete plant integrates: x at t_i
     e[0] = x
-    outs = []
-    for k, signal in enumerate((x, measured_velocity, wrench)):
-        r = 2 + 8 * k
-        y = signal
-        for j, c in enumerate(p.highpass):  # the high-pass, then the band around the probe
-            y, e[r + 2 * j], e[r + 2 * j + 1] = _biquad(c, y, e[r + 2 * j], e[r + 2 * j + 1])
-        outs.append(y)
-    xb, vb, Fb = outs
+    # x, ẋ, F stacked (3, 6) through the high-pass and the band around the probe: biquad j
+    # keeps its two states for the three signals in rows 2 + 6j … 7 + 6j
+    y = np.stack((x, measured_velocity, wrench))
+    for j, c in enumerate(p.highpass):
+        r = 2 + 6 * j
+        y, e[r : r + 3], e[r + 3 : r + 6] = _biquad(c, y, e[r : r + 3], e[r + 3 : r + 6])
+    xb, vb, Fb = y
     a = p.sensor_pole  # the regressors through the sensor's low-pass ...
     if a > 0.0:
         e[26] = a * e[26] + (1.0 - a) * xb
@@ -354,37 +358,6 @@ def estimate_step(params: ScheduledParams, est: np.ndarray, delay: np.ndarray,
         d, xb, vb = np.vstack([d[2:], xb, vb]), d[0], d[1]
     lam = p.forget
     px, pv = -xb, -vb  # F_b = K px + D pv
-    if p.probe_amplitude > 0.0:
-        phase = e[1, 0]
-        z1, z2 = math.sin(phase), math.cos(phase)
-        e[1] = (phase + p.probe_step) % (2.0 * math.pi)
-        e[28] = lam * e[28] + z1 * px
-        e[29] = lam * e[29] + z1 * pv
-        e[30] = lam * e[30] + z2 * px
-        e[31] = lam * e[31] + z2 * pv
-        e[32] = lam * e[32] + z1 * Fb
-        e[33] = lam * e[33] + z2 * Fb
-        e[34] = lam * e[34] + px * px
-        A11, A12, A21, A22, b1, b2 = e[28], e[29], e[30], e[31], e[32], e[33]
-        # the a-priori residual's mean square, with the last estimate: what the probe's
-        # answer does not explain (noise, other motion), the estimate's own uncertainty
-        res = Fb - (e[35] * px + e[36] * pv)
-        e[37] = lam * e[37] + (1.0 - lam) * res * res
-        det = A11 * A22 - A12 * A21
-        coherent = 2.0 * (1.0 - lam) * (A11 * A11 + A21 * A21)  # the probe's share of px²
-        conf = np.clip(coherent / np.where(e[34] > 0.0, e[34], np.inf), 0.0, 1.0)
-        # a response at the probe's frequency alone has det = |A₁| |A₂|; far below, other
-        # motion beats with the probe in the sums: keep the last estimate
-        scale = np.hypot(A11, A21) * np.hypot(A12, A22)
-        ok = (det > 0.5 * scale) & (scale > 0.0) & (p.mask > 0)
-        safe = np.where(ok, det, 1.0)
-        K = np.where(ok, (A22 * b1 - A12 * b2) / safe, e[35])
-        D = np.where(ok, (A11 * b2 - A21 * b1) / safe, e[36])
-        e[35], e[36] = K, D
-        # standard error of K̂: σ_r² · [A⁻¹ S A⁻ᵀ]₁₁, S = Σ λ^{2k} z zᵀ ≈ I / (2 (1 − λ²))
-        e[38] = np.where(ok, np.sqrt(e[37] * (A22 * A22 + A12 * A12) * p.instrument_power)
-                         / np.abs(safe), e[38])  # fmt: skip
-        return e, d, K, D, conf * (p.mask > 0)
     e[28] = lam * e[28] + px * px
     e[29] = lam * e[29] + px * pv
     e[30] = lam * e[30] + pv * pv
@@ -403,6 +376,71 @@ def estimate_step(params: ScheduledParams, est: np.ndarray, delay: np.ndarray,
     explained = K * rx + D * rv  # θᵀ r: the fitted share of Σ λ^k F_b²
     conf = np.where(ok & (rFF > 0.0), np.clip(explained / np.where(rFF > 0, rFF, 1.0), 0, 1), 0)
     return e, d, K, D, conf
+
+
+def _estimate_probe(p: ScheduledParams, est, delay, measured_velocity, wrench):
+    """:func:`estimate_step` with the probe on, on Python floats per active DOF (a numpy call
+    on a 6-vector costs as much as ~25 float operations, and this is ~120 of them per DOF);
+    inactive DOFs keep their state and read 0.
+
+    The sums project the band force and motion on the probe's ``sin``/``cos``; ``K̂, D̂``
+    solve the 2×2 system. A response at the probe's frequency alone has ``det = |A₁| |A₂|``;
+    far below it, other motion beats with the probe in the sums and the last estimate is
+    kept. ``K̂``'s standard error is ``σ_r [A⁻¹ S A⁻ᵀ]₁₁^½``, ``σ_r²`` the a-priori
+    residual's mean square (what the probe's answer does not explain) and ``S`` the
+    instrument's power over the residual's band."""
+    e = est.copy()
+    d = delay.copy()
+    n = d.shape[0] // 2
+    h, lam, a, ip = p.period, p.forget, p.sensor_pole, p.instrument_power
+    phase = float(e[1, 0])
+    z1, z2 = math.sin(phase), math.cos(phase)
+    e[1] = (phase + p.probe_step) % (2.0 * math.pi)
+    K6, D6, C6 = [0.0] * 6, [0.0] * 6, [0.0] * 6
+    vel, force = measured_velocity.tolist(), wrench.tolist()
+    for j in p.active:
+        col = e[:, j].tolist()
+        x = col[0] + h * vel[j]
+        col[0] = x
+        ys = [x, vel[j], force[j]]
+        for q, (b0, b1, b2, a1, a2) in enumerate(p.highpass):
+            r = 2 + 6 * q
+            for k in range(3):
+                yk = ys[k]
+                yo = b0 * yk + col[r + k]
+                col[r + k] = b1 * yk - a1 * yo + col[r + 3 + k]
+                col[r + 3 + k] = b2 * yk - a2 * yo
+                ys[k] = yo
+        xb, vb, Fb = ys
+        if a > 0.0:
+            col[26] = a * col[26] + (1.0 - a) * xb
+            col[27] = a * col[27] + (1.0 - a) * vb
+            xb, vb = col[26], col[27]
+        if n:
+            line = d[:, j].tolist()
+            d[:, j] = line[2:] + [xb, vb]
+            xb, vb = line[0], line[1]
+        px, pv = -xb, -vb
+        A11 = col[28] = lam * col[28] + z1 * px
+        A12 = col[29] = lam * col[29] + z1 * pv
+        A21 = col[30] = lam * col[30] + z2 * px
+        A22 = col[31] = lam * col[31] + z2 * pv
+        b1_ = col[32] = lam * col[32] + z1 * Fb
+        b2_ = col[33] = lam * col[33] + z2 * Fb
+        col[34] = lam * col[34] + px * px
+        res = Fb - (col[35] * px + col[36] * pv)
+        col[37] = lam * col[37] + (1.0 - lam) * res * res
+        det = A11 * A22 - A12 * A21
+        coherent = 2.0 * (1.0 - lam) * (A11 * A11 + A21 * A21)
+        conf = min(max(coherent / col[34], 0.0), 1.0) if col[34] > 0.0 else 0.0
+        scale = math.hypot(A11, A21) * math.hypot(A12, A22)
+        if det > 0.5 * scale and scale > 0.0:
+            col[35] = (A22 * b1_ - A12 * b2_) / det
+            col[36] = (A11 * b2_ - A21 * b1_) / det
+            col[38] = math.sqrt(col[37] * (A22 * A22 + A12 * A12) * ip) / abs(det)
+        e[:, j] = col
+        K6[j], D6[j], C6[j] = col[35], col[36], conf
+    return e, d, np.array(K6), np.array(D6), np.array(C6)
 
 
 def scheduled_step(
