@@ -57,6 +57,7 @@ BAD_SCENARIOS = {
         "faults:\n  events:\n    - {kind: nan, start: 1.0, duration: -0.1}\n",
         ["faults.events[0].duration", "non-negative"],
     ),
+    "one loop lag": ("robot:\n  loop_lag: [0.02]\n", ["robot.loop_lag", "2 positive"]),
     "YAML syntax error": ("duration: [1\n", ["line", "column"]),
     "not a mapping": ("- 1\n- 2\n", ["mapping"]),
 }
@@ -178,6 +179,9 @@ OTHER_SUBCOMMANDS_BAD = [
     ("tune", ["MISSING_FILE"]),
     ("tune", ["GARBAGE_NPZ"]),
     ("tune", ["BAD_YAML"]),
+    ("identify", ["--scenario", "BAD_YAML"]),
+    ("identify", ["--ratio-factor", "nan"]),
+    ("identify", ["--workers", "0"]),
     ("control", ["--nice", "21"]),
     ("control", ["--rt-priority", "100"]),
 ]

@@ -2,6 +2,7 @@
 synthetic data with a known answer; the scenario it writes; a slow closed-loop test that a
 slower, more delayed position loop gets a larger lag than the shipped one."""
 
+import json
 import math
 
 import numpy as np
@@ -9,8 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from drake_admittance import cli
 from drake_admittance import identify as ident
-from drake_admittance.scenario import load_scenario, with_overrides
+from drake_admittance.scenario import RobotParams, load_scenario, with_overrides
 
 H = 1e-3  # s
 
@@ -190,3 +192,173 @@ def test_static_loop_stiffness_is_kp_times_the_apparent_mass():
     assert ident.static_loop_stiffness(fast, 3) == pytest.approx(4 * x, rel=1e-9)
     # a hand of a few kN/m (N·m/rad: tens) is not negligible against the loop's own stiffness
     assert 1e3 < x < 1e6 and 10 < rz < 1e3
+
+
+def _synthetic_curves(T=0.025, Kp=None, nan_at=None):
+    """Searched curves as :func:`identify` makes them, m_crit from the law with the loop's
+    own stiffness ``Kp`` (per kind) in series, the hand damping check at half its help."""
+    Kp = Kp or {"translational": 1e4, "rotational": 60.0}
+    grids = {"translational": [500.0, 2000.0, 5000.0], "rotational": [5.0, 20.0, 80.0]}
+    kinds, curves = {}, []
+    for kind, Ks in grids.items():
+        kinds[kind] = {"dof": "x" if kind == "translational" else "rz", "stiffness": Ks,
+                       "damping_ratios": [10.0, 5.0], "static_loop_stiffness": 1.3 * Kp[kind],
+                       "check_hand_damping": 1.0}  # fmt: skip
+        for K in Ks:
+            for R, D in ((10.0, 0.0), (5.0, 0.0), (10.0, 1.0)):
+                m = (T * K * Kp[kind] / (K + Kp[kind]) - 0.5 * D) / R
+                if nan_at == (kind, K, R, D):
+                    m = math.nan
+                curves.append({"kind": kind, "stiffness": K, "damping_ratio": R,
+                               "hand_damping": D, "m_crit": m, "runs": [{}] * 4,
+                               "samples": [(0.98 * m, 0.1), (1.02 * m, -0.1)]})  # fmt: skip
+    return kinds, curves
+
+
+def test_summary_and_table_of_known_curves():
+    from drake_admittance.commands.identify import format_table
+
+    kinds, curves = _synthetic_curves()
+    r = ident.summarize(load_scenario("fig2"), kinds, curves, wall=1.0, quick=False, workers=2)
+    for kind, Kp in (("translational", 1e4), ("rotational", 60.0)):
+        k = r["kinds"][kind]
+        assert k["series"]["lag"] == pytest.approx(0.025, rel=0.01)
+        assert k["series"]["loop_stiffness"] == pytest.approx(Kp, rel=0.03)
+        assert k["lag_ratio_difference"] == pytest.approx(0.0, abs=1e-12)  # m ∝ 1/R_d
+        # the plain rule's T lies between the lags the stiffest and the softest point need
+        need = [row["lag_at_point"][0] for row in k["rows"]]
+        assert min(need) < k["lag"] < max(need) and k["max_relative"] > 0.05
+        # half of D_h helps, as built
+        assert [c["damping_share"] for c in k["hand_damping_check"]] == pytest.approx([0.5] * 3)
+    assert r["loop_lag"] == [r["kinds"]["rotational"]["lag"], r["kinds"]["translational"]["lag"]]
+    assert r["runs"] == 4 * len(curves)
+    text = format_table(r)
+    assert "robot.loop_lag" in text and "K_p" in text
+    json.dumps(ident.jsonable(r), allow_nan=False)  # strict JSON
+
+
+def test_summary_survives_an_unmeasured_point():
+    from drake_admittance.commands.identify import format_table
+
+    kinds, curves = _synthetic_curves(nan_at=("rotational", 20.0, 5.0, 0.0))
+    r = ident.summarize(load_scenario("fig2"), kinds, curves, wall=1.0, quick=False, workers=2)
+    row = r["kinds"]["rotational"]["rows"][1]
+    assert math.isnan(row["m_crit"][1]) and math.isfinite(row["m_crit"][0])
+    assert "—" in format_table(json.loads(json.dumps(ident.jsonable(r))))
+
+
+# --- the scenario it writes ---------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "name: a\nduration: 2.0\n",
+        "name: b\nrobot:\n  position_loop_frequency: 20  # Hz\nsensor:\n  delay_ticks: 2\n",
+        "# head\nrobot:\n    loop_lag: [0.1, 0.1]\n    command_delay_ticks: 3\n",
+        "robot:\n  loop_lag:\n    - 0.1\n    - 0.1\n  command_delay_ticks: 3\n",
+    ],
+)
+def test_written_scenario_loads_with_the_lag_and_keeps_the_rest(tmp_path, text):
+    src = tmp_path / "src.yaml"
+    src.write_text(text)
+    out = tmp_path / "out.yaml"
+    ident.write_scenario(src, [0.0123, 0.0234], out)
+    before, after = load_scenario(src), load_scenario(out)
+    assert after.robot.loop_lag == pytest.approx([0.0123, 0.0234], rel=1e-3)
+    assert with_overrides(after, **{"robot.loop_lag": before.robot.loop_lag}) == before
+    for line in text.splitlines():  # a text edit: comments and other fields stay
+        if "loop_lag" not in line and not line.strip().startswith("- 0.1"):
+            assert line in out.read_text()
+
+
+def test_flow_style_robot_falls_back_to_a_full_dump(tmp_path):
+    src = tmp_path / "src.yaml"
+    src.write_text("robot: {command_delay_ticks: 2}\n")
+    out = tmp_path / "out.yaml"
+    ident.write_scenario(src, [0.03, 0.04], out)
+    s = load_scenario(out)
+    assert s.robot.loop_lag == pytest.approx([0.03, 0.04]) and s.robot.command_delay_ticks == 2
+
+
+# --- the field and the command's bad input ------------------------------------------------
+
+
+@pytest.mark.parametrize("bad", [[0.02], [0.02, 0.0], [0.02, -1.0], [0.02, math.inf]])
+def test_loop_lag_is_validated(bad):
+    with pytest.raises(ValueError, match=r"robot\.loop_lag"):
+        with_overrides(load_scenario("fig2"), **{"robot.loop_lag": bad})
+
+
+def test_default_loop_lag_is_two_positive_lags():
+    lag = RobotParams().loop_lag
+    assert len(lag) == 2 and all(0.005 < v < 0.1 for v in lag)
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["--ratio-factor", "1"], ["--ratio-factor"]),
+        (["--ratio-factor", "-0.5"], ["--ratio-factor"]),
+        (["--workers", "0"], ["--workers"]),
+        (["--scenario", "no_such_scenario"], ["no_such_scenario"]),
+    ],
+)
+def test_bad_arguments_exit_2_naming_them(argv, words, capsys):
+    assert cli.main(["identify", *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and all(w in err for w in words)
+
+
+def test_bad_scenario_field_exits_2_naming_it(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("robot:\n  loop_lag: [0.02, -0.01]\n")
+    assert cli.main(["identify", "--scenario", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "robot.loop_lag" in err and len(err.strip().splitlines()) == 1
+
+
+# --- closed loop --------------------------------------------------------------------------
+
+SLOW_LOOP = """\
+# A slower, more delayed position loop than the LWR 4+'s (the shape of a frozen benchmark's,
+# built here): 20 Hz inverse dynamics, 8 Hz reference bandwidth, 3 + 2 ticks of delay.
+name: slow_loop
+robot:
+  position_loop_frequency: 20
+  reference_bandwidth: 8
+  command_delay_ticks: 3
+sensor:
+  delay_ticks: 2
+"""
+
+
+def _identify_quick(tmp_path, text, name, capsys, out=None):
+    src = tmp_path / f"{name}.yaml"
+    src.write_text(text)
+    argv = ["identify", "--scenario", str(src), "--quick", "--json"]
+    argv += ["--out", str(out)] if out is not None else []
+    assert cli.main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.slow
+def test_a_slower_more_delayed_loop_gets_a_larger_lag(tmp_path, capsys):
+    out = tmp_path / "identified.yaml"
+    slow = _identify_quick(tmp_path, SLOW_LOOP, "slow_loop", capsys, out)
+    default = _identify_quick(tmp_path, "name: lwr\n", "lwr", capsys)
+    # the loop's parts add 50 % of lag (2ζ/ω: 27.9 vs 18.6 ms and 11.1 vs 7.4 ms, 5 vs 2
+    # ticks of delay); the law with the loop's own stiffness in series sees it on both kinds
+    # (measured 37.4 vs 25.2 ms along x, 37.7 vs 25.3 ms about z)
+    for kind in ("translational", "rotational"):
+        s, d = slow["kinds"][kind], default["kinds"][kind]
+        assert s["series"]["lag"] > 1.3 * d["series"]["lag"], kind
+        assert s["series"]["max_relative"] < 0.05 and d["series"]["max_relative"] < 0.05
+        # the 20 Hz loop is also (20/30)² as stiff: K_p measured 4.2 vs 9.7 kN/m, 26 vs 60
+        assert s["series"]["loop_stiffness"] < 0.6 * d["series"]["loop_stiffness"], kind
+        assert all(m is not None and m > 0 for row in s["rows"] for m in row["m_crit"])
+    # the plain rule's T (robot.loop_lag) grows along x (measured 23.4 vs 20.1 ms); about z
+    # the softer wrist loop makes it smaller (docs/identify.md)
+    assert slow["loop_lag"][1] > 1.1 * default["loop_lag"][1]
+    assert load_scenario(out).robot.loop_lag == pytest.approx(slow["loop_lag"], rel=1e-3)
+    assert load_scenario(out).robot.position_loop_frequency == 20

@@ -29,6 +29,10 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     ),
     "compare": ("drake_admittance.commands.compare", "run every strategy side by side"),
     "sweep": ("drake_admittance.commands.sweep", "stability chart: human stiffness x inertia"),
+    "identify": (
+        "drake_admittance.commands.identify",
+        "measure the position loop's stability limit and its effective lag",
+    ),
     "bench": ("drake_admittance.commands.bench", "measure speed figures in one run"),
     "stress": ("drake_admittance.commands.stress", "many randomized runs, checked for passivity"),
     "teach": ("drake_admittance.commands.teach", "guide the robot and record the path it took"),

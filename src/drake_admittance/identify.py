@@ -39,8 +39,9 @@ logger = logging.getLogger(__name__)
 #: Arm stiffness grid, translational [N/m] and rotational [N·m/rad]: the range users meet.
 TRANSLATIONAL_STIFFNESS = (500.0, 1000.0, 2000.0, 3500.0, 5000.0)
 ROTATIONAL_STIFFNESS = (5.0, 10.0, 20.0, 40.0, 80.0)
-QUICK_TRANSLATIONAL_STIFFNESS = (1000.0, 4000.0)
-QUICK_ROTATIONAL_STIFFNESS = (10.0, 60.0)
+#: ``quick``: two of them, so a quick row compares with the full one.
+QUICK_TRANSLATIONAL_STIFFNESS = (1000.0, 3500.0)
+QUICK_ROTATIONAL_STIFFNESS = (10.0, 40.0)
 
 #: The second damping ratio, as a factor of the scenario's ``R_d`` [-]: ``T`` measured at both
 #: must agree if it is the loop's and not the damping's.
@@ -641,6 +642,90 @@ def _bracket_width(samples) -> float:
     return math.nan if br is None else br[1][0] / br[0][0] - 1.0
 
 
+def _ratio_lags(main: list[dict], Ks, ratios) -> list[float]:
+    """Each damping ratio's lag [s], fitted on the stiffnesses measured at every ratio (so the
+    fits compare); NaN where none was."""
+    common = [K for K in Ks if sum(c["stiffness"] == K for c in main) == len(ratios)]
+    lags = []
+    for R in ratios:
+        sub = [c for c in main if c["damping_ratio"] == R and c["stiffness"] in common]
+        try:
+            lags.append(fit_lag([c["stiffness"] for c in sub], [c["m_crit"] for c in sub],
+                                R, 0.0)["lag"])  # fmt: skip
+        except ValueError:
+            lags.append(math.nan)
+    return lags
+
+
+def _rows(main: list[dict], Ks, ratios, T: float) -> list[dict]:
+    """One row per stiffness: per damping ratio the measured ``m_crit``, the rule's
+    ``K T/R_d``, the relative residual, ``R_d m_crit/K`` (the lag that point alone needs),
+    the final bracket width and the runs ``(m, σ)``; NaN where not measured."""
+    rows = []
+    for K in Ks:
+        row = {"stiffness": K, "m_crit": [], "predicted": [], "relative_residual": [],
+               "lag_at_point": [], "bracket": [], "samples": [], "runs": 0}  # fmt: skip
+        for R in ratios:
+            c = next((c for c in main if c["stiffness"] == K and c["damping_ratio"] == R), None)
+            m = math.nan if c is None else c["m_crit"]
+            row["m_crit"].append(m)
+            row["predicted"].append(K * T / R)
+            row["relative_residual"].append((m - K * T / R) / m)
+            row["lag_at_point"].append(R * m / K)
+            row["bracket"].append(math.nan if c is None else _bracket_width(c["samples"]))
+            row["samples"].append([] if c is None else [list(p) for p in c["samples"]])
+            row["runs"] += 0 if c is None else len(c["runs"])
+        rows.append(row)
+    return rows
+
+
+def _damping_check(mine: list[dict], main: list[dict], T: float) -> list[dict]:
+    """The rule's ``D_h`` term against the runs with a hand damping: measured ``m_crit``, the
+    same stiffness's ``m_0`` without it, ``(K T − D_h)/R_d``, and the share of ``D_h`` that
+    acts like the admittance's own damping, ``R_d (m_0 − m_crit)/D_h`` (1 in the rule)."""
+    check = []
+    for c in (c for c in mine if c["hand_damping"] > 0.0):
+        K, D, R, m = c["stiffness"], c["hand_damping"], c["damping_ratio"], c["m_crit"]
+        pred = (K * T - D) / R
+        m0 = next(x["m_crit"] for x in main if x["stiffness"] == K and x["damping_ratio"] == R)
+        check.append({"stiffness": K, "hand_damping": D, "damping_ratio": R, "m_crit": m,
+                      "m_crit_without": m0, "predicted": pred,
+                      "relative_residual": (m - pred) / m, "damping_share": R * (m0 - m) / D,
+                      "samples": [list(p) for p in c["samples"]],
+                      "runs": len(c["runs"])})  # fmt: skip
+    return check
+
+
+def _summarize_kind(info: dict, mine: list[dict]) -> dict:
+    """One DOF kind's part of the result from its searched curves ``mine``."""
+    main = [c for c in mine if c["hand_damping"] == 0.0]
+    ratios, Ks = info["damping_ratios"], info["stiffness"]
+    fit = fit_lag([c["stiffness"] for c in main], [c["m_crit"] for c in main],
+                  [c["damping_ratio"] for c in main], 0.0)  # fmt: skip
+    T = fit["lag"]
+    by_ratio = _ratio_lags(main, Ks, ratios)
+    rows = _rows(main, Ks, ratios, T)
+    T1, T2 = by_ratio if len(ratios) == 2 else (T, T)
+    return {
+        "dof": info["dof"],
+        "static_loop_stiffness": info["static_loop_stiffness"],
+        "damping_ratios": ratios,
+        "lag": T,
+        "lag_by_ratio": by_ratio,
+        "lag_ratio_difference": (T2 - T1) / T1 if math.isfinite(T1) else math.nan,
+        "rms_relative": fit["rms_relative"],
+        "max_relative": fit["max_relative"],
+        "holds": _holding_range(Ks, [row["relative_residual"] for row in rows]),
+        "rows": rows,
+        "series": fit_series_lag(
+            [c["stiffness"] for c in main],
+            [c["m_crit"] for c in main],
+            [c["damping_ratio"] for c in main],
+        ),  # fmt: skip
+        "hand_damping_check": _damping_check(mine, main, T),
+    }
+
+
 def summarize(base, kinds: dict, curves: list[dict], *, wall: float, quick: bool,
               workers) -> dict:  # fmt: skip
     """The result dict of :func:`identify` from its searched ``curves``."""
@@ -658,73 +743,14 @@ def summarize(base, kinds: dict, curves: list[dict], *, wall: float, quick: bool
             "period": base.controller.period,
         },
         "quick": quick,
-        "kinds": {},
+        "kinds": {
+            kind: _summarize_kind(info, [c for c in curves if c["kind"] == kind])
+            for kind, info in kinds.items()
+        },
         "runs": sum(len(c["runs"]) for c in curves),
         "wall_s": wall,
         "workers": workers,
     }
-    for kind, info in kinds.items():
-        mine = [c for c in curves if c["kind"] == kind]
-        main = [c for c in mine if c["hand_damping"] == 0.0]
-        ratios = info["damping_ratios"]
-        Ks = info["stiffness"]
-        fit = fit_lag([c["stiffness"] for c in main], [c["m_crit"] for c in main],
-                      [c["damping_ratio"] for c in main], 0.0)  # fmt: skip
-        T = fit["lag"]
-        # each ratio's lag on the stiffnesses measured at every ratio: comparable fits
-        common = [K for K in Ks if sum(c["stiffness"] == K for c in main) == len(ratios)]
-        by_ratio = {}
-        for R in ratios:
-            sub = [c for c in main if c["damping_ratio"] == R and c["stiffness"] in common]
-            try:
-                by_ratio[R] = fit_lag([c["stiffness"] for c in sub], [c["m_crit"] for c in sub],
-                                      R, 0.0)["lag"]  # fmt: skip
-            except ValueError:
-                by_ratio[R] = math.nan
-        rows = []
-        for K in Ks:
-            row = {"stiffness": K, "m_crit": [], "predicted": [], "relative_residual": [],
-                   "lag_at_point": [], "bracket": [], "samples": [], "runs": 0}  # fmt: skip
-            for R in ratios:
-                c = next((c for c in main if c["stiffness"] == K and c["damping_ratio"] == R),
-                         None)  # fmt: skip
-                m = math.nan if c is None else c["m_crit"]
-                row["m_crit"].append(m)
-                row["predicted"].append(K * T / R)
-                row["relative_residual"].append((m - K * T / R) / m)
-                row["lag_at_point"].append(R * m / K)
-                row["bracket"].append(math.nan if c is None else _bracket_width(c["samples"]))
-                row["samples"].append([] if c is None else [list(p) for p in c["samples"]])
-                row["runs"] += 0 if c is None else len(c["runs"])
-            rows.append(row)
-        series = fit_series_lag([c["stiffness"] for c in main], [c["m_crit"] for c in main],
-                                [c["damping_ratio"] for c in main])  # fmt: skip
-        check = []
-        for c in (c for c in mine if c["hand_damping"] > 0.0):
-            K, D, R, m = c["stiffness"], c["hand_damping"], c["damping_ratio"], c["m_crit"]
-            pred = (K * T - D) / R
-            m0 = next(x["m_crit"] for x in main if x["stiffness"] == K and x["damping_ratio"] == R)
-            check.append({"stiffness": K, "hand_damping": D, "damping_ratio": R, "m_crit": m,
-                          "m_crit_without": m0, "predicted": pred,
-                          "samples": [list(p) for p in c["samples"]],
-                          "relative_residual": (m - pred) / m,
-                          "damping_share": (K * T - R * m) / D,
-                          "runs": len(c["runs"])})  # fmt: skip
-        T1, T2 = (by_ratio[R] for R in ratios) if len(ratios) == 2 else (T, T)
-        out["kinds"][kind] = {
-            "dof": info["dof"],
-            "static_loop_stiffness": info["static_loop_stiffness"],
-            "damping_ratios": ratios,
-            "lag": T,
-            "lag_by_ratio": [by_ratio[R] for R in ratios],
-            "lag_ratio_difference": (T2 - T1) / T1 if math.isfinite(T1) else math.nan,
-            "rms_relative": fit["rms_relative"],
-            "max_relative": fit["max_relative"],
-            "holds": _holding_range(Ks, [row["relative_residual"] for row in rows]),
-            "rows": rows,
-            "series": series,
-            "hand_damping_check": check,
-        }
     k = out["kinds"]
     out["loop_lag"] = [k["rotational"]["lag"], k["translational"]["lag"]]
     return out

@@ -166,6 +166,12 @@ class RobotParams:
     reference_bandwidth: float = 12.0  # Hz, 2nd-order low-pass on q̄ (the real robot's bandwidth)
     reference_damping_ratio: float = 0.7  # -, ζ of that low-pass
     command_delay_ticks: int = 1  # control periods of delay on the joint command (≥ 0)
+    loop_lag: list[float] = field(default_factory=lambda: [0.01489, 0.01975])
+    # ^ s, [rotational, translational]: the position loop's effective lag seen by the
+    # admittance, measured by ``drake-admittance identify`` (docs/identify.md): an admittance
+    # with d = R_d m against an arm of stiffness K is stable while R_d m > K T (the hand's
+    # own damping helps less than d + D_h > K T says). The default is the shipped LWR 4+
+    # loop's (these defaults, as in fig2), measured about z and along x
     protective_stop: bool = True
     # ^ -, the controller's protective stop: trip on a joint velocity/torque limit, then
     # brake and hold the measured position (latched; docs/safety.md)
@@ -577,6 +583,12 @@ def _check_robot(r: RobotParams) -> None:
         "robot.command_delay_ticks",
         "must be ≥ 0",
         r.command_delay_ticks,
+    )
+    _need(
+        len(r.loop_lag) == 2 and all(_finite(v) and v > 0 for v in r.loop_lag),
+        "robot.loop_lag",
+        "needs 2 positive finite lags [rotational, translational] [s]",
+        r.loop_lag,
     )
     for name in ("stop_velocity_fraction", "stop_torque_fraction"):
         v = getattr(r, name)
