@@ -349,16 +349,16 @@ def test_a_slower_more_delayed_loop_gets_a_larger_lag(tmp_path, capsys):
     default = _identify_quick(tmp_path, "name: lwr\n", "lwr", capsys)
     # the loop's parts add 50 % of lag (2ζ/ω: 27.9 vs 18.6 ms and 11.1 vs 7.4 ms, 5 vs 2
     # ticks of delay); the law with the loop's own stiffness in series sees it on both kinds
-    # (measured 37.4 vs 25.2 ms along x, 37.7 vs 25.3 ms about z)
+    # (measured 37.1 vs 25.1 ms along x, 37.5 vs 25.2 ms about z)
     for kind in ("translational", "rotational"):
         s, d = slow["kinds"][kind], default["kinds"][kind]
         assert s["series"]["lag"] > 1.3 * d["series"]["lag"], kind
         assert s["series"]["max_relative"] < 0.05 and d["series"]["max_relative"] < 0.05
-        # the 20 Hz loop is also (20/30)² as stiff: K_p measured 4.2 vs 9.7 kN/m, 26 vs 60
+        # the 20 Hz loop is also (20/30)² as stiff: K_p 4.3 vs 10.0 kN/m, 26 vs 61 N·m/rad
         assert s["series"]["loop_stiffness"] < 0.6 * d["series"]["loop_stiffness"], kind
         assert all(m is not None and m > 0 for row in s["rows"] for m in row["m_crit"])
-    # the plain rule's T (robot.loop_lag) grows along x (measured 23.4 vs 20.1 ms); about z
-    # the softer wrist loop makes it smaller (docs/identify.md)
+    # the plain rule's T (robot.loop_lag) grows along x (23.5 vs 20.2 ms); about z the softer
+    # wrist loop cancels the longer lag on this grid (17.7 vs 17.3 ms, docs/identify.md)
     assert slow["loop_lag"][1] > 1.1 * default["loop_lag"][1]
     assert load_scenario(out).robot.loop_lag == pytest.approx(slow["loop_lag"], rel=1e-3)
     assert load_scenario(out).robot.position_loop_frequency == 20
