@@ -11,15 +11,17 @@ One **kick run** (:func:`kick_scenario`): the fixed admittance (adaptation off) 
 the hand holding still at constant ``K_h`` and ``D_h`` (no intended motion, no stiffening, no
 sensor noise), a short force pulse on the sensed wrench (a sensor ``bias`` event) that starts
 the loop's oscillation. :func:`oscillation_rate` reads the oscillation's growth rate ``σ``
-[1/s] (> 0 growing, < 0 decaying) from the log slope of its envelope
-(:func:`drake_admittance.envelope.oscillation_envelope`, high-passed below the oscillation's
-own frequency, averaged over one of its periods). ``σ`` falls through zero as ``m`` rises
+[1/s] (> 0 growing, < 0 decaying) from the log slope of its peak envelope (the peaks of
+``|v|``; not :func:`drake_admittance.envelope.oscillation_envelope`, whose high-pass bends
+the slope of a short record). ``σ`` falls through zero as ``m`` rises
 through ``m_crit``; :func:`find_critical_inertia` brackets that zero on ``log m`` and closes
 it by regula falsi (the runs of every curve go together to a process pool, one round at a
 time), and interpolates ``σ = 0`` between the closest unstable and stable inertia.
 
 :func:`fit_lag` fits ``R_d m_crit + D_h = K_h T`` by least squares on the relative residual
-of ``m_crit`` (a 500–5000 N/m range spans a decade; each point counts alike).
+of ``m_crit`` (a 500–5000 N/m range spans a decade; each point counts alike);
+:func:`fit_series_lag` fits the same with the position loop's own stiffness in series, the
+law the measurements follow (docs/identify.md).
 Units: s, m, rad, kg, kg·m², N/m, N·m/rad, N·s/m, N·m·s/rad; rates in 1/s.
 """
 
@@ -64,11 +66,10 @@ CHECK_POINTS = (0, 2, 4)
 #: A point "holds" the rule when its relative residual is within this [-].
 RULE_TOLERANCE = 0.1
 
-#: The envelope counts only below this [mm/s] (a growing run is linear up to here: no IK
-#: limit, no saturation) ...
+#: The peaks count only below this [mm/s] (a growing run is linear up to here: no IK limit,
+#: no saturation) ...
 RATE_CAP_MM_S = 100.0
-#: ... and above this fraction of its largest value in the fit window (a fast decay reaches
-#: the solver's round-off).
+#: ... and above this fraction of the largest counted (a fast decay reaches round-off).
 RATE_FLOOR_FRACTION = 1e-4
 
 #: The bracket on ``m`` is closed when ``m_stable / m_unstable`` is below ``1 +`` this [-] ...
@@ -116,7 +117,7 @@ def dominant_frequency(t: np.ndarray, v: np.ndarray, low: float = 1.0) -> float:
 def peak_envelope(t: np.ndarray, v: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
     """The local maxima of ``|v|`` (one per half-cycle of an oscillation of ``period`` [s]):
     ``(times [s], values [v's unit])``. Peaks closer than 0.4 half-periods are the ripple of a
-    faster mode and only the larger one counts (``scipy.signal.find_peaks``)."""
+    faster mode and only the larger one counts (``scipy.signal.find_peaks``, ``distance``)."""
     from scipy.signal import find_peaks
 
     t = np.asarray(t, dtype=float)
@@ -153,9 +154,9 @@ def oscillation_rate(
         ``|speed|`` (:func:`peak_envelope`) against time: exact for a damped or growing
         sinusoid, whatever its phase. The raw signal, not a high-passed one: a high-pass's
         own transient (at the kick's onset and, zero-phase, at the record's end) bends the
-        envelope of a 1 s record by up to 0.8 1/s at 2.4 Hz. σ = +inf when the cap is
-        reached within the first period (−inf: the floor) and NaN with fewer than three
-        peaks otherwise.
+        envelope of a 1 s record by up to 0.8 1/s at 2.4 Hz. σ = +inf when the cap comes
+        before the third peak (−inf: the floor) and NaN with fewer than three peaks
+        otherwise (a record too short for the oscillation).
     """
     t = np.asarray(t, dtype=float)
     speed = np.asarray(speed, dtype=float)
