@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from drake_admittance import cli
@@ -37,8 +37,10 @@ def damped(sigma, f, phase=0.0, t_end=1.2, onset=0.07, amplitude=0.02, extra=Non
     f=st.floats(2.3, 9.0),
     phase=st.floats(0.0, 2 * math.pi),
 )
+@example(sigma=-4.625, f=2.3125, phase=2.25)  # a broad spectrum peaking at its 1 Hz floor
+@example(sigma=-5.0, f=2.375, phase=2.0)
 def test_rate_of_a_damped_sinusoid_is_its_exponent(sigma, f, phase):
-    # the measured worst case over this range is 2e-3 1/s (the peaks are sampled at 1 ms);
+    # the measured worst case over this range is 5e-3 1/s (1500 draws; peaks sampled at 1 ms);
     # near σ = 0, 0.01 1/s moves m_crit by 0.3 % on the LWR 4+ loop (dσ/d ln m ≈ −3.5 1/s)
     t, v = damped(sigma, f, phase)
     r = ident.oscillation_rate(t, v, 0.17)
@@ -89,6 +91,11 @@ def test_rate_of_a_silent_or_broken_signal_is_nan():
 def test_dominant_frequency():
     t, v = damped(-1.0, 4.3)
     assert ident.dominant_frequency(t[100:], v[100:]) == pytest.approx(4.3, rel=0.01)
+    # zero crossings are half a period apart however fast the oscillation decays
+    t, v = damped(-8.0, 2.3, phase=1.0)
+    assert ident.zero_crossing_frequency(t[100:], v[100:]) == pytest.approx(2.3, rel=1e-3)
+    assert ident.dominant_frequency(t[100:], v[100:]) == pytest.approx(2.3, rel=0.03)
+    assert math.isnan(ident.zero_crossing_frequency(t, np.ones_like(t)))
 
 
 # --- the search for σ = 0 -----------------------------------------------------------------

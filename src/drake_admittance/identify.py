@@ -90,10 +90,25 @@ BRACKET_FACTOR = 1.5
 # --- the rate of one run -----------------------------------------------------------------
 
 
+def zero_crossing_frequency(t: np.ndarray, v: np.ndarray) -> float:
+    """The frequency [Hz] of ``v``'s zero crossings (1-D, at ``t`` [s]; linear interpolation
+    between samples): half a period apart, exactly for a damped or growing sinusoid. NaN
+    with fewer than two crossings."""
+    t = np.asarray(t, dtype=float)
+    v = np.asarray(v, dtype=float)
+    k = np.flatnonzero(np.signbit(v[:-1]) != np.signbit(v[1:]))
+    if k.size < 2:
+        return math.nan
+    tz = t[k] - v[k] * (t[k + 1] - t[k]) / (v[k + 1] - v[k])
+    return float((tz.size - 1) / (2.0 * (tz[-1] - tz[0])))
+
+
 def dominant_frequency(t: np.ndarray, v: np.ndarray, low: float = 1.0) -> float:
     """The frequency [Hz] of the largest peak above ``low`` [Hz] of the spectrum of ``v``
     (1-D, sampled at ``t`` [s]; linear trend removed, Hann window, zero-padded 8×,
-    parabolic interpolation of the peak). NaN when ``v`` has fewer than 16 samples."""
+    parabolic interpolation of the peak). When the largest is at ``low`` itself (a strongly
+    decaying oscillation's spectrum is broad, its detrended low end high), the
+    :func:`zero_crossing_frequency`. NaN when ``v`` has fewer than 16 samples."""
     t = np.asarray(t, dtype=float)
     v = np.asarray(v, dtype=float)
     if v.size < 16:
@@ -107,11 +122,12 @@ def dominant_frequency(t: np.ndarray, v: np.ndarray, low: float = 1.0) -> float:
     if k0 >= spec.size - 1:
         return math.nan
     k = k0 + int(np.argmax(spec[k0:]))
-    if 0 < k < spec.size - 1:  # parabolic interpolation of the log spectrum
-        a, b, c = np.log(spec[k - 1 : k + 2] + 1e-300)
-        den = a - 2 * b + c
-        k = k + (0.5 * (a - c) / den if den < 0 else 0.0)
-    return float(k * (f[1] - f[0]))
+    if k == k0:
+        return zero_crossing_frequency(t, v)
+    a, b, c = np.log(spec[k - 1 : k + 2] + 1e-300)  # parabolic interpolation, ≤ half a bin
+    den = a - 2 * b + c
+    shift = min(max(0.5 * (a - c) / den, -0.5), 0.5) if den < 0 else 0.0
+    return float((k + shift) * (f[1] - f[0]))
 
 
 def peak_envelope(t: np.ndarray, v: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
