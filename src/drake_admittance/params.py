@@ -126,10 +126,6 @@ def robust_params(scenario) -> RobustParams:
         return RobustParams.from_controller(scenario.controller)
 
 
-#: the loop's identified lag [s] (rotational, translational) until a scenario carries one
-DEFAULT_LOOP_LAG = (0.015, 0.015)
-
-
 def scheduled_params(scenario):
     """The ``scheduled`` strategy's core parameters: the controller's ε, bounds, ``m(0),
     d(0)``, ``m̄``, ``δ``, ``controller.scheduled``, the robot's ``loop_lag`` and the F/T
@@ -137,7 +133,7 @@ def scheduled_params(scenario):
     from drake_admittance.core.scheduled import ScheduledParams
 
     c, g = scenario.controller, scenario.controller.scheduled
-    lag = getattr(scenario.robot, "loop_lag", DEFAULT_LOOP_LAG)
+    lag = scenario.robot.loop_lag
     renames = {k: f"controller.{k}" for k in _ROBUST_FROM_CONTROLLER}
     renames.update(loop_lag="robot.loop_lag", sensor_cutoff="sensor.cutoff_frequency",
                    sensor_delay_ticks="sensor.delay_ticks")  # fmt: skip

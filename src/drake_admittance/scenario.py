@@ -292,7 +292,9 @@ class ScheduledStrategyParams:
     ``robot.loop_lag`` (:mod:`drake_admittance.core.scheduled`; it uses the controller's ε,
     bounds, ``m̄``, ``δ`` and the F/T sensor's low-pass and delay)."""
 
-    stability_margin: float = 1.5  # -, ρ: the inertia kept, in critical inertias K̂ T / R_d
+    stability_margin: float = 1.15
+    # ^ -, ρ: the inertia kept, in critical inertias K̂ T / R_d of the identified lag (the hand's
+    # damping, which the rule leaves out, adds its own margin)
     estimator_time: float = 0.1  # s, the stiffness estimator's memory
     estimator_band: float = 4.0  # Hz, the high-pass below which the hand's own motion lies
     return_acceleration: float = 0.15

@@ -154,7 +154,7 @@ class ScheduledParams:
     period: float = 1e-3
     active_dofs: tuple = (True,) * 6
     forgetting_factor: float = 0.995
-    stability_margin: float = 1.5
+    stability_margin: float = 1.15
     estimator_time: float = 0.1
     estimator_band: float = 4.0
     return_acceleration: float = 0.15
