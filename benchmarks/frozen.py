@@ -9,8 +9,9 @@ stiffening scenario with its shipped calibration run goes through the user's wor
    strategy will see);
 2. ``drake-admittance tune`` on each (the tail model for ``robust`` and ``scheduled``, the
    lognormal for ``paper``);
-3. the scenario with each strategy and its ε (and, for ``scheduled``, the loop lag the
-   scenario's robot has: ``robot.loop_lag``);
+3. for a scenario on another position loop, ``drake-admittance identify`` (its
+   ``robot.loop_lag``, which ``scheduled`` reads); then the scenario with each strategy and
+   its ε;
 4. one table per window against the targets.
 
     python benchmarks/frozen.py --workers 2 --markdown docs/frozen.md
@@ -72,6 +73,32 @@ def _tune(run: pathlib.Path, model: str) -> float:
     return float(r["epsilon"])
 
 
+def _loop_lag(spec: str, out: pathlib.Path, reuse: bool):
+    """``drake-admittance identify``'s ``robot.loop_lag`` for a scenario whose robot or
+    sensor differs from the shipped LWR 4+ loop (None: the shipped values hold), cached in
+    ``out/identify.json``."""
+    from drake_admittance.scenario import RobotParams, SensorParams
+
+    s = _load(spec)
+    r, se, R0, S0 = s.robot, s.sensor, RobotParams(), SensorParams()
+    keys = ("time_step", "position_loop_frequency", "position_loop_damping_ratio",
+            "reference_bandwidth", "reference_damping_ratio", "command_delay_ticks")  # fmt: skip
+    same = all(getattr(r, k) == getattr(R0, k) for k in keys) and (
+        se.delay_ticks == S0.delay_ticks and se.cutoff_frequency == S0.cutoff_frequency
+    ) and s.controller.period == 1e-3  # fmt: skip
+    if same:
+        return None
+    cache = out / "identify.json"
+    if reuse and cache.is_file():
+        return json.loads(cache.read_text())["loop_lag"]
+    from drake_admittance.identify import identify
+
+    result = identify(s, workers=2, progress=False)
+    out.mkdir(parents=True, exist_ok=True)
+    cache.write_text(json.dumps(result, indent=1, default=float))
+    return result["loop_lag"]
+
+
 def _pairs(only):
     names = [p.stem for p in sorted(FROZEN.glob("*.yaml")) if not p.stem.endswith("_calibration")]
     pairs = {n: (str(FROZEN / f"{n}.yaml"), str(FROZEN / f"{n}_calibration.yaml")) for n in names}
@@ -106,6 +133,22 @@ def run_misses(m: dict) -> list[str]:
     return miss
 
 
+def early_rise(run: pathlib.Path, w: dict) -> bool | None:
+    """Whether the inertia rose more than 5 % above m(0) before the envelope first passed
+    10 mm/s in the window ``w`` (True also when it never passed it and the inertia rose);
+    None when it never rose in the window."""
+    import numpy as np
+
+    d = np.load(run / "run.npz")
+    t, act = d["t"], d["active_dofs"].astype(bool)
+    m = d["inertia"][:, act]
+    sel = (t >= w["begin"]) & (t <= w["end"])
+    up = np.flatnonzero(sel & np.any(m > 1.05 * m[0], axis=1))
+    if not up.size:
+        return None
+    return w["onset"] is None or t[up[0]] < w["onset"]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reuse", action="store_true", help="reuse existing runs")
@@ -116,38 +159,49 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     pairs = _pairs(args.only)
     out = pathlib.Path(args.out)
+    cal_dir = {n: out / "calibration" / pathlib.Path(c).stem for n, (_, c) in pairs.items()}
     cal_jobs = []
-    for name, (_, cal) in pairs.items():
-        cal_jobs.append((cal, {"controller.adaptation": False, "controller.strategy": "robust"},
-                         str(out / name / "calibration"), args.reuse))  # fmt: skip
-        cal_jobs.append((cal, {"controller.adaptation": False, "controller.strategy": "scheduled"},
-                         str(out / name / "calibration_scheduled"), args.reuse))  # fmt: skip
+    for cal in sorted({c for _, c in pairs.values()}):
+        d = out / "calibration" / pathlib.Path(cal).stem
+        for strat in ("robust", "scheduled"):  # scheduled: with its probe
+            cal_jobs.append((cal, {"controller.adaptation": False, "controller.strategy": strat},
+                             str(d / strat), args.reuse))  # fmt: skip
     with concurrent.futures.ProcessPoolExecutor(max(1, args.workers)) as ex:
         list(ex.map(_simulate, cal_jobs))
         eps, jobs = {}, []
         for name, (spec, _) in pairs.items():
-            base = out / name
+            base, cal = out / name, cal_dir[name]
             eps[name] = {
-                "robust": _tune(base / "calibration", "tail"),
-                "paper": _tune(base / "calibration", "lognormal"),
-                "scheduled": _tune(base / "calibration_scheduled", "tail"),
+                "robust": _tune(cal / "robust", "tail"),
+                "paper": _tune(cal / "robust", "lognormal"),
+                "scheduled": _tune(cal / "scheduled", "tail"),
             }
+            lag = _loop_lag(spec, base, args.reuse)  # identify, for another loop
             for strat in STRATEGIES:
                 ch = {"controller.strategy": strat, "controller.adaptation": True,
                       "controller.threshold": eps[name][strat]}  # fmt: skip
+                if lag is not None:
+                    ch["robot.loop_lag"] = [float(v) for v in lag]
                 jobs.append((spec, ch, str(base / strat), args.reuse))
         list(ex.map(_simulate, jobs))
     lines, met = [], {s: 0 for s in STRATEGIES}
-    head = "| pair | strategy | ε | peak env | settle | residual | peak m | return | misses |"
-    lines += [head, "|" + "---|" * 9]
+    quiet = {s: [0, 0] for s in STRATEGIES}  # windows that never reached 10 mm/s, of all
+    head = ("| pair | strategy | ε | peak env | settle | residual | peak m | return | "
+            "≥ 10 mm/s | m up first | misses |")  # fmt: skip
+    lines += [head, "|" + "---|" * 11]
     for name in pairs:
         for strat in STRATEGIES:
             m = json.loads((out / name / strat / "metrics.json").read_text())
             ws = m.get("windows", [])
             starts = [w["stiff_begin"] for w in ws]
             misses = run_misses(m)
-            cells = {k: [] for k in ("env", "settle", "resid", "m", "ret")}
+            cells = {k: [] for k in ("env", "settle", "resid", "m", "ret", "osc", "up")}
             for i, w in enumerate(ws):
+                quiet[strat][0] += w["onset"] is None
+                quiet[strat][1] += 1
+                cells["osc"].append("no" if w["onset"] is None else "yes")
+                up = early_rise(out / name / strat, w)
+                cells["up"].append("—" if up is None else ("yes" if up else "no"))
                 gap = starts[i + 1] - w["stiff_end"] if i + 1 < len(ws) else None
                 misses += [x for x in verdict(w, gap) if x not in misses]
                 cells["env"].append(f"{w['peak_envelope_mm_s']:.0f}")
@@ -165,10 +219,14 @@ def main(argv=None) -> int:
                 f"| `{name}` | {strat} | {eps[name][strat]:.3g} | {' / '.join(cells['env'])} | "
                 f"{' / '.join(cells['settle'])} | {' / '.join(cells['resid'])} | "
                 f"{' / '.join(cells['m'])} | {' / '.join(cells['ret'])} | "
+                f"{' / '.join(cells['osc'])} | {' / '.join(cells['up'])} | "
                 f"{', '.join(misses) or 'none'} |"
             )
     n = len(pairs)
     summary = ", ".join(f"{s} {met[s]} of {n}" for s in STRATEGIES)
+    summary += ". Windows whose envelope never reached 10 mm/s: " + ", ".join(
+        f"{s} {quiet[s][0]} of {quiet[s][1]}" for s in STRATEGIES
+    )
     text = HEADER.format(summary=summary) + "\n".join(lines) + "\n"
     print(text)
     if args.markdown:
@@ -185,7 +243,10 @@ strategy. Targets per window: peak envelope ≤ 30 mm/s, settle ≤ 0.5 s, resid
 back within 5 % of m(0) ≤ 3 s after the arm relaxes (unless the next stiffening comes
 sooner); per run: no relaxed false detection, no passivity violation, no deficit, no tick
 over eq. (22)'s budget. Figures per window, `/` between windows; envelope and residual in
-mm/s, times in s, inertia in kg (kg·m² on rotational DOFs).
+mm/s, times in s, inertia in kg (kg·m² on rotational DOFs). "≥ 10 mm/s": whether the
+envelope reached the onset level at all; "m up first": whether the inertia rose (> 5 % above
+m(0)) before it did. Not measured here: the peak inertia against the smallest constant
+inertia that holds each window quiet (`benchmarks/fixed_inertia.py`).
 
 **Runs that meet every target:** {summary}.
 

@@ -356,20 +356,28 @@ def _robust_case(**kw):
     return case
 
 
-def crafted_cases():
-    """Inputs the random ones rarely reach, each built for one branch (``(strategy, case)``):
-    a probe that wakes (mechanism 13: quiet until the decay stops at its probe level, then a
-    small 8 Hz error below ε), an event the empty tank cannot pay with a sibling watching
-    (nothing held within the dwell), and the paper's adapter detecting at the tank's floor."""
-    slow = dict(_robust_case()["robust"], dwell=0.3, heavy_dwell=0.2)  # 15 kg: a top rung
-    quiet = _robust_case(force_scale=0.0, ticks=2000, robust=slow, segments=[
+def _wake_case(robust: dict) -> dict:
+    """A robust case whose probe wakes (mechanism 13): quiet until the decay stops at its
+    probe level, then a small 8 Hz error below ε."""
+    quiet = _robust_case(force_scale=0.0, ticks=2000, robust=robust, segments=[
         ("sine", 100, [3], 0.1, 5.0), ("quiet", 1900, [3], 0.0, 1.0)])  # fmt: skip
     probing = run("robust", quiet, until=lambda s: s.robust.probe[3] > 0.0)
     probe_at = len(probing["inertia"])  # the tick the decay stops at the probe level
     assert probe_at < quiet["ticks"], "the quiet decay reaches its probe level"
-    wake = _robust_case(force_scale=0.0, ticks=probe_at + 400, robust=slow, segments=[
+    return _robust_case(force_scale=0.0, ticks=probe_at + 400, robust=robust, segments=[
         ("sine", 100, [3], 0.1, 5.0), ("quiet", probe_at - 99, [3], 0.0, 1.0),
         ("sine", 60, [3], 0.02, 8.0), ("quiet", 400, [3], 0.0, 1.0)])  # fmt: skip
+
+
+def crafted_cases():
+    """Inputs the random ones rarely reach, each built for one branch (``(strategy, case)``):
+    a probe that wakes (:func:`_wake_case`, with and without mechanism 15's heavy dwell: the
+    derandomized inputs change with hypothesis's version, so no branch may rest on them), an
+    event the empty tank cannot pay with a sibling watching (nothing held within the dwell),
+    and the paper's adapter detecting at the tank's floor."""
+    slow = dict(_robust_case()["robust"], dwell=0.3, heavy_dwell=0.2)  # 15 kg: a top rung
+    wake = _wake_case(slow)
+    light_wake = _wake_case(dict(slow, heavy_dwell=0.0))  # the same wake with no heavy dwell
     # mechanism 13 re-armed below its level: x decays past its probe, y's event restarts the
     # dwell (the probe re-arms), and at the dwell's end x must not be lifted to its level
     xyz = dict(active=DOF_SETS[1], force_scale=0.0, robust=slow)
@@ -386,7 +394,8 @@ def crafted_cases():
     broke = _robust_case(T0=0.1 * (1 + 1e-13), force_scale=0.0, active=DOF_SETS[1], ticks=300,
                          segments=[("step", 300, [3], 0.5, 1.0)])  # fmt: skip
     floor = _paper_case(T0=0.1 * (1 + 1e-13), force_scale=0.0)
-    return [("robust", wake), ("robust", rearm), ("robust", broke), ("paper", floor)]
+    return [("robust", wake), ("robust", light_wake), ("robust", rearm), ("robust", broke),
+            ("paper", floor)]  # fmt: skip
 
 
 def s_params(case: dict) -> ra.RobustParams:

@@ -87,13 +87,14 @@ def test_without_the_sensor_model_the_estimate_is_biased():
 
 
 def test_the_schedule_keeps_rho_critical_inertias_within_the_budget():
-    """A stiff arm (1500 N/m): the inertia goes to ρ K T / R_d = 1.5 · 1500 · 0.015 / 10
-    = 3.4 kg (within the estimate's scatter), every rise within eq. (22)'s budget at
-    ``2 (T − δ)/Ẋ²`` per tick; a relaxed arm (250 N/m, below what m(0) holds with the
-    margin: 222 N/m · (10 / 0.015 / 1.5) ... i.e. ``nominal_stiffness``) leaves m at m(0)."""
+    """A stiff arm (1500 N/m): the inertia goes to ρ K T / R_d = 1.15 · 1500 · 0.015 / 10
+    = 2.6 kg (within the estimate's scatter), every rise within eq. (22)'s budget at
+    ``2 (T − δ)/Ẋ²`` per tick; a relaxed arm (150 N/m, below what m(0) holds with the
+    margin, ``nominal_stiffness`` = 0.5 · 10 / (1.15 · 0.015) = 290 N/m) leaves m at m(0)."""
     p = params()
-    assert p.nominal_stiffness[X] == pytest.approx(0.5 * 10.0 / (1.5 * 0.015))
-    for K, D, expect in ((1500.0, 50.0, 1.5 * 1500.0 * 0.015 / 10.0), (150.0, 15.0, 0.5)):
+    rho = p.stability_margin
+    assert p.nominal_stiffness[X] == pytest.approx(0.5 * 10.0 / (rho * 0.015))
+    for K, D, expect in ((1500.0, 50.0, rho * 1500.0 * 0.015 / 10.0), (150.0, 15.0, 0.5)):
         V, W = arm_log(K, D, seconds=1.5)
         s = sc.scheduled_initial_state(p)
         z = np.zeros(6)
@@ -139,7 +140,7 @@ def _system(**kw):
 
 def test_system_update_is_the_core_step():
     p, sys_, ctx = _system()
-    V, W = arm_log(1500.0, 50.0, seconds=1.0)
+    V, W = arm_log(1500.0, 50.0, seconds=1.5)  # the filters settle from a 50 mm start in ~1 s
     z = np.zeros(6)
     for name in ("reference_velocity", "reference_acceleration", "measured_acceleration",
                  "velocity"):  # fmt: skip
