@@ -149,6 +149,55 @@ def early_rise(run: pathlib.Path, w: dict) -> bool | None:
     return w["onset"] is None or t[up[0]] < w["onset"]
 
 
+def half_peak_jobs(spec: str, run: pathlib.Path, reuse: bool) -> list:
+    """The constant-admittance runs of :func:`half_peak_verdicts`: per window of ``run`` whose
+    inertia rose, ``spec`` with the adaptation off and each active DOF at half its peak
+    inertia in that window (``d = R_d m`` kept), into ``run/half_w{i}``."""
+    import numpy as np
+
+    d = np.load(run / "run.npz")
+    m = json.loads((run / "metrics.json").read_text())
+    t, act, M = d["t"], d["active_dofs"].astype(bool), d["inertia"]
+    c = _load(spec).controller
+    m0 = np.asarray(c.nominal_inertia, float)
+    ratio = np.asarray(c.nominal_damping, float) / m0
+    jobs = []
+    for i, w in enumerate(m.get("windows", [])):
+        sel = (t >= w["begin"]) & (t <= w["end"])
+        peak = M[sel].max(axis=0)
+        if not np.any(peak[act] > 1.05 * m0[act]):
+            continue  # it did not rise: nothing to check
+        inertia = np.where(act, 0.5 * peak, m0)
+        cap = np.maximum(np.asarray(c.robust.max_inertia, float), inertia)
+        ch = {"controller.strategy": "robust", "controller.adaptation": False,
+              "controller.nominal_inertia": [float(v) for v in inertia],
+              "controller.nominal_damping": [float(v) for v in ratio * inertia],
+              "controller.robust.max_inertia": [float(v) for v in cap]}  # fmt: skip
+        jobs.append((spec, ch, str(run / f"half_w{i}"), reuse))
+    return jobs
+
+
+def half_peak_verdicts(run: pathlib.Path) -> list[str]:
+    """Per window of ``run``: ``"≤ 2×"`` when the constant admittance at half the window's
+    peak inertia (:func:`half_peak_jobs`) does *not* hold the window quiet (residual > 5 mm/s,
+    still oscillating or stopped), so the smallest constant inertia that does is above half
+    the peak (the inertia that holds a window quiet is the lower end of a range: more holds
+    it too, the fixed-inertia charts); ``"> 2×"`` when it does; ``"—"`` when the inertia did
+    not rise."""
+    m = json.loads((run / "metrics.json").read_text())
+    out = []
+    for i, _ in enumerate(m.get("windows", [])):
+        half = run / f"half_w{i}" / "metrics.json"
+        if not half.is_file():
+            out.append("—")
+            continue
+        wh = json.loads(half.read_text())["windows"][i]
+        quiet = (not wh.get("protective_stop") and wh["residual_mm_s"] is not None
+                 and wh["residual_mm_s"] <= RESIDUAL)  # fmt: skip
+        out.append("> 2×" if quiet else "≤ 2×")
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reuse", action="store_true", help="reuse existing runs")
@@ -156,6 +205,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(ROOT / "runs" / "frozen"), help="run directory")
     ap.add_argument("--only", action="append", default=None, help="only these pairs")
     ap.add_argument("--markdown", default=None, help="also write the table to this file")
+    ap.add_argument("--no-inertia-check", action="store_true",
+                    help="skip the constant runs at half each window's peak inertia")  # fmt: skip
     args = ap.parse_args(argv)
     pairs = _pairs(args.only)
     out = pathlib.Path(args.out)
@@ -184,11 +235,17 @@ def main(argv=None) -> int:
                     ch["robot.loop_lag"] = [float(v) for v in lag]
                 jobs.append((spec, ch, str(base / strat), args.reuse))
         list(ex.map(_simulate, jobs))
+        if not args.no_inertia_check:
+            half = []
+            for name, (spec, _) in pairs.items():
+                for strat in STRATEGIES:
+                    half += half_peak_jobs(spec, out / name / strat, args.reuse)
+            list(ex.map(_simulate, half))
     lines, met = [], {s: 0 for s in STRATEGIES}
     quiet = {s: [0, 0] for s in STRATEGIES}  # windows that never reached 10 mm/s, of all
     head = ("| pair | strategy | ε | peak env | settle | residual | peak m | return | "
-            "≥ 10 mm/s | m up first | misses |")  # fmt: skip
-    lines += [head, "|" + "---|" * 11]
+            "≥ 10 mm/s | m up first | peak m vs constant | misses |")  # fmt: skip
+    lines += [head, "|" + "---|" * 12]
     for name in pairs:
         for strat in STRATEGIES:
             m = json.loads((out / name / strat / "metrics.json").read_text())
@@ -196,6 +253,9 @@ def main(argv=None) -> int:
             starts = [w["stiff_begin"] for w in ws]
             misses = run_misses(m)
             cells = {k: [] for k in ("env", "settle", "resid", "m", "ret", "osc", "up")}
+            cells["half"] = half_peak_verdicts(out / name / strat)
+            if "> 2×" in cells["half"]:
+                misses.append("m > 2×")
             for i, w in enumerate(ws):
                 quiet[strat][0] += w["onset"] is None
                 quiet[strat][1] += 1
@@ -220,7 +280,7 @@ def main(argv=None) -> int:
                 f"{' / '.join(cells['settle'])} | {' / '.join(cells['resid'])} | "
                 f"{' / '.join(cells['m'])} | {' / '.join(cells['ret'])} | "
                 f"{' / '.join(cells['osc'])} | {' / '.join(cells['up'])} | "
-                f"{', '.join(misses) or 'none'} |"
+                f"{' / '.join(cells['half'])} | {', '.join(misses) or 'none'} |"
             )
     n = len(pairs)
     summary = ", ".join(f"{s} {met[s]} of {n}" for s in STRATEGIES)
@@ -245,8 +305,11 @@ sooner); per run: no relaxed false detection, no passivity violation, no deficit
 over eq. (22)'s budget. Figures per window, `/` between windows; envelope and residual in
 mm/s, times in s, inertia in kg (kg·m² on rotational DOFs). "≥ 10 mm/s": whether the
 envelope reached the onset level at all; "m up first": whether the inertia rose (> 5 % above
-m(0)) before it did. Not measured here: the peak inertia against the smallest constant
-inertia that holds each window quiet (`benchmarks/fixed_inertia.py`).
+m(0)) before it did. "peak m vs constant": the constant admittance at half the window's
+peak inertia (each active DOF, `d = R_d m`, adaptation off) run on the same scenario; "≤ 2×"
+when it does not hold the window quiet (residual > 5 mm/s), so the peak is at most twice the
+smallest constant inertia that does; "> 2×" (a miss) when it does; "—": the inertia did not
+rise.
 
 **Runs that meet every target:** {summary}.
 
