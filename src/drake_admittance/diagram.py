@@ -193,8 +193,8 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     filt = builder.AddNamedSystem(
         "reference_filter",
         _second_order_lowpass(
-            n, r.reference_bandwidth, r.reference_damping_ratio, scenario.controller.period
-        ),
+            n, r.reference_bandwidth, r.reference_damping_ratio, r.time_step
+        ),  # the robot's own position bandwidth: at the plant's rate
     )
     builder.Connect(filt.get_output_port(), idc.get_input_port_desired_state())
     delay = None
@@ -259,8 +259,8 @@ def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts:
         r.stop_torque_ticks,
         r.stop_braking_time,
     )
-    stop = builder.AddNamedSystem(
-        "protective_stop", ProtectiveStop(params, scenario.controller.period)
+    stop = builder.AddNamedSystem(  # the robot's own safety: at the plant's rate
+        "protective_stop", ProtectiveStop(params, r.time_step)
     )
     # The command is switched in C++ (reference while running, the stop's command state once
     # tripped): the position loop's PID evaluates its desired state at every integrator stage,
@@ -382,7 +382,7 @@ def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
     fault injection (only when ``scenario.faults.events`` is not empty) → delay. Returns
     ``(sensed_output_port, parts)``."""
     se = scenario.sensor
-    h = scenario.controller.period
+    h = scenario.robot.time_step  # the sensor samples and filters at the plant's rate
     port = wrench_output
     noise = None
     if any(s > 0 for s in se.noise_std):
@@ -411,7 +411,9 @@ def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
         port = faults.get_wrench_output_port()
     delay = None
     if se.delay_ticks > 0:
-        delay = builder.AddNamedSystem("sensor_delay", DiscreteTimeDelay(h, se.delay_ticks, 6))
+        delay = builder.AddNamedSystem(  # in control periods: the transport to the controller
+            "sensor_delay", DiscreteTimeDelay(scenario.controller.period, se.delay_ticks, 6)
+        )
         builder.Connect(port, delay.get_input_port())
         port = delay.get_output_port()
     return port, {
@@ -497,7 +499,7 @@ def AddHumanArm(builder: DiagramBuilder, scenario: Scenario, plant, E_body, X_WE
     ``X_WE0`` at the start), reading the plant's state and applying its
     force to the plant; its ``wrench`` output is left for the F/T sensor."""
     human = builder.AddNamedSystem(
-        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.controller.period, plant=plant)
+        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.robot.time_step, plant=plant)
     )
     builder.Connect(plant.get_state_output_port(), human.GetInputPort("plant_state"))
     builder.Connect(

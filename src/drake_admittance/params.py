@@ -104,7 +104,7 @@ def core_params(scenario) -> CoreParams:
     with _fields("controller.", guard_fields):
         guard = WrenchGuardParams(c.wrench_limit, c.frozen_ticks, c.fault_recovery_ticks)
     with _fields("faults.", ctl):
-        faults = SensorFaultParams.from_events(scenario.faults.events, c.period)
+        faults = SensorFaultParams.from_events(scenario.faults.events, scenario.robot.time_step)
     robust = robust_params(scenario)
     return CoreParams(
         admittance, adapter, detector, tank, heuristic, observer, guard, faults, robust

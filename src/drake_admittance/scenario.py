@@ -100,6 +100,7 @@ class SensorParams:
     noise_std: list[float] = field(default_factory=lambda: _six(0, 0, 0, 0.02, 0.02, 0.02))
     # ^ N·m, N: white Gaussian noise per sample, standard deviation
     cutoff_frequency: float = 200.0  # Hz, first-order low-pass of the sensed wrench (0 = none)
+    # ^ the noise, the low-pass and injected faults run at the plant's rate (robot.time_step)
     delay_ticks: int = 1  # control periods of extra delay on the sensed wrench (≥ 0)
     seed: int = 0  # noise seed
 
@@ -134,7 +135,9 @@ class SensorFaults:
 class RobotParams:
     """The LWR 4+ and its low-level position loop (docs/design.md §Closed loop)."""
 
-    time_step: float = 1e-3  # s, discrete MultibodyPlant period (LWR 4+ FRI: 1 kHz)
+    time_step: float = 1e-3
+    # ^ s, discrete MultibodyPlant period (LWR 4+ FRI: 1 kHz); the hand, the F/T sensor's
+    # noise and low-pass, the reference low-pass and the protective stop run at it too
     initial_positions: list[float] = field(
         default_factory=lambda: [0.0, -0.5, 0.0, 1.5, 0.0, 2.0 - math.pi, 0.0]
     )  # rad, q(0) (default: robot.Q_HOME)
@@ -158,7 +161,7 @@ class RobotParams:
     stop_torque_fraction: float = 0.99
     # ^ -, a joint's |τ| at or above this fraction of its URDF effort limit is "at the limit"
     stop_torque_ticks: int = 20
-    # ^ control periods of consecutive torque at the limit that trip (20 ms at 1 kHz)
+    # ^ plant periods (robot.time_step) of consecutive torque at the limit that trip (20 ms)
     stop_braking_time: float = 0.1
     # ^ s, the stop decelerates every joint uniformly to rest over this time, then holds
     # (0 = hold the measured position at once)
@@ -271,7 +274,10 @@ IK_KINDS = ("dls", "diffik")
 class ControllerParams:
     """The four controller blocks (docs/design.md §Controller blocks)."""
 
-    period: float = 1e-3  # s, h: control period of all four blocks
+    period: float = 1e-3
+    # ^ s, h: control period of the four blocks, the wrench guard, the IK, the measured EE
+    # motion and the log's rows (the robot's status period over LCM: 0.005 for an iiwa
+    # through its driver); the plant side runs at robot.time_step
     active_dofs: list[bool] = field(
         default_factory=lambda: [False, False, False, True, False, False]
     )
