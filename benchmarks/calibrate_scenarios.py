@@ -44,6 +44,7 @@ CALIBRATION_OF = {
     "y_axis": "y_axis_calibration",
     "xyz": "xyz_calibration",
     "rz": "rz_calibration",
+    "fig2_200hz": "calibration_200hz",
 }
 
 THRESHOLD_LINE = re.compile(r"^(\s+threshold:\s*)([-+0-9.eE]+)(.*)$", re.MULTILINE)

@@ -374,3 +374,33 @@ def test_a_protective_stop_leaves_no_settle_time():
     del a["protective_stop"]
     m = compute_metrics(a, scenario_for(10.0))
     assert not m["windows"][0]["protective_stop"] and m["settle_time_max"] > 0
+
+
+def test_a_5_ms_log_gives_the_figures_of_the_same_motion_logged_at_1_ms():
+    """The figures are per log row: a controller at 200 Hz logs one row per 5 ms. Every 5th
+    row of the burst log, read with ``controller.period: 0.005``, gives the 1 ms figures:
+    the residual to 2 %, the peak and the envelope at detection to 4 % (the 50 ms window is
+    11 rows, 55 ms, at 5 ms and 51 rows at 1 ms: an 8 Hz burst's envelope ripples less in
+    the longer one: −3.2 %), onset and settled to one 5 ms row (the settle time
+    to two), detections counted in rows
+    (5× fewer). The burst rings at 8 Hz, as a loop does at that rate."""
+    a = burst_log()
+    t = a["t"]
+    a["ee_velocity"][:, X] = burst(t, 2.3, 2.8, 0.05, f=8.0) + 0.003 * np.sin(2 * math.pi * 40 * t)
+    m1 = compute_metrics(a, scenario_for(6.0))
+    b = {k: (v[::5] if isinstance(v, np.ndarray) and v.ndim else v) for k, v in a.items()}
+    s5 = with_overrides(
+        scenario_for(6.0), **{"controller.period": 0.005, "controller.observer.sample_rate": 200}
+    )
+    m5 = compute_metrics(b, s5)
+    (w1,), (w5,) = m1["windows"], m5["windows"]
+    assert w5["residual_mm_s"] == pytest.approx(w1["residual_mm_s"], rel=0.02)
+    for k in ("peak_envelope_mm_s", "envelope_at_detection_mm_s"):
+        assert w5[k] == pytest.approx(w1[k], rel=0.04), k
+    for k in ("onset", "settled", "first_detection", "last_detection"):
+        assert w5[k] == pytest.approx(w1[k], abs=0.0051), k
+    assert w5["settle_time"] == pytest.approx(w1["settle_time"], abs=0.0101)  # two rows
+    assert w5["detections"] == 5 and w1["detections"] == 21  # rows 2.50, 2.505, ..., 2.52
+    assert w5["peak_inertia"] == w1["peak_inertia"]
+    assert w5["inertia_return_time"] == pytest.approx(w1["inertia_return_time"], abs=0.0051)
+    assert m5["ticks"] == (m1["ticks"] - 1) // 5 + 1
