@@ -183,7 +183,8 @@ def _controller(timeout_ticks=20):
     )
     robot_ = _Robot(lcm, Channels())
     sim = Simulator(ctl.diagram)
-    ctl.initialize_context(sim.get_mutable_context(), Q0)
+    # the tests' robot stamps the status it publishes before tick k with k ms: tick k's instant
+    ctl.initialize_context(sim.get_mutable_context(), Q0, utime_origin=1000)
     sim.Initialize()
     return ctl, sim, robot_
 

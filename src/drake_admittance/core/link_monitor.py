@@ -14,11 +14,27 @@ code  name                meaning (the measurement used is the last good one)
 4     status_non_finite   NaN or inf in a position or velocity
 5     status_out_of_order ``utime`` not after the last accepted one
 6     wrench_timeout      no new wrench for more than ``timeout_ticks``: zero wrench
+7     status_hold         two statuses more than ``hold_ticks`` periods apart, or none for
+                          that long: the ticks between are held (the controller holds its
+                          command and does not integrate)
 ====  ==================  ==========================================================
 
 A message counts as *new* when its time stamp differs from the last one seen (a repeated
-stamp is the subscriber still holding the same message). Times in µs (``utime``), joint
-positions rad, velocities rad/s, torques N·m, wrench ``[τx, τy, τz, fx, fy, fz]`` N·m, N.
+stamp is the subscriber still holding the same message, or a duplicate). Times in µs
+(``utime``), joint positions rad, velocities rad/s, torques N·m, wrench
+``[τx, τy, τz, fx, fy, fz]`` N·m, N.
+
+**Time from the robot.** With a ``sample_utime`` (the robot-clock instant a control tick
+stands for), :func:`link_step` resamples the statuses onto the controller's grid: the joint
+state it returns is the linear interpolation, at that instant, between the previous tick's
+sample and the newest status (the newest itself when it is stamped at that instant, within
+:data:`STAMP_TOLERANCE_US`), so every estimate downstream steps by the control period over
+data of the right instant, whatever the statuses' spacing: an early status is reached by
+interpolation, a duplicate is not new, a late one (the caller runs a tick only once a status
+at or after its instant has arrived) leaves no tick with an old sample. Two statuses more
+than ``hold_ticks`` periods apart are not interpolated across: the ticks between report the
+newest status with ``status_hold`` (the controller holds its command and does not
+integrate), and the next tick starts from it.
 A non-finite wrench is passed through: the wrench guard downstream zeroes it and raises its
 own fault (see :mod:`drake_admittance.core.wrench_guard`).
 """
@@ -33,6 +49,7 @@ import numpy as np
 
 OK, STATUS_LATE, STATUS_TIMEOUT, STATUS_MALFORMED, STATUS_NON_FINITE, STATUS_OUT_OF_ORDER = range(6)
 WRENCH_TIMEOUT = 6
+STATUS_HOLD = 7
 LINK_FAULT_NAMES = {
     OK: "ok",
     STATUS_LATE: "status_late",
@@ -41,9 +58,15 @@ LINK_FAULT_NAMES = {
     STATUS_NON_FINITE: "status_non_finite",
     STATUS_OUT_OF_ORDER: "status_out_of_order",
     WRENCH_TIMEOUT: "wrench_timeout",
+    STATUS_HOLD: "status_hold",
 }
 #: codes after which the controller holds its command and stops
 STOP_CODES = (STATUS_TIMEOUT, WRENCH_TIMEOUT)
+#: codes on which the controller holds its command (and the core does not step)
+HOLD_CODES = (*STOP_CODES, STATUS_HOLD)
+#: a status stamped within this of a tick's instant is that instant's sample [µs] (the
+#: stamps are whole µs, ``t · 10⁶`` truncated)
+STAMP_TOLERANCE_US = 2
 
 
 @dataclass(frozen=True)
@@ -53,17 +76,24 @@ class LinkParams:
     late_ticks: periods without a new valid status before ``status_late``.
     timeout_ticks: periods without one before ``status_timeout`` (and without a new wrench
         before ``wrench_timeout``).
+
+    period_us: the control period [µs] (with ``sample_utime``: ages and gaps in periods).
+    hold_ticks: statuses more than this many periods apart are not interpolated across:
+        the ticks between are held (``status_hold``); 0: never.
     """
 
     num_joints: int = 7
     late_ticks: int = 5
     timeout_ticks: int = 100
+    period_us: int = 1000
+    hold_ticks: int = 0
 
     def __post_init__(self):
-        for name in ("num_joints", "late_ticks", "timeout_ticks"):
+        for name in ("num_joints", "late_ticks", "timeout_ticks", "period_us", "hold_ticks"):
             n = getattr(self, name)
-            if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
-                raise ValueError(f"{name}: must be an integer ≥ 1, got {n!r}")
+            low = 0 if name == "hold_ticks" else 1
+            if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < low:
+                raise ValueError(f"{name}: must be an integer ≥ {low}, got {n!r}")
         if self.timeout_ticks < self.late_ticks:
             raise ValueError(
                 f"timeout_ticks: must be ≥ late_ticks ({self.late_ticks}), got {self.timeout_ticks}"
@@ -81,9 +111,9 @@ class Status(NamedTuple):
 
 
 class LinkState(NamedTuple):
-    position: np.ndarray  # last good q [rad]
-    velocity: np.ndarray  # last good v [rad/s]
-    torque: np.ndarray  # last good measured torque [N·m]
+    position: np.ndarray  # the joint state reported last (the tick's sample) q [rad]
+    velocity: np.ndarray  # v [rad/s]
+    torque: np.ndarray  # measured torque [N·m]
     wrench: np.ndarray  # last wrench [N·m, N]
     status_stamp: int  # stamp of the last status seen (accepted or not)
     accepted_utime: int  # utime of the last accepted status [µs]
@@ -93,6 +123,9 @@ class LinkState(NamedTuple):
     heard: bool  # a valid status was ever accepted
     latched: int  # a latched stop code, else OK
     code: int = OK  # the fault code of the step that produced this state
+    sample_utime: int = -1  # the instant of ``position`` (resampling) [µs], −1: none yet
+    accepted: tuple | None = None  # (q, v, torque) of the last accepted status
+    holding: bool = False  # the last accepted status came after a gap of > hold_ticks
 
     def __deepcopy__(self, memo):
         # immutable by contract (link_step never writes into its arrays): a Drake context
@@ -104,7 +137,8 @@ def link_initial_state(params: LinkParams, q0=None) -> LinkState:
     """Nothing heard yet; ``q0`` [rad] is the position to report until then (zeros)."""
     n = params.num_joints
     q = np.zeros(n) if q0 is None else np.array(q0, dtype=float).reshape(n)
-    return LinkState(q, np.zeros(n), np.zeros(n), np.zeros(6), 0, -1, 0, 0, 0, False, OK)
+    z = np.zeros(n)
+    return LinkState(q, z, z, np.zeros(6), 0, -1, 0, 0, 0, False, OK, OK, -1, (q, z, z), False)
 
 
 def check_status(params: LinkParams, msg: Status, last_utime: int) -> int:
@@ -124,7 +158,12 @@ def check_status(params: LinkParams, msg: Status, last_utime: int) -> int:
 
 
 def link_step(
-    params: LinkParams, state: LinkState, status: Status, wrench_stamp: int, wrench
+    params: LinkParams,
+    state: LinkState,
+    status: Status,
+    wrench_stamp: int,
+    wrench,
+    sample_utime: int | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, LinkState]:
     """One period: ``(q, v, torque, wrench, code, next_state)``.
 
@@ -134,53 +173,83 @@ def link_step(
         status: the latest status message held by the transport.
         wrench_stamp: time stamp of the latest wrench message (any integer; a change means new).
         wrench: its ``[τx, τy, τz, fx, fy, fz]`` [N·m, N] (6), possibly non-finite.
+        sample_utime: the robot-clock instant [µs] this tick stands for: the joint state is
+            resampled there (module docstring); None: the newest accepted status as it is.
     """
     code = OK
-    q, v, tau = state.position, state.velocity, state.torque
-    utime, age, heard = state.accepted_utime, state.status_age + 1, state.heard
+    acc = state.accepted if state.accepted is not None else (
+        state.position, state.velocity, state.torque)  # fmt: skip
+    utime, age, heard, holding = state.accepted_utime, state.status_age + 1, state.heard, False
     if status.utime != state.status_stamp:  # a new message
         code = check_status(params, status, state.accepted_utime)
         if code == OK:
-            q = np.array(status.position, dtype=float)
-            v = np.array(status.velocity, dtype=float)
             t = np.array(status.torque, dtype=float)
-            tau = np.where(np.isfinite(t), t, 0.0)
+            gap = status.utime - utime if heard else 0
+            acc = (np.array(status.position, dtype=float), np.array(status.velocity, dtype=float),
+                   np.where(np.isfinite(t), t, 0.0))  # fmt: skip
             utime, age, heard = int(status.utime), 0, True
+            holding = bool(params.hold_ticks) and gap > params.hold_ticks * params.period_us
+    elif state.holding:
+        holding = True
+    sample = state.sample_utime
+    if sample_utime is None or not heard:
+        (q, v, tau), sample = acc, utime
+    else:
+        s, tol, prev = int(sample_utime), STAMP_TOLERANCE_US, state.sample_utime
+        age = max(0, (s - utime) // params.period_us)  # periods the newest status is older
+        if holding and s < utime - tol:  # inside a gap: report the newest, integrate nothing
+            (q, v, tau), sample = acc, utime
+            if code == OK:
+                code = STATUS_HOLD
+        elif utime <= s + tol or prev < 0 or prev >= utime:  # the newest is this instant's
+            (q, v, tau), sample, holding = acc, s, False  # (or older: held, ``age`` > 0)
+        else:  # between the previous tick's sample and the newest status
+            w = (s - prev) / (utime - prev)
+            q = state.position + w * (acc[0] - state.position)
+            v = state.velocity + w * (acc[1] - state.velocity)
+            tau = state.torque + w * (acc[2] - state.torque)
+            sample, holding = s, False
+        if params.hold_ticks and age > params.hold_ticks and code == OK:
+            code = STATUS_HOLD  # no status for too long: held as after a gap
     w_age = state.wrench_age + 1
     F = state.wrench
     if wrench_stamp != state.wrench_stamp:
         F, w_age = np.array(wrench, dtype=float).reshape(6), 0
     latched = state.latched
-    if code == OK and heard:
+    if code in (OK, STATUS_HOLD) and heard:
         if age > params.timeout_ticks:
             latched = latched or STATUS_TIMEOUT
         elif w_age > params.timeout_ticks:
             latched = latched or WRENCH_TIMEOUT
-        elif age > params.late_ticks:
+        elif age > params.late_ticks and code == OK:
             code = STATUS_LATE
     if latched:
         code = latched
     F_out = np.zeros(6) if latched == WRENCH_TIMEOUT or w_age > params.timeout_ticks else F
     nxt = LinkState(
         q, v, tau, F, int(status.utime), utime, age, int(wrench_stamp), w_age, heard, latched,
-        code,
+        code, int(sample), acc, holding,
     )  # fmt: skip
     return q, v, tau, F_out, code, nxt
 
 
 def link_state_size(params: LinkParams) -> int:
-    """Length of :func:`link_state_to_vector`'s vector: ``3 n + 14``."""
-    return 3 * params.num_joints + 14
+    """Length of :func:`link_state_to_vector`'s vector: ``6 n + 16``."""
+    return 6 * params.num_joints + 16
 
 
 def link_state_to_vector(s: LinkState) -> np.ndarray:
     """``[q v torque (n each) | wrench (6) | status_stamp accepted_utime status_age
-    wrench_stamp wrench_age heard latched code]`` as floats (time stamps are integers below
-    2⁵³, exact); inverse :func:`link_state_from_vector`."""
+    wrench_stamp wrench_age heard latched code | sample_utime holding | accepted q v torque
+    (n each)]`` as floats (time stamps are integers below 2⁵³, exact); inverse
+    :func:`link_state_from_vector`."""
+    acc = s.accepted if s.accepted is not None else (s.position, s.velocity, s.torque)
     return np.concatenate([
         s.position, s.velocity, s.torque, s.wrench,
         [s.status_stamp, s.accepted_utime, s.status_age, s.wrench_stamp, s.wrench_age,
-         1.0 if s.heard else 0.0, s.latched, s.code],
+         1.0 if s.heard else 0.0, s.latched, s.code, s.sample_utime,
+         1.0 if s.holding else 0.0],
+        *acc,
     ]).astype(float)  # fmt: skip
 
 
@@ -188,18 +257,23 @@ def link_state_from_vector(params: LinkParams, x) -> LinkState:
     """Inverse of :func:`link_state_to_vector` (copies)."""
     n = params.num_joints
     x = np.array(x, dtype=float)
-    if x.size != 3 * n + 14:
-        raise ValueError(f"x: a link state has {3 * n + 14} entries, got {x.size}")
-    i = [int(k) for k in x[3 * n + 6 :]]
+    if x.size != 6 * n + 16:
+        raise ValueError(f"x: a link state has {6 * n + 16} entries, got {x.size}")
+    i = [int(k) for k in x[3 * n + 6 : 3 * n + 16]]
+    a = 3 * n + 16
     return LinkState(
         x[0:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 3 * n + 6], i[0], i[1], i[2], i[3],
-        i[4], bool(i[5]), i[6], i[7],
+        i[4], bool(i[5]), i[6], i[7], i[8], (x[a : a + n], x[a + n : a + 2 * n],
+        x[a + 2 * n : a + 3 * n]), bool(i[9]),
     )  # fmt: skip
 
 
 __all__ = [
+    "HOLD_CODES",
     "LINK_FAULT_NAMES",
+    "STAMP_TOLERANCE_US",
     "OK",
+    "STATUS_HOLD",
     "STATUS_LATE",
     "STATUS_MALFORMED",
     "STATUS_NON_FINITE",

@@ -78,11 +78,14 @@ class AdmittanceControllerSystem:
         self.control_plant.SetPositions(ctx, np.asarray(q, dtype=float))
         return self.control_plant.GetFrameByName(robot.EE_FRAME_NAME).CalcPoseInWorld(ctx)
 
-    def initialize_context(self, root_context, q=None) -> None:
+    def initialize_context(self, root_context, q=None, utime_origin: int = 0) -> None:
         """Start the controller at the robot's measured joints ``q`` [rad] (default: the
         scenario's ``initial_positions``): DiffIK at ``q``, admittance at ``X_WE(q)``, the
-        command held at ``q``, the link monitor reporting ``q`` until the first status."""
+        command held at ``q``, the link monitor reporting ``q`` until the first status and
+        resampling the statuses at ``utime_origin + (k − 1) h`` [µs] for tick ``k``."""
         q = self.q0 if q is None else np.asarray(q, dtype=float)
+        self.link.set_utime_origin(self.link.GetMyMutableContextFromRoot(root_context),
+                                   utime_origin)  # fmt: skip
         self.diffik.SetPositions(self.diffik.GetMyMutableContextFromRoot(root_context), q)
         self.admittance.set_initial_pose(
             self.admittance.GetMyMutableContextFromRoot(root_context), self.pose_at(q)
@@ -113,7 +116,9 @@ def _connect_pose(builder, source, ik) -> None:
 
 
 def _add_link(builder, lcm, channels: Channels, link: LinkParams, h: float, q0):
-    """The two subscribers (tolerant serializers) and the link monitor."""
+    """The two subscribers (tolerant serializers) and the link monitor (its period in µs set
+    to ``h``'s)."""
+    link = dataclasses.replace(link, period_us=int(round(h * 1e6)))
     status_sub = builder.AddNamedSystem(
         "status_subscriber",
         LcmSubscriberSystem(channels.status, TolerantSerializer(lcmt_iiwa_status), lcm),
@@ -167,6 +172,8 @@ def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, c
     ee = _add_ee(builder, control_plant, mon, h)
     builder.Connect(ee.get_velocity_output_port(), core.GetInputPort("measured_velocity"))
     builder.Connect(ee.get_acceleration_output_port(), core.GetInputPort("measured_acceleration"))
+    builder.Connect(mon.get_fault_output_port(), core.GetInputPort("link_fault"))
+    builder.Connect(ee.get_pose_output_port(), core.GetInputPort("measured_pose"))
     _connect_pose(builder, core, diffik)
     o = core.output
     blocks = {"ee": ee, "admittance": core, "tank": None, "detector": None, "adapter": None,

@@ -11,6 +11,7 @@
 - :class:`JointCommandGuard`: clamps the joint command to the joint limits, holds the last
   command on a stop fault or a non-finite value.
 - :class:`WrenchToForceTorque`: a 6-vector wrench into an ``lcmt_force_torque`` message.
+- :class:`CommandGate` (the simulated robot's side): a command takes effect at its stamp.
 
 Wrenches are ``[τx, τy, τz, fx, fy, fz]`` [N·m, N], the human's wrench on the robot at E,
 expressed in W. Joint positions rad, velocities rad/s, torques N·m, times s (µs in messages).
@@ -106,7 +107,9 @@ class LcmLinkMonitor(LeafSystem):
     :mod:`drake_admittance.core.link_monitor` for the codes).
 
     Outputs at tick ``n`` are computed from the messages held at ``n`` and the state (narrow
-    prerequisites), so the monitor adds no delay; the periodic discrete update (offset 0)
+    prerequisites), so the monitor adds no delay; the joint state is the statuses resampled
+    at the tick's instant on the robot's clock (:meth:`set_utime_origin`;
+    :func:`drake_admittance.core.link_monitor.link_step`); the periodic discrete update (offset 0)
     stores the next state (:func:`drake_admittance.core.link_monitor.link_state_to_vector`),
     so each message is judged once and the step is computed once per tick (an unrestricted
     update would change the state before the other blocks' discrete updates read the
@@ -143,9 +146,11 @@ class LcmLinkMonitor(LeafSystem):
         self._x = self.DeclareDiscreteState(
             core.link_state_to_vector(core.link_initial_state(params, q0))
         )
+        self._h = float(period)
+        self._origin = self.DeclareDiscreteState(1)  # σ_1 [µs]: the instant of tick 1
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self._state_out = self.DeclareStateOutputPort("state", self._x)
-        prereq = {self._status.ticket(), self._ft.ticket(), self.xd_ticket()}
+        prereq = {self._status.ticket(), self._ft.ticket(), self.xd_ticket(), self.time_ticket()}
         self._step_cache = self.DeclareCacheEntry(
             description="link step",
             value_producer=ValueProducer(
@@ -187,6 +192,17 @@ class LcmLinkMonitor(LeafSystem):
             core.link_state_to_vector(core.link_initial_state(self._params, q0))
         )
 
+    def set_utime_origin(self, context, utime: int) -> None:
+        """The robot-clock instant [µs] tick 1 (t = h) stands for; tick ``k`` resamples the
+        statuses at ``origin + (k − 1) h`` (per context; 0 by default)."""
+        context.get_mutable_discrete_state(self._origin).SetFromVector([float(utime)])
+
+    def sample_utime(self, context) -> int:
+        """The robot-clock instant [µs] of the tick at the context's time."""
+        k = int(np.floor(context.get_time() / self._h + 1e-6))
+        origin = context.get_discrete_state(self._origin).value()[0]
+        return int(origin) + (k - 1) * self._params.period_us
+
     def _calc_step(self, context, value):
         state = core.link_state_from_vector(
             self._params, context.get_discrete_state(self._x).value()
@@ -194,7 +210,8 @@ class LcmLinkMonitor(LeafSystem):
         msg = self._status.Eval(context).msg
         ft = self._ft.Eval(context).msg
         F = (ft.tx, ft.ty, ft.tz, ft.fx, ft.fy, ft.fz)
-        value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F))
+        value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F,
+                                       self.sample_utime(context)))  # fmt: skip
 
     def _update(self, context, discrete_state):
         discrete_state.set_value(
@@ -239,7 +256,8 @@ class EndEffectorFromJoints(LeafSystem):
     state only (no added delay).
 
     Input ports: ``position`` (n) [rad], ``velocity`` (n) [rad/s].
-    Output ports: ``velocity`` (6), ``acceleration`` (6).
+    Output ports: ``velocity`` (6), ``acceleration`` (6), ``pose`` (12: ``[p_WE (3) [m],
+    R_WE row by row (9)]``, the measured pose, for the controller's hold).
 
     Args:
         plant: a finalized ``MultibodyPlant`` of the arm (the controller's model).
@@ -278,6 +296,9 @@ class EndEffectorFromJoints(LeafSystem):
             self._calc_A,
             prerequisites_of_calc=prereq | {self.xd_ticket()},
         )
+        self._pose_out = self.DeclareVectorOutputPort(
+            "pose", 12, self._calc_pose, prerequisites_of_calc={self._q.ticket()}
+        )
 
     def _calc_V(self, context, value):
         p, pc = self._plant, self._plant_context
@@ -286,6 +307,12 @@ class EndEffectorFromJoints(LeafSystem):
             pc, JacobianWrtVariable.kV, self._E, np.zeros(3), p.world_frame(), p.world_frame()
         )
         value.set_value(J @ self._v.Eval(context))
+
+    def _calc_pose(self, context, output):
+        p, pc = self._plant, self._plant_context
+        p.SetPositions(pc, self._q.Eval(context))
+        X = self._E.CalcPoseInWorld(pc)
+        output.SetFromVector(np.r_[X.translation(), X.rotation().matrix().reshape(9)])
 
     def _calc_A(self, context, output):
         V_prev = context.get_discrete_state(self._V_prev).value()
@@ -306,6 +333,9 @@ class EndEffectorFromJoints(LeafSystem):
     def get_acceleration_output_port(self):
         return self._A_out
 
+    def get_pose_output_port(self):
+        return self._pose_out
+
 
 #: command guard codes: 0 passed, 1 clamped at a joint limit, 2 non-finite (held), 3 held
 #: because the link faulted (a stop code)
@@ -317,7 +347,8 @@ class JointCommandGuard(LeafSystem):
     finite.
 
     ``command`` = ``clip(desired, lower, upper)`` while ``desired`` is finite and ``link_fault``
-    is not a stop code; otherwise the last command sent (held in the state; ``q0`` at start).
+    is not a hold code (a stop code or ``status_hold``); otherwise the last command sent (held
+    in the state; ``q0`` at start).
     Feedthrough from ``desired`` (DiffIK's state output, so no algebraic loop).
 
     Input ports: ``desired`` (n) [rad], ``link_fault`` (1).
@@ -369,7 +400,7 @@ class JointCommandGuard(LeafSystem):
 
     def _guard(self, context):
         last = context.get_discrete_state(self._last).value().copy()
-        if int(self._link.Eval(context)[0]) in core.STOP_CODES:
+        if int(self._link.Eval(context)[0]) in core.HOLD_CODES:
             return last, COMMAND_HELD
         q = self._desired.Eval(context)
         if not np.isfinite(q).all():
@@ -391,6 +422,96 @@ class JointCommandGuard(LeafSystem):
 
     def get_fault_output_port(self):
         return self._fault
+
+
+class CommandGate(LeafSystem):
+    """The robot side of the command link: a joint command takes effect at the instant it
+    is stamped for, not when it arrives.
+
+    ``command`` = the received message's ``joint_position`` once the message is *due* (its
+    ``utime`` [µs] lies before the context time by more than :data:`DUE_TOLERANCE_S`),
+    else the last due command (``q0`` before any). A controller stamps each command with
+    the tick it belongs to (``IiwaCommandSender``: its context time), so a command that
+    arrives early, as an event-driven controller's answer to a status does, waits for its
+    instant; one that arrives late takes effect at once. Like a driver applying the answer
+    to status ``n`` in cycle ``n + 1``: the simulated loop's timing then does not depend on
+    how fast the controller answered. A message that does not decode or has the wrong joint
+    count is ignored (the last due command stays).
+
+    The periodic update (period ``time_step``) stores the command in effect and counts the
+    messages that came late: first seen more than one ``time_step`` after their stamp.
+
+    Input port: ``message`` (abstract :class:`Received` ``lcmt_iiwa_command``, from a
+    subscriber with a :class:`TolerantSerializer`).
+    Output ports: ``commanded_position`` (n) [rad]; ``late_commands`` (1).
+
+    Args:
+        num_joints: n.
+        time_step: the robot's step [s].
+        q0: the command before the first one [rad] (n).
+    """
+
+    DUE_TOLERANCE_S = 1e-7
+
+    def __init__(self, num_joints: int, time_step: float, q0):
+        from drake import lcmt_iiwa_command
+
+        super().__init__()
+        self._n = int(num_joints)
+        self._h = float(time_step)
+        self._msg = self.DeclareAbstractInputPort(
+            "message", AbstractValue.Make(Received(lcmt_iiwa_command()))
+        )
+        # [q (n) | stamp of the last message seen, late messages]
+        self._x = self.DeclareDiscreteState(np.r_[np.asarray(q0, float), -1.0, 0.0])
+        self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
+        prereq = {self._msg.ticket(), self.xd_ticket(), self.time_ticket()}
+        self._q = self.DeclareVectorOutputPort(
+            "commanded_position", self._n, lambda c, o: o.SetFromVector(self._due(c)),
+            prerequisites_of_calc=prereq,
+        )  # fmt: skip
+        self._late = self.DeclareVectorOutputPort(
+            "late_commands", 1,
+            lambda c, o: o.SetAtIndex(0, c.get_discrete_state(self._x).value()[self._n + 1]),
+            prerequisites_of_calc={self.xd_ticket()},
+        )  # fmt: skip
+
+    def set_command(self, context, q) -> None:
+        """The command in effect before the first message [rad] (per context)."""
+        x = context.get_discrete_state(self._x).value().copy()
+        x[: self._n] = q
+        context.get_mutable_discrete_state(self._x).SetFromVector(x)
+
+    def _valid(self, msg) -> bool:
+        q = msg.joint_position
+        return msg.utime >= 0 and msg.num_joints == self._n and len(q) == self._n and all(
+            np.isfinite(q))  # fmt: skip
+
+    def _due(self, context):
+        x = context.get_discrete_state(self._x).value()
+        msg = self._msg.Eval(context).msg
+        if self._valid(msg) and msg.utime * 1e-6 < context.get_time() - self.DUE_TOLERANCE_S:
+            return np.array(msg.joint_position, dtype=float)
+        return x[: self._n]
+
+    def _update(self, context, discrete_state):
+        x = context.get_discrete_state(self._x).value().copy()
+        msg = self._msg.Eval(context).msg
+        x[: self._n] = self._due(context)
+        if msg.utime != x[self._n] and self._valid(msg):
+            x[self._n] = msg.utime
+            if msg.utime * 1e-6 < context.get_time() - self._h - self.DUE_TOLERANCE_S:
+                x[self._n + 1] += 1
+        discrete_state.set_value(self._x, x)
+
+    def get_message_input_port(self):
+        return self._msg
+
+    def get_commanded_position_output_port(self):
+        return self._q
+
+    def get_late_commands_output_port(self):
+        return self._late
 
 
 class WrenchToForceTorque(LeafSystem):
@@ -417,6 +538,7 @@ __all__ = [
     "COMMAND_NON_FINITE",
     "COMMAND_OK",
     "Channels",
+    "CommandGate",
     "CoreControllerSystem",
     "EndEffectorFromJoints",
     "JointCommandGuard",
@@ -426,6 +548,29 @@ __all__ = [
     "WrenchToForceTorque",
     "status_fields",
 ]
+
+
+_STATUS_HOLD = core.STATUS_HOLD
+
+
+def hold_state(state, p_WE, R_WE):
+    """The core controller's state held with the arm: the admittance's reference at the
+    measured pose ``(p_WE [m], R_WE)``, at rest (no integration: velocity, acceleration and
+    kinetic energy 0), no detection (ψ 0), everything else (tank, inertia and damping, the
+    strategy's filters and timers, the port's work, the wrench guard) as it was. Removing
+    the reference's kinetic energy only raises the passivity margin."""
+    z = np.zeros(6)
+    a = state.admittance._replace(
+        velocity=z, acceleration=z, p_WE=np.array(p_WE, dtype=float),
+        R_WE=np.array(R_WE, dtype=float), kinetic_energy=0.0,
+    )  # fmt: skip
+    return state._replace(
+        admittance=a,
+        psi=0.0,
+        detected=False,
+        previous_reference_velocity=z,
+        previous_reference_acceleration=z,
+    )
 
 
 def _adapting(s):
@@ -447,7 +592,9 @@ class CoreControllerSystem(LeafSystem):
     update instead of six, no port evaluations between them).
 
     Input ports: ``wrench`` (6) [N·m, N] (sensed, unguarded), ``measured_velocity`` (6)
-    [rad/s, m/s], ``measured_acceleration`` (6) [rad/s², m/s²].
+    [rad/s, m/s], ``measured_acceleration`` (6) [rad/s², m/s²]; optional ``link_fault`` (1)
+    and ``measured_pose`` (12, ``[p_WE, R_WE row by row]`` [m]): on ``status_hold`` the tick
+    does not step, the state is :func:`hold_state` at the measured pose.
     Output ports (state outputs unless noted): ``state`` (the packed state vector, logged
     instead of the outputs below: ``outputs_from_state_rows`` gives them back),
     ``pose`` (abstract ``RigidTransform``,
@@ -476,6 +623,8 @@ class CoreControllerSystem(LeafSystem):
         self._F = self.DeclareVectorInputPort("wrench", 6)
         self._V = self.DeclareVectorInputPort("measured_velocity", 6)
         self._A = self.DeclareVectorInputPort("measured_acceleration", 6)
+        self._link = self.DeclareVectorInputPort("link_fault", 1)
+        self._pose_in = self.DeclareVectorInputPort("measured_pose", 12)
         self._x = self.DeclareDiscreteState(
             cc.state_to_vector(cc.controller_initial_state(params, p_WE, R_WE))
         )
@@ -562,6 +711,11 @@ class CoreControllerSystem(LeafSystem):
         context.get_mutable_discrete_state(self._x).SetFromVector(self._cc.state_to_vector(s))
 
     def _update(self, context, discrete_state):
+        if self._link.HasValue(context) and int(self._link.Eval(context)[0]) == _STATUS_HOLD:
+            x = self._pose_in.Eval(context)
+            nxt = hold_state(self._state_cache.Eval(context), x[:3], x[3:].reshape(3, 3))
+            discrete_state.set_value(self._x, self._cc.state_to_vector(nxt))
+            return
         # the guard's step of this tick is the one the wrench/fault outputs already computed
         F, fault, guard = self._guard_cache.Eval(context)
         nxt = self._cc.controller_step(

@@ -105,7 +105,7 @@ def run_loopback(
     sim = Simulator(diagram)
     ctx = sim.get_mutable_context()
     station.initialize_context(ctx)
-    ctl.initialize_context(ctx)
+    ctl.initialize_context(ctx, utime_origin=int(round(station.phase * 1e6)))
     sim.Initialize()
     wall0 = time.perf_counter()
     error = None
@@ -125,7 +125,8 @@ def run_loopback(
     a["tau"] = p["tau"]
     a["human_force"], a["human_stiffness"] = p["human_force"], p["human_stiffness"]
     a = shape_arrays(a, scenario)
-    a.update(plant_energy_balance(a, station.plant))
+    if math.isclose(scenario.robot.time_step, scenario.controller.period, rel_tol=1e-9):
+        a.update(plant_energy_balance(a, station.plant))  # needs one row per plant step
     m = _metrics(a, scenario)
     sim_time = float(a["t"][-1]) if n else 0.0
     m.update(

@@ -42,7 +42,7 @@ import logging
 
 import numpy as np
 from drake import lcmt_force_torque, lcmt_iiwa_command, lcmt_iiwa_status
-from pydrake.manipulation import IiwaCommandReceiver, IiwaControlMode, IiwaStatusSender
+from pydrake.manipulation import IiwaStatusSender
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.lcm import LcmInterfaceSystem, LcmPublisherSystem, LcmSubscriberSystem
 from pydrake.systems.primitives import (
@@ -60,7 +60,12 @@ from drake_admittance.diagram import (
     AddProtectiveStop,
     SetPositionLoopAtRest,
 )
-from drake_admittance.hardware.lcm_io import Channels, WrenchToForceTorque
+from drake_admittance.hardware.lcm_io import (
+    Channels,
+    CommandGate,
+    TolerantSerializer,
+    WrenchToForceTorque,
+)
 from drake_admittance.scenario import Scenario, with_overrides
 from drake_admittance.systems import HumanArm
 
@@ -83,6 +88,11 @@ class HardwareSim:
     q0: np.ndarray
     X_WE0: object
     channels: Channels
+    gate: object = None  # the CommandGate
+    status_publisher: object = None
+    force_torque_publisher: object = None
+    period: float = 1e-3  # the status period [s]
+    phase: float = 0.0  # the status's offset in it [s] (status_phase)
 
     def initialize_context(self, root_context, seed: int | None = None) -> None:
         """Plant at ``q0`` at rest, filters and delay at ``q0``, sensor noise seeded."""
@@ -96,6 +106,19 @@ class HardwareSim:
         SetPositionLoopAtRest(
             root_context, self.plant, self.reference_filter, self.command_delay, self.q0
         )
+        self.gate.set_command(self.gate.GetMyMutableContextFromRoot(root_context), self.q0)
+
+    def publish_status(self, root_context, copies: int = 1) -> None:
+        """Publish the F/T sample and the status now, ``copies`` times (a forced publish of
+        both publishers; duplicates carry the same stamps)."""
+        for _ in range(copies):
+            for pub in (self.force_torque_publisher, self.status_publisher):
+                pub.ForcedPublish(pub.GetMyContextFromRoot(root_context))
+
+    def late_commands(self, root_context) -> int:
+        """Commands that arrived more than one plant step after their stamp."""
+        port = self.gate.get_late_commands_output_port()
+        return int(port.Eval(self.gate.GetMyContextFromRoot(root_context))[0])
 
 
 def _sim_lag(delay_ticks: int) -> int:
@@ -104,22 +127,37 @@ def _sim_lag(delay_ticks: int) -> int:
 
 
 def station_lags(command_delay_ticks: int, sensor_delay_ticks: int, link_delay_ticks: int,
-                 timing: str = "loop") -> dict:  # fmt: skip
+                 timing: str = "loop", status_hop: int | None = None) -> dict:  # fmt: skip
     """The station's own lag per path [ticks] (``command``, ``sensor``) and ``extra``: how many
-    ticks longer than in the simulation the loop's round trip is (see the module docstring)."""
+    ticks longer than in the simulation the loop's round trip is (see the module docstring).
+    ``status_hop``: ticks the status (and the F/T sample with it) costs on its way to the
+    controller, ``link_delay_ticks`` by default; 0 when it is published between two control
+    ticks (a controller slower than the plant, see :func:`status_phase`)."""
     if timing not in ("loop", "path"):
         raise ValueError(f"timing: must be 'loop' or 'path', got {timing!r}")
     L = int(link_delay_ticks)
     if L < 0:
         raise ValueError(f"link_delay_ticks: must be ≥ 0, got {link_delay_ticks}")
+    S = L if status_hop is None else int(status_hop)
     cmd, sen = _sim_lag(command_delay_ticks), _sim_lag(sensor_delay_ticks)
     if timing == "loop":
-        lags = {"command": max(0, cmd - 2 * L), "sensor": sen}
-        lags["extra"] = lags["command"] + 2 * L - cmd
+        lags = {"command": max(0, cmd - S - L), "sensor": sen}
+        lags["extra"] = lags["command"] + S + L - cmd
     else:
-        lags = {"command": max(0, cmd - L), "sensor": max(0, sen - L)}
-        lags["extra"] = L + (lags["command"] + L - cmd)
+        lags = {"command": max(0, cmd - L), "sensor": max(0, sen - S)}
+        lags["extra"] = S + (lags["command"] + L - cmd)
     return lags
+
+
+def status_phase(period: float, time_step: float) -> float:
+    """When in each control period the station publishes its status and F/T sample [s]: on
+    the tick (0) at the plant's rate; half a plant step after it for a slower controller.
+    Then the status carries the plant state one step after the tick, the state a controller
+    update of that tick reads in ``simulate`` (the discrete plant has stepped before the other
+    systems' updates of the same time), and it lands between two control ticks (no
+    coincidence with a plant step's time), so the controller uses it at its next tick: the
+    status costs no tick (``status_hop`` 0) and the loop-back run is ``simulate`` itself."""
+    return 0.0 if period <= time_step * (1 + 1e-9) else 0.5 * time_step
 
 
 def _add_lag(builder, name: str, ticks: int, size: int, h: float, downstream):
@@ -133,15 +171,15 @@ def _add_lag(builder, name: str, ticks: int, size: int, h: float, downstream):
     return lag.get_input_port(), lag
 
 
-def _add_status(builder, lcm, channels: Channels, plant, receiver, idc, demux, h: float):
+def _add_status(builder, lcm, channels: Channels, plant, commanded, idc, demux, h: float,
+                offset: float, forced: bool):  # fmt: skip
     """``IiwaStatusSender`` (commanded and measured positions, estimated velocities,
-    commanded and measured torques, zero external torque) → status publisher every ``h``."""
+    commanded and measured torques, zero external torque) → status publisher every ``h`` at
+    ``offset`` [s] (on forced publishes only with ``forced``); returns the publisher."""
     n = plant.num_positions()
     status = builder.AddNamedSystem("status_sender", IiwaStatusSender(n))
     zeros = builder.AddNamedSystem("zero_torque", ConstantVectorSource(np.zeros(n)))
-    builder.Connect(
-        receiver.get_commanded_position_output_port(), status.get_position_commanded_input_port()
-    )
+    builder.Connect(commanded, status.get_position_commanded_input_port())
     builder.Connect(demux.get_output_port(0), status.get_position_measured_input_port())
     builder.Connect(demux.get_output_port(1), status.get_velocity_estimated_input_port())
     builder.Connect(idc.get_output_port_control(), status.get_torque_commanded_input_port())
@@ -150,22 +188,37 @@ def _add_status(builder, lcm, channels: Channels, plant, receiver, idc, demux, h
     status_pub = builder.AddNamedSystem(
         "status_publisher",
         LcmPublisherSystem.Make(
-            channels.status, lcmt_iiwa_status, lcm, publish_period=h, use_cpp_serializer=True
+            channels.status, lcmt_iiwa_status, lcm, use_cpp_serializer=True,
+            **_publish_kwargs(h, offset, forced),
         ),
-    )
+    )  # fmt: skip
     builder.Connect(status.get_output_port(), status_pub.get_input_port())
+    return status_pub
 
 
-def _add_force_torque(builder, lcm, channels: Channels, sensed, lag_ticks: int, h: float):
-    """The sensed wrench → ``lag_ticks`` lag → ``lcmt_force_torque`` publisher every ``h``."""
+def _publish_kwargs(h: float, offset: float, forced: bool) -> dict:
+    if forced:
+        from pydrake.systems.framework import TriggerType
+
+        return {"publish_triggers": {TriggerType.kForced}}
+    return {"publish_period": h, "publish_offset": offset}
+
+
+def _add_force_torque(builder, lcm, channels: Channels, sensed, lag_ticks: int, h: float,
+                      offset: float, forced: bool):  # fmt: skip
+    """The sensed wrench → ``lag_ticks`` lag → ``lcmt_force_torque`` publisher every ``h`` at
+    ``offset`` (or on forced publishes); returns the publisher."""
     to_ft = builder.AddNamedSystem("wrench_to_force_torque", WrenchToForceTorque())
     ft_in, _ = _add_lag(builder, "sensor_lag", lag_ticks, 6, h, to_ft.get_input_port())
     builder.Connect(sensed, ft_in)
     ft_pub = builder.AddNamedSystem(
         "force_torque_publisher",
-        LcmPublisherSystem.Make(channels.force_torque, lcmt_force_torque, lcm, publish_period=h),
+        LcmPublisherSystem.Make(
+            channels.force_torque, lcmt_force_torque, lcm, **_publish_kwargs(h, offset, forced)
+        ),
     )
     builder.Connect(to_ft.get_output_port(), ft_pub.get_input_port())
+    return ft_pub
 
 
 def MakeHardwareSim(
@@ -177,6 +230,7 @@ def MakeHardwareSim(
     log: bool = True,
     lcm_interface: bool = True,
     timing: str = "loop",
+    forced: bool = False,
 ) -> HardwareSim:
     """The simulated robot of ``scenario`` on ``lcm``.
 
@@ -192,10 +246,15 @@ def MakeHardwareSim(
         log: add loggers for the plant-side arrays (``human_force``, ``human_stiffness``,
             ``state``, ``tau``).
         lcm_interface: add an ``LcmInterfaceSystem`` (False when the enclosing diagram has one).
+        forced: publish the status and the F/T sample only on forced publishes
+            (:meth:`HardwareSim.publish_status`, e.g. on a jittered schedule) instead of
+            every period at :func:`status_phase`.
     """
     r, se = scenario.robot, scenario.sensor
     h = scenario.controller.period
-    lags = station_lags(r.command_delay_ticks, se.delay_ticks, link_delay_ticks, timing)
+    phase = status_phase(h, r.time_step)
+    hop = None if phase == 0.0 else 0  # a status between two ticks costs no tick
+    lags = station_lags(r.command_delay_ticks, se.delay_ticks, link_delay_ticks, timing, hop)
     if lags["extra"]:
         logger.info(
             "hardware-sim: the loop's round trip is %d tick(s) longer than in simulate "
@@ -220,22 +279,23 @@ def MakeHardwareSim(
     builder.Connect(plant.get_state_output_port(), demux.get_input_port())
     cmd_sub = builder.AddNamedSystem(
         "command_subscriber",
-        LcmSubscriberSystem.Make(channels.command, lcmt_iiwa_command, lcm, use_cpp_serializer=True),
+        LcmSubscriberSystem(channels.command, TolerantSerializer(lcmt_iiwa_command), lcm),
     )
-    receiver = builder.AddNamedSystem(
-        "command_receiver", IiwaCommandReceiver(n, IiwaControlMode.kPositionOnly)
-    )
-    builder.Connect(cmd_sub.get_output_port(), receiver.get_message_input_port())
-    builder.Connect(demux.get_output_port(0), receiver.get_position_measured_input_port())
+    gate = builder.AddNamedSystem("command_gate", CommandGate(n, r.time_step, q0))
+    builder.Connect(cmd_sub.get_output_port(), gate.get_message_input_port())
     cmd_in, command_lag = _add_lag(builder, "command_lag", lags["command"], n, h, q_bar_input)
-    builder.Connect(receiver.get_commanded_position_output_port(), cmd_in)
-
-    _add_status(builder, lcm, channels, plant, receiver, pos["position_controller"], demux, h)
+    builder.Connect(gate.get_commanded_position_output_port(), cmd_in)
 
     E_body = plant.GetFrameByName(robot.EE_FRAME_NAME).body().index()
     human = AddHumanArm(builder, sc, plant, E_body, X_WE0)
     sensed, sensor_parts = AddForceSensor(builder, sc, human.get_wrench_output_port())
-    _add_force_torque(builder, lcm, channels, sensed, lags["sensor"], h)
+    # the F/T publisher first: at the same instant it publishes before the status, so a
+    # controller woken by the status has its wrench already
+    ft_pub = _add_force_torque(builder, lcm, channels, sensed, lags["sensor"], h, phase, forced)
+    status_pub = _add_status(
+        builder, lcm, channels, plant, gate.get_commanded_position_output_port(),
+        pos["position_controller"], demux, h, phase, forced,
+    )  # fmt: skip
     loggers = {}
     if log:
         sources = {
@@ -260,7 +320,12 @@ def MakeHardwareSim(
         q0=q0,
         X_WE0=X_WE0,
         channels=channels,
+        gate=gate,
+        status_publisher=status_pub,
+        force_torque_publisher=ft_pub,
+        period=h,
+        phase=phase,
     )
 
 
-__all__ = ["HardwareSim", "MakeHardwareSim", "station_lags"]
+__all__ = ["HardwareSim", "MakeHardwareSim", "station_lags", "status_phase"]
