@@ -71,6 +71,8 @@ class AdmittanceControllerSystem:
     loggers: dict
     q0: np.ndarray
     channels: Channels
+    status_serializer: TolerantSerializer = None
+    force_torque_serializer: TolerantSerializer = None
 
     def pose_at(self, q) -> object:
         """``X_WE`` [m] of the model at joint positions ``q`` [rad]."""
@@ -119,18 +121,17 @@ def _add_link(builder, lcm, channels: Channels, link: LinkParams, h: float, q0):
     """The two subscribers (tolerant serializers) and the link monitor (its period in µs set
     to ``h``'s)."""
     link = dataclasses.replace(link, period_us=int(round(h * 1e6)))
+    status_ser, ft_ser = TolerantSerializer(lcmt_iiwa_status), TolerantSerializer(lcmt_force_torque)
     status_sub = builder.AddNamedSystem(
-        "status_subscriber",
-        LcmSubscriberSystem(channels.status, TolerantSerializer(lcmt_iiwa_status), lcm),
+        "status_subscriber", LcmSubscriberSystem(channels.status, status_ser, lcm)
     )
     ft_sub = builder.AddNamedSystem(
-        "force_torque_subscriber",
-        LcmSubscriberSystem(channels.force_torque, TolerantSerializer(lcmt_force_torque), lcm),
+        "force_torque_subscriber", LcmSubscriberSystem(channels.force_torque, ft_ser, lcm)
     )
     mon = builder.AddNamedSystem("link_monitor", LcmLinkMonitor(link, h, q0))
     builder.Connect(status_sub.get_output_port(), mon.get_status_input_port())
     builder.Connect(ft_sub.get_output_port(), mon.get_force_torque_input_port())
-    return status_sub, ft_sub, mon
+    return status_sub, ft_sub, mon, status_ser, ft_ser
 
 
 def _add_command(builder, lcm, channels: Channels, diffik, mon, h: float, q0):
@@ -283,7 +284,7 @@ def MakeAdmittanceController(
         builder.AddSystem(LcmInterfaceSystem(lcm))
     control_plant = robot.MakeLwr4PlusPlant(0.0)
     q0 = np.array(scenario.robot.initial_positions, dtype=float)
-    status_sub, ft_sub, mon = _add_link(builder, lcm, channels, link, h, q0)
+    status_sub, ft_sub, mon, status_ser, ft_ser = _add_link(builder, lcm, channels, link, h, q0)
 
     diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h, scenario.robot.ik)
     add = _add_fused if fused else _add_separate
@@ -319,6 +320,8 @@ def MakeAdmittanceController(
         loggers=loggers,
         q0=q0,
         channels=channels,
+        status_serializer=status_ser,
+        force_torque_serializer=ft_ser,
     )
 
 

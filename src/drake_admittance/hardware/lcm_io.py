@@ -64,19 +64,22 @@ class TolerantSerializer(PySerializer):
     """``PySerializer`` whose values are :class:`Received` messages and whose ``Deserialize``
     never raises: bytes that do not decode become a default message with ``utime`` (or
     ``timestamp``) = −k for the k-th bad message, which the link monitor reports as
-    malformed."""
+    malformed. ``received`` counts the messages, ``last`` is the latest (what a
+    status-driven loop reads to know that, and when, the robot's status came)."""
 
     def __init__(self, lcm_type):
         super().__init__(lcm_type)
         self._type = lcm_type
         self.decode_errors = 0
+        self.received = 0  # messages decoded (or marked) so far
+        self.last = None  # the last of them (transport bookkeeping: not the system's state)
 
     def CreateDefaultValue(self):
         return AbstractValue.Make(Received(self._type()))
 
     def Deserialize(self, buffer, abstract_value):
         try:
-            abstract_value.set_value(Received(self._type.decode(buffer)))
+            msg = self._type.decode(buffer)
         except Exception as e:  # noqa: BLE001 (any decoding failure is a malformed message)
             self.decode_errors += 1
             msg = self._type()
@@ -85,7 +88,9 @@ class TolerantSerializer(PySerializer):
             if hasattr(msg, "num_joints"):
                 msg.num_joints = -1
             logger.warning("undecodable %s message: %s", self._type.__name__, e)
-            abstract_value.set_value(Received(msg))
+        self.received += 1
+        self.last = msg
+        abstract_value.set_value(Received(msg))
 
     def Serialize(self, abstract_value):
         return abstract_value.get_value().msg.encode()
@@ -428,18 +433,20 @@ class CommandGate(LeafSystem):
     """The robot side of the command link: a joint command takes effect at the instant it
     is stamped for, not when it arrives.
 
-    ``command`` = the received message's ``joint_position`` once the message is *due* (its
-    ``utime`` [µs] lies before the context time by more than :data:`DUE_TOLERANCE_S`),
-    else the last due command (``q0`` before any). A controller stamps each command with
-    the tick it belongs to (``IiwaCommandSender``: its context time), so a command that
-    arrives early, as an event-driven controller's answer to a status does, waits for its
-    instant; one that arrives late takes effect at once. Like a driver applying the answer
-    to status ``n`` in cycle ``n + 1``: the simulated loop's timing then does not depend on
-    how fast the controller answered. A message that does not decode or has the wrong joint
-    count is ignored (the last due command stays).
+    ``command`` = the newest received command that is *due* (its ``utime`` [µs] lies before
+    the context time by more than :data:`DUE_TOLERANCE_S`), else the command in effect
+    (``q0`` before any). A controller stamps each command with the tick it belongs to
+    (``IiwaCommandSender``: its context time), so a command that arrives early, as an
+    event-driven controller's answer to a status does, waits for its instant (the command
+    it follows stays in effect until then); one that arrives late takes effect at once. Like
+    a driver applying the answer to status ``n`` in cycle ``n + 1``: the simulated loop's
+    timing then does not depend on how fast the controller answered. A message that does not
+    decode or has the wrong joint count is ignored.
 
-    The periodic update (period ``time_step``) stores the command in effect and counts the
-    messages that came late: first seen more than one ``time_step`` after their stamp.
+    The periodic update (period ``time_step``) stores the command in effect and the one still
+    waiting (at most one: a third command arriving before the first is due replaces the
+    second), and counts the commands that came late (first seen more than one
+    ``time_step`` after their stamp).
 
     Input port: ``message`` (abstract :class:`Received` ``lcmt_iiwa_command``, from a
     subscriber with a :class:`TolerantSerializer`).
@@ -451,28 +458,29 @@ class CommandGate(LeafSystem):
         q0: the command before the first one [rad] (n).
     """
 
-    DUE_TOLERANCE_S = 1e-7
+    DUE_TOLERANCE_S = 2e-6  # the stamps are whole µs, t · 10⁶ truncated
 
     def __init__(self, num_joints: int, time_step: float, q0):
         from drake import lcmt_iiwa_command
 
         super().__init__()
-        self._n = int(num_joints)
+        n = self._n = int(num_joints)
         self._h = float(time_step)
         self._msg = self.DeclareAbstractInputPort(
             "message", AbstractValue.Make(Received(lcmt_iiwa_command()))
         )
-        # [q (n) | stamp of the last message seen, late messages]
-        self._x = self.DeclareDiscreteState(np.r_[np.asarray(q0, float), -1.0, 0.0])
+        # [in effect (n) | waiting (n) | its stamp (−1: none), last stamp seen, late]
+        q0 = np.asarray(q0, float)
+        self._x = self.DeclareDiscreteState(np.r_[q0, q0, -1.0, -1.0, 0.0])
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
         prereq = {self._msg.ticket(), self.xd_ticket(), self.time_ticket()}
         self._q = self.DeclareVectorOutputPort(
-            "commanded_position", self._n, lambda c, o: o.SetFromVector(self._due(c)),
+            "commanded_position", n, lambda c, o: o.SetFromVector(self._select(c)[0]),
             prerequisites_of_calc=prereq,
         )  # fmt: skip
         self._late = self.DeclareVectorOutputPort(
             "late_commands", 1,
-            lambda c, o: o.SetAtIndex(0, c.get_discrete_state(self._x).value()[self._n + 1]),
+            lambda c, o: o.SetAtIndex(0, c.get_discrete_state(self._x).value()[2 * n + 2]),
             prerequisites_of_calc={self.xd_ticket()},
         )  # fmt: skip
 
@@ -487,21 +495,33 @@ class CommandGate(LeafSystem):
         return msg.utime >= 0 and msg.num_joints == self._n and len(q) == self._n and all(
             np.isfinite(q))  # fmt: skip
 
-    def _due(self, context):
+    def _select(self, context):
+        """``(command in effect, (waiting q, its stamp) or None)`` at the context's time."""
+        n = self._n
         x = context.get_discrete_state(self._x).value()
+        t = context.get_time() - self.DUE_TOLERANCE_S
+        waiting = [(x[2 * n], x[n : 2 * n])] if x[2 * n] >= 0 else []
         msg = self._msg.Eval(context).msg
-        if self._valid(msg) and msg.utime * 1e-6 < context.get_time() - self.DUE_TOLERANCE_S:
-            return np.array(msg.joint_position, dtype=float)
-        return x[: self._n]
+        if self._valid(msg) and (not waiting or msg.utime > waiting[0][0]):
+            waiting.append((float(msg.utime), np.array(msg.joint_position, dtype=float)))
+        due = [w for w in waiting if w[0] * 1e-6 < t]
+        later = [w for w in waiting if w[0] * 1e-6 >= t]
+        q = due[-1][1] if due else x[:n]
+        return q, (later[-1] if later else None)
 
     def _update(self, context, discrete_state):
+        n = self._n
         x = context.get_discrete_state(self._x).value().copy()
+        q, waiting = self._select(context)
+        x[:n] = q
+        x[2 * n] = -1.0
+        if waiting is not None:
+            x[2 * n], x[n : 2 * n] = waiting[0], waiting[1]
         msg = self._msg.Eval(context).msg
-        x[: self._n] = self._due(context)
-        if msg.utime != x[self._n] and self._valid(msg):
-            x[self._n] = msg.utime
+        if msg.utime != x[2 * n + 1] and self._valid(msg):
+            x[2 * n + 1] = msg.utime
             if msg.utime * 1e-6 < context.get_time() - self._h - self.DUE_TOLERANCE_S:
-                x[self._n + 1] += 1
+                x[2 * n + 2] += 1
         discrete_state.set_value(self._x, x)
 
     def get_message_input_port(self):

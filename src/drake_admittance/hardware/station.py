@@ -328,4 +328,44 @@ def MakeHardwareSim(
     )
 
 
-__all__ = ["HardwareSim", "MakeHardwareSim", "station_lags", "status_phase"]
+def status_schedule(
+    duration: float,
+    period: float,
+    time_step: float,
+    *,
+    seed: int = 0,
+    jitter: float = 0.0,
+    gaps: tuple = (0.002, 0.015),
+    duplicates: float = 0.0,
+    stall: tuple | None = None,
+) -> list[tuple[float, int]]:
+    """When the station publishes its status (and F/T sample) over ``duration`` s:
+    ``[(time [s], copies)]``.
+
+    Nominal: every ``period`` at :func:`status_phase`. With ``jitter`` > 0, each status is
+    followed, with that probability, by a gap drawn uniformly from ``gaps`` [s] (on the
+    plant's grid of ``time_step``) instead of one period; with ``duplicates`` > 0 a status is
+    sent twice with that probability; ``stall = (start, length)`` [s]: the first status at
+    or after ``start`` is followed by a gap of ``length`` (one stall). Seeded (``seed``):
+    the same schedule on every machine. Each status carries the plant state of its own
+    instant."""
+    rng = np.random.default_rng(int(seed))
+    phase = status_phase(period, time_step)
+    ticks = max(1, int(round(period / time_step)))
+    lo, hi = (max(1, int(round(g / time_step))) for g in gaps)
+    out, k, stalled = [], 0, stall is None
+    end = int(np.floor((duration - phase) / time_step + 1e-9))
+    while k <= end:
+        t = phase + k * time_step
+        copies = 2 if duplicates > 0 and rng.random() < duplicates else 1
+        out.append((t, copies))
+        step = ticks
+        if not stalled and t >= stall[0] - 1e-12:
+            step, stalled = max(1, int(round(stall[1] / time_step))), True
+        elif jitter > 0 and rng.random() < jitter:
+            step = int(rng.integers(lo, hi + 1))
+        k += step
+    return out
+
+
+__all__ = ["HardwareSim", "MakeHardwareSim", "station_lags", "status_phase", "status_schedule"]
