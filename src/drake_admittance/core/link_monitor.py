@@ -8,7 +8,10 @@ so any transport works) and returns the joint state and wrench to use plus a fau
 code  name                meaning (the measurement used is the last good one)
 ====  ==================  ==========================================================
 0     ok                  a new, valid status this period (or within ``late_ticks``)
-1     status_late         no new valid status for more than ``late_ticks`` periods
+1     status_late         no new valid status for more than ``late_ticks`` periods; when
+                          resampling, also a tick whose status came a period or more after
+                          its instant, and the ``settle_ticks`` after it (its command reached
+                          the robot late: the arm's motion shows it for a while)
 2     status_timeout      none for more than ``timeout_ticks``: hold and stop (latched)
 3     status_malformed    wrong joint count / array sizes, or undecodable bytes
 4     status_non_finite   NaN or inf in a position or velocity
@@ -80,6 +83,9 @@ class LinkParams:
     period_us: the control period [µs] (with ``sample_utime``: ages and gaps in periods).
     hold_ticks: statuses more than this many periods apart are not interpolated across:
         the ticks between are held (``status_hold``); 0: never.
+    settle_ticks: how many ticks after a late one stay ``status_late``.
+    resume_ticks: how many after a hold do (the arm was held while the hand pushed on: the
+        loop rings after the restart).
     """
 
     num_joints: int = 7
@@ -87,17 +93,38 @@ class LinkParams:
     timeout_ticks: int = 100
     period_us: int = 1000
     hold_ticks: int = 0
+    settle_ticks: int = 0
+    resume_ticks: int = 0
 
     def __post_init__(self):
-        for name in ("num_joints", "late_ticks", "timeout_ticks", "period_us", "hold_ticks"):
+        for name in ("num_joints", "late_ticks", "timeout_ticks", "period_us", "hold_ticks",
+                     "settle_ticks", "resume_ticks"):  # fmt: skip
             n = getattr(self, name)
-            low = 0 if name == "hold_ticks" else 1
+            low = 0 if name in ("hold_ticks", "settle_ticks", "resume_ticks") else 1
             if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < low:
                 raise ValueError(f"{name}: must be an integer ≥ {low}, got {n!r}")
         if self.timeout_ticks < self.late_ticks:
             raise ValueError(
                 f"timeout_ticks: must be ≥ late_ticks ({self.late_ticks}), got {self.timeout_ticks}"
             )
+
+    @classmethod
+    def from_seconds(cls, period: float, *, late_after: float = 0.005, timeout: float = 0.1,
+                     hold_after: float = 0.015, late_settle: float = 0.1,
+                     hold_settle: float = 1.0, num_joints: int = 7) -> LinkParams:  # fmt: skip
+        """The parameters for a control period [s] from durations [s]: ``status_late`` after
+        ``late_after`` without a status, the stop after ``timeout``, a hold across a gap of
+        more than ``hold_after``, ``status_late`` for ``late_settle`` after a late tick and
+        ``hold_settle`` after a hold (each at least one period; 0 turns the last three off).
+        The defaults: gaps of up to 15 ms are resampled, a longer one is held; a late tick's
+        command shows in the arm's motion for about 50 ms, a 50 ms hold's restart for up to
+        0.7 s (``tests/test_event_loop.py``)."""
+
+        def ticks(x, low=1):
+            return max(low, int(round(x / period))) if x > 0 else 0
+
+        return cls(num_joints, ticks(late_after), ticks(timeout), int(round(period * 1e6)),
+                   ticks(hold_after), ticks(late_settle), ticks(hold_settle))  # fmt: skip
 
 
 class Status(NamedTuple):
@@ -126,6 +153,7 @@ class LinkState(NamedTuple):
     sample_utime: int = -1  # the instant of ``position`` (resampling) [µs], −1: none yet
     accepted: tuple | None = None  # (q, v, torque) of the last accepted status
     holding: bool = False  # the last accepted status came after a gap of > hold_ticks
+    settle: int = 0  # ticks left to report status_late after a late tick or a hold
 
     def __deepcopy__(self, memo):
         # immutable by contract (link_step never writes into its arrays): a Drake context
@@ -138,7 +166,7 @@ def link_initial_state(params: LinkParams, q0=None) -> LinkState:
     n = params.num_joints
     q = np.zeros(n) if q0 is None else np.array(q0, dtype=float).reshape(n)
     z = np.zeros(n)
-    return LinkState(q, z, z, np.zeros(6), 0, -1, 0, 0, 0, False, OK, OK, -1, (q, z, z), False)
+    return LinkState(q, z, z, np.zeros(6), 0, -1, 0, 0, 0, False, OK, OK, -1, (q, z, z), False, 0)
 
 
 def check_status(params: LinkParams, msg: Status, last_utime: int) -> int:
@@ -191,7 +219,7 @@ def link_step(
             holding = bool(params.hold_ticks) and gap > params.hold_ticks * params.period_us
     elif state.holding:
         holding = True
-    sample = state.sample_utime
+    sample, settle = state.sample_utime, max(0, state.settle - 1)
     if sample_utime is None or not heard:
         (q, v, tau), sample = acc, utime
     else:
@@ -199,6 +227,9 @@ def link_step(
         age = max(0, (s - utime) // params.period_us)  # periods the newest status is older
         if holding and s < utime - tol:  # inside a gap: report the newest, integrate nothing
             (q, v, tau), sample = acc, utime
+            # from the last held tick: the arm was held while the hand pushed on, and the
+            # loop rings after the restart
+            settle = max(settle, params.resume_ticks)
             if code == OK:
                 code = STATUS_HOLD
         elif utime <= s + tol or prev < 0 or prev >= utime:  # the newest is this instant's
@@ -211,6 +242,11 @@ def link_step(
             sample, holding = s, False
         if params.hold_ticks and age > params.hold_ticks and code == OK:
             code = STATUS_HOLD  # no status for too long: held as after a gap
+            settle = max(settle, params.resume_ticks)
+        elif utime - s >= params.period_us - tol:  # this tick ran a period or more late
+            settle = max(settle, params.settle_ticks + 1)
+        if settle and code == OK:
+            code = STATUS_LATE
     w_age = state.wrench_age + 1
     F = state.wrench
     if wrench_stamp != state.wrench_stamp:
@@ -228,19 +264,19 @@ def link_step(
     F_out = np.zeros(6) if latched == WRENCH_TIMEOUT or w_age > params.timeout_ticks else F
     nxt = LinkState(
         q, v, tau, F, int(status.utime), utime, age, int(wrench_stamp), w_age, heard, latched,
-        code, int(sample), acc, holding,
+        code, int(sample), acc, holding, settle,
     )  # fmt: skip
     return q, v, tau, F_out, code, nxt
 
 
 def link_state_size(params: LinkParams) -> int:
-    """Length of :func:`link_state_to_vector`'s vector: ``6 n + 16``."""
-    return 6 * params.num_joints + 16
+    """Length of :func:`link_state_to_vector`'s vector: ``6 n + 17``."""
+    return 6 * params.num_joints + 17
 
 
 def link_state_to_vector(s: LinkState) -> np.ndarray:
     """``[q v torque (n each) | wrench (6) | status_stamp accepted_utime status_age
-    wrench_stamp wrench_age heard latched code | sample_utime holding | accepted q v torque
+    wrench_stamp wrench_age heard latched code | sample_utime holding settle | accepted q v torque
     (n each)]`` as floats (time stamps are integers below 2⁵³, exact); inverse
     :func:`link_state_from_vector`."""
     acc = s.accepted if s.accepted is not None else (s.position, s.velocity, s.torque)
@@ -248,7 +284,7 @@ def link_state_to_vector(s: LinkState) -> np.ndarray:
         s.position, s.velocity, s.torque, s.wrench,
         [s.status_stamp, s.accepted_utime, s.status_age, s.wrench_stamp, s.wrench_age,
          1.0 if s.heard else 0.0, s.latched, s.code, s.sample_utime,
-         1.0 if s.holding else 0.0],
+         1.0 if s.holding else 0.0, s.settle],
         *acc,
     ]).astype(float)  # fmt: skip
 
@@ -257,14 +293,14 @@ def link_state_from_vector(params: LinkParams, x) -> LinkState:
     """Inverse of :func:`link_state_to_vector` (copies)."""
     n = params.num_joints
     x = np.array(x, dtype=float)
-    if x.size != 6 * n + 16:
-        raise ValueError(f"x: a link state has {6 * n + 16} entries, got {x.size}")
-    i = [int(k) for k in x[3 * n + 6 : 3 * n + 16]]
-    a = 3 * n + 16
+    if x.size != 6 * n + 17:
+        raise ValueError(f"x: a link state has {6 * n + 17} entries, got {x.size}")
+    i = [int(k) for k in x[3 * n + 6 : 3 * n + 17]]
+    a = 3 * n + 17
     return LinkState(
         x[0:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 3 * n + 6], i[0], i[1], i[2], i[3],
         i[4], bool(i[5]), i[6], i[7], i[8], (x[a : a + n], x[a + n : a + 2 * n],
-        x[a + 2 * n : a + 3 * n]), bool(i[9]),
+        x[a + 2 * n : a + 3 * n]), bool(i[9]), i[10],
     )  # fmt: skip
 
 

@@ -189,7 +189,7 @@ def run_event_loopback(
     lcm = DrakeLcm(lcm_url)
     c = scenario.controller
     st = MakeHardwareSim(scenario, lcm, forced=True)
-    link = LinkParams() if link is None else link
+    link = LinkParams.from_seconds(c.period) if link is None else link
     ctl = MakeAdmittanceController(scenario, lcm, link=link)
     ssim, csim = Simulator(st.diagram), Simulator(ctl.diagram)
     sctx, cctx = ssim.get_mutable_context(), csim.get_mutable_context()

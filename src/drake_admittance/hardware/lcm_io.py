@@ -570,7 +570,7 @@ __all__ = [
 ]
 
 
-_STATUS_HOLD = core.STATUS_HOLD
+_STATUS_HOLD, _STATUS_LATE = core.STATUS_HOLD, core.STATUS_LATE
 
 
 def hold_state(state, p_WE, R_WE):
@@ -591,6 +591,17 @@ def hold_state(state, p_WE, R_WE):
         previous_reference_velocity=z,
         previous_reference_acceleration=z,
     )
+
+
+def _filters_only(held, stepped):
+    """The robust strategy's state after a tick whose decisions wait: ``held``'s events,
+    ``m, d``, targets, timers and band powers with ``stepped``'s high-pass filter state: the
+    filter keeps running on the measurement (the first tick after the wait sees no jump in
+    its input), while the powers that the decisions read do not take in the late ticks. None
+    without the robust strategy."""
+    if held is None:
+        return None
+    return held._replace(filter1=stepped.filter1, filter2=stepped.filter2, psi=stepped.psi)
 
 
 def _adapting(s):
@@ -614,7 +625,10 @@ class CoreControllerSystem(LeafSystem):
     Input ports: ``wrench`` (6) [N·m, N] (sensed, unguarded), ``measured_velocity`` (6)
     [rad/s, m/s], ``measured_acceleration`` (6) [rad/s², m/s²]; optional ``link_fault`` (1)
     and ``measured_pose`` (12, ``[p_WE, R_WE row by row]`` [m]): on ``status_hold`` the tick
-    does not step, the state is :func:`hold_state` at the measured pose.
+    does not step, the state is :func:`hold_state` at the measured pose; on ``status_late``
+    it steps with the detection off and the strategy's decisions held (``m, d``, its events,
+    timers and band powers; its high-pass runs on): a late command shows in the arm's
+    motion, which is not oscillation.
     Output ports (state outputs unless noted): ``state`` (the packed state vector, logged
     instead of the outputs below: ``outputs_from_state_rows`` gives them back),
     ``pose`` (abstract ``RigidTransform``,
@@ -648,6 +662,7 @@ class CoreControllerSystem(LeafSystem):
         self._x = self.DeclareDiscreteState(
             cc.state_to_vector(cc.controller_initial_state(params, p_WE, R_WE))
         )
+
         self.DeclarePeriodicDiscreteUpdateEvent(params.admittance.period, 0.0, self._update)
         # the packed state as a state output (no Python per tick): what the log records
         self._state_out = self.DeclareStateOutputPort("state", self._x)
@@ -731,20 +746,21 @@ class CoreControllerSystem(LeafSystem):
         context.get_mutable_discrete_state(self._x).SetFromVector(self._cc.state_to_vector(s))
 
     def _update(self, context, discrete_state):
-        if self._link.HasValue(context) and int(self._link.Eval(context)[0]) == _STATUS_HOLD:
+        link = int(self._link.Eval(context)[0]) if self._link.HasValue(context) else 0
+        state = self._state_cache.Eval(context)
+        if link == _STATUS_HOLD:
             x = self._pose_in.Eval(context)
-            nxt = hold_state(self._state_cache.Eval(context), x[:3], x[3:].reshape(3, 3))
+            nxt = hold_state(state, x[:3], x[3:].reshape(3, 3))
             discrete_state.set_value(self._x, self._cc.state_to_vector(nxt))
             return
         # the guard's step of this tick is the one the wrench/fault outputs already computed
         F, fault, guard = self._guard_cache.Eval(context)
         nxt = self._cc.controller_step(
-            self._unguarded,
-            self._state_cache.Eval(context),
-            F,
-            self._V.Eval(context),
-            self._A.Eval(context),
+            self._unguarded, state, F, self._V.Eval(context), self._A.Eval(context)
         )._replace(guard=guard, fault=int(fault))
+        if link == _STATUS_LATE:  # lateness is not oscillation: detection and m, d held
+            nxt = nxt._replace(adapter=state.adapter, detected=False,
+                               robust=_filters_only(state.robust, nxt.robust))  # fmt: skip
         discrete_state.set_value(self._x, self._cc.state_to_vector(nxt))
 
     def get_state_output_port(self):
