@@ -298,61 +298,51 @@ def test_control_rejects_bad_timeouts(capsys):
 # ---------------------------------------------------------------- loop-back vs simulate
 
 
-def test_station_lags_keep_the_round_trip_or_each_path():
-    """fig2's delays (command and sensor k = 1: 2 ticks each in simulate) over a 1-tick link:
-    ``loop`` keeps the round trip (1 + 0 + 1 = 2) and the wrench's 2-tick lag behind the
-    joints (station 2 + link 1 − status 1); ``path`` keeps each path (1 + 1), the status hop
-    is extra."""
-    from drake_admittance.hardware.station import station_lags
+def test_station_lags_take_the_commands_hop_off_its_lag():
+    """fig2's delays (command and sensor k = 1: 2 ticks each in simulate): the status costs no
+    tick (published between two ticks), the command's hop one: the station lags the command
+    by 2 − 1 and the wrench by its full 2; a robot with no delay of its own gets one more
+    tick (extra)."""
+    from drake_admittance.hardware.station import station_lags, status_phase
 
-    assert station_lags(1, 1, 1, "loop") == {"command": 0, "sensor": 2, "extra": 0}
-    assert station_lags(1, 1, 1, "path") == {"command": 1, "sensor": 1, "extra": 1}
-    assert station_lags(3, 0, 1, "loop") == {"command": 2, "sensor": 0, "extra": 0}
-    assert station_lags(0, 1, 1, "loop") == {"command": 0, "sensor": 2, "extra": 2}
-    assert station_lags(1, 1, 0, "loop") == {"command": 2, "sensor": 2, "extra": 0}
-    with pytest.raises(ValueError, match="timing"):
-        station_lags(1, 1, 1, "both")
-
-
-def _quiet_fig2():
-    """0.6 s of fig2 without sensor noise."""
-    return with_overrides(load_scenario("fig2"), duration=0.6, **{"sensor.noise_std": [0.0] * 6})
+    assert station_lags(1, 1) == {"command": 1, "sensor": 2, "extra": 0}
+    assert station_lags(3, 0) == {"command": 3, "sensor": 0, "extra": 0}
+    assert station_lags(0, 1) == {"command": 0, "sensor": 2, "extra": 1}
+    assert station_lags(1, 1, 0) == {"command": 2, "sensor": 2, "extra": 0}
+    with pytest.raises(ValueError, match="link_delay_ticks"):
+        station_lags(1, 1, -1)
+    assert status_phase(1e-3) == 0.5e-3  # between plant steps: never on a step's time
 
 
-@functools.cache
-def _quiet_fig2_simulate():
-    """``simulate``'s run of :func:`_quiet_fig2`, shared by the two loop-back timing tests
-    (read-only arrays)."""
-    from drake_admittance.simulation import run_scenario
-
-    r = run_scenario(_quiet_fig2(), progress=False)
-    for v in r.arrays.values():
-        if isinstance(v, np.ndarray):
-            v.flags.writeable = False
-    return r
+def _quiet(name, duration):
+    """``duration`` s of the shipped ``name`` without sensor noise."""
+    return with_overrides(load_scenario(name), duration=duration,
+                          **{"sensor.noise_std": [0.0] * 6})  # fmt: skip
 
 
 @pytest.mark.slow
-def test_loopback_is_simulate_with_the_controller_one_tick_later():
-    """hardware-sim + controller over memq, 0.6 s of fig2 noise-free, ``timing="loop"``: the
-    plant's trajectory and the human's force are ``simulate``'s bit for bit, and every
-    controller array is ``simulate``'s one tick later (the status hop), the measured EE
-    velocity and ψ to rounding (forward kinematics in the controller's own plant)."""
+@pytest.mark.parametrize(("name", "duration"), [("fig2", 0.6), ("fig2_200hz", 3.0)])
+def test_loopback_is_simulate(name, duration):
+    """hardware-sim + controller over memq, noise-free, at 1 kHz (fig2) and 200 Hz
+    (fig2_200hz, the plant at 1 ms): the plant's trajectory, the human's force and every
+    controller array are ``simulate``'s, row for row (the status of each tick reaches the
+    controller before its next tick), the measured EE velocity and ψ to rounding (forward
+    kinematics in the controller's own plant)."""
     from drake_admittance.hardware.session import run_loopback
+    from drake_admittance.simulation import run_scenario
 
-    sc = _quiet_fig2()
+    sc = _quiet(name, duration)
     a = run_loopback(sc).arrays
-    b = _quiet_fig2_simulate().arrays
-    n = min(a["t"].size, b["t"].size)
-    assert n == 601
-    for k in ("q", "v", "human_force"):
-        np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)
-    for k in ("wrench", "reference_velocity", "inertia", "tank_energy", "detected"):
-        np.testing.assert_array_equal(a[k][1:n], b[k][: n - 1], err_msg=k)
-    np.testing.assert_allclose(a["ee_velocity"][1:n], b["ee_velocity"][: n - 1], atol=1e-15)
-    np.testing.assert_allclose(a["psi"][1:n], b["psi"][: n - 1], rtol=0, atol=1e-12)
+    b = run_scenario(sc, progress=False).arrays
+    n = round(duration / sc.controller.period) + 1
+    assert a["t"].size == b["t"].size == n
+    for k in ("q", "v", "human_force", "wrench", "reference_velocity", "inertia",
+              "tank_energy", "detected"):  # fmt: skip
+        np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+    np.testing.assert_allclose(a["ee_velocity"], b["ee_velocity"], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(a["psi"], b["psi"], rtol=0, atol=1e-12)
     assert b["psi"].max() > 0.01 and np.abs(b["wrench"]).max() > 0.1  # the loop moved
-    assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4  # it moves
+    assert np.abs(np.diff(b["ee_velocity"], axis=0)).max() > 1e-4
     assert np.all(a["link_fault"] == 0) and math.isfinite(a["psi"].sum())
 
 
@@ -373,18 +363,13 @@ def _whole_loopback(name):
 @pytest.mark.parametrize("name", ["fig2", "fig2_robust"])
 def test_loopback_reproduces_simulate_stabilization_figures(name):
     """The whole 12 s run with sensor noise: every stiff window's peak envelope, settle time
-    and residual (metrics.py) within 10 % of ``simulate``'s, its onset within one tick, every
-    detection at ``simulate``'s tick or one tick later, passivity kept, no deficit.
-
-    The detections are compared tick by tick, not through the windows' detection latency:
-    the link's measured motion reaches the detector up to one tick late (docs/hardware.md), so
-    a window that begins between a burst's first tick in ``simulate`` and in the loopback
-    (fig2_robust: 2.030 / 2.031 s) counts that burst in one run and not in the other, and the
-    latencies differ by the gap to the next burst (0.014 s) while every detection agrees."""
+    and residual (metrics.py) within 1 % of ``simulate``'s, its onset at the same tick, every
+    detection at ``simulate``'s tick, passivity kept, no deficit (the loop-back is
+    ``simulate``; the forward kinematics of the controller's own plant differs in the last
+    bits)."""
     from conftest import scenario_run
 
     sc = load_scenario(name)
-    h = sc.controller.period
     rb = scenario_run(name)  # simulate's whole run, shared with test_metrics (fig2)
     assert rb.scenario == sc
     ra = _whole_loopback(name)
@@ -395,31 +380,12 @@ def test_loopback_reproduces_simulate_stabilization_figures(name):
             if y.get(k) is None:
                 assert x.get(k) is None, k
                 continue
-            assert x[k] == pytest.approx(y[k], rel=0.10, abs=1e-3), k
-        assert abs(x["onset"] - y["onset"]) <= h + 1e-9
+            assert x[k] == pytest.approx(y[k], rel=0.01, abs=1e-3), k
+        assert abs(x["onset"] - y["onset"]) <= 1e-9
     assert a["passivity_violations"] == 0 and a["deficit"] == 0.0
     t_a, t_b = (r.arrays["t"][r.arrays["detected"] > 0.5] for r in (ra, rb))
-    assert t_b.size > 0 and t_a.size == t_b.size
-    lag = t_a - t_b
-    assert np.all((lag > -1e-9) & (lag < h + 1e-9)), np.unique(np.round(lag / h))
-
-
-@pytest.mark.slow
-def test_path_timing_adds_one_tick_of_measured_velocity():
-    """``timing="path"``: the command and wrench paths lag exactly as in ``simulate``
-    (bit-identical plant state and reference); the measured EE velocity is ``simulate``'s
-    one tick later, and with ``measurement_delay_ticks=1`` so is ψ."""
-    from drake_admittance.hardware.session import run_loopback
-
-    sc = _quiet_fig2()
-    a = run_loopback(sc, measurement_delay_ticks=1, timing="path").arrays
-    b = _quiet_fig2_simulate().arrays
-    n = min(a["t"].size, b["t"].size)
-    for k in ("q", "v", "wrench", "reference_velocity", "human_force"):
-        np.testing.assert_array_equal(a[k][:n], b[k][:n], err_msg=k)
-    np.testing.assert_allclose(a["ee_velocity"][1:n], b["ee_velocity"][: n - 1], atol=1e-15)
-    np.testing.assert_allclose(a["psi"][1:n], b["psi"][: n - 1], rtol=0, atol=1e-12)
-    assert np.abs(b["ee_velocity"][1:n] - b["ee_velocity"][: n - 1]).max() > 1e-4
+    assert t_b.size > 0
+    np.testing.assert_allclose(t_a, t_b, atol=1e-9)
 
 
 @pytest.mark.slow
@@ -446,59 +412,27 @@ def test_fused_controller_equals_the_separate_leaf_systems(name):
         np.testing.assert_allclose(a[k][:n], b[k], rtol=0, atol=1e-12, err_msg=k)
 
 
-def test_timing_metrics_count_ticks_behind_their_slot():
-    from drake_admittance.hardware.session import timing_metrics
+def test_step_log_and_timing_metrics_count_steps_that_answered_too_late():
+    """Per status: its arrival, the step's start (after the F/T wait) and end; a step that
+    ends more than one period after its status arrived is a missed deadline; the ticks each
+    status completed are counted."""
+    from drake_admittance.hardware.session import StepLog, timing_metrics
 
-    h = 1e-3
-    t = np.arange(10) * h
-    wall = 5.0 + t.copy()  # on time (a constant offset does not count)
-    wall[6:] += 0.0025  # tick 6 finished 2.5 ms late, and everything after it
-    timing = {
-        "timing_t": t,
-        "lateness": (wall - wall[0]) - (t - t[0]),
-        "tick_time": np.r_[0.0, np.diff(wall)],
-    }
-    m = timing_metrics(timing, h)
-    assert m["missed_deadlines"] == 4
-    assert m["tick_time_max_ms"] == pytest.approx(3.5)
-    assert m["tick_time_p50_ms"] == pytest.approx(1.0)
-
-
-def test_tick_timer_paces_to_the_slots_and_logs_in_place():
-    """Own pacing: tick k's step starts no earlier than its slot (wall₀ + k h), a slow step
-    shows as lateness (> one period: a missed deadline), zero-length steps are not ticks,
-    and the preallocated log is what arrays() returns."""
-    import time
-    from types import SimpleNamespace
-
-    from drake_admittance.hardware.session import TickTimer, timing_metrics
-
-    h = 2e-3
-    timer = TickTimer(h, 1.0, capacity=64, pace=True, spin=5e-4)
-    clock = SimpleNamespace(t=0.0)
-    ctx = SimpleNamespace(get_time=lambda: clock.t)
-    starts = []
-    for k in range(30):
-        clock.t = k * h
-        if k == 20:
-            time.sleep(3 * h)  # a slow step: finishes 2 periods after its slot
-        timer.record(ctx)
-        timer.record(ctx)  # a zero-length step at the same time: not a tick
-        starts.append(time.perf_counter())
-    a = timer.arrays()
-    assert a["timing_t"].size == 30
-    np.testing.assert_allclose(a["timing_t"], np.arange(30) * h)
-    slots = a["lateness"]
-    slot = timer._wall0 + np.arange(30) * h
-    assert np.all(np.array(starts) >= slot)  # paced: no tick starts before its slot
-    assert np.median(np.array(starts[1:20]) - slot[1:20]) < 0.5 * h  # and not much after
-    assert slots[20] > h and np.median(slots[:20]) < 0.5 * h
+    h = 5e-3
+    log = StepLog(8)
+    for k in range(10):  # two more than the capacity: not recorded, nothing allocated
+        arrival = 5.0 + k * h
+        compute = 6e-3 if k == 3 else 5e-4
+        log.record(arrival, arrival + 1e-4, arrival + 1e-4 + compute, 2 if k == 4 else 1, k * h)
+    a = log.arrays()
+    assert a["arrival"].size == 8
+    np.testing.assert_allclose(a["compute_time"][[0, 3]], [5e-4, 6e-3])
     m = timing_metrics(a, h)
-    assert m["missed_deadlines"] >= 1 and m["tick_time_max_ms"] > 2e3 * h
-    # the same figure to the resolution of the perf_counter stamps it is made of (one ulp of
-    # the clock: 1e-12 s is finer than that once the machine has been up ~2 h)
-    ulp = math.ulp(timer._wall0)
-    assert timer.excess_lateness() == pytest.approx(a["lateness"][-1], abs=max(1e-12, 4 * ulp))
+    assert m["steps"] == 8 and m["missed_deadlines"] == 1
+    assert m["compute_time_max_ms"] == pytest.approx(6.0)
+    assert m["compute_time_p50_ms"] == pytest.approx(0.5)
+    assert m["ticks_per_status"] == {"1": 7, "2": 1}
+    assert m["arrival_gap_max_ms"] == pytest.approx(5.0)
 
 
 def test_gc_pause_freezes_and_restores_and_priority_never_raises():
@@ -515,107 +449,6 @@ def test_gc_pause_freezes_and_restores_and_priority_never_raises():
         assert gc.isenabled()
     done = apply_priority(cpu=10**6)  # no such core: refused, reported, no exception
     assert "cpu_refused" in done and "cpu" not in done
-
-
-class _FakeLog:
-    """ChunkedLog's pull / write_pending interface, recording what happens when."""
-
-    def __init__(self, files_per_pull=3):
-        self.pulls, self.writes, self.queue, self.n = [], 0, [], files_per_pull
-
-    def pull(self, context):
-        self.pulls.append(context.get_time())
-        self.queue += [1] * self.n
-
-    @property
-    def pending(self):
-        return len(self.queue)
-
-    def write_pending(self, until=None):
-        import time
-
-        while self.queue:
-            if until is not None and time.perf_counter() >= until:
-                return False
-            self.queue.pop()
-            self.writes += 1
-        return True
-
-
-def test_between_ticks_pulls_in_the_slack_and_stops_on_overrun_or_a_link_stop_code():
-    """The loop's work between ticks: the log is pulled once a flush period, only when the
-    slack before the next slot allows it (else postponed, but never more than one more
-    period), its files written while time is left; an overrun or a link stop code ends the
-    run, checked every tick."""
-    import time
-    from types import SimpleNamespace
-
-    from drake_admittance.hardware import session
-
-    code, late = [0], [0.0]
-    log = _FakeLog()
-    timer = SimpleNamespace(excess_lateness=lambda: late[0])
-    port = SimpleNamespace(Eval=lambda ctx: [code[0]])
-    link = SimpleNamespace(get_fault_output_port=lambda: port)
-    stopped = []
-    between = session._between_ticks(log, timer, link, None, 0.5, 0.1, stopped, period=0.1,
-                                     pull_budget=1e-3)  # fmt: skip
-    at = {t: SimpleNamespace(get_time=lambda t=t: t) for t in (0.2, 0.5, 0.7, 1.0, 1.2, 1.5)}
-    now = time.perf_counter
-    assert between(at[0.2], now() + 1.0) is None and log.pulls == []
-    assert between(at[0.5], now() + 1.0) is None and log.pulls == [0.5]  # due, slack: pull
-    assert log.writes == 3 and log.pending == 0  # and the files written in the slack
-    assert between(at[1.0], now() - 1.0) is None and log.pulls == [0.5]  # due, no slack
-    assert between(at[1.2], now() - 1.0) is None and log.pulls == [0.5]  # still postponed
-    assert between(at[1.5], now() - 1.0) is None and log.pulls == [0.5, 1.5]  # overdue: forced
-    assert log.pending == 3 and log.writes == 3  # no time left: nothing written yet
-    assert between(at[1.5], None) is None and log.pending == 0  # no pacing: all at once
-    assert not stopped
-    late[0] = 0.2
-    assert between(at[1.5], now() + 1.0) == "overrun" and stopped == [(1.5, "overrun")]
-    late[0], code[0] = 0.0, next(iter(session.STOP_CODES))
-    reason = between(at[1.5], now() + 1.0)
-    assert reason == session.LINK_FAULT_NAMES[code[0]] and stopped[-1] == (1.5, reason)
-
-
-def test_tick_timer_runs_between_before_the_wait_and_stops_on_its_reason():
-    """``between`` gets the busy wait's start as its deadline, its time is logged per tick,
-    and a reason it returns ends the run (ReachedTermination, its message)."""
-    import time
-    from types import SimpleNamespace
-
-    from pydrake.systems.framework import EventStatus
-
-    from drake_admittance.hardware.session import TickTimer
-
-    h, spin = 2e-3, 5e-4
-    seen = []
-
-    def between(context, until):
-        seen.append((context.get_time(), until, time.perf_counter()))
-        t_end = time.perf_counter() + 2e-4
-        while time.perf_counter() < t_end:  # 0.2 ms of work (an OS sleep may take longer)
-            pass
-        return "stop here" if context.get_time() >= 5 * h else None
-
-    timer = TickTimer(h, 1.0, capacity=16, pace=True, spin=spin, between=between)
-    clock = SimpleNamespace(t=0.0)
-    ctx = SimpleNamespace(get_time=lambda: clock.t)
-    status, returned = [], []
-    for k in range(6):
-        clock.t = k * h
-        status.append(timer.record(ctx))
-        returned.append(time.perf_counter())
-    assert all(s.severity() == EventStatus.Severity.kSucceeded for s in status[:5])
-    assert status[5].severity() == EventStatus.Severity.kReachedTermination
-    assert status[5].message() == "stop here"
-    slots = timer._wall0 + np.arange(6) * h
-    np.testing.assert_allclose([u for _, u, _ in seen], slots - spin, atol=1e-12)
-    a = timer.arrays()
-    assert np.all(a["between_time"] >= 2e-4) and a["between_time"].size == 6
-    # between ran before the wait: tick k's record returns at its slot, after between
-    assert all(w < r for (_, _, w), r in zip(seen, returned, strict=True))
-    assert all(r >= slot for r, slot in zip(returned[:5], slots[:5], strict=True))
 
 
 def test_mlockall_locks_and_unlocks_or_reports_why_not():
@@ -643,11 +476,12 @@ def test_mlockall_locks_and_unlocks_or_reports_why_not():
 
 
 @pytest.mark.slow
-def test_control_runs_the_robust_strategy_against_hardware_sim_over_udp(tmp_path):
-    """``control --scenario fig2_robust`` (simulate's default strategy) against
-    ``hardware-sim`` in another process over UDP multicast on the loopback interface: it
-    hears the robot, runs 0.5 s, writes run.npz / metrics.json / timing.npz with every tick,
-    keeps the port passive and commands within the joint limits."""
+def test_control_runs_at_the_robots_rate_against_hardware_sim_over_udp(tmp_path):
+    """``control --scenario fig2_200hz`` against ``hardware-sim`` in another process over UDP
+    multicast on the loopback interface: it hears the robot, runs 0.5 s at the robot's 5 ms
+    status (one step per status, whatever this machine's load: a step that is late only
+    completes more ticks), writes run.npz / metrics.json / timing.npz with every tick, keeps
+    the port passive and commands within the joint limits."""
     import json
     import os
     import subprocess
@@ -656,16 +490,15 @@ def test_control_runs_the_robust_strategy_against_hardware_sim_over_udp(tmp_path
     from drake_admittance import robot
     from drake_admittance.cli import main
 
-    url = f"udpm://239.241.129.92:{21000 + os.getpid() % 4000}?ttl=0"
+    url = f"udpm://239.255.76.67:{21000 + os.getpid() % 4000}?ttl=0"
     sim = subprocess.Popen(
         [sys.executable, "-m", "drake_admittance.cli", "hardware-sim", "--scenario",
-         "fig2_robust", "--lcm-url", url, "--wait-for-command", "60", "--duration", "3",
-         "--quiet"],
+         "fig2_200hz", "--lcm-url", url, "--duration", "3", "--quiet"],
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
     out = tmp_path / "ctl"
     try:
-        rc = main(["control", "--scenario", "fig2_robust", "--lcm-url", url, "--duration",
+        rc = main(["control", "--scenario", "fig2_200hz", "--lcm-url", url, "--duration",
                    "0.5", "--status-timeout", "60", "--max-lateness", "1000",
                    "--link-timeout", "1", "--out", str(out), "--quiet"])  # fmt: skip
     finally:
@@ -674,9 +507,9 @@ def test_control_runs_the_robust_strategy_against_hardware_sim_over_udp(tmp_path
     assert rc == 0
     m = json.loads((out / "metrics.json").read_text())
     a = np.load(out / "run.npz")
-    assert a["t"].size == 501 and m["ticks_timed"] == 500
+    assert a["t"].size == 101 and np.allclose(np.diff(a["t"]), 5e-3)
+    assert sum(int(k) * v for k, v in m["ticks_per_status"].items()) == 100
     assert m["passivity_violations"] == 0 and m["deficit"] == 0.0
     assert np.all(np.abs(a["command"]) <= robot.Q_LIMIT_RAD + 1e-12)
     assert np.isfinite(a["psi"]).all() and np.all(a["inertia"] > 0)
-    assert m["link_faults"]["status_timeout_ticks"] == 0
-    assert set(np.load(out / "timing.npz").files) >= {"lateness", "tick_time", "compute_time"}
+    assert m["link_faults"]["status_timeout_ticks"] == 0 and m["stopped"] is None

@@ -22,9 +22,6 @@ def add_lcm_options(parser) -> None:
     parser.add_argument(
         "--duration", type=float, default=None, help="run time [s] (default: the scenario's)"
     )
-    parser.add_argument(
-        "--realtime-rate", type=float, default=1.0, help="target real-time rate (default 1)"
-    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
 
 
@@ -65,5 +62,5 @@ def check(args) -> None:
         raise InputError(f"--nice: must lie in 0..20, got {args.nice}")
     if args.duration is not None and not args.duration > 0:
         raise InputError(f"--duration: must be > 0, got {args.duration}")
-    if not args.realtime_rate > 0:
+    if not getattr(args, "realtime_rate", 1.0) > 0:
         raise InputError(f"--realtime-rate: must be > 0, got {args.realtime_rate}")

@@ -1,8 +1,9 @@
-"""``drake-admittance control``: the admittance controller on an LCM robot link in real time;
-writes ``run.npz``, ``metrics.json`` (as ``simulate``) and ``timing.npz``.
+"""``drake-admittance control``: the admittance controller on an LCM robot link, one step per
+status of the robot (at the robot's rate, on the robot's clock); writes ``run.npz``,
+``metrics.json`` (as ``simulate``) and ``timing.npz``.
 
 Exit codes: 0 finished, 1 stopped on a link fault (status or wrench timeout: command held) or
-an overrun (the loop fell behind real time), 2 bad input or no robot heard within
+an overrun (a step ended too long after its status), 2 bad input or no robot heard within
 ``--status-timeout``."""
 
 import json
@@ -38,24 +39,36 @@ def configure(parser) -> None:
         help="stop (command held) after this long [s] without a valid status or wrench",
     )
     parser.add_argument(
+        "--hold-after",
+        type=float,
+        default=0.015,
+        help="statuses further apart than this [s] are not interpolated across: the ticks "
+        "between are held (command held, no integration)",
+    )
+    parser.add_argument(
+        "--late-settle",
+        type=float,
+        default=0.1,
+        help="after a tick whose status came a period late, the detection and the adaptation "
+        "wait this long [s] (its command reached the robot late)",
+    )
+    parser.add_argument(
+        "--hold-settle",
+        type=float,
+        default=1.0,
+        help="after a hold, the detection and the adaptation wait this long [s]",
+    )
+    parser.add_argument(
         "--max-lateness",
         type=float,
         default=0.1,
-        help="stop (exit 1, reason overrun) once a tick finishes this much [s] after its "
-        "real-time slot",
+        help="stop (exit 1, reason overrun) once a step ends this much [s] after its status",
     )
     parser.add_argument(
-        "--pacing",
-        choices=("own", "drake"),
-        default="own",
-        help="own (default): sleep, then busy-wait the last --spin-us before each tick; "
-        "drake: Simulator.set_target_realtime_rate",
-    )
-    parser.add_argument(
-        "--spin-us",
+        "--ft-wait",
         type=float,
-        default=200.0,
-        help="busy-wait this long [µs] before each tick (own pacing; 0: sleep only)",
+        default=0.001,
+        help="wait up to this long [s] after a status for a new F/T sample",
     )
     parser.add_argument(
         "--no-gc-freeze",
@@ -71,13 +84,11 @@ def configure(parser) -> None:
         "--late-after",
         type=float,
         default=0.005,
-        help="flag status_late after this long [s] without a valid status",
+        help="flag status_late when the newest status is this much [s] older than a tick",
     )
 
 
 def run(args) -> int:
-    import numpy as np
-
     from drake_admittance.core.link_monitor import LinkParams
     from drake_admittance.errors import InputError
     from drake_admittance.hardware.controller_diagram import STRATEGIES
@@ -86,12 +97,14 @@ def run(args) -> int:
     from drake_admittance.scenario import load_scenario, with_overrides
 
     check(args)
-    if not args.max_lateness > 0:
-        raise InputError(f"--max-lateness: must be > 0, got {args.max_lateness}")
-    if not args.status_timeout > 0:
-        raise InputError(f"--status-timeout: must be > 0, got {args.status_timeout}")
-    if not args.spin_us >= 0:
-        raise InputError(f"--spin-us: must be ≥ 0, got {args.spin_us}")
+    for name in ("max_lateness", "status_timeout", "ft_wait"):
+        v = getattr(args, name)
+        if not v > 0:
+            raise InputError(f"--{name.replace('_', '-')}: must be > 0, got {v}")
+    for name in ("hold_after", "late_settle", "hold_settle"):
+        v = getattr(args, name)
+        if not v >= 0:
+            raise InputError(f"--{name.replace('_', '-')}: must be ≥ 0, got {v}")
     scenario = load_scenario(args.scenario)
     if scenario.controller.strategy not in STRATEGIES:
         raise InputError(
@@ -105,6 +118,10 @@ def run(args) -> int:
             f"--link-timeout/--late-after: need ≥ one period ({h:g} s) and "
             f"--link-timeout ≥ --late-after, got {args.link_timeout}, {args.late_after}"
         )
+    link = LinkParams.from_seconds(
+        h, late_after=args.late_after, timeout=args.link_timeout, hold_after=args.hold_after,
+        late_settle=args.late_settle, hold_settle=args.hold_settle,
+    )  # fmt: skip
     if args.duration is not None:
         scenario = with_overrides(scenario, duration=args.duration)
     out = pathlib.Path(args.out) if args.out else pathlib.Path("runs") / f"control_{scenario.name}"
@@ -115,20 +132,21 @@ def run(args) -> int:
         scenario,
         lcm_url=args.lcm_url,
         channels=channels(args),
-        link=LinkParams(late_ticks=late, timeout_ticks=timeout),
+        link=link,
+        link_timeout=args.link_timeout,
         startup_timeout=args.status_timeout,
-        realtime_rate=args.realtime_rate,
         log_dir=out / "chunks",
         max_lateness=args.max_lateness,
+        ft_wait=args.ft_wait,
         progress=not args.quiet,
-        pacing=args.pacing,
-        spin=1e-6 * args.spin_us,
         gc_freeze=not args.no_gc_freeze,
         cpu=args.cpu,
         rt_priority=args.rt_priority,
         nice=args.nice,
         lock_memory=not args.no_mlock,
     )
+    import numpy as np
+
     try:
         save_npz(out / "run.npz", result.arrays)
         m = result.metrics
@@ -140,14 +158,15 @@ def run(args) -> int:
 
         shutil.rmtree(out / "chunks", ignore_errors=True)
     if not args.quiet:
+        nan = float("nan")
         print(
             f"control {scenario.name}: {m['simulated_time_s']:.2f} s in {m['wall_time_s']:.2f} s "
-            f"wall; tick p50 {m.get('tick_time_p50_ms', float('nan')):.3f} ms, p99 "
-            f"{m.get('tick_time_p99_ms', float('nan')):.3f} ms, max "
-            f"{m.get('tick_time_max_ms', float('nan')):.3f} ms, missed deadlines "
-            f"{m.get('missed_deadlines', 0)}, CPU {m.get('cpu_per_tick_ms', float('nan')):.3f} "
-            f"ms per tick; passivity violations "
-            f"{m.get('passivity_violations', 0)}, deficit {m.get('deficit', 0):.3g} J"
+            f"wall, {m.get('steps', 0)} steps; step p50 {m.get('compute_time_p50_ms', nan):.3f} "
+            f"ms, p99 {m.get('compute_time_p99_ms', nan):.3f} ms, max "
+            f"{m.get('compute_time_max_ms', nan):.3f} ms, missed deadlines "
+            f"{m.get('missed_deadlines', 0)}, CPU {m.get('cpu_per_tick_ms', nan):.3f} ms per "
+            f"tick; passivity violations {m.get('passivity_violations', 0)}, deficit "
+            f"{m.get('deficit', 0):.3g} J"
             + (f"; stopped: {m['stopped']}" if m.get("stopped") else "")
         )
         print(f"wrote {out / 'run.npz'}, {out / 'metrics.json'}, {out / 'timing.npz'}")

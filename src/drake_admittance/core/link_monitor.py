@@ -67,6 +67,8 @@ LINK_FAULT_NAMES = {
 STOP_CODES = (STATUS_TIMEOUT, WRENCH_TIMEOUT)
 #: codes on which the controller holds its command (and the core does not step)
 HOLD_CODES = (*STOP_CODES, STATUS_HOLD)
+#: the stamp "seen" before any message: none can carry it (exact as a float)
+NO_STAMP = -(2**53)
 #: a status stamped within this of a tick's instant is that instant's sample [µs] (the
 #: stamps are whole µs, ``t · 10⁶`` truncated)
 STAMP_TOLERANCE_US = 2
@@ -166,7 +168,8 @@ def link_initial_state(params: LinkParams, q0=None) -> LinkState:
     n = params.num_joints
     q = np.zeros(n) if q0 is None else np.array(q0, dtype=float).reshape(n)
     z = np.zeros(n)
-    return LinkState(q, z, z, np.zeros(6), 0, -1, 0, 0, 0, False, OK, OK, -1, (q, z, z), False, 0)
+    return LinkState(q, z, z, np.zeros(6), NO_STAMP, -1, 0, 0, 0, False, OK, OK, -1, (q, z, z),
+                     False, 0)  # fmt: skip
 
 
 def check_status(params: LinkParams, msg: Status, last_utime: int) -> int:
@@ -229,7 +232,7 @@ def link_step(
             (q, v, tau), sample = acc, utime
             # from the last held tick: the arm was held while the hand pushed on, and the
             # loop rings after the restart
-            settle = max(settle, params.resume_ticks)
+            settle = max(settle, params.resume_ticks + 1)
             if code == OK:
                 code = STATUS_HOLD
         elif utime <= s + tol or prev < 0 or prev >= utime:  # the newest is this instant's
@@ -242,7 +245,7 @@ def link_step(
             sample, holding = s, False
         if params.hold_ticks and age > params.hold_ticks and code == OK:
             code = STATUS_HOLD  # no status for too long: held as after a gap
-            settle = max(settle, params.resume_ticks)
+            settle = max(settle, params.resume_ticks + 1)
         elif utime - s >= params.period_us - tol:  # this tick ran a period or more late
             settle = max(settle, params.settle_ticks + 1)
         if settle and code == OK:

@@ -2,10 +2,12 @@
 
 - :func:`run_loopback`: both in one process and one Simulator over one ``DrakeLcm`` (e.g.
   ``memq://``), in simulated time — the reproduction check against ``simulate``.
-- :func:`run_controller`: the controller alone in real time (``drake-admittance control``):
+- :func:`run_controller`: the controller alone, stepped by the robot's status
+  (``drake-admittance control``, :class:`~drake_admittance.hardware.event_loop.StatusDriven`):
   waits for the robot's first status, stops cleanly on a link timeout, logs like ``simulate``.
 - :func:`run_hardware_sim`: the simulated robot alone in real time
-  (``drake-admittance hardware-sim``).
+  (``drake-admittance hardware-sim``), publishing its status on a schedule (nominal or
+  jittered, :func:`~drake_admittance.hardware.station.status_schedule`).
 """
 
 from __future__ import annotations
@@ -70,7 +72,6 @@ def run_loopback(
     progress: bool = False,
     fused: bool = True,
     measurement_delay_ticks: int = 0,
-    timing: str = "loop",
 ) -> RunResult:
     """Hardware simulator + controller in one Simulator on one ``DrakeLcm(lcm_url)``,
     ``scenario.duration`` s of simulated time. The arrays are the controller's log with the
@@ -92,9 +93,8 @@ def run_loopback(
     builder = DiagramBuilder()
     builder.AddSystem(LcmInterfaceSystem(lcm))
     station = MakeHardwareSim(
-        scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks, lcm_interface=False,
-        timing=timing,
-    )  # fmt: skip
+        scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks, lcm_interface=False
+    )
     ctl = MakeAdmittanceController(
         scenario, lcm, channels=channels, link=link, lcm_interface=False, fused=fused,
         measurement_delay_ticks=measurement_delay_ticks,
@@ -138,7 +138,6 @@ def run_loopback(
             "error": error,
             "lcm_url": lcm_url,
             "link_delay_ticks": link_delay_ticks,
-            "timing": timing,
         }
     )
     return RunResult(a, m, scenario)
@@ -187,7 +186,8 @@ def _listen(lcm, channel: str, handler, timeout: float, done, each=None) -> None
 
 def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7):
     """Block until a valid ``lcmt_iiwa_status`` arrives on ``channel`` (returns its joint
-    positions [rad]) or ``timeout`` s pass (raises :class:`InputError`, one line)."""
+    positions [rad] and its ``utime`` [µs]) or ``timeout`` s pass (raises
+    :class:`InputError`, one line)."""
     from drake import lcmt_iiwa_status
 
     from drake_admittance.core.link_monitor import OK, LinkParams, check_status
@@ -202,7 +202,7 @@ def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7):
         except Exception:  # noqa: BLE001 (undecodable: not the robot)
             return
         if check_status(params, status_fields(msg), -1) == OK:
-            got.append(np.array(msg.joint_position_measured))
+            got.append((np.array(msg.joint_position_measured), int(msg.utime)))
 
     _listen(lcm, channel, handler, timeout, lambda: bool(got))
     if not got:
@@ -213,138 +213,54 @@ def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7):
     return got[-1]
 
 
-class TickTimer:
-    """The controller's clock and timing log: paces the Simulator to real time and records,
-    per control tick, when its step finished.
+class StepLog:
+    """The status-driven loop's timing, per step (one step per status that completes ticks),
+    in preallocated arrays (nothing is allocated per step): ``arrival`` (wall time the status
+    was taken in [s, ``time.perf_counter``]), ``start`` (after the F/T wait), ``finish`` (the
+    step's ticks done), ``ticks`` (how many the status completed), ``t`` (the controller's time
+    after it [s])."""
 
-    ``record(context)`` is the Simulator monitor (called after every step; steps that do not
-    end on a tick, e.g. the zero-length ones that take in LCM messages, return at once). At
-    tick ``k`` (time ``t_k``) it stores the wall time the step finished, calls
-    ``between(context, until)`` (the loop's own work between two ticks: stop checks, the
-    log's writes; ``until`` is the wall time [s, ``time.perf_counter``] by which it should
-    be done, the start of the busy wait, or None without ``pace``; it returns a stop
-    reason or None), then, with ``pace=True``, waits for the tick's slot
-    ``wall₀ + (t_k − t₀) / rate`` (``wall₀``: when the first tick finished) before the
-    Simulator handles tick ``k``'s events; the step that ends at ``t_k`` is late when it
-    finishes after that slot. A stop reason ends the run: the monitor returns
-    ``EventStatus.ReachedTermination`` at once. The wait is a ``time.sleep`` until ``spin``
-    s before the slot, then a busy wait (an OS sleep wakes up tens to hundreds of µs late).
-    The log lives in preallocated arrays (``capacity`` ticks; nothing is allocated per tick).
-    :meth:`arrays` gives ``timing_t``, ``lateness`` = finish − slot [s] (negative: time to
-    spare), ``tick_time`` = wall time between consecutive ticks' finishes [s],
-    ``compute_time`` = wall time of the tick's step, from the end of the previous wait to
-    the finish [s] and ``between_time`` = wall time of ``between`` after the tick [s]
-    (work done in the slack: it delays the next step only when it runs past the slot).
+    def __init__(self, capacity: int):
+        self._a = np.zeros((5, capacity))
+        self.n = 0
 
-    Args:
-        period: ``h`` [s].
-        rate: target real-time rate.
-        capacity: ticks to log (at most; later ticks are paced but not logged).
-        pace: do the pacing here (else the Simulator's ``set_target_realtime_rate`` does).
-        spin: busy-wait this long before each slot [s] (0: sleep only).
-        between: ``between(context, until) -> str | None``, or None.
-    """
-
-    def __init__(self, period: float, rate: float = 1.0, capacity: int = 1 << 20,
-                 pace: bool = False, spin: float = 2e-4, between=None):  # fmt: skip
-        from pydrake.systems.framework import EventStatus
-
-        self._h = period
-        self._rate = rate
-        self._pace = bool(pace)
-        self._spin = float(spin)
-        self.between = between
-        self._ok = EventStatus.Succeeded()
-        self._stop = EventStatus.ReachedTermination
-        self._t = np.zeros(capacity)
-        self._finish = np.zeros(capacity)
-        self._start = np.zeros(capacity)
-        self._between_time = np.zeros(capacity)
-        self._n = 0
-        self._last_tick = -1
-        self._t0 = math.nan
-        self._wall0 = math.nan
-        self._resumed = time.perf_counter()  # end of the last wait
-
-    def excess_lateness(self) -> float:
-        """How far behind its slot the last tick finished [s] (≤ 0 while on time)."""
-        if self._n == 0:
-            return 0.0
-        i = self._n - 1
-        return float(self._finish[i] - (self._wall0 + (self._t[i] - self._t0) / self._rate))
-
-    def record(self, context):
-        t = context.get_time()
-        k = int(round(t / self._h))
-        if k == self._last_tick or abs(t - k * self._h) > 1e-9:
-            return self._ok
-        now = time.perf_counter()
-        self._last_tick = k
-        if self._n == 0:
-            self._t0, self._wall0 = t, now
-        i = self._n
-        logged = i < self._t.size
-        if logged:
-            self._t[i], self._finish[i], self._start[i] = t, now, self._resumed
-            self._n = i + 1
-        slot = self._wall0 + (t - self._t0) / self._rate  # tick k's events start here
-        if self.between is not None:
-            reason = self.between(context, slot - self._spin if self._pace else None)
-            if logged:
-                self._between_time[i] = time.perf_counter() - now
-            if reason:
-                self._resumed = time.perf_counter()
-                return self._stop(None, str(reason))
-        if self._pace:
-            rest = slot - time.perf_counter() - self._spin
-            if rest > 0.0:
-                time.sleep(rest)
-            while time.perf_counter() < slot:
-                pass
-        self._resumed = time.perf_counter()
-        return self._ok
+    def record(self, arrival: float, start: float, finish: float, ticks: int, t: float) -> None:
+        if self.n < self._a.shape[1]:
+            self._a[:, self.n] = (arrival, start, finish, ticks, t)
+            self.n += 1
 
     def arrays(self) -> dict:
-        n = self._n
-        t, finish = self._t[:n].copy(), self._finish[:n].copy()
-        between = self._between_time[:n].copy()
-        if n < 2:
-            z = np.zeros(n)
-            return {"timing_t": t, "lateness": z, "tick_time": z.copy(),
-                    "compute_time": z.copy(), "between_time": between}  # fmt: skip
-        lateness = (finish - finish[0]) - (t - t[0]) / self._rate
-        tick = np.r_[0.0, np.diff(finish)]
-        compute = np.r_[0.0, finish[1:] - self._start[1:n]]
-        return {"timing_t": t, "lateness": lateness, "tick_time": tick, "compute_time": compute,
-                "between_time": between}  # fmt: skip
+        a = self._a[:, : self.n]
+        return {"arrival": a[0].copy(), "start": a[1].copy(), "finish": a[2].copy(),
+                "ticks": a[3].astype(int), "timing_t": a[4].copy(),
+                "compute_time": a[2] - a[1], "response_time": a[2] - a[0]}  # fmt: skip
 
 
 def timing_metrics(timing: dict, period: float) -> dict:
-    """p50/p99/max wall time between consecutive ticks and of each tick's step [ms], and the
-    missed deadlines: ticks that finished more than one period after their real-time slot
-    (``lateness`` > ``period``; the slots are anchored at the first tick's finish)."""
-    tick = timing["tick_time"][1:]
-    late = timing["lateness"]
-    if tick.size == 0:
+    """p50/p99/max of each step's own wall time (``compute_time``: the controller's ticks for
+    a status) and of the time from the status's arrival to the step's end
+    (``response_time``: the F/T wait included) [ms], the gaps between arrivals [ms], and the
+    **missed deadlines**: steps that ended more than one period after their status arrived
+    (the next status was due before the controller had answered this one)."""
+    c, r = timing["compute_time"], timing["response_time"]
+    if c.size == 0:
         return {}
+    gaps = np.diff(timing["arrival"])
+    ms = 1e3
     out = {
-        "ticks_timed": int(tick.size),
-        "tick_time_p50_ms": float(np.percentile(tick, 50) * 1e3),
-        "tick_time_p99_ms": float(np.percentile(tick, 99) * 1e3),
-        "tick_time_max_ms": float(tick.max() * 1e3),
-        "lateness_max_ms": float(late.max() * 1e3),
-        "late_ticks": int(np.sum(late > 0.0)),
-        "missed_deadlines": int(np.sum(late > period)),
+        "steps": int(c.size),
+        "compute_time_p50_ms": float(np.percentile(c, 50) * ms),
+        "compute_time_p99_ms": float(np.percentile(c, 99) * ms),
+        "compute_time_max_ms": float(c.max() * ms),
+        "response_time_p99_ms": float(np.percentile(r, 99) * ms),
+        "response_time_max_ms": float(r.max() * ms),
+        "missed_deadlines": int(np.sum(r > period)),
     }
-    if "compute_time" in timing:
-        c = timing["compute_time"][1:]
-        out.update(
-            {
-                "compute_time_p50_ms": float(np.percentile(c, 50) * 1e3),
-                "compute_time_p99_ms": float(np.percentile(c, 99) * 1e3),
-                "compute_time_max_ms": float(c.max() * 1e3),
-            }
-        )
+    ks, counts = np.unique(timing["ticks"], return_counts=True)
+    out["ticks_per_status"] = {str(k): int(v) for k, v in zip(ks, counts, strict=True)}
+    if gaps.size:
+        out.update({"arrival_gap_p99_ms": float(np.percentile(gaps, 99) * ms),
+                    "arrival_gap_max_ms": float(gaps.max() * ms)})  # fmt: skip
     return out
 
 
@@ -415,141 +331,141 @@ class GcPause:
         return False
 
 
-def _between_ticks(log, timer, link, link_ctx, flush_period, max_lateness, stopped,
-                   gc_pause=None, period=1e-3, pull_budget=3e-4):  # fmt: skip
-    """The work :func:`run_controller` does between two ticks (``TickTimer``'s ``between``),
-    in the slack before the next slot: returns a stop reason (appending ``(t, reason)`` to
-    ``stopped``) on an overrun of ``max_lateness`` s or a link stop code, checked every tick;
-    every ``flush_period`` s it takes the log's samples out of the sinks (``log.pull``, and a
-    young garbage collection) when at least ``pull_budget`` s are left before ``until``, or
-    regardless once the pull is a flush period overdue; the files are written one at a time
-    while time is left (``log.write_pending(until)``), all at once when ``until`` is None
-    (no pacing)."""
-    fault_port = link.get_fault_output_port()
-    last_pull = [0.0]
-    eps = 0.5 * period
-
-    def between(context, until):
-        t = context.get_time()
-        late = timer.excess_lateness()
-        if late > max_lateness:
-            stopped.append((t, "overrun"))
-            logger.warning("overrun: %.0f ms behind real time at t = %.3f s: stopping",
-                           1e3 * late, t)  # fmt: skip
-            return "overrun"
-        code = int(fault_port.Eval(link_ctx)[0])
-        if code in STOP_CODES:
-            stopped.append((t, LINK_FAULT_NAMES[code]))
-            logger.warning("link fault %s at t = %.3f s: command held, stopping", stopped[-1][1], t)
-            return stopped[-1][1]
-        since = t - last_pull[0]
-        if since >= flush_period - eps and (
-            until is None
-            or until - time.perf_counter() >= pull_budget
-            or since >= 2 * flush_period - eps
-        ):
-            log.pull(context)
-            if gc_pause is not None:
-                gc_pause.collect()
-            last_pull[0] = t
-        if log.pending:
-            log.write_pending(until)
-        return None
-
-    return between
-
-
 def run_controller(
     scenario: Scenario,
     *,
     lcm_url: str | None = None,
     channels: Channels = Channels(),  # noqa: B008
-    link: LinkParams = LinkParams(),  # noqa: B008
+    link: LinkParams | None = None,
     startup_timeout: float = 10.0,
     duration: float | None = None,
-    realtime_rate: float = 1.0,
     log_dir=None,
     flush_period: float = 0.1,
     progress: bool = False,
     lcm=None,
+    link_timeout: float = 0.1,
     max_lateness: float = 0.1,
-    pacing: str = "own",
-    spin: float = 2e-4,
+    ft_wait: float = 1e-3,
     gc_freeze: bool = True,
     cpu: int | None = None,
     rt_priority: int = 0,
     nice: int = 0,
     lock_memory: bool = True,
 ):
-    """The controller in real time against whatever speaks on ``lcm_url``.
+    """The controller against whatever speaks on ``lcm_url``, one step per status.
 
     Waits up to ``startup_timeout`` s for a valid status (else :class:`InputError`), starts at
-    the measured joints, runs ``duration`` s (default: the scenario's) at ``realtime_rate``,
-    and stops early, command held, once the link monitor raises a stop code
-    (``status_timeout`` / ``wrench_timeout``, after ``link.timeout_ticks`` silent periods).
-    The log goes to disk every ``flush_period`` s (:class:`drake_admittance.logs.ChunkedLog`
-    in ``log_dir``). It also stops (reason ``overrun``) once it finishes a tick more than
-    ``max_lateness`` s after its real-time slot: a controller
-    that cannot keep up must not keep commanding. Returns ``(RunResult, timing)``; the
-    result's arrays are memmaps of the chunk files (valid until ``result.log.close()``).
+    the measured joints and runs until the controller's time (the robot's, from the statuses'
+    stamps: :class:`~drake_admittance.hardware.event_loop.StatusDriven`) reaches ``duration``
+    s (default: the scenario's). Between statuses it waits on the link; without a status for
+    ``link.hold_ticks`` periods of wall time it says so once (the robot holds its last
+    command, the controller integrates nothing), and after ``link_timeout`` s it stops
+    (``status_timeout``, command held). It also stops on the link monitor's stop codes and
+    (reason ``overrun``) when a step ends more than ``max_lateness`` s after its status
+    arrived. The log goes to disk every ``flush_period`` s of controller time, in the slack
+    before the next status (:class:`drake_admittance.logs.ChunkedLog` in ``log_dir``).
+    Returns ``(RunResult, timing)``; the result's arrays are memmaps of the chunk files (valid
+    until ``result.log.close()``).
 
-    Real time: ``pacing="own"`` (default) paces in :class:`TickTimer` (sleep, then a busy
-    wait of the last ``spin`` s before each slot); ``"drake"`` uses
-    ``Simulator.set_target_realtime_rate``. ``gc_freeze`` runs the loop under
-    :class:`GcPause`. ``cpu`` / ``rt_priority`` / ``nice``: :func:`apply_priority` (best
-    effort).
-    ``lock_memory``: :func:`mlockall` for the loop (best effort; released before the log's
-    assembly). What was applied or refused is ``metrics["priority"]``.
+    ``gc_freeze`` runs the loop under :class:`GcPause`. ``cpu`` / ``rt_priority`` / ``nice``:
+    :func:`apply_priority` (best effort). ``lock_memory``: :func:`mlockall` for the loop (best
+    effort; released before the log's assembly). What was applied or refused is
+    ``metrics["priority"]``.
 
-    long: the start-up handshake, the real-time loop with its stop checks and the log's
-    assembly share one simulator, timer and chunked log.
+    long: the start-up handshake, the status-driven loop with its stop checks and the log's
+    assembly share one simulator, loop and chunked log.
     """
     from pydrake.lcm import DrakeLcm
     from pydrake.systems.analysis import Simulator
 
     from drake_admittance.hardware.controller_diagram import MakeAdmittanceController, shape_arrays
+    from drake_admittance.hardware.event_loop import StatusDriven
     from drake_admittance.logs import ChunkedLog
 
+    h = scenario.controller.period
+    link = LinkParams.from_seconds(h, timeout=link_timeout) if link is None else link
     if lcm is None:
         lcm = DrakeLcm(lcm_url) if lcm_url else DrakeLcm()
-    q = wait_for_status(lcm, channels.status, startup_timeout, link.num_joints)
+    q, u_rest = wait_for_status(lcm, channels.status, startup_timeout, link.num_joints)
     ctl = MakeAdmittanceController(scenario, lcm, channels=channels, link=link)
     sim = Simulator(ctl.diagram)
     ctx = sim.get_mutable_context()
     ctl.initialize_context(ctx, q)
-    if pacing not in ("own", "drake"):
-        raise ValueError(f"pacing: must be 'own' or 'drake', got {pacing!r}")
     priority = apply_priority(cpu, rt_priority, nice)
-    h = scenario.controller.period
     t_end = scenario.duration if duration is None else duration
-    sim.set_target_realtime_rate(realtime_rate if pacing == "drake" else 0.0)
     log = ChunkedLog(ctl.loggers, log_dir)
     link_ctx = ctl.link.GetMyContextFromRoot(ctx)
+    fault_port = ctl.link.get_fault_output_port()
     stopped = []
     gc_pause = GcPause(gc_freeze)
-    timer = TickTimer(h, realtime_rate, int(round(t_end / h)) + 2, pacing == "own", spin)
-    timer.between = _between_ticks(
-        log, timer, ctl.link, link_ctx, flush_period, max_lateness, stopped, gc_pause, h
-    )
-    sim.set_monitor(timer.record)
+    steps = StepLog(int(round(t_end / h)) + 16)
+    hold_after = link.hold_ticks * h if link.hold_ticks else 0.0
     if lock_memory:
         priority.update(mlockall())
     gc_pause.__enter__()  # before Initialize: its full collection must not delay tick 1
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=round(t_end, 3), unit="sim s", desc=scenario.name, leave=False,
+                   disable=None)  # fmt: skip
     try:
-        sim.Initialize()  # records tick 0: the schedule's anchor
+        sim.Initialize()  # tick 0's events: the first command (it starts hardware-sim)
+        loop = StatusDriven(ctl, lcm, sim, ft_wait=ft_wait, ignore_until=u_rest)
     except BaseException:
         gc_pause.__exit__(None, None, None)
         munlockall()
         raise
-
     wall0 = time.perf_counter()
     cpu0 = time.process_time()
     ru0 = _rusage()
-    error = None
+    last, warned, last_pull, error = time.perf_counter(), False, 0.0, None
     try:
-        # one AdvanceTo (a chunk a second with a progress bar): every stop check and the
-        # log's writes run in TickTimer's slack, none lands on a tick
-        _advance(sim, t_end, progress, scenario.name, chunk=1.0 if progress else t_end)
+        while loop.time < t_end - 1e-9:
+            got = loop.poll(0.01)
+            now = time.perf_counter()
+            if not got:
+                if hold_after and not warned and now - last > hold_after:
+                    warned = True
+                    logger.warning("no status for %.0f ms at t = %.3f s: the robot holds its "
+                                   "last command, the controller waits (the ticks of the gap "
+                                   "will be held)", 1e3 * (now - last), loop.time)  # fmt: skip
+                if now - last > link_timeout:
+                    stopped.append((loop.time, "status_timeout"))
+                    logger.warning("no status for %.0f ms: stopping, command held",
+                                   1e3 * (now - last))  # fmt: skip
+                    break
+                continue
+            last, warned = now, False
+            loop.wait_for_wrench()
+            start = time.perf_counter()
+            n = loop.advance(t_end)
+            finish = time.perf_counter()
+            if not n:
+                continue
+            steps.record(now, start, finish, n, loop.time)
+            if finish - now > max_lateness:
+                stopped.append((loop.time, "overrun"))
+                logger.warning("overrun: a step ended %.0f ms after its status at t = %.3f s: "
+                               "stopping", 1e3 * (finish - now), loop.time)  # fmt: skip
+                break
+            code = int(fault_port.Eval(link_ctx)[0])
+            if code in STOP_CODES:
+                stopped.append((loop.time, LINK_FAULT_NAMES[code]))
+                logger.warning("link fault %s at t = %.3f s: command held, stopping",
+                               stopped[-1][1], loop.time)  # fmt: skip
+                break
+            # the loop's own work, in the slack before the next status
+            until = now + 0.8 * h
+            if loop.time - last_pull >= flush_period - 0.5 * h:
+                log.pull(sim.get_context())
+                gc_pause.collect()
+                last_pull = loop.time
+            if log.pending:
+                log.write_pending(until)
+            if bar is not None and loop.tick % 100 == 0:
+                bar.n = round(loop.time, 3)
+                bar.refresh()
     except Exception as e:  # keep what was logged
         error = f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
         logger.warning("controller stopped at t = %.4f s: %s", ctx.get_time(), error)
@@ -558,13 +474,15 @@ def run_controller(
         ru1 = _rusage()
         if lock_memory:
             munlockall()  # the log's assembly maps whole files: not to be locked
+        if bar is not None:
+            bar.close()
     wall = time.perf_counter() - wall0
     cpu = time.process_time() - cpu0
     log.flush(ctx)
     a = shape_arrays(log.columns(), scenario)
     m = _metrics(a, scenario)
-    timing = timer.arrays()
-    m.update(timing_metrics(timing, scenario.controller.period))
+    timing = steps.arrays()
+    m.update(timing_metrics(timing, h))
     sim_time = float(a["t"][-1]) if a["t"].size else 0.0
     m.update(
         {
@@ -575,16 +493,16 @@ def run_controller(
             "error": error,
             "stopped": stopped[0][1] if stopped else None,
             "lcm_url": lcm_url,
+            "status_origin_us": loop.origin,
+            "bad_status_messages": loop.bad_statuses,
             # CPU time of this process per control tick: what a core of its own must supply
             "cpu_time_s": cpu,
             "cpu_per_tick_ms": 1e3 * cpu / max(1, a["t"].size),
             "load_average_1min": _load(),
-            "pacing": pacing,
-            "spin_ms": 1e3 * spin if pacing == "own" else None,
             "gc_freeze": bool(gc_freeze),
             "gc_collect_ms": 1e3 * gc_pause.collect_time,
             "priority": priority,
-            # over the real-time loop: page faults (minor: no disk) and context switches
+            # over the loop: page faults (minor: no disk) and context switches
             **{k: ru1[k] - ru0[k] for k in ru0},
         }
     )
@@ -662,37 +580,39 @@ def run_hardware_sim(
     realtime_rate: float = 1.0,
     link_delay_ticks: int = 1,
     progress: bool = False,
-    wait_for_command: float = 0.0,
-    timing: str = "loop",
+    wait_for_command: float = 60.0,
+    jitter: dict | None = None,
     cpu: int | None = None,
     gc_freeze: bool = True,
     rt_priority: int = 0,
     nice: int = 0,
 ) -> dict:
     """The simulated robot in real time on ``lcm_url`` for ``duration`` s (default: the
-    scenario's). With ``wait_for_command > 0`` it publishes its initial status every 10 ms and
-    starts its clock only when the first command arrives (waiting at most that long [s], else
-    :class:`InputError`), so the hand's motion starts with the controller. Returns a few
-    figures (wall time, real-time factor)."""
+    scenario's): the plant at ``robot.time_step``, the status and F/T sample every
+    ``controller.period`` (on :func:`~drake_admittance.hardware.station.status_schedule`'s
+    times; ``jitter``: its keyword arguments, e.g. ``{"jitter": 0.01, "duplicates": 0.02,
+    "stall": (6.0, 0.05), "seed": 0}``). With ``wait_for_command > 0`` (default) it publishes
+    its resting status every 10 ms and starts its clock only when the first command arrives
+    (waiting at most that long [s], else :class:`InputError`), so the hand's motion starts with
+    the controller; 0 starts at once. Returns a few figures (wall time, real-time factor,
+    statuses sent, commands that came late)."""
     from pydrake.lcm import DrakeLcm
     from pydrake.systems.analysis import Simulator
 
-    from drake_admittance.hardware.station import MakeHardwareSim
+    from drake_admittance.hardware.station import MakeHardwareSim, status_schedule
 
     lcm = DrakeLcm(lcm_url) if lcm_url else DrakeLcm()
     h = scenario.controller.period
     st = MakeHardwareSim(scenario, lcm, channels=channels, link_delay_ticks=link_delay_ticks,
-                         log=False, timing=timing)  # fmt: skip
+                         log=False, forced=True)  # fmt: skip
     sim = Simulator(st.diagram)
-    st.initialize_context(sim.get_mutable_context())
+    ctx = sim.get_mutable_context()
+    st.initialize_context(ctx)
     sim.set_target_realtime_rate(realtime_rate)
     priority = apply_priority(cpu, rt_priority, nice)
     gc_pause = GcPause(gc_freeze)
-
-    def on_chunk(context):
-        gc_pause.collect()
-        return False
-
+    t_end = scenario.duration if duration is None else duration
+    schedule = status_schedule(t_end, h, scenario.robot.time_step, **(jitter or {}))
     # entered before the handshake: its full collection delays neither the first status
     # after the first command nor a tick
     with gc_pause:
@@ -702,7 +622,7 @@ def run_hardware_sim(
                 lcm, channels.command, lambda data: heard.append(1), wait_for_command,
                 lambda: bool(heard),
                 # the robot at rest, t = 0, until the controller answers
-                each=lambda: st.diagram.ForcedPublish(sim.get_context()),
+                each=lambda: st.publish_status(ctx),
             )  # fmt: skip
             if not heard:
                 raise InputError(
@@ -710,15 +630,34 @@ def run_hardware_sim(
                     f"{wait_for_command:g} s"
                 )
         sim.Initialize()
-        t_end = scenario.duration if duration is None else duration
         wall0 = time.perf_counter()
         cpu0 = time.process_time()
-        _advance(sim, t_end, progress, scenario.name, chunk=1.0, on_chunk=on_chunk)
+        bar = None
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=round(t_end, 3), unit="sim s", desc=scenario.name, leave=False,
+                       disable=None)  # fmt: skip
+        sent, next_gc = 0, 1.0
+        for t_pub, copies in schedule:
+            sim.AdvanceTo(t_pub)
+            st.publish_status(ctx, copies)
+            sent += copies
+            if t_pub >= next_gc:  # between two statuses, once a simulated second
+                gc_pause.collect()
+                next_gc += 1.0
+                if bar is not None:
+                    bar.n = round(t_pub, 3)
+                    bar.refresh()
+        if bar is not None:
+            bar.close()
     wall = time.perf_counter() - wall0
     return {
         "simulated_time_s": t_end,
         "wall_time_s": wall,
         "real_time_factor": t_end / wall,
         "cpu_per_tick_ms": 1e3 * (time.process_time() - cpu0) * h / t_end,
+        "statuses_sent": sent,
+        "late_commands": st.late_commands(ctx),
         "priority": priority,
     }

@@ -8,31 +8,24 @@ reference low-pass → protective stop → inverse dynamics), the human hand and
 (``IiwaStatusSender``) and ``lcmt_force_torque`` every period, on the channels the controller
 listens to.
 
-**The link's delay.** A message published at tick ``n`` is used by the other side at tick
-``n + 1`` (LCM delivers it between Simulator steps), in both directions: the controller sees
-the joint status one tick late, and its command reaches the robot one tick late. The
-simulated robot's own 1 kHz delays (``robot.command_delay_ticks``, ``sensor.delay_ticks``)
-model the whole FRI loop of a real robot, and the all-in-one simulation puts them where it
-can: its controller reads the plant state at once, the command path lags ``k + 1`` ticks
-(a ``DiscreteTimeDelay`` of ``k ≥ 1`` steps holds ``k + 1`` samples; see the README's
-closed-loop section) and the wrench ``k_s + 1`` ticks behind the plant state. With
-``timing="loop"`` (default) the station keeps both of those *as the controller sees them*:
-
-- the wrench lags the joint status by the simulation's ``k_s + 1`` ticks (both cross the
-  link once, so the station delays the F/T sample by the full simulated lag), and
-- the round trip, from the robot's state to the command applied to it, is the simulation's
-  ``k + 1`` ticks: the station delays the command by ``k + 1 − 2 L`` ticks (``L`` =
-  ``link_delay_ticks`` per hop, two hops).
-
-The loop-back run is then the all-in-one simulation with the controller one tick later: the
-plant's trajectory is the same and every controller array is the simulation's shifted by one
-tick (``tests/test_hardware.py``). If ``k + 1 < 2 L`` the round trip is longer than the
-simulation's by the difference (logged). ``timing="path"`` instead takes ``L`` off each of the
-two simulated paths (``k + 1 − L`` on the command, ``k_s + 1 − L`` on the wrench): each path
-lags as in the simulation, but the joint status is one tick older than there (the round trip
-one tick longer, the wrench one tick fresher relative to the joints; docs/hardware.md
-measures what that does to fig2). ``link_delay_ticks = 0`` keeps the simulation's delays on
-top of the link's in both.
+**Timing.** The plant, the hand, the sensor and the position loop step every
+``robot.time_step``; the status and the F/T sample go out every control period
+``controller.period``, half a plant step after each control tick (:func:`status_phase`):
+they carry the plant state one step after the tick, which is what a controller update of that
+tick reads in ``simulate`` (the discrete plant steps before the other systems' updates of the
+same time), and they never coincide with a plant step's time. The controller takes them in
+before its next tick, so the status costs no tick. A command takes effect at the instant it
+is stamped for (:class:`~drake_admittance.hardware.lcm_io.CommandGate`), however early it
+arrives. The simulated robot's own delays (``robot.command_delay_ticks``,
+``sensor.delay_ticks``, in control periods) model the whole driver loop of a real robot;
+``simulate`` puts them where it can: its controller reads the plant state at once, the
+command path lags ``k + 1`` ticks (a ``DiscreteTimeDelay`` of ``k ≥ 1`` steps holds
+``k + 1`` samples) and the wrench ``k_s + 1`` ticks behind the plant state. The station keeps
+the wrench's lag and takes the command's hop (``link_delay_ticks`` = 1: published at tick
+``n``, applied after it) off the command's (:func:`station_lags`): the loop-back run is then
+``simulate`` itself, every controller array the same (``tests/test_hardware.py``). If
+``k + 1 < L`` the round trip is longer than the simulation's by the difference (logged);
+``link_delay_ticks = 0`` keeps the simulation's delays on top of the link's.
 """
 
 from __future__ import annotations
@@ -126,38 +119,23 @@ def _sim_lag(delay_ticks: int) -> int:
     return 0 if delay_ticks <= 0 else delay_ticks + 1
 
 
-def station_lags(command_delay_ticks: int, sensor_delay_ticks: int, link_delay_ticks: int,
-                 timing: str = "loop", status_hop: int | None = None) -> dict:  # fmt: skip
+def station_lags(command_delay_ticks: int, sensor_delay_ticks: int,
+                 link_delay_ticks: int = 1) -> dict:  # fmt: skip
     """The station's own lag per path [ticks] (``command``, ``sensor``) and ``extra``: how many
-    ticks longer than in the simulation the loop's round trip is (see the module docstring).
-    ``status_hop``: ticks the status (and the F/T sample with it) costs on its way to the
-    controller, ``link_delay_ticks`` by default; 0 when it is published between two control
-    ticks (a controller slower than the plant, see :func:`status_phase`)."""
-    if timing not in ("loop", "path"):
-        raise ValueError(f"timing: must be 'loop' or 'path', got {timing!r}")
+    ticks longer than in the simulation the loop's round trip is (see the module docstring)."""
     L = int(link_delay_ticks)
     if L < 0:
         raise ValueError(f"link_delay_ticks: must be ≥ 0, got {link_delay_ticks}")
-    S = L if status_hop is None else int(status_hop)
     cmd, sen = _sim_lag(command_delay_ticks), _sim_lag(sensor_delay_ticks)
-    if timing == "loop":
-        lags = {"command": max(0, cmd - S - L), "sensor": sen}
-        lags["extra"] = lags["command"] + S + L - cmd
-    else:
-        lags = {"command": max(0, cmd - L), "sensor": max(0, sen - S)}
-        lags["extra"] = S + (lags["command"] + L - cmd)
+    lags = {"command": max(0, cmd - L), "sensor": sen}
+    lags["extra"] = lags["command"] + L - cmd
     return lags
 
 
-def status_phase(period: float, time_step: float) -> float:
-    """When in each control period the station publishes its status and F/T sample [s]: on
-    the tick (0) at the plant's rate; half a plant step after it for a slower controller.
-    Then the status carries the plant state one step after the tick, the state a controller
-    update of that tick reads in ``simulate`` (the discrete plant has stepped before the other
-    systems' updates of the same time), and it lands between two control ticks (no
-    coincidence with a plant step's time), so the controller uses it at its next tick: the
-    status costs no tick (``status_hop`` 0) and the loop-back run is ``simulate`` itself."""
-    return 0.0 if period <= time_step * (1 + 1e-9) else 0.5 * time_step
+def status_phase(time_step: float) -> float:
+    """When in each control period the station publishes its status and F/T sample [s]: half
+    a plant step after the control tick (module docstring)."""
+    return 0.5 * time_step
 
 
 def _add_lag(builder, name: str, ticks: int, size: int, h: float, downstream):
@@ -229,7 +207,6 @@ def MakeHardwareSim(
     link_delay_ticks: int = 1,
     log: bool = True,
     lcm_interface: bool = True,
-    timing: str = "loop",
     forced: bool = False,
 ) -> HardwareSim:
     """The simulated robot of ``scenario`` on ``lcm``.
@@ -238,11 +215,9 @@ def MakeHardwareSim(
         scenario: robot, human and sensor sections (its controller section is not used).
         lcm: the ``DrakeLcm`` to publish and subscribe on.
         channels: channel names.
-        link_delay_ticks: ticks ``L`` the LCM link itself adds per direction, taken off the
-            lags the scenario's ``robot.command_delay_ticks`` and ``sensor.delay_ticks`` give
-            in the simulation (not below 0; see the module docstring).
-        timing: ``"loop"``: the controller sees the simulation's round trip and
-            wrench-to-joint lag; ``"path"``: each path's own lag (the status one tick older).
+        link_delay_ticks: ticks ``L`` the command's hop costs, taken off the lag the
+            scenario's ``robot.command_delay_ticks`` gives in the simulation (not below 0; see
+            the module docstring).
         log: add loggers for the plant-side arrays (``human_force``, ``human_stiffness``,
             ``state``, ``tau``).
         lcm_interface: add an ``LcmInterfaceSystem`` (False when the enclosing diagram has one).
@@ -252,14 +227,13 @@ def MakeHardwareSim(
     """
     r, se = scenario.robot, scenario.sensor
     h = scenario.controller.period
-    phase = status_phase(h, r.time_step)
-    hop = None if phase == 0.0 else 0  # a status between two ticks costs no tick
-    lags = station_lags(r.command_delay_ticks, se.delay_ticks, link_delay_ticks, timing, hop)
+    phase = status_phase(r.time_step)
+    lags = station_lags(r.command_delay_ticks, se.delay_ticks, link_delay_ticks)
     if lags["extra"]:
         logger.info(
             "hardware-sim: the loop's round trip is %d tick(s) longer than in simulate "
-            "(link %d tick(s) per hop, robot.command_delay_ticks %d, timing %s)",
-            lags["extra"], link_delay_ticks, r.command_delay_ticks, timing,
+            "(link %d tick(s), robot.command_delay_ticks %d)",
+            lags["extra"], link_delay_ticks, r.command_delay_ticks,
         )  # fmt: skip
     sc = with_overrides(scenario, **{"robot.command_delay_ticks": 0, "sensor.delay_ticks": 0})
     builder = DiagramBuilder()
@@ -350,7 +324,7 @@ def status_schedule(
     the same schedule on every machine. Each status carries the plant state of its own
     instant."""
     rng = np.random.default_rng(int(seed))
-    phase = status_phase(period, time_step)
+    phase = status_phase(time_step)
     ticks = max(1, int(round(period / time_step)))
     lo, hi = (max(1, int(round(g / time_step))) for g in gaps)
     out, k, stalled = [], 0, stall is None
