@@ -45,6 +45,8 @@ CALIBRATION_OF = {
     "xyz": "xyz_calibration",
     "rz": "rz_calibration",
     "fig2_200hz": "calibration_200hz",
+    "teach_xyz": "xyz_calibration",
+    "teach_wrist": "teach_wrist_calibration",
 }
 
 THRESHOLD_LINE = re.compile(r"^(\s+threshold:\s*)([-+0-9.eE]+)(.*)$", re.MULTILINE)

@@ -42,11 +42,18 @@ def fix(system, context, **values):
         system.GetInputPort(name).FixValue(context, np.atleast_1d(np.asarray(value, float)))
 
 
+#: The optional inputs that hold a block while a protective stop holds the arm: unconnected
+#: means running (docs/safety.md, section 3).
+HOLD_INPUTS = ("stopped", "measured_pose")
+
+
 def fix_random(system, context, rng):
-    """Fix every input port to uniform values in [0.5, 1.5)."""
+    """Fix every input port but the optional :data:`HOLD_INPUTS` (left unconnected: running)
+    to uniform values in [0.5, 1.5)."""
     for i in range(system.num_input_ports()):
         port = system.get_input_port(i)
-        port.FixValue(context, rng.uniform(0.5, 1.5, port.size()))
+        if port.get_name() not in HOLD_INPUTS:
+            port.FixValue(context, rng.uniform(0.5, 1.5, port.size()))
 
 
 def tick(system, context, period: float = H):
@@ -207,11 +214,12 @@ SHARED_GROUPS = {
     "calibration": ("test_calibration.py", "test_user_scenario.py"),  # the 62 s calibration run
     "fig2_1_5s": ("test_ik.py", "test_logs.py"),
     "timed": ("test_bench.py", "test_tuning.py"),  # wall-clock ratios measured in one run
+    "teach_shipped": ("test_teach_shipped.py",),  # two whole 13 s lessons, then their replays
 }
 _GROUP_OF = {module: group for group, modules in SHARED_GROUPS.items() for module in modules}
 #: Groups handed out first (the longest: ≈ 40–75 s each serially), so that neither worker is
 #: left with a long group at the end while the other idles.
-FIRST = ("calibration", "short_runs", "fig2_12s")
+FIRST = ("calibration", "short_runs", "fig2_12s", "teach_shipped")
 
 
 def _is_worker(config) -> bool:

@@ -86,6 +86,22 @@ def configure(parser) -> None:
         default=0.005,
         help="flag status_late when the newest status is this much [s] older than a tick",
     )
+    from drake_admittance.commands.replay import add_limit_options
+
+    parser.add_argument(
+        "--replay",
+        default=None,
+        metavar="PATH",
+        help="instead of the admittance, replay this taught path (drake-admittance teach) "
+        "within the limits below",
+    )
+    add_limit_options(parser)
+
+
+def _replay(args) -> int:
+    from drake_admittance.commands.replay import run_on_lcm
+
+    return run_on_lcm(args)
 
 
 def run(args) -> int:
@@ -96,6 +112,8 @@ def run(args) -> int:
     from drake_admittance.logs import save_npz
     from drake_admittance.scenario import load_scenario, with_overrides
 
+    if args.replay is not None:  # a taught path instead of the admittance
+        return _replay(args)
     check(args)
     for name in ("max_lateness", "status_timeout", "ft_wait"):
         v = getattr(args, name)

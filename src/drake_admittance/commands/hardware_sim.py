@@ -14,9 +14,6 @@ def configure(parser) -> None:
     add_lcm_options(parser)
     add_priority_options(parser)
     parser.add_argument(
-        "--realtime-rate", type=float, default=1.0, help="target real-time rate (default 1)"
-    )
-    parser.add_argument(
         "--link-delay-ticks",
         type=int,
         default=1,

@@ -299,7 +299,8 @@ the sensed wrench ``F_i``)::
             < r and j last raised ≥ persist_time ago))}, event = C ≠ ∅, ρ_j = max(ρ,
             r m(0)_j/m_j)                                                            (8)
     on an event: O = {j ∈ C : p_j ≥ share_floor · max_C p, m_j < m_max,j}, no event if
-                 O = ∅ (14);  α'_j = p_j / Σ_O p (j ∈ O);
+                 O = ∅ (14);  α'_j = p_j / Σ_U p on U = O ∪ {j : Δm*_j > Δm_j} (the DOFs
+                 raised and those still climbing);
                  B_event = B, P_j = p_j (j ∈ O);
                  Δm*_j = max(Δm*_j, min(ρ m_j, m_max,j) − m(0)_j) for j ∈ O, and at
                  least restore_fraction · S_j if the dwell had ended                  (10)
@@ -311,16 +312,21 @@ the sensed wrench ``F_i``)::
           heavy_dwell while some active m_j > 1.05 ρ² m(0)_j, 15)
     Δm'_j = Δm_j − min((1 − b) Δm_j, a_r h R_d,j m_j² / |F_j|)          (decay, mechanism 5)
             (Δm'_j = Δm_j, no decay, on a tick with ψ_i ≥ quiet_fraction · ε)
-    probe (13): once per decay, Δm'_j ≤ (m(0)_j + S_j)/ρ − m(0)_j stops the decay of j
-            there for probe_time (Δm'_j = Δm_j while probing)
-    s_j = clip(Δm*_j − Δm'_j, 0, min(2 α'_j E⁺ / V_j², m̄_j))                 (eq. 22 bound)
+    probe (13): once per decay, where this tick's decay crosses Δm_p,j = (m(0)_j + S_j)/ρ −
+            m(0)_j from above, Δm'_j = Δm_p,j, held there for probe_time (Δm'_j = Δm_j while
+            probing); never a rise
+    s_j = clip(Δm*_j − Δm'_j, 0, min(2 α''_j E⁺ / V_j², m̄_j))                (eq. 22 bound)
+          (α'' = α' renormalised over the DOFs with Δm*_j > Δm'_j)
     Δm ← Δm' + s        Δm* ← b Δm*        m = m(0) + Δm        d = R_d ⊙ m       (eq. 24–25)
     S_j ← max(S_j, Δm_j) while b = 1, kept while b < 1, 0 once Δm_j ≤ 5 % m(0)_j   (10)
 
-with ``E = T_i − δ − ½ Σ_j max(0, m_i,j − m_i−1,j) v_i,j²`` and ``V_j = Ẋ_j`` or
-``κ|v_j|`` exactly as in :func:`drake_admittance.core.adapter.inertia_increment`. Since
-``s_j`` never exceeds what that function would spend with weights α' (and α' is a valid weight
-vector), the adapter's deficit-free argument carries over unchanged.
+with ``E = T_i − δ − ½ Σ_j max(0, m_i,j − m_i−1,j) v_i,j²`` (``v_i`` the admittance's own
+velocity) and ``V_j = max(Ẋ_j, |v_i+1,j|)``, ``v_{i+1} = (m_i v_i + h F_i)/(m_i + h d_i)`` the
+velocity at which the tank books this tick's increase (eq. 4 from the wrench this block reads:
+:func:`drake_admittance.core.adapter.guarded_increment`). So ``½ Σ_j s_j v_i+1,j² ≤ E`` on
+every tick, for any wrench: the tank never has a deficit, and no inertia rises but through
+``s`` (the decay and the probe only lower ``Δm``). Without a wrench ``V_j = Ẋ_j`` or
+``κ|v_i,j|``, the paper adapter's rule.
 
 Units: inertia kg·m² or kg, damping N·m·s/rad or N·s/m, energy J, velocity rad/s or m/s,
 acceleration rad/s² or m/s², times s; ψ, ε, ρ, shares dimensionless.
@@ -652,6 +658,10 @@ RETURNED_FRACTION = 0.05
 #: ``since_event`` before any event: beyond every hold-off and dwell [ticks].
 NEVER = 2**40
 
+#: a DOF whose target exceeds its ``Δm`` by more than this fraction of ``m(0)`` is still
+#: climbing (an event keeps its share of the budget); below it is rounding [-].
+CLIMB_TOLERANCE = 1e-9
+
 
 def robust_initial_state(params: RobustParams) -> RobustState:
     """``Δm = 0``, ``m = m(0)``, ``d = d(0)``, no event yet, ψ = 0."""
@@ -662,11 +672,13 @@ def robust_initial_state(params: RobustParams) -> RobustState:
     )  # fmt: skip
 
 
-def budget(params: RobustParams, state: RobustState, weights, tank_energy, velocity):
+def budget(params: RobustParams, state: RobustState, weights, tank_energy, velocity,
+           booking_velocity=None):  # fmt: skip
     """Largest increase per DOF this tick may spend [kg·m², kg] (6,): eq. (22) with weights
-    ``weights`` and the guards of :func:`drake_admittance.core.adapter.inertia_increment`
-    (previous increase still unpaid, ``V_j = κ|v_j|`` above ``Ẋ_j``), capped by ``m̄``:
-    :func:`drake_admittance.core.adapter.guarded_increment`."""
+    ``weights`` and the guards of :func:`drake_admittance.core.adapter.guarded_increment`
+    (previous increase still unpaid at the admittance's ``velocity`` ``v_i``; ``V_j`` the
+    larger of ``Ẋ_j`` and the ``booking_velocity`` ``|v_{i+1,j}|`` at which the tank books
+    this increase, or ``κ|v_i,j|`` without it), capped by ``m̄``."""
     return guarded_increment(
         state.inertia,
         state.previous_inertia,
@@ -676,7 +688,19 @@ def budget(params: RobustParams, state: RobustState, weights, tank_energy, veloc
         params.x_dot_bound,
         params.m_bar,
         2.0 * params.mask * weights,
+        booking_velocity=booking_velocity,
     )
+
+
+def booking_velocity(params: RobustParams, state: RobustState, velocity, wrench):
+    """``v_{i+1}`` [rad/s, m/s] (6,): the admittance's next velocity, at which the tank books
+    this tick's increase — eq. (4) from its ``velocity`` ``v_i``, the ``wrench`` ``F_i`` it
+    integrates [N·m, N] and this strategy's ``m_i, d_i`` (0 on inactive DOFs); None without a
+    wrench."""
+    if wrench is None:
+        return None
+    m, d = state.inertia, state.damping
+    return params.mask * (m * velocity + params.period * wrench) / (m + params.period * d)
 
 
 def event_gate(params: RobustParams, state: RobustState, power: np.ndarray, band: float):
@@ -800,9 +824,9 @@ def wake_candidates(params: RobustParams, state: RobustState, power: np.ndarray)
     ``probe_time`` is 0. ``power`` is this tick's component power [-] (6,)."""
     p = params
     none = np.zeros(6, dtype=bool)
-    if p.probe_ticks <= 0 or state.probe is None or state.decay_power is None:
-        return none
-    if state.held_step is None:
+    if p.probe_ticks <= 0 or state.probe is None or state.decay_power is None or (
+        state.held_step is None
+    ):  # (the initial state has none of the three)
         return none
     probing = (state.probe > 0.0) & (state.held_step > p.returned)
     floor = np.maximum(p.wake_ratio**2 * state.decay_power, (p.wake_fraction * p.threshold) ** 2)
@@ -831,7 +855,13 @@ def _probe(params: RobustParams, state: RobustState, held, decaying: bool):
     level = probe_level(p, state.held_step)
     probing = probe > 0.0
     held = np.where(probing, state.delta_inertia, held)
+    # a probe starts where this tick's decay crosses the level from above, and stops the
+    # decay there: ``max(held, level)`` then lies between the new and the old ``Δm``, never
+    # above the old one. A probe re-armed (by an event on another DOF) while this DOF is
+    # already below its level does not start: lifting it to the level would raise the
+    # inertia without the tank paying.
     start = (probe < 0.0) & (level > p.returned) & (held <= level) & (state.held_step > p.returned)
+    start &= state.delta_inertia >= level
     held = np.where(start, np.maximum(held, level), held)
     probe = np.where(start, float(p.probe_ticks), np.where(probing, probe - 1.0, probe))
     return held, probe, np.minimum(low, slow)
@@ -901,12 +931,66 @@ def raised_by_event(params: RobustParams, state: RobustState, candidates, power)
     holding at least ``share_floor`` of the largest candidate's band power ``power`` [-] (6,)
     (mechanism 3), less those at their cap, which take no step (mechanism 14). The share is
     taken before the cap: a DOF at its cap does not hand its step to a quieter one."""
-    top = float(np.where(candidates, power, 0.0).max())
-    if top > 0.0:
-        chosen = (power >= params.share_floor * top) & candidates
-    else:  # no power yet (cannot happen after a detection, kept for safety)
-        chosen = candidates
+    top = float(np.where(candidates, power, 0.0).max())  # 0: every candidate has p ≥ 0
+    chosen = (power >= params.share_floor * top) & candidates
     return chosen & below_cap(params, state)
+
+
+def detector_only(state: RobustState, nxt: RobustState) -> RobustState:
+    """``state`` with only the detector's part of ``nxt`` taken over: ψ, the flag, the band
+    filter and the component power (what ``adaptation: false`` keeps running). Everything
+    the adaptation owns — ``Δm``, ``m``, ``d``, the targets, events, peaks, held step and
+    probe — stays as in ``state``, so the flag is the one this detector reports at a
+    constant ``m(0)``: ψ > ε with the band's RMS past its gate (a band frozen at rest would
+    leave ψ > ε alone)."""
+    return state._replace(
+        psi=nxt.psi, detected=nxt.detected, filter1=nxt.filter1, filter2=nxt.filter2,
+        power=nxt.power,
+    )  # fmt: skip
+
+
+def _event(params, p, state: RobustState, chosen, rho, woke: bool, power):
+    """An event's ``(α', Δm*, since_event)`` (mechanisms 2, 3, 10, 13 and 15): ``params``
+    the strategy's constants, ``p`` those of this tick (mechanism 15's when heavy);
+    ``chosen`` (6, booleans) the DOFs it raises to ``rho`` [-] (a float or (6,)) times
+    their inertia; ``woke`` whether it is mechanism 13's wake; ``power`` [-] (6,)."""
+    # α' over the DOFs this event raises and those still climbing to an earlier target,
+    # by their band power: a later event must not stop a climb it did not raise
+    climbing = state.target - state.delta_inertia > CLIMB_TOLERANCE * p.m0
+    share = chosen | climbing
+    w = np.where(share, power, 0.0)
+    total = float(w.sum())
+    weights = w / total if total > 0.0 else share / float(share.sum())
+    goal = np.minimum(rho * state.inertia, p.m_max) - p.m0
+    if state.since_event >= p.dwell_ticks and state.held_step is not None:  # (10)
+        back = np.minimum(p.restore_fraction * state.held_step, p.m_max - p.m0)
+        goal = np.maximum(goal, back)
+    target = np.where(chosen, np.maximum(state.target, goal), state.target)
+    if not woke:
+        return weights, target, 0
+    # mechanism 13: a wake holds the step back for wake_hold only, then probes again —
+    # counted against the dwell that will apply once the step is back (mechanism 15's when
+    # it restores a top rung), so the hold is wake_hold either way
+    q = params
+    if q.heavy is not None and bool((q.m0 + target > q.heavy_inertia).any()):
+        q = q.heavy
+    return weights, target, q.dwell_ticks - q.wake_hold_ticks
+
+
+def _climb(p: RobustParams, state: RobustState, want, weights, tank_energy, velocity, wrench):
+    """This tick's rise toward the targets [kg·m², kg] (6,): ``want = Δm* − Δm'`` where
+    positive, within eq. (22)'s budget (:func:`budget`, booked at :func:`booking_velocity`)
+    with the weights α' renormalised over the DOFs that still climb — a DOF that reached its
+    target hands its share to the others, and Σ α ≤ 1 still holds."""
+    want = np.maximum(want, 0.0)
+    if not want.any():
+        return want
+    climbing = want > 0.0
+    climb = np.where(climbing, weights, 0.0)
+    total = float(climb.sum())
+    climb = climb / total if total > 0.0 else climbing / float(climbing.sum())
+    v_next = booking_velocity(p, state, velocity, wrench)
+    return np.minimum(want, budget(p, state, climb, tank_energy, velocity, v_next))
 
 
 def robust_step(
@@ -918,6 +1002,7 @@ def robust_step(
     measured_acceleration: np.ndarray,
     tank_energy: float,
     wrench: np.ndarray | None = None,
+    admittance_velocity: np.ndarray | None = None,
 ) -> RobustState:
     """One period; returns the state at tick ``i+1`` (see the module docstring).
 
@@ -929,7 +1014,11 @@ def robust_step(
         measured_velocity: ``ẋ_i`` at E [rad/s, m/s] (6,).
         measured_acceleration: ``ẍ_i`` at E [rad/s², m/s²] (6,).
         tank_energy: ``T_i`` [J].
-        wrench: sensed ``F_i`` [N·m, N] (6,); None: zero (no limit on the decay).
+        wrench: sensed ``F_i`` [N·m, N] (6,), the one the admittance integrates; None: zero
+            (no limit on the decay, and the budget's ``V = κ|v|`` rule above ``Ẋ``).
+        admittance_velocity: the admittance's own ``v_i`` [rad/s, m/s] (6,), at which the
+            tank books (None: ``reference_velocity``; they differ when the reference is
+            delayed to the measurement's instant).
     """
     p = params
     if p.heavy is not None and state.since_event >= p.heavy.dwell_ticks:
@@ -963,16 +1052,7 @@ def robust_step(
     free, candidates, rho, woke = event_candidates(p, state, detected, power, band)
     chosen = raised_by_event(p, state, candidates, power) if free else None
     if free and chosen.any():  # mechanism 14: an event that raises nothing is none
-        w = np.where(chosen, power, 0.0)
-        total = float(w.sum())
-        weights = w / total if total > 0.0 else chosen / float(chosen.sum())
-        goal = np.minimum(rho * state.inertia, p.m_max) - p.m0
-        if state.since_event >= p.dwell_ticks and state.held_step is not None:  # (10)
-            back = np.minimum(p.restore_fraction * state.held_step, p.m_max - p.m0)
-            goal = np.maximum(goal, back)
-        target = np.where(chosen, np.maximum(state.target, goal), state.target)
-        # mechanism 13: a wake holds the step back for wake_hold only, then probes again
-        since = p.dwell_ticks - p.wake_hold_ticks if woke else 0
+        weights, target, since = _event(params, p, state, chosen, rho, woke, power)
         events += 1
         event_band = band
         peak = np.where(chosen, power, peak)  # each raised DOF's peak restarts from now
@@ -986,12 +1066,8 @@ def robust_step(
         ratio = np.ones(6)
         np.divide(held, state.delta_inertia, out=ratio, where=giving)
         peak = peak * ratio
-    want = np.maximum(target - held, 0.0)
-    if want.any():
-        s = np.minimum(want, budget(p, state, weights, tank_energy, reference_velocity))
-        dm = held + s
-    else:
-        dm = held
+    v = reference_velocity if admittance_velocity is None else admittance_velocity
+    dm = held + _climb(p, state, target - held, weights, tank_energy, v, wrench)
     m = p.m0 + dm
     kept, slow = _held_and_slow(p, state, y, dm, b == 1.0)
     return RobustState(

@@ -573,26 +573,6 @@ __all__ = [
 _STATUS_HOLD, _STATUS_LATE = core.STATUS_HOLD, core.STATUS_LATE
 
 
-def hold_state(state, p_WE, R_WE):
-    """The core controller's state held with the arm: the admittance's reference at the
-    measured pose ``(p_WE [m], R_WE)``, at rest (no integration: velocity, acceleration and
-    kinetic energy 0), no detection (ψ 0), everything else (tank, inertia and damping, the
-    strategy's filters and timers, the port's work, the wrench guard) as it was. Removing
-    the reference's kinetic energy only raises the passivity margin."""
-    z = np.zeros(6)
-    a = state.admittance._replace(
-        velocity=z, acceleration=z, p_WE=np.array(p_WE, dtype=float),
-        R_WE=np.array(R_WE, dtype=float), kinetic_energy=0.0,
-    )  # fmt: skip
-    return state._replace(
-        admittance=a,
-        psi=0.0,
-        detected=False,
-        previous_reference_velocity=z,
-        previous_reference_acceleration=z,
-    )
-
-
 def _filters_only(held, stepped):
     """The robust strategy's state after a tick whose decisions wait: ``held``'s events,
     ``m, d``, targets, timers and band powers with ``stepped``'s high-pass filter state: the
@@ -625,7 +605,8 @@ class CoreControllerSystem(LeafSystem):
     Input ports: ``wrench`` (6) [N·m, N] (sensed, unguarded), ``measured_velocity`` (6)
     [rad/s, m/s], ``measured_acceleration`` (6) [rad/s², m/s²]; optional ``link_fault`` (1)
     and ``measured_pose`` (12, ``[p_WE, R_WE row by row]`` [m]): on ``status_hold`` the tick
-    does not step, the state is :func:`hold_state` at the measured pose; on ``status_late``
+    holds with the arm (the core controller's ``hold``: the reference at the measured pose,
+    at rest, nothing detected or adapted; :mod:`drake_admittance.core.hold`); on ``status_late``
     it steps with the detection off and the strategy's decisions held (``m, d``, its events,
     timers and band powers; its high-pass runs on): a late command shows in the arm's
     motion, which is not oscillation.
@@ -748,16 +729,13 @@ class CoreControllerSystem(LeafSystem):
     def _update(self, context, discrete_state):
         link = int(self._link.Eval(context)[0]) if self._link.HasValue(context) else 0
         state = self._state_cache.Eval(context)
-        if link == _STATUS_HOLD:
-            x = self._pose_in.Eval(context)
-            nxt = hold_state(state, x[:3], x[3:].reshape(3, 3))
-            discrete_state.set_value(self._x, self._cc.state_to_vector(nxt))
-            return
+        hold = link == _STATUS_HOLD  # the core's hold: with the arm, at rest, nothing adapts
         # the guard's step of this tick is the one the wrench/fault outputs already computed
         F, fault, guard = self._guard_cache.Eval(context)
         nxt = self._cc.controller_step(
-            self._unguarded, state, F, self._V.Eval(context), self._A.Eval(context)
-        )._replace(guard=guard, fault=int(fault))
+            self._unguarded, state, F, self._V.Eval(context), self._A.Eval(context),
+            hold=hold, X_WE=self._pose_in.Eval(context) if hold else None,
+        )._replace(guard=guard, fault=int(fault))  # fmt: skip
         if link == _STATUS_LATE:  # lateness is not oscillation: detection and m, d held
             nxt = nxt._replace(adapter=state.adapter, detected=False,
                                robust=_filters_only(state.robust, nxt.robust))  # fmt: skip

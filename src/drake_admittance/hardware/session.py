@@ -184,9 +184,10 @@ def _listen(lcm, channel: str, handler, timeout: float, done, each=None) -> None
         lcm.Unsubscribe(sub)
 
 
-def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7):
+def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7,
+                    with_utime: bool = False):  # fmt: skip
     """Block until a valid ``lcmt_iiwa_status`` arrives on ``channel`` (returns its joint
-    positions [rad] and its ``utime`` [µs]) or ``timeout`` s pass (raises
+    positions [rad], with ``with_utime`` and its ``utime`` [µs]) or ``timeout`` s pass (raises
     :class:`InputError`, one line)."""
     from drake import lcmt_iiwa_status
 
@@ -210,7 +211,7 @@ def wait_for_status(lcm, channel: str, timeout: float, num_joints: int = 7):
             f"--status-timeout: no valid lcmt_iiwa_status on channel {channel!r} within "
             f"{timeout:g} s (is the robot driver or hardware-sim running on this LCM URL?)"
         )
-    return got[-1]
+    return got[-1] if with_utime else got[-1][0]
 
 
 class StepLog:
@@ -386,7 +387,7 @@ def run_controller(
     link = LinkParams.from_seconds(h, timeout=link_timeout) if link is None else link
     if lcm is None:
         lcm = DrakeLcm(lcm_url) if lcm_url else DrakeLcm()
-    q, u_rest = wait_for_status(lcm, channels.status, startup_timeout, link.num_joints)
+    q, u_rest = wait_for_status(lcm, channels.status, startup_timeout, link.num_joints, True)
     ctl = MakeAdmittanceController(scenario, lcm, channels=channels, link=link)
     sim = Simulator(ctl.diagram)
     ctx = sim.get_mutable_context()
