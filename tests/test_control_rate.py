@@ -46,3 +46,47 @@ def test_a_5_ms_run_logs_one_row_per_period():
     assert t.size == 101 and r.metrics["completed"]
     # the protective stop runs at 1 ms: its code is logged every 5 ms, 0 in this quiet start
     assert not np.any(r.arrays["protective_stop"])
+
+
+@pytest.mark.slow
+def test_the_200hz_calibration_guides_calmly_for_60_s_and_tunes_its_epsilon():
+    """``calibration_200hz`` (m(0) = 1 kg, the 1 kHz run's 0.5 kg being unstable at 5 ms):
+    62 s without a protective stop, its envelope below the 10 mm/s onset, a valid log whose
+    tail-model ε is the one ``fig2_200hz`` ships (rounded to 4 digits there); the lognormal's
+    is its ``paper`` ε."""
+    from conftest import scenario_run
+
+    from drake_admittance.envelope import oscillation_envelope
+    from drake_admittance.simulation import tuning_samples
+    from drake_admittance.tuning import tune_threshold
+
+    r = scenario_run("calibration_200hz")
+    a = r.arrays
+    assert r.metrics["completed"] and r.metrics["protective_stop_time"] is None
+    assert a["t"][-1] == pytest.approx(62.0) and np.allclose(np.diff(a["t"]), 0.005)
+    after = a["t"] >= float(a["tuning_start"])
+    env = oscillation_envelope(a["t"], a["ee_velocity"], a["active_dofs"])
+    assert env[after].max() < 10.0
+    psi = tuning_samples(a)
+    shipped = load_scenario("fig2_200hz").controller
+    tail = tune_threshold(psi, 0.005)
+    assert tail.valid, tail.reasons
+    assert tail.epsilon == pytest.approx(shipped.threshold, rel=1e-3)
+    assert shipped.strategy_thresholds["robust"] == shipped.threshold
+    paper = tune_threshold(psi, 0.005, model="lognormal")
+    assert paper.epsilon == pytest.approx(shipped.strategy_thresholds["paper"], rel=5e-3)
+
+
+@pytest.mark.slow
+def test_after_a_protective_stop_at_200hz_the_reference_stays_with_the_arm():
+    """fig2_200hz with the fixed admittance trips its protective stop (≈ 2.36 s, joint 4);
+    sampled every control tick from then on, the admittance's reference stays on the braked
+    arm (≤ 1 mm, ≤ 1 mrad) at rest, nothing is detected and no inertia moves."""
+    from test_stop_hold import _assert_held_after_the_stop, _run_sampling_the_reference
+
+    from drake_admittance.scenario import with_strategy
+
+    s = with_overrides(with_strategy(load_scenario("fig2_200hz"), "fixed"), duration=3.0)
+    r, samples = _run_sampling_the_reference(s, chunk=0.005)
+    assert 2.3 < r.metrics["protective_stop_time"] < 2.45
+    _assert_held_after_the_stop(r, samples)

@@ -80,11 +80,12 @@ class AdmittanceControllerSystem:
         self.control_plant.SetPositions(ctx, np.asarray(q, dtype=float))
         return self.control_plant.GetFrameByName(robot.EE_FRAME_NAME).CalcPoseInWorld(ctx)
 
-    def initialize_context(self, root_context, q=None, utime_origin: int = 0) -> None:
+    def initialize_context(self, root_context, q=None, utime_origin: int | None = None) -> None:
         """Start the controller at the robot's measured joints ``q`` [rad] (default: the
         scenario's ``initial_positions``): DiffIK at ``q``, admittance at ``X_WE(q)``, the
-        command held at ``q``, the link monitor reporting ``q`` until the first status and
-        resampling the statuses at ``utime_origin + (k − 1) h`` [µs] for tick ``k``."""
+        command held at ``q``, the link monitor reporting ``q`` until the first status and,
+        with ``utime_origin``, resampling the statuses at ``utime_origin + (k − 1) h`` [µs]
+        for tick ``k`` (a loop stepped by the robot's status sets it from the first one)."""
         q = self.q0 if q is None else np.asarray(q, dtype=float)
         self.link.set_utime_origin(self.link.GetMyMutableContextFromRoot(root_context),
                                    utime_origin)  # fmt: skip

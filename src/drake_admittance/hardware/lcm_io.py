@@ -75,7 +75,10 @@ class TolerantSerializer(PySerializer):
         self.last = None  # the last of them (transport bookkeeping: not the system's state)
 
     def CreateDefaultValue(self):
-        return AbstractValue.Make(Received(self._type()))
+        msg = self._type()  # no message yet: stamped as none can be (not "new" to the monitor)
+        if hasattr(msg, "utime"):
+            msg.utime = core.NO_STAMP
+        return AbstractValue.Make(Received(msg))
 
     def Deserialize(self, buffer, abstract_value):
         try:
@@ -152,7 +155,9 @@ class LcmLinkMonitor(LeafSystem):
             core.link_state_to_vector(core.link_initial_state(params, q0))
         )
         self._h = float(period)
-        self._origin = self.DeclareDiscreteState(1)  # σ_1 [µs]: the instant of tick 1
+        # σ_1 [µs]: the instant of tick 1; NaN (default): no resampling, the newest status
+        # as it is (a loop on its own clock, whose ticks are not the robot's)
+        self._origin = self.DeclareDiscreteState([np.nan])
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self._state_out = self.DeclareStateOutputPort("state", self._x)
         prereq = {self._status.ticket(), self._ft.ticket(), self.xd_ticket(), self.time_ticket()}
@@ -197,15 +202,19 @@ class LcmLinkMonitor(LeafSystem):
             core.link_state_to_vector(core.link_initial_state(self._params, q0))
         )
 
-    def set_utime_origin(self, context, utime: int) -> None:
+    def set_utime_origin(self, context, utime: int | None) -> None:
         """The robot-clock instant [µs] tick 1 (t = h) stands for; tick ``k`` resamples the
-        statuses at ``origin + (k − 1) h`` (per context; 0 by default)."""
-        context.get_mutable_discrete_state(self._origin).SetFromVector([float(utime)])
+        statuses at ``origin + (k − 1) h`` (per context; None, the default: no resampling)."""
+        x = np.nan if utime is None else float(utime)
+        context.get_mutable_discrete_state(self._origin).SetFromVector([x])
 
-    def sample_utime(self, context) -> int:
-        """The robot-clock instant [µs] of the tick at the context's time."""
-        k = int(np.floor(context.get_time() / self._h + 1e-6))
+    def sample_utime(self, context) -> int | None:
+        """The robot-clock instant [µs] of the tick at the context's time (None without an
+        origin)."""
         origin = context.get_discrete_state(self._origin).value()[0]
+        if np.isnan(origin):
+            return None
+        k = int(np.floor(context.get_time() / self._h + 1e-6))
         return int(origin) + (k - 1) * self._params.period_us
 
     def _calc_step(self, context, value):
