@@ -80,13 +80,27 @@ def test_the_200hz_calibration_guides_calmly_for_60_s_and_tunes_its_epsilon():
 @pytest.mark.slow
 def test_after_a_protective_stop_at_200hz_the_reference_stays_with_the_arm():
     """fig2_200hz with the fixed admittance trips its protective stop (≈ 2.36 s, joint 4);
-    sampled every control tick from then on, the admittance's reference stays on the braked
-    arm (≤ 1 mm, ≤ 1 mrad) at rest, nothing is detected and no inertia moves."""
-    from test_stop_hold import _assert_held_after_the_stop, _run_sampling_the_reference
+    sampled every control tick from then on, the admittance's reference follows the braked
+    arm one tick behind (within the 5 ms of the arm's braking motion: ≤ 3 mm, where 1 kHz
+    keeps 1 mm), is on it (≤ 1 mm, ≤ 1 mrad) once the brake has stopped it
+    (``robot.stop_braking_time``), at rest all along, nothing detected, no inertia, tank or
+    port work moving."""
+    from test_stop_hold import _run_sampling_the_reference
 
     from drake_admittance.scenario import with_strategy
 
     s = with_overrides(with_strategy(load_scenario("fig2_200hz"), "fixed"), duration=3.0)
     r, samples = _run_sampling_the_reference(s, chunk=0.005)
-    assert 2.3 < r.metrics["protective_stop_time"] < 2.45
-    _assert_held_after_the_stop(r, samples)
+    a, m = r.arrays, r.metrics
+    t_stop = m["protective_stop_time"]
+    assert 2.3 < t_stop < 2.45
+    k = int(np.flatnonzero(a["protective_stop"] != 0)[0])
+    later = samples[samples[:, 0] > t_stop + 1e-9]
+    braked = later[:, 0] > t_stop + s.robot.stop_braking_time + s.controller.period + 1e-9
+    assert later.shape[0] >= 100 and braked.sum() >= 80
+    assert later[:, 1].max() <= 3e-3 and later[braked, 1].max() <= 1e-3
+    assert later[braked, 2].max() <= 1e-3
+    assert not a["reference_velocity"][k + 1 :].any() and not a["detected"][k + 1 :].any()
+    assert np.ptp(a["inertia"][k:], axis=0).max() == 0.0
+    assert np.ptp(a["tank_energy"][k + 1 :]) == 0.0 and np.ptp(a["port_work"][k + 1 :]) == 0.0
+    assert m["passivity_violations"] == 0 and m["deficit"] == 0.0
