@@ -125,36 +125,37 @@ def _command(utime, q):
     return Received(m)
 
 
-def test_command_gate_applies_a_command_at_its_stamp_and_counts_late_ones():
-    """The command stamped 10 ms that arrives at 6 ms waits (the one before stays in effect,
-    even after the subscriber holds only the new one) and takes effect after 10 ms; one
-    stamped 12 ms that arrives at 15 ms takes effect at once and counts as late; a
+def test_command_gate_applies_a_command_at_its_tick_and_counts_late_ones():
+    """The gate updates half a plant step after each 5 ms tick: the command stamped 10 ms that
+    arrives at 6 ms waits (the one stamped 5 ms stays in effect, even once the subscriber
+    holds only the new one) and takes effect at the 10 ms tick; one stamped 15 ms that
+    arrives after that tick's update takes effect at the next (20 ms) and counts as late; a
     malformed one is ignored."""
     from drake_admittance.hardware.lcm_io import CommandGate
 
-    g = CommandGate(7, 1e-3, Q0)
+    g = CommandGate(7, 0.005, 0.0005, Q0)
     ctx = g.CreateDefaultContext()
     port = g.get_message_input_port()
     out = g.get_commanded_position_output_port()
 
-    def tick(t, msg):
-        ctx.SetTime(t)
+    def tick(k, msg):
+        """The update after tick k (at k·5 ms + 0.5 ms) with ``msg`` held; the command in
+        effect from then on."""
+        ctx.SetTime(0.005 * k + 0.0005)
         port.FixValue(ctx, msg)
-        q = out.Eval(ctx).copy()
         ctx.SetDiscreteState(g.EvalUniquePeriodicDiscreteUpdate(ctx))
-        return q[0] - Q0[0]
+        return out.Eval(ctx)[0] - Q0[0]
 
-    c5, c10, c12 = (_command(u, Q0 + d) for u, d in ((5000, 0.1), (10000, 0.2), (12000, 0.3)))
-    assert tick(0.005, c5) == pytest.approx(0.0)  # stamped 5 ms: not before 5 ms
-    assert tick(0.006, c5) == pytest.approx(0.1)
-    assert tick(0.007, c10) == pytest.approx(0.1)  # early: waits, the 5 ms one in effect
-    assert tick(0.010, c10) == pytest.approx(0.1)
-    assert tick(0.011, c10) == pytest.approx(0.2)
+    c5, c10, c15 = (_command(u, Q0 + d) for u, d in ((5000, 0.1), (10000, 0.2), (15000, 0.3)))
+    assert tick(0, c5) == pytest.approx(0.0)  # stamped 5 ms: not yet
+    assert tick(1, c5) == pytest.approx(0.1)
+    assert tick(1, c10) == pytest.approx(0.1)  # early (arrived at 6 ms): waits
+    assert tick(2, c10) == pytest.approx(0.2)
     assert g.get_late_commands_output_port().Eval(ctx)[0] == 0
-    assert tick(0.015, c12) == pytest.approx(0.3)  # 3 ms late: at once
+    assert tick(2, c5) == pytest.approx(0.2)  # an old one is no new message to apply
+    assert tick(4, c15) == pytest.approx(0.3)  # missed its 15 ms tick: at the next
     assert g.get_late_commands_output_port().Eval(ctx)[0] == 1
-    bad = _command(20000, Q0[:6])
-    assert tick(0.021, bad) == pytest.approx(0.3)
+    assert tick(5, _command(25000, Q0[:6])) == pytest.approx(0.3)  # 6 joints: ignored
 
 
 # ---------------------------------------------------------------- the status-driven loop

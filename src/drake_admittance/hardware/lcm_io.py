@@ -439,105 +439,93 @@ class JointCommandGuard(LeafSystem):
 
 
 class CommandGate(LeafSystem):
-    """The robot side of the command link: a joint command takes effect at the instant it
-    is stamped for, not when it arrives.
+    """The robot side of the command link: a joint command takes effect at the control tick
+    it is stamped for, not when it arrives.
 
-    ``command`` = the newest received command that is *due* (its ``utime`` [µs] lies before
-    the context time by more than :data:`DUE_TOLERANCE_S`), else the command in effect
-    (``q0`` before any). A controller stamps each command with the tick it belongs to
-    (``IiwaCommandSender``: its context time), so a command that arrives early, as an
-    event-driven controller's answer to a status does, waits for its instant (the command
-    it follows stays in effect until then); one that arrives late takes effect at once. Like
-    a driver applying the answer to status ``n`` in cycle ``n + 1``: the simulated loop's
-    timing then does not depend on how fast the controller answered. A message that does not
-    decode or has the wrong joint count is ignored.
-
-    The periodic update (period ``time_step``) stores the command in effect and the one still
-    waiting (at most one: a third command arriving before the first is due replaces the
-    second), and counts the commands that came late (first seen more than one
-    ``time_step`` after their stamp).
+    Once per control period, half a plant step after each tick ``t_k`` (the instant the
+    station also publishes its status), the newest received command stamped at or before
+    ``t_k`` becomes the one in effect (a state output: the plant side reads it from its next
+    step on, ``t_k + time_step``); a newer one waits for its own tick. A controller stamps
+    each command with the tick it belongs to (``IiwaCommandSender``: its context time), so a
+    command that arrives early, as an event-driven controller's answer to a status does,
+    waits for its tick (the one before stays in effect until then), and the loop's timing does
+    not depend on how fast the controller answered, like a driver applying the answer to
+    status ``n`` in cycle ``n + 1``. One that arrives after its tick's instant takes effect at
+    the next and counts as late. A message that does not decode or has the wrong joint
+    count is ignored. At most one command waits: a third one arriving before the first is
+    due replaces the second.
 
     Input port: ``message`` (abstract :class:`Received` ``lcmt_iiwa_command``, from a
     subscriber with a :class:`TolerantSerializer`).
-    Output ports: ``commanded_position`` (n) [rad]; ``late_commands`` (1).
+    Output ports: ``commanded_position`` (n) [rad] (state); ``late_commands`` (1) (state).
 
     Args:
         num_joints: n.
-        time_step: the robot's step [s].
+        period: the control period [s]; offset: the update's offset in it [s] (half a plant
+            step: :func:`drake_admittance.hardware.station.status_phase`).
         q0: the command before the first one [rad] (n).
     """
 
-    DUE_TOLERANCE_S = 2e-6  # the stamps are whole µs, t · 10⁶ truncated
+    STAMP_TOLERANCE_S = 2e-6  # the stamps are whole µs, t · 10⁶ truncated
 
-    def __init__(self, num_joints: int, time_step: float, q0):
+    def __init__(self, num_joints: int, period: float, offset: float, q0):
         from drake import lcmt_iiwa_command
 
         super().__init__()
         n = self._n = int(num_joints)
-        self._h = float(time_step)
+        self._h, self._offset = float(period), float(offset)
         self._msg = self.DeclareAbstractInputPort(
             "message", AbstractValue.Make(Received(lcmt_iiwa_command()))
         )
-        # [in effect (n) | waiting (n) | its stamp (−1: none), last stamp seen, late]
         q0 = np.asarray(q0, float)
-        self._x = self.DeclareDiscreteState(np.r_[q0, q0, -1.0, -1.0, 0.0])
-        self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
-        prereq = {self._msg.ticket(), self.xd_ticket(), self.time_ticket()}
-        self._q = self.DeclareVectorOutputPort(
-            "commanded_position", n, lambda c, o: o.SetFromVector(self._select(c)[0]),
-            prerequisites_of_calc=prereq,
-        )  # fmt: skip
+        self._q = self.DeclareDiscreteState(q0)  # in effect
+        # [waiting q (n) | its stamp (−1: none), last stamp seen, late commands]
+        self._x = self.DeclareDiscreteState(np.r_[q0, -1.0, -1.0, 0.0])
+        self.DeclarePeriodicDiscreteUpdateEvent(self._h, self._offset, self._update)
+        self._q_out = self.DeclareStateOutputPort("commanded_position", self._q)
         self._late = self.DeclareVectorOutputPort(
             "late_commands", 1,
-            lambda c, o: o.SetAtIndex(0, c.get_discrete_state(self._x).value()[2 * n + 2]),
+            lambda c, o: o.SetAtIndex(0, c.get_discrete_state(self._x).value()[n + 2]),
             prerequisites_of_calc={self.xd_ticket()},
         )  # fmt: skip
 
     def set_command(self, context, q) -> None:
         """The command in effect before the first message [rad] (per context)."""
-        x = context.get_discrete_state(self._x).value().copy()
-        x[: self._n] = q
-        context.get_mutable_discrete_state(self._x).SetFromVector(x)
+        context.get_mutable_discrete_state(self._q).SetFromVector(np.asarray(q, float))
 
     def _valid(self, msg) -> bool:
         q = msg.joint_position
         return msg.utime >= 0 and msg.num_joints == self._n and len(q) == self._n and all(
             np.isfinite(q))  # fmt: skip
 
-    def _select(self, context):
-        """``(command in effect, (waiting q, its stamp) or None)`` at the context's time."""
-        n = self._n
-        x = context.get_discrete_state(self._x).value()
-        t = context.get_time() - self.DUE_TOLERANCE_S
-        waiting = [(x[2 * n], x[n : 2 * n])] if x[2 * n] >= 0 else []
-        msg = self._msg.Eval(context).msg
-        if self._valid(msg) and (not waiting or msg.utime > waiting[0][0]):
-            waiting.append((float(msg.utime), np.array(msg.joint_position, dtype=float)))
-        due = [w for w in waiting if w[0] * 1e-6 < t]
-        later = [w for w in waiting if w[0] * 1e-6 >= t]
-        q = due[-1][1] if due else x[:n]
-        return q, (later[-1] if later else None)
-
     def _update(self, context, discrete_state):
         n = self._n
+        q = context.get_discrete_state(self._q).value().copy()
         x = context.get_discrete_state(self._x).value().copy()
-        q, waiting = self._select(context)
-        x[:n] = q
-        x[2 * n] = -1.0
-        if waiting is not None:
-            x[2 * n], x[n : 2 * n] = waiting[0], waiting[1]
+        tick = context.get_time() - self._offset + self.STAMP_TOLERANCE_S  # t_k, and a bit
+        waiting = [(x[n], x[:n])] if x[n] >= 0 else []
         msg = self._msg.Eval(context).msg
-        if msg.utime != x[2 * n + 1] and self._valid(msg):
-            x[2 * n + 1] = msg.utime
-            if msg.utime * 1e-6 < context.get_time() - self._h - self.DUE_TOLERANCE_S:
-                x[2 * n + 2] += 1
+        if self._valid(msg) and msg.utime > x[n + 1]:  # new (an older stamp is stale)
+            x[n + 1] = msg.utime
+            if msg.utime * 1e-6 < tick - self._h:  # it missed its own tick
+                x[n + 2] += 1
+            if not waiting or msg.utime > waiting[0][0]:
+                waiting.append((float(msg.utime), np.array(msg.joint_position, dtype=float)))
+        due = [w for w in waiting if w[0] * 1e-6 <= tick]
+        later = [w for w in waiting if w[0] * 1e-6 > tick]
+        if due:
+            q = due[-1][1]
+        x[n] = -1.0
+        if later:
+            x[n], x[:n] = later[-1][0], later[-1][1]
+        discrete_state.set_value(self._q, q)
         discrete_state.set_value(self._x, x)
 
     def get_message_input_port(self):
         return self._msg
 
     def get_commanded_position_output_port(self):
-        return self._q
+        return self._q_out
 
     def get_late_commands_output_port(self):
         return self._late

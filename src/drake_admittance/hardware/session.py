@@ -388,7 +388,8 @@ def run_controller(
     if lcm is None:
         lcm = DrakeLcm(lcm_url) if lcm_url else DrakeLcm()
     q, u_rest = wait_for_status(lcm, channels.status, startup_timeout, link.num_joints, True)
-    ctl = MakeAdmittanceController(scenario, lcm, channels=channels, link=link)
+    # no LcmInterfaceSystem: the loop takes the messages in itself (StatusDriven.poll)
+    ctl = MakeAdmittanceController(scenario, lcm, channels=channels, link=link, lcm_interface=False)
     sim = Simulator(ctl.diagram)
     ctx = sim.get_mutable_context()
     ctl.initialize_context(ctx, q)

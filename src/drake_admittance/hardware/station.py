@@ -255,7 +255,7 @@ def MakeHardwareSim(
         "command_subscriber",
         LcmSubscriberSystem(channels.command, TolerantSerializer(lcmt_iiwa_command), lcm),
     )
-    gate = builder.AddNamedSystem("command_gate", CommandGate(n, r.time_step, q0))
+    gate = builder.AddNamedSystem("command_gate", CommandGate(n, h, phase, q0))
     builder.Connect(cmd_sub.get_output_port(), gate.get_message_input_port())
     cmd_in, command_lag = _add_lag(builder, "command_lag", lags["command"], n, h, q_bar_input)
     builder.Connect(gate.get_commanded_position_output_port(), cmd_in)
