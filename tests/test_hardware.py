@@ -513,3 +513,26 @@ def test_control_runs_at_the_robots_rate_against_hardware_sim_over_udp(tmp_path)
     assert np.all(np.abs(a["command"]) <= robot.Q_LIMIT_RAD + 1e-12)
     assert np.isfinite(a["psi"]).all() and np.all(a["inertia"] > 0)
     assert m["link_faults"]["status_timeout_ticks"] == 0 and m["stopped"] is None
+
+
+def test_an_arm_model_from_a_file_is_the_controllers_model():
+    """``control --model FILE --ee-frame NAME``: the controller's kinematics and limits come
+    from the file (the LWR 4+'s own URDF here: the same pose of E and limits as the default);
+    a frame the file lacks is refused."""
+    from pydrake.lcm import DrakeLcm
+
+    from drake_admittance import robot
+    from drake_admittance.hardware.controller_diagram import MakeAdmittanceController, arm_model
+
+    m = arm_model(robot.lwr_urdf_path(), robot.EE_FRAME_NAME)
+    np.testing.assert_allclose(m.q_upper, robot.Q_LIMIT_RAD, atol=1e-12)
+    np.testing.assert_allclose(m.v_max, robot.QDOT_LIMIT_RAD_S, atol=1e-12)
+    sc = load_scenario("fig2_200hz")
+    a = MakeAdmittanceController(sc, DrakeLcm("memq://"), model=m, log=False)
+    b = MakeAdmittanceController(sc, DrakeLcm("memq://"), log=False)
+    for q in (Q0, Q0 + 0.3, Q0 - np.linspace(0.1, 0.7, 7)):
+        Xa, Xb = a.pose_at(q), b.pose_at(q)
+        np.testing.assert_allclose(Xa.GetAsMatrix4(), Xb.GetAsMatrix4(), atol=1e-12)
+    assert np.linalg.norm(a.pose_at(Q0 + 0.3).translation() - a.pose_at(Q0).translation()) > 0.05
+    with pytest.raises(ValueError, match="no frame"):
+        arm_model(robot.lwr_urdf_path(), "no_such_frame")

@@ -475,8 +475,9 @@ the solution by less than 0.3 % there; it bounds ``|q̇| ≤ |V| / (2λ)`` at a 
 
 
 def AddDifferentialIK(
-    builder: DiagramBuilder, control_plant, q0: np.ndarray, h: float, kind: str = "diffik"
-):
+    builder: DiagramBuilder, control_plant, q0: np.ndarray, h: float, kind: str = "diffik",
+    *, frame_name: str = robot.EE_FRAME_NAME, limits=None,
+):  # fmt: skip
     """Adds the differential IK ``X_WE_d → q̄`` named ``diffik`` (period ``h`` [s]) on
     ``control_plant``'s frame E, with the URDF's joint position and velocity limits:
 
@@ -488,22 +489,26 @@ def AddDifferentialIK(
 
     Both have the output ``joint_positions`` [rad] and ``SetPositions(context, q)``.
     Returns ``(ik, X_WE0)``, ``X_WE0`` the pose of E at ``q0`` (the admittance's start
-    pose)."""
+    pose). ``frame_name`` and ``limits`` (``(q_lower, q_upper, v_max)`` [rad, rad/s], None:
+    the LWR 4+'s) are for another arm's model."""
+    q_lo, q_hi, v_max = (
+        (-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD, robot.QDOT_LIMIT_RAD_S) if limits is None
+        else tuple(np.asarray(x, dtype=float) for x in limits)
+    )  # fmt: skip
     ctrl_ctx = control_plant.CreateDefaultContext()
     control_plant.SetPositions(ctrl_ctx, q0)
-    E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
+    E_ctrl = control_plant.GetFrameByName(frame_name)
     X_WE0 = E_ctrl.CalcPoseInWorld(ctrl_ctx)
     if kind == "dls":
-        ik = DlsDifferentialIK(control_plant, E_ctrl, h, -robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD,
-                               robot.QDOT_LIMIT_RAD_S, DLS_DAMPING, q0)  # fmt: skip
+        ik = DlsDifferentialIK(control_plant, E_ctrl, h, q_lo, q_hi, v_max, DLS_DAMPING, q0)
         return builder.AddNamedSystem("diffik", ik), X_WE0
     if kind != "diffik":
         raise ValueError(f"robot.ik: must be 'dls' or 'diffik', got {kind!r}")
     params = DifferentialInverseKinematicsParameters(
         control_plant.num_positions(), control_plant.num_velocities()
     )
-    params.set_joint_position_limits((-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD))
-    params.set_joint_velocity_limits((-robot.QDOT_LIMIT_RAD_S, robot.QDOT_LIMIT_RAD_S))
+    params.set_joint_position_limits((q_lo, q_hi))
+    params.set_joint_velocity_limits((-v_max, v_max))
     params.set_nominal_joint_position(q0)
     diffik = builder.AddNamedSystem(
         "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)

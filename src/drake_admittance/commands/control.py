@@ -81,6 +81,17 @@ def configure(parser) -> None:
         help="do not lock the process's memory during the loop (default: mlockall, best effort)",
     )
     parser.add_argument(
+        "--model",
+        default=None,
+        help="the arm's URDF/SDF for the controller's kinematics and joint limits (default: "
+        "the project's LWR 4+; an iiwa: its model with a frame at the grasp point)",
+    )
+    parser.add_argument(
+        "--ee-frame",
+        default=None,
+        help="with --model: the frame E of the grasp point (the wrench is taken about it)",
+    )
+    parser.add_argument(
         "--late-after",
         type=float,
         default=0.005,
@@ -140,6 +151,19 @@ def run(args) -> int:
         h, late_after=args.late_after, timeout=args.link_timeout, hold_after=args.hold_after,
         late_settle=args.late_settle, hold_settle=args.hold_settle,
     )  # fmt: skip
+    model = None
+    if args.model is not None or args.ee_frame is not None:
+        from drake_admittance.hardware.controller_diagram import arm_model
+
+        if args.model is not None and not pathlib.Path(args.model).is_file():
+            raise InputError(f"--model: no such file {args.model}")
+        try:
+            model = arm_model(args.model, args.ee_frame)
+        except (ValueError, RuntimeError) as e:
+            raise InputError(f"--model/--ee-frame: {str(e).splitlines()[0]}") from None
+        if model.plant.num_positions() != 7:
+            raise InputError(f"--model: the LCM link carries 7 joints, the model has "
+                             f"{model.plant.num_positions()}")  # fmt: skip
     if args.duration is not None:
         scenario = with_overrides(scenario, duration=args.duration)
     out = pathlib.Path(args.out) if args.out else pathlib.Path("runs") / f"control_{scenario.name}"
@@ -162,6 +186,7 @@ def run(args) -> int:
         rt_priority=args.rt_priority,
         nice=args.nice,
         lock_memory=not args.no_mlock,
+        model=model,
     )
     import numpy as np
 

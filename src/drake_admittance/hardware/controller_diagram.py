@@ -49,6 +49,54 @@ logger = logging.getLogger(__name__)
 STRATEGIES = ("paper", "fixed", "robust")
 
 
+@dataclasses.dataclass(frozen=True)
+class ArmModel:
+    """The controller's model of the arm: a finalized continuous ``MultibodyPlant``, the name
+    of its frame E (the grasp point, where the F/T wrench is expressed about), and its joint
+    limits (positions [rad], velocity magnitudes [rad/s])."""
+
+    plant: object
+    frame_name: str
+    q_lower: np.ndarray
+    q_upper: np.ndarray
+    v_max: np.ndarray
+
+
+def arm_model(path=None, frame_name: str | None = None) -> ArmModel:
+    """The project's LWR 4+ (default), or the arm in the URDF/SDF file ``path`` with its frame
+    ``frame_name`` as E: the model's first body is welded to the world if it floats, the
+    limits are the file's (every joint needs finite position and velocity limits). For an
+    iiwa through its driver: Drake's iiwa model with a frame at the handle's grasp point."""
+    if path is None:
+        plant = robot.MakeLwr4PlusPlant(0.0)
+        return ArmModel(plant, frame_name or robot.EE_FRAME_NAME, -robot.Q_LIMIT_RAD,
+                        robot.Q_LIMIT_RAD, robot.QDOT_LIMIT_RAD_S)  # fmt: skip
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    if not frame_name:
+        raise ValueError("frame_name: an arm model from a file needs the name of its frame E")
+    plant = MultibodyPlant(0.0)
+    parser = Parser(plant)
+    robot._register_package(parser)  # the project's models resolve too
+    (instance,) = parser.AddModels(str(path))[:1]
+    body = plant.get_body(plant.GetBodyIndices(instance)[0])
+    if not plant.GetJointIndices(instance):
+        raise ValueError(f"{path}: the model has no joints")
+    try:
+        plant.WeldFrames(plant.world_frame(), body.body_frame())
+    except RuntimeError:  # already attached to the world by the file
+        pass
+    plant.Finalize()
+    if not plant.HasFrameNamed(frame_name):
+        raise ValueError(f"frame_name: {path} has no frame {frame_name!r}")
+    lo, hi = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+    v = plant.GetVelocityUpperLimits()
+    if not (np.isfinite(lo).all() and np.isfinite(hi).all() and np.isfinite(v).all()):
+        raise ValueError(f"{path}: every joint needs finite position and velocity limits")
+    return ArmModel(plant, frame_name, lo, hi, v)
+
+
 @dataclasses.dataclass
 class AdmittanceControllerSystem:
     """Handles to a built controller (all systems belong to ``diagram``)."""
@@ -56,6 +104,7 @@ class AdmittanceControllerSystem:
     diagram: Diagram
     scenario: Scenario
     control_plant: object
+    model: ArmModel
     link: LcmLinkMonitor
     ee: EndEffectorFromJoints
     command_guard: JointCommandGuard
@@ -78,7 +127,7 @@ class AdmittanceControllerSystem:
         """``X_WE`` [m] of the model at joint positions ``q`` [rad]."""
         ctx = self.control_plant.CreateDefaultContext()
         self.control_plant.SetPositions(ctx, np.asarray(q, dtype=float))
-        return self.control_plant.GetFrameByName(robot.EE_FRAME_NAME).CalcPoseInWorld(ctx)
+        return self.control_plant.GetFrameByName(self.model.frame_name).CalcPoseInWorld(ctx)
 
     def initialize_context(self, root_context, q=None, utime_origin: int | None = None) -> None:
         """Start the controller at the robot's measured joints ``q`` [rad] (default: the
@@ -99,10 +148,10 @@ class AdmittanceControllerSystem:
         self.link.set_initial_position(self.link.GetMyMutableContextFromRoot(root_context), q)
 
 
-def _add_ee(builder, control_plant, mon, h):
+def _add_ee(builder, control_plant, mon, h, frame_name=robot.EE_FRAME_NAME):
     ee = builder.AddNamedSystem(
         "ee_from_joints",
-        EndEffectorFromJoints(control_plant, control_plant.GetFrameByName(robot.EE_FRAME_NAME), h),
+        EndEffectorFromJoints(control_plant, control_plant.GetFrameByName(frame_name), h),
     )
     builder.Connect(mon.get_position_output_port(), ee.get_position_input_port())
     builder.Connect(mon.get_velocity_output_port(), ee.get_velocity_input_port())
@@ -135,10 +184,10 @@ def _add_link(builder, lcm, channels: Channels, link: LinkParams, h: float, q0):
     return status_sub, ft_sub, mon, status_ser, ft_ser
 
 
-def _add_command(builder, lcm, channels: Channels, diffik, mon, h: float, q0):
+def _add_command(builder, lcm, channels: Channels, diffik, mon, h: float, q0, model):
     """DiffIK → JointCommandGuard → IiwaCommandSender → publisher; returns the guard."""
     cmd = builder.AddNamedSystem(
-        "command_guard", JointCommandGuard(-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD, h, q0)
+        "command_guard", JointCommandGuard(model.q_lower, model.q_upper, h, q0)
     )
     builder.Connect(diffik.GetOutputPort("joint_positions"), cmd.get_desired_input_port())
     builder.Connect(mon.get_fault_output_port(), cmd.get_link_fault_input_port())
@@ -156,7 +205,8 @@ def _add_command(builder, lcm, channels: Channels, diffik, mon, h: float, q0):
     return cmd
 
 
-def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, control_plant):
+def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, control_plant,
+               frame_name=robot.EE_FRAME_NAME):  # fmt: skip
     """The CoreControllerSystem between the link monitor and DiffIK; returns
     ``(blocks, log sources)``."""
     c = scenario.controller
@@ -171,7 +221,7 @@ def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, c
         CoreControllerSystem(params, X_WE0.translation(), X_WE0.rotation().matrix()),
     )
     builder.Connect(mon.get_wrench_output_port(), core.GetInputPort("wrench"))
-    ee = _add_ee(builder, control_plant, mon, h)
+    ee = _add_ee(builder, control_plant, mon, h, frame_name)
     builder.Connect(ee.get_velocity_output_port(), core.GetInputPort("measured_velocity"))
     builder.Connect(ee.get_acceleration_output_port(), core.GetInputPort("measured_acceleration"))
     builder.Connect(mon.get_fault_output_port(), core.GetInputPort("link_fault"))
@@ -192,7 +242,8 @@ def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, c
     return blocks, sources
 
 
-def _add_separate(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, control_plant):
+def _add_separate(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, control_plant,
+                  frame_name=robot.EE_FRAME_NAME):  # fmt: skip
     """``simulate``'s WrenchGuard and four blocks between the link monitor and DiffIK; returns
     ``(blocks, log sources)``."""
     h = scenario.controller.period
@@ -214,7 +265,7 @@ def _add_separate(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik
     builder.Connect(sensed, ctl["passivity_monitor"].GetInputPort("wrench"))
     if det.HasInputPort("wrench"):  # the robust strategy
         builder.Connect(sensed, det.GetInputPort("wrench"))
-    ee = _add_ee(builder, control_plant, mon, h)
+    ee = _add_ee(builder, control_plant, mon, h, frame_name)
     builder.Connect(ee.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
     builder.Connect(ee.get_acceleration_output_port(), det.GetInputPort("measured_acceleration"))
     tank, adapt, pm = ctl["tank"], ctl["adapter"], ctl["passivity_monitor"]
@@ -251,6 +302,7 @@ def MakeAdmittanceController(
     lcm_interface: bool = True,
     fused: bool = True,
     measurement_delay_ticks: int = 0,
+    model: ArmModel | None = None,
 ) -> AdmittanceControllerSystem:
     """The controller of ``scenario`` on the LCM interface ``lcm`` (a ``DrakeLcm``).
 
@@ -268,10 +320,11 @@ def MakeAdmittanceController(
             controller: the same numbers, about a third of the per-tick cost); False wires
             the separate LeafSystems of ``simulate``. Then ``admittance`` is that system and
             ``tank``, ``detector``, ``adapter``, ``monitor``, ``wrench_guard`` are None.
-        measurement_delay_ticks: the joint status of tick ``n`` is used at ``n + 1``; 1 makes
-            the detector compare it with the reference of tick ``n`` (the same instant), 0
-            (default) with the current reference. On fig2, 0 stays closer to ``simulate``
-            (docs/hardware.md): its threshold was tuned without the link.
+        measurement_delay_ticks: 1 makes the detector compare the measurement with the
+            reference of the tick before (0, the default: the status reaches the controller
+            before its next tick, the measurement is of the reference's instant).
+        model: the controller's model of the arm (:func:`arm_model`; default the LWR 4+):
+            forward kinematics, IK and joint limits.
     """
     c = scenario.controller
     h = c.period
@@ -283,16 +336,21 @@ def MakeAdmittanceController(
     builder = DiagramBuilder()
     if lcm_interface:
         builder.AddSystem(LcmInterfaceSystem(lcm))
-    control_plant = robot.MakeLwr4PlusPlant(0.0)
+    model = arm_model() if model is None else model
+    control_plant = model.plant
     q0 = np.array(scenario.robot.initial_positions, dtype=float)
     status_sub, ft_sub, mon, status_ser, ft_ser = _add_link(builder, lcm, channels, link, h, q0)
 
-    diffik, X_WE0 = AddDifferentialIK(builder, control_plant, q0, h, scenario.robot.ik)
+    diffik, X_WE0 = AddDifferentialIK(
+        builder, control_plant, q0, h, scenario.robot.ik, frame_name=model.frame_name,
+        limits=(model.q_lower, model.q_upper, model.v_max),
+    )  # fmt: skip
     add = _add_fused if fused else _add_separate
     blocks, sources = add(
-        builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, control_plant
-    )
-    cmd = _add_command(builder, lcm, channels, diffik, mon, h, q0)
+        builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, control_plant,
+        model.frame_name,
+    )  # fmt: skip
+    cmd = _add_command(builder, lcm, channels, diffik, mon, h, q0, model)
     loggers = {}
     if log:
         sources.update(
@@ -312,6 +370,7 @@ def MakeAdmittanceController(
         diagram=diagram,
         scenario=scenario,
         control_plant=control_plant,
+        model=model,
         link=mon,
         command_guard=cmd,
         diffik=diffik,

@@ -352,6 +352,7 @@ def run_controller(
     rt_priority: int = 0,
     nice: int = 0,
     lock_memory: bool = True,
+    model=None,
 ):
     """The controller against whatever speaks on ``lcm_url``, one step per status.
 
@@ -368,6 +369,8 @@ def run_controller(
     Returns ``(RunResult, timing)``; the result's arrays are memmaps of the chunk files (valid
     until ``result.log.close()``).
 
+    ``model``: the controller's arm model
+    (:func:`~drake_admittance.hardware.controller_diagram.arm_model`, default the LWR 4+).
     ``gc_freeze`` runs the loop under :class:`GcPause`. ``cpu`` / ``rt_priority`` / ``nice``:
     :func:`apply_priority` (best effort). ``lock_memory``: :func:`mlockall` for the loop (best
     effort; released before the log's assembly). What was applied or refused is
@@ -389,7 +392,8 @@ def run_controller(
         lcm = DrakeLcm(lcm_url) if lcm_url else DrakeLcm()
     q, u_rest = wait_for_status(lcm, channels.status, startup_timeout, link.num_joints, True)
     # no LcmInterfaceSystem: the loop takes the messages in itself (StatusDriven.poll)
-    ctl = MakeAdmittanceController(scenario, lcm, channels=channels, link=link, lcm_interface=False)
+    ctl = MakeAdmittanceController(scenario, lcm, channels=channels, link=link,
+                                   lcm_interface=False, model=model)  # fmt: skip
     sim = Simulator(ctl.diagram)
     ctx = sim.get_mutable_context()
     ctl.initialize_context(ctx, q)
