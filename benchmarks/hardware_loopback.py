@@ -2,12 +2,10 @@
 
 Usage::
 
-    python benchmarks/hardware_loopback.py [--scenario fig2] [--duration 12] [--timing loop]
-        [--json]
+    python benchmarks/hardware_loopback.py [--scenario fig2] [--duration 12] [--json]
 
 Runs ``hardware-sim`` + ``control`` in one process and one Simulator over ``memq://``
-(:func:`drake_admittance.hardware.session.run_loopback`, ``--timing`` as in
-:func:`drake_admittance.hardware.station.MakeHardwareSim`) and ``simulate`` on the same
+(:func:`drake_admittance.hardware.session.run_loopback`) and ``simulate`` on the same
 scenario, then prints ``metrics.py``'s windows of both runs (the run's ``metrics.json``) and,
 per stiff window (human stiffness on the active DOF above 1.5x its run minimum, extended
 0.5 s after the arm relaxes): the oscillation envelope ``e`` (EE velocity high-passed by a
@@ -93,26 +91,19 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default="fig2")
     ap.add_argument("--duration", type=float, default=None)
-    ap.add_argument("--timing", choices=("loop", "path"), default="loop")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     sc = load_scenario(args.scenario)
     if args.duration:
         sc = with_overrides(sc, duration=args.duration)
     h = sc.controller.period
-    lb = run_loopback(sc, timing=args.timing)
+    lb = run_loopback(sc)
     sim = run_scenario(sc, progress=False)
     out = {
         "loopback": section7(lb.arrays, h),
         "simulate": section7(sim.arrays, h),
         "loopback_wall_s": lb.metrics["wall_time_s"],
         "simulate_wall_s": sim.metrics["wall_time_s"],
-        "timing": args.timing,
-        "extra_delay": {
-            "loop": "every controller input 1 tick (1 ms) later, the command 1 tick sooner: "
-            "the same round trip and wrench-to-joint lag as simulate",
-            "path": "measured EE velocity 1 tick (1 ms) later; command, wrench as simulate",
-        }[args.timing],
     }
     rel = []
     for x, y in zip(out["loopback"]["episodes"], out["simulate"]["episodes"], strict=True):
@@ -145,7 +136,7 @@ def main(argv=None) -> int:
                 f"passivity violations {m['passivity_violations']}, deficit {m['deficit']:.3g}"
             )
         print(f"max relative difference {100 * out['max_relative_difference']:.2f} %")
-        print(f"metrics.py windows ({args.timing} timing: {out['extra_delay']}):")
+        print("metrics.py windows (the loop-back is simulate: differences are rounding):")
         for k, x, y, r in mw:
             print(f"  {k:20s} loop-back {x:9.4f}  simulate {y:9.4f}  {100 * r:+6.2f} %")
         for name, m in (("simulate", sim.metrics), ("loop-back", lb.metrics)):
