@@ -195,6 +195,7 @@ def link_step(
     wrench_stamp: int,
     wrench,
     sample_utime: int | None = None,
+    late: bool = False,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, LinkState]:
     """One period: ``(q, v, torque, wrench, code, next_state)``.
 
@@ -206,6 +207,8 @@ def link_step(
         wrench: its ``[τx, τy, τz, fx, fy, fz]`` [N·m, N] (6), possibly non-finite.
         sample_utime: the robot-clock instant [µs] this tick stands for: the joint state is
             resampled there (module docstring); None: the newest accepted status as it is.
+        late: the caller knows this tick's command goes out late (a wall-clock check the
+            stamps cannot make): the tick counts as late (``settle_ticks`` after it).
     """
     code = OK
     acc = state.accepted if state.accepted is not None else (
@@ -246,7 +249,7 @@ def link_step(
         if params.hold_ticks and age > params.hold_ticks and code == OK:
             code = STATUS_HOLD  # no status for too long: held as after a gap
             settle = max(settle, params.resume_ticks + 1)
-        elif utime - s >= params.period_us - tol:  # this tick ran a period or more late
+        elif late or utime - s >= params.period_us - tol:  # this tick ran late
             settle = max(settle, params.settle_ticks + 1)
         if settle and code == OK:
             code = STATUS_LATE

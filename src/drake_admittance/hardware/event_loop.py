@@ -87,15 +87,37 @@ class StatusDriven:
         self.latest_utime: int | None = None
         self.tick = 0  # the last tick whose updates ran (0: only the initial events)
         self.ignored_statuses = 0
+        self.arrival: float | None = None  # wall time the newest status was taken in [s]
+        self.clock_offset: float | None = None  # min(arrival − stamp) [s]
+        self._link_ctx = ctl.link.GetMyMutableContextFromRoot(sim.get_mutable_context())
 
     def poll(self, timeout: float = 0.0) -> bool:
-        """Handle the LCM messages that arrived (waiting up to ``timeout`` s for the first);
-        True when a new valid status came among them."""
+        """Handle the LCM messages that arrived (waiting up to ``timeout`` s for the first),
+        up to the first new status (the rest stay queued for the next call: statuses that
+        arrive in a burst are each taken in turn, on their own instants); True when a new
+        valid status came."""
         ms = max(0, int(math.ceil(timeout * 1e3)))
+        seen = self._status.count
         n = self.lcm.HandleSubscriptions(ms)
-        while n > 0:
+        while n > 0 and self._status.count == seen:
             n = self.lcm.HandleSubscriptions(0)
-        return self._take_status()
+        got = self._take_status()
+        if got:
+            now = time.perf_counter()
+            self.arrival = now
+            gap = now - 1e-6 * self.latest_utime  # transport latency + the clocks' offset
+            self.clock_offset = gap if self.clock_offset is None else min(self.clock_offset, gap)
+        return got
+
+    def answer_late(self, now: float | None = None, fraction: float = 0.8) -> bool:
+        """Whether the command answering the newest status goes out late: more than
+        ``fraction`` of a period after the status was sent (the robot's clock mapped onto
+        this host's by the smallest stamp-to-arrival gap seen: the transport's best case).
+        A robot applies the answer to status ``n`` in cycle ``n + 1``."""
+        if self.clock_offset is None or self.latest_utime is None:
+            return False
+        now = time.perf_counter() if now is None else now
+        return now - (1e-6 * self.latest_utime + self.clock_offset) > fraction * self.h
 
     def _take_status(self) -> bool:
         st = self._status
@@ -143,14 +165,18 @@ class StatusDriven:
             self._take_status()
         return True
 
-    def advance(self, t_end: float | None = None) -> int:
+    def advance(self, t_end: float | None = None, late: bool | None = None) -> int:
         """Run the ticks the newest status completes (not beyond ``t_end`` s); returns how
-        many ran."""
+        many ran. ``late``: the loop knows their commands go out late (:meth:`answer_late`;
+        the link monitor marks the ticks ``status_late``); None: only the stamps tell."""
         k = self.due_tick()
         if t_end is not None:
             k = min(k, int(math.floor(t_end / self.h + 1e-9)))
         if k <= self.tick:
             return 0
+        if late is not None:
+            port = self.ctl.link.get_late_input_port()
+            port.FixValue(self._link_ctx, [1.0 if late else 0.0])
         self._ft_at_tick = self._ft.count
         self.sim.AdvanceTo(k * self.h + 0.5 * self.h)
         n, self.tick = k - self.tick, k

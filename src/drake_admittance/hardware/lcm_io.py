@@ -151,6 +151,8 @@ class LcmLinkMonitor(LeafSystem):
         self._ft = self.DeclareAbstractInputPort(
             "force_torque", AbstractValue.Make(Received(lcmt_force_torque()))
         )
+        # optional: 1 when the loop knows this tick's command goes out late (wall clock)
+        self._late_in = self.DeclareVectorInputPort("late", 1)
         self._x = self.DeclareDiscreteState(
             core.link_state_to_vector(core.link_initial_state(params, q0))
         )
@@ -160,7 +162,8 @@ class LcmLinkMonitor(LeafSystem):
         self._origin = self.DeclareDiscreteState([np.nan])
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self._state_out = self.DeclareStateOutputPort("state", self._x)
-        prereq = {self._status.ticket(), self._ft.ticket(), self.xd_ticket(), self.time_ticket()}
+        prereq = {self._status.ticket(), self._ft.ticket(), self._late_in.ticket(),
+                  self.xd_ticket(), self.time_ticket()}  # fmt: skip
         self._step_cache = self.DeclareCacheEntry(
             description="link step",
             value_producer=ValueProducer(
@@ -224,8 +227,9 @@ class LcmLinkMonitor(LeafSystem):
         msg = self._status.Eval(context).msg
         ft = self._ft.Eval(context).msg
         F = (ft.tx, ft.ty, ft.tz, ft.fx, ft.fy, ft.fz)
+        late = self._late_in.HasValue(context) and self._late_in.Eval(context)[0] > 0.5
         value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F,
-                                       self.sample_utime(context)))  # fmt: skip
+                                       self.sample_utime(context), late))  # fmt: skip
 
     def _update(self, context, discrete_state):
         discrete_state.set_value(
@@ -234,6 +238,9 @@ class LcmLinkMonitor(LeafSystem):
 
     def get_state_output_port(self):
         return self._state_out
+
+    def get_late_input_port(self):
+        return self._late_in
 
     def get_status_input_port(self):
         return self._status
