@@ -360,8 +360,9 @@ def run_controller(
     the measured joints and runs until the controller's time (the robot's, from the statuses'
     stamps: :class:`~drake_admittance.hardware.event_loop.StatusDriven`) reaches ``duration``
     s (default: the scenario's); a step that starts late on the wall clock (its command goes
-    out more than 0.8 period after the status was sent) is marked ``status_late``. Between statuses it waits on the link; without a status for
-    ``link.hold_ticks`` periods of wall time it says so once (the robot holds its last
+    out more than 0.8 period after the status was sent) is marked ``status_late``. Between
+    statuses it waits on the link; without a status for ``link.hold_ticks`` periods of wall
+    time it says so once (the robot holds its last
     command, the controller integrates nothing), and after ``link_timeout`` s it stops
     (``status_timeout``, command held). It also stops on the link monitor's stop codes and
     (reason ``overrun``) when a step ends more than ``max_lateness`` s after its status
