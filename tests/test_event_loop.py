@@ -275,3 +275,26 @@ def test_the_loop_recovers_after_the_stall():
         return float(np.sqrt(np.mean(e**2)))
 
     assert rms(a) == pytest.approx(rms(nominal.arrays), rel=0.5)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("strategy", ["robust", "paper"])
+def test_both_strategies_reproduce_simulate_at_5_ms_over_the_link(strategy):
+    """fig2_200hz's whole 12 s with sensor noise, the controller stepped by the status of
+    hardware-sim: every stiff window's peak envelope, settle time, residual and peak inertia
+    are ``simulate``'s (within 1 %: the controller's forward kinematics differs in the last
+    bits), the same detections, no false one, passive."""
+    from drake_admittance.hardware.event_loop import run_event_loopback
+    from drake_admittance.scenario import with_strategy
+    from drake_admittance.simulation import run_scenario
+
+    sc = with_strategy(load_scenario("fig2_200hz"), strategy)
+    a, b = run_event_loopback(sc), run_scenario(sc, progress=False)
+    assert len(a.metrics["windows"]) == len(b.metrics["windows"]) == 2
+    for x, y in zip(a.metrics["windows"], b.metrics["windows"], strict=True):
+        for k in ("peak_envelope_mm_s", "settle_time", "residual_mm_s", "peak_inertia"):
+            assert x[k] == pytest.approx(y[k], rel=0.01, abs=1e-3), k
+    np.testing.assert_array_equal(a.arrays["detected"], b.arrays["detected"])
+    assert a.metrics["relaxed_false_detections"] == 0 == b.metrics["relaxed_false_detections"]
+    assert a.metrics["passivity_violations"] == 0
+    assert a.metrics["ticks_per_status"] == {"1": 2400}
