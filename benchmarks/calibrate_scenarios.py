@@ -44,6 +44,7 @@ CALIBRATION_OF = {
     "y_axis": "y_axis_calibration",
     "xyz": "xyz_calibration",
     "rz": "rz_calibration",
+    "fig2_200hz": "calibration_200hz",
     "teach_xyz": "xyz_calibration",
     "teach_wrist": "teach_wrist_calibration",
 }

@@ -193,8 +193,8 @@ def AddLwr4PlusWithPositionControl(builder: DiagramBuilder, scenario: Scenario):
     filt = builder.AddNamedSystem(
         "reference_filter",
         _second_order_lowpass(
-            n, r.reference_bandwidth, r.reference_damping_ratio, scenario.controller.period
-        ),
+            n, r.reference_bandwidth, r.reference_damping_ratio, r.time_step
+        ),  # the robot's own position bandwidth: at the plant's rate
     )
     builder.Connect(filt.get_output_port(), idc.get_input_port_desired_state())
     delay = None
@@ -259,8 +259,8 @@ def AddProtectiveStop(builder: DiagramBuilder, scenario: Scenario, plant, parts:
         r.stop_torque_ticks,
         r.stop_braking_time,
     )
-    stop = builder.AddNamedSystem(
-        "protective_stop", ProtectiveStop(params, scenario.controller.period)
+    stop = builder.AddNamedSystem(  # the robot's own safety: at the plant's rate
+        "protective_stop", ProtectiveStop(params, r.time_step)
     )
     # The command is switched in C++ (reference while running, the stop's command state once
     # tripped): the position loop's PID evaluates its desired state at every integrator stage,
@@ -414,7 +414,7 @@ def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
     fault injection (only when ``scenario.faults.events`` is not empty) → delay. Returns
     ``(sensed_output_port, parts)``."""
     se = scenario.sensor
-    h = scenario.controller.period
+    h = scenario.robot.time_step  # the sensor samples and filters at the plant's rate
     port = wrench_output
     noise = None
     if any(s > 0 for s in se.noise_std):
@@ -443,7 +443,9 @@ def AddForceSensor(builder: DiagramBuilder, scenario: Scenario, wrench_output):
         port = faults.get_wrench_output_port()
     delay = None
     if se.delay_ticks > 0:
-        delay = builder.AddNamedSystem("sensor_delay", DiscreteTimeDelay(h, se.delay_ticks, 6))
+        delay = builder.AddNamedSystem(  # in control periods: the transport to the controller
+            "sensor_delay", DiscreteTimeDelay(scenario.controller.period, se.delay_ticks, 6)
+        )
         builder.Connect(port, delay.get_input_port())
         port = delay.get_output_port()
     return port, {
@@ -479,8 +481,9 @@ the solution by less than 0.3 % there; it bounds ``|q̇| ≤ |V| / (2λ)`` at a 
 
 
 def AddDifferentialIK(
-    builder: DiagramBuilder, control_plant, q0: np.ndarray, h: float, kind: str = "diffik"
-):
+    builder: DiagramBuilder, control_plant, q0: np.ndarray, h: float, kind: str = "diffik",
+    *, frame_name: str = robot.EE_FRAME_NAME, limits=None,
+):  # fmt: skip
     """Adds the differential IK ``X_WE_d → q̄`` named ``diffik`` (period ``h`` [s]) on
     ``control_plant``'s frame E, with the URDF's joint position and velocity limits:
 
@@ -492,22 +495,26 @@ def AddDifferentialIK(
 
     Both have the output ``joint_positions`` [rad] and ``SetPositions(context, q)``.
     Returns ``(ik, X_WE0)``, ``X_WE0`` the pose of E at ``q0`` (the admittance's start
-    pose)."""
+    pose). ``frame_name`` and ``limits`` (``(q_lower, q_upper, v_max)`` [rad, rad/s], None:
+    the LWR 4+'s) are for another arm's model."""
+    q_lo, q_hi, v_max = (
+        (-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD, robot.QDOT_LIMIT_RAD_S) if limits is None
+        else tuple(np.asarray(x, dtype=float) for x in limits)
+    )  # fmt: skip
     ctrl_ctx = control_plant.CreateDefaultContext()
     control_plant.SetPositions(ctrl_ctx, q0)
-    E_ctrl = control_plant.GetFrameByName(robot.EE_FRAME_NAME)
+    E_ctrl = control_plant.GetFrameByName(frame_name)
     X_WE0 = E_ctrl.CalcPoseInWorld(ctrl_ctx)
     if kind == "dls":
-        ik = DlsDifferentialIK(control_plant, E_ctrl, h, -robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD,
-                               robot.QDOT_LIMIT_RAD_S, DLS_DAMPING, q0)  # fmt: skip
+        ik = DlsDifferentialIK(control_plant, E_ctrl, h, q_lo, q_hi, v_max, DLS_DAMPING, q0)
         return builder.AddNamedSystem("diffik", ik), X_WE0
     if kind != "diffik":
         raise ValueError(f"robot.ik: must be 'dls' or 'diffik', got {kind!r}")
     params = DifferentialInverseKinematicsParameters(
         control_plant.num_positions(), control_plant.num_velocities()
     )
-    params.set_joint_position_limits((-robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD))
-    params.set_joint_velocity_limits((-robot.QDOT_LIMIT_RAD_S, robot.QDOT_LIMIT_RAD_S))
+    params.set_joint_position_limits((q_lo, q_hi))
+    params.set_joint_velocity_limits((-v_max, v_max))
     params.set_nominal_joint_position(q0)
     diffik = builder.AddNamedSystem(
         "diffik", DifferentialInverseKinematicsIntegrator(control_plant, E_ctrl, h, params)
@@ -542,7 +549,7 @@ def AddHumanArm(builder: DiagramBuilder, scenario: Scenario, plant, E_body, X_WE
     ``X_WE0`` at the start), reading the plant's state and applying its
     force to the plant; its ``wrench`` output is left for the F/T sensor."""
     human = builder.AddNamedSystem(
-        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.controller.period, plant=plant)
+        "human", HumanArm(scenario.human, E_body, X_WE0, scenario.robot.time_step, plant=plant)
     )
     builder.Connect(plant.get_state_output_port(), human.GetInputPort("plant_state"))
     builder.Connect(

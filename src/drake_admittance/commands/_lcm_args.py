@@ -23,7 +23,11 @@ def add_lcm_options(parser) -> None:
         "--duration", type=float, default=None, help="run time [s] (default: the scenario's)"
     )
     parser.add_argument(
-        "--realtime-rate", type=float, default=1.0, help="target real-time rate (default 1)"
+        "--realtime-rate",
+        type=float,
+        default=1.0,
+        help="target real-time rate of hardware-sim and of control --replay (control itself "
+        "follows the robot's status; default 1)",
     )
     parser.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
 

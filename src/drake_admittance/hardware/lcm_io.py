@@ -11,6 +11,7 @@
 - :class:`JointCommandGuard`: clamps the joint command to the joint limits, holds the last
   command on a stop fault or a non-finite value.
 - :class:`WrenchToForceTorque`: a 6-vector wrench into an ``lcmt_force_torque`` message.
+- :class:`CommandGate` (the simulated robot's side): a command takes effect at its stamp.
 
 Wrenches are ``[τx, τy, τz, fx, fy, fz]`` [N·m, N], the human's wrench on the robot at E,
 expressed in W. Joint positions rad, velocities rad/s, torques N·m, times s (µs in messages).
@@ -63,19 +64,25 @@ class TolerantSerializer(PySerializer):
     """``PySerializer`` whose values are :class:`Received` messages and whose ``Deserialize``
     never raises: bytes that do not decode become a default message with ``utime`` (or
     ``timestamp``) = −k for the k-th bad message, which the link monitor reports as
-    malformed."""
+    malformed. ``received`` counts the messages, ``last`` is the latest (what a
+    status-driven loop reads to know that, and when, the robot's status came)."""
 
     def __init__(self, lcm_type):
         super().__init__(lcm_type)
         self._type = lcm_type
         self.decode_errors = 0
+        self.received = 0  # messages decoded (or marked) so far
+        self.last = None  # the last of them (transport bookkeeping: not the system's state)
 
     def CreateDefaultValue(self):
-        return AbstractValue.Make(Received(self._type()))
+        msg = self._type()  # no message yet: stamped as none can be (not "new" to the monitor)
+        if hasattr(msg, "utime"):
+            msg.utime = core.NO_STAMP
+        return AbstractValue.Make(Received(msg))
 
     def Deserialize(self, buffer, abstract_value):
         try:
-            abstract_value.set_value(Received(self._type.decode(buffer)))
+            msg = self._type.decode(buffer)
         except Exception as e:  # noqa: BLE001 (any decoding failure is a malformed message)
             self.decode_errors += 1
             msg = self._type()
@@ -84,7 +91,9 @@ class TolerantSerializer(PySerializer):
             if hasattr(msg, "num_joints"):
                 msg.num_joints = -1
             logger.warning("undecodable %s message: %s", self._type.__name__, e)
-            abstract_value.set_value(Received(msg))
+        self.received += 1
+        self.last = msg
+        abstract_value.set_value(Received(msg))
 
     def Serialize(self, abstract_value):
         return abstract_value.get_value().msg.encode()
@@ -106,7 +115,9 @@ class LcmLinkMonitor(LeafSystem):
     :mod:`drake_admittance.core.link_monitor` for the codes).
 
     Outputs at tick ``n`` are computed from the messages held at ``n`` and the state (narrow
-    prerequisites), so the monitor adds no delay; the periodic discrete update (offset 0)
+    prerequisites), so the monitor adds no delay; the joint state is the statuses resampled
+    at the tick's instant on the robot's clock (:meth:`set_utime_origin`;
+    :func:`drake_admittance.core.link_monitor.link_step`); the periodic discrete update (offset 0)
     stores the next state (:func:`drake_admittance.core.link_monitor.link_state_to_vector`),
     so each message is judged once and the step is computed once per tick (an unrestricted
     update would change the state before the other blocks' discrete updates read the
@@ -140,12 +151,19 @@ class LcmLinkMonitor(LeafSystem):
         self._ft = self.DeclareAbstractInputPort(
             "force_torque", AbstractValue.Make(Received(lcmt_force_torque()))
         )
+        # optional: 1 when the loop knows this tick's command goes out late (wall clock)
+        self._late_in = self.DeclareVectorInputPort("late", 1)
         self._x = self.DeclareDiscreteState(
             core.link_state_to_vector(core.link_initial_state(params, q0))
         )
+        self._h = float(period)
+        # σ_1 [µs]: the instant of tick 1; NaN (default): no resampling, the newest status
+        # as it is (a loop on its own clock, whose ticks are not the robot's)
+        self._origin = self.DeclareDiscreteState([np.nan])
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self._state_out = self.DeclareStateOutputPort("state", self._x)
-        prereq = {self._status.ticket(), self._ft.ticket(), self.xd_ticket()}
+        prereq = {self._status.ticket(), self._ft.ticket(), self._late_in.ticket(),
+                  self.xd_ticket(), self.time_ticket()}  # fmt: skip
         self._step_cache = self.DeclareCacheEntry(
             description="link step",
             value_producer=ValueProducer(
@@ -187,6 +205,21 @@ class LcmLinkMonitor(LeafSystem):
             core.link_state_to_vector(core.link_initial_state(self._params, q0))
         )
 
+    def set_utime_origin(self, context, utime: int | None) -> None:
+        """The robot-clock instant [µs] tick 1 (t = h) stands for; tick ``k`` resamples the
+        statuses at ``origin + (k − 1) h`` (per context; None, the default: no resampling)."""
+        x = np.nan if utime is None else float(utime)
+        context.get_mutable_discrete_state(self._origin).SetFromVector([x])
+
+    def sample_utime(self, context) -> int | None:
+        """The robot-clock instant [µs] of the tick at the context's time (None without an
+        origin)."""
+        origin = context.get_discrete_state(self._origin).value()[0]
+        if np.isnan(origin):
+            return None
+        k = int(np.floor(context.get_time() / self._h + 1e-6))
+        return int(origin) + (k - 1) * self._params.period_us
+
     def _calc_step(self, context, value):
         state = core.link_state_from_vector(
             self._params, context.get_discrete_state(self._x).value()
@@ -194,7 +227,9 @@ class LcmLinkMonitor(LeafSystem):
         msg = self._status.Eval(context).msg
         ft = self._ft.Eval(context).msg
         F = (ft.tx, ft.ty, ft.tz, ft.fx, ft.fy, ft.fz)
-        value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F))
+        late = self._late_in.HasValue(context) and self._late_in.Eval(context)[0] > 0.5
+        value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F,
+                                       self.sample_utime(context), late))  # fmt: skip
 
     def _update(self, context, discrete_state):
         discrete_state.set_value(
@@ -203,6 +238,9 @@ class LcmLinkMonitor(LeafSystem):
 
     def get_state_output_port(self):
         return self._state_out
+
+    def get_late_input_port(self):
+        return self._late_in
 
     def get_status_input_port(self):
         return self._status
@@ -239,7 +277,8 @@ class EndEffectorFromJoints(LeafSystem):
     state only (no added delay).
 
     Input ports: ``position`` (n) [rad], ``velocity`` (n) [rad/s].
-    Output ports: ``velocity`` (6), ``acceleration`` (6).
+    Output ports: ``velocity`` (6), ``acceleration`` (6), ``pose`` (12: ``[p_WE (3) [m],
+    R_WE row by row (9)]``, the measured pose, for the controller's hold).
 
     Args:
         plant: a finalized ``MultibodyPlant`` of the arm (the controller's model).
@@ -278,6 +317,9 @@ class EndEffectorFromJoints(LeafSystem):
             self._calc_A,
             prerequisites_of_calc=prereq | {self.xd_ticket()},
         )
+        self._pose_out = self.DeclareVectorOutputPort(
+            "pose", 12, self._calc_pose, prerequisites_of_calc={self._q.ticket()}
+        )
 
     def _calc_V(self, context, value):
         p, pc = self._plant, self._plant_context
@@ -286,6 +328,12 @@ class EndEffectorFromJoints(LeafSystem):
             pc, JacobianWrtVariable.kV, self._E, np.zeros(3), p.world_frame(), p.world_frame()
         )
         value.set_value(J @ self._v.Eval(context))
+
+    def _calc_pose(self, context, output):
+        p, pc = self._plant, self._plant_context
+        p.SetPositions(pc, self._q.Eval(context))
+        X = self._E.CalcPoseInWorld(pc)
+        output.SetFromVector(np.r_[X.translation(), X.rotation().matrix().reshape(9)])
 
     def _calc_A(self, context, output):
         V_prev = context.get_discrete_state(self._V_prev).value()
@@ -306,6 +354,9 @@ class EndEffectorFromJoints(LeafSystem):
     def get_acceleration_output_port(self):
         return self._A_out
 
+    def get_pose_output_port(self):
+        return self._pose_out
+
 
 #: command guard codes: 0 passed, 1 clamped at a joint limit, 2 non-finite (held), 3 held
 #: because the link faulted (a stop code)
@@ -317,7 +368,8 @@ class JointCommandGuard(LeafSystem):
     finite.
 
     ``command`` = ``clip(desired, lower, upper)`` while ``desired`` is finite and ``link_fault``
-    is not a stop code; otherwise the last command sent (held in the state; ``q0`` at start).
+    is not a hold code (a stop code or ``status_hold``); otherwise the last command sent (held
+    in the state; ``q0`` at start).
     Feedthrough from ``desired`` (DiffIK's state output, so no algebraic loop).
 
     Input ports: ``desired`` (n) [rad], ``link_fault`` (1).
@@ -369,7 +421,7 @@ class JointCommandGuard(LeafSystem):
 
     def _guard(self, context):
         last = context.get_discrete_state(self._last).value().copy()
-        if int(self._link.Eval(context)[0]) in core.STOP_CODES:
+        if int(self._link.Eval(context)[0]) in core.HOLD_CODES:
             return last, COMMAND_HELD
         q = self._desired.Eval(context)
         if not np.isfinite(q).all():
@@ -391,6 +443,99 @@ class JointCommandGuard(LeafSystem):
 
     def get_fault_output_port(self):
         return self._fault
+
+
+class CommandGate(LeafSystem):
+    """The robot side of the command link: a joint command takes effect at the control tick
+    it is stamped for, not when it arrives.
+
+    Once per control period, half a plant step after each tick ``t_k`` (the instant the
+    station also publishes its status), the newest received command stamped at or before
+    ``t_k`` becomes the one in effect (a state output: the plant side reads it from its next
+    step on, ``t_k + time_step``); a newer one waits for its own tick. A controller stamps
+    each command with the tick it belongs to (``IiwaCommandSender``: its context time), so a
+    command that arrives early, as an event-driven controller's answer to a status does,
+    waits for its tick (the one before stays in effect until then), and the loop's timing does
+    not depend on how fast the controller answered, like a driver applying the answer to
+    status ``n`` in cycle ``n + 1``. One that arrives after its tick's instant takes effect at
+    the next and counts as late. A message that does not decode or has the wrong joint
+    count is ignored. At most one command waits: a third one arriving before the first is
+    due replaces the second.
+
+    Input port: ``message`` (abstract :class:`Received` ``lcmt_iiwa_command``, from a
+    subscriber with a :class:`TolerantSerializer`).
+    Output ports: ``commanded_position`` (n) [rad] (state); ``late_commands`` (1) (state).
+
+    Args:
+        num_joints: n.
+        period: the control period [s]; offset: the update's offset in it [s] (half a plant
+            step: :func:`drake_admittance.hardware.station.status_phase`).
+        q0: the command before the first one [rad] (n).
+    """
+
+    STAMP_TOLERANCE_S = 2e-6  # the stamps are whole µs, t · 10⁶ truncated
+
+    def __init__(self, num_joints: int, period: float, offset: float, q0):
+        from drake import lcmt_iiwa_command
+
+        super().__init__()
+        n = self._n = int(num_joints)
+        self._h, self._offset = float(period), float(offset)
+        self._msg = self.DeclareAbstractInputPort(
+            "message", AbstractValue.Make(Received(lcmt_iiwa_command()))
+        )
+        q0 = np.asarray(q0, float)
+        self._q = self.DeclareDiscreteState(q0)  # in effect
+        # [waiting q (n) | its stamp (−1: none), last stamp seen, late commands]
+        self._x = self.DeclareDiscreteState(np.r_[q0, -1.0, -1.0, 0.0])
+        self.DeclarePeriodicDiscreteUpdateEvent(self._h, self._offset, self._update)
+        self._q_out = self.DeclareStateOutputPort("commanded_position", self._q)
+        self._late = self.DeclareVectorOutputPort(
+            "late_commands", 1,
+            lambda c, o: o.SetAtIndex(0, c.get_discrete_state(self._x).value()[n + 2]),
+            prerequisites_of_calc={self.xd_ticket()},
+        )  # fmt: skip
+
+    def set_command(self, context, q) -> None:
+        """The command in effect before the first message [rad] (per context)."""
+        context.get_mutable_discrete_state(self._q).SetFromVector(np.asarray(q, float))
+
+    def _valid(self, msg) -> bool:
+        q = msg.joint_position
+        return msg.utime >= 0 and msg.num_joints == self._n and len(q) == self._n and all(
+            np.isfinite(q))  # fmt: skip
+
+    def _update(self, context, discrete_state):
+        n = self._n
+        q = context.get_discrete_state(self._q).value().copy()
+        x = context.get_discrete_state(self._x).value().copy()
+        tick = context.get_time() - self._offset + self.STAMP_TOLERANCE_S  # t_k, and a bit
+        waiting = [(x[n], x[:n])] if x[n] >= 0 else []
+        msg = self._msg.Eval(context).msg
+        if self._valid(msg) and msg.utime > x[n + 1]:  # new (an older stamp is stale)
+            x[n + 1] = msg.utime
+            if msg.utime * 1e-6 < tick - self._h:  # it missed its own tick
+                x[n + 2] += 1
+            if not waiting or msg.utime > waiting[0][0]:
+                waiting.append((float(msg.utime), np.array(msg.joint_position, dtype=float)))
+        due = [w for w in waiting if w[0] * 1e-6 <= tick]
+        later = [w for w in waiting if w[0] * 1e-6 > tick]
+        if due:
+            q = due[-1][1]
+        x[n] = -1.0
+        if later:
+            x[n], x[:n] = later[-1][0], later[-1][1]
+        discrete_state.set_value(self._q, q)
+        discrete_state.set_value(self._x, x)
+
+    def get_message_input_port(self):
+        return self._msg
+
+    def get_commanded_position_output_port(self):
+        return self._q_out
+
+    def get_late_commands_output_port(self):
+        return self._late
 
 
 class WrenchToForceTorque(LeafSystem):
@@ -417,6 +562,7 @@ __all__ = [
     "COMMAND_NON_FINITE",
     "COMMAND_OK",
     "Channels",
+    "CommandGate",
     "CoreControllerSystem",
     "EndEffectorFromJoints",
     "JointCommandGuard",
@@ -426,6 +572,20 @@ __all__ = [
     "WrenchToForceTorque",
     "status_fields",
 ]
+
+
+_STATUS_HOLD, _STATUS_LATE = core.STATUS_HOLD, core.STATUS_LATE
+
+
+def _filters_only(held, stepped):
+    """The robust strategy's state after a tick whose decisions wait: ``held``'s events,
+    ``m, d``, targets, timers and band powers with ``stepped``'s high-pass filter state: the
+    filter keeps running on the measurement (the first tick after the wait sees no jump in
+    its input), while the powers that the decisions read do not take in the late ticks. None
+    without the robust strategy."""
+    if held is None:
+        return None
+    return held._replace(filter1=stepped.filter1, filter2=stepped.filter2, psi=stepped.psi)
 
 
 def _adapting(s):
@@ -447,7 +607,13 @@ class CoreControllerSystem(LeafSystem):
     update instead of six, no port evaluations between them).
 
     Input ports: ``wrench`` (6) [N·m, N] (sensed, unguarded), ``measured_velocity`` (6)
-    [rad/s, m/s], ``measured_acceleration`` (6) [rad/s², m/s²].
+    [rad/s, m/s], ``measured_acceleration`` (6) [rad/s², m/s²]; optional ``link_fault`` (1)
+    and ``measured_pose`` (12, ``[p_WE, R_WE row by row]`` [m]): on ``status_hold`` the tick
+    holds with the arm (the core controller's ``hold``: the reference at the measured pose,
+    at rest, nothing detected or adapted; :mod:`drake_admittance.core.hold`); on ``status_late``
+    it steps with the detection off and the strategy's decisions held (``m, d``, its events,
+    timers and band powers; its high-pass runs on): a late command shows in the arm's
+    motion, which is not oscillation.
     Output ports (state outputs unless noted): ``state`` (the packed state vector, logged
     instead of the outputs below: ``outputs_from_state_rows`` gives them back),
     ``pose`` (abstract ``RigidTransform``,
@@ -476,9 +642,12 @@ class CoreControllerSystem(LeafSystem):
         self._F = self.DeclareVectorInputPort("wrench", 6)
         self._V = self.DeclareVectorInputPort("measured_velocity", 6)
         self._A = self.DeclareVectorInputPort("measured_acceleration", 6)
+        self._link = self.DeclareVectorInputPort("link_fault", 1)
+        self._pose_in = self.DeclareVectorInputPort("measured_pose", 12)
         self._x = self.DeclareDiscreteState(
             cc.state_to_vector(cc.controller_initial_state(params, p_WE, R_WE))
         )
+
         self.DeclarePeriodicDiscreteUpdateEvent(params.admittance.period, 0.0, self._update)
         # the packed state as a state output (no Python per tick): what the log records
         self._state_out = self.DeclareStateOutputPort("state", self._x)
@@ -562,15 +731,18 @@ class CoreControllerSystem(LeafSystem):
         context.get_mutable_discrete_state(self._x).SetFromVector(self._cc.state_to_vector(s))
 
     def _update(self, context, discrete_state):
+        link = int(self._link.Eval(context)[0]) if self._link.HasValue(context) else 0
+        state = self._state_cache.Eval(context)
+        hold = link == _STATUS_HOLD  # the core's hold: with the arm, at rest, nothing adapts
         # the guard's step of this tick is the one the wrench/fault outputs already computed
         F, fault, guard = self._guard_cache.Eval(context)
         nxt = self._cc.controller_step(
-            self._unguarded,
-            self._state_cache.Eval(context),
-            F,
-            self._V.Eval(context),
-            self._A.Eval(context),
-        )._replace(guard=guard, fault=int(fault))
+            self._unguarded, state, F, self._V.Eval(context), self._A.Eval(context),
+            hold=hold, X_WE=self._pose_in.Eval(context) if hold else None,
+        )._replace(guard=guard, fault=int(fault))  # fmt: skip
+        if link == _STATUS_LATE:  # lateness is not oscillation: detection and m, d held
+            nxt = nxt._replace(adapter=state.adapter, detected=False,
+                               robust=_filters_only(state.robust, nxt.robust))  # fmt: skip
         discrete_state.set_value(self._x, self._cc.state_to_vector(nxt))
 
     def get_state_output_port(self):
