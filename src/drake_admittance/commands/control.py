@@ -21,6 +21,10 @@ logger = logging.getLogger(__name__)
 
 
 def configure(parser) -> None:
+    """The ``control`` command's options.
+
+    long: one ``add_argument`` per option, each with its unit and default in its help.
+    """
     add_lcm_options(parser)
     add_priority_options(parser)
     parser.add_argument(
@@ -115,16 +119,14 @@ def _replay(args) -> int:
     return run_on_lcm(args)
 
 
-def run(args) -> int:
+def _validated(args):
+    """``(scenario, link parameters, arm model or None)`` from ``control``'s arguments; bad
+    input raises :class:`~drake_admittance.errors.InputError`."""
     from drake_admittance.core.link_monitor import LinkParams
     from drake_admittance.errors import InputError
     from drake_admittance.hardware.controller_diagram import STRATEGIES
-    from drake_admittance.hardware.session import run_controller
-    from drake_admittance.logs import save_npz
-    from drake_admittance.scenario import load_scenario, with_overrides
+    from drake_admittance.scenario import load_scenario
 
-    if args.replay is not None:  # a taught path instead of the admittance
-        return _replay(args)
     check(args)
     for name in ("max_lateness", "status_timeout", "ft_wait"):
         v = getattr(args, name)
@@ -164,6 +166,18 @@ def run(args) -> int:
         if model.plant.num_positions() != 7:
             raise InputError(f"--model: the LCM link carries 7 joints, the model has "
                              f"{model.plant.num_positions()}")  # fmt: skip
+    return scenario, link, model
+
+
+def run(args) -> int:
+    from drake_admittance.errors import InputError
+    from drake_admittance.hardware.session import run_controller
+    from drake_admittance.logs import save_npz
+    from drake_admittance.scenario import with_overrides
+
+    if args.replay is not None:  # a taught path instead of the admittance
+        return _replay(args)
+    scenario, link, model = _validated(args)
     if args.duration is not None:
         scenario = with_overrides(scenario, duration=args.duration)
     out = pathlib.Path(args.out) if args.out else pathlib.Path("runs") / f"control_{scenario.name}"

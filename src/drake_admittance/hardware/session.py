@@ -603,7 +603,11 @@ def run_hardware_sim(
     its resting status every 10 ms and starts its clock only when the first command arrives
     (waiting at most that long [s], else :class:`InputError`), so the hand's motion starts with
     the controller; 0 starts at once. Returns a few figures (wall time, real-time factor,
-    statuses sent, commands that came late)."""
+    statuses sent, commands that came late).
+
+    long: the set-up, the handshake with the first command and the paced loop share the
+    Simulator, the schedule and the pause of the garbage collector.
+    """
     from pydrake.lcm import DrakeLcm
     from pydrake.systems.analysis import Simulator
 

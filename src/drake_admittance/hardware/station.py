@@ -224,6 +224,9 @@ def MakeHardwareSim(
         forced: publish the status and the F/T sample only on forced publishes
             (:meth:`HardwareSim.publish_status`, e.g. on a jittered schedule) instead of
             every period at :func:`status_phase`.
+
+    long: one builder wires the plant, its position loop, the hand, the sensor and the LCM
+    parts in the order their ports need.
     """
     r, se = scenario.robot, scenario.sensor
     h = scenario.controller.period
