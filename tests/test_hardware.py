@@ -476,12 +476,14 @@ def test_mlockall_locks_and_unlocks_or_reports_why_not():
 
 
 @pytest.mark.slow
-def test_control_runs_at_the_robots_rate_against_hardware_sim_over_udp(tmp_path):
+@pytest.mark.parametrize("spin", [False, True])
+def test_control_runs_at_the_robots_rate_against_hardware_sim_over_udp(tmp_path, spin):
     """``control --scenario fig2_200hz`` against ``hardware-sim`` in another process over UDP
     multicast on the loopback interface: it hears the robot, runs 0.5 s at the robot's 5 ms
     status (one step per status, whatever this machine's load: a step that is late only
     completes more ticks), writes run.npz / metrics.json / timing.npz with every tick, keeps
-    the port passive and commands within the joint limits."""
+    the port passive and commands within the joint limits; also when it polls the link
+    without sleeping (``--spin``)."""
     import json
     import os
     import subprocess
@@ -500,7 +502,8 @@ def test_control_runs_at_the_robots_rate_against_hardware_sim_over_udp(tmp_path)
     try:
         rc = main(["control", "--scenario", "fig2_200hz", "--lcm-url", url, "--duration",
                    "0.5", "--status-timeout", "60", "--max-lateness", "1000",
-                   "--link-timeout", "1", "--out", str(out), "--quiet"])  # fmt: skip
+                   "--link-timeout", "1", "--out", str(out), "--quiet"]
+                  + (["--spin"] if spin else []))  # fmt: skip
     finally:
         sim.terminate()
         sim.communicate(timeout=30)

@@ -110,6 +110,12 @@ def configure(parser) -> None:
         help="instead of the admittance, replay this taught path (drake-admittance teach) "
         "within the limits below",
     )
+    parser.add_argument(
+        "--spin",
+        action="store_true",
+        help="between statuses, poll the link without sleeping (one core busy; no wake-up "
+        "from a sleep before each step)",
+    )
     add_limit_options(parser)
 
 
@@ -201,6 +207,7 @@ def run(args) -> int:
         nice=args.nice,
         lock_memory=not args.no_mlock,
         model=model,
+        spin=args.spin,
     )
     import numpy as np
 

@@ -353,6 +353,7 @@ def run_controller(
     nice: int = 0,
     lock_memory: bool = True,
     model=None,
+    spin: bool = False,
 ):
     """The controller against whatever speaks on ``lcm_url``, one step per status.
 
@@ -430,7 +431,7 @@ def run_controller(
     last, warned, last_pull, error = time.perf_counter(), False, 0.0, None
     try:
         while loop.time < t_end - 1e-9:
-            got = loop.poll(0.01)
+            got = loop.poll(0.0 if spin else 0.01)
             now = time.perf_counter()
             if not got:
                 if hold_after and not warned and now - last > hold_after:
