@@ -99,10 +99,11 @@ def _loop_lag(spec: str, out: pathlib.Path, reuse: bool):
     return result["loop_lag"]
 
 
-def _pairs(only):
-    names = [p.stem for p in sorted(FROZEN.glob("*.yaml")) if not p.stem.endswith("_calibration")]
-    pairs = {n: (str(FROZEN / f"{n}.yaml"), str(FROZEN / f"{n}_calibration.yaml")) for n in names}
-    pairs.update({k: (k, v) for k, v in SHIPPED.items()})
+def _pairs(only, folder: pathlib.Path = FROZEN, shipped: bool = True):
+    names = [p.stem for p in sorted(folder.glob("*.yaml")) if not p.stem.endswith("_calibration")]
+    pairs = {n: (str(folder / f"{n}.yaml"), str(folder / f"{n}_calibration.yaml")) for n in names}
+    if shipped:
+        pairs.update({k: (k, v) for k, v in SHIPPED.items()})
     return {k: v for k, v in pairs.items() if not only or k in only}
 
 
@@ -205,10 +206,13 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(ROOT / "runs" / "frozen"), help="run directory")
     ap.add_argument("--only", action="append", default=None, help="only these pairs")
     ap.add_argument("--markdown", default=None, help="also write the table to this file")
+    ap.add_argument("--set", default=str(FROZEN), help="the folder of frozen pairs")
+    ap.add_argument("--no-shipped", action="store_true", help="leave out the shipped scenarios")
     ap.add_argument("--no-inertia-check", action="store_true",
                     help="skip the constant runs at half each window's peak inertia")  # fmt: skip
     args = ap.parse_args(argv)
-    pairs = _pairs(args.only)
+    folder = pathlib.Path(args.set).resolve()
+    pairs = _pairs(args.only, folder, not args.no_shipped)
     out = pathlib.Path(args.out)
     cal_dir = {n: out / "calibration" / pathlib.Path(c).stem for n, (_, c) in pairs.items()}
     cal_jobs = []
@@ -287,7 +291,18 @@ def main(argv=None) -> int:
     summary += ". Windows whose envelope never reached 10 mm/s: " + ", ".join(
         f"{s} {quiet[s][0]} of {quiet[s][1]}" for s in STRATEGIES
     )
-    text = HEADER.format(summary=summary) + "\n".join(lines) + "\n"
+    try:
+        where = folder.relative_to(ROOT)
+    except ValueError:
+        where = folder
+    command = "python benchmarks/frozen.py --workers 2"
+    if folder != FROZEN:
+        command += f" --set {where}"
+    command += " --no-shipped" if args.no_shipped else ""
+    command += f" --markdown {args.markdown}" if args.markdown else ""
+    shipped = "" if args.no_shipped else " and every\nshipped stiffening scenario"
+    text = HEADER.format(summary=summary, command=command, folder=where, shipped=shipped)
+    text += "\n".join(lines) + "\n"
     print(text)
     if args.markdown:
         pathlib.Path(args.markdown).write_text(text)
@@ -296,10 +311,10 @@ def main(argv=None) -> int:
 
 HEADER = """# robust, paper and scheduled on runs nobody tuned on
 
-Written by `python benchmarks/frozen.py --workers 2 --markdown docs/frozen.md`. Every pair
-of `benchmarks/frozen/` (written before `scheduled` was tuned, never edited) and every
-shipped stiffening scenario, calibrated, tuned by `drake-admittance tune` and run with each
-strategy. Targets per window: peak envelope ≤ 30 mm/s, settle ≤ 0.5 s, residual ≤ 5 mm/s,
+Written by `{command}`. Every pair of `{folder}/` (written before the
+design it judges, never edited){shipped}, calibrated, tuned by
+`drake-admittance tune` and run with each strategy. Targets per window: peak envelope
+≤ 30 mm/s, settle ≤ 0.5 s, residual ≤ 5 mm/s,
 back within 5 % of m(0) ≤ 3 s after the arm relaxes (unless the next stiffening comes
 sooner); per run: no relaxed false detection, no passivity violation, no deficit, no tick
 over eq. (22)'s budget. Figures per window, `/` between windows; envelope and residual in
