@@ -1,4 +1,4 @@
-"""robust, paper and scheduled side by side, as a user runs them: calibrate, tune, run.
+"""robust, paper, scheduled and scheduled-d side by side, as a user runs them.
 
 Every pair in ``benchmarks/frozen/`` (a stiffening scenario and its relaxed calibration twin,
 written before the ``scheduled`` strategy was tuned and never edited) and every shipped
@@ -37,8 +37,17 @@ SHIPPED = {
     "y_axis": "y_axis_calibration", "xyz": "xyz_calibration", "stiff4000": "calibration",
     "slow_sudden": "calibration", "rz": "rz_calibration",
 }  # fmt: skip
-STRATEGIES = ("robust", "paper", "scheduled")
-MODEL_OF = {"robust": "tail", "paper": "lognormal", "scheduled": "tail"}
+STRATEGIES = ("robust", "paper", "scheduled", "scheduled-d")
+MODEL_OF = {"robust": "tail", "paper": "lognormal", "scheduled": "tail", "scheduled-d": "tail"}
+#: the scenario changes of each row's strategy ("scheduled-d": the same law raising the
+#: damping instead, the inertia left at m(0))
+CHANGES = {
+    "robust": {"controller.strategy": "robust"},
+    "paper": {"controller.strategy": "paper"},
+    "scheduled": {"controller.strategy": "scheduled"},
+    "scheduled-d": {"controller.strategy": "scheduled", "controller.scheduled.schedule": "damping"},
+}
+BY_DAMPING = {"scheduled-d"}
 #: the targets: peak envelope, settle [s], residual [mm/s], return [s]
 PEAK_ENV, SETTLE, RESIDUAL, RETURN = 30.0, 0.5, 5.0, 3.0
 
@@ -134,6 +143,37 @@ def run_misses(m: dict) -> list[str]:
     return miss
 
 
+def equivalent_inertia(d):
+    """Per tick and DOF, the larger of the inertia and ``d / R_d`` (``R_d = d(0)/m(0)``, the
+    log's first row): the inertia whose eq. (25) damping the robot has. It is the inertia for
+    a strategy that keeps ``d = R_d m``, and ``d / R_d`` for one that raises the damping
+    alone."""
+    import numpy as np
+
+    m, dd = np.asarray(d["inertia"], float), np.asarray(d["damping"], float)
+    ratio = dd[0] / m[0]
+    return np.maximum(m, dd / ratio)
+
+
+def damping_figures(spec: str, run: pathlib.Path) -> list[tuple]:
+    """Per window of ``run``: ``(peak d / R_d, its return after the arm relaxes [s] or None)``
+    from the log, :func:`equivalent_inertia` in place of the inertia."""
+    import numpy as np
+
+    from drake_admittance.metrics import return_after_relaxing_times
+
+    d = dict(np.load(run / "run.npz"))
+    m = json.loads((run / "metrics.json").read_text())
+    eq = equivalent_inertia(d)
+    act = d["active_dofs"].astype(bool)
+    returns = return_after_relaxing_times({**d, "inertia": eq}, _load(spec))
+    out = []
+    for w, back in zip(m.get("windows", []), returns, strict=True):
+        sel = (d["t"] >= w["begin"]) & (d["t"] <= w["end"])
+        out.append((float(eq[sel][:, act].max()), back))
+    return out
+
+
 def early_rise(run: pathlib.Path, w: dict) -> bool | None:
     """Whether the inertia rose more than 5 % above m(0) before the envelope first passed
     10 mm/s in the window ``w`` (True also when it never passed it and the inertia rose);
@@ -142,7 +182,7 @@ def early_rise(run: pathlib.Path, w: dict) -> bool | None:
 
     d = np.load(run / "run.npz")
     t, act = d["t"], d["active_dofs"].astype(bool)
-    m = d["inertia"][:, act]
+    m = equivalent_inertia(d)[:, act]
     sel = (t >= w["begin"]) & (t <= w["end"])
     up = np.flatnonzero(sel & np.any(m > 1.05 * m[0], axis=1))
     if not up.size:
@@ -150,15 +190,17 @@ def early_rise(run: pathlib.Path, w: dict) -> bool | None:
     return w["onset"] is None or t[up[0]] < w["onset"]
 
 
-def half_peak_jobs(spec: str, run: pathlib.Path, reuse: bool) -> list:
+def half_peak_jobs(spec: str, run: pathlib.Path, reuse: bool, by_damping: bool = False) -> list:
     """The constant-admittance runs of :func:`half_peak_verdicts`: per window of ``run`` whose
     inertia rose, ``spec`` with the adaptation off and each active DOF at half its peak
-    inertia in that window (``d = R_d m`` kept), into ``run/half_w{i}``."""
+    inertia in that window (``d = R_d m`` kept), into ``run/half_w{i}``; ``by_damping``: at
+    ``m(0)`` and half the window's peak damping instead."""
     import numpy as np
 
     d = np.load(run / "run.npz")
     m = json.loads((run / "metrics.json").read_text())
-    t, act, M = d["t"], d["active_dofs"].astype(bool), d["inertia"]
+    t, act = d["t"], d["active_dofs"].astype(bool)
+    M = equivalent_inertia(d) if by_damping else d["inertia"]
     c = _load(spec).controller
     m0 = np.asarray(c.nominal_inertia, float)
     ratio = np.asarray(c.nominal_damping, float) / m0
@@ -168,11 +210,12 @@ def half_peak_jobs(spec: str, run: pathlib.Path, reuse: bool) -> list:
         peak = M[sel].max(axis=0)
         if not np.any(peak[act] > 1.05 * m0[act]):
             continue  # it did not rise: nothing to check
-        inertia = np.where(act, 0.5 * peak, m0)
+        half = np.where(act, 0.5 * peak, m0)
+        inertia = m0 if by_damping else half
         cap = np.maximum(np.asarray(c.robust.max_inertia, float), inertia)
         ch = {"controller.strategy": "robust", "controller.adaptation": False,
               "controller.nominal_inertia": [float(v) for v in inertia],
-              "controller.nominal_damping": [float(v) for v in ratio * inertia],
+              "controller.nominal_damping": [float(v) for v in ratio * half],
               "controller.robust.max_inertia": [float(v) for v in cap]}  # fmt: skip
         jobs.append((spec, ch, str(run / f"half_w{i}"), reuse))
     return jobs
@@ -231,9 +274,10 @@ def main(argv=None) -> int:
                 "paper": _tune(cal / "robust", "lognormal"),
                 "scheduled": _tune(cal / "scheduled", "tail"),
             }
+            eps[name]["scheduled-d"] = eps[name]["scheduled"]  # the same calibration run
             lag = _loop_lag(spec, base, args.reuse)  # identify, for another loop
             for strat in STRATEGIES:
-                ch = {"controller.strategy": strat, "controller.adaptation": True,
+                ch = {**CHANGES[strat], "controller.adaptation": True,
                       "controller.threshold": eps[name][strat]}  # fmt: skip
                 if lag is not None:
                     ch["robot.loop_lag"] = [float(v) for v in lag]
@@ -243,24 +287,29 @@ def main(argv=None) -> int:
             half = []
             for name, (spec, _) in pairs.items():
                 for strat in STRATEGIES:
-                    half += half_peak_jobs(spec, out / name / strat, args.reuse)
+                    half += half_peak_jobs(spec, out / name / strat, args.reuse,
+                                           strat in BY_DAMPING)  # fmt: skip
             list(ex.map(_simulate, half))
     lines, met = [], {s: 0 for s in STRATEGIES}
     quiet = {s: [0, 0] for s in STRATEGIES}  # windows that never reached 10 mm/s, of all
-    head = ("| pair | strategy | ε | peak env | settle | residual | peak m | return | "
-            "≥ 10 mm/s | m up first | peak m vs constant | misses |")  # fmt: skip
-    lines += [head, "|" + "---|" * 12]
+    head = ("| pair | strategy | ε | peak env | settle | residual | peak m | peak d/R_d | "
+            "return | ≥ 10 mm/s | m up first | peak m vs constant | misses |")  # fmt: skip
+    lines += [head, "|" + "---|" * 13]
     for name in pairs:
         for strat in STRATEGIES:
             m = json.loads((out / name / strat / "metrics.json").read_text())
             ws = m.get("windows", [])
             starts = [w["stiff_begin"] for w in ws]
             misses = run_misses(m)
-            cells = {k: [] for k in ("env", "settle", "resid", "m", "ret", "osc", "up")}
+            cells = {k: [] for k in ("env", "settle", "resid", "m", "deq", "ret", "osc", "up")}
+            dfig = damping_figures(pairs[name][0], out / name / strat)
             cells["half"] = half_peak_verdicts(out / name / strat)
             if "> 2×" in cells["half"]:
                 misses.append("m > 2×")
             for i, w in enumerate(ws):
+                if strat in BY_DAMPING:  # the feel comes back when the damping does
+                    w = {**w, "inertia_return_after_relaxed": dfig[i][1]}
+                cells["deq"].append(f"{dfig[i][0]:.1f}")
                 quiet[strat][0] += w["onset"] is None
                 quiet[strat][1] += 1
                 cells["osc"].append("no" if w["onset"] is None else "yes")
@@ -282,7 +331,8 @@ def main(argv=None) -> int:
             lines.append(
                 f"| `{name}` | {strat} | {eps[name][strat]:.3g} | {' / '.join(cells['env'])} | "
                 f"{' / '.join(cells['settle'])} | {' / '.join(cells['resid'])} | "
-                f"{' / '.join(cells['m'])} | {' / '.join(cells['ret'])} | "
+                f"{' / '.join(cells['m'])} | {' / '.join(cells['deq'])} | "
+                f"{' / '.join(cells['ret'])} | "
                 f"{' / '.join(cells['osc'])} | {' / '.join(cells['up'])} | "
                 f"{' / '.join(cells['half'])} | {', '.join(misses) or 'none'} |"
             )
@@ -313,18 +363,21 @@ HEADER = """# robust, paper and scheduled on runs nobody tuned on
 
 Written by `{command}`. Every pair of `{folder}/` (written before the
 design it judges, never edited){shipped}, calibrated, tuned by
-`drake-admittance tune` and run with each strategy. Targets per window: peak envelope
-≤ 30 mm/s, settle ≤ 0.5 s, residual ≤ 5 mm/s,
-back within 5 % of m(0) ≤ 3 s after the arm relaxes (unless the next stiffening comes
-sooner); per run: no relaxed false detection, no passivity violation, no deficit, no tick
-over eq. (22)'s budget. Figures per window, `/` between windows; envelope and residual in
-mm/s, times in s, inertia in kg (kg·m² on rotational DOFs). "≥ 10 mm/s": whether the
-envelope reached the onset level at all; "m up first": whether the inertia rose (> 5 % above
-m(0)) before it did. "peak m vs constant": the constant admittance at half the window's
-peak inertia (each active DOF, `d = R_d m`, adaptation off) run on the same scenario; "≤ 2×"
-when it does not hold the window quiet (residual > 5 mm/s), so the peak is at most twice the
-smallest constant inertia that does; "> 2×" (a miss) when it does; "—": the inertia did not
-rise.
+`drake-admittance tune` and run with each strategy; `scheduled-d` is `scheduled` with
+`controller.scheduled.schedule: damping` (the same law raising `d`, `m` left at m(0); ε of
+`scheduled`'s calibration run). Targets per window: peak envelope ≤ 30 mm/s, settle ≤ 0.5 s,
+residual ≤ 5 mm/s, back within 5 % of m(0) ≤ 3 s after the arm relaxes (unless the next
+stiffening comes sooner; for `scheduled-d`, `d` back within 5 % of d(0)); per run: no
+relaxed false detection, no passivity violation, no deficit, no tick over eq. (22)'s
+budget. Figures per window, `/` between windows; envelope and residual in mm/s, times in s,
+inertia in kg (kg·m² on rotational DOFs); "peak d/R_d": the peak damping over the nominal
+ratio, in the same units (the inertia whose eq. (25) damping the robot had). "≥ 10 mm/s":
+whether the envelope reached the onset level at all; "m up first": whether the inertia (or
+d/R_d) rose more than 5 % before it did. "peak m vs constant": the constant admittance at
+half the window's peak inertia (each active DOF, `d = R_d m`, adaptation off; for
+`scheduled-d`, m(0) and half the peak damping) run on the same scenario; "≤ 2×" when it does
+not hold the window quiet (residual > 5 mm/s), so the peak is at most twice the smallest
+constant that does; "> 2×" (a miss) when it does; "—": nothing rose.
 
 **Runs that meet every target:** {summary}.
 

@@ -106,6 +106,31 @@ def test_the_schedule_keeps_rho_critical_inertias_within_the_budget():
         assert s.inertia[X] == pytest.approx(expect, rel=0.25), (K, s.inertia[X])
 
 
+def test_the_damping_schedule_leaves_the_inertia_and_asks_nothing_of_the_tank():
+    """``schedule="damping"`` on the same stiff arm: the inertia stays m(0) on every tick, the
+    damping rises to the inertia schedule's ``R_d m*`` = ρ K T (within the estimate's
+    scatter), by at most ``R_d m̄`` per tick, also with the tank at its floor (a damping
+    dissipates: no budget), and falls back toward d(0) once the arm is gone."""
+    p = params(schedule="damping")
+    ref = params()
+    V, W = arm_log(1500.0, 50.0, seconds=1.5)
+    s, r = sc.scheduled_initial_state(p), sc.scheduled_initial_state(ref)
+    z = np.zeros(6)
+    for v, F in zip(V, W, strict=True):
+        nxt = sc.scheduled_step(p, s, z, z, v, z, p.min_energy, F, z)  # T = δ: no budget
+        r = sc.scheduled_step(ref, r, z, z, v, z, 2.0, F, z)
+        np.testing.assert_array_equal(nxt.inertia, p.m0)
+        assert np.all(nxt.damping - s.damping <= p.damping_ratio * p.m_bar + 1e-12)
+        s = nxt
+    rho = p.stability_margin
+    assert s.damping[X] == pytest.approx(rho * 1500.0 * 0.015, rel=0.25), s.damping[X]
+    assert s.damping[X] == pytest.approx(ref.damping_ratio[X] * r.inertia[X], rel=0.1)
+    high = s.damping[X]
+    for _ in range(2000):  # nothing in the band: the estimate and the target fall to m(0)
+        s = sc.scheduled_step(p, s, z, z, z, z, p.min_energy, z, z)
+    assert s.damping[X] < 0.5 * high and np.all(s.inertia == p.m0)
+
+
 def test_a_fall_closes_one_minus_beta_of_the_gap():
     """Above its target the inertia falls by ``(1 − β)`` of the gap per tick (no wrench: no
     limit on the return)."""
@@ -124,7 +149,8 @@ def test_bad_arguments_name_the_argument():
     for kw, name in [({"stability_margin": 0.9}, "stability_margin"),
                      ({"loop_lag": (0.01,)}, "loop_lag"), ({"probe_frequency": 600.0},
                      "probe_frequency"), ({"sensor_delay_ticks": -1}, "sensor_delay_ticks"),
-                     ({"max_inertia": (1, 1, 1, 0.1, 15, 15)}, "max_inertia")]:  # fmt: skip
+                     ({"max_inertia": (1, 1, 1, 0.1, 15, 15)}, "max_inertia"),
+                     ({"schedule": "stiffness"}, "schedule")]:  # fmt: skip
         with pytest.raises(ValueError, match=f"^{name}"):
             params(**kw)
 

@@ -145,6 +145,7 @@ def scheduled_params(scenario):
             g.estimator_band,
             g.return_acceleration, g.probe_amplitude, g.probe_frequency,
             scenario.sensor.cutoff_frequency, sensed_wrench_delay_ticks(scenario),
+            g.schedule,
         )  # fmt: skip
 
 

@@ -309,6 +309,9 @@ class ScheduledStrategyParams:
     probe_frequency: float = 13.0  # Hz, the probe's frequency (above the loop's own mode)
     max_inertia: list[float] = field(default_factory=lambda: _six(1, 1, 1, 15, 15, 15))
     # ^ kg·m², kg: cap of the scheduled inertia (≥ nominal_inertia)
+    schedule: str = "inertia"
+    # ^ what the law raises: "inertia" (m to ρ K̂ T / R_d, d = R_d m, paid from the tank) or
+    # "damping" (m stays m(0), d to ρ K̂ T; experimental)
 
 
 STRATEGIES = ("fixed", "heuristic", "observer", "paper", "robust", "scheduled")

@@ -66,6 +66,9 @@ PROBE_Q = 2.0
 #: K = D = 0
 PRIOR_MOTION_M = 1e-6
 
+#: what the law raises (:attr:`ScheduledParams.schedule`)
+SCHEDULES = ("inertia", "damping")
+
 #: the grip radius [m] at which a rotational DOF's probe and return limit match the
 #: translational ones (the metrics' 0.1 m: ω × 0.1 m is the speed a hand feels)
 GRIP_RADIUS_M = 0.1
@@ -140,6 +143,10 @@ class ScheduledParams:
         probe_frequency: the probe's frequency [Hz], in (0, 1/(2h)).
         sensor_cutoff: the F/T sensor's first-order low-pass [Hz] (0: none), ≥ 0.
         sensor_delay_ticks: the F/T sensor's delay [periods], ≥ 0.
+        schedule: what the law raises: ``"inertia"`` (``m`` to ``ρ m_c``, ``d = R_d m``, each
+            increase paid from the tank) or ``"damping"`` (``m`` stays ``m(0)``, ``d`` to the
+            same ``ρ K̂ T``: the same damping, the same steady speed ``F/d``, nothing asked of
+            the tank, since a damping dissipates whatever its value).
     """
 
     nominal_inertia: tuple
@@ -162,6 +169,7 @@ class ScheduledParams:
     probe_frequency: float = 13.0
     sensor_cutoff: float = 0.0
     sensor_delay_ticks: int = 0
+    schedule: str = "inertia"
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -219,6 +227,9 @@ class ScheduledParams:
         if isinstance(n, bool) or not (isinstance(n, int | np.integer) and n >= 0):
             raise ValueError(f"sensor_delay_ticks: must be an integer ≥ 0, got {n!r}")
         s(self, "active_dofs", V.bools6("active_dofs", self.active_dofs))
+        if self.schedule not in SCHEDULES:
+            raise ValueError(f"schedule: must be one of {', '.join(SCHEDULES)}, "
+                             f"got {self.schedule!r}")  # fmt: skip
         m0, d0 = np.array(self.nominal_inertia), np.array(self.nominal_damping)
         m_max = np.array(self.max_inertia)
         if np.any(m_max < m0):
@@ -472,7 +483,9 @@ def scheduled_step(
     psi = math.sqrt(float(r @ r))
     est, delay, K, D, conf = estimate_step(p, state.estimator, state.delay,
                                            measured_velocity, wrench)  # fmt: skip
-    m = state.inertia
+    by_damping = p.schedule == "damping"
+    # the law's inertia m (with "damping": d / R_d, the inertia whose d = R_d m it keeps)
+    m = p.m0 + state.delta_inertia if by_damping else state.inertia
     # the schedule follows K̂ where the arm is stiffer than m(0) holds by two standard errors
     # of K̂ (the noise of a relaxed arm's estimate makes the robot no heavier), and wherever
     # ψ > ε (the paper's detector: an oscillation the estimate has not caught up with)
@@ -486,8 +499,16 @@ def scheduled_step(
     limit = np.where(F > 0.0, p.return_gain * m * m / np.where(F > 0.0, F, 1.0), np.inf)
     fall = np.minimum((1.0 - p.forgetting_factor) * np.maximum(m - target, 0.0), limit)
     held = dm - fall
-    # rise: toward the target within eq. (22)'s budget, booked at v_{i+1}
+    # rise: toward the target within eq. (22)'s budget, booked at v_{i+1}; a damping
+    # asks nothing of the tank: at most m̄ R_d per tick
     want = np.maximum(target - (p.m0 + held), 0.0) * p.mask
+    if by_damping:
+        held = held + np.minimum(want, p.m_bar)
+        new_m = p.m0 + held
+        return ScheduledState(
+            held, p.m0.copy(), p.damping_ratio * new_m, p.m0.copy(), K, D, conf, target, psi,
+            psi > p.threshold, est, delay,
+        )  # fmt: skip
     if want.any():
         v = reference_velocity if admittance_velocity is None else admittance_velocity
         weights = want / float(want.sum())
@@ -505,6 +526,7 @@ def scheduled_step(
 
 
 __all__ = [
+    "SCHEDULES",
     "ScheduledParams",
     "ScheduledState",
     "estimate_step",
