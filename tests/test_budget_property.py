@@ -69,6 +69,7 @@ def controller_params(strategy: str, case: dict) -> ctl.ControllerParams:
             g["loop_lag"], tuple(case["m_max"]), H, active, case["beta"], g["margin"],
             g["estimator_time"], g["estimator_band"], g["return_acceleration"],
             g["probe_amplitude"], g["probe_frequency"], g["sensor_cutoff"], g["sensor_delay"],
+            g.get("schedule", "inertia"),
         ), (admittance, tank)  # fmt: skip
     return ctl.ControllerParams(
         admittance, tank, detector, adapter, measurement_delay_ticks=case["delay"],
@@ -249,6 +250,7 @@ def cases(draw):
             probe_frequency=draw(st.floats(8.0, 20.0)),
             sensor_cutoff=draw(st.sampled_from([0.0, 200.0])),
             sensor_delay=draw(st.integers(0, 3)),
+            schedule=draw(st.sampled_from(["inertia", "damping"])),
         ),
     )  # fmt: skip
 
@@ -374,7 +376,8 @@ def crafted_cases():
     a probe that wakes (:func:`_wake_case`, with and without mechanism 15's heavy dwell: the
     derandomized inputs change with hypothesis's version, so no branch may rest on them), an
     event the empty tank cannot pay with a sibling watching (nothing held within the dwell),
-    and the paper's adapter detecting at the tank's floor."""
+    the paper's adapter detecting at the tank's floor, and ``scheduled`` raising the damping
+    instead of the inertia."""
     slow = dict(_robust_case()["robust"], dwell=0.3, heavy_dwell=0.2)  # 15 kg: a top rung
     wake = _wake_case(slow)
     light_wake = _wake_case(dict(slow, heavy_dwell=0.0))  # the same wake with no heavy dwell
@@ -394,8 +397,11 @@ def crafted_cases():
     broke = _robust_case(T0=0.1 * (1 + 1e-13), force_scale=0.0, active=DOF_SETS[1], ticks=300,
                          segments=[("step", 300, [3], 0.5, 1.0)])  # fmt: skip
     floor = _paper_case(T0=0.1 * (1 + 1e-13), force_scale=0.0)
+    # the damping schedule: a ringing on x that ψ sees raises d (and leaves m), then a fall
+    base = _paper_case()
+    damping = _paper_case(scheduled=dict(base["scheduled"], schedule="damping"))
     return [("robust", wake), ("robust", light_wake), ("robust", rearm), ("robust", broke),
-            ("paper", floor)]  # fmt: skip
+            ("paper", floor), ("scheduled", damping)]  # fmt: skip
 
 
 def s_params(case: dict) -> ra.RobustParams:
