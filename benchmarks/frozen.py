@@ -359,7 +359,7 @@ def main(argv=None) -> int:
     return 0
 
 
-HEADER = """# robust, paper and scheduled on runs nobody tuned on
+HEADER = """# robust, paper, scheduled and scheduled-d on runs nobody tuned on
 
 Written by `{command}`. Every pair of `{folder}/` (written before the
 design it judges, never edited){shipped}, calibrated, tuned by
