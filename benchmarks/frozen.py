@@ -155,39 +155,29 @@ def equivalent_inertia(d):
     return np.maximum(m, dd / ratio)
 
 
-def damping_figures(spec: str, run: pathlib.Path) -> list[tuple]:
-    """Per window of ``run``: ``(peak d / R_d, its return after the arm relaxes [s] or None)``
-    from the log, :func:`equivalent_inertia` in place of the inertia."""
+def window_feel(spec: str, run: pathlib.Path) -> list[dict]:
+    """Per window of ``run``, from its log with :func:`equivalent_inertia` in place of the
+    inertia: ``peak`` (the active DOFs' peak d / R_d), ``back`` (its return within 5 % after
+    the arm relaxes [s], None: not back) and ``up_first`` (whether it rose more than 5 %
+    above its first row before the envelope first passed 10 mm/s, True also when it never
+    passed it; None when it never rose in the window)."""
     import numpy as np
 
     from drake_admittance.metrics import return_after_relaxing_times
 
     d = dict(np.load(run / "run.npz"))
     m = json.loads((run / "metrics.json").read_text())
+    t, act = d["t"], d["active_dofs"].astype(bool)
     eq = equivalent_inertia(d)
-    act = d["active_dofs"].astype(bool)
     returns = return_after_relaxing_times({**d, "inertia": eq}, _load(spec))
+    rose = np.any(eq[:, act] > 1.05 * eq[0, act], axis=1)
     out = []
     for w, back in zip(m.get("windows", []), returns, strict=True):
-        sel = (d["t"] >= w["begin"]) & (d["t"] <= w["end"])
-        out.append((float(eq[sel][:, act].max()), back))
+        sel = (t >= w["begin"]) & (t <= w["end"])
+        up = np.flatnonzero(sel & rose)
+        first = None if not up.size else bool(w["onset"] is None or t[up[0]] < w["onset"])
+        out.append({"peak": float(eq[sel][:, act].max()), "back": back, "up_first": first})
     return out
-
-
-def early_rise(run: pathlib.Path, w: dict) -> bool | None:
-    """Whether the inertia rose more than 5 % above m(0) before the envelope first passed
-    10 mm/s in the window ``w`` (True also when it never passed it and the inertia rose);
-    None when it never rose in the window."""
-    import numpy as np
-
-    d = np.load(run / "run.npz")
-    t, act = d["t"], d["active_dofs"].astype(bool)
-    m = equivalent_inertia(d)[:, act]
-    sel = (t >= w["begin"]) & (t <= w["end"])
-    up = np.flatnonzero(sel & np.any(m > 1.05 * m[0], axis=1))
-    if not up.size:
-        return None
-    return w["onset"] is None or t[up[0]] < w["onset"]
 
 
 def half_peak_jobs(spec: str, run: pathlib.Path, reuse: bool, by_damping: bool = False) -> list:
@@ -302,18 +292,18 @@ def main(argv=None) -> int:
             starts = [w["stiff_begin"] for w in ws]
             misses = run_misses(m)
             cells = {k: [] for k in ("env", "settle", "resid", "m", "deq", "ret", "osc", "up")}
-            dfig = damping_figures(pairs[name][0], out / name / strat)
+            feel = window_feel(pairs[name][0], out / name / strat)
             cells["half"] = half_peak_verdicts(out / name / strat)
             if "> 2×" in cells["half"]:
                 misses.append("m > 2×")
             for i, w in enumerate(ws):
                 if strat in BY_DAMPING:  # the feel comes back when the damping does
-                    w = {**w, "inertia_return_after_relaxed": dfig[i][1]}
-                cells["deq"].append(f"{dfig[i][0]:.1f}")
+                    w = {**w, "inertia_return_after_relaxed": feel[i]["back"]}
+                cells["deq"].append(f"{feel[i]['peak']:.1f}")
                 quiet[strat][0] += w["onset"] is None
                 quiet[strat][1] += 1
                 cells["osc"].append("no" if w["onset"] is None else "yes")
-                up = early_rise(out / name / strat, w)
+                up = feel[i]["up_first"]
                 cells["up"].append("—" if up is None else ("yes" if up else "no"))
                 gap = starts[i + 1] - w["stiff_end"] if i + 1 < len(ws) else None
                 misses += [x for x in verdict(w, gap) if x not in misses]
