@@ -504,12 +504,7 @@ def scheduled_step(
     want = np.maximum(target - (p.m0 + held), 0.0) * p.mask
     if by_damping:
         held = held + np.minimum(want, p.m_bar)
-        new_m = p.m0 + held
-        return ScheduledState(
-            held, p.m0.copy(), p.damping_ratio * new_m, p.m0.copy(), K, D, conf, target, psi,
-            psi > p.threshold, est, delay,
-        )  # fmt: skip
-    if want.any():
+    elif want.any():
         v = reference_velocity if admittance_velocity is None else admittance_velocity
         weights = want / float(want.sum())
         v_next = p.mask * (m * v + p.period * wrench) / (m + p.period * state.damping)
@@ -519,8 +514,9 @@ def scheduled_step(
         )  # fmt: skip
         held = held + np.minimum(want, budget)
     new_m = p.m0 + held
+    inertia, previous = (p.m0.copy(), p.m0.copy()) if by_damping else (new_m, m)
     return ScheduledState(
-        held, new_m, p.damping_ratio * new_m, m, K, D, conf, target, psi,
+        held, inertia, p.damping_ratio * new_m, previous, K, D, conf, target, psi,
         psi > p.threshold, est, delay,
     )  # fmt: skip
 
