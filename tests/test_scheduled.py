@@ -100,7 +100,7 @@ def test_the_schedule_keeps_rho_critical_inertias_within_the_budget():
         z = np.zeros(6)
         most = 2.0 * (2.0 - 0.1) / 1.5**2
         for v, F in zip(V, W, strict=True):
-            nxt = sc.scheduled_step(p, s, z, z, v, z, 2.0, F, z)
+            nxt = sc.scheduled_step(p, s, v, z, v, z, 2.0, F, z)
             assert np.all(nxt.inertia - s.inertia <= most + 1e-12)
             s = nxt
         assert s.inertia[X] == pytest.approx(expect, rel=0.25), (K, s.inertia[X])
@@ -117,8 +117,8 @@ def test_the_damping_schedule_leaves_the_inertia_and_asks_nothing_of_the_tank():
     s, r = sc.scheduled_initial_state(p), sc.scheduled_initial_state(ref)
     z = np.zeros(6)
     for v, F in zip(V, W, strict=True):
-        nxt = sc.scheduled_step(p, s, z, z, v, z, p.min_energy, F, z)  # T = δ: no budget
-        r = sc.scheduled_step(ref, r, z, z, v, z, 2.0, F, z)
+        nxt = sc.scheduled_step(p, s, v, z, v, z, p.min_energy, F, z)  # T = δ: no budget
+        r = sc.scheduled_step(ref, r, v, z, v, z, 2.0, F, z)
         np.testing.assert_array_equal(nxt.inertia, p.m0)
         assert np.all(nxt.damping - s.damping <= p.damping_ratio * p.m_bar + 1e-12)
         s = nxt
@@ -126,23 +126,93 @@ def test_the_damping_schedule_leaves_the_inertia_and_asks_nothing_of_the_tank():
     assert s.damping[X] == pytest.approx(rho * 1500.0 * 0.015, rel=0.25), s.damping[X]
     assert s.damping[X] == pytest.approx(ref.damping_ratio[X] * r.inertia[X], rel=0.1)
     high = s.damping[X]
-    for _ in range(2000):  # nothing in the band: the estimate and the target fall to m(0)
-        s = sc.scheduled_step(p, s, z, z, z, z, p.min_energy, z, z)
+    # the arm relaxes (150 N/m, below what m(0) holds): the estimate and the target fall
+    V, W = arm_log(150.0, 15.0, seconds=2.0, seed=1)
+    for v, F in zip(V, W, strict=True):
+        s = sc.scheduled_step(p, s, v, z, v, z, p.min_energy, F, z)
     assert s.damping[X] < 0.5 * high and np.all(s.inertia == p.m0)
 
 
-def test_a_fall_closes_one_minus_beta_of_the_gap():
-    """Above its target the inertia falls by ``(1 − β)`` of the gap per tick (no wrench: no
-    limit on the return)."""
-    p = params(forgetting_factor=0.99)
-    s = sc.scheduled_initial_state(p)
+def calm(p, seconds=1.5):
+    """The state after a relaxed arm (150 N/m: the target is m(0)) with the probe on."""
+    s, z = sc.scheduled_initial_state(p), np.zeros(6)
+    for v, F in zip(*arm_log(150.0, 15.0, seconds=seconds), strict=True):
+        s = sc.scheduled_step(p, s, v, z, v, z, 2.0, F, z)
+    return s
+
+
+def heavier(p, s, m_x):
     m = np.array(M0)
-    m[X] = 3.0
-    s = s._replace(delta_inertia=m - M0, inertia=m, previous_inertia=m.copy(),
-                   damping=p.damping_ratio * m)  # fmt: skip
+    m[X] = m_x
+    return s._replace(delta_inertia=m - M0, inertia=m, previous_inertia=m.copy(),
+                      damping=p.damping_ratio * m)  # fmt: skip
+
+
+def test_a_fall_closes_one_minus_beta_of_the_gap_as_far_as_the_estimate_sees_the_arm():
+    """Above its target the inertia falls by ``(1 − β)`` of the gap per tick, times the
+    estimator's confidence (no wrench: no limit on the return); on a calm arm the probe fills
+    the band (confidence near 1), with nothing in the band the estimate says nothing and the
+    inertia holds."""
+    p = params(forgetting_factor=0.99)
+    s = heavier(p, calm(p), 3.0)
     z = np.zeros(6)
-    nxt = sc.scheduled_step(p, s, z, z, z, z, 2.0, z, z)
-    assert nxt.inertia[X] == pytest.approx(3.0 - 0.01 * 2.5)
+    v = arm_log(150.0, 15.0, seconds=1.6)[0][-1]
+    nxt = sc.scheduled_step(p, s, v, z, v, z, 2.0, z, z)
+    assert nxt.target[X] == pytest.approx(0.5) and nxt.confidence[X] > 0.8
+    assert nxt.inertia[X] == pytest.approx(3.0 - 0.01 * 2.5 * nxt.confidence[X], rel=1e-12)
+    blind = heavier(p, sc.scheduled_initial_state(p), 3.0)  # nothing ever in the band
+    nxt = sc.scheduled_step(p, blind, z, z, z, z, 2.0, z, z)
+    assert nxt.confidence[X] == 0.0 and nxt.inertia[X] == 3.0
+
+
+def psi_above(p, by=2.0):
+    """A reference velocity on x whose ψ is ``by`` times ε (measured velocity 0)."""
+    v = np.zeros(6)
+    v[X] = by * p.threshold / p.velocity_gain[X]
+    return v
+
+
+def test_after_a_detection_the_schedule_follows_the_estimate_for_the_estimators_memory():
+    """An estimate of 1000 N/m whose standard error (600 N/m) leaves it short of "sure": no
+    rise on its own; with ψ > ε the target is ``ρ K̂ T / R_d`` (trusted for
+    ``estimator_time`` after the detection), then m(0) again."""
+    p = params()
+    s, z = sc.scheduled_initial_state(p), np.zeros(6)
+    e = s.estimator.copy()
+    e[35, X], e[38, X] = 1000.0, 600.0  # K̂ and its standard error, kept (no probe answer)
+    s = s._replace(estimator=e)
+    quiet = sc.scheduled_step(p, s, z, z, z, z, 2.0, z, z)
+    assert quiet.target[X] == pytest.approx(0.5)
+    hit = sc.scheduled_step(p, s, psi_above(p), z, z, z, 2.0, z, z)
+    assert hit.detected and hit.target[X] == pytest.approx(p.critical_gain[X] * 1000.0)
+    later = hit
+    for k in range(int(round(p.estimator_time / H)) + 1):
+        later = sc.scheduled_step(p, later, z, z, z, z, 2.0, z, z)
+        if k == 50:
+            assert later.target[X] == pytest.approx(p.critical_gain[X] * 1000.0)
+    assert later.target[X] == pytest.approx(0.5)
+
+
+def test_a_growing_oscillation_the_fit_contradicts_lifts_the_target_to_rho_m():
+    """ψ > ε and above its largest yet in this detection, with K̂ softer than what m(0)
+    holds (a fit broken by a fast stiffening): the target is at least ``ρ m``; the same ψ
+    again (not growing) leaves the target to K̂; a K̂ that sees the arm is followed as is."""
+    p = params()
+    z = np.zeros(6)
+    s = heavier(p, sc.scheduled_initial_state(p), 2.0)
+    e = s.estimator.copy()
+    e[35, X] = -300.0  # a broken fit
+    s = s._replace(estimator=e)
+    rho = p.stability_margin
+    first = sc.scheduled_step(p, s, psi_above(p, 2.0), z, z, z, 2.0, z, z)
+    assert first.target[X] == pytest.approx(rho * 2.0)
+    same = sc.scheduled_step(p, first, psi_above(p, 2.0), z, z, z, 2.0, z, z)
+    assert same.target[X] == pytest.approx(0.5)  # not growing: K̂ < 0 reads no arm
+    grows = sc.scheduled_step(p, first, psi_above(p, 3.0), z, z, z, 2.0, z, z)
+    assert grows.target[X] == pytest.approx(rho * first.inertia[X])
+    e[35, X] = 2000.0  # a fit that sees a stiff arm: its own target, no floor
+    seen = sc.scheduled_step(p, s._replace(estimator=e), psi_above(p, 2.0), z, z, z, 2.0, z, z)
+    assert seen.target[X] == pytest.approx(p.critical_gain[X] * 2000.0)
 
 
 def test_bad_arguments_name_the_argument():

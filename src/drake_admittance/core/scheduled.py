@@ -10,8 +10,16 @@ the oscillation a stiffening arm would start does not start:
     K̂_j, D̂_j  = argmin Σ_k λ^k (F_b − (−K x_b − D ẋ_b))²       (the arm, per DOF)
     m*_j       = clip(ρ K̂_j⁺ T_j / R_d,j, m(0)_j, m_max,j)         (the schedule)
     rise:  Δm_j += min(m*_j − m_j, s_j),  s from eq. (22)'s budget with its guards
-    fall:  Δm_j −= min(m_j − m*_j, a_r h R_d,j m_j² / |F_j|)         (a return not felt)
+    fall:  Δm_j −= c_j min(m_j − m*_j, a_r h R_d,j m_j² / |F_j|)     (a return not felt)
     d = R_d ⊙ m                                                      (eq. 25)
+
+``K̂`` enters where it exceeds what ``m(0)`` holds by two standard errors, and for the
+estimator's memory after ψ > ε (the arm stiffened; its changing motion, not noise, then
+fills the standard error). While ψ > ε grows past its largest value of the detection where
+``K̂`` reads an arm softer than ``m(0)`` holds (a fit a fast stiffening has broken), the
+oscillation itself says the arm is at least as stiff as the present inertia holds: then
+``m* ≥ ρ m``. A fall is scaled by the fit's confidence ``c`` (the probe's share of the band
+motion): the inertia comes back only as far as the estimate sees the relaxed arm.
 
 **The estimator.** The arm is a spring-damper on the hand's intended motion,
 ``F = K_h (x_h − x) + D_h (ẋ_h − ẋ)``; the intended motion is slow (below ~2 Hz), so above
@@ -286,8 +294,9 @@ class ScheduledParams:
 
 #: estimator state per DOF: x and the probe's phase, the band-pass states of x, ẋ, F (4 biquads
 #: × 2 states × 3 signals), the regressors' sensor low-pass (x, ẋ), the fit's sums (7), the
-#: last estimate (K̂, D̂), the residual's mean square and K̂'s standard error
-_EST_ROWS = 2 + 24 + 2 + 7 + 4
+#: last estimate (K̂, D̂), the residual's mean square and K̂'s standard error; then the time
+#: left [s] in which the schedule follows K̂ after ψ > ε and the largest ψ of that detection
+_EST_ROWS = 2 + 24 + 2 + 7 + 4 + 2
 
 
 class ScheduledState(NamedTuple):
@@ -487,17 +496,35 @@ def scheduled_step(
     # the law's inertia m (with "damping": d / R_d, the inertia whose d = R_d m it keeps)
     m = p.m0 + state.delta_inertia if by_damping else state.inertia
     # the schedule follows K̂ where the arm is stiffer than m(0) holds by two standard errors
-    # of K̂ (the noise of a relaxed arm's estimate makes the robot no heavier), and wherever
-    # ψ > ε (the paper's detector: an oscillation the estimate has not caught up with)
+    # of K̂ (the noise of a relaxed arm's estimate makes the robot no heavier), and for the
+    # estimator's memory after ψ > ε (the paper's detector: the arm stiffened, and the
+    # residual of its changing motion, not noise, then fills K̂'s standard error)
+    trust = p.estimator_time if psi > p.threshold else max(float(est[39, 0]) - p.period, 0.0)
+    # the detection's largest ψ so far (reset once it has ended): a larger one means the
+    # oscillation still grows, so the loop is past its limit and the arm at least as stiff
+    # as the one the present inertia holds. Where K̂ says the arm is softer than what m(0)
+    # holds, it contradicts the oscillation (a fit broken by a fast change): the target is
+    # then at least ρ m, until the fit sees the arm again
+    peak = float(est[40, 0]) if float(est[39, 0]) > 0.0 else 0.0
+    grows = psi > p.threshold and psi > peak
+    est[39], est[40] = trust, (max(peak, psi) if trust > 0.0 else 0.0)
     sure = K - 2.0 * est[38] > p.nominal_stiffness
-    use = sure | (psi > p.threshold) | (p.probe_amplitude <= 0.0)
-    target = np.clip(p.critical_gain * np.maximum(np.where(use, K, 0.0), 0.0), p.m0, p.m_max)
+    use = sure | (trust > 0.0) | (p.probe_amplitude <= 0.0)
+    K_law = np.maximum(np.where(use, K, 0.0), 0.0)
+    if grows:
+        held_by_m = p.stability_margin * m / np.where(p.mask > 0, p.critical_gain, 1.0)
+        K_law = np.where(K < p.nominal_stiffness, np.maximum(K_law, held_by_m), K_law)
+    target = np.clip(p.critical_gain * K_law, p.m0, p.m_max)
     dm = state.delta_inertia
     # fall: toward the target by the forgetting factor β (eq. 24), the admittance's steady
-    # speed F/(R_d m) changing slowly
+    # speed F/(R_d m) changing slowly, and only as far as the estimator sees the arm: times
+    # its confidence (the probe's share of the band motion), ~1 on a calm arm, ~0 while
+    # another motion (an oscillation) fills the band and the estimate says nothing
     F = np.abs(wrench)
     limit = np.where(F > 0.0, p.return_gain * m * m / np.where(F > 0.0, F, 1.0), np.inf)
     fall = np.minimum((1.0 - p.forgetting_factor) * np.maximum(m - target, 0.0), limit)
+    if p.probe_amplitude > 0.0:
+        fall = fall * conf
     held = dm - fall
     # rise: toward the target within eq. (22)'s budget, booked at v_{i+1}; a damping
     # asks nothing of the tank: at most m̄ R_d per tick
