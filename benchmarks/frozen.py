@@ -280,7 +280,7 @@ def main(argv=None) -> int:
                     half += half_peak_jobs(spec, out / name / strat, args.reuse,
                                            strat in BY_DAMPING)  # fmt: skip
             list(ex.map(_simulate, half))
-    lines, met = [], {s: 0 for s in STRATEGIES}
+    lines, met, missed = [], {s: 0 for s in STRATEGIES}, {s: 0 for s in STRATEGIES}
     quiet = {s: [0, 0] for s in STRATEGIES}  # windows that never reached 10 mm/s, of all
     head = ("| pair | strategy | ε | peak env | settle | residual | peak m | peak d/R_d | "
             "return | ≥ 10 mm/s | m up first | peak m vs constant | misses |")  # fmt: skip
@@ -318,6 +318,7 @@ def main(argv=None) -> int:
                 cells["ret"].append("—" if ret is None else f"{ret:.2f}")
             if not misses:
                 met[strat] += 1
+            missed[strat] += len(misses)
             lines.append(
                 f"| `{name}` | {strat} | {eps[name][strat]:.3g} | {' / '.join(cells['env'])} | "
                 f"{' / '.join(cells['settle'])} | {' / '.join(cells['resid'])} | "
@@ -328,6 +329,9 @@ def main(argv=None) -> int:
             )
     n = len(pairs)
     summary = ", ".join(f"{s} {met[s]} of {n}" for s in STRATEGIES)
+    summary += ". Targets missed (a target missed in a run counts once): " + ", ".join(
+        f"{s} {missed[s]}" for s in STRATEGIES
+    )
     summary += ". Windows whose envelope never reached 10 mm/s: " + ", ".join(
         f"{s} {quiet[s][0]} of {quiet[s][1]}" for s in STRATEGIES
     )
@@ -341,7 +345,11 @@ def main(argv=None) -> int:
     command += " --no-shipped" if args.no_shipped else ""
     command += f" --markdown {args.markdown}" if args.markdown else ""
     shipped = "" if args.no_shipped else " and every\nshipped stiffening scenario"
-    text = HEADER.format(summary=summary, command=command, folder=where, shipped=shipped)
+    status = SET_STATUS.get(folder.name, "")
+    if not args.no_shipped:
+        status += " The shipped scenarios have shaped every strategy: they are training runs."
+    text = HEADER.format(summary=summary, command=command, folder=where, shipped=shipped,
+                         status=status.strip())  # fmt: skip
     text += "\n".join(lines) + "\n"
     print(text)
     if args.markdown:
@@ -349,7 +357,19 @@ def main(argv=None) -> int:
     return 0
 
 
-HEADER = """# robust, paper, scheduled and scheduled-d on runs nobody tuned on
+#: what each frozen set is now: a set that has shaped a design is a training set
+SET_STATUS = {
+    "frozen": "This set was written before `scheduled` was first tuned; it has shaped "
+              "`scheduled` since (with `frozen_g` and the shipped scenarios): a training set.",
+    "frozen_g": "This set was written before the damping schedule; it has shaped `scheduled`'s "
+                "detection rules since: a training set.",
+    "frozen_h": "This set was written before `scheduled`'s present rules and never tuned on: "
+                "the test set.",
+}  # fmt: skip
+
+HEADER = """# robust, paper, scheduled and scheduled-d side by side
+
+{status}
 
 Written by `{command}`. Every pair of `{folder}/` (written before the
 design it judges, never edited){shipped}, calibrated, tuned by
