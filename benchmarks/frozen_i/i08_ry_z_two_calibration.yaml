@@ -1,0 +1,22 @@
+# Calibration run of the frozen pair `i08_ry_z_two`: 60 s of its relaxed arm and hand motion after a 2 s fade-in, nominal m(0), d(0). Units: s, m, rad, Hz, N/m, N*s/m, N*m/rad, N*m*s/rad, kg, kg*m^2.
+name: i08_ry_z_two_calibration
+description: "60 s relaxed guiding for i08_ry_z_two"
+duration: 62.0
+human:
+  relaxed_stiffness: [0, 4, 0, 0, 0, 250]
+  stiff_stiffness: [0, 4, 0, 0, 0, 250]
+  relaxed_damping: [0, 0.3, 0, 0, 0, 18]
+  stiff_damping: [0, 0.3, 0, 0, 0, 18]
+  episodes: []
+  motion:
+    amplitudes:
+      - [0, 0.2, 0, 0, 0, 0.03]
+      - [0, 0.06, 0, 0, 0, 0.01]
+    frequencies: [0.3, 0.8]
+    phases: [0, 0.7]
+    ramp_in: 2
+sensor:
+  seed: 808
+controller:
+  active_dofs: [false, true, false, false, false, true]
+  adaptation: false
