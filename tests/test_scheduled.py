@@ -193,26 +193,31 @@ def test_after_a_detection_the_schedule_follows_the_estimate_for_the_estimators_
     assert later.target[X] == pytest.approx(0.5)
 
 
-def test_a_growing_oscillation_the_fit_contradicts_lifts_the_target_to_rho_m():
-    """ψ > ε and above its largest yet in this detection, with K̂ softer than what m(0)
-    holds (a fit broken by a fast stiffening): the target is at least ``ρ m``; the same ψ
-    again (not growing) leaves the target to K̂; a K̂ that sees the arm is followed as is."""
+def test_a_growing_oscillation_the_fit_does_not_explain_lifts_the_target_once_per_loop_lag():
+    """ψ > ε and above its largest yet in this detection, with a K̂ whose target is below
+    ``ρ m`` (a fit broken by a fast stiffening): the target is lifted to ``max(ρ, ψ/ψ₀) m``
+    (ψ₀: ψ at the last lift, ε before the first) and kept for the detection; the next lift
+    waits a loop lag ``T``; a K̂ that asks for more than ``ρ m`` is followed as is."""
     p = params()
     z = np.zeros(6)
     s = heavier(p, sc.scheduled_initial_state(p), 2.0)
     e = s.estimator.copy()
     e[35, X] = -300.0  # a broken fit
     s = s._replace(estimator=e)
-    rho = p.stability_margin
     first = sc.scheduled_step(p, s, psi_above(p, 2.0), z, z, z, 2.0, z, z)
-    assert first.target[X] == pytest.approx(rho * 2.0)
-    same = sc.scheduled_step(p, first, psi_above(p, 2.0), z, z, z, 2.0, z, z)
-    assert same.target[X] == pytest.approx(0.5)  # not growing: K̂ < 0 reads no arm
-    grows = sc.scheduled_step(p, first, psi_above(p, 3.0), z, z, z, 2.0, z, z)
-    assert grows.target[X] == pytest.approx(rho * first.inertia[X])
-    e[35, X] = 2000.0  # a fit that sees a stiff arm: its own target, no floor
+    assert first.target[X] == pytest.approx(2.0 * 2.0)  # ψ/ε = 2 > ρ
+    nxt = first
+    lag_ticks = int(round(p.lag[X] / H))
+    for k in range(lag_ticks - 1):  # growing, but within a lag of the lift: the lift is kept
+        nxt = sc.scheduled_step(p, nxt, psi_above(p, 2.0 + 0.01 * (k + 1)), z, z, z, 2.0, z, z)
+        assert nxt.target[X] == pytest.approx(4.0)
+    m = nxt.inertia[X]
+    later = sc.scheduled_step(p, nxt, psi_above(p, 3.0), z, z, z, 2.0, z, z)
+    assert later.target[X] == pytest.approx(max(p.stability_margin, 3.0 / 2.0) * m)
+    e[35, X] = 2000.0  # a fit that asks for more than ρ m: its own target, no lift
     seen = sc.scheduled_step(p, s._replace(estimator=e), psi_above(p, 2.0), z, z, z, 2.0, z, z)
     assert seen.target[X] == pytest.approx(p.critical_gain[X] * 2000.0)
+    assert p.critical_gain[X] * 2000.0 > p.stability_margin * 2.0
 
 
 def test_bad_arguments_name_the_argument():

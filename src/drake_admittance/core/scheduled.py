@@ -188,6 +188,7 @@ class ScheduledParams:
     m_bar: np.ndarray = field(init=False, repr=False, compare=False)
     m_max: np.ndarray = field(init=False, repr=False, compare=False)
     critical_gain: np.ndarray = field(init=False, repr=False, compare=False)
+    lag: np.ndarray = field(init=False, repr=False, compare=False)  # T per DOF [s]
     nominal_stiffness: np.ndarray = field(init=False, repr=False, compare=False)
     return_gain: np.ndarray = field(init=False, repr=False, compare=False)
     probe: np.ndarray = field(init=False, repr=False, compare=False)
@@ -258,6 +259,7 @@ class ScheduledParams:
             "m_max": m_max,
             # m* = ρ K̂ T / R_d: the critical inertia per unit stiffness, times ρ
             "critical_gain": mask * rho * T / (d0 / m0),
+            "lag": T,
             # the stiffness m(0) holds with the margin ρ [N·m/rad, N/m]
             "nominal_stiffness": m0 * (d0 / m0) / (rho * T),
             # |Δm| ≤ return_gain m² / |F| per tick: a_r h R_d (a_r / r on rotational DOFs)
@@ -295,8 +297,9 @@ class ScheduledParams:
 #: estimator state per DOF: x and the probe's phase, the band-pass states of x, ẋ, F (4 biquads
 #: × 2 states × 3 signals), the regressors' sensor low-pass (x, ẋ), the fit's sums (7), the
 #: last estimate (K̂, D̂), the residual's mean square and K̂'s standard error; then the time
-#: left [s] in which the schedule follows K̂ after ψ > ε and the largest ψ of that detection
-_EST_ROWS = 2 + 24 + 2 + 7 + 4 + 2
+#: left [s] in which the schedule follows K̂ after ψ > ε, the largest ψ of that detection, the
+#: inertia it has lifted the target to [kg·m², kg], the time since that lift [s] and ψ then
+_EST_ROWS = 2 + 24 + 2 + 7 + 4 + 5
 
 
 class ScheduledState(NamedTuple):
@@ -502,19 +505,26 @@ def scheduled_step(
     trust = p.estimator_time if psi > p.threshold else max(float(est[39, 0]) - p.period, 0.0)
     # the detection's largest ψ so far (reset once it has ended): a larger one means the
     # oscillation still grows, so the loop is past its limit and the arm at least as stiff
-    # as the one the present inertia holds. Where K̂ says the arm is softer than what m(0)
-    # holds, it contradicts the oscillation (a fit broken by a fast change): the target is
-    # then at least ρ m, until the fit sees the arm again
-    peak = float(est[40, 0]) if float(est[39, 0]) > 0.0 else 0.0
+    # as the one the present inertia holds. Where K̂ says less (a fit lagging or broken by a
+    # fast change: its target is below ρ m), it contradicts the oscillation: the target is
+    # then lifted, at most once per loop lag T (the time the loop takes to show what the
+    # last lift did), to ρ m or by as much as the oscillation grew since the last lift
+    # (ψ over ψ then; over ε at the first), and kept for the detection
+    fresh = float(est[39, 0]) <= 0.0 and trust > 0.0
+    peak = 0.0 if fresh else float(est[40, 0])
     grows = psi > p.threshold and psi > peak
     est[39], est[40] = trust, (max(peak, psi) if trust > 0.0 else 0.0)
+    since = np.where(fresh, p.lag, est[42] + p.period)  # a first lift needs no wait
+    base = np.where(fresh | (est[43] <= 0.0), p.threshold, est[43])  # ψ at the last lift
+    short = p.critical_gain * K < p.stability_margin * m  # K̂ holds no more than m does
+    lift = grows & short & (since >= p.lag - 0.5 * p.period) & (p.mask > 0)
+    rise = np.maximum(p.stability_margin, psi / base) * m
+    floor = np.where(lift, np.maximum(rise, est[41]), est[41]) if trust > 0.0 else np.zeros(6)
+    est[41], est[42], est[43] = floor, np.where(lift, 0.0, since), np.where(lift, psi, base)
     sure = K - 2.0 * est[38] > p.nominal_stiffness
     use = sure | (trust > 0.0) | (p.probe_amplitude <= 0.0)
     K_law = np.maximum(np.where(use, K, 0.0), 0.0)
-    if grows:
-        held_by_m = p.stability_margin * m / np.where(p.mask > 0, p.critical_gain, 1.0)
-        K_law = np.where(K < p.nominal_stiffness, np.maximum(K_law, held_by_m), K_law)
-    target = np.clip(p.critical_gain * K_law, p.m0, p.m_max)
+    target = np.clip(np.maximum(p.critical_gain * K_law, floor), p.m0, p.m_max)
     dm = state.delta_inertia
     # fall: toward the target by the forgetting factor β (eq. 24), the admittance's steady
     # speed F/(R_d m) changing slowly, and only as far as the estimator sees the arm: times
