@@ -363,7 +363,9 @@ SET_STATUS = {
               "`scheduled` since (with `frozen_g` and the shipped scenarios): a training set.",
     "frozen_g": "This set was written before the damping schedule; it has shaped `scheduled`'s "
                 "detection rules since: a training set.",
-    "frozen_h": "This set was written before `scheduled`'s present rules and never tuned on: "
+    "frozen_h": "This set was written before `scheduled`'s detection rules; it judged them "
+                "once, and what it showed shaped the lift's rate since: a training set.",
+    "frozen_i": "This set was written before `scheduled`'s present rules and never tuned on: "
                 "the test set.",
 }  # fmt: skip
 
