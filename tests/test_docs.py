@@ -24,6 +24,11 @@ def test_readme_is_at_most_8_kb():
     assert (ROOT / "README.md").stat().st_size <= 8 * 1024
 
 
+def test_the_scheduled_strategys_page_is_at_most_6_kb():
+    """The law, its derivation and its limits on one page of at most 6 KiB."""
+    assert len((ROOT / "docs" / "scheduled.md").read_bytes()) <= 6 * 1024
+
+
 def test_quick_start_is_one_block_of_exactly_two_commands():
     text = (ROOT / "README.md").read_text()
     section = text.split("## Quick start", 1)[1].split("\n## ", 1)[0]
