@@ -339,47 +339,59 @@ def state_size(params: ControllerParams) -> int:
     return STATE_SIZE + (0 if params.robust is None else ROBUST_STATE_SIZE)
 
 
-def _robust_to_vector(r: _robust.RobustState) -> list:
-    return [
-        r.delta_inertia, r.inertia, r.damping, r.previous_inertia, r.target, r.weights,
-        r.power, r.filter1, r.filter2,
-        [float(r.since_event), r.psi, 1.0 if r.detected else 0.0, float(r.events)],
-        [r.event_band], np.zeros(6) if r.peak_power is None else r.peak_power,
-        _robust.raised_ticks(r), np.zeros(6) if r.held_step is None else r.held_step,
-        np.zeros(6) if r.slow_power is None else r.slow_power,
-        np.full(6, -1.0) if r.probe is None else r.probe,
-        np.zeros(6) if r.decay_power is None else r.decay_power,
-    ]  # fmt: skip
+def _robust_into(r: _robust.RobustState, x: np.ndarray) -> None:
+    """Write ``r`` into ``x`` (:data:`ROBUST_STATE_SIZE` floats; layout in
+    :func:`state_to_vector`)."""
+    for i, v in enumerate((r.delta_inertia, r.inertia, r.damping, r.previous_inertia,
+                           r.target, r.weights, r.power, r.filter1, r.filter2)):  # fmt: skip
+        x[6 * i : 6 * i + 6] = v
+    x[54] = r.since_event
+    x[55] = r.psi
+    x[56] = 1.0 if r.detected else 0.0
+    x[57] = r.events
+    x[58] = r.event_band
+    x[59:65] = 0.0 if r.peak_power is None else r.peak_power
+    x[65:71] = _robust.raised_ticks(r)
+    x[71:77] = 0.0 if r.held_step is None else r.held_step
+    x[77:83] = 0.0 if r.slow_power is None else r.slow_power
+    x[83:89] = -1.0 if r.probe is None else r.probe
+    x[89:95] = 0.0 if r.decay_power is None else r.decay_power
 
 
 def _robust_from_vector(x) -> _robust.RobustState:
+    """The robust state in ``x`` (views of it: ``x`` must be a private copy)."""
     v = [x[6 * i : 6 * i + 6] for i in range(9)]
     return _robust.RobustState(
         v[0], v[1], v[2], v[3], v[4], v[5], v[6], int(x[54]), float(x[55]), bool(x[56] > 0.5),
-        int(x[57]), v[7], v[8], float(x[58]), np.array(x[59:65]), np.array(x[65:71]),
-        np.array(x[71:77]), np.array(x[77:83]), np.array(x[83:89]), np.array(x[89:95]),
+        int(x[57]), v[7], v[8], float(x[58]), x[59:65], x[65:71], x[71:77], x[77:83],
+        x[83:89], x[89:95],
     )  # fmt: skip
 
 
-def state_to_vector(s: ControllerState) -> np.ndarray:
+def state_to_vector(s: ControllerState, out: np.ndarray | None = None) -> np.ndarray:
     """The state as one float vector (:func:`state_size`), e.g. a Drake discrete state:
     ``[v a p R(9) K | T deficit m_prev d_prev | Δm m d m_prev | ψ detected W F_prev H₀ |
     guard previous repeats latched good | fault | v_{n−1} a_{n−1}]`` and, with the robust
     strategy, ``[Δm m d m_prev Δm* α' p filter1 filter2 | since ψ detected events |
     event_band peak_power(6) raised_since(6) held_step(6)
     slow_power(6) probe(6) decay_power(6)]``;
-    exact round trip with :func:`state_from_vector`."""
+    exact round trip with :func:`state_from_vector`. ``out``: a vector of that size to write
+    into (e.g. a Drake discrete state's own), returned."""
     a, t, d, g = s.admittance, s.tank, s.adapter, s.guard
-    tail = [] if s.robust is None else _robust_to_vector(s.robust)
-    return np.concatenate([
-        a.velocity, a.acceleration, a.p_WE, np.asarray(a.R_WE).reshape(9), [a.kinetic_energy],
-        [t.energy, t.deficit], t.previous_inertia, t.previous_damping,
-        d.delta_inertia, d.inertia, d.damping, d.previous_inertia,
-        [s.psi, 1.0 if s.detected else 0.0, s.port_work], s.previous_wrench,
-        [s.initial_storage],
-        g.previous, [g.repeats, g.latched, g.good], [s.fault],
-        s.previous_reference_velocity, s.previous_reference_acceleration, *tail,
-    ]).astype(float)  # fmt: skip
+    x = np.empty(STATE_SIZE + (s.robust is not None) * ROBUST_STATE_SIZE) if out is None else out
+    x[0:6], x[6:12], x[12:15] = a.velocity, a.acceleration, a.p_WE
+    x[15:24] = np.asarray(a.R_WE).reshape(9)
+    x[24], x[25], x[26] = a.kinetic_energy, t.energy, t.deficit
+    x[27:33], x[33:39] = t.previous_inertia, t.previous_damping
+    x[39:45], x[45:51], x[51:57], x[57:63] = (
+        d.delta_inertia, d.inertia, d.damping, d.previous_inertia)  # fmt: skip
+    x[63], x[64], x[65] = s.psi, 1.0 if s.detected else 0.0, s.port_work
+    x[66:72], x[72], x[73:79] = s.previous_wrench, s.initial_storage, g.previous
+    x[79], x[80], x[81], x[82] = g.repeats, g.latched, g.good, s.fault
+    x[83:89], x[89:95] = s.previous_reference_velocity, s.previous_reference_acceleration
+    if s.robust is not None:
+        _robust_into(s.robust, x[STATE_SIZE:])
+    return x
 
 
 def state_from_vector(x) -> ControllerState:

@@ -746,7 +746,7 @@ def band_gate(params: RobustParams, state: RobustState) -> float:
 def no_step_held(params: RobustParams, state: RobustState) -> bool:
     """Whether every DOF is back at ``m(0)``: ``Δm ≤ 5 %`` of ``m(0)`` everywhere
     (mechanisms 6, 7 and 12)."""
-    return bool(np.all(state.delta_inertia <= params.returned))
+    return bool((state.delta_inertia <= params.returned).all())
 
 
 def raised_ticks(state: RobustState) -> np.ndarray:
@@ -829,6 +829,8 @@ def wake_candidates(params: RobustParams, state: RobustState, power: np.ndarray)
     ):  # (the initial state has none of the three)
         return none
     probing = (state.probe > 0.0) & (state.held_step > p.returned)
+    if not probing.any():
+        return probing
     floor = np.maximum(p.wake_ratio**2 * state.decay_power, (p.wake_fraction * p.threshold) ** 2)
     return (p.mask > 0) & probing & (power >= floor)
 
@@ -852,8 +854,10 @@ def _probe(params: RobustParams, state: RobustState, held, decaying: bool):
     slow = np.zeros(n) if state.slow_power is None else state.slow_power
     if p.probe_ticks <= 0 or not decaying or state.held_step is None:
         return held, np.full(n, -1.0), slow.copy()
-    level = probe_level(p, state.held_step)
     probing = probe > 0.0
+    if not (probing.any() or (state.held_step > p.returned).any()):
+        return held, probe, np.minimum(low, slow)  # no step held, none probing: nothing starts
+    level = probe_level(p, state.held_step)
     held = np.where(probing, state.delta_inertia, held)
     # a probe starts where this tick's decay crosses the level from above, and stops the
     # decay there: ``max(held, level)`` then lies between the new and the old ``Δm``, never
@@ -877,9 +881,10 @@ def event_candidates(params, state, detected: bool, power: np.ndarray, band: flo
     sibling holds, at least ``step_ratio`` (then ``ρ`` is per DOF, (6,)). ``woke`` is
     False on a tick with a detection, even one the gate held back."""
     p = params
-    free, candidates = event_gate(p, state, power, band)
-    if detected and free:
-        return True, candidates, p.step_ratio, False
+    if detected:  # (the gate is pure: without a detection its answer is not needed)
+        free, candidates = event_gate(p, state, power, band)
+        if free:
+            return True, candidates, p.step_ratio, False
     ring = ringing_candidates(p, state)
     if ring.any():
         return True, ring, p.step_ratio, False

@@ -743,7 +743,7 @@ class CoreControllerSystem(LeafSystem):
         if link == _STATUS_LATE:  # lateness is not oscillation: detection and m, d held
             nxt = nxt._replace(adapter=state.adapter, detected=False,
                                robust=_filters_only(state.robust, nxt.robust))  # fmt: skip
-        discrete_state.set_value(self._x, self._cc.state_to_vector(nxt))
+        self._cc.state_to_vector(nxt, discrete_state.get_mutable_value(self._x))  # in place
 
     def get_state_output_port(self):
         """The packed state (:func:`drake_admittance.core.controller.state_to_vector`)."""
