@@ -2,6 +2,8 @@
 straightforward code they replace (docs/speed.md): the same answers bit for bit on states of
 a run that steps, holds, decays and probes."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -157,3 +159,20 @@ def test_packed_state_equals_the_concatenation(run_states):
         assert cc.state_to_vector(s, out) is out
         np.testing.assert_array_equal(out, want)
         np.testing.assert_array_equal(cc.state_to_vector(cc.state_from_vector(v)), want)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("which", [0, 1, 2])
+def test_the_finite_check_by_sum_is_the_exact_one(run_states, bad, which):
+    """``controller_step``'s finite check (Σ x finite, else the exact test) refuses every
+    non-finite input and takes finite ones whose sum overflows."""
+    params, states = run_states
+    params = dataclasses.replace(params, guard=None)  # the wrench checked as given
+    s = states[-1]
+    inputs = [np.zeros(6), np.zeros(6), np.zeros(6)]
+    inputs[which][3] = bad
+    with pytest.raises(ValueError, match="must be finite"):
+        cc.controller_step(params, s, *inputs)
+    huge = [np.zeros(6), np.zeros(6), np.zeros(6)]
+    huge[which][4:] = 1.5e308  # finite, Σ = inf
+    cc.controller_step(params, s, *huge)

@@ -39,6 +39,7 @@ the diagram's blocks do with their ``stopped`` inputs fed from the protective st
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -258,8 +259,10 @@ def controller_step(
         F, fault, guard = np.array(wrench, dtype=float).reshape(6), 0, state.guard
     xd = np.asarray(measured_velocity, dtype=float).reshape(6)
     xdd = np.asarray(measured_acceleration, dtype=float).reshape(6)
+    # Σ x is finite if every entry is (NaN and ±inf propagate; a finite sum that overflows
+    # goes to the exact check): far cheaper than np.isfinite(x).all() on the healthy path
     for name, x in (("wrench", F), ("measured_velocity", xd), ("measured_acceleration", xdd)):
-        if not np.isfinite(x).all():
+        if not math.isfinite(sum(x.tolist())) and not np.isfinite(x).all():
             raise ValueError(f"{name}: must be finite, got {x.tolist()}")
     adm, tank, adapt = state.admittance, state.tank, state.adapter
     m, d = _inertia_damping(state)

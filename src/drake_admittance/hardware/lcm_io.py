@@ -292,6 +292,7 @@ class EndEffectorFromJoints(LeafSystem):
         self._plant_context = plant.CreateDefaultContext()
         self._E = frame_E
         self._h = float(period)
+        self._W, self._zero = plant.world_frame(), np.zeros(3)  # (read-only, per system)
         n = plant.num_positions()
         self._q = self.DeclareVectorInputPort("position", n)
         self._v = self.DeclareVectorInputPort("velocity", n)
@@ -325,7 +326,7 @@ class EndEffectorFromJoints(LeafSystem):
         p, pc = self._plant, self._plant_context
         p.SetPositions(pc, self._q.Eval(context))
         J = p.CalcJacobianSpatialVelocity(
-            pc, JacobianWrtVariable.kV, self._E, np.zeros(3), p.world_frame(), p.world_frame()
+            pc, JacobianWrtVariable.kV, self._E, self._zero, self._W, self._W
         )
         value.set_value(J @ self._v.Eval(context))
 
