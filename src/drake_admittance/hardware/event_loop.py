@@ -90,6 +90,15 @@ class StatusDriven:
         self.arrival: float | None = None  # wall time the newest status was taken in [s]
         self.clock_offset: float | None = None  # min(arrival − stamp) [s]
         self._link_ctx = ctl.link.GetMyMutableContextFromRoot(sim.get_mutable_context())
+        # the subscribers' message updates, applied by advance() (see _take_in_messages);
+        # not before the first advance: tick 0's updates are still due at the context's time
+        self._intake_early = False
+        root = sim.get_mutable_context()
+        self._intake = [
+            [stamps, sub, sub.GetMyMutableContextFromRoot(root), -1]
+            for stamps, sub in ((self._status, ctl.status_subscriber),
+                                (self._ft, ctl.force_torque_subscriber))
+        ]  # fmt: skip
 
     def poll(self, timeout: float = 0.0) -> bool:
         """Handle the LCM messages that arrived (waiting up to ``timeout`` s for the first),
@@ -178,9 +187,31 @@ class StatusDriven:
             port = self.ctl.link.get_late_input_port()
             port.FixValue(self._link_ctx, [1.0 if late else 0.0])
         self._ft_at_tick = self._ft.count
+        if self._intake_early:
+            self._take_in_messages()
         self.sim.AdvanceTo(k * self.h + 0.5 * self.h)
+        self._intake_early = True
+        for entry in self._intake:  # what came during the advance is the Simulator's
+            entry[3] = entry[0].count + entry[0].bad
         n, self.tick = k - self.tick, k
         return n
+
+    def _take_in_messages(self) -> None:
+        """The subscribers' message updates (their forced unrestricted update: the message
+        and its count into their state) at the context's time, the end of the last advance,
+        where the Simulator would run them at the start of the next one (no other event is
+        due then: the controller's are at the ticks, a half period away). The same state at
+        the same time, without the Simulator's extra zero-length step to find the event and
+        its copy of the whole diagram state (the Python messages included). Only the
+        subscribers whose channel brought something since the last advance: a message
+        taken in during an advance (an ``LcmInterfaceSystem`` in the diagram) is the
+        Simulator's, as before."""
+        for entry in self._intake:
+            stamps, sub, ctx, seen = entry
+            n = stamps.count + stamps.bad
+            if n != seen:
+                sub.CalcForcedUnrestrictedUpdate(ctx, ctx.get_mutable_state())
+                entry[3] = n
 
     @property
     def time(self) -> float:
