@@ -663,6 +663,17 @@ NEVER = 2**40
 CLIMB_TOLERANCE = 1e-9
 
 
+def _any(x) -> bool:
+    """``bool(x.any())`` for a small array ``x`` (6,): on its Python list, several times
+    cheaper than numpy's reduction on the per-tick path (the same truth values, NaN true)."""
+    return any(x.tolist())
+
+
+def _all(x) -> bool:
+    """``bool(x.all())`` for a small array ``x`` (6,), as :func:`_any`."""
+    return all(x.tolist())
+
+
 def robust_initial_state(params: RobustParams) -> RobustState:
     """``Δm = 0``, ``m = m(0)``, ``d = d(0)``, no event yet, ψ = 0."""
     z = np.zeros(6)
@@ -729,7 +740,7 @@ def event_gate(params: RobustParams, state: RobustState, power: np.ndarray, band
     # another rings does not take the step the ringing one needs
     top = float(np.where(p.mask > 0, power, 0.0).max())
     candidates = candidates & (power >= p.share_floor * top)
-    return gap >= p.hold_off_ticks and bool(candidates.any()), candidates
+    return gap >= p.hold_off_ticks and _any(candidates), candidates
 
 
 def band_gate(params: RobustParams, state: RobustState) -> float:
@@ -746,7 +757,7 @@ def band_gate(params: RobustParams, state: RobustState) -> float:
 def no_step_held(params: RobustParams, state: RobustState) -> bool:
     """Whether every DOF is back at ``m(0)``: ``Δm ≤ 5 %`` of ``m(0)`` everywhere
     (mechanisms 6, 7 and 12)."""
-    return bool((state.delta_inertia <= params.returned).all())
+    return _all(state.delta_inertia <= params.returned)
 
 
 def raised_ticks(state: RobustState) -> np.ndarray:
@@ -771,7 +782,7 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
     if state.since_event >= p.dwell_ticks:  # the decay: DOFs return at their own rates
         return none
     held = state.delta_inertia > p.returned
-    if not held.any():
+    if not _any(held):
         return none
     level = (p.sibling_fraction * p.threshold) ** 2
     ratio = state.inertia / p.m0
@@ -794,7 +805,7 @@ def largest_held_ratio(params: RobustParams, state: RobustState) -> float:
     of ``m(0)_j``), 1 when none does: the ratio mechanism 8 brings a DOF left behind to."""
     p = params
     held = (state.delta_inertia > p.returned) & (p.mask > 0)
-    return float((state.inertia / p.m0)[held].max()) if held.any() else 1.0
+    return float((state.inertia / p.m0)[held].max()) if _any(held) else 1.0
 
 
 def ringing_candidates(params: RobustParams, state: RobustState) -> np.ndarray:
@@ -829,7 +840,7 @@ def wake_candidates(params: RobustParams, state: RobustState, power: np.ndarray)
     ):  # (the initial state has none of the three)
         return none
     probing = (state.probe > 0.0) & (state.held_step > p.returned)
-    if not probing.any():
+    if not _any(probing):
         return probing
     floor = np.maximum(p.wake_ratio**2 * state.decay_power, (p.wake_fraction * p.threshold) ** 2)
     return (p.mask > 0) & probing & (power >= floor)
@@ -855,7 +866,7 @@ def _probe(params: RobustParams, state: RobustState, held, decaying: bool):
     if p.probe_ticks <= 0 or not decaying or state.held_step is None:
         return held, np.full(n, -1.0), slow.copy()
     probing = probe > 0.0
-    if not (probing.any() or (state.held_step > p.returned).any()):
+    if not (_any(probing) or _any(state.held_step > p.returned)):
         return held, probe, np.minimum(low, slow)  # no step held, none probing: nothing starts
     level = probe_level(p, state.held_step)
     held = np.where(probing, state.delta_inertia, held)
@@ -886,14 +897,14 @@ def event_candidates(params, state, detected: bool, power: np.ndarray, band: flo
         if free:
             return True, candidates, p.step_ratio, False
     ring = ringing_candidates(p, state)
-    if ring.any():
+    if _any(ring):
         return True, ring, p.step_ratio, False
     wake = wake_candidates(p, state, power)
-    if wake.any():  # mechanism 13: back to the held step (ρ m = m(0) + S on those DOFs)
+    if _any(wake):  # mechanism 13: back to the held step (ρ m = m(0) + S on those DOFs)
         rho = np.maximum((p.m0 + state.held_step) / state.inertia, 1.0)
         return True, wake, rho, not detected
     candidates = sibling_candidates(p, state, power)
-    if not candidates.any():
+    if not _any(candidates):
         return False, candidates, p.step_ratio, False
     top = largest_held_ratio(p, state)
     return True, candidates, np.maximum(p.step_ratio, top * p.m0 / state.inertia), False
@@ -977,7 +988,7 @@ def _event(params, p, state: RobustState, chosen, rho, woke: bool, power):
     # counted against the dwell that will apply once the step is back (mechanism 15's when
     # it restores a top rung), so the hold is wake_hold either way
     q = params
-    if q.heavy is not None and bool((q.m0 + target > q.heavy_inertia).any()):
+    if q.heavy is not None and _any(q.m0 + target > q.heavy_inertia):
         q = q.heavy
     return weights, target, q.dwell_ticks - q.wake_hold_ticks
 
@@ -988,7 +999,7 @@ def _climb(p: RobustParams, state: RobustState, want, weights, tank_energy, velo
     with the weights α' renormalised over the DOFs that still climb — a DOF that reached its
     target hands its share to the others, and Σ α ≤ 1 still holds."""
     want = np.maximum(want, 0.0)
-    if not want.any():
+    if not _any(want):
         return want
     climbing = want > 0.0
     climb = np.where(climbing, weights, 0.0)
@@ -1029,7 +1040,7 @@ def robust_step(
     if p.heavy is not None and state.since_event >= p.heavy.dwell_ticks:
         # mechanism 15: a robot held above ρ² m(0) on some DOF has the shorter dwell (the
         # two dwells agree on everything before the shorter one ends)
-        if (state.inertia > p.heavy_inertia).any():
+        if _any(state.inertia > p.heavy_inertia):
             p = p.heavy
     r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
     r += p.velocity_gain * (reference_velocity - measured_velocity)
@@ -1056,7 +1067,7 @@ def robust_step(
     detected = (psi > p.threshold or onset) and in_band
     free, candidates, rho, woke = event_candidates(p, state, detected, power, band)
     chosen = raised_by_event(p, state, candidates, power) if free else None
-    if free and chosen.any():  # mechanism 14: an event that raises nothing is none
+    if free and _any(chosen):  # mechanism 14: an event that raises nothing is none
         weights, target, since = _event(params, p, state, chosen, rho, woke, power)
         events += 1
         event_band = band
@@ -1067,7 +1078,7 @@ def robust_step(
     held, probe, decay_power = _probe(p, state, held, b < 1.0)  # mechanism 13
     # mechanism 6's reference shrinks with the step given back: P_j ← P_j Δm'_j / Δm_j
     giving = (held < state.delta_inertia) & (state.delta_inertia > 0.0)
-    if giving.any():
+    if _any(giving):
         ratio = np.ones(6)
         np.divide(held, state.delta_inertia, out=ratio, where=giving)
         peak = peak * ratio
