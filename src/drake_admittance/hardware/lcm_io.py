@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import math
 
 import numpy as np
 from drake import lcmt_force_torque, lcmt_iiwa_status
@@ -214,10 +215,10 @@ class LcmLinkMonitor(LeafSystem):
     def sample_utime(self, context) -> int | None:
         """The robot-clock instant [µs] of the tick at the context's time (None without an
         origin)."""
-        origin = context.get_discrete_state(self._origin).value()[0]
-        if np.isnan(origin):
+        origin = context.get_discrete_state(self._origin).GetAtIndex(0)
+        if math.isnan(origin):
             return None
-        k = int(np.floor(context.get_time() / self._h + 1e-6))
+        k = math.floor(context.get_time() / self._h + 1e-6)
         return int(origin) + (k - 1) * self._params.period_us
 
     def _calc_step(self, context, value):
@@ -386,6 +387,7 @@ class JointCommandGuard(LeafSystem):
         super().__init__()
         self._lo = np.array(lower, dtype=float)
         self._hi = np.array(upper, dtype=float)
+        self._lo_list, self._hi_list = self._lo.tolist(), self._hi.tolist()
         n = self._lo.size
         self._desired = self.DeclareVectorInputPort("desired", n)
         self._link = self.DeclareVectorInputPort("link_fault", 1)
@@ -421,14 +423,18 @@ class JointCommandGuard(LeafSystem):
         return self._cache.Eval(context)
 
     def _guard(self, context):
-        last = context.get_discrete_state(self._last).value().copy()
         if int(self._link.Eval(context)[0]) in core.HOLD_CODES:
-            return last, COMMAND_HELD
-        q = self._desired.Eval(context)
-        if not np.isfinite(q).all():
-            return last, COMMAND_NON_FINITE
-        out = np.clip(q, self._lo, self._hi)
-        return out, COMMAND_CLAMPED if np.any(out != q) else COMMAND_OK
+            return context.get_discrete_state(self._last).value().copy(), COMMAND_HELD
+        q = self._desired.Eval(context)  # (a copy)
+        qs = q.tolist()
+        # Σ q finite ⇔ every entry is (an overflow goes to the exact test); the limit tests
+        # on floats: numpy's reductions and clip cost several µs each on 7 numbers
+        if not math.isfinite(sum(qs)) and not np.isfinite(q).all():
+            return context.get_discrete_state(self._last).value().copy(), COMMAND_NON_FINITE
+        if any(map(float.__gt__, qs, self._hi_list)) or any(map(float.__lt__, qs, self._lo_list)):
+            out = np.clip(q, self._lo, self._hi)
+            return out, COMMAND_CLAMPED if np.any(out != q) else COMMAND_OK
+        return q, COMMAND_OK  # within the limits: clip would return q itself
 
     def _update(self, context, discrete_state):
         discrete_state.set_value(self._last, self._calc(context)[0])
