@@ -280,19 +280,25 @@ def link_state_size(params: LinkParams) -> int:
     return 6 * params.num_joints + 17
 
 
-def link_state_to_vector(s: LinkState) -> np.ndarray:
+def link_state_to_vector(s: LinkState, out: np.ndarray | None = None) -> np.ndarray:
     """``[q v torque (n each) | wrench (6) | status_stamp accepted_utime status_age
     wrench_stamp wrench_age heard latched code | sample_utime holding settle | accepted q v torque
     (n each)]`` as floats (time stamps are integers below 2⁵³, exact); inverse
-    :func:`link_state_from_vector`."""
+    :func:`link_state_from_vector`. ``out``: a vector of that size to write into (e.g. a
+    Drake discrete state's own), returned (slice by slice: no concatenated copy)."""
     acc = s.accepted if s.accepted is not None else (s.position, s.velocity, s.torque)
-    return np.concatenate([
-        s.position, s.velocity, s.torque, s.wrench,
-        [s.status_stamp, s.accepted_utime, s.status_age, s.wrench_stamp, s.wrench_age,
-         1.0 if s.heard else 0.0, s.latched, s.code, s.sample_utime,
-         1.0 if s.holding else 0.0, s.settle],
-        *acc,
-    ]).astype(float)  # fmt: skip
+    n = len(s.position)
+    x = np.empty(6 * n + 17) if out is None else out
+    x[0:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 3 * n + 6] = (
+        s.position, s.velocity, s.torque, s.wrench)  # fmt: skip
+    x[3 * n + 6 : 3 * n + 17] = (
+        s.status_stamp, s.accepted_utime, s.status_age, s.wrench_stamp, s.wrench_age,
+        1.0 if s.heard else 0.0, s.latched, s.code, s.sample_utime,
+        1.0 if s.holding else 0.0, s.settle,
+    )  # fmt: skip
+    a = 3 * n + 17
+    x[a : a + n], x[a + n : a + 2 * n], x[a + 2 * n : a + 3 * n] = acc
+    return x
 
 
 def link_state_from_vector(params: LinkParams, x) -> LinkState:
@@ -301,7 +307,7 @@ def link_state_from_vector(params: LinkParams, x) -> LinkState:
     x = np.array(x, dtype=float)
     if x.size != 6 * n + 17:
         raise ValueError(f"x: a link state has {6 * n + 17} entries, got {x.size}")
-    i = [int(k) for k in x[3 * n + 6 : 3 * n + 17]]
+    i = [int(k) for k in x[3 * n + 6 : 3 * n + 17].tolist()]
     a = 3 * n + 17
     return LinkState(
         x[0:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n : 3 * n + 6], i[0], i[1], i[2], i[3],

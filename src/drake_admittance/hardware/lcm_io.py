@@ -233,8 +233,8 @@ class LcmLinkMonitor(LeafSystem):
                                        self.sample_utime(context), late))  # fmt: skip
 
     def _update(self, context, discrete_state):
-        discrete_state.set_value(
-            self._x, core.link_state_to_vector(self._step_cache.Eval(context)[5])
+        core.link_state_to_vector(  # in place
+            self._step_cache.Eval(context)[5], discrete_state.get_mutable_value(self._x)
         )
 
     def get_state_output_port(self):
