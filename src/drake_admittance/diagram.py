@@ -604,19 +604,26 @@ def AddLoggers(builder: DiagramBuilder, sources: dict, h: float) -> dict:
     one ``Multiplexer`` named ``log_mux`` stacks them, in the dict's order, into one
     ``VectorLogSink`` named ``log`` (one publish event per tick instead of one per port).
     Returns key → :class:`drake_admittance.logs.LogColumns`, which reads like that port's own
-    sink (``FindLog(context).data()`` holds its rows)."""
+    sink (``FindLog(context).data()`` holds its rows). A source may also be
+    ``(port, ((key, size), ...))``: one port whose consecutive parts are the arrays ``key``
+    (a block's outputs packed in one port: one evaluation per tick for all of them)."""
     from drake_admittance.logs import LogColumns
 
-    sizes = [port.size() for port in sources.values()]
+    ports = [src[0] if isinstance(src, tuple) else src for src in sources.values()]
+    sizes = [port.size() for port in ports]
     mux = builder.AddNamedSystem("log_mux", Multiplexer(sizes))
-    for k, port in enumerate(sources.values()):
+    for k, port in enumerate(ports):
         builder.Connect(port, mux.get_input_port(k))
     sink = LogVectorOutput(mux.get_output_port(), builder, h)
     sink.set_name("log")
     loggers, start = {}, 0
-    for key, size in zip(sources, sizes, strict=True):
-        loggers[key] = LogColumns(sink, start, start + size)
-        start += size
+    for key, src, size in zip(sources, sources.values(), sizes, strict=True):
+        parts = src[1] if isinstance(src, tuple) else ((key, size),)
+        if sum(n for _, n in parts) != size:
+            raise ValueError(f"sources[{key!r}]: the parts do not add up to the port's {size}")
+        for name, n in parts:
+            loggers[name] = LogColumns(sink, start, start + n)
+            start += n
     return loggers
 
 

@@ -6,10 +6,12 @@ WrenchGuard → AdmittanceModel → X_WE → DifferentialInverseKinematicsIntegr
 :class:`~drake_admittance.hardware.lcm_io.JointCommandGuard` (joint limits, hold) →
 ``IiwaCommandSender`` → ``lcmt_iiwa_command`` out; the robot's own joint position controller
 closes the loop. The detector's measured velocity and acceleration come from the measured
-joints through :class:`~drake_admittance.hardware.lcm_io.EndEffectorFromJoints` (forward
-kinematics of our LWR 4+ model), the same ``V_WE(q, v)`` and backward difference as in the
-all-in-one simulation. The four controller blocks, the passivity monitor and the wrench guard
-are the very systems :func:`drake_admittance.diagram.MakeAdmittanceDiagram` uses.
+joints, as :class:`~drake_admittance.hardware.lcm_io.EndEffectorFromJoints` computes them
+(forward kinematics of our LWR 4+ model), inside the link monitor (an
+:class:`~drake_admittance.hardware.lcm_io.ArmLinkMonitor`), the same ``V_WE(q, v)`` and
+backward difference as in the all-in-one simulation. The four controller blocks, the
+passivity monitor and the wrench guard are the very systems
+:func:`drake_admittance.diagram.MakeAdmittanceDiagram` uses.
 """
 
 from __future__ import annotations
@@ -34,9 +36,9 @@ from drake_admittance.diagram import (
     AddWrenchGuard,
 )
 from drake_admittance.hardware.lcm_io import (
+    ArmLinkMonitor,
     Channels,
     CoreControllerSystem,
-    EndEffectorFromJoints,
     JointCommandGuard,
     LcmLinkMonitor,
     TolerantSerializer,
@@ -106,7 +108,7 @@ class AdmittanceControllerSystem:
     control_plant: object
     model: ArmModel
     link: LcmLinkMonitor
-    ee: EndEffectorFromJoints
+    ee: ArmLinkMonitor  # the link monitor: it computes the measured V_WE too
     command_guard: JointCommandGuard
     diffik: object
     admittance: object
@@ -148,16 +150,6 @@ class AdmittanceControllerSystem:
         self.link.set_initial_position(self.link.GetMyMutableContextFromRoot(root_context), q)
 
 
-def _add_ee(builder, control_plant, mon, h, frame_name=robot.EE_FRAME_NAME):
-    ee = builder.AddNamedSystem(
-        "ee_from_joints",
-        EndEffectorFromJoints(control_plant, control_plant.GetFrameByName(frame_name), h),
-    )
-    builder.Connect(mon.get_position_output_port(), ee.get_position_input_port())
-    builder.Connect(mon.get_velocity_output_port(), ee.get_velocity_input_port())
-    return ee
-
-
 def _connect_pose(builder, source, ik) -> None:
     """The reference pose into the IK: a 12-vector for the DLS IK, a ``RigidTransform`` for
     Drake's DiffIK (as ``simulate`` wires it)."""
@@ -167,9 +159,11 @@ def _connect_pose(builder, source, ik) -> None:
         builder.Connect(source.get_pose_output_port(), ik.GetInputPort("X_AE_desired"))
 
 
-def _add_link(builder, lcm, channels: Channels, link: LinkParams, h: float, q0):
+def _add_link(builder, lcm, channels: Channels, link: LinkParams, h: float, q0, model):
     """The two subscribers (tolerant serializers) and the link monitor (its period in µs set
-    to ``h``'s)."""
+    to ``h``'s), an :class:`ArmLinkMonitor` on ``model``'s frame E: the measured
+    end-effector motion of :class:`~drake_admittance.hardware.lcm_io.EndEffectorFromJoints`
+    from its own step."""
     link = dataclasses.replace(link, period_us=int(round(h * 1e6)))
     status_ser, ft_ser = TolerantSerializer(lcmt_iiwa_status), TolerantSerializer(lcmt_force_torque)
     status_sub = builder.AddNamedSystem(
@@ -178,7 +172,8 @@ def _add_link(builder, lcm, channels: Channels, link: LinkParams, h: float, q0):
     ft_sub = builder.AddNamedSystem(
         "force_torque_subscriber", LcmSubscriberSystem(channels.force_torque, ft_ser, lcm)
     )
-    mon = builder.AddNamedSystem("link_monitor", LcmLinkMonitor(link, h, q0))
+    frame = model.plant.GetFrameByName(model.frame_name)
+    mon = builder.AddNamedSystem("link_monitor", ArmLinkMonitor(link, h, q0, model.plant, frame))
     builder.Connect(status_sub.get_output_port(), mon.get_status_input_port())
     builder.Connect(ft_sub.get_output_port(), mon.get_force_torque_input_port())
     return status_sub, ft_sub, mon, status_ser, ft_ser
@@ -205,12 +200,10 @@ def _add_command(builder, lcm, channels: Channels, diffik, mon, h: float, q0, mo
     return cmd
 
 
-def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, control_plant,
-               frame_name=robot.EE_FRAME_NAME):  # fmt: skip
+def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik):
     """The CoreControllerSystem between the link monitor and DiffIK; returns
     ``(blocks, log sources)``."""
     c = scenario.controller
-    h = c.period
     noisy = any(x > 0 for x in scenario.sensor.noise_std)
     params = dataclasses.replace(
         ControllerParams.from_config(c, guard=True, noisy_sensor=noisy),
@@ -221,29 +214,27 @@ def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, c
         CoreControllerSystem(params, X_WE0.translation(), X_WE0.rotation().matrix()),
     )
     builder.Connect(mon.get_wrench_output_port(), core.GetInputPort("wrench"))
-    ee = _add_ee(builder, control_plant, mon, h, frame_name)
-    builder.Connect(ee.get_velocity_output_port(), core.GetInputPort("measured_velocity"))
-    builder.Connect(ee.get_acceleration_output_port(), core.GetInputPort("measured_acceleration"))
+    V, A = mon.get_ee_velocity_output_port(), mon.get_ee_acceleration_output_port()
+    builder.Connect(V, core.GetInputPort("measured_velocity"))
+    builder.Connect(A, core.GetInputPort("measured_acceleration"))
     builder.Connect(mon.get_fault_output_port(), core.GetInputPort("link_fault"))
-    builder.Connect(ee.get_pose_output_port(), core.GetInputPort("measured_pose"))
+    builder.Connect(mon.get_ee_pose_output_port(), core.GetInputPort("measured_pose"))
     _connect_pose(builder, core, diffik)
     o = core.output
-    blocks = {"ee": ee, "admittance": core, "tank": None, "detector": None, "adapter": None,
+    blocks = {"ee": mon, "admittance": core, "tank": None, "detector": None, "adapter": None,
               "monitor": None, "wrench_guard": None}  # fmt: skip
     # one log of the packed state (a state output: no Python per tick) instead of one per
     # output; shape_arrays unpacks it (outputs_from_state_rows)
     sources = {
-        "ee_velocity": ee.get_velocity_output_port(),
-        "ee_acceleration": ee.get_acceleration_output_port(),
-        "wrench": o("wrench"),
-        "fault": o("fault"),
+        "ee_velocity": V,
+        "ee_acceleration": A,
+        "guard": (o("guarded"), (("wrench", 6), ("fault", 1))),  # one evaluation for both
         "controller_state": core.get_state_output_port(),
     }
     return blocks, sources
 
 
-def _add_separate(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, control_plant,
-                  frame_name=robot.EE_FRAME_NAME):  # fmt: skip
+def _add_separate(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik):
     """``simulate``'s WrenchGuard and four blocks between the link monitor and DiffIK; returns
     ``(blocks, log sources)``."""
     h = scenario.controller.period
@@ -265,17 +256,17 @@ def _add_separate(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik
     builder.Connect(sensed, ctl["passivity_monitor"].GetInputPort("wrench"))
     if det.HasInputPort("wrench"):  # the robust strategy
         builder.Connect(sensed, det.GetInputPort("wrench"))
-    ee = _add_ee(builder, control_plant, mon, h, frame_name)
-    builder.Connect(ee.get_velocity_output_port(), det.GetInputPort("measured_velocity"))
-    builder.Connect(ee.get_acceleration_output_port(), det.GetInputPort("measured_acceleration"))
+    V, A = mon.get_ee_velocity_output_port(), mon.get_ee_acceleration_output_port()
+    builder.Connect(V, det.GetInputPort("measured_velocity"))
+    builder.Connect(A, det.GetInputPort("measured_acceleration"))
     tank, adapt, pm = ctl["tank"], ctl["adapter"], ctl["passivity_monitor"]
-    blocks = {"ee": ee, "admittance": adm, "tank": tank, "detector": det, "adapter": adapt,
+    blocks = {"ee": mon, "admittance": adm, "tank": tank, "detector": det, "adapter": adapt,
               "monitor": pm, "wrench_guard": guard}  # fmt: skip
     sources = {
-        "ee_velocity": ee.get_velocity_output_port(),
+        "ee_velocity": V,
         "reference_velocity": adm.get_velocity_output_port(),
         "reference_acceleration": adm.get_acceleration_output_port(),
-        "ee_acceleration": ee.get_acceleration_output_port(),
+        "ee_acceleration": A,
         "wrench": sensed,
         "fault": guard.get_fault_output_port(),
         "psi": det.get_index_output_port(),
@@ -339,28 +330,27 @@ def MakeAdmittanceController(
     model = arm_model() if model is None else model
     control_plant = model.plant
     q0 = np.array(scenario.robot.initial_positions, dtype=float)
-    status_sub, ft_sub, mon, status_ser, ft_ser = _add_link(builder, lcm, channels, link, h, q0)
+    status_sub, ft_sub, mon, status_ser, ft_ser = _add_link(
+        builder, lcm, channels, link, h, q0, model
+    )
 
     diffik, X_WE0 = AddDifferentialIK(
         builder, control_plant, q0, h, scenario.robot.ik, frame_name=model.frame_name,
         limits=(model.q_lower, model.q_upper, model.v_max),
     )  # fmt: skip
     add = _add_fused if fused else _add_separate
-    blocks, sources = add(
-        builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik, control_plant,
-        model.frame_name,
-    )  # fmt: skip
+    blocks, sources = add(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik)
     cmd = _add_command(builder, lcm, channels, diffik, mon, h, q0, model)
     loggers = {}
     if log:
+        n = q0.size
         sources.update(
             {
-                "link_fault": mon.get_fault_output_port(),
                 "command": cmd.get_command_output_port(),
                 "command_fault": cmd.get_fault_output_port(),
-                "q": mon.get_position_output_port(),
-                "v": mon.get_velocity_output_port(),
-                "tau": mon.get_torque_output_port(),
+                # q, v, tau and the link fault in one evaluation
+                "link": (mon.get_joint_log_output_port(),
+                         (("q", n), ("v", n), ("tau", n), ("link_fault", 1))),  # fmt: skip
             }
         )
         loggers = AddLoggers(builder, sources, h)

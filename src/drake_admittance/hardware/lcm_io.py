@@ -268,6 +268,88 @@ class LcmLinkMonitor(LeafSystem):
         return self._heard_out
 
 
+class ArmLinkMonitor(LcmLinkMonitor):
+    """An :class:`LcmLinkMonitor` that also gives :class:`EndEffectorFromJoints`'s outputs
+    for the joint state it reports: the same ``V_WE = J_WE(q) v``, backward difference and
+    pose, computed in the monitor's own step (one cache evaluation and one update per tick
+    for both, no port evaluations between two systems).
+
+    Extra output ports: ``ee_velocity`` (6), ``ee_acceleration`` (6), ``ee_pose`` (12),
+    as :class:`EndEffectorFromJoints`'s ``velocity``, ``acceleration``, ``pose``;
+    ``joint_log`` (``3 n + 1``): ``[position, velocity, torque, fault]`` in one vector (what
+    the log records of the link, one evaluation instead of four).
+
+    Args:
+        params, period, q0: as :class:`LcmLinkMonitor`.
+        plant, frame_E: as :class:`EndEffectorFromJoints` (the controller's model).
+    """
+
+    def __init__(self, params: core.LinkParams, period: float, q0, plant, frame_E):
+        super().__init__(params, period, q0)
+        self._plant, self._plant_context, self._E = plant, plant.CreateDefaultContext(), frame_E
+        self._W, self._zero = plant.world_frame(), np.zeros(3)  # (read-only, per system)
+        self._V_prev = self.DeclareDiscreteState(6)  # V_WE of the tick before (0: at rest)
+        prereq = {self._status.ticket(), self._ft.ticket(), self._late_in.ticket(),
+                  self.xd_ticket(), self.time_ticket()}  # fmt: skip
+        self._ee_V_out = self.DeclareVectorOutputPort(
+            "ee_velocity", 6, lambda c, o: o.SetFromVector(self._step_cache.Eval(c)[6]),
+            prerequisites_of_calc=prereq,
+        )  # fmt: skip
+        self._ee_A_out = self.DeclareVectorOutputPort(
+            "ee_acceleration", 6, self._calc_ee_A, prerequisites_of_calc=prereq
+        )
+        self._ee_pose_out = self.DeclareVectorOutputPort(
+            "ee_pose", 12, self._calc_ee_pose, prerequisites_of_calc=prereq
+        )
+        self._joint_log_out = self.DeclareVectorOutputPort(
+            "joint_log", 3 * params.num_joints + 1, self._calc_joint_log,
+            prerequisites_of_calc=prereq,
+        )  # fmt: skip
+
+    def _calc_step(self, context, value):
+        super()._calc_step(context, value)
+        step = value.get_value()
+        p, pc = self._plant, self._plant_context
+        p.SetPositions(pc, step[0])
+        J = p.CalcJacobianSpatialVelocity(
+            pc, JacobianWrtVariable.kV, self._E, self._zero, self._W, self._W
+        )
+        value.set_value((*step, J @ step[1]))  # (q, v, torque, wrench, code, next, V_WE)
+
+    def _calc_ee_A(self, context, output):
+        V_prev = context.get_discrete_state(self._V_prev).value()
+        output.SetFromVector((self._step_cache.Eval(context)[6] - V_prev) / self._h)
+
+    def _calc_ee_pose(self, context, output):
+        p, pc = self._plant, self._plant_context
+        p.SetPositions(pc, self._step_cache.Eval(context)[0])
+        X = self._E.CalcPoseInWorld(pc)
+        output.SetFromVector(np.r_[X.translation(), X.rotation().matrix().reshape(9)])
+
+    def _calc_joint_log(self, context, output):
+        q, v, tau, _, code = self._step_cache.Eval(context)[:5]
+        x, n = output.get_mutable_value(), self._params.num_joints
+        x[:n], x[n : 2 * n], x[2 * n : 3 * n], x[3 * n] = q, v, tau, code
+
+    def _update(self, context, discrete_state):
+        step = self._step_cache.Eval(context)
+        core.link_state_to_vector(step[5], discrete_state.get_mutable_value(self._x))
+        discrete_state.set_value(self._V_prev, step[6])
+
+    def get_ee_velocity_output_port(self):
+        return self._ee_V_out
+
+    def get_ee_acceleration_output_port(self):
+        return self._ee_A_out
+
+    def get_ee_pose_output_port(self):
+        return self._ee_pose_out
+
+    def get_joint_log_output_port(self):
+        """``[position (n), velocity (n), torque (n), fault (1)]``."""
+        return self._joint_log_out
+
+
 class EndEffectorFromJoints(LeafSystem):
     """Measured end-effector motion from measured joints, by forward kinematics of ``plant``.
 
@@ -564,6 +646,7 @@ class WrenchToForceTorque(LeafSystem):
 
 
 __all__ = [
+    "ArmLinkMonitor",
     "COMMAND_CLAMPED",
     "COMMAND_HELD",
     "COMMAND_NON_FINITE",
@@ -628,7 +711,8 @@ class CoreControllerSystem(LeafSystem):
     ``acceleration``, ``kinetic_energy``, ``index`` (ψ), ``detected``,
     ``inertia``, ``damping``, ``tank_energy``, ``deficit``, ``port_work``, ``margin``;
     ``wrench`` (6) and ``fault`` (1): the guarded wrench of this tick and the guard's code
-    (from the input and the state: no delay, as the ``WrenchGuard``).
+    (from the input and the state: no delay, as the ``WrenchGuard``); ``guarded`` (7): both
+    in one vector (one evaluation for the log).
 
     Args:
         params: a :class:`drake_admittance.core.controller.ControllerParams` with a guard.
@@ -724,6 +808,14 @@ class CoreControllerSystem(LeafSystem):
             "fault", 1, lambda c, o: o.SetAtIndex(0, float(self._guard_cache.Eval(c)[1])),
             prerequisites_of_calc=fin,
         )  # fmt: skip
+        self._out["guarded"] = self.DeclareVectorOutputPort(  # both in one (for the log)
+            "guarded", 7, self._calc_guarded, prerequisites_of_calc=fin
+        )
+
+    def _calc_guarded(self, context, output):
+        F, fault = self._guard_cache.Eval(context)[:2]
+        x = output.get_mutable_value()
+        x[:6], x[6] = F, fault
 
     def _calc_guard(self, context, value):
         s = self._state_cache.Eval(context)
