@@ -247,7 +247,9 @@ def run_event_loopback(
     c = scenario.controller
     st = MakeHardwareSim(scenario, lcm, forced=True)
     link = LinkParams.from_seconds(c.period) if link is None else link
-    ctl = MakeAdmittanceController(scenario, lcm, link=link)
+    # no LcmInterfaceSystem, as in the control session: the loop takes the messages in
+    # (StatusDriven.poll; hardware-sim's own interface system hands it the commands)
+    ctl = MakeAdmittanceController(scenario, lcm, link=link, lcm_interface=False)
     ssim, csim = Simulator(st.diagram), Simulator(ctl.diagram)
     sctx, cctx = ssim.get_mutable_context(), csim.get_mutable_context()
     st.initialize_context(sctx)
