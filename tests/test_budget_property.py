@@ -309,7 +309,8 @@ STEP_FUNCTIONS = {
              "_probe", "event_candidates", "_held_and_slow", "_decayed", "raised_by_event"),
         ad: ("guarded_increment", "_spend"),
     },  # fmt: skip
-    "scheduled": {sch: ("scheduled_step", "estimate_step", "_estimate_probe", "_biquad"),
+    "scheduled": {sch: ("scheduled_step", "_lift", "estimate_step", "_estimate_probe",
+                        "_biquad"),
                   ad: ("guarded_increment", "_spend")},  # fmt: skip
 }
 

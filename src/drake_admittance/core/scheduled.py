@@ -16,10 +16,12 @@ the oscillation a stiffening arm would start does not start:
 ``K̂`` enters where it exceeds what ``m(0)`` holds by two standard errors, and for the
 estimator's memory after ψ > ε (the arm stiffened; its changing motion, not noise, then
 fills the standard error). While ψ > ε grows past its largest value of the detection where
-``K̂`` reads an arm softer than ``m(0)`` holds (a fit a fast stiffening has broken), the
-oscillation itself says the arm is at least as stiff as the present inertia holds: then
-``m* ≥ ρ m``. A fall is scaled by the fit's confidence ``c`` (the probe's share of the band
-motion): the inertia comes back only as far as the estimate sees the relaxed arm.
+``K̂`` asks for less than ``ρ m`` (a fit lagging or broken by a fast stiffening), the
+oscillation itself says the arm is at least as stiff as the present inertia holds: the
+target is lifted to ``max(ρ, ψ/ψ₀) m`` (ψ₀: ψ at the last lift, ε at the first), at most
+once per loop lag ``T``, and kept for the detection. A fall is scaled by the fit's
+confidence ``c`` (the probe's share of the band motion): the inertia comes back only as far
+as the estimate sees the relaxed arm.
 
 **The estimator.** The arm is a spring-damper on the hand's intended motion,
 ``F = K_h (x_h − x) + D_h (ẋ_h − ẋ)``; the intended motion is slow (below ~2 Hz), so above
@@ -466,6 +468,31 @@ def _estimate_probe(p: ScheduledParams, est, delay, measured_velocity, wrench):
     return e, d, np.array(K6), np.array(D6), np.array(C6)
 
 
+def _lift(p: ScheduledParams, est: np.ndarray, fresh: bool, psi: float, K, m) -> np.ndarray:
+    """During a detection (``fresh``: its first tick), the target's floor [kg·m², kg] (6,);
+    updates ``est`` rows 40–43 in place (they mean something only during a detection).
+
+    The detection's largest ψ so far: a larger one means the oscillation still grows, so the
+    loop is past its limit and the arm at least as stiff as the one the present inertia
+    ``m`` holds. Where ``K̂`` says less (a fit lagging or broken by a fast change: its
+    target is below ρ m), it contradicts the oscillation: the floor is then lifted, at most
+    once per loop lag T (the time the loop takes to show what the last lift did), to ρ m or
+    by as much as the oscillation grew since the last lift (ψ over ψ then; over ε at the
+    first), and kept for the detection."""
+    peak = 0.0 if fresh else float(est[40, 0])
+    grows = psi > p.threshold and psi > peak
+    est[40] = max(peak, psi)
+    since = p.lag if fresh else est[42] + p.period  # a first lift needs no wait
+    base = np.full(6, p.threshold) if fresh else est[43]  # ψ at the last lift
+    short = p.critical_gain * K < p.stability_margin * m  # K̂ holds no more than m does
+    lift = grows & short & (since >= p.lag - 0.5 * p.period) & (p.mask > 0)
+    kept = np.zeros(6) if fresh else est[41]
+    rise = np.maximum(p.stability_margin, psi / base) * m
+    floor = np.where(lift, np.maximum(rise, kept), kept)
+    est[41], est[42], est[43] = floor, np.where(lift, 0.0, since), np.where(lift, psi, base)
+    return floor
+
+
 def scheduled_step(
     params: ScheduledParams,
     state: ScheduledState,
@@ -502,25 +529,10 @@ def scheduled_step(
     # of K̂ (the noise of a relaxed arm's estimate makes the robot no heavier), and for the
     # estimator's memory after ψ > ε (the paper's detector: the arm stiffened, and the
     # residual of its changing motion, not noise, then fills K̂'s standard error)
-    trust = p.estimator_time if psi > p.threshold else max(float(est[39, 0]) - p.period, 0.0)
-    # the detection's largest ψ so far (reset once it has ended): a larger one means the
-    # oscillation still grows, so the loop is past its limit and the arm at least as stiff
-    # as the one the present inertia holds. Where K̂ says less (a fit lagging or broken by a
-    # fast change: its target is below ρ m), it contradicts the oscillation: the target is
-    # then lifted, at most once per loop lag T (the time the loop takes to show what the
-    # last lift did), to ρ m or by as much as the oscillation grew since the last lift
-    # (ψ over ψ then; over ε at the first), and kept for the detection
-    fresh = float(est[39, 0]) <= 0.0 and trust > 0.0
-    peak = 0.0 if fresh else float(est[40, 0])
-    grows = psi > p.threshold and psi > peak
-    est[39], est[40] = trust, (max(peak, psi) if trust > 0.0 else 0.0)
-    since = np.where(fresh, p.lag, est[42] + p.period)  # a first lift needs no wait
-    base = np.where(fresh | (est[43] <= 0.0), p.threshold, est[43])  # ψ at the last lift
-    short = p.critical_gain * K < p.stability_margin * m  # K̂ holds no more than m does
-    lift = grows & short & (since >= p.lag - 0.5 * p.period) & (p.mask > 0)
-    rise = np.maximum(p.stability_margin, psi / base) * m
-    floor = np.where(lift, np.maximum(rise, est[41]), est[41]) if trust > 0.0 else np.zeros(6)
-    est[41], est[42], est[43] = floor, np.where(lift, 0.0, since), np.where(lift, psi, base)
+    was = float(est[39, 0])  # the trust left at the tick before
+    trust = p.estimator_time if psi > p.threshold else max(was - p.period, 0.0)
+    est[39] = trust
+    floor = _lift(p, est, was <= 0.0, psi, K, m) if trust > 0.0 else np.zeros(6)
     sure = K - 2.0 * est[38] > p.nominal_stiffness
     use = sure | (trust > 0.0) | (p.probe_amplitude <= 0.0)
     K_law = np.maximum(np.where(use, K, 0.0), 0.0)
