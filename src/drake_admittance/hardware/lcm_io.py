@@ -268,6 +268,30 @@ class LcmLinkMonitor(LeafSystem):
         return self._heard_out
 
 
+class _EndEffectorKinematics:
+    """Forward kinematics of frame ``E`` of ``plant`` for the two systems that report the
+    measured end-effector motion (:class:`ArmLinkMonitor`, :class:`EndEffectorFromJoints`);
+    the plant context is scratch space, overwritten by each call."""
+
+    def __init__(self, plant, frame_E):
+        self._plant, self._context, self._E = plant, plant.CreateDefaultContext(), frame_E
+        self._W, self._zero = plant.world_frame(), np.zeros(3)
+
+    def velocity(self, q, v) -> np.ndarray:
+        """``V_WE = J_WE(q) v`` [rad/s, m/s] (6,)."""
+        self._plant.SetPositions(self._context, q)
+        J = self._plant.CalcJacobianSpatialVelocity(
+            self._context, JacobianWrtVariable.kV, self._E, self._zero, self._W, self._W
+        )
+        return J @ v
+
+    def pose(self, q) -> np.ndarray:
+        """``[p_WE (3) [m], R_WE row by row (9)]`` (12,)."""
+        self._plant.SetPositions(self._context, q)
+        X = self._E.CalcPoseInWorld(self._context)
+        return np.r_[X.translation(), X.rotation().matrix().reshape(9)]
+
+
 class ArmLinkMonitor(LcmLinkMonitor):
     """An :class:`LcmLinkMonitor` that also gives :class:`EndEffectorFromJoints`'s outputs
     for the joint state it reports: the same ``V_WE = J_WE(q) v``, backward difference and
@@ -286,8 +310,7 @@ class ArmLinkMonitor(LcmLinkMonitor):
 
     def __init__(self, params: core.LinkParams, period: float, q0, plant, frame_E):
         super().__init__(params, period, q0)
-        self._plant, self._plant_context, self._E = plant, plant.CreateDefaultContext(), frame_E
-        self._W, self._zero = plant.world_frame(), np.zeros(3)  # (read-only, per system)
+        self._kin = _EndEffectorKinematics(plant, frame_E)
         self._V_prev = self.DeclareDiscreteState(6)  # V_WE of the tick before (0: at rest)
         prereq = {self._status.ticket(), self._ft.ticket(), self._late_in.ticket(),
                   self.xd_ticket(), self.time_ticket()}  # fmt: skip
@@ -309,22 +332,14 @@ class ArmLinkMonitor(LcmLinkMonitor):
     def _calc_step(self, context, value):
         super()._calc_step(context, value)
         step = value.get_value()
-        p, pc = self._plant, self._plant_context
-        p.SetPositions(pc, step[0])
-        J = p.CalcJacobianSpatialVelocity(
-            pc, JacobianWrtVariable.kV, self._E, self._zero, self._W, self._W
-        )
-        value.set_value((*step, J @ step[1]))  # (q, v, torque, wrench, code, next, V_WE)
+        value.set_value((*step, self._kin.velocity(step[0], step[1])))  # (…, next, V_WE)
 
     def _calc_ee_A(self, context, output):
         V_prev = context.get_discrete_state(self._V_prev).value()
         output.SetFromVector((self._step_cache.Eval(context)[6] - V_prev) / self._h)
 
     def _calc_ee_pose(self, context, output):
-        p, pc = self._plant, self._plant_context
-        p.SetPositions(pc, self._step_cache.Eval(context)[0])
-        X = self._E.CalcPoseInWorld(pc)
-        output.SetFromVector(np.r_[X.translation(), X.rotation().matrix().reshape(9)])
+        output.SetFromVector(self._kin.pose(self._step_cache.Eval(context)[0]))
 
     def _calc_joint_log(self, context, output):
         q, v, tau, _, code = self._step_cache.Eval(context)[:5]
@@ -371,11 +386,8 @@ class EndEffectorFromJoints(LeafSystem):
 
     def __init__(self, plant, frame_E, period: float):
         super().__init__()
-        self._plant = plant
-        self._plant_context = plant.CreateDefaultContext()
-        self._E = frame_E
+        self._kin = _EndEffectorKinematics(plant, frame_E)
         self._h = float(period)
-        self._W, self._zero = plant.world_frame(), np.zeros(3)  # (read-only, per system)
         n = plant.num_positions()
         self._q = self.DeclareVectorInputPort("position", n)
         self._v = self.DeclareVectorInputPort("velocity", n)
@@ -406,18 +418,10 @@ class EndEffectorFromJoints(LeafSystem):
         )
 
     def _calc_V(self, context, value):
-        p, pc = self._plant, self._plant_context
-        p.SetPositions(pc, self._q.Eval(context))
-        J = p.CalcJacobianSpatialVelocity(
-            pc, JacobianWrtVariable.kV, self._E, self._zero, self._W, self._W
-        )
-        value.set_value(J @ self._v.Eval(context))
+        value.set_value(self._kin.velocity(self._q.Eval(context), self._v.Eval(context)))
 
     def _calc_pose(self, context, output):
-        p, pc = self._plant, self._plant_context
-        p.SetPositions(pc, self._q.Eval(context))
-        X = self._E.CalcPoseInWorld(pc)
-        output.SetFromVector(np.r_[X.translation(), X.rotation().matrix().reshape(9)])
+        output.SetFromVector(self._kin.pose(self._q.Eval(context)))
 
     def _calc_A(self, context, output):
         V_prev = context.get_discrete_state(self._V_prev).value()
