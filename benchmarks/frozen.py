@@ -367,6 +367,8 @@ SET_STATUS = {
                 "once, and what it showed shaped the lift's rate since: a training set.",
     "frozen_i": "This set was written before `scheduled`'s present rules and never tuned on: "
                 "the test set.",
+    "frozen_j": "This set was written after `frozen_i` had judged `scheduled` and before any "
+                "change since; never tuned on: the test set.",
 }  # fmt: skip
 
 HEADER = """# robust, paper, scheduled and scheduled-d side by side

@@ -1,0 +1,26 @@
+# Calibration run of the frozen pair `j03_y_z_soft_loop`: 60 s of its relaxed arm and hand motion after a 2 s fade-in, nominal m(0), d(0). Units: s, m, rad, Hz, N/m, N*s/m, N*m/rad, N*m*s/rad, kg, kg*m^2.
+name: j03_y_z_soft_loop_calibration
+description: "60 s relaxed guiding for j03_y_z_soft_loop"
+duration: 62.0
+human:
+  relaxed_stiffness: [0, 0, 0, 0, 250, 250]
+  stiff_stiffness: [0, 0, 0, 0, 250, 250]
+  relaxed_damping: [0, 0, 0, 0, 18, 18]
+  stiff_damping: [0, 0, 0, 0, 18, 18]
+  episodes: []
+  motion:
+    amplitudes:
+      - [0, 0, 0, 0, 0.04, 0.03]
+      - [0, 0, 0, 0, 0.012, 0.01]
+    frequencies: [0.25, 0.75]
+    phases: [0, 1.1]
+    ramp_in: 2
+robot:
+  position_loop_frequency: 25
+  reference_bandwidth: 9
+  command_delay_ticks: 2
+sensor:
+  seed: 1003
+controller:
+  active_dofs: [false, false, false, false, true, true]
+  adaptation: false
