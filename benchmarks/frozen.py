@@ -10,7 +10,7 @@ stiffening scenario with its shipped calibration run goes through the user's wor
 2. ``drake-admittance tune`` on each (the tail model for ``robust`` and ``scheduled``, the
    lognormal for ``paper``);
 3. for a scenario on another position loop, ``drake-admittance identify`` (its
-   ``robot.loop_lag``, which ``scheduled`` reads); then the scenario with each strategy and
+   ``robot.stability_limit``, which ``scheduled`` reads); then the scenario with each strategy and
    its ε;
 4. one table per window against the targets.
 
@@ -82,10 +82,10 @@ def _tune(run: pathlib.Path, model: str) -> float:
     return float(r["epsilon"])
 
 
-def _loop_lag(spec: str, out: pathlib.Path, reuse: bool):
-    """``drake-admittance identify``'s ``robot.loop_lag`` for a scenario whose robot or
-    sensor differs from the shipped LWR 4+ loop (None: the shipped values hold), cached in
-    ``out/identify.json``."""
+def _loop_limit(spec: str, out: pathlib.Path, reuse: bool):
+    """``drake-admittance identify``'s ``robot.stability_limit`` of the active DOFs (as
+    dotted overrides) for a scenario whose robot or sensor differs from the shipped LWR 4+
+    loop (None: the shipped values hold), cached in ``out/identify.json``."""
     from drake_admittance.scenario import RobotParams, SensorParams
 
     s = _load(spec)
@@ -97,15 +97,15 @@ def _loop_lag(spec: str, out: pathlib.Path, reuse: bool):
     ) and s.controller.period == 1e-3  # fmt: skip
     if same:
         return None
-    cache = out / "identify.json"
-    if reuse and cache.is_file():
-        return json.loads(cache.read_text())["loop_lag"]
-    from drake_admittance.identify import identify
+    from drake_admittance.identify import _limit_overrides, identify
 
-    result = identify(s, workers=2, progress=False)
-    out.mkdir(parents=True, exist_ok=True)
-    cache.write_text(json.dumps(result, indent=1, default=float))
-    return result["loop_lag"]
+    cache = out / "identify.json"
+    result = json.loads(cache.read_text()) if reuse and cache.is_file() else None
+    if result is None or "stability_limit" not in result:
+        result = identify(s, workers=2, progress=False)
+        out.mkdir(parents=True, exist_ok=True)
+        cache.write_text(json.dumps(result, indent=1, default=float))
+    return _limit_overrides(result["stability_limit"])
 
 
 def _pairs(only, folder: pathlib.Path = FROZEN, shipped: bool = True):
@@ -265,12 +265,12 @@ def main(argv=None) -> int:
                 "scheduled": _tune(cal / "scheduled", "tail"),
             }
             eps[name]["scheduled-d"] = eps[name]["scheduled"]  # the same calibration run
-            lag = _loop_lag(spec, base, args.reuse)  # identify, for another loop
+            lag = _loop_limit(spec, base, args.reuse)  # identify, for another loop
             for strat in STRATEGIES:
                 ch = {**CHANGES[strat], "controller.adaptation": True,
                       "controller.threshold": eps[name][strat]}  # fmt: skip
                 if lag is not None:
-                    ch["robot.loop_lag"] = [float(v) for v in lag]
+                    ch.update(lag)
                 jobs.append((spec, ch, str(base / strat), args.reuse))
         list(ex.map(_simulate, jobs))
         if not args.no_inertia_check:
@@ -365,8 +365,9 @@ SET_STATUS = {
                 "detection rules since: a training set.",
     "frozen_h": "This set was written before `scheduled`'s detection rules; it judged them "
                 "once, and what it showed shaped the lift's rate since: a training set.",
-    "frozen_i": "This set was written before `scheduled`'s present rules and never tuned on: "
-                "the test set.",
+    "frozen_i": "This set was written before `scheduled`'s measured stability limit; it "
+                "judged the rules before it once, and what it showed shaped the limit: a "
+                "training set.",
     "frozen_j": "This set was written after `frozen_i` had judged `scheduled` and before any "
                 "change since; never tuned on: the test set.",
 }  # fmt: skip

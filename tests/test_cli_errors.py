@@ -57,7 +57,8 @@ BAD_SCENARIOS = {
         "faults:\n  events:\n    - {kind: nan, start: 1.0, duration: -0.1}\n",
         ["faults.events[0].duration", "non-negative"],
     ),
-    "one loop lag": ("robot:\n  loop_lag: [0.02]\n", ["robot.loop_lag", "2 positive"]),
+    "a negative loop lag": ("robot:\n  stability_limit: {z: {lag: -0.02}}\n",
+                            ["robot.stability_limit.z.lag", "positive"]),
     "YAML syntax error": ("duration: [1\n", ["line", "column"]),
     "not a mapping": ("- 1\n- 2\n", ["mapping"]),
 }

@@ -2,6 +2,7 @@
 synthetic data with a known answer; the scenario it writes; a slow closed-loop test that a
 slower, more delayed position loop gets a larger lag than the shipped one."""
 
+import dataclasses
 import json
 import math
 
@@ -208,7 +209,8 @@ def _synthetic_curves(T=0.025, Kp=None, nan_at=None):
     grids = {"translational": [500.0, 2000.0, 5000.0], "rotational": [5.0, 20.0, 80.0]}
     kinds, curves = {}, []
     for kind, Ks in grids.items():
-        kinds[kind] = {"dof": "x" if kind == "translational" else "rz", "stiffness": Ks,
+        name = "x" if kind == "translational" else "rz"
+        kinds[name] = {"dof": name, "stiffness": Ks,
                        "damping_ratios": [10.0, 5.0], "static_loop_stiffness": 1.3 * Kp[kind],
                        "check_hand_damping": 1.0}  # fmt: skip
         for K in Ks:
@@ -216,7 +218,7 @@ def _synthetic_curves(T=0.025, Kp=None, nan_at=None):
                 m = (T * K * Kp[kind] / (K + Kp[kind]) - 0.5 * D) / R
                 if nan_at == (kind, K, R, D):
                     m = math.nan
-                curves.append({"kind": kind, "stiffness": K, "damping_ratio": R,
+                curves.append({"kind": name, "stiffness": K, "damping_ratio": R,
                                "hand_damping": D, "m_crit": m, "runs": [{}] * 4,
                                "samples": [(0.98 * m, 0.1), (1.02 * m, -0.1)]})  # fmt: skip
     return kinds, curves
@@ -227,8 +229,8 @@ def test_summary_and_table_of_known_curves():
 
     kinds, curves = _synthetic_curves()
     r = ident.summarize(load_scenario("fig2"), kinds, curves, wall=1.0, quick=False, workers=2)
-    for kind, Kp in (("translational", 1e4), ("rotational", 60.0)):
-        k = r["kinds"][kind]
+    for name, Kp in (("x", 1e4), ("rz", 60.0)):
+        k = r["dofs"][name]
         assert k["series"]["lag"] == pytest.approx(0.025, rel=0.01)
         assert k["series"]["loop_stiffness"] == pytest.approx(Kp, rel=0.03)
         assert k["lag_ratio_difference"] == pytest.approx(0.0, abs=1e-12)  # m ∝ 1/R_d
@@ -237,10 +239,13 @@ def test_summary_and_table_of_known_curves():
         assert min(need) < k["lag"] < max(need) and k["max_relative"] > 0.05
         # half of D_h helps, as built
         assert [c["damping_share"] for c in k["hand_damping_check"]] == pytest.approx([0.5] * 3)
-    assert r["loop_lag"] == [r["kinds"]["rotational"]["lag"], r["kinds"]["translational"]["lag"]]
+        lim = r["stability_limit"][name]
+        assert lim["lag"] == k["series"]["lag"] and lim["damping_share"] == pytest.approx([0.5] * 3)
+        assert lim["stiffness"] == [c["stiffness"] for c in k["hand_damping_check"]]
+    assert sorted(r["stability_limit"]) == ["rz", "x"]
     assert r["runs"] == 4 * len(curves)
     text = format_table(r)
-    assert "robot.loop_lag" in text and "K_p" in text
+    assert "robot.stability_limit: {" in text and "K_p" in text
     json.dumps(ident.jsonable(r), allow_nan=False)  # strict JSON
 
 
@@ -249,7 +254,7 @@ def test_summary_survives_an_unmeasured_point():
 
     kinds, curves = _synthetic_curves(nan_at=("rotational", 20.0, 5.0, 0.0))
     r = ident.summarize(load_scenario("fig2"), kinds, curves, wall=1.0, quick=False, workers=2)
-    row = r["kinds"]["rotational"]["rows"][1]
+    row = r["dofs"]["rz"]["rows"][1]
     assert math.isnan(row["m_crit"][1]) and math.isfinite(row["m_crit"][0])
     assert "—" in format_table(json.loads(json.dumps(ident.jsonable(r))))
 
@@ -257,25 +262,39 @@ def test_summary_survives_an_unmeasured_point():
 # --- the scenario it writes ---------------------------------------------------------------
 
 
+LIMITS = {"x": {"lag": 0.0234, "loop_stiffness": 8000.0, "stiffness": [500.0, 2000.0],
+                 "damping_share": [0.1, 0.5]},
+          "rz": {"lag": 0.0123, "loop_stiffness": 40.0, "stiffness": [20.0],
+                 "damping_share": [-0.05]}}  # fmt: skip
+
+
+def _limits_of(s):
+    return {n: dataclasses.asdict(getattr(s.robot.stability_limit, n)) for n in LIMITS}
+
+
 @pytest.mark.parametrize(
     "text",
     [
         "name: a\nduration: 2.0\n",
         "name: b\nrobot:\n  position_loop_frequency: 20  # Hz\nsensor:\n  delay_ticks: 2\n",
-        "# head\nrobot:\n    loop_lag: [0.1, 0.1]\n    command_delay_ticks: 3\n",
-        "robot:\n  loop_lag:\n    - 0.1\n    - 0.1\n  command_delay_ticks: 3\n",
+        "# head\nrobot:\n    stability_limit: {x: {lag: 0.1}}\n    command_delay_ticks: 3\n",
+        "robot:\n  stability_limit:\n    x:\n      lag: 0.1\n  command_delay_ticks: 3\n",
     ],
 )
-def test_written_scenario_loads_with_the_lag_and_keeps_the_rest(tmp_path, text):
+def test_written_scenario_loads_with_the_limit_and_keeps_the_rest(tmp_path, text):
     src = tmp_path / "src.yaml"
     src.write_text(text)
     out = tmp_path / "out.yaml"
-    ident.write_scenario(src, [0.0123, 0.0234], out)
+    ident.write_scenario(src, LIMITS, out)
     before, after = load_scenario(src), load_scenario(out)
-    assert after.robot.loop_lag == pytest.approx([0.0123, 0.0234], rel=1e-3)
-    assert with_overrides(after, **{"robot.loop_lag": before.robot.loop_lag}) == before
+    for n, d in _limits_of(after).items():
+        for k, v in d.items():
+            assert v == pytest.approx(LIMITS[n][k], rel=1e-3), (n, k)
+    back = ident._limit_overrides(_limits_of(before))
+    assert with_overrides(after, **back) == before  # nothing else changed
+    assert after.robot.stability_limit.y == before.robot.stability_limit.y  # not measured
     for line in text.splitlines():  # a text edit: comments and other fields stay
-        if "loop_lag" not in line and not line.strip().startswith("- 0.1"):
+        if "stability_limit" not in line and "x:" not in line and "lag: 0.1" not in line:
             assert line in out.read_text()
 
 
@@ -283,23 +302,32 @@ def test_flow_style_robot_falls_back_to_a_full_dump(tmp_path):
     src = tmp_path / "src.yaml"
     src.write_text("robot: {command_delay_ticks: 2}\n")
     out = tmp_path / "out.yaml"
-    ident.write_scenario(src, [0.03, 0.04], out)
+    ident.write_scenario(src, LIMITS, out)
     s = load_scenario(out)
-    assert s.robot.loop_lag == pytest.approx([0.03, 0.04]) and s.robot.command_delay_ticks == 2
+    assert s.robot.stability_limit.x.lag == pytest.approx(0.0234)
+    assert s.robot.command_delay_ticks == 2
 
 
 # --- the field and the command's bad input ------------------------------------------------
 
 
-@pytest.mark.parametrize("bad", [[0.02], [0.02, 0.0], [0.02, -1.0], [0.02, math.inf]])
-def test_loop_lag_is_validated(bad):
-    with pytest.raises(ValueError, match=r"robot\.loop_lag"):
-        with_overrides(load_scenario("fig2"), **{"robot.loop_lag": bad})
+@pytest.mark.parametrize(
+    "key, bad",
+    [("lag", 0.0), ("lag", -1.0), ("loop_stiffness", math.inf), ("stiffness", [2000.0, 500.0]),
+     ("damping_share", [0.1]), ("damping_share", [0.1, 0.5, 1.5])],
+)  # fmt: skip
+def test_stability_limit_is_validated(key, bad):
+    with pytest.raises(ValueError, match=rf"robot\.stability_limit\.z\.{key}"):
+        with_overrides(load_scenario("fig2"), **{f"robot.stability_limit.z.{key}": bad})
 
 
-def test_default_loop_lag_is_two_positive_lags():
-    lag = RobotParams().loop_lag
-    assert len(lag) == 2 and all(0.005 < v < 0.1 for v in lag)
+def test_default_limit_is_the_lwr_loop_per_dof():
+    lim = RobotParams().stability_limit
+    for n in ("rx", "ry", "rz", "x", "y", "z"):
+        d = getattr(lim, n)
+        assert 0.005 < d.lag < 0.1 and d.loop_stiffness > 0 and len(d.stiffness) == 3
+    # along z the arm's pose makes the loop far stiffer at E than along x
+    assert lim.z.loop_stiffness > 5 * lim.x.loop_stiffness
 
 
 @pytest.mark.parametrize(
@@ -319,10 +347,10 @@ def test_bad_arguments_exit_2_naming_them(argv, words, capsys):
 
 def test_bad_scenario_field_exits_2_naming_it(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
-    bad.write_text("robot:\n  loop_lag: [0.02, -0.01]\n")
+    bad.write_text("robot:\n  stability_limit: {x: {lag: -0.01}}\n")
     assert cli.main(["identify", "--scenario", str(bad)]) == 2
     err = capsys.readouterr().err
-    assert "robot.loop_lag" in err and len(err.strip().splitlines()) == 1
+    assert "robot.stability_limit.x.lag" in err and len(err.strip().splitlines()) == 1
 
 
 # --- closed loop --------------------------------------------------------------------------
@@ -357,15 +385,14 @@ def test_a_slower_more_delayed_loop_gets_a_larger_lag(tmp_path, capsys):
     # the loop's parts add 50 % of lag (2ζ/ω: 27.9 vs 18.6 ms and 11.1 vs 7.4 ms, 5 vs 2
     # ticks of delay); the law with the loop's own stiffness in series sees it on both kinds
     # (measured 37.1 vs 25.1 ms along x, 37.5 vs 25.2 ms about z)
-    for kind in ("translational", "rotational"):
-        s, d = slow["kinds"][kind], default["kinds"][kind]
-        assert s["series"]["lag"] > 1.3 * d["series"]["lag"], kind
+    for name in ("x", "rz"):  # a default scenario measures x and rz
+        s, d = slow["dofs"][name], default["dofs"][name]
+        assert s["series"]["lag"] > 1.3 * d["series"]["lag"], name
         assert s["series"]["max_relative"] < 0.05 and d["series"]["max_relative"] < 0.05
         # the 20 Hz loop is also (20/30)² as stiff: K_p 4.3 vs 10.0 kN/m, 26 vs 61 N·m/rad
-        assert s["series"]["loop_stiffness"] < 0.6 * d["series"]["loop_stiffness"], kind
+        assert s["series"]["loop_stiffness"] < 0.6 * d["series"]["loop_stiffness"], name
         assert all(m is not None and m > 0 for row in s["rows"] for m in row["m_crit"])
-    # the plain rule's T (robot.loop_lag) grows along x (23.5 vs 20.2 ms); about z the softer
-    # wrist loop cancels the longer lag on this grid (17.7 vs 17.3 ms, docs/identify.md)
-    assert slow["loop_lag"][1] > 1.1 * default["loop_lag"][1]
-    assert load_scenario(out).robot.loop_lag == pytest.approx(slow["loop_lag"], rel=1e-3)
+    written = load_scenario(out).robot.stability_limit
+    assert written.x.lag == pytest.approx(slow["stability_limit"]["x"]["lag"], rel=1e-3)
+    assert written.x.damping_share == [0.0]  # quick: no hand-damping check, the safe side
     assert load_scenario(out).robot.position_loop_frequency == 20

@@ -220,6 +220,42 @@ def test_a_growing_oscillation_the_fit_does_not_explain_lifts_the_target_once_pe
     assert p.critical_gain[X] * 2000.0 > p.stability_margin * 2.0
 
 
+def test_the_law_is_the_measured_limit_with_the_loop_in_series_and_the_hands_damping():
+    """``ρ m_c = ρ (T K K_p/(K + K_p) − s(K) D)/R_d``, ``s`` linear between the measured
+    points and constant beyond; negative K or D read as 0, a negative need as 0; without
+    ``K_p`` and shares it is the plain ``ρ K T/R_d``."""
+    p = params(loop_lag=(0.02, 0.025), loop_stiffness=(60.0, 1e4),
+               damping_share=(((20.0, 0.2),), ((500.0, 0.1), (2000.0, 0.5))))  # fmt: skip
+    rho, R = p.stability_margin, 10.0
+    for K, D, s in ((1000.0, 30.0, 0.1 + 0.4 * 500 / 1500), (300.0, 20.0, 0.1),
+                    (4000.0, 50.0, 0.5), (100.0, 200.0, 0.1)):  # fmt: skip
+        Keff = K * 1e4 / (K + 1e4)
+        want = rho * max(0.025 * Keff - s * D, 0.0) / R
+        got = sc.critical_inertia(p, np.full(6, K), np.full(6, D))
+        assert got[X] == pytest.approx(want, rel=1e-12)
+        assert np.all(got[[0, 1, 2, 4, 5]] == 0.0)  # inactive
+    assert sc.critical_inertia(p, np.full(6, -5.0), np.full(6, 10.0))[X] == 0.0
+    plain = params()
+    assert sc.critical_inertia(plain, np.full(6, 1500.0), np.full(6, 40.0))[X] == pytest.approx(
+        plain.critical_gain[X] * 1500.0, rel=1e-12)  # fmt: skip
+
+
+def test_the_scenarios_limit_is_per_dof():
+    """Each DOF gets its own measured limit: along z the shipped loop is ~9× stiffer at E
+    than along x, so the same arm needs more inertia there."""
+    from drake_admittance.params import scheduled_params
+    from drake_admittance.scenario import load_scenario, with_overrides
+
+    s = with_overrides(load_scenario("fig2"),
+                       **{"controller.active_dofs": [False] * 3 + [True] * 3})  # fmt: skip
+    p = scheduled_params(s)
+    lim = s.robot.stability_limit
+    assert 1.0 / p.series[5] == pytest.approx(lim.z.loop_stiffness)
+    assert 1.0 / p.series[3] == pytest.approx(lim.x.loop_stiffness)
+    m = sc.critical_inertia(p, np.full(6, 3000.0), np.zeros(6))
+    assert m[5] > 1.2 * m[3]
+
+
 def test_bad_arguments_name_the_argument():
     for kw, name in [({"stability_margin": 0.9}, "stability_margin"),
                      ({"loop_lag": (0.01,)}, "loop_lag"), ({"probe_frequency": 600.0},

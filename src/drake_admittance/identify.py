@@ -515,13 +515,21 @@ def fit_series_lag(stiffness, m_crit, damping_ratio) -> dict:
 # --- the whole identification ------------------------------------------------------------
 
 
-def measured_dofs(scenario) -> dict[str, int]:
-    """The DOF measured per kind: the scenario's first active translational DOF (else x) and
-    its first active rotational DOF (else rz), as indices in ``[rx, ry, rz, x, y, z]``."""
+def measured_dofs(scenario, which: str = "active") -> dict[str, int]:
+    """The DOFs measured, name → index in ``[rx, ry, rz, x, y, z]``: the scenario's active
+    DOFs (``which="active"``; x and rz when none is active) or all six (``"all"``). The limit
+    is per DOF, not per kind: the loop's own stiffness at E differs along each axis
+    (9.9 kN/m along x, ~120 kN/m along z on the shipped LWR 4+ pose)."""
+    if which not in ("active", "all"):
+        raise ValueError(f"dofs: must be 'active' or 'all', got {which!r}")
     act = scenario.controller.active_dofs
-    trans = next((k for k in (3, 4, 5) if act[k]), 3)
-    rot = next((k for k in (0, 1, 2) if act[k]), 2)
-    return {"translational": trans, "rotational": rot}
+    idx = range(6) if which == "all" else [k for k in range(6) if act[k]] or [2, 3]
+    return {DOF_NAMES[k]: k for k in idx}
+
+
+def dof_kind(dof: int) -> str:
+    """``"rotational"`` for DOFs 0–2, ``"translational"`` for 3–5."""
+    return "rotational" if dof < 3 else "translational"
 
 
 def lag_estimate(scenario) -> float:
@@ -574,6 +582,7 @@ def identify(
     ratio_factor: float = SECOND_RATIO_FACTOR,
     hand_damping: dict | None = None,
     stiffness: dict | None = None,
+    dofs: str = "active",
 ) -> dict:
     """Measure the critical inertia against the arm's stiffness on ``base``'s robot and fit
     the lag per DOF kind.
@@ -584,7 +593,8 @@ def identify(
     ``D_h`` the scenario's stiff damping on the DOF (``hand_damping[kind]`` if given, else
     :data:`CHECK_HAND_DAMPING` when the scenario gives none). ``T`` of a kind is the fit of
     its ``D_h = 0`` points (both ratios). Returns a plain dict (JSON-able, see
-    ``docs/identify.md``); ``loop_lag`` is ``[T_rotational, T_translational]`` [s].
+    ``docs/identify.md``); ``stability_limit`` is the measured DOFs' part of
+    ``robot.stability_limit`` (:func:`stability_limit`).
     """
     from drake_admittance.executors import make_executor
 
@@ -599,10 +609,10 @@ def identify(
         raise ValueError(f"ratio_factor: must be positive and not 1, got {ratio_factor!r}")
     c = base.controller
     guess_lag = GUESS_FRACTION * lag_estimate(base)
-    dofs = measured_dofs(base)
     curves = []
-    kinds = {}
-    for kind, dof in dofs.items():
+    kinds = {}  # per measured DOF (its name)
+    for name, dof in measured_dofs(base, dofs).items():
+        kind = dof_kind(dof)
         R = c.nominal_damping[dof] / c.nominal_inertia[dof]
         Kp = static_loop_stiffness(base, dof)
 
@@ -614,18 +624,18 @@ def identify(
         if D is None:
             D = base.human.stiff_damping[dof] or CHECK_HAND_DAMPING[kind]
         ratios = [R] if quick else [R, ratio_factor * R]
-        kinds[kind] = {"dof": DOF_NAMES[dof], "damping_ratios": ratios, "check_hand_damping": D,
+        kinds[name] = {"dof": name, "damping_ratios": ratios, "check_hand_damping": D,
                        "stiffness": [float(K) for K in grids[kind]],
                        "static_loop_stiffness": Kp}  # fmt: skip
         checks = [float(K) for j, K in enumerate(grids[kind]) if j in CHECK_POINTS]
         for K in grids[kind]:
             for Rk in ratios:
                 if Rk == R or K in checks:
-                    curves.append({"kind": kind, "dof": dof, "stiffness": float(K),
+                    curves.append({"kind": name, "dof": dof, "stiffness": float(K),
                                    "hand_damping": 0.0, "damping_ratio": Rk,
                                    "guess": guess(K, Rk)})  # fmt: skip
         for K in [] if quick else checks:
-            curves.append({"kind": kind, "dof": dof, "stiffness": K, "hand_damping": D,
+            curves.append({"kind": name, "dof": dof, "stiffness": K, "hand_damping": D,
                            "damping_ratio": R, "guess": guess(K, R, D)})  # fmt: skip
     for cv in curves:
         cv["duration"] = run_duration(base, cv["damping_ratio"], guess_lag)
@@ -760,16 +770,35 @@ def summarize(base, kinds: dict, curves: list[dict], *, wall: float, quick: bool
             "period": base.controller.period,
         },
         "quick": quick,
-        "kinds": {
-            kind: _summarize_kind(info, [c for c in curves if c["kind"] == kind])
-            for kind, info in kinds.items()
+        "dofs": {
+            name: _summarize_kind(info, [c for c in curves if c["kind"] == name])
+            for name, info in kinds.items()
         },
         "runs": sum(len(c["runs"]) for c in curves),
         "wall_s": wall,
         "workers": workers,
     }
-    k = out["kinds"]
-    out["loop_lag"] = [k["rotational"]["lag"], k["translational"]["lag"]]
+    out["stability_limit"] = stability_limit(out)
+    return out
+
+
+def stability_limit(result: dict) -> dict:
+    """``robot.stability_limit`` of the measured DOFs from :func:`identify`'s ``result``, per
+    DOF name: the series fit's lag [s] and loop stiffness [N/m, N·m/rad], and the hand-damping
+    share measured at the check stiffnesses (capped at 1; none measured, as with ``quick``:
+    a share of 0 at the DOF's first stiffness, the safe side)."""
+    out = {}
+    for name, k in result["dofs"].items():
+        checks = sorted(k.get("hand_damping_check") or [], key=lambda c: c["stiffness"])
+        checks = [c for c in checks if c["damping_share"] is not None
+                  and math.isfinite(c["damping_share"])]  # fmt: skip
+        first = float(k["rows"][0]["stiffness"])
+        out[name] = {
+            "lag": float(k["series"]["lag"]),
+            "loop_stiffness": float(k["series"]["loop_stiffness"]),
+            "stiffness": [float(c["stiffness"]) for c in checks] or [first],
+            "damping_share": [min(float(c["damping_share"]), 1.0) for c in checks] or [0.0],
+        }
     return out
 
 
@@ -789,17 +818,31 @@ def jsonable(x):
 
 # --- the scenario that carries the result ------------------------------------------------
 
-_LAG_COMMENT = "# s, [rotational, translational]: measured by drake-admittance identify"
+_LIMIT_COMMENT = "# measured by drake-admittance identify (docs/identify.md)"
 
 
-def scenario_text_with_lag(text: str, loop_lag) -> str | None:
-    """A scenario YAML ``text`` with ``robot.loop_lag`` set to ``loop_lag`` ([s, s]), every
-    other line (comments included) kept: the line replaces an existing ``loop_lag`` of the
-    top-level ``robot:`` block, or opens that block, or a ``robot:`` block is appended.
-    None when ``robot`` is not a block mapping this can edit (e.g. flow style ``{...}``)."""
+def limit_text(limits: dict) -> str:
+    """``stability_limit: {x: {lag: ..., ...}, ...}`` in YAML flow style, one line, for the
+    measured DOFs ``limits`` (:func:`stability_limit`'s dict); the others keep their
+    defaults when loaded."""
+    def lst(v):
+        return "[" + ", ".join(f"{x:.4g}" for x in v) + "]"
+
+    parts = [f"{n}: {{lag: {d['lag']:.5f}, loop_stiffness: {d['loop_stiffness']:.4g}, "
+             f"stiffness: {lst(d['stiffness'])}, damping_share: {lst(d['damping_share'])}}}"
+             for n, d in limits.items()]  # fmt: skip
+    return "stability_limit: {" + ", ".join(parts) + "}  " + _LIMIT_COMMENT
+
+
+def scenario_text_with_limit(text: str, limits: dict) -> str | None:
+    """A scenario YAML ``text`` with ``robot.stability_limit`` set to ``limits``
+    (:func:`limit_text`), every other line (comments included) kept: the line replaces an
+    existing ``stability_limit`` of the top-level ``robot:`` block (and any block under it),
+    or opens that block, or a ``robot:`` block is appended. None when ``robot`` is not a
+    block mapping this can edit (e.g. flow style ``{...}``)."""
     import re
 
-    value = f"loop_lag: [{loop_lag[0]:.5f}, {loop_lag[1]:.5f}]  {_LAG_COMMENT}"
+    value = limit_text(limits)
     lines = text.splitlines()
     heads = [i for i, line in enumerate(lines) if re.match(r"^robot\s*:", line)]
     if not heads:
@@ -817,13 +860,13 @@ def scenario_text_with_lag(text: str, loop_lag) -> str | None:
             end = j
             break
         indent = ind if indent is None else indent
-        if ind == indent and re.match(r"\s*loop_lag\s*:", line):
+        if ind == indent and re.match(r"\s*stability_limit\s*:", line):
             existing = j
     indent = indent or 2
     new = " " * indent + value
     if existing is None:
         lines.insert(i + 1, new)
-    else:  # drop a block-style list under it
+    else:  # drop a block-style mapping under it
         k = existing + 1
         while k < end and (not lines[k].strip() or len(lines[k]) - len(lines[k].lstrip()) > indent):
             k += 1
@@ -831,11 +874,27 @@ def scenario_text_with_lag(text: str, loop_lag) -> str | None:
     return "\n".join(lines) + "\n"
 
 
-def write_scenario(source, loop_lag, out) -> None:
+def _limit_overrides(limits: dict) -> dict:
+    """``limits`` as dotted ``with_overrides`` keys (``robot.stability_limit.x.lag``, ...)."""
+    return {f"robot.stability_limit.{n}.{k}": v for n, d in limits.items() for k, v in d.items()}
+
+
+def _has_limit(scenario, limits: dict) -> bool:
+    """Whether ``scenario`` carries ``limits`` (to 0.1 %, the text's precision)."""
+    for n, d in limits.items():
+        got = getattr(scenario.robot.stability_limit, n)
+        for k, v in d.items():
+            if not np.allclose(getattr(got, k), v, rtol=1e-3, atol=1e-3):
+                return False
+    return True
+
+
+def write_scenario(source, limits: dict, out) -> None:
     """Write the scenario ``source`` (a shipped name or a YAML path) to ``out`` with
-    ``robot.loop_lag = loop_lag`` ([T_rotational, T_translational] [s]): a text edit of its
-    file (:func:`scenario_text_with_lag`), checked by loading it back; when the edit does not
-    load to that value, the whole scenario through ``yaml_dump_typed``."""
+    ``robot.stability_limit`` of the measured DOFs set to ``limits`` (:func:`stability_limit`'s
+    dict): a text edit of its file (:func:`scenario_text_with_limit`), checked by loading it
+    back; when the edit does not load to those values, the whole scenario through
+    ``yaml_dump_typed``."""
     import pathlib
 
     from drake_admittance.scenario import load_scenario, shipped_scenarios, with_overrides
@@ -843,18 +902,15 @@ def write_scenario(source, loop_lag, out) -> None:
     src = shipped_scenarios().get(str(source)) or pathlib.Path(source)
     out = pathlib.Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    text = scenario_text_with_lag(pathlib.Path(src).read_text(), loop_lag)
+    text = scenario_text_with_limit(pathlib.Path(src).read_text(), limits)
     if text is not None:
         out.write_text(text)
         try:
-            got = load_scenario(out).robot.loop_lag
+            if _has_limit(load_scenario(out), limits):
+                return
         except (ValueError, FileNotFoundError):
-            got = None
-        if got is not None and np.allclose(got, loop_lag, rtol=1e-3, atol=0):
-            return
+            pass
     from pydrake.common.yaml import yaml_dump_typed
 
-    scenario = with_overrides(
-        load_scenario(src), **{"robot.loop_lag": [float(v) for v in loop_lag]}
-    )
+    scenario = with_overrides(load_scenario(src), **_limit_overrides(limits))
     out.write_text(yaml_dump_typed(scenario))

@@ -15,6 +15,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 
+from drake_admittance.core._validate import DOF_NAMES
 from drake_admittance.core.adapter import AdapterParams
 from drake_admittance.core.admittance import AdmittanceParams
 from drake_admittance.core.detector import DetectorParams
@@ -128,14 +129,17 @@ def robust_params(scenario) -> RobustParams:
 
 def scheduled_params(scenario):
     """The ``scheduled`` strategy's core parameters: the controller's ε, bounds, ``m(0),
-    d(0)``, ``m̄``, ``δ``, ``controller.scheduled``, the robot's ``loop_lag`` and the F/T
+    d(0)``, ``m̄``, ``δ``, ``controller.scheduled``, the robot's ``stability_limit`` and the F/T
     sensor's low-pass and delay (errors named by the scenario field)."""
     from drake_admittance.core.scheduled import ScheduledParams
 
     c, g = scenario.controller, scenario.controller.scheduled
-    lag = scenario.robot.loop_lag
+    lim = scenario.robot.stability_limit
+    kinds = [getattr(lim, name) for name in DOF_NAMES]  # one limit per DOF
+    lag = [k.lag for k in kinds]
     renames = {k: f"controller.{k}" for k in _ROBUST_FROM_CONTROLLER}
-    renames.update(loop_lag="robot.loop_lag", sensor_cutoff="sensor.cutoff_frequency",
+    renames.update(loop_lag="robot.stability_limit.<dof>.lag",
+                   sensor_cutoff="sensor.cutoff_frequency",
                    sensor_delay_ticks="sensor.delay_ticks")  # fmt: skip
     with _fields("controller.scheduled.", renames):
         return ScheduledParams(
@@ -145,7 +149,8 @@ def scheduled_params(scenario):
             g.estimator_band,
             g.return_acceleration, g.probe_amplitude, g.probe_frequency,
             scenario.sensor.cutoff_frequency, sensed_wrench_delay_ticks(scenario),
-            g.schedule,
+            g.schedule, tuple(k.loop_stiffness for k in kinds),
+            tuple(tuple(zip(k.stiffness, k.damping_share, strict=True)) for k in kinds),
         )  # fmt: skip
 
 

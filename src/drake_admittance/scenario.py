@@ -148,6 +148,41 @@ class SensorFaults:
 
 
 @dataclass
+class LoopLimit:
+    """The position loop's stability limit for one DOF kind, measured by ``drake-admittance
+    identify`` (docs/identify.md): an admittance with ``d = R_d m`` held by an arm of
+    stiffness ``K`` and damping ``D_h`` is stable while
+    ``R_d m > T K K_p/(K + K_p) − s(K) D_h``, the loop's own stiffness ``K_p`` in series with
+    the arm's, and the share ``s`` of the hand's damping that acts like the admittance's own
+    (piecewise linear in ``K`` between the measured points, constant beyond them)."""
+
+    lag: float = 0.02514  # s, T
+    loop_stiffness: float = 9870.0  # N/m (N·m/rad rotational), K_p
+    stiffness: list[float] = field(default_factory=lambda: [500.0, 2000.0, 5000.0])
+    # ^ N/m (N·m/rad), the arm stiffnesses where the share was measured (increasing)
+    damping_share: list[float] = field(default_factory=lambda: [0.066, 0.461, 0.436])
+    # ^ -, s at those stiffnesses (1 would be the pure-delay rule d + D_h > K T)
+
+
+def _limit(lag, kp, stiffness, share):
+    return field(default_factory=lambda: LoopLimit(lag, kp, list(stiffness), list(share)))
+
+
+@dataclass
+class StabilityLimit:
+    """:class:`LoopLimit` per DOF, rotational first. The defaults are the shipped LWR 4+
+    loop's (these ``robot`` defaults, as in fig2): ``drake-admittance identify --dofs all``
+    with the hand damping at 50 N·s/m and 1 N·m·s/rad (327 runs, 183 s on 2 workers)."""
+
+    rx: LoopLimit = _limit(0.02515, 364.8, [5, 20, 80], [-0.038, 0.265, 0.596])
+    ry: LoopLimit = _limit(0.02525, 266.5, [5, 20, 80], [-0.039, 0.258, 0.544])
+    rz: LoopLimit = _limit(0.02549, 58.42, [5, 20, 80], [-0.039, 0.184, 0.204])
+    x: LoopLimit = _limit(0.02514, 9870.0, [500, 2000, 5000], [0.066, 0.461, 0.436])
+    y: LoopLimit = _limit(0.02518, 13510.0, [500, 2000, 5000], [0.069, 0.497, 0.512])
+    z: LoopLimit = _limit(0.02518, 93670.0, [500, 2000, 5000], [0.076, 0.596, 0.780])
+
+
+@dataclass
 class RobotParams:
     """The LWR 4+ and its low-level position loop (docs/design.md §Closed loop)."""
 
@@ -169,12 +204,9 @@ class RobotParams:
     reference_bandwidth: float = 12.0  # Hz, 2nd-order low-pass on q̄ (the real robot's bandwidth)
     reference_damping_ratio: float = 0.7  # -, ζ of that low-pass
     command_delay_ticks: int = 1  # control periods of delay on the joint command (≥ 0)
-    loop_lag: list[float] = field(default_factory=lambda: [0.01489, 0.01975])
-    # ^ s, [rotational, translational]: the position loop's effective lag seen by the
-    # admittance, measured by ``drake-admittance identify`` (docs/identify.md): an admittance
-    # with d = R_d m against an arm of stiffness K is stable while R_d m > K T (the hand's
-    # own damping helps less than d + D_h > K T says). The default is the shipped LWR 4+
-    # loop's (these defaults, as in fig2), measured about z and along x
+    stability_limit: StabilityLimit = field(default_factory=StabilityLimit)
+    # ^ the loop's measured stability limit per DOF kind (``identify``), which the
+    # ``scheduled`` strategy keeps the inertia above
     protective_stop: bool = True
     # ^ -, the controller's protective stop: trip on a joint velocity/torque limit, then
     # brake and hold the measured position (latched; docs/safety.md)
@@ -292,7 +324,7 @@ class RobustStrategyParams:
 class ScheduledStrategyParams:
     """The ``scheduled`` strategy: the inertia kept at ``stability_margin`` times the critical
     inertia of the arm's stiffness, estimated online, behind the loop's measured lag
-    ``robot.loop_lag`` (:mod:`drake_admittance.core.scheduled`; it uses the controller's ε,
+    ``robot.stability_limit`` (:mod:`drake_admittance.core.scheduled`; it uses the controller's ε,
     bounds, ``m̄``, ``δ`` and the F/T sensor's low-pass and delay)."""
 
     stability_margin: float = 1.15
@@ -595,12 +627,17 @@ def _check_robot(r: RobotParams) -> None:
         "must be ≥ 0",
         r.command_delay_ticks,
     )
-    _need(
-        len(r.loop_lag) == 2 and all(_finite(v) and v > 0 for v in r.loop_lag),
-        "robot.loop_lag",
-        "needs 2 positive finite lags [rotational, translational] [s]",
-        r.loop_lag,
-    )
+    for dof in DOF_NAMES:
+        lim, where = getattr(r.stability_limit, dof), f"robot.stability_limit.{dof}"
+        for name in ("lag", "loop_stiffness"):
+            v = getattr(lim, name)
+            _need(_finite(v) and v > 0, f"{where}.{name}", "must be positive", v)
+        Ks, sh = lim.stiffness, lim.damping_share
+        _need(len(Ks) >= 1 and all(_finite(K) and K > 0 for K in Ks)
+              and all(a < b for a, b in zip(Ks, Ks[1:], strict=False)),
+              f"{where}.stiffness", "needs increasing positive stiffnesses", Ks)  # fmt: skip
+        _need(len(sh) == len(Ks) and all(_finite(x) and x <= 1 for x in sh),
+              f"{where}.damping_share", "needs one share ≤ 1 per stiffness", sh)  # fmt: skip
     for name in ("stop_velocity_fraction", "stop_torque_fraction"):
         v = getattr(r, name)
         _need(_finite(v) and 0 < v <= 1, f"robot.{name}", "must lie in (0, 1]", v)

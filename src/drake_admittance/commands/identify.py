@@ -1,6 +1,6 @@
 """``drake-admittance identify``: measure the position loop's stability limit (critical
 inertia against the arm's stiffness), fit its effective lag per DOF kind and optionally write
-a scenario with it as ``robot.loop_lag`` (docs/identify.md)."""
+a scenario with it as ``robot.stability_limit`` (docs/identify.md)."""
 
 import json
 import logging
@@ -20,13 +20,19 @@ def configure(parser) -> None:
     parser.add_argument(
         "--out",
         default=None,
-        help="write a copy of the scenario with the identified robot.loop_lag to this YAML",
+        help="write a copy of the scenario with the measured robot.stability_limit to this YAML",
     )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.add_argument(
         "--quick",
         action="store_true",
         help="2 stiffnesses per DOF kind, the scenario's d/m only, no hand-damping check",
+    )
+    parser.add_argument(
+        "--dofs",
+        choices=("active", "all"),
+        default="active",
+        help="measure the scenario's active DOFs (default) or all six",
     )
     parser.add_argument("--workers", type=int, default=2, help="processes (default 2)")
     parser.add_argument(
@@ -55,7 +61,7 @@ def _nan(x):
 
 
 def format_table(result: dict) -> str:
-    """The identification as text: per DOF kind the measured critical inertia per stiffness
+    """The identification as text: per measured DOF the measured critical inertia per stiffness
     and d/m, the rule's prediction, the fitted lag and its error, the hand-damping check."""
     result = _nan(result)
     lines = []
@@ -67,14 +73,14 @@ def format_table(result: dict) -> str:
         f"{loop['sensor_delay_ticks']} ticks, sensor {loop['sensor_cutoff_frequency']:g} Hz, "
         f"h = {loop['period'] * 1e3:g} ms"
     )
-    for kind, k in result["kinds"].items():
-        rot = kind == "rotational"
+    for name, k in result["dofs"].items():
+        rot = name.startswith("r")
         ku, mu = ("N·m/rad", "kg·m²") if rot else ("N/m", "kg")
         ratios = k["damping_ratios"]
         head = " | ".join(f"m_crit at d/m {R:g}/s" for R in ratios)
         pred = " | ".join(f"rule at {R:g}/s" for R in ratios)
         lines.append("")
-        lines.append(f"{kind} ({k['dof']}), D_h = 0: K [{ku}] | {head} | {pred} [{mu}]")
+        lines.append(f"{name}, D_h = 0: K [{ku}] | {head} | {pred} [{mu}]")
         spec = ".4f" if rot else ".3f"
         for row in k["rows"]:
             cells = [_fmt(row["stiffness"], "g")]
@@ -117,12 +123,12 @@ def format_table(result: dict) -> str:
                 f"({_fmt(100 * c['relative_residual'], '+.0f')} %): D_h counts "
                 f"{_fmt(c['damping_share'], '.2f')} of itself"
             )
-    T = result["loop_lag"]
+    from drake_admittance.identify import limit_text
+
     lines.append("")
-    lines.append(
-        f"robot.loop_lag: [{T[0]:.4f}, {T[1]:.4f}]  # s, [rotational, translational]; "
-        f"{result['runs']} runs in {result['wall_s']:.0f} s wall ({result['workers']} workers)"
-    )
+    lines.append(f"robot.{limit_text(result['stability_limit'])}")
+    lines.append(f"{result['runs']} runs in {result['wall_s']:.0f} s wall "
+                 f"({result['workers']} workers)")  # fmt: skip
     return "\n".join(lines)
 
 
@@ -148,9 +154,10 @@ def run(args) -> int:
         scheduler=args.scheduler,
         progress=not (args.quiet or args.json),
         ratio_factor=factor,
+        dofs=args.dofs,
     )
     if out is not None:
-        write_scenario(args.scenario, result["loop_lag"], out)
+        write_scenario(args.scenario, result["stability_limit"], out)
         result["out"] = str(out)
     if args.json:
         print(json.dumps(jsonable(result), indent=2))

@@ -1,19 +1,21 @@
 """The ``scheduled`` strategy: the inertia the arm's estimated stiffness needs, paid from the tank.
 
-An admittance of inertia ``m`` and damping ``d = R_d m`` (eq. 25) behind a position loop of
-effective lag ``T`` (measured once per robot by ``drake-admittance identify``), held by an
-arm of stiffness ``K_h``, stays stable while ``d > K_h T``: the critical inertia grows
-linearly with the arm's stiffness, ``m_c = K_h T / R_d``. This strategy estimates ``K_h``
-online on every active DOF and keeps the inertia at ``ρ m_c`` (never below ``m(0)``), so
-the oscillation a stiffening arm would start does not start:
+An admittance of inertia ``m`` and damping ``d = R_d m`` (eq. 25) behind a position loop,
+held by an arm of stiffness ``K_h`` and damping ``D_h``, stays stable above the critical
+inertia ``m_c`` that ``drake-admittance identify`` measures once per robot and DOF:
+``R_d m_c = T K_h K_p/(K_h + K_p) − s(K_h) D_h`` (the loop's lag ``T``, its own stiffness at
+E ``K_p`` in series with the arm's, the measured share ``s`` of the hand's damping that acts
+like the admittance's own). This strategy estimates ``K_h`` and ``D_h`` online on every
+active DOF and keeps the inertia at ``ρ m_c`` (never below ``m(0)``), so the oscillation a
+stiffening arm would start does not start:
 
     K̂_j, D̂_j  = argmin Σ_k λ^k (F_b − (−K x_b − D ẋ_b))²       (the arm, per DOF)
-    m*_j       = clip(ρ K̂_j⁺ T_j / R_d,j, m(0)_j, m_max,j)         (the schedule)
+    m*_j       = clip(ρ m_c,j(K̂_j, D̂_j), m(0)_j, m_max,j)          (the schedule)
     rise:  Δm_j += min(m*_j − m_j, s_j),  s from eq. (22)'s budget with its guards
     fall:  Δm_j −= c_j min(m_j − m*_j, a_r h R_d,j m_j² / |F_j|)     (a return not felt)
     d = R_d ⊙ m                                                      (eq. 25)
 
-``K̂`` enters where it exceeds what ``m(0)`` holds by two standard errors, and for the
+``K̂`` enters where ``ρ m_c`` at ``K̂`` less two standard errors exceeds ``m(0)``, and for the
 estimator's memory after ψ > ε (the arm stiffened; its changing motion, not noise, then
 fills the standard error). While ψ > ε grows past its largest value of the detection where
 ``K̂`` asks for less than ``ρ m`` (a fit lagging or broken by a fast stiffening), the
@@ -135,8 +137,8 @@ class ScheduledParams:
         max_inertia_step: ``m̄`` [kg·m², kg] (6,), positive: at most this per period (eq. 21).
         min_energy: tank floor ``δ`` [J], positive.
         threshold: ``ε`` of eq. (9), positive (the ``detected`` flag).
-        loop_lag: ``T`` [s] (rotational, translational), positive: the position loop's
-            effective lag, from ``drake-admittance identify``.
+        loop_lag: ``T`` [s] (rotational, translational; or one per DOF), positive: the
+            position loop's effective lag, from ``drake-admittance identify``.
         max_inertia: ``m_max`` [kg·m², kg] (6,), ≥ ``m(0)``: the schedule's cap.
         period: control period ``h`` [s].
         active_dofs: six booleans; inactive DOFs never adapt and do not enter ψ.
@@ -153,6 +155,13 @@ class ScheduledParams:
         probe_frequency: the probe's frequency [Hz], in (0, 1/(2h)).
         sensor_cutoff: the F/T sensor's first-order low-pass [Hz] (0: none), ≥ 0.
         sensor_delay_ticks: the F/T sensor's delay [periods], ≥ 0.
+        loop_stiffness: ``K_p`` [N·m/rad, N/m] (rotational, translational; or one per DOF),
+            positive: the
+            position loop's own stiffness in series with the arm's (inf: none), so that the
+            critical inertia is ``(T K K_p/(K + K_p) − s(K) D_h)/R_d``.
+        damping_share: (rotational, translational; or one per DOF), each ``(K, s)`` pairs at
+            increasing ``K``: the measured share ``s`` of the hand's damping ``D_h`` that acts
+            like the admittance's own (linear between the points, constant beyond; empty: 0).
         schedule: what the law raises: ``"inertia"`` (``m`` to ``ρ m_c``, ``d = R_d m``, each
             increase paid from the tank) or ``"damping"`` (``m`` stays ``m(0)``, ``d`` to the
             same ``ρ K̂ T``: the same damping, the same steady speed ``F/d``, nothing asked of
@@ -180,6 +189,8 @@ class ScheduledParams:
     sensor_cutoff: float = 0.0
     sensor_delay_ticks: int = 0
     schedule: str = "inertia"
+    loop_stiffness: tuple = (math.inf, math.inf)
+    damping_share: tuple = ((), ())
     m0: np.ndarray = field(init=False, repr=False, compare=False)
     d0: np.ndarray = field(init=False, repr=False, compare=False)
     damping_ratio: np.ndarray = field(init=False, repr=False, compare=False)
@@ -191,6 +202,8 @@ class ScheduledParams:
     m_max: np.ndarray = field(init=False, repr=False, compare=False)
     critical_gain: np.ndarray = field(init=False, repr=False, compare=False)
     lag: np.ndarray = field(init=False, repr=False, compare=False)  # T per DOF [s]
+    series: np.ndarray = field(init=False, repr=False, compare=False)  # 1/K_p per DOF
+    share_points: tuple = field(init=False, repr=False, compare=False)  # per DOF (Ks, ss)
     nominal_stiffness: np.ndarray = field(init=False, repr=False, compare=False)
     return_gain: np.ndarray = field(init=False, repr=False, compare=False)
     probe: np.ndarray = field(init=False, repr=False, compare=False)
@@ -230,10 +243,21 @@ class ScheduledParams:
             raise ValueError(f"stability_margin: ρ must be ≥ 1, got {rho}")
         s(self, "stability_margin", rho)
         lag = tuple(V.scalar("loop_lag", x) for x in self.loop_lag)
-        if len(lag) != 2:
-            raise ValueError(f"loop_lag: expected 2 numbers (rotational, translational), "
-                             f"got {self.loop_lag!r}")  # fmt: skip
+        if len(lag) not in (2, 6):
+            raise ValueError(f"loop_lag: expected 2 numbers (rotational, translational) or 6 "
+                             f"(per DOF), got {self.loop_lag!r}")  # fmt: skip
         s(self, "loop_lag", lag)
+        kp = tuple(float(x) for x in self.loop_stiffness)
+        if len(kp) not in (2, 6) or not all(x > 0 for x in kp):
+            raise ValueError(f"loop_stiffness: expected 2 (rotational, translational) or 6 "
+                             f"positive stiffnesses, got {self.loop_stiffness!r}")  # fmt: skip
+        s(self, "loop_stiffness", kp)
+        shares = tuple(tuple((float(K), float(x)) for K, x in q) for q in self.damping_share)
+        if len(shares) not in (2, 6) or any(
+                any(b[0] <= a[0] for a, b in zip(q, q[1:], strict=False)) for q in shares):
+            raise ValueError(f"damping_share: expected 2 or 6 tuples of (K, s) at increasing "
+                             f"K, got {self.damping_share!r}")  # fmt: skip
+        s(self, "damping_share", shares)
         n = self.sensor_delay_ticks
         if isinstance(n, bool) or not (isinstance(n, int | np.integer) and n >= 0):
             raise ValueError(f"sensor_delay_ticks: must be an integer ≥ 0, got {n!r}")
@@ -248,7 +272,10 @@ class ScheduledParams:
                              f"{m0.tolist()}, got {m_max.tolist()}")  # fmt: skip
         mask = np.array(self.active_dofs, dtype=float)
         rot = np.arange(6) < 3
-        T = np.where(rot, lag[0], lag[1])
+        def per_dof(v):  # (rotational, translational) or one per DOF
+            return np.array(v, dtype=float) if len(v) == 6 else np.where(rot, v[0], v[1])
+
+        T = per_dof(lag)
         derived = {
             "m0": m0,
             "d0": d0,
@@ -270,9 +297,13 @@ class ScheduledParams:
             "probe": mask * np.where(rot, self.probe_amplitude / GRIP_RADIUS_M,
                                      self.probe_amplitude),
         }  # fmt: skip
+        derived["series"] = 1.0 / per_dof(kp)
         for k, a in derived.items():
             a.setflags(write=False)
             s(self, k, a)
+        pts = list(shares) if len(shares) == 6 else [shares[j >= 3] for j in range(6)]
+        s(self, "share_points", tuple((np.array([K for K, _ in q] or [1.0]),
+                                       np.array([x for _, x in q] or [0.0])) for q in pts))
         high = butterworth_highpass4(self.estimator_band, self.period)
         if self.probe_amplitude > 0.0:  # and two resonant band-passes at the probe
             bp = resonant_bandpass2(self.probe_frequency, PROBE_Q, self.period)
@@ -468,7 +499,20 @@ def _estimate_probe(p: ScheduledParams, est, delay, measured_velocity, wrench):
     return e, d, np.array(K6), np.array(D6), np.array(C6)
 
 
-def _lift(p: ScheduledParams, est: np.ndarray, fresh: bool, psi: float, K, m) -> np.ndarray:
+def critical_inertia(p: ScheduledParams, K, D) -> np.ndarray:
+    """``ρ m_c`` [kg·m², kg] (6,), 0 on inactive DOFs: the law's inertia for an arm of
+    stiffness ``K`` [N·m/rad, N/m] (6,, negative read as 0) and damping ``D`` [N·m·s/rad,
+    N·s/m] (6,, negative read as 0), ``ρ max(T K K_p/(K + K_p) − s(K) D, 0)/R_d``."""
+    K = np.maximum(K, 0.0)
+    share = np.zeros(6)
+    for j in p.active:
+        Ks, ss = p.share_points[j]
+        share[j] = np.interp(K[j], Ks, ss)
+    need = p.lag * K / (1.0 + K * p.series) - share * np.maximum(D, 0.0)
+    return p.critical_gain / p.lag * np.maximum(need, 0.0)
+
+
+def _lift(p: ScheduledParams, est: np.ndarray, fresh: bool, psi: float, law, m) -> np.ndarray:
     """During a detection (``fresh``: its first tick), the target's floor [kg·m², kg] (6,);
     updates ``est`` rows 40–43 in place (they mean something only during a detection).
 
@@ -484,7 +528,7 @@ def _lift(p: ScheduledParams, est: np.ndarray, fresh: bool, psi: float, K, m) ->
     est[40] = max(peak, psi)
     since = p.lag if fresh else est[42] + p.period  # a first lift needs no wait
     base = np.full(6, p.threshold) if fresh else est[43]  # ψ at the last lift
-    short = p.critical_gain * K < p.stability_margin * m  # K̂ holds no more than m does
+    short = law < p.stability_margin * m  # K̂ holds no more than m does
     lift = grows & short & (since >= p.lag - 0.5 * p.period) & (p.mask > 0)
     kept = np.zeros(6) if fresh else est[41]
     rise = np.maximum(p.stability_margin, psi / base) * m
@@ -532,11 +576,11 @@ def scheduled_step(
     was = float(est[39, 0])  # the trust left at the tick before
     trust = p.estimator_time if psi > p.threshold else max(was - p.period, 0.0)
     est[39] = trust
-    floor = _lift(p, est, was <= 0.0, psi, K, m) if trust > 0.0 else np.zeros(6)
-    sure = K - 2.0 * est[38] > p.nominal_stiffness
+    law = critical_inertia(p, K, D)
+    floor = _lift(p, est, was <= 0.0, psi, law, m) if trust > 0.0 else np.zeros(6)
+    sure = critical_inertia(p, K - 2.0 * est[38], D) > p.m0
     use = sure | (trust > 0.0) | (p.probe_amplitude <= 0.0)
-    K_law = np.maximum(np.where(use, K, 0.0), 0.0)
-    target = np.clip(np.maximum(p.critical_gain * K_law, floor), p.m0, p.m_max)
+    target = np.clip(np.maximum(np.where(use, law, 0.0), floor), p.m0, p.m_max)
     dm = state.delta_inertia
     # fall: toward the target by the forgetting factor β (eq. 24), the admittance's steady
     # speed F/(R_d m) changing slowly, and only as far as the estimator sees the arm: times
@@ -573,6 +617,7 @@ def scheduled_step(
 __all__ = [
     "SCHEDULES",
     "ScheduledParams",
+    "critical_inertia",
     "ScheduledState",
     "estimate_step",
     "probe_offset",
