@@ -176,3 +176,67 @@ def test_the_finite_check_by_sum_is_the_exact_one(run_states, bad, which):
     huge = [np.zeros(6), np.zeros(6), np.zeros(6)]
     huge[which][4:] = 1.5e308  # finite, Σ = inf
     cc.controller_step(params, s, *huge)
+
+
+def _ringing_reference(p, state):
+    """``ringing_candidates`` as written before: without the early test on ``slow_power``."""
+    none = np.zeros(6, dtype=bool)
+    if p.ring_fraction <= 0.0 or state.slow_power is None:
+        return none
+    if not p.hold_off_ticks <= state.since_event < p.dwell_ticks:
+        return none
+    held = (state.delta_inertia > p.returned) & ra.below_cap(p, state)
+    waited = ra.raised_ticks(state) >= 2 * p.persist_ticks
+    slow = state.slow_power
+    steady = (state.power >= slow) & (slow >= (p.ring_fraction * p.threshold) ** 2)
+    return (p.mask > 0) & held & waited & steady
+
+
+def _sibling_reference(p, state, power):
+    """``sibling_candidates`` as written before: without the early test on ``power``."""
+    none = np.zeros(6, dtype=bool)
+    if p.sibling_fraction <= 0.0 or state.since_event < p.hold_off_ticks:
+        return none
+    if state.since_event >= p.dwell_ticks:
+        return none
+    held = state.delta_inertia > p.returned
+    if not held.any():
+        return none
+    level = (p.sibling_fraction * p.threshold) ** 2
+    ratio = state.inertia / p.m0
+    top = ra.largest_held_ratio(p, state)
+    lagging = held & (ratio < top * (1.0 - 1e-9))
+    lagging &= ra.raised_ticks(state) >= p.persist_ticks
+    return (p.mask > 0) & (~held | lagging) & (power >= level)
+
+
+def test_the_early_level_tests_equal_the_straightforward_code(run_states):
+    """``ringing_candidates`` and ``sibling_candidates`` return at once when no DOF reaches
+    their level (on the Python floats): the same answers as the full tests, with powers
+    below, at and above the levels (and NaN)."""
+    params, states = run_states
+    p = params.robust
+    # y active too (its oscillation is a tenth of x's): a DOF a step can leave behind
+    p2 = dataclasses.replace(p, active_dofs=(False, False, False, True, True, False))
+    ring_level = (p.ring_fraction * p.threshold) ** 2
+    sib_level = (p.sibling_fraction * p.threshold) ** 2
+    reached = {"ring": 0, "sibling": 0}
+    for s in states:
+        x = s.robust
+        for scale in (0.0, 0.5, 1.0, 3.0):
+            slow = None if x.slow_power is None else np.full(6, scale * ring_level)
+            if slow is not None:
+                slow[1] = np.nan
+            y = x._replace(slow_power=slow, power=np.full(6, scale * ring_level))
+            got, want = ra.ringing_candidates(p, y), _ringing_reference(p, y)
+            np.testing.assert_array_equal(got, want)
+            reached["ring"] += bool(want.any())
+            power = np.full(6, scale * sib_level)
+            for q in (p, p2):
+                got, want = ra.sibling_candidates(q, x, power), _sibling_reference(q, x, power)
+                np.testing.assert_array_equal(got, want)
+                reached["sibling"] += bool(want.any())
+        for power in (x.power, x.power * 1e3):
+            np.testing.assert_array_equal(ra.sibling_candidates(p2, x, power),
+                                          _sibling_reference(p2, x, power))  # fmt: skip
+    assert reached["ring"] > 0 and reached["sibling"] > 0  # both answers were compared

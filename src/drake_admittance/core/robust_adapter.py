@@ -785,6 +785,8 @@ def sibling_candidates(params: RobustParams, state: RobustState, power: np.ndarr
     if not _any(held):
         return none
     level = (p.sibling_fraction * p.threshold) ** 2
+    if not any(map(level.__le__, power.tolist())):  # (power ≥ level: on floats)
+        return none  # no DOF rings at the level: the result would be all False
     ratio = state.inertia / p.m0
     top = largest_held_ratio(p, state)
     # a DOF holding a smaller step than a sibling, still ringing persist_time after the event
@@ -820,10 +822,13 @@ def ringing_candidates(params: RobustParams, state: RobustState) -> np.ndarray:
         return none
     if not p.hold_off_ticks <= state.since_event < p.dwell_ticks:
         return none
+    level = (p.ring_fraction * p.threshold) ** 2
+    if not any(map(level.__le__, state.slow_power.tolist())):  # (slow ≥ level: on floats)
+        return none  # no DOF rings at the level: the tests below cannot pass
     held = (state.delta_inertia > p.returned) & below_cap(p, state)
     waited = raised_ticks(state) >= 2 * p.persist_ticks
     slow = state.slow_power
-    steady = (state.power >= slow) & (slow >= (p.ring_fraction * p.threshold) ** 2)
+    steady = (state.power >= slow) & (slow >= level)
     return (p.mask > 0) & held & waited & steady
 
 
