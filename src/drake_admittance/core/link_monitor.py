@@ -181,7 +181,11 @@ def check_status(params: LinkParams, msg: Status, last_utime: int) -> int:
         or any(len(x) != n for x in (msg.position, msg.velocity, msg.torque))
     ):
         return STATUS_MALFORMED
-    if not all(math.isfinite(x) for x in (*msg.position, *msg.velocity)):
+    # Σ finite ⇔ every entry is (a finite sum that overflows goes to the exact test): one
+    # sum instead of a generator over 14 numbers on every status
+    if not math.isfinite(sum(msg.position) + sum(msg.velocity)) and not all(
+        math.isfinite(x) for x in (*msg.position, *msg.velocity)
+    ):
         return STATUS_NON_FINITE
     if msg.utime <= last_utime:
         return STATUS_OUT_OF_ORDER
@@ -218,9 +222,11 @@ def link_step(
         code = check_status(params, status, state.accepted_utime)
         if code == OK:
             t = np.array(status.torque, dtype=float)
+            if not math.isfinite(sum(status.torque)):  # (Σ finite ⇔ every entry is)
+                t = np.where(np.isfinite(t), t, 0.0)
             gap = status.utime - utime if heard else 0
             acc = (np.array(status.position, dtype=float), np.array(status.velocity, dtype=float),
-                   np.where(np.isfinite(t), t, 0.0))  # fmt: skip
+                   t)  # fmt: skip
             utime, age, heard = int(status.utime), 0, True
             holding = bool(params.hold_ticks) and gap > params.hold_ticks * params.period_us
     elif state.holding:
