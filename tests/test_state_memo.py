@@ -1,10 +1,110 @@
 """The LCM controller's per-tick shortcuts against the straightforward code (docs/speed.md):
-the link monitor's finite tests by sums."""
+the states its core steps return are already in the form their packed vectors unpack to
+(what lets a system read back the state it packed instead of unpacking it:
+``lcm_io._LastPacked``), and the link monitor's finite tests by sums."""
 
 import numpy as np
 import pytest
 
+from drake_admittance.core import controller as cc
 from drake_admittance.core import link_monitor as lm
+from drake_admittance.hardware.lcm_io import _LastPacked
+from drake_admittance.scenario import load_scenario, with_overrides, with_strategy
+
+
+def _form(x, path="s") -> dict:
+    """Every leaf of a (nested) state: type, and for arrays dtype, shape, strides, flags
+    and bytes: what a step could tell apart."""
+    if isinstance(x, tuple):
+        names = getattr(type(x), "_fields", None) or [str(i) for i in range(len(x))]
+        out = {}
+        for name, v in zip(names, x, strict=True):
+            out.update(_form(v, f"{path}.{name}"))
+        return out
+    if isinstance(x, np.ndarray):
+        f = x.flags
+        return {path: ("array", x.dtype.str, x.shape, x.strides, f.c_contiguous, f.writeable,
+                       x.tobytes())}  # fmt: skip
+    return {path: (type(x).__name__, repr(x))}
+
+
+def _packed_states(monkeypatch, run):
+    """The states the controller's and the link monitor's updates pack during ``run()``,
+    each with its vector."""
+    packed = {"controller": [], "link": []}
+    to_vector, link_to_vector = cc.state_to_vector, lm.link_state_to_vector
+
+    def record(s, out=None):
+        x = to_vector(s, out)
+        packed["controller"].append((s, x.copy()))
+        return x
+
+    def record_link(s, out=None):
+        x = link_to_vector(s, out)
+        packed["link"].append((s, x.copy()))
+        return x
+
+    monkeypatch.setattr(cc, "state_to_vector", record)
+    monkeypatch.setattr(lm, "link_state_to_vector", record_link)
+    run()
+    return packed
+
+
+def _jittered_and_paper_runs():
+    """The robust controller on a jittered schedule with a stall (late and held ticks), and
+    the paper strategy on fig2."""
+    from drake_admittance.hardware.event_loop import run_event_loopback
+    from drake_admittance.hardware.station import status_schedule
+
+    eps = load_scenario("fig2_200hz").controller.threshold
+    sc = with_overrides(load_scenario("calibration_200hz"), duration=2.0, **{
+        "controller.adaptation": True, "controller.strategy": "robust",
+        "controller.threshold": eps})  # fmt: skip
+    schedule = status_schedule(2.01, 0.005, 0.001, seed=1, jitter=0.01, duplicates=0.02,
+                               stall=(1.0, 0.05))  # fmt: skip
+    faults = run_event_loopback(sc, schedule=schedule).metrics["link_faults"]
+    assert faults["status_hold_ticks"] > 0 and faults["status_late_ticks"] > 0
+    paper = with_overrides(with_strategy(load_scenario("fig2_200hz"), "paper"), duration=1.0)
+    run_event_loopback(paper)
+
+
+@pytest.mark.slow
+def test_stepped_states_are_in_their_unpacked_form(monkeypatch):
+    """Every state a tick packs (ok, late and held ticks; robust and paper) equals the
+    state its vector unpacks to, leaf by leaf, types, strides and flags included; only the
+    initial states (packed once, at construction and by ``set_initial_pose``) differ."""
+    packed = _packed_states(monkeypatch, _jittered_and_paper_runs)
+    params = lm.LinkParams()
+    unpack = {"controller": cc.state_from_vector,
+              "link": lambda x: lm.link_state_from_vector(params, x)}  # fmt: skip
+    for kind, pairs in packed.items():
+        differ = [i for i, (s, x) in enumerate(pairs) if _form(s) != _form(unpack[kind](x))]
+        assert len(pairs) > 500
+        if kind == "link":
+            assert differ == []
+        else:  # the initial ones: None for the robust extras, R_WE in Fortran order
+            assert len(differ) <= 4 and all(pairs[i][0].robust is None or not
+                                            pairs[i][0].admittance.R_WE.flags.c_contiguous
+                                            for i in differ)  # fmt: skip
+
+
+def test_last_packed_gives_the_state_only_for_its_bytes():
+    memo, state = _LastPacked(), object()
+    x = np.array([1.0, -0.0, np.nan])
+    calls = []
+
+    def unpack(v):
+        calls.append(v.copy())
+        return "unpacked"
+
+    assert memo.read(x, unpack) == "unpacked"  # nothing packed yet
+    memo.packed(x, state)
+    assert memo.read(x.copy(), unpack) is state
+    y = x.copy()
+    y[1] = 0.0  # equal as numbers, other bytes: unpacked
+    assert memo.read(y, unpack) == "unpacked"
+    x[0] = 2.0  # the vector changed after packing: the key is a copy
+    assert memo.read(x, unpack) == "unpacked" and len(calls) == 3
 
 
 def _status(q, v, tau, utime=10_000):

@@ -61,6 +61,32 @@ class Received:
         return self
 
 
+class _LastPacked:
+    """The state a system last packed into its discrete state vector, keyed by the vector's
+    bytes: reading those very bytes back gives that state instead of unpacking them again
+    (one ``bytes`` comparison instead of a few dozen numpy slices per tick). Sound because
+    the core's steps return their states in the unpacked form: the same types, dtypes,
+    shapes and strides as ``unpack(pack(s))`` (``tests/test_state_memo.py``), so a step from
+    either gives the same bits. Any other bytes (an initial state, a vector set from
+    outside, another context's) are unpacked as before."""
+
+    __slots__ = ("_key", "_state")
+
+    def __init__(self):
+        self._key, self._state = None, None
+
+    def packed(self, x: np.ndarray, state) -> None:
+        """``state`` was just packed into ``x``."""
+        self._key, self._state = x.tobytes(), state
+
+    def read(self, x: np.ndarray, unpack):
+        """The state in ``x``: the one packed last if ``x`` holds its bytes, else
+        ``unpack(x)``."""
+        if self._key is not None and x.tobytes() == self._key:
+            return self._state
+        return unpack(x)
+
+
 class TolerantSerializer(PySerializer):
     """``PySerializer`` whose values are :class:`Received` messages and whose ``Deserialize``
     never raises: bytes that do not decode become a default message with ``utime`` (or
@@ -157,6 +183,7 @@ class LcmLinkMonitor(LeafSystem):
         self._x = self.DeclareDiscreteState(
             core.link_state_to_vector(core.link_initial_state(params, q0))
         )
+        self._last = _LastPacked()
         self._h = float(period)
         # σ_1 [µs]: the instant of tick 1; NaN (default): no resampling, the newest status
         # as it is (a loop on its own clock, whose ticks are not the robot's)
@@ -222,9 +249,7 @@ class LcmLinkMonitor(LeafSystem):
         return int(origin) + (k - 1) * self._params.period_us
 
     def _calc_step(self, context, value):
-        state = core.link_state_from_vector(
-            self._params, context.get_discrete_state(self._x).value()
-        )
+        state = self._last.read(context.get_discrete_state(self._x).value(), self._unpack)
         msg = self._status.Eval(context).msg
         ft = self._ft.Eval(context).msg
         F = (ft.tx, ft.ty, ft.tz, ft.fx, ft.fy, ft.fz)
@@ -232,10 +257,17 @@ class LcmLinkMonitor(LeafSystem):
         value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F,
                                        self.sample_utime(context), late))  # fmt: skip
 
+    def _unpack(self, x) -> core.LinkState:
+        return core.link_state_from_vector(self._params, x)
+
+    def _pack(self, state: core.LinkState, discrete_state) -> None:
+        """``state`` into the discrete state (in place), remembered (:class:`_LastPacked`)."""
+        x = discrete_state.get_mutable_value(self._x)
+        core.link_state_to_vector(state, x)
+        self._last.packed(x, state)
+
     def _update(self, context, discrete_state):
-        core.link_state_to_vector(  # in place
-            self._step_cache.Eval(context)[5], discrete_state.get_mutable_value(self._x)
-        )
+        self._pack(self._step_cache.Eval(context)[5], discrete_state)
 
     def get_state_output_port(self):
         return self._state_out
@@ -348,7 +380,7 @@ class ArmLinkMonitor(LcmLinkMonitor):
 
     def _update(self, context, discrete_state):
         step = self._step_cache.Eval(context)
-        core.link_state_to_vector(step[5], discrete_state.get_mutable_value(self._x))
+        self._pack(step[5], discrete_state)
         discrete_state.set_value(self._V_prev, step[6])
 
     def get_ee_velocity_output_port(self):
@@ -748,12 +780,13 @@ class CoreControllerSystem(LeafSystem):
         self._state_out = self.DeclareStateOutputPort("state", self._x)
         self._unguarded = dataclasses.replace(params, guard=None)
         st = {self.xd_ticket()}
+        self._last = _LastPacked()  # the state _update packed last
         self._state_cache = self.DeclareCacheEntry(
             description="controller state",
             value_producer=ValueProducer(
                 allocate=lambda: AbstractValue.Make(object()),
                 calc=lambda c, v: v.set_value(
-                    cc.state_from_vector(c.get_discrete_state(self._x).value())
+                    self._last.read(c.get_discrete_state(self._x).value(), cc.state_from_vector)
                 ),
             ),
             prerequisites_of_calc=st,
@@ -846,7 +879,9 @@ class CoreControllerSystem(LeafSystem):
         if link == _STATUS_LATE:  # lateness is not oscillation: detection and m, d held
             nxt = nxt._replace(adapter=state.adapter, detected=False,
                                robust=_filters_only(state.robust, nxt.robust))  # fmt: skip
-        self._cc.state_to_vector(nxt, discrete_state.get_mutable_value(self._x))  # in place
+        x = discrete_state.get_mutable_value(self._x)
+        self._cc.state_to_vector(nxt, x)  # in place
+        self._last.packed(x, nxt)
 
     def get_state_output_port(self):
         """The packed state (:func:`drake_admittance.core.controller.state_to_vector`)."""
