@@ -134,3 +134,56 @@ def test_the_link_finite_tests_by_sum_are_the_exact_ones(bad, field):
     q, v, tau, _, code, _ = lm.link_step(params, state, msg, 1, np.zeros(6))
     assert code == lm.OK
     np.testing.assert_array_equal(tau, big)
+
+
+def test_ik_kinematics_give_the_pose_as_rotation_matrix_and_translation_do():
+    """``DlsDifferentialIK.kinematics`` reads ``[R | p]`` from one ``GetAsMatrix34``: the
+    same values, strides and flags as ``rotation().matrix()`` and ``translation()`` (so the
+    pose difference's products are the same; ``translation()`` is read-only, a view of the
+    3×4 matrix is not: no step writes into it)."""
+    from drake_admittance import robot
+    from drake_admittance.systems.dls_ik import DlsDifferentialIK
+
+    plant = robot.MakeLwr4PlusPlant(0.0)
+    frame = plant.GetFrameByName(robot.EE_FRAME_NAME)
+    ik = DlsDifferentialIK(plant, frame, 0.005, -robot.Q_LIMIT_RAD, robot.Q_LIMIT_RAD,
+                           robot.QDOT_LIMIT_RAD_S)  # fmt: skip
+    ctx = plant.CreateDefaultContext()
+    for q in (np.zeros(7), np.full(7, 0.3), np.linspace(-1.0, 1.0, 7)):
+        p, R, _ = ik.kinematics(q)
+        plant.SetPositions(ctx, q)
+        X = frame.CalcPoseInWorld(ctx)
+        for got, want in ((p, X.translation()), (R, X.rotation().matrix()),
+                          (R.T, X.rotation().matrix().T)):  # fmt: skip
+            (kind, dtype, shape, strides, c, _, data), = _form(want).values()
+            assert _form(got)["s"][:5] + _form(got)["s"][6:] == (kind, dtype, shape, strides,
+                                                                  c, data)  # fmt: skip
+
+
+@pytest.mark.slow
+def test_the_controllers_pose_vector_is_its_packed_pose():
+    """The ``pose_vector`` state output (its own discrete state, written with the packed
+    state) equals the packed state's ``[12:24]`` at every tick and after
+    ``set_initial_pose``."""
+    from pydrake.lcm import DrakeLcm
+    from pydrake.math import RigidTransform, RollPitchYaw
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.hardware.controller_diagram import MakeAdmittanceController
+
+    sc = with_overrides(load_scenario("fig2_200hz"), duration=0.1)
+    ctl = MakeAdmittanceController(sc, DrakeLcm("memq://"), lcm_interface=False)
+    sim = Simulator(ctl.diagram)
+    root = sim.get_mutable_context()
+    ctl.initialize_context(root)
+    core = ctl.admittance
+    ctx = core.GetMyContextFromRoot(root)
+    for t in np.arange(1, 21) * 0.005:
+        sim.AdvanceTo(t)
+        x = core.get_state_output_port().Eval(ctx)
+        np.testing.assert_array_equal(core.get_pose_vector_output_port().Eval(ctx), x[12:24])
+    X = RigidTransform(RollPitchYaw(0.1, 0.2, 0.3), [0.4, 0.1, 0.5])
+    core.set_initial_pose(core.GetMyMutableContextFromRoot(root), X)
+    want = np.r_[X.translation(), X.rotation().matrix().reshape(9)]
+    np.testing.assert_array_equal(core.get_pose_vector_output_port().Eval(ctx), want)
+    np.testing.assert_array_equal(core.get_state_output_port().Eval(ctx)[12:24], want)

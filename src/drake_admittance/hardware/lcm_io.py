@@ -202,7 +202,7 @@ class LcmLinkMonitor(LeafSystem):
 
         def out(name, size, i):
             def calc(context, output):
-                output.SetFromVector(np.atleast_1d(self._step_cache.Eval(context)[i]))
+                output.SetFromVector(self._step_cache.Eval(context)[i])  # (arrays)
 
             return self.DeclareVectorOutputPort(name, size, calc, prerequisites_of_calc=prereq)
 
@@ -249,13 +249,17 @@ class LcmLinkMonitor(LeafSystem):
         return int(origin) + (k - 1) * self._params.period_us
 
     def _calc_step(self, context, value):
+        value.set_value(self._step(context))
+
+    def _step(self, context) -> tuple:
+        """This tick's :func:`drake_admittance.core.link_monitor.link_step`."""
         state = self._last.read(context.get_discrete_state(self._x).value(), self._unpack)
         msg = self._status.Eval(context).msg
         ft = self._ft.Eval(context).msg
         F = (ft.tx, ft.ty, ft.tz, ft.fx, ft.fy, ft.fz)
         late = self._late_in.HasValue(context) and self._late_in.Eval(context)[0] > 0.5
-        value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F,
-                                       self.sample_utime(context), late))  # fmt: skip
+        return core.link_step(self._params, state, status_fields(msg), ft.timestamp, F,
+                              self.sample_utime(context), late)  # fmt: skip
 
     def _unpack(self, x) -> core.LinkState:
         return core.link_state_from_vector(self._params, x)
@@ -361,10 +365,9 @@ class ArmLinkMonitor(LcmLinkMonitor):
             prerequisites_of_calc=prereq,
         )  # fmt: skip
 
-    def _calc_step(self, context, value):
-        super()._calc_step(context, value)
-        step = value.get_value()
-        value.set_value((*step, self._kin.velocity(step[0], step[1])))  # (…, next, V_WE)
+    def _step(self, context) -> tuple:
+        step = super()._step(context)
+        return (*step, self._kin.velocity(step[0], step[1]))  # (…, next, V_WE)
 
     def _calc_ee_A(self, context, output):
         V_prev = context.get_discrete_state(self._V_prev).value()
@@ -771,9 +774,11 @@ class CoreControllerSystem(LeafSystem):
         self._A = self.DeclareVectorInputPort("measured_acceleration", 6)
         self._link = self.DeclareVectorInputPort("link_fault", 1)
         self._pose_in = self.DeclareVectorInputPort("measured_pose", 12)
-        self._x = self.DeclareDiscreteState(
-            cc.state_to_vector(cc.controller_initial_state(params, p_WE, R_WE))
-        )
+        x0 = cc.state_to_vector(cc.controller_initial_state(params, p_WE, R_WE))
+        self._x = self.DeclareDiscreteState(x0)
+        # the pose entries of the packed state, [12:24], beside it for a state output (no
+        # Python per tick, as AdmittanceModel's pose_vector): written with it
+        self._pose_x = self.DeclareDiscreteState(x0[12:24])
 
         self.DeclarePeriodicDiscreteUpdateEvent(params.admittance.period, 0.0, self._update)
         # the packed state as a state output (no Python per tick): what the log records
@@ -806,12 +811,8 @@ class CoreControllerSystem(LeafSystem):
             "pose", lambda: AbstractValue.Make(RigidTransform()), calc_pose,
             prerequisites_of_calc=st,
         )  # fmt: skip
-        # [p_WE (3), R_WE row by row (9)] straight from the packed state, for the DLS IK
-        self._pose_vector = self.DeclareVectorOutputPort(
-            "pose_vector", 12,
-            lambda c, o: o.SetFromVector(c.get_discrete_state(self._x).value()[12:24]),
-            prerequisites_of_calc=st,
-        )  # fmt: skip
+        # [p_WE (3), R_WE row by row (9)] of the packed state, for the DLS IK
+        self._pose_vector = self.DeclareStateOutputPort("pose_vector", self._pose_x)
         self._out = {
             "velocity": vec("velocity", 6, lambda s: s.admittance.velocity),
             "acceleration": vec("acceleration", 6, lambda s: s.admittance.acceleration),
@@ -864,7 +865,9 @@ class CoreControllerSystem(LeafSystem):
         s = self._cc.controller_initial_state(
             self._params, X_WE.translation(), X_WE.rotation().matrix()
         )
-        context.get_mutable_discrete_state(self._x).SetFromVector(self._cc.state_to_vector(s))
+        x = self._cc.state_to_vector(s)
+        context.get_mutable_discrete_state(self._x).SetFromVector(x)
+        context.get_mutable_discrete_state(self._pose_x).SetFromVector(x[12:24])
 
     def _update(self, context, discrete_state):
         link = int(self._link.Eval(context)[0]) if self._link.HasValue(context) else 0
@@ -882,6 +885,7 @@ class CoreControllerSystem(LeafSystem):
         x = discrete_state.get_mutable_value(self._x)
         self._cc.state_to_vector(nxt, x)  # in place
         self._last.packed(x, nxt)
+        discrete_state.set_value(self._pose_x, x[12:24])
 
     def get_state_output_port(self):
         """The packed state (:func:`drake_admittance.core.controller.state_to_vector`)."""

@@ -85,11 +85,13 @@ class DlsDifferentialIK(LeafSystem):
         """``(p_WE [m], R_WE, J (6×n))`` at ``q`` [rad], from the scratch plant context."""
         plant, ctx = self._plant, self._scratch
         plant.SetPositions(ctx, q)
-        X = self._frame.CalcPoseInWorld(ctx)
+        # [R | p] in one call: R a view with the layout of rotation().matrix() (Eigen's
+        # column-major 3×3), so the pose difference's products are the same
+        M = self._frame.CalcPoseInWorld(ctx).GetAsMatrix34()
         J = plant.CalcJacobianSpatialVelocity(
             ctx, JacobianWrtVariable.kV, self._frame, self._zero, self._world, self._world
         )
-        return X.translation(), X.rotation().matrix(), J
+        return M[:, 3], M[:, :3], J
 
     def _update(self, context, discrete_state):
         target = self._pose.Eval(context)
