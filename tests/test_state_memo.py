@@ -187,3 +187,23 @@ def test_the_controllers_pose_vector_is_its_packed_pose():
     want = np.r_[X.translation(), X.rotation().matrix().reshape(9)]
     np.testing.assert_array_equal(core.get_pose_vector_output_port().Eval(ctx), want)
     np.testing.assert_array_equal(core.get_state_output_port().Eval(ctx)[12:24], want)
+
+
+def test_end_effector_velocity_by_dot_is_J_at_v():
+    """``_EndEffectorKinematics.velocity`` takes ``J.dot(v)``: the bits of ``J @ v``."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    from drake_admittance import robot
+    from drake_admittance.hardware.lcm_io import _EndEffectorKinematics
+
+    plant = robot.MakeLwr4PlusPlant(0.0)
+    frame = plant.GetFrameByName(robot.EE_FRAME_NAME)
+    kin, ctx = _EndEffectorKinematics(plant, frame), plant.CreateDefaultContext()
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        q, v = rng.uniform(-2.0, 2.0, 7), rng.standard_normal(7) * 10.0 ** rng.uniform(-4, 1)
+        plant.SetPositions(ctx, q)
+        W = plant.world_frame()
+        J = plant.CalcJacobianSpatialVelocity(ctx, JacobianWrtVariable.kV, frame, np.zeros(3),
+                                              W, W)  # fmt: skip
+        assert kin.velocity(q, v).tobytes() == (J @ v).tobytes()

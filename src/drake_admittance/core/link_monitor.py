@@ -178,7 +178,9 @@ def check_status(params: LinkParams, msg: Status, last_utime: int) -> int:
     if (
         msg.utime < 0
         or msg.num_joints != n
-        or any(len(x) != n for x in (msg.position, msg.velocity, msg.torque))
+        or len(msg.position) != n
+        or len(msg.velocity) != n
+        or len(msg.torque) != n
     ):
         return STATUS_MALFORMED
     # Σ finite ⇔ every entry is (a finite sum that overflows goes to the exact test): one

@@ -319,7 +319,7 @@ class _EndEffectorKinematics:
         J = self._plant.CalcJacobianSpatialVelocity(
             self._context, JacobianWrtVariable.kV, self._E, self._zero, self._W, self._W
         )
-        return J @ v
+        return J.dot(v)  # (.dot: the BLAS call of @, the same bits, less overhead)
 
     def pose(self, q) -> np.ndarray:
         """``[p_WE (3) [m], R_WE row by row (9)]`` (12,)."""
