@@ -207,3 +207,37 @@ def test_end_effector_velocity_by_dot_is_J_at_v():
         J = plant.CalcJacobianSpatialVelocity(ctx, JacobianWrtVariable.kV, frame, np.zeros(3),
                                               W, W)  # fmt: skip
         assert kin.velocity(q, v).tobytes() == (J @ v).tobytes()
+
+
+def test_a_step_given_the_guards_step_is_the_guarded_step():
+    """``controller_step(..., guarded=(fault, guard))`` with the guard's output as the wrench
+    (what the LCM controller does: its guard step is the one its outputs computed) returns
+    the state ``controller_step`` returns from the raw wrench with the guard, leaf by leaf:
+    ok, saturated, frozen and non-finite samples, holds included."""
+    from drake_admittance.core import wrench_guard as wg
+
+    c = load_scenario("fig2_200hz").controller
+    params = cc.ControllerParams.from_config(c, guard=True)
+    state = cc.controller_initial_state(params, np.array([0.5, 0.0, 0.4]))
+    rng = np.random.default_rng(11)
+    codes = set()
+    for i in range(400):
+        raw = np.r_[0.0, 0.0, 0.0, 8.0 * np.sin(0.05 * i), 0.0, 0.0] + rng.normal(0, 0.3, 6)
+        if i in (5, 250):
+            raw[3] = np.nan  # (then recovering for recovery_ticks)
+        elif i in (150, 151):
+            raw[4] = 1e4  # beyond the limit: saturated
+        elif 170 <= i < 170 + params.guard.frozen_ticks + 3:
+            raw = np.full(6, 0.25)  # frozen
+        a = state.admittance
+        V, A = a.velocity * 0.9, a.acceleration * 0.9
+        hold = 300 <= i < 305
+        X = np.r_[a.p_WE, a.R_WE.reshape(9)] if hold else None
+        F, fault, guard = wg.guard_step(params.guard, state.guard, raw.copy())
+        codes.add(int(fault))
+        want = cc.controller_step(params, state, raw, V, A, hold=hold, X_WE=X)
+        got = cc.controller_step(params, state, F, V, A, hold=hold, X_WE=X,
+                                 guarded=(fault, guard))  # fmt: skip
+        assert _form(got) == _form(want), i
+        state = want
+    assert codes >= {wg.OK, wg.SATURATED, wg.NON_FINITE, wg.FROZEN}

@@ -232,6 +232,7 @@ def controller_step(
     *,
     hold: bool = False,
     X_WE=None,
+    guarded: tuple | None = None,
 ) -> ControllerState:
     """One tick (see the module docstring); returns the state of tick ``n + 1``.
 
@@ -247,11 +248,17 @@ def controller_step(
         X_WE: with ``hold``, the measured pose of E in W the reference follows: a 4×4
             homogeneous transform (``[[R_WE, p_WE], [0, 1]]``, p in m) or the 12-vector
             ``[p_WE, R_WE row by row]``; None keeps the reference's own pose.
+        guarded: ``(fault, guard state)`` of this tick's guard step when the caller took it
+            (:func:`drake_admittance.core.wrench_guard.guard_step`, from ``state.guard``):
+            ``wrench`` is its output, used as given (a float array (6,)); ``params.guard``
+            is then not applied again.
 
     Raises:
         ValueError: a non-finite input (the state is not advanced).
     """
-    if params.guard is not None:  # a copy: the guard keeps the sample in its state
+    if guarded is not None:  # the guard's step, taken by the caller
+        F, (fault, guard) = wrench, guarded
+    elif params.guard is not None:  # a copy: the guard keeps the sample in its state
         F, fault, guard = _guard.guard_step(
             params.guard, state.guard, np.array(wrench, dtype=float)
         )

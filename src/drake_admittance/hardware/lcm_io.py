@@ -527,11 +527,12 @@ class JointCommandGuard(LeafSystem):
         self._cmd = self.DeclareVectorOutputPort(
             "command",
             n,
-            lambda c, o: o.SetFromVector(self._calc(c)[0]),
+            lambda c, o: o.SetFromVector(self._cache.Eval(c)[0]),
             prerequisites_of_calc=prereq,
         )
         self._fault = self.DeclareVectorOutputPort(
-            "fault", 1, lambda c, o: o.SetAtIndex(0, self._calc(c)[1]), prerequisites_of_calc=prereq
+            "fault", 1, lambda c, o: o.SetAtIndex(0, self._cache.Eval(c)[1]),
+            prerequisites_of_calc=prereq,
         )
 
     def set_held_command(self, context, q) -> None:
@@ -539,9 +540,6 @@ class JointCommandGuard(LeafSystem):
         context.get_mutable_discrete_state(self._last).SetFromVector(
             np.clip(np.asarray(q, float), self._lo, self._hi)
         )
-
-    def _calc(self, context):
-        return self._cache.Eval(context)
 
     def _guard(self, context):
         if int(self._link.Eval(context)[0]) in core.HOLD_CODES:
@@ -558,7 +556,7 @@ class JointCommandGuard(LeafSystem):
         return q, COMMAND_OK  # within the limits: clip would return q itself
 
     def _update(self, context, discrete_state):
-        discrete_state.set_value(self._last, self._calc(context)[0])
+        discrete_state.set_value(self._last, self._cache.Eval(context)[0])
 
     def get_desired_input_port(self):
         return self._desired
@@ -783,7 +781,6 @@ class CoreControllerSystem(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(params.admittance.period, 0.0, self._update)
         # the packed state as a state output (no Python per tick): what the log records
         self._state_out = self.DeclareStateOutputPort("state", self._x)
-        self._unguarded = dataclasses.replace(params, guard=None)
         st = {self.xd_ticket()}
         self._last = _LastPacked()  # the state _update packed last
         self._state_cache = self.DeclareCacheEntry(
@@ -857,7 +854,7 @@ class CoreControllerSystem(LeafSystem):
 
     def _calc_guard(self, context, value):
         s = self._state_cache.Eval(context)
-        F = np.array(self._F.Eval(context), dtype=float)
+        F = self._F.Eval(context)  # (a new array: the guard may keep it in its state)
         value.set_value(self._wg.guard_step(self._params.guard, s.guard, F))
 
     def set_initial_pose(self, context, X_WE) -> None:
@@ -876,9 +873,10 @@ class CoreControllerSystem(LeafSystem):
         # the guard's step of this tick is the one the wrench/fault outputs already computed
         F, fault, guard = self._guard_cache.Eval(context)
         nxt = self._cc.controller_step(
-            self._unguarded, state, F, self._V.Eval(context), self._A.Eval(context),
+            self._params, state, F, self._V.Eval(context), self._A.Eval(context),
             hold=hold, X_WE=self._pose_in.Eval(context) if hold else None,
-        )._replace(guard=guard, fault=int(fault))  # fmt: skip
+            guarded=(fault, guard),
+        )  # fmt: skip
         if link == _STATUS_LATE:  # lateness is not oscillation: detection and m, d held
             nxt = nxt._replace(adapter=state.adapter, detected=False,
                                robust=_filters_only(state.robust, nxt.robust))  # fmt: skip
