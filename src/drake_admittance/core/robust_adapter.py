@@ -1049,7 +1049,7 @@ def robust_step(
             p = p.heavy
     r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
     r += p.velocity_gain * (reference_velocity - measured_velocity)
-    psi = math.sqrt(float(r @ r))
+    psi = math.sqrt(float(r.dot(r)))  # .dot: the BLAS call of @ (the same bits), less overhead
     b0, b1, b2, a1, a2 = p.highpass
     y = b0 * r + state.filter1
     f1 = b1 * r - a1 * y + state.filter2

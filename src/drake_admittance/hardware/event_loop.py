@@ -31,6 +31,8 @@ import time
 
 import numpy as np
 
+from drake_admittance.core.link_monitor import STAMP_TOLERANCE_US
+
 
 class _Stamps:
     """Raw LCM handler of a channel: counts the messages and reads the stamp of the last one
@@ -157,8 +159,6 @@ class StatusDriven:
         """The last tick the newest status completes (its instant at or before the stamp)."""
         if self.latest_utime is None:
             return self.tick
-        from drake_admittance.core.link_monitor import STAMP_TOLERANCE_US
-
         d = self.latest_utime - self.origin + STAMP_TOLERANCE_US
         return int(d // self.period_us) + 1
 

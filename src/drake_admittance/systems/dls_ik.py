@@ -66,6 +66,7 @@ class DlsDifferentialIK(LeafSystem):
         self._pose = self.DeclareVectorInputPort("pose", 12)
         self._q_index = self.DeclareDiscreteState(q0)
         self._limit_index = self.DeclareDiscreteState(np.array([0.0, math.nan, math.nan]))
+        self._inv_h = 1.0 / self._params.period
         self.DeclarePeriodicDiscreteUpdateEvent(self._params.period, 0.0, self._update)
         self._q_port = self.DeclareStateOutputPort("joint_positions", self._q_index)
 
@@ -98,8 +99,9 @@ class DlsDifferentialIK(LeafSystem):
         q = context.get_discrete_state(self._q_index).value()
         p_c, R_c, J = self.kinematics(q)
         V = core._pose_difference(p_c, R_c, target[:3], target[3:].reshape(3, 3),
-                                  1.0 / self._params.period)  # fmt: skip
-        if not math.isfinite(sum(x * x for x in V)):
+                                  self._inv_h)  # fmt: skip
+        v0, v1, v2, v3, v4, v5 = V  # Σ V² (as sum() adds them) finite ⇔ V finite and not huge
+        if not math.isfinite(v0 * v0 + v1 * v1 + v2 * v2 + v3 * v3 + v4 * v4 + v5 * v5):
             raise NonFiniteInputError(
                 f"{self.get_name() or 'DlsDifferentialIK'}: input port 'pose' is not finite "
                 f"at t = {context.get_time():.6f} s: {np.asarray(target).tolist()}"
