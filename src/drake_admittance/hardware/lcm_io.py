@@ -61,6 +61,32 @@ class Received:
         return self
 
 
+class _LastPacked:
+    """The state a system last packed into its discrete state vector, keyed by the vector's
+    bytes: reading those very bytes back gives that state instead of unpacking them again
+    (one ``bytes`` comparison instead of a few dozen numpy slices per tick). Sound because
+    the core's steps return their states in the unpacked form: the same types, dtypes,
+    shapes and strides as ``unpack(pack(s))`` (``tests/test_state_memo.py``), so a step from
+    either gives the same bits. Any other bytes (an initial state, a vector set from
+    outside, another context's) are unpacked as before."""
+
+    __slots__ = ("_key", "_state")
+
+    def __init__(self):
+        self._key, self._state = None, None
+
+    def packed(self, x: np.ndarray, state) -> None:
+        """``state`` was just packed into ``x``."""
+        self._key, self._state = x.tobytes(), state
+
+    def read(self, x: np.ndarray, unpack):
+        """The state in ``x``: the one packed last if ``x`` holds its bytes, else
+        ``unpack(x)``."""
+        if self._key is not None and x.tobytes() == self._key:
+            return self._state
+        return unpack(x)
+
+
 class TolerantSerializer(PySerializer):
     """``PySerializer`` whose values are :class:`Received` messages and whose ``Deserialize``
     never raises: bytes that do not decode become a default message with ``utime`` (or
@@ -157,6 +183,7 @@ class LcmLinkMonitor(LeafSystem):
         self._x = self.DeclareDiscreteState(
             core.link_state_to_vector(core.link_initial_state(params, q0))
         )
+        self._last = _LastPacked()
         self._h = float(period)
         # σ_1 [µs]: the instant of tick 1; NaN (default): no resampling, the newest status
         # as it is (a loop on its own clock, whose ticks are not the robot's)
@@ -175,7 +202,7 @@ class LcmLinkMonitor(LeafSystem):
 
         def out(name, size, i):
             def calc(context, output):
-                output.SetFromVector(np.atleast_1d(self._step_cache.Eval(context)[i]))
+                output.SetFromVector(self._step_cache.Eval(context)[i])  # (arrays)
 
             return self.DeclareVectorOutputPort(name, size, calc, prerequisites_of_calc=prereq)
 
@@ -222,20 +249,29 @@ class LcmLinkMonitor(LeafSystem):
         return int(origin) + (k - 1) * self._params.period_us
 
     def _calc_step(self, context, value):
-        state = core.link_state_from_vector(
-            self._params, context.get_discrete_state(self._x).value()
-        )
+        value.set_value(self._step(context))
+
+    def _step(self, context) -> tuple:
+        """This tick's :func:`drake_admittance.core.link_monitor.link_step`."""
+        state = self._last.read(context.get_discrete_state(self._x).value(), self._unpack)
         msg = self._status.Eval(context).msg
         ft = self._ft.Eval(context).msg
         F = (ft.tx, ft.ty, ft.tz, ft.fx, ft.fy, ft.fz)
         late = self._late_in.HasValue(context) and self._late_in.Eval(context)[0] > 0.5
-        value.set_value(core.link_step(self._params, state, status_fields(msg), ft.timestamp, F,
-                                       self.sample_utime(context), late))  # fmt: skip
+        return core.link_step(self._params, state, status_fields(msg), ft.timestamp, F,
+                              self.sample_utime(context), late)  # fmt: skip
+
+    def _unpack(self, x) -> core.LinkState:
+        return core.link_state_from_vector(self._params, x)
+
+    def _pack(self, state: core.LinkState, discrete_state) -> None:
+        """``state`` into the discrete state (in place), remembered (:class:`_LastPacked`)."""
+        x = discrete_state.get_mutable_value(self._x)
+        core.link_state_to_vector(state, x)
+        self._last.packed(x, state)
 
     def _update(self, context, discrete_state):
-        core.link_state_to_vector(  # in place
-            self._step_cache.Eval(context)[5], discrete_state.get_mutable_value(self._x)
-        )
+        self._pack(self._step_cache.Eval(context)[5], discrete_state)
 
     def get_state_output_port(self):
         return self._state_out
@@ -283,7 +319,7 @@ class _EndEffectorKinematics:
         J = self._plant.CalcJacobianSpatialVelocity(
             self._context, JacobianWrtVariable.kV, self._E, self._zero, self._W, self._W
         )
-        return J @ v
+        return J.dot(v)  # (.dot: the BLAS call of @, the same bits, less overhead)
 
     def pose(self, q) -> np.ndarray:
         """``[p_WE (3) [m], R_WE row by row (9)]`` (12,)."""
@@ -329,10 +365,9 @@ class ArmLinkMonitor(LcmLinkMonitor):
             prerequisites_of_calc=prereq,
         )  # fmt: skip
 
-    def _calc_step(self, context, value):
-        super()._calc_step(context, value)
-        step = value.get_value()
-        value.set_value((*step, self._kin.velocity(step[0], step[1])))  # (…, next, V_WE)
+    def _step(self, context) -> tuple:
+        step = super()._step(context)
+        return (*step, self._kin.velocity(step[0], step[1]))  # (…, next, V_WE)
 
     def _calc_ee_A(self, context, output):
         V_prev = context.get_discrete_state(self._V_prev).value()
@@ -348,7 +383,7 @@ class ArmLinkMonitor(LcmLinkMonitor):
 
     def _update(self, context, discrete_state):
         step = self._step_cache.Eval(context)
-        core.link_state_to_vector(step[5], discrete_state.get_mutable_value(self._x))
+        self._pack(step[5], discrete_state)
         discrete_state.set_value(self._V_prev, step[6])
 
     def get_ee_velocity_output_port(self):
@@ -492,11 +527,12 @@ class JointCommandGuard(LeafSystem):
         self._cmd = self.DeclareVectorOutputPort(
             "command",
             n,
-            lambda c, o: o.SetFromVector(self._calc(c)[0]),
+            lambda c, o: o.SetFromVector(self._cache.Eval(c)[0]),
             prerequisites_of_calc=prereq,
         )
         self._fault = self.DeclareVectorOutputPort(
-            "fault", 1, lambda c, o: o.SetAtIndex(0, self._calc(c)[1]), prerequisites_of_calc=prereq
+            "fault", 1, lambda c, o: o.SetAtIndex(0, self._cache.Eval(c)[1]),
+            prerequisites_of_calc=prereq,
         )
 
     def set_held_command(self, context, q) -> None:
@@ -504,9 +540,6 @@ class JointCommandGuard(LeafSystem):
         context.get_mutable_discrete_state(self._last).SetFromVector(
             np.clip(np.asarray(q, float), self._lo, self._hi)
         )
-
-    def _calc(self, context):
-        return self._cache.Eval(context)
 
     def _guard(self, context):
         if int(self._link.Eval(context)[0]) in core.HOLD_CODES:
@@ -523,7 +556,7 @@ class JointCommandGuard(LeafSystem):
         return q, COMMAND_OK  # within the limits: clip would return q itself
 
     def _update(self, context, discrete_state):
-        discrete_state.set_value(self._last, self._calc(context)[0])
+        discrete_state.set_value(self._last, self._cache.Eval(context)[0])
 
     def get_desired_input_port(self):
         return self._desired
@@ -739,21 +772,23 @@ class CoreControllerSystem(LeafSystem):
         self._A = self.DeclareVectorInputPort("measured_acceleration", 6)
         self._link = self.DeclareVectorInputPort("link_fault", 1)
         self._pose_in = self.DeclareVectorInputPort("measured_pose", 12)
-        self._x = self.DeclareDiscreteState(
-            cc.state_to_vector(cc.controller_initial_state(params, p_WE, R_WE))
-        )
+        x0 = cc.state_to_vector(cc.controller_initial_state(params, p_WE, R_WE))
+        self._x = self.DeclareDiscreteState(x0)
+        # the pose entries of the packed state, [12:24], beside it for a state output (no
+        # Python per tick, as AdmittanceModel's pose_vector): written with it
+        self._pose_x = self.DeclareDiscreteState(x0[12:24])
 
         self.DeclarePeriodicDiscreteUpdateEvent(params.admittance.period, 0.0, self._update)
         # the packed state as a state output (no Python per tick): what the log records
         self._state_out = self.DeclareStateOutputPort("state", self._x)
-        self._unguarded = dataclasses.replace(params, guard=None)
         st = {self.xd_ticket()}
+        self._last = _LastPacked()  # the state _update packed last
         self._state_cache = self.DeclareCacheEntry(
             description="controller state",
             value_producer=ValueProducer(
                 allocate=lambda: AbstractValue.Make(object()),
                 calc=lambda c, v: v.set_value(
-                    cc.state_from_vector(c.get_discrete_state(self._x).value())
+                    self._last.read(c.get_discrete_state(self._x).value(), cc.state_from_vector)
                 ),
             ),
             prerequisites_of_calc=st,
@@ -773,12 +808,8 @@ class CoreControllerSystem(LeafSystem):
             "pose", lambda: AbstractValue.Make(RigidTransform()), calc_pose,
             prerequisites_of_calc=st,
         )  # fmt: skip
-        # [p_WE (3), R_WE row by row (9)] straight from the packed state, for the DLS IK
-        self._pose_vector = self.DeclareVectorOutputPort(
-            "pose_vector", 12,
-            lambda c, o: o.SetFromVector(c.get_discrete_state(self._x).value()[12:24]),
-            prerequisites_of_calc=st,
-        )  # fmt: skip
+        # [p_WE (3), R_WE row by row (9)] of the packed state, for the DLS IK
+        self._pose_vector = self.DeclareStateOutputPort("pose_vector", self._pose_x)
         self._out = {
             "velocity": vec("velocity", 6, lambda s: s.admittance.velocity),
             "acceleration": vec("acceleration", 6, lambda s: s.admittance.acceleration),
@@ -823,7 +854,7 @@ class CoreControllerSystem(LeafSystem):
 
     def _calc_guard(self, context, value):
         s = self._state_cache.Eval(context)
-        F = np.array(self._F.Eval(context), dtype=float)
+        F = self._F.Eval(context)  # (a new array: the guard may keep it in its state)
         value.set_value(self._wg.guard_step(self._params.guard, s.guard, F))
 
     def set_initial_pose(self, context, X_WE) -> None:
@@ -831,7 +862,9 @@ class CoreControllerSystem(LeafSystem):
         s = self._cc.controller_initial_state(
             self._params, X_WE.translation(), X_WE.rotation().matrix()
         )
-        context.get_mutable_discrete_state(self._x).SetFromVector(self._cc.state_to_vector(s))
+        x = self._cc.state_to_vector(s)
+        context.get_mutable_discrete_state(self._x).SetFromVector(x)
+        context.get_mutable_discrete_state(self._pose_x).SetFromVector(x[12:24])
 
     def _update(self, context, discrete_state):
         link = int(self._link.Eval(context)[0]) if self._link.HasValue(context) else 0
@@ -840,13 +873,17 @@ class CoreControllerSystem(LeafSystem):
         # the guard's step of this tick is the one the wrench/fault outputs already computed
         F, fault, guard = self._guard_cache.Eval(context)
         nxt = self._cc.controller_step(
-            self._unguarded, state, F, self._V.Eval(context), self._A.Eval(context),
+            self._params, state, F, self._V.Eval(context), self._A.Eval(context),
             hold=hold, X_WE=self._pose_in.Eval(context) if hold else None,
-        )._replace(guard=guard, fault=int(fault))  # fmt: skip
+            guarded=(fault, guard),
+        )  # fmt: skip
         if link == _STATUS_LATE:  # lateness is not oscillation: detection and m, d held
             nxt = nxt._replace(adapter=state.adapter, detected=False,
                                robust=_filters_only(state.robust, nxt.robust))  # fmt: skip
-        self._cc.state_to_vector(nxt, discrete_state.get_mutable_value(self._x))  # in place
+        x = discrete_state.get_mutable_value(self._x)
+        self._cc.state_to_vector(nxt, x)  # in place
+        self._last.packed(x, nxt)
+        discrete_state.set_value(self._pose_x, x[12:24])
 
     def get_state_output_port(self):
         """The packed state (:func:`drake_admittance.core.controller.state_to_vector`)."""

@@ -66,6 +66,7 @@ class DlsDifferentialIK(LeafSystem):
         self._pose = self.DeclareVectorInputPort("pose", 12)
         self._q_index = self.DeclareDiscreteState(q0)
         self._limit_index = self.DeclareDiscreteState(np.array([0.0, math.nan, math.nan]))
+        self._inv_h = 1.0 / self._params.period
         self.DeclarePeriodicDiscreteUpdateEvent(self._params.period, 0.0, self._update)
         self._q_port = self.DeclareStateOutputPort("joint_positions", self._q_index)
 
@@ -85,19 +86,22 @@ class DlsDifferentialIK(LeafSystem):
         """``(p_WE [m], R_WE, J (6×n))`` at ``q`` [rad], from the scratch plant context."""
         plant, ctx = self._plant, self._scratch
         plant.SetPositions(ctx, q)
-        X = self._frame.CalcPoseInWorld(ctx)
+        # [R | p] in one call: R a view with the layout of rotation().matrix() (Eigen's
+        # column-major 3×3), so the pose difference's products are the same
+        M = self._frame.CalcPoseInWorld(ctx).GetAsMatrix34()
         J = plant.CalcJacobianSpatialVelocity(
             ctx, JacobianWrtVariable.kV, self._frame, self._zero, self._world, self._world
         )
-        return X.translation(), X.rotation().matrix(), J
+        return M[:, 3], M[:, :3], J
 
     def _update(self, context, discrete_state):
         target = self._pose.Eval(context)
         q = context.get_discrete_state(self._q_index).value()
         p_c, R_c, J = self.kinematics(q)
         V = core._pose_difference(p_c, R_c, target[:3], target[3:].reshape(3, 3),
-                                  1.0 / self._params.period)  # fmt: skip
-        if not math.isfinite(sum(x * x for x in V)):
+                                  self._inv_h)  # fmt: skip
+        v0, v1, v2, v3, v4, v5 = V  # Σ V² (as sum() adds them) finite ⇔ V finite and not huge
+        if not math.isfinite(v0 * v0 + v1 * v1 + v2 * v2 + v3 * v3 + v4 * v4 + v5 * v5):
             raise NonFiniteInputError(
                 f"{self.get_name() or 'DlsDifferentialIK'}: input port 'pose' is not finite "
                 f"at t = {context.get_time():.6f} s: {np.asarray(target).tolist()}"
