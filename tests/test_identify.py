@@ -365,6 +365,8 @@ robot:
   command_delay_ticks: 3
 sensor:
   delay_ticks: 2
+controller:
+  active_dofs: [false, false, true, true, false, false]  # rz and x: one DOF of each kind
 """
 
 
@@ -381,11 +383,16 @@ def _identify_quick(tmp_path, text, name, capsys, out=None):
 def test_a_slower_more_delayed_loop_gets_a_larger_lag(tmp_path, capsys):
     out = tmp_path / "identified.yaml"
     slow = _identify_quick(tmp_path, SLOW_LOOP, "slow_loop", capsys, out)
-    default = _identify_quick(tmp_path, "name: lwr\n", "lwr", capsys)
+    default = _identify_quick(
+        tmp_path,
+        "name: lwr\ncontroller:\n  active_dofs: [false, false, true, true, false, false]\n",
+        "lwr",
+        capsys,
+    )
     # the loop's parts add 50 % of lag (2ζ/ω: 27.9 vs 18.6 ms and 11.1 vs 7.4 ms, 5 vs 2
     # ticks of delay); the law with the loop's own stiffness in series sees it on both kinds
     # (measured 37.1 vs 25.1 ms along x, 37.5 vs 25.2 ms about z)
-    for name in ("x", "rz"):  # a default scenario measures x and rz
+    for name in ("x", "rz"):  # the active DOFs are measured
         s, d = slow["dofs"][name], default["dofs"][name]
         assert s["series"]["lag"] > 1.3 * d["series"]["lag"], name
         assert s["series"]["max_relative"] < 0.05 and d["series"]["max_relative"] < 0.05
