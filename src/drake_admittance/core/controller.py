@@ -23,11 +23,19 @@ Every 6-vector is rotational part first ``[rx, ry, rz, x, y, z]``; ``F`` is the 
 applies on the robot at E, expressed in W [N·m, N]; velocities rad/s, m/s; accelerations
 rad/s², m/s²; inertia kg·m², kg; damping N·m·s/rad, N·s/m; energies J.
 
-Strategies: ``paper``, ``fixed`` (no adaptation) and ``robust``. With ``robust`` the
+Strategies: ``paper``, ``fixed`` (no adaptation), ``robust`` and ``scheduled``. With ``robust`` the
 detector and the adapter are one block (:func:`drake_admittance.core.robust_adapter.robust_step`,
 as the diagram's ``RobustAdapter``), which also reads ``T_n`` and the guarded ``F_n``::
 
     robust_{n+1} = robust_step(robust_n, v_n, a_n, ẋ_n, ẍ_n, T_n, F_n)   (m_n, d_n its state)
+
+``scheduled`` likewise (:func:`drake_admittance.core.scheduled.scheduled_step`, as the
+diagram's ``ScheduledAdapter``, with the admittance's own ``v_n`` as the tank books it)::
+
+    scheduled_{n+1} = scheduled_step(scheduled_n, v_n, a_n, ẋ_n, ẍ_n, T_n, F_n, v_n)
+
+Its probe is added to the reference pose by the caller, at the time of the tick it commands
+(:func:`drake_admittance.core.scheduled.probe_offset`), not to the admittance's state.
 
 **Hold** (a protective stop holds the arm; :mod:`drake_admittance.core.hold`): a tick with
 ``hold=True`` and the measured pose ``X_WE`` steps no block but the guard and the tank: the
@@ -51,6 +59,7 @@ from drake_admittance.core import detector as _detector
 from drake_admittance.core import hold as _hold
 from drake_admittance.core import passivity as _passivity
 from drake_admittance.core import robust_adapter as _robust
+from drake_admittance.core import scheduled as _scheduled
 from drake_admittance.core import tank as _tank
 from drake_admittance.core import wrench_guard as _guard
 
@@ -70,6 +79,9 @@ class ControllerParams:
         robust: the ``robust`` strategy's parameters, or None for the paper's detector and
             adapter (``adaptation`` False then keeps ``m(0), d(0)`` while ψ still runs, as
             the diagram's ``RobustAdapter(enabled=False)``).
+        scheduled: the ``scheduled`` strategy's parameters
+            (:func:`drake_admittance.params.scheduled_params` of the scenario: they need the
+            robot's stability limit and the sensor's), or None; not with ``robust``.
     """
 
     admittance: _admittance.AdmittanceParams
@@ -80,8 +92,11 @@ class ControllerParams:
     guard: _guard.WrenchGuardParams | None = None
     measurement_delay_ticks: int = 0
     robust: _robust.RobustParams | None = None
+    scheduled: _scheduled.ScheduledParams | None = None
 
     def __post_init__(self):
+        if self.robust is not None and self.scheduled is not None:
+            raise ValueError("robust, scheduled: one strategy at a time, got both")
         if self.measurement_delay_ticks not in (0, 1):
             raise ValueError(
                 f"measurement_delay_ticks: must be 0 or 1, got {self.measurement_delay_ticks!r}"
@@ -98,20 +113,28 @@ class ControllerParams:
                    p.guard if guard else None, robust=p.robust if robust else None)  # fmt: skip
 
     @classmethod
-    def from_config(cls, c, *, guard: bool = False, noisy_sensor: bool = True):
+    def from_config(cls, c, *, guard: bool = False, noisy_sensor: bool = True, scheduled=None):
         """From a scenario's ``controller`` section (any object with its attributes, e.g.
         ``scenario.controller``; read, not imported, so no pydrake). ``guard=True`` adds the
         wrench guard with the section's limit and tick counts; ``noisy_sensor=False`` turns its
-        frozen check off, as the diagram does for a noise-free sensor."""
+        frozen check off, as the diagram does for a noise-free sensor. The ``scheduled``
+        strategy needs scenario-level values: pass ``scheduled=params.scheduled_params(
+        scenario)`` (a :class:`~drake_admittance.core.scheduled.ScheduledParams`)."""
         h = float(c.period)
         active = tuple(bool(a) for a in c.active_dofs)
         m0 = np.array(c.nominal_inertia, dtype=float)
         d0 = np.array(c.nominal_damping, dtype=float)
         strategy = getattr(c, "strategy", "paper")
-        if strategy not in ("paper", "fixed", "robust"):
+        if strategy not in ("paper", "fixed", "robust", "scheduled"):
             raise ValueError(
-                f"controller.strategy: the core controller implements 'paper', 'fixed' and "
-                f"'robust', got {strategy!r}"
+                f"controller.strategy: the core controller implements 'paper', 'fixed', "
+                f"'robust' and 'scheduled', got {strategy!r}"
+            )
+        if (strategy == "scheduled") != (scheduled is not None):
+            raise ValueError(
+                "scheduled: the 'scheduled' strategy needs its ScheduledParams "
+                "(params.scheduled_params(scenario)), and no other strategy takes them; "
+                f"strategy {strategy!r}, scheduled {type(scheduled).__name__}"
             )
         g = None
         if guard:
@@ -145,6 +168,7 @@ class ControllerParams:
             adaptation=bool(c.adaptation) and strategy != "fixed",
             guard=g,
             robust=_robust.RobustParams.from_controller(c) if strategy == "robust" else None,
+            scheduled=scheduled,
         )
 
 
@@ -164,6 +188,7 @@ class ControllerState(NamedTuple):
     previous_reference_velocity: np.ndarray = np.zeros(6)  # v_{n−1} (measurement delay 1)
     previous_reference_acceleration: np.ndarray = np.zeros(6)  # a_{n−1}
     robust: _robust.RobustState | None = None  # the robust strategy's state (else None)
+    scheduled: _scheduled.ScheduledState | None = None  # the scheduled strategy's (else None)
 
     def __deepcopy__(self, memo):
         # immutable by contract: every step builds new arrays and never writes into the old
@@ -197,15 +222,19 @@ def controller_initial_state(params: ControllerParams, p_WE, R_WE=None) -> Contr
     tank = _tank.tank_initial_state(params.tank, adapt.inertia, adapt.damping)
     H0 = adm.kinetic_energy + tank.energy
     rob = None if params.robust is None else _robust.robust_initial_state(params.robust)
+    sch = None
+    if params.scheduled is not None:
+        sch = _scheduled.scheduled_initial_state(params.scheduled)
     return ControllerState(
         adm, tank, adapt, 0.0, False, 0.0, np.zeros(6), H0, _guard.guard_initial_state(), 0,
-        np.zeros(6), np.zeros(6), rob,
+        np.zeros(6), np.zeros(6), rob, sch,
     )  # fmt: skip
 
 
 def _inertia_damping(state: ControllerState):
-    """``(m_n, d_n)``: the adapter's, or the robust strategy's."""
-    src = state.adapter if state.robust is None else state.robust
+    """``(m_n, d_n)``: the adapter's, or the robust or scheduled strategy's."""
+    src = state.robust if state.robust is not None else state.scheduled
+    src = state.adapter if src is None else src
     return src.inertia, src.damping
 
 
@@ -281,8 +310,12 @@ def controller_step(
         ref_v, ref_a = state.previous_reference_velocity, state.previous_reference_acceleration
     else:
         ref_v, ref_a = adm.velocity, adm.acceleration
-    adapt_next, rob_next = adapt, None
-    if state.robust is not None:
+    adapt_next, rob_next, sch_next = adapt, None, None
+    if state.scheduled is not None:
+        sch_next = _scheduled_step(params, state.scheduled, ref_v, ref_a, xd, xdd,
+                                   tank.energy, F, adm.velocity)  # fmt: skip
+        psi, detected = sch_next.psi, sch_next.detected
+    elif state.robust is not None:
         rob_next = _robust.robust_step(
             params.robust, state.robust, ref_v, ref_a, xd, xdd, tank.energy, F, adm.velocity
         )
@@ -300,8 +333,19 @@ def controller_step(
     )
     return ControllerState(
         adm_next, tank_next, adapt_next, psi, bool(detected), work, F, state.initial_storage,
-        guard, int(fault), adm.velocity, adm.acceleration, rob_next,
+        guard, int(fault), adm.velocity, adm.acceleration, rob_next, sch_next,
     )  # fmt: skip
+
+
+def _scheduled_step(params: ControllerParams, s, ref_v, ref_a, xd, xdd, T, F, v):
+    """The scheduled strategy's step, as the diagram's ``ScheduledAdapter``: with
+    ``adaptation`` False the detector and the estimator run while ``Δm``, ``m``, ``d`` and
+    ``m_{i−1}`` hold (``ScheduledAdapter(enabled=False)``)."""
+    nxt = _scheduled.scheduled_step(params.scheduled, s, ref_v, ref_a, xd, xdd, T, F, v)
+    if params.adaptation:
+        return nxt
+    return nxt._replace(delta_inertia=s.delta_inertia, inertia=s.inertia, damping=s.damping,
+                        previous_inertia=s.previous_inertia)  # fmt: skip
 
 
 def _measured_pose(X_WE, adm: _admittance.AdmittanceState):
@@ -329,12 +373,14 @@ def _held(params, state: ControllerState, F, guard, fault, X_WE) -> ControllerSt
     adm_next = _hold.admittance_hold(*_measured_pose(X_WE, adm))
     tank_next = _tank.tank_step(params.tank, state.tank, adm.velocity, m, d)
     rob_next = None if state.robust is None else _hold.robust_hold(state.robust)
+    sch_next = None if state.scheduled is None else _hold.scheduled_hold(state.scheduled)
     work = _passivity.port_work_step(
         state.port_work, F, adm_next.velocity, params.admittance.period
     )
     return ControllerState(
         adm_next, tank_next, _hold.adapter_hold(state.adapter), 0.0, False, work, F,
         state.initial_storage, guard, int(fault), adm.velocity, adm.acceleration, rob_next,
+        sch_next,
     )  # fmt: skip
 
 
@@ -346,7 +392,22 @@ ROBUST_STATE_SIZE = 95
 
 def state_size(params: ControllerParams) -> int:
     """Length of :func:`state_to_vector`'s vector for a controller with ``params``."""
+    if params.scheduled is not None:
+        return STATE_SIZE + _scheduled.scheduled_vector_size(params.scheduled)
     return STATE_SIZE + (0 if params.robust is None else ROBUST_STATE_SIZE)
+
+
+def _extra_size(s: ControllerState) -> int:
+    """How many entries the strategy's own state adds to the vector of ``s``."""
+    if s.scheduled is not None:
+        return _scheduled.VECTOR_SIZE + s.scheduled.delay.size
+    return 0 if s.robust is None else ROBUST_STATE_SIZE
+
+
+def _is_scheduled_size(n: int) -> bool:
+    """A vector of ``n`` entries holds a scheduled strategy's state (any delay line)."""
+    k = n - STATE_SIZE - _scheduled.VECTOR_SIZE
+    return k >= 0 and k % 12 == 0
 
 
 def _robust_into(r: _robust.RobustState, x: np.ndarray) -> None:
@@ -384,11 +445,13 @@ def state_to_vector(s: ControllerState, out: np.ndarray | None = None) -> np.nda
     guard previous repeats latched good | fault | v_{n−1} a_{n−1}]`` and, with the robust
     strategy, ``[Δm m d m_prev Δm* α' p filter1 filter2 | since ψ detected events |
     event_band peak_power(6) raised_since(6) held_step(6)
-    slow_power(6) probe(6) decay_power(6)]``;
-    exact round trip with :func:`state_from_vector`. ``out``: a vector of that size to write
-    into (e.g. a Drake discrete state's own), returned."""
+    slow_power(6) probe(6) decay_power(6)]``, with the scheduled strategy its
+    :func:`~drake_admittance.core.scheduled.scheduled_to_vector` (``m, d`` at the same
+    offsets as the robust strategy's); exact round trip with :func:`state_from_vector`.
+    ``out``: a vector of that size to write into (e.g. a Drake discrete state's own),
+    returned."""
     a, t, d, g = s.admittance, s.tank, s.adapter, s.guard
-    x = np.empty(STATE_SIZE + (s.robust is not None) * ROBUST_STATE_SIZE) if out is None else out
+    x = np.empty(STATE_SIZE + _extra_size(s)) if out is None else out
     x[0:6], x[6:12], x[12:15] = a.velocity, a.acceleration, a.p_WE
     x[15:24] = np.asarray(a.R_WE).reshape(9)
     x[24], x[25], x[26] = a.kinetic_energy, t.energy, t.deficit
@@ -401,18 +464,22 @@ def state_to_vector(s: ControllerState, out: np.ndarray | None = None) -> np.nda
     x[83:89], x[89:95] = s.previous_reference_velocity, s.previous_reference_acceleration
     if s.robust is not None:
         _robust_into(s.robust, x[STATE_SIZE:])
+    elif s.scheduled is not None:
+        _scheduled.scheduled_to_vector(s.scheduled, x[STATE_SIZE:])
     return x
 
 
 def state_from_vector(x) -> ControllerState:
     """Inverse of :func:`state_to_vector` (copies; the vector may be reused)."""
     x = np.array(x, dtype=float)
-    if x.size not in (STATE_SIZE, STATE_SIZE + ROBUST_STATE_SIZE):
+    sch = _is_scheduled_size(x.size)
+    if x.size not in (STATE_SIZE, STATE_SIZE + ROBUST_STATE_SIZE) and not sch:
         raise ValueError(
-            f"x: a controller state has {STATE_SIZE} or {STATE_SIZE + ROBUST_STATE_SIZE} "
-            f"entries, got {x.size}"
+            f"x: a controller state has {STATE_SIZE}, {STATE_SIZE + ROBUST_STATE_SIZE} or "
+            f"{STATE_SIZE + _scheduled.VECTOR_SIZE} + 12 k entries, got {x.size}"
         )
-    rob = _robust_from_vector(x[STATE_SIZE:]) if x.size > STATE_SIZE else None
+    rob = _robust_from_vector(x[STATE_SIZE:]) if x.size > STATE_SIZE and not sch else None
+    sched = _scheduled.scheduled_from_vector(x[STATE_SIZE:]) if sch else None
     adm = _admittance.AdmittanceState(
         x[0:6], x[6:12], x[12:15], x[15:24].reshape(3, 3), float(x[24])
     )
@@ -421,7 +488,7 @@ def state_from_vector(x) -> ControllerState:
     guard = _guard.WrenchGuardState(x[73:79], int(x[79]), int(x[80]), int(x[81]))
     return ControllerState(
         adm, tank, adapt, float(x[63]), bool(x[64] > 0.5), float(x[65]), x[66:72], float(x[72]),
-        guard, int(x[82]), x[83:89], x[89:95], rob,
+        guard, int(x[82]), x[83:89], x[89:95], rob, sched,
     )  # fmt: skip
 
 
@@ -434,10 +501,12 @@ def outputs_from_state_rows(X) -> dict:
     row's state (the same arithmetic), so a Drake log of the packed state replaces one log per
     output."""
     X = np.asarray(X)
-    if X.ndim != 2 or X.shape[1] not in (STATE_SIZE, STATE_SIZE + ROBUST_STATE_SIZE):
-        raise ValueError(f"X: rows of {STATE_SIZE} or {STATE_SIZE + ROBUST_STATE_SIZE}, "
-                         f"got shape {X.shape}")  # fmt: skip
-    md = 45 if X.shape[1] == STATE_SIZE else STATE_SIZE + 6  # adapter's / robust's m, d
+    ok = X.ndim == 2 and (X.shape[1] in (STATE_SIZE, STATE_SIZE + ROBUST_STATE_SIZE)
+                          or _is_scheduled_size(X.shape[1]))  # fmt: skip
+    if not ok:
+        raise ValueError(f"X: rows of {STATE_SIZE}, {STATE_SIZE + ROBUST_STATE_SIZE} or "
+                         f"{STATE_SIZE + _scheduled.VECTOR_SIZE} + 12 k, got {X.shape}")
+    md = 45 if X.shape[1] == STATE_SIZE else STATE_SIZE + 6  # adapter's / strategy's m, d
     K, T, W = X[:, 24], X[:, 25], X[:, 65]
     return {
         "reference_velocity": X[:, 0:6],

@@ -14,7 +14,8 @@ and the adaptation would then run on that reference. So while the stop holds, ev
 - **detectors** (every strategy): ψ is logged as 0 and nothing is detected;
 - **adapters**: ``m``, ``d`` and ``Δm`` hold (no step, no decay; the ``robust`` strategy's
   whole state, its timers included, stands still). The remembered previous inertia becomes
-  the present one (:func:`adapter_hold`, :func:`robust_hold`): the last increase was never
+  the present one (:func:`adapter_hold`, :func:`robust_hold`,
+  :func:`scheduled_hold`): the last increase was never
   booked by the tank because the velocity it would have acted on is gone, and the next
   spending must not subtract it twice;
 - **passivity monitor**: nothing: with ``v = 0`` the port does no work (``F·v = 0``) and
@@ -37,6 +38,7 @@ from drake_admittance.core.adapter import AdapterState
 from drake_admittance.core.admittance import AdmittanceState
 from drake_admittance.core.observer import ObserverState
 from drake_admittance.core.robust_adapter import RobustState
+from drake_admittance.core.scheduled import ScheduledState
 
 
 def pose_from_vector(x) -> tuple[np.ndarray, np.ndarray]:
@@ -66,6 +68,14 @@ def robust_hold(state: RobustState) -> RobustState:
     return state._replace(previous_inertia=state.inertia, psi=0.0, detected=False)
 
 
+def scheduled_hold(state: ScheduledState) -> ScheduledState:
+    """The ``scheduled`` strategy's state through a held tick: ``m``, ``d``, ``Δm``, the
+    estimator, its delay line and timers stand still (no step with an ``h`` the measurement
+    did not advance by), ``m_{i−1} = m_i``, ψ = 0 and nothing detected (as the diagram's
+    ``ScheduledAdapter`` with its ``stopped`` input set)."""
+    return state._replace(previous_inertia=state.inertia, psi=0.0, detected=False)
+
+
 def observer_hold(state: ObserverState) -> ObserverState:
     """The ``observer`` strategy's state held: its window of forces and its head as they are,
     ``I_s = 0`` (its decaying memory restarts at the resume, as at the start of a run); the
@@ -79,4 +89,5 @@ __all__ = [
     "observer_hold",
     "pose_from_vector",
     "robust_hold",
+    "scheduled_hold",
 ]

@@ -614,8 +614,63 @@ def scheduled_step(
     )  # fmt: skip
 
 
+#: rows of the estimator that are its filters (the integrated x, the probe's phase, the
+#: band-passes, the regressors' sensor low-pass); the rows after them are the fit's sums, its
+#: estimate and the schedule's timers
+_FILTER_ROWS = 28
+
+
+def filters_only(held: ScheduledState, stepped: ScheduledState) -> ScheduledState:
+    """The state after a tick whose decisions wait (a late status): ``held``'s ``m, d, Δm``,
+    target, estimate, the fit's sums and the timers, with ``stepped``'s filters (estimator
+    rows 0–27: the integrated displacement, the probe's phase, the band-passes and the
+    sensor low-pass) and delay line, and its ψ: the filters keep running on the measurement
+    (the first tick after the wait sees no jump in their input), while the fit that the
+    schedule reads does not take in the late ticks (the motion a late command causes is not
+    the arm's answer to the probe). The analogue of the ``robust`` strategy's wait."""
+    est = held.estimator.copy()
+    est[:_FILTER_ROWS] = stepped.estimator[:_FILTER_ROWS]
+    return held._replace(estimator=est, delay=stepped.delay, psi=stepped.psi)
+
+
+#: length of :func:`scheduled_to_vector`'s vector without the delay line (12 more per tick)
+VECTOR_SIZE = 8 * 6 + 2 + _EST_ROWS * 6
+
+
+def scheduled_vector_size(params: ScheduledParams) -> int:
+    """Length of :func:`scheduled_to_vector`'s vector for ``params``."""
+    return VECTOR_SIZE + 12 * params.sensor_delay_ticks
+
+
+def scheduled_to_vector(s: ScheduledState, x: np.ndarray) -> None:
+    """Write ``s`` into ``x`` (:func:`scheduled_vector_size` floats): ``[Δm m d m_prev K̂ D̂
+    confidence m* | ψ detected | estimator row by row | delay line row by row]``."""
+    for i, v in enumerate((s.delta_inertia, s.inertia, s.damping, s.previous_inertia,
+                           s.stiffness, s.arm_damping, s.confidence, s.target)):  # fmt: skip
+        x[6 * i : 6 * i + 6] = v
+    x[48], x[49] = s.psi, 1.0 if s.detected else 0.0
+    x[50:VECTOR_SIZE] = s.estimator.reshape(-1)
+    x[VECTOR_SIZE:] = s.delay.reshape(-1)
+
+
+def scheduled_from_vector(x) -> ScheduledState:
+    """The state in ``x`` (views of it: ``x`` must be a private copy); inverse of
+    :func:`scheduled_to_vector`."""
+    v = [x[6 * i : 6 * i + 6] for i in range(8)]
+    n = (x.size - VECTOR_SIZE) // 12
+    return ScheduledState(
+        v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], float(x[48]), bool(x[49] > 0.5),
+        x[50:VECTOR_SIZE].reshape(_EST_ROWS, 6), x[VECTOR_SIZE:].reshape(2 * n, 6),
+    )  # fmt: skip
+
+
 __all__ = [
     "SCHEDULES",
+    "VECTOR_SIZE",
+    "filters_only",
+    "scheduled_from_vector",
+    "scheduled_to_vector",
+    "scheduled_vector_size",
     "ScheduledParams",
     "critical_inertia",
     "ScheduledState",

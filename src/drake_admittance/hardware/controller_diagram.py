@@ -48,7 +48,7 @@ from drake_admittance.scenario import Scenario
 logger = logging.getLogger(__name__)
 
 #: the strategies the LCM controller runs (those of the Drake-free core controller)
-STRATEGIES = ("paper", "fixed", "robust")
+STRATEGIES = ("paper", "fixed", "robust", "scheduled")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -205,8 +205,13 @@ def _add_fused(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik):
     ``(blocks, log sources)``."""
     c = scenario.controller
     noisy = any(x > 0 for x in scenario.sensor.noise_std)
+    sched = None
+    if c.strategy == "scheduled":  # its parameters need the robot's and the sensor's values
+        from drake_admittance.params import scheduled_params
+
+        sched = scheduled_params(scenario)
     params = dataclasses.replace(
-        ControllerParams.from_config(c, guard=True, noisy_sensor=noisy),
+        ControllerParams.from_config(c, guard=True, noisy_sensor=noisy, scheduled=sched),
         measurement_delay_ticks=measurement_delay_ticks,
     )
     core = builder.AddNamedSystem(
@@ -238,6 +243,9 @@ def _add_separate(builder, scenario, measurement_delay_ticks, X_WE0, mon, diffik
     """``simulate``'s WrenchGuard and four blocks between the link monitor and DiffIK; returns
     ``(blocks, log sources)``."""
     h = scenario.controller.period
+    if scenario.controller.strategy == "scheduled":
+        raise ValueError("controller.strategy: the LCM controller runs 'scheduled' fused only "
+                         "(fused=True: its probe on the reference pose)")  # fmt: skip
     ctl = AddAdmittanceController(builder, scenario, X_WE0)
     adm, det = ctl["admittance"], ctl["detector"]
     if measurement_delay_ticks:  # the reference of the measurement's instant
@@ -324,6 +332,11 @@ def MakeAdmittanceController(
             f"controller.strategy: the LCM controller runs {', '.join(STRATEGIES)}, "
             f"got {c.strategy!r}"
         )
+    if c.strategy == "scheduled" and scenario.robot.ik != "dls" and (
+        c.scheduled.probe_amplitude > 0
+    ):
+        raise ValueError("robot.ik: the scheduled strategy's probe needs the dls IK "
+                         "(or controller.scheduled.probe_amplitude: 0)")  # fmt: skip
     builder = DiagramBuilder()
     if lcm_interface:
         builder.AddSystem(LcmInterfaceSystem(lcm))

@@ -717,8 +717,36 @@ def _filters_only(held, stepped):
 
 def _adapting(s):
     """The part of a core ``ControllerState`` that holds ``m, d``: the adapter's, or the
-    robust strategy's."""
-    return s.adapter if s.robust is None else s.robust
+    robust or scheduled strategy's."""
+    if s.robust is not None:
+        return s.robust
+    return s.adapter if s.scheduled is None else s.scheduled
+
+
+def _waiting(state, nxt):
+    """``nxt`` after a ``status_late`` tick from ``state``: detection off, the strategy's
+    decisions held, its filters run on (:func:`_filters_only`,
+    :func:`drake_admittance.core.scheduled.filters_only`)."""
+    sch = nxt.scheduled
+    if sch is not None:
+        from drake_admittance.core.scheduled import filters_only
+
+        sch = filters_only(state.scheduled, sch)
+    return nxt._replace(adapter=state.adapter, detected=False, scheduled=sch,
+                        robust=_filters_only(state.robust, nxt.robust))  # fmt: skip
+
+
+def _probed(pose: np.ndarray, probe: np.ndarray) -> np.ndarray:
+    """The reference pose ``[p (3) m, R row by row (9)]`` with the scheduled strategy's probe
+    ``[θ (3) rad, p (3) m]`` added: ``p + p_probe``, ``R = exp([θ]×) R`` (the arithmetic of
+    :class:`drake_admittance.systems.scheduled_adapter.ProbedPose`)."""
+    from drake_admittance.core.admittance import rotation_exp
+
+    out = pose.copy()
+    out[:3] += probe[3:]
+    if probe[0] or probe[1] or probe[2]:
+        out[3:] = (rotation_exp(probe[:3]) @ pose[3:].reshape(3, 3)).reshape(9)
+    return out
 
 
 class CoreControllerSystem(LeafSystem):
@@ -741,6 +769,11 @@ class CoreControllerSystem(LeafSystem):
     it steps with the detection off and the strategy's decisions held (``m, d``, its events,
     timers and band powers; its high-pass runs on): a late command shows in the arm's
     motion, which is not oscillation.
+    With the ``scheduled`` strategy (``params.scheduled``, probe amplitude > 0) the
+    ``pose_vector`` the DLS IK reads carries the probe at the time of the tick it commands,
+    ``probe_offset(t_n)`` for the state of tick ``n`` (held on a ``status_hold`` tick, as
+    the diagram's ``ScheduledAdapter`` holds it), as ``simulate``'s ``ProbedPose`` adds it;
+    the admittance's own state (and ``pose``, the port's energy accounting) has none.
     Output ports (state outputs unless noted): ``state`` (the packed state vector, logged
     instead of the outputs below: ``outputs_from_state_rows`` gives them back),
     ``pose`` (abstract ``RigidTransform``,
@@ -777,6 +810,13 @@ class CoreControllerSystem(LeafSystem):
         # the pose entries of the packed state, [12:24], beside it for a state output (no
         # Python per tick, as AdmittanceModel's pose_vector): written with it
         self._pose_x = self.DeclareDiscreteState(x0[12:24])
+        self._probe = None  # the scheduled strategy's probe [θ rad, p m] (a state of its own)
+        sch = params.scheduled
+        if sch is not None and sch.probe_amplitude > 0.0:
+            from drake_admittance.core.scheduled import probe_offset
+
+            self._probe_offset = probe_offset
+            self._probe = self.DeclareDiscreteState(probe_offset(sch, 0.0))
 
         self.DeclarePeriodicDiscreteUpdateEvent(params.admittance.period, 0.0, self._update)
         # the packed state as a state output (no Python per tick): what the log records
@@ -864,7 +904,12 @@ class CoreControllerSystem(LeafSystem):
         )
         x = self._cc.state_to_vector(s)
         context.get_mutable_discrete_state(self._x).SetFromVector(x)
-        context.get_mutable_discrete_state(self._pose_x).SetFromVector(x[12:24])
+        pose = x[12:24]
+        if self._probe is not None:  # the probe of the run's start, t = 0
+            probe = self._probe_offset(self._params.scheduled, 0.0)
+            context.get_mutable_discrete_state(self._probe).SetFromVector(probe)
+            pose = _probed(pose, probe)
+        context.get_mutable_discrete_state(self._pose_x).SetFromVector(pose)
 
     def _update(self, context, discrete_state):
         link = int(self._link.Eval(context)[0]) if self._link.HasValue(context) else 0
@@ -878,12 +923,18 @@ class CoreControllerSystem(LeafSystem):
             guarded=(fault, guard),
         )  # fmt: skip
         if link == _STATUS_LATE:  # lateness is not oscillation: detection and m, d held
-            nxt = nxt._replace(adapter=state.adapter, detected=False,
-                               robust=_filters_only(state.robust, nxt.robust))  # fmt: skip
+            nxt = _waiting(state, nxt)
         x = discrete_state.get_mutable_value(self._x)
         self._cc.state_to_vector(nxt, x)  # in place
         self._last.packed(x, nxt)
-        discrete_state.set_value(self._pose_x, x[12:24])
+        if self._probe is None:
+            discrete_state.set_value(self._pose_x, x[12:24])
+            return
+        probe = discrete_state.get_mutable_value(self._probe)
+        if not hold:  # the probe at t_{n+1}, as ScheduledAdapter's (held while held)
+            probe[:] = self._probe_offset(self._params.scheduled,
+                                          context.get_time() + self._params.admittance.period)
+        discrete_state.set_value(self._pose_x, _probed(x[12:24], probe))
 
     def get_state_output_port(self):
         """The packed state (:func:`drake_admittance.core.controller.state_to_vector`)."""
