@@ -498,7 +498,8 @@ def outputs_from_state_rows(X) -> dict:
     columns: ``reference_velocity``, ``reference_acceleration`` (N, 6), ``kinetic_energy``,
     ``psi``, ``detected``, ``tank_energy``, ``deficit``, ``port_work``, ``passivity_margin``
     (N,), ``inertia``, ``damping`` (N, 6). Row ``n`` equals :func:`controller_output` of the
-    row's state (the same arithmetic), so a Drake log of the packed state replaces one log per
+    row's state (the same arithmetic); with the scheduled strategy also ``arm_stiffness``
+    (N, 6) [N·m/rad, N/m], its ``K̂``. So a Drake log of the packed state replaces one log per
     output."""
     X = np.asarray(X)
     ok = X.ndim == 2 and (X.shape[1] in (STATE_SIZE, STATE_SIZE + ROBUST_STATE_SIZE)
@@ -507,6 +508,9 @@ def outputs_from_state_rows(X) -> dict:
         raise ValueError(f"X: rows of {STATE_SIZE}, {STATE_SIZE + ROBUST_STATE_SIZE} or "
                          f"{STATE_SIZE + _scheduled.VECTOR_SIZE} + 12 k, got {X.shape}")
     md = 45 if X.shape[1] == STATE_SIZE else STATE_SIZE + 6  # adapter's / strategy's m, d
+    extra = {}
+    if _is_scheduled_size(X.shape[1]):  # the scheduled strategy's estimate, as simulate logs
+        extra = {"arm_stiffness": X[:, STATE_SIZE + 24 : STATE_SIZE + 30]}
     K, T, W = X[:, 24], X[:, 25], X[:, 65]
     return {
         "reference_velocity": X[:, 0:6],
@@ -520,6 +524,7 @@ def outputs_from_state_rows(X) -> dict:
         "detected": X[:, 64],
         "port_work": W,
         "passivity_margin": W - ((K + T) - X[:, 72]),
+        **extra,
     }
 
 
