@@ -148,6 +148,10 @@ def _validated(args):
             f"--scenario: controller.strategy must be one of {', '.join(STRATEGIES)} for the "
             f"LCM controller, got {scenario.controller.strategy!r}"
         )
+    c = scenario.controller
+    if c.strategy == "scheduled" and c.scheduled.probe_amplitude > 0 and scenario.robot.ik != "dls":
+        raise InputError("--scenario: robot.ik: the scheduled strategy's probe needs the dls IK "
+                         f"(or controller.scheduled.probe_amplitude: 0), got {scenario.robot.ik!r}")
     h = scenario.controller.period
     late, timeout = round(args.late_after / h), round(args.link_timeout / h)
     if late < 1 or timeout < late:
