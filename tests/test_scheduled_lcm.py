@@ -66,8 +66,10 @@ def test_the_step_is_scheduled_step_on_the_diagrams_inputs(adaptation):
         F, V, A = rng.normal(0, 4, 6), rng.normal(0, 0.03, 6), rng.normal(0, 1, 6)
         nxt = cc.controller_step(p, s, F, V, A)
         a = s.admittance
-        want = sc_core.scheduled_step(p.scheduled, s.scheduled, a.velocity, a.acceleration, V,
-                                      A, s.tank.energy, nxt.previous_wrench, a.velocity)
+        want = sc_core.scheduled_step(
+            p.scheduled, s.scheduled, a.velocity, a.acceleration, V, A, s.tank.energy,
+            nxt.previous_wrench, a.velocity,
+        )  # fmt: skip
         np.testing.assert_array_equal(nxt.scheduled.estimator, want.estimator)
         assert nxt.psi == want.psi and nxt.detected == want.detected
         if adaptation:

@@ -150,8 +150,10 @@ def _validated(args):
         )
     c = scenario.controller
     if c.strategy == "scheduled" and c.scheduled.probe_amplitude > 0 and scenario.robot.ik != "dls":
-        raise InputError("--scenario: robot.ik: the scheduled strategy's probe needs the dls IK "
-                         f"(or controller.scheduled.probe_amplitude: 0), got {scenario.robot.ik!r}")
+        raise InputError(
+            "--scenario: robot.ik: the scheduled strategy's probe needs the dls IK "
+            f"(or controller.scheduled.probe_amplitude: 0), got {scenario.robot.ik!r}"
+        )
     h = scenario.controller.period
     late, timeout = round(args.late_after / h), round(args.link_timeout / h)
     if late < 1 or timeout < late:

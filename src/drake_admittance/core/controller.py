@@ -505,8 +505,10 @@ def outputs_from_state_rows(X) -> dict:
     ok = X.ndim == 2 and (X.shape[1] in (STATE_SIZE, STATE_SIZE + ROBUST_STATE_SIZE)
                           or _is_scheduled_size(X.shape[1]))  # fmt: skip
     if not ok:
-        raise ValueError(f"X: rows of {STATE_SIZE}, {STATE_SIZE + ROBUST_STATE_SIZE} or "
-                         f"{STATE_SIZE + _scheduled.VECTOR_SIZE} + 12 k, got {X.shape}")
+        raise ValueError(
+            f"X: rows of {STATE_SIZE}, {STATE_SIZE + ROBUST_STATE_SIZE} or "
+            f"{STATE_SIZE + _scheduled.VECTOR_SIZE} + 12 k, got {X.shape}"
+        )
     md = 45 if X.shape[1] == STATE_SIZE else STATE_SIZE + 6  # adapter's / strategy's m, d
     extra = {}
     if _is_scheduled_size(X.shape[1]):  # the scheduled strategy's estimate, as simulate logs

@@ -332,9 +332,8 @@ def MakeAdmittanceController(
             f"controller.strategy: the LCM controller runs {', '.join(STRATEGIES)}, "
             f"got {c.strategy!r}"
         )
-    if c.strategy == "scheduled" and scenario.robot.ik != "dls" and (
-        c.scheduled.probe_amplitude > 0
-    ):
+    probe = c.strategy == "scheduled" and c.scheduled.probe_amplitude > 0
+    if probe and scenario.robot.ik != "dls":
         raise ValueError("robot.ik: the scheduled strategy's probe needs the dls IK "
                          "(or controller.scheduled.probe_amplitude: 0)")  # fmt: skip
     builder = DiagramBuilder()

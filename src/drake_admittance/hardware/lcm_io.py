@@ -932,8 +932,9 @@ class CoreControllerSystem(LeafSystem):
             return
         probe = discrete_state.get_mutable_value(self._probe)
         if not hold:  # the probe at t_{n+1}, as ScheduledAdapter's (held while held)
-            probe[:] = self._probe_offset(self._params.scheduled,
-                                          context.get_time() + self._params.admittance.period)
+            probe[:] = self._probe_offset(
+                self._params.scheduled, context.get_time() + self._params.admittance.period
+            )
         discrete_state.set_value(self._pose_x, _probed(x[12:24], probe))
 
     def get_state_output_port(self):
