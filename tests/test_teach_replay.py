@@ -181,5 +181,11 @@ def test_control_replays_against_hardware_sim_over_udp(taught, tmp_path):
     np.testing.assert_array_equal(a["q_ref"][-1], plan.q[-1])  # to the end
     np.testing.assert_allclose(a["command"], a["q_ref"], atol=1e-12)
     # how well the robot followed depends on both processes keeping real time on this
-    # machine: the path figures are the memq test's (deterministic); here only a bound
-    assert m["max_path_error_mm"] < 20.0
+    # machine: the path figures are the memq test's (deterministic); here only a bound. A
+    # tick that ran late (its status late, or held) lets the robot fall behind the plan by
+    # at most the plan's speed times the time lost: 0.2 mm idle, 36 mm once under a
+    # parallel test run's load
+    faults = m["link_faults"]
+    h = float(np.median(np.diff(a["t"])))
+    lost = (faults["status_late"] + faults["status_hold"]) * h
+    assert m["max_path_error_mm"] < 20.0 + 1e3 * m["max_speed_m_s"] * lost, faults
