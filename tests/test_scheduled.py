@@ -90,10 +90,11 @@ def test_the_schedule_keeps_rho_critical_inertias_within_the_budget():
     """A stiff arm (1500 N/m): the inertia goes to ρ K T / R_d = 1.15 · 1500 · 0.015 / 10
     = 2.6 kg (within the estimate's scatter), every rise within eq. (22)'s budget at
     ``2 (T − δ)/Ẋ²`` per tick; a relaxed arm (150 N/m, below what m(0) holds with the
-    margin, ``nominal_stiffness`` = 0.5 · 10 / (1.15 · 0.015) = 290 N/m) leaves m at m(0)."""
+    margin, 0.5 · 10 / (1.15 · 0.015) = 290 N/m) leaves m at m(0)."""
     p = params()
     rho = p.stability_margin
-    assert p.nominal_stiffness[X] == pytest.approx(0.5 * 10.0 / (rho * 0.015))
+    held = np.full(6, 0.5 * 10.0 / (rho * 0.015))  # the stiffness m(0) holds with ρ
+    assert sc.critical_inertia(p, held, np.zeros(6))[X] == pytest.approx(0.5)
     for K, D, expect in ((1500.0, 50.0, rho * 1500.0 * 0.015 / 10.0), (150.0, 15.0, 0.5)):
         V, W = arm_log(K, D, seconds=1.5)
         s = sc.scheduled_initial_state(p)

@@ -204,7 +204,6 @@ class ScheduledParams:
     lag: np.ndarray = field(init=False, repr=False, compare=False)  # T per DOF [s]
     series: np.ndarray = field(init=False, repr=False, compare=False)  # 1/K_p per DOF
     share_points: tuple = field(init=False, repr=False, compare=False)  # per DOF (Ks, ss)
-    nominal_stiffness: np.ndarray = field(init=False, repr=False, compare=False)
     return_gain: np.ndarray = field(init=False, repr=False, compare=False)
     probe: np.ndarray = field(init=False, repr=False, compare=False)
     highpass: tuple = field(init=False, repr=False, compare=False)
@@ -289,8 +288,6 @@ class ScheduledParams:
             # m* = ρ K̂ T / R_d: the critical inertia per unit stiffness, times ρ
             "critical_gain": mask * rho * T / (d0 / m0),
             "lag": T,
-            # the stiffness m(0) holds with the margin ρ [N·m/rad, N/m]
-            "nominal_stiffness": m0 * (d0 / m0) / (rho * T),
             # |Δm| ≤ return_gain m² / |F| per tick: a_r h R_d (a_r / r on rotational DOFs)
             "return_gain": np.where(rot, self.return_acceleration / GRIP_RADIUS_M,
                                     self.return_acceleration) * self.period * (d0 / m0),
