@@ -149,6 +149,22 @@ def fig2_run(duration: float, adaptation: bool = True):
     return scenario_run("fig2", duration, adaptation)
 
 
+def lcm_controller_sim(scenario):
+    """The LCM controller of ``scenario`` (``MakeAdmittanceController`` on ``memq://``, no
+    LCM interface system) in its own Simulator, its context initialized:
+    ``(sim, core, ctx)``, ``core`` the fused controller system and ``ctx`` its context."""
+    from pydrake.lcm import DrakeLcm
+    from pydrake.systems.analysis import Simulator
+
+    from drake_admittance.hardware.controller_diagram import MakeAdmittanceController
+
+    ctl = MakeAdmittanceController(scenario, DrakeLcm("memq://"), lcm_interface=False)
+    sim = Simulator(ctl.diagram)
+    ctl.initialize_context(sim.get_mutable_context())
+    core = ctl.admittance
+    return sim, core, core.GetMyContextFromRoot(sim.get_context())
+
+
 @functools.cache
 def _scenario_run(name: str, duration: float, adaptation: bool):
     from drake_admittance.scenario import load_scenario, with_overrides

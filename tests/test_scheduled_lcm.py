@@ -267,20 +267,13 @@ def test_status_jitter_causes_no_inertia_increase_nor_detection_beyond_the_nomin
 def test_the_probe_is_on_the_iks_pose_and_not_in_the_admittance():
     """The ``pose_vector`` the DLS IK reads is the packed reference pose plus
     probe_offset(t) at the tick's time; the packed (admittance) pose carries none."""
-    from pydrake.lcm import DrakeLcm
-    from pydrake.systems.analysis import Simulator
+    from conftest import lcm_controller_sim
 
-    from drake_admittance.hardware.controller_diagram import MakeAdmittanceController
     from drake_admittance.params import scheduled_params
 
     sc = _scenario("fig2_200hz", duration=0.2)
     p = scheduled_params(sc)
-    ctl = MakeAdmittanceController(sc, DrakeLcm("memq://"), lcm_interface=False)
-    sim = Simulator(ctl.diagram)
-    root = sim.get_mutable_context()
-    ctl.initialize_context(root)
-    core = ctl.admittance
-    ctx = core.GetMyContextFromRoot(root)
+    sim, core, ctx = lcm_controller_sim(sc)
     seen = 0.0
     for k in range(1, 21):
         sim.AdvanceTo(k * 0.005)

@@ -165,19 +165,11 @@ def test_the_controllers_pose_vector_is_its_packed_pose():
     """The ``pose_vector`` state output (its own discrete state, written with the packed
     state) equals the packed state's ``[12:24]`` at every tick and after
     ``set_initial_pose``."""
-    from pydrake.lcm import DrakeLcm
+    from conftest import lcm_controller_sim
     from pydrake.math import RigidTransform, RollPitchYaw
-    from pydrake.systems.analysis import Simulator
 
-    from drake_admittance.hardware.controller_diagram import MakeAdmittanceController
-
-    sc = with_overrides(load_scenario("fig2_200hz"), duration=0.1)
-    ctl = MakeAdmittanceController(sc, DrakeLcm("memq://"), lcm_interface=False)
-    sim = Simulator(ctl.diagram)
+    sim, core, ctx = lcm_controller_sim(with_overrides(load_scenario("fig2_200hz"), duration=0.1))
     root = sim.get_mutable_context()
-    ctl.initialize_context(root)
-    core = ctl.admittance
-    ctx = core.GetMyContextFromRoot(root)
     for t in np.arange(1, 21) * 0.005:
         sim.AdvanceTo(t)
         x = core.get_state_output_port().Eval(ctx)
