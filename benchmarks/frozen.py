@@ -369,6 +369,8 @@ SET_STATUS = {
                 "judged the rules before it once, and what it showed shaped the limit: a "
                 "training set.",
     "frozen_j": "This set was written after `frozen_i` had judged `scheduled` and before any "
+                "change since; it judged the measured limit once: seen, not tuned on.",
+    "frozen_k": "This set was written after `frozen_j` had judged `scheduled` and before any "
                 "change since; never tuned on: the test set.",
 }  # fmt: skip
 
