@@ -55,7 +55,7 @@ def arm_log(K, D, seconds=2.0, noise=0.02, seed=0, probe=13e-6, f_p=13.0, delay=
 
 def estimate(p, V, W):
     e = np.zeros((sc._EST_ROWS, 6))
-    d = np.zeros((2 * p.sensor_delay_ticks, 6))
+    d = np.zeros((sc._DELAY_ROWS * p.sensor_delay_ticks, 6))
     out = []
     for v, F in zip(V, W, strict=True):
         e, d, K, D, conf = sc.estimate_step(p, e, d, v, F)
@@ -219,6 +219,52 @@ def test_a_growing_oscillation_the_fit_does_not_explain_lifts_the_target_once_pe
     seen = sc.scheduled_step(p, s._replace(estimator=e), psi_above(p, 2.0), z, z, z, 2.0, z, z)
     assert seen.target[X] == pytest.approx(p.critical_gain[X] * 2000.0)
     assert p.critical_gain[X] * 2000.0 > p.stability_margin * 2.0
+
+
+def ring_sums(p, V, W):
+    """The estimator run over ``(V, W)``: its state after the last row."""
+    e = np.zeros((sc._EST_ROWS, 6))
+    d = np.zeros((sc._DELAY_ROWS * p.sensor_delay_ticks, 6))
+    for v, F in zip(V, W, strict=True):
+        e, d, *_ = sc.estimate_step(p, e, d, v, F)
+    return e
+
+
+@pytest.mark.parametrize("K, D, f", [(1500.0, 40.0, 6.0), (3000.0, 50.0, 5.0)])
+def test_the_ring_fit_reads_the_arm_a_ring_moves(K, D, f):
+    """A 1.5 mm ring at 5-6 Hz (what a stiffened arm behind a light admittance does) through
+    the sensor's low-pass and 3 ticks of delay: the ring fit reads the arm within 5 % of K
+    and 15 % of D, where the probe's own band-passes pass a tenth of it."""
+    p = params()
+    Kr, Dr = sc.ring_fit(p, ring_sums(p, *arm_log(K, D, seconds=1.0, probe=1.5e-3, f_p=f)))
+    assert Kr[X] == pytest.approx(K, rel=0.05)
+    assert Dr[X] == pytest.approx(D, rel=0.15)
+    assert np.all(Kr[[0, 1, 2, 4, 5]] == 0.0)
+
+
+def test_the_ring_fit_says_nothing_where_the_band_holds_only_the_probe():
+    """The probe's own 20 µm at 13 Hz (and the sensor's noise) is no ring: the band's power
+    is below twice the probe's, and the ring fit reads 0, whatever the arm."""
+    p = params()
+    e = ring_sums(p, *arm_log(1500.0, 40.0, seconds=1.0, probe=p.probe_amplitude))
+    assert (1.0 - p.forget) * e[46, X] < p.ring_power[X]
+    assert sc.ring_fit(p, e)[0][X] == 0.0
+
+
+def test_a_ring_raises_the_target_during_a_detection_and_only_holds_it_outside_one():
+    """Ring sums that read 3000 N/m: with ψ > ε the target is the ring's ``ρ m_c``; without
+    a detection (and a probe fit that reads no arm) they keep the present inertia, no more."""
+    p = params()
+    e = ring_sums(p, *arm_log(3000.0, 50.0, seconds=1.0, probe=1.5e-3, f_p=5.0))
+    e[28:39, X] = 0.0  # the probe's fit: no arm ...
+    e[38, X] = 600.0  # ... and unsure
+    want = sc.critical_inertia(p, *sc.ring_fit(p, e))[X]
+    z = np.zeros(6)
+    s = heavier(p, sc.scheduled_initial_state(p), 2.0)._replace(estimator=e)
+    hit = sc.scheduled_step(p, s, psi_above(p), z, z, z, 2.0, z, z)
+    assert want > 2.0 * p.stability_margin and hit.target[X] == pytest.approx(want, rel=0.02)
+    quiet = sc.scheduled_step(p, s, z, z, z, z, 2.0, z, z)
+    assert quiet.target[X] == pytest.approx(2.0)
 
 
 def test_the_law_is_the_measured_limit_with_the_loop_in_series_and_the_hands_damping():

@@ -119,9 +119,11 @@ def test_a_late_tick_runs_the_filters_and_holds_the_fit_and_the_decisions():
     nxt = cc.controller_step(p, s, np.full(6, 30.0), np.full(6, 0.2), np.full(6, 5.0))
     w = _waiting(s, nxt)
     held, stepped = s.scheduled, nxt.scheduled
-    assert np.any(stepped.estimator[28:] != held.estimator[28:])  # the step did change them
-    np.testing.assert_array_equal(w.scheduled.estimator[:28], stepped.estimator[:28])
-    np.testing.assert_array_equal(w.scheduled.estimator[28:], held.estimator[28:])
+    filters = np.zeros(sc_core._EST_ROWS, bool)
+    filters[sc_core._FILTER_ROWS] = True
+    assert np.any(stepped.estimator[~filters] != held.estimator[~filters])  # the step did
+    np.testing.assert_array_equal(w.scheduled.estimator[filters], stepped.estimator[filters])
+    np.testing.assert_array_equal(w.scheduled.estimator[~filters], held.estimator[~filters])
     np.testing.assert_array_equal(w.scheduled.delay, stepped.delay)
     for k in ("inertia", "damping", "delta_inertia", "previous_inertia", "target",
               "stiffness", "arm_damping", "confidence"):  # fmt: skip

@@ -213,6 +213,7 @@ class ScheduledParams:
     probe_step: float = field(init=False, repr=False, compare=False)
     active: tuple = field(init=False, repr=False, compare=False)  # indices of active DOFs
     instrument_power: float = field(init=False, repr=False, compare=False)
+    ring_power: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         """Validates every field and derives the per-tick constants.
@@ -312,6 +313,10 @@ class ScheduledParams:
         prior = np.where(rot, PRIOR_MOTION_M / GRIP_RADIUS_M, PRIOR_MOTION_M) ** 2
         s(self, "prior", (prior, prior * w_p * w_p))
         s(self, "probe_step", w_p * self.period)  # the probe's phase per tick [rad]
+        # the ring fit counts above twice the probe's band power: (w_p a_p)² per DOF
+        ring = self.probe * self.probe * w_p * w_p
+        ring.setflags(write=False)
+        s(self, "ring_power", ring)
         s(self, "active", tuple(k for k in range(6) if self.active_dofs[k]))
         lam = math.exp(-self.period / self.estimator_time)
         # Σ λ^{2k} z² ≈ 1 / (2 (1 − λ²)), times 1 / (B h) for the residual's band: the sum of
@@ -328,8 +333,13 @@ class ScheduledParams:
 #: × 2 states × 3 signals), the regressors' sensor low-pass (x, ẋ), the fit's sums (7), the
 #: last estimate (K̂, D̂), the residual's mean square and K̂'s standard error; then the time
 #: left [s] in which the schedule follows K̂ after ψ > ε, the largest ψ of that detection, the
-#: inertia it has lifted the target to [kg·m², kg], the time since that lift [s] and ψ then
-_EST_ROWS = 2 + 24 + 2 + 7 + 4 + 5
+#: inertia it has lifted the target to [kg·m², kg], the time since that lift [s] and ψ then;
+#: then the ring fit's sums (x x, x ẋ, ẋ ẋ, x F, ẋ F, F F of the high-passed signals alone)
+#: and its regressors' sensor low-pass (x, ẋ)
+_EST_ROWS = 2 + 24 + 2 + 7 + 4 + 5 + 6 + 2
+
+#: rows per tick of the regressors' delay line: the estimator's x, ẋ and the ring fit's
+_DELAY_ROWS = 4
 
 
 class ScheduledState(NamedTuple):
@@ -339,7 +349,7 @@ class ScheduledState(NamedTuple):
     stiffness ``K̂_i`` and arm_damping ``D̂_i`` (0 on inactive DOFs); confidence: the fit's
     share of the band force it explains, in [0, 1]; target ``m*_i``; psi, detected: ψ and
     ψ > ε of the previous tick's inputs; estimator: ``(_EST_ROWS, 6)`` filter and sum states;
-    delay: ``(2 × sensor_delay_ticks, 6)`` the regressors' delay line (oldest first)."""
+    delay: ``(4 × sensor_delay_ticks, 6)`` the regressors' delay line (oldest first)."""
 
     delta_inertia: np.ndarray
     inertia: np.ndarray
@@ -361,7 +371,7 @@ def scheduled_initial_state(params: ScheduledParams) -> ScheduledState:
     return ScheduledState(
         z, params.m0.copy(), params.d0.copy(), params.m0.copy(), z.copy(), z.copy(), z.copy(),
         params.m0.copy(), 0.0, False, np.zeros((_EST_ROWS, 6)),
-        np.zeros((2 * params.sensor_delay_ticks, 6)),
+        np.zeros((_DELAY_ROWS * params.sensor_delay_ticks, 6)),
     )  # fmt: skip
 
 
@@ -408,7 +418,8 @@ def estimate_step(params: ScheduledParams, est: np.ndarray, delay: np.ndarray,
         xb, vb = e[26], e[27]
     d = delay
     if d.shape[0]:  # ... and its delay (the line holds the last sensor_delay_ticks ticks)
-        d, xb, vb = np.vstack([d[2:], xb, vb]), d[0], d[1]
+        z = np.zeros(6)  # (the ring fit's rows: no ring fit without the probe)
+        d, xb, vb = np.vstack([d[_DELAY_ROWS:], xb, vb, z, z]), d[0], d[1]
     lam = p.forget
     px, pv = -xb, -vb  # F_b = K px + D pv
     e[28] = lam * e[28] + px * px
@@ -444,7 +455,7 @@ def _estimate_probe(p: ScheduledParams, est, delay, measured_velocity, wrench):
     instrument's power over the residual's band."""
     e = est.copy()
     d = delay.copy()
-    n = d.shape[0] // 2
+    n = d.shape[0] // _DELAY_ROWS
     h, lam, a, ip = p.period, p.forget, p.sensor_pole, p.instrument_power
     phase = float(e[1, 0])
     z1, z2 = math.sin(phase), math.cos(phase)
@@ -464,15 +475,25 @@ def _estimate_probe(p: ScheduledParams, est, delay, measured_velocity, wrench):
                 col[r + k] = b1 * yk - a1 * yo + col[r + 3 + k]
                 col[r + 3 + k] = b2 * yk - a2 * yo
                 ys[k] = yo
+            if q == 1:  # the high-pass alone: the ring fit's signals
+                xh, vh, Fh = ys
         xb, vb, Fb = ys
         if a > 0.0:
             col[26] = a * col[26] + (1.0 - a) * xb
             col[27] = a * col[27] + (1.0 - a) * vb
-            xb, vb = col[26], col[27]
+            col[50] = a * col[50] + (1.0 - a) * xh
+            col[51] = a * col[51] + (1.0 - a) * vh
+            xb, vb, xh, vh = col[26], col[27], col[50], col[51]
         if n:
             line = d[:, j].tolist()
-            d[:, j] = line[2:] + [xb, vb]
-            xb, vb = line[0], line[1]
+            d[:, j] = line[_DELAY_ROWS:] + [xb, vb, xh, vh]
+            xb, vb, xh, vh = line[0], line[1], line[2], line[3]
+        col[44] = lam * col[44] + xh * xh  # the ring fit's sums
+        col[45] = lam * col[45] + xh * vh
+        col[46] = lam * col[46] + vh * vh
+        col[47] = lam * col[47] - xh * Fh
+        col[48] = lam * col[48] - vh * Fh
+        col[49] = lam * col[49] + Fh * Fh
         px, pv = -xb, -vb
         A11 = col[28] = lam * col[28] + z1 * px
         A12 = col[29] = lam * col[29] + z1 * pv
@@ -507,6 +528,29 @@ def critical_inertia(p: ScheduledParams, K, D) -> np.ndarray:
         share[j] = np.interp(K[j], Ks, ss)
     need = p.lag * K / (1.0 + K * p.series) - share * np.maximum(D, 0.0)
     return p.critical_gain / p.lag * np.maximum(need, 0.0)
+
+
+def ring_fit(p: ScheduledParams, est: np.ndarray):
+    """The ring fit: ``(K_r, D_r)`` [N·m/rad, N/m; N·m·s/rad, N·s/m] (6,) where the band
+    holds motion the probe cannot explain, 0 elsewhere.
+
+    Least squares of the high-passed force on the high-passed motion alone (no band-pass at
+    the probe), from the sums :func:`estimate_step` keeps: where the loop rings, the ring is
+    the strongest excitation there is, and the arm's force answers it (a 2500 N/m arm read at
+    2000–2600 N/m while the probe's fit, drowned, says nothing). It counts where the band
+    velocity's power is more than twice the probe's own (``(2π f_p a_p)²/2``): then at least
+    half of the band motion is not the probe, and the fit has more to go on than the noise
+    the admittance turns into motion; and where the fit explains more of the band force than
+    it leaves (a stiffness ramp's own force step, which no motion explains, does not count).
+    The regressors pass the sensor's low-pass and delay, as the probe fit's do."""
+    Rxx, Rxv, Rvv, rx, rv, rFF = est[44], est[45], est[46], est[47], est[48], est[49]
+    det = Rxx * Rvv - Rxv * Rxv
+    excited = (p.ring_power > 0.0) & ((1.0 - p.forget) * Rvv > p.ring_power) & (det > 0.0)
+    safe = np.where(excited, det, 1.0)
+    K = (Rvv * rx - Rxv * rv) / safe
+    D = (Rxx * rv - Rxv * rx) / safe
+    fits = excited & (K * rx + D * rv > 0.5 * rFF)
+    return np.where(fits, K, 0.0), np.where(fits, D, 0.0)
 
 
 def _lift(p: ScheduledParams, est: np.ndarray, fresh: bool, psi: float, law, m) -> np.ndarray:
@@ -574,10 +618,17 @@ def scheduled_step(
     trust = p.estimator_time if psi > p.threshold else max(was - p.period, 0.0)
     est[39] = trust
     law = critical_inertia(p, K, D)
-    floor = _lift(p, est, was <= 0.0, psi, law, m) if trust > 0.0 else np.zeros(6)
+    # where a ring fills the band, the ring fit's reading (0 elsewhere): during a detection
+    # the target; outside one (a relaxing arm's own force step can read as a stiff arm) it
+    # holds what is there, and raises only as far as the probe's fit agrees
+    ring = critical_inertia(p, *ring_fit(p, est)) if p.probe_amplitude > 0.0 else np.zeros(6)
+    if trust <= 0.0:
+        ring = np.minimum(ring, np.maximum(m, law))
+    floor = _lift(p, est, was <= 0.0, psi, np.maximum(law, ring), m) if trust > 0.0 else ring
     sure = critical_inertia(p, K - 2.0 * est[38], D) > p.m0
     use = sure | (trust > 0.0) | (p.probe_amplitude <= 0.0)
-    target = np.clip(np.maximum(np.where(use, law, 0.0), floor), p.m0, p.m_max)
+    target = np.clip(np.maximum(np.where(use, law, 0.0), np.maximum(floor, ring)), p.m0,
+                     p.m_max)  # fmt: skip
     dm = state.delta_inertia
     # fall: toward the target by the forgetting factor β (eq. 24), the admittance's steady
     # speed F/(R_d m) changing slowly, and only as far as the estimator sees the arm: times
@@ -614,29 +665,29 @@ def scheduled_step(
 #: rows of the estimator that are its filters (the integrated x, the probe's phase, the
 #: band-passes, the regressors' sensor low-pass); the rows after them are the fit's sums, its
 #: estimate and the schedule's timers
-_FILTER_ROWS = 28
+_FILTER_ROWS = np.r_[0:28, 50:52]
 
 
 def filters_only(held: ScheduledState, stepped: ScheduledState) -> ScheduledState:
     """The state after a tick whose decisions wait (a late status): ``held``'s ``m, d, Δm``,
     target, estimate, the fit's sums and the timers, with ``stepped``'s filters (estimator
-    rows 0–27: the integrated displacement, the probe's phase, the band-passes and the
-    sensor low-pass) and delay line, and its ψ: the filters keep running on the measurement
+    rows 0–27 and the ring fit's sensor low-pass, rows 50–51: the integrated displacement, the
+    probe's phase, the band-passes and the sensor low-passes) and delay line, and its ψ: the filters keep running on the measurement
     (the first tick after the wait sees no jump in their input), while the fit that the
     schedule reads does not take in the late ticks (the motion a late command causes is not
     the arm's answer to the probe). The analogue of the ``robust`` strategy's wait."""
     est = held.estimator.copy()
-    est[:_FILTER_ROWS] = stepped.estimator[:_FILTER_ROWS]
+    est[_FILTER_ROWS] = stepped.estimator[_FILTER_ROWS]
     return held._replace(estimator=est, delay=stepped.delay, psi=stepped.psi)
 
 
-#: length of :func:`scheduled_to_vector`'s vector without the delay line (12 more per tick)
+#: length of :func:`scheduled_to_vector`'s vector without the delay line (24 more per tick)
 VECTOR_SIZE = 8 * 6 + 2 + _EST_ROWS * 6
 
 
 def scheduled_vector_size(params: ScheduledParams) -> int:
     """Length of :func:`scheduled_to_vector`'s vector for ``params``."""
-    return VECTOR_SIZE + 12 * params.sensor_delay_ticks
+    return VECTOR_SIZE + 6 * _DELAY_ROWS * params.sensor_delay_ticks
 
 
 def scheduled_to_vector(s: ScheduledState, x: np.ndarray) -> None:
@@ -654,10 +705,10 @@ def scheduled_from_vector(x) -> ScheduledState:
     """The state in ``x`` (views of it: ``x`` must be a private copy); inverse of
     :func:`scheduled_to_vector`."""
     v = [x[6 * i : 6 * i + 6] for i in range(8)]
-    n = (x.size - VECTOR_SIZE) // 12
+    n = (x.size - VECTOR_SIZE) // (6 * _DELAY_ROWS)
     return ScheduledState(
         v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], float(x[48]), bool(x[49] > 0.5),
-        x[50:VECTOR_SIZE].reshape(_EST_ROWS, 6), x[VECTOR_SIZE:].reshape(2 * n, 6),
+        x[50:VECTOR_SIZE].reshape(_EST_ROWS, 6), x[VECTOR_SIZE:].reshape(_DELAY_ROWS * n, 6),
     )  # fmt: skip
 
 

@@ -69,7 +69,7 @@ class ScheduledAdapter(LeafSystem):
         self._flag = state(1)
         self._probe = state(core.probe_offset(p, 0.0))
         self._est = state(np.zeros(core._EST_ROWS * 6))
-        self._delay = state(max(12 * p.sensor_delay_ticks, 1))
+        self._delay = state(max(6 * core._DELAY_ROWS * p.sensor_delay_ticks, 1))
         self.DeclarePeriodicDiscreteUpdateEvent(p.period, 0.0, self._update)
         out = self.DeclareStateOutputPort
         self._inertia_port = out("inertia", self._m)
@@ -108,7 +108,8 @@ class ScheduledAdapter(LeafSystem):
             v[24:30].copy(), float(g(self._psi).GetAtIndex(0)),
             g(self._flag).GetAtIndex(0) > 0.5,
             g(self._est).value().reshape(core._EST_ROWS, 6).copy(),
-            g(self._delay).value()[: 12 * n].reshape(2 * n, 6).copy(),
+            g(self._delay).value()[: 6 * core._DELAY_ROWS * n].reshape(core._DELAY_ROWS * n, 6)
+            .copy(),
         )  # fmt: skip
 
     def _update(self, context, discrete_state):
