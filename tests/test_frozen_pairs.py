@@ -1,5 +1,5 @@
-"""The frozen test sets (``benchmarks/frozen/``, ``frozen_g/``, ``frozen_h/``,
-``frozen_i/``, ``frozen_j/`` and ``frozen_k/``, each written before the design it judges and never edited) are
+"""The frozen test sets (``benchmarks/frozen/``, ``frozen_g/`` to ``frozen_k/``, each
+written before the design it judges and never edited) are
 what a user would write: each pair loads under the scenario schema's rules, and each
 calibration run is the relaxed twin of its stiffening scenario (same arm when relaxed, same
 hand motion, same robot, position loop, sensor delay, active DOFs and nominal admittance),
@@ -12,7 +12,8 @@ import pytest
 from drake_admittance.scenario import load_scenario
 
 BENCH = pathlib.Path(__file__).resolve().parents[1] / "benchmarks"
-SETS = {"frozen": "f", "frozen_g": "g", "frozen_h": "h", "frozen_i": "i", "frozen_j": "j", "frozen_k": "k"}
+SETS = {"frozen": "f", "frozen_g": "g", "frozen_h": "h", "frozen_i": "i", "frozen_j": "j",
+        "frozen_k": "k"}
 PAIRS = [
     (d, p.stem)
     for d, prefix in SETS.items()

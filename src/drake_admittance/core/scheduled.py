@@ -671,11 +671,12 @@ _FILTER_ROWS = np.r_[0:28, 50:52]
 def filters_only(held: ScheduledState, stepped: ScheduledState) -> ScheduledState:
     """The state after a tick whose decisions wait (a late status): ``held``'s ``m, d, Δm``,
     target, estimate, the fit's sums and the timers, with ``stepped``'s filters (estimator
-    rows 0–27 and the ring fit's sensor low-pass, rows 50–51: the integrated displacement, the
-    probe's phase, the band-passes and the sensor low-passes) and delay line, and its ψ: the filters keep running on the measurement
-    (the first tick after the wait sees no jump in their input), while the fit that the
-    schedule reads does not take in the late ticks (the motion a late command causes is not
-    the arm's answer to the probe). The analogue of the ``robust`` strategy's wait."""
+    rows 0–27 and the ring fit's sensor low-pass, rows 50–51: the integrated displacement,
+    the probe's phase, the band-passes and the sensor low-passes) and delay line, and its ψ:
+    the filters keep running on the measurement (the first tick after the wait sees no jump
+    in their input), while the fit that the schedule reads does not take in the late ticks
+    (the motion a late command causes is not the arm's answer to the probe). The analogue of
+    the ``robust`` strategy's wait."""
     est = held.estimator.copy()
     est[_FILTER_ROWS] = stepped.estimator[_FILTER_ROWS]
     return held._replace(estimator=est, delay=stepped.delay, psi=stepped.psi)
