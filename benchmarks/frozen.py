@@ -35,7 +35,7 @@ FROZEN = ROOT / "benchmarks" / "frozen"
 SHIPPED = {
     "fig2": "calibration", "unseen": "unseen_calibration", "unseen_mild": "unseen_calibration",
     "y_axis": "y_axis_calibration", "xyz": "xyz_calibration", "stiff4000": "calibration",
-    "slow_sudden": "calibration", "rz": "rz_calibration",
+    "slow_sudden": "calibration", "rz": "rz_calibration", "fig2_200hz": "calibration_200hz",
 }  # fmt: skip
 STRATEGIES = ("robust", "paper", "scheduled", "scheduled-d")
 MODEL_OF = {"robust": "tail", "paper": "lognormal", "scheduled": "tail", "scheduled-d": "tail"}
