@@ -369,9 +369,10 @@ SET_STATUS = {
                 "judged the rules before it once, and what it showed shaped the limit: a "
                 "training set.",
     "frozen_j": "This set was written after `frozen_i` had judged `scheduled` and before any "
-                "change since; it judged the measured limit once: seen, not tuned on.",
+                "change since; it judged the measured limit once, and what it showed shaped "
+                "the ring fit since: a training set.",
     "frozen_k": "This set was written after `frozen_j` had judged `scheduled` and before any "
-                "change since; never tuned on: the test set.",
+                "change since; it judged the ring fit once, never tuned on: the test set.",
 }  # fmt: skip
 
 HEADER = """# robust, paper, scheduled and scheduled-d side by side
