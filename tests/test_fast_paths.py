@@ -148,7 +148,7 @@ def test_one_sink_for_all_arrays_reads_like_one_sink_each():
     assert logs["c"].FindLog(ctx).num_samples() == 0
 
 
-# --- the core's sums on Python floats (docs/speed.md, round three) ---------------------------
+# --- the core's sums on Python floats (docs/speed.md, "Sums of products") --------------------
 
 vec6 = st.lists(st.floats(-3.0, 3.0, allow_nan=False), min_size=6, max_size=6)
 pos6 = st.lists(st.floats(0.05, 5.0), min_size=6, max_size=6)

@@ -6,7 +6,7 @@ rises from the energy tank with ``d = R_d m`` (eq. 25), the forgetting factor br
 ``m(0)``, and no tick ever spends more than eq. (22) with the adapter's guards allows — so the
 tank's promise (``T ≥ δ``, no ``deficit`` while ``|F_j| ≤ d_j Ẋ_j``) and the port's passivity
 hold by the same argument. What changes is *when* and *how much* it spends; each mechanism
-answers a measurement (the figures are in ``docs/strategies.md``):
+answers a measurement (each one's figures are below; ``docs/strategies.md`` lists the options):
 
 1. **One burst, one event** (``hold_off``). The paper adds ``s`` on *every* tick with
    ``ψ > ε``. At a useful (low) ε, ψ stays above ε for tens of consecutive ticks — partly the
