@@ -12,7 +12,8 @@ loop by the same inputs: the first ``--ticks`` rows of a run's log (``reference_
 ``reference_acceleration``, ``ee_velocity``, ``ee_acceleration``, ``tank_energy``, ``wrench``).
 Without ``--log`` the scenario is simulated once (its own strategy) and the log is kept in
 ``--log-dir``. Every tick is timed on its own (``time.perf_counter_ns``); each repeat runs
-robust then scheduled over all ticks, so the two share the machine's state of the moment.
+robust then scheduled over all ticks (``--interleave repeat``), or both on each tick in turn
+(``--interleave tick``: a load that changes within a repeat then weighs on both alike).
 
 Reported per scenario: each side's per-tick median [µs] per repeat, the ratio
 scheduled/robust of each repeat's medians, and the median and best (smallest) of those
@@ -76,9 +77,23 @@ def time_steps(step, params, state, rows) -> float:
     return float(np.median(ts)) / 1e3
 
 
-def measure(name: str, rows: list[tuple], repeats: int) -> dict:
-    """Per-repeat medians [µs] of both steps on scenario ``name``, interleaved, and their
-    ratios scheduled/robust."""
+def time_steps_by_tick(sides, rows) -> list[float]:
+    """Median wall time [µs] of each side's step over ``rows``, the sides stepped in turn on
+    every tick, each tick timed on its own."""
+    clock = time.perf_counter_ns
+    states = [state for _, _, state, _ in sides]
+    ts = [[] for _ in sides]
+    for a in rows:
+        for k, (_, step, _, p) in enumerate(sides):
+            t0 = clock()
+            states[k] = step(p, states[k], *a)
+            ts[k].append(clock() - t0)
+    return [float(np.median(t)) / 1e3 for t in ts]
+
+
+def measure(name: str, rows: list[tuple], repeats: int, interleave: str = "repeat") -> dict:
+    """Per-repeat medians [µs] of both steps on scenario ``name``, interleaved by repeat or
+    by tick, and their ratios scheduled/robust."""
     s = load_scenario(name)
     rp, sp = robust_params(s), scheduled_params(s)
     sides = (
@@ -88,6 +103,10 @@ def measure(name: str, rows: list[tuple], repeats: int) -> dict:
     out = {"scenario": name, "ticks": len(rows), "active_dofs": len(sp.active),
            "robust_us": [], "scheduled_us": []}  # fmt: skip
     for _ in range(repeats):
+        if interleave == "tick":
+            for (side, *_), us in zip(sides, time_steps_by_tick(sides, rows), strict=True):
+                out[f"{side}_us"].append(us)
+            continue
         for side, step, state, p in sides:
             out[f"{side}_us"].append(time_steps(step, p, state, rows))
     ratios = [b / a for a, b in zip(out["robust_us"], out["scheduled_us"], strict=True)]
@@ -108,6 +127,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="where simulated logs are kept (default: %(default)s)")
     parser.add_argument("--ticks", type=int, default=6000, help="timed ticks per repeat")
     parser.add_argument("--repeats", type=int, default=3, help="interleaved repeats")
+    parser.add_argument("--interleave", choices=("repeat", "tick"), default="repeat",
+                        help="robust then scheduled per repeat, or both on each tick")
     parser.add_argument("--json", action="store_true", help="print JSON instead of lines")
     args = parser.parse_args(argv)
     names = args.scenario or list(DEFAULT_SCENARIOS)
@@ -116,7 +137,7 @@ def main(argv: list[str] | None = None) -> int:
     results = []
     for name in names:
         rows = inputs(run_log(name, args.log, args.log_dir), args.ticks)
-        r = measure(name, rows, args.repeats)
+        r = measure(name, rows, args.repeats, args.interleave)
         results.append(r)
         if not args.json:
             pairs = ", ".join(f"{a:.1f}/{b:.1f}" for a, b in
