@@ -214,6 +214,8 @@ class ScheduledParams:
     active: tuple = field(init=False, repr=False, compare=False)  # indices of active DOFs
     instrument_power: float = field(init=False, repr=False, compare=False)
     ring_power: np.ndarray = field(init=False, repr=False, compare=False)
+    # the same constants as Python floats, for the tick's float paths (_derive_hot)
+    hot_critical: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         """Validates every field and derives the per-tick constants.
@@ -327,6 +329,26 @@ class ScheduledParams:
         s(self, "forget", math.exp(-self.period / self.estimator_time))
         pole = math.exp(-2.0 * math.pi * self.sensor_cutoff * self.period)
         s(self, "sensor_pole", pole if self.sensor_cutoff > 0.0 else 0.0)
+        self._derive_hot()
+
+    def _derive_hot(self):
+        """The constants of the tick's float paths: the arrays above as tuples of Python
+        floats (a numpy call on a 6-vector costs as much as ~25 float operations), each
+        computed by the same numpy operation the array code did, so the floats give its
+        bits."""
+        s = object.__setattr__
+        f = tuple
+        # per DOF, for _critical: T, 1/K_p, ρ/R_d (critical_gain / T: 0 on inactive DOFs) and
+        # the share table with its slopes; an inactive DOF's share is 0 (a one-point table)
+        gain = (self.critical_gain / self.lag).tolist()
+        crit = []
+        for j in range(6):
+            xs, ys = (self.share_points[j] if self.active_dofs[j] else
+                      (np.array([1.0]), np.array([0.0])))  # fmt: skip
+            xs, ys = f(xs.tolist()), f(ys.tolist())
+            slopes = f((ys[k + 1] - ys[k]) / (xs[k + 1] - xs[k]) for k in range(len(xs) - 1))
+            crit.append((float(self.lag[j]), float(self.series[j]), gain[j], xs, ys, slopes))
+        s(self, "hot_critical", f(crit))
 
 
 #: estimator state per DOF: x and the probe's phase, the band-pass states of x, ẋ, F (4 biquads
@@ -517,17 +539,56 @@ def _estimate_probe(p: ScheduledParams, est, delay, measured_velocity, wrench):
     return e, d, np.array(K6), np.array(D6), np.array(C6)
 
 
+def _critical(c: tuple, K: float, D: float) -> float:
+    """:func:`critical_inertia` of one DOF on floats [kg·m², kg]: stiffness ``K`` [N·m/rad,
+    N/m] and damping ``D`` [N·m·s/rad, N·s/m], ``c`` the DOF's
+    :attr:`ScheduledParams.hot_critical` entry; ``np.interp``'s rules and formula for the
+    share, numpy's ``maximum`` (NaN kept) for the clamps."""
+    lag, series, gain, xs, ys, slopes = c
+    if K < 0.0:
+        K = 0.0
+    if not K > xs[0]:  # at or below the table (NaN: np.interp's NaN, or a one-point table's)
+        share = ys[0] if K == K or len(xs) == 1 else K
+    elif not K < xs[-1]:
+        share = ys[-1]
+    else:
+        k = 1
+        while not K < xs[k]:
+            k += 1
+        k -= 1  # xs[k] < K < xs[k + 1], or K on xs[k]
+        if K == xs[k]:
+            share = ys[k]
+        else:
+            share = slopes[k] * (K - xs[k]) + ys[k]
+            if share != share:  # np.interp: a NaN one way, try the other
+                share = slopes[k] * (K - xs[k + 1]) + ys[k + 1]
+                if share != share and ys[k] == ys[k + 1]:
+                    share = ys[k]
+    if D < 0.0:
+        D = 0.0
+    need = lag * K / (1.0 + K * series) - share * D
+    return gain * (need if not need < 0.0 else 0.0)
+
+
 def critical_inertia(p: ScheduledParams, K, D) -> np.ndarray:
     """``ρ m_c`` [kg·m², kg] (6,), 0 on inactive DOFs: the law's inertia for an arm of
     stiffness ``K`` [N·m/rad, N/m] (6,, negative read as 0) and damping ``D`` [N·m·s/rad,
-    N·s/m] (6,, negative read as 0), ``ρ max(T K K_p/(K + K_p) − s(K) D, 0)/R_d``."""
-    K = np.maximum(K, 0.0)
-    share = np.zeros(6)
-    for j in p.active:
-        Ks, ss = p.share_points[j]
-        share[j] = np.interp(K[j], Ks, ss)
-    need = p.lag * K / (1.0 + K * p.series) - share * np.maximum(D, 0.0)
-    return p.critical_gain / p.lag * np.maximum(need, 0.0)
+    N·s/m] (6,, negative read as 0), ``ρ max(T K K_p/(K + K_p) − s(K) D, 0)/R_d`` (the share
+    ``s`` linear between the measured points, constant beyond)."""
+    K, D = np.asarray(K, dtype=float).tolist(), np.asarray(D, dtype=float).tolist()
+    return np.array([_critical(c, k, d) for c, k, d in zip(p.hot_critical, K, D, strict=True)])
+
+
+def _ring_dof(power: float, lam1: float, Rxx, Rxv, Rvv, rx, rv, rFF):
+    """:func:`ring_fit` of one DOF on floats from its six sums: ``(K_r, D_r)``, or None where
+    it does not count (``power`` its band power, ``lam1 = 1 − λ``)."""
+    det = Rxx * Rvv - Rxv * Rxv
+    if power > 0.0 and lam1 * Rvv > power and det > 0.0:
+        K = (Rvv * rx - Rxv * rv) / det
+        D = (Rxx * rv - Rxv * rx) / det
+        if K * rx + D * rv > 0.5 * rFF:
+            return K, D
+    return None
 
 
 def ring_fit(p: ScheduledParams, est: np.ndarray):
@@ -543,14 +604,13 @@ def ring_fit(p: ScheduledParams, est: np.ndarray):
     the admittance turns into motion; and where the fit explains more of the band force than
     it leaves (a stiffness ramp's own force step, which no motion explains, does not count).
     The regressors pass the sensor's low-pass and delay, as the probe fit's do."""
-    Rxx, Rxv, Rvv, rx, rv, rFF = est[44], est[45], est[46], est[47], est[48], est[49]
-    det = Rxx * Rvv - Rxv * Rxv
-    excited = (p.ring_power > 0.0) & ((1.0 - p.forget) * Rvv > p.ring_power) & (det > 0.0)
-    safe = np.where(excited, det, 1.0)
-    K = (Rvv * rx - Rxv * rv) / safe
-    D = (Rxx * rv - Rxv * rx) / safe
-    fits = excited & (K * rx + D * rv > 0.5 * rFF)
-    return np.where(fits, K, 0.0), np.where(fits, D, 0.0)
+    K, D = [0.0] * 6, [0.0] * 6
+    sums, power, lam1 = est[44:50].T.tolist(), p.ring_power.tolist(), 1.0 - p.forget
+    for j in range(6):
+        fit = _ring_dof(power[j], lam1, *sums[j])
+        if fit is not None:
+            K[j], D[j] = fit
+    return np.array(K), np.array(D)
 
 
 def _lift(p: ScheduledParams, est: np.ndarray, fresh: bool, psi: float, law, m) -> np.ndarray:
