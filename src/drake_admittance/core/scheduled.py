@@ -61,7 +61,9 @@ velocity rad/s or m/s, times s, frequencies Hz; ψ, ε, ρ dimensionless.
 
 from __future__ import annotations
 
+import functools
 import math
+import struct
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -215,6 +217,7 @@ class ScheduledParams:
     instrument_power: float = field(init=False, repr=False, compare=False)
     ring_power: np.ndarray = field(init=False, repr=False, compare=False)
     # the same constants as Python floats, for the tick's float paths (_derive_hot)
+    hot_filters: tuple = field(init=False, repr=False, compare=False)
     hot_critical: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -338,6 +341,7 @@ class ScheduledParams:
         bits."""
         s = object.__setattr__
         f = tuple
+        s(self, "hot_filters", f(c for q in self.highpass for c in q))
         # per DOF, for _critical: T, 1/K_p, ρ/R_d (critical_gain / T: 0 on inactive DOFs) and
         # the share table with its slopes; an inactive DOF's share is 0 (a one-point table)
         gain = (self.critical_gain / self.lag).tolist()
@@ -464,79 +468,152 @@ def estimate_step(params: ScheduledParams, est: np.ndarray, delay: np.ndarray,
     return e, d, K, D, conf
 
 
+# Python floats → float64 arrays as packed bytes (np.array of a list costs ~330 instructions
+# per element to discover its type, this ~60); a bytearray where the array is returned
+_frombuffer = np.frombuffer
+
+
+@functools.cache
+def _packer(n: int):
+    """``struct.Struct(f"{n}d").pack``: ``n`` Python floats → their float64 bytes."""
+    return struct.Struct(f"{n}d").pack
+
+
+_pack_column = _packer(_EST_ROWS)  # one estimator column
+
+
 def _estimate_probe(p: ScheduledParams, est, delay, measured_velocity, wrench):
-    """:func:`estimate_step` with the probe on, on Python floats per active DOF (a numpy call
-    on a 6-vector costs as much as ~25 float operations, and this is ~120 of them per DOF);
-    inactive DOFs keep their state and read 0.
+    """:func:`estimate_step` with the probe on: :func:`_probe_fit` on the arrays' floats."""
+    e, d, K, D, conf, _ = _probe_fit(p, est, delay, measured_velocity.tolist(), wrench.tolist())
+    return e, d, np.array(K), np.array(D), np.array(conf)
+
+
+def _probe_fit(p: ScheduledParams, est, delay, vel, force):
+    """The estimator's period with the probe on, on Python floats per active DOF (a numpy
+    call on a 6-vector costs as much as ~25 float operations, and this is ~150 of them per
+    DOF): ``(est', delay', K̂, D̂, confidence, fits)``, the middle three as lists of 6
+    floats (0 on inactive DOFs, whose estimator columns and delay line stand still),
+    ``fits[j]`` DOF j's new ``(σ_K, ring fit sums)``: its estimator rows 38 and 44–49 as 7
+    floats (None where inactive). ``vel``: the measured ``ẋ_i`` [rad/s, m/s], ``force``: the
+    sensed ``F_i`` [N·m, N], 6 floats each.
 
     The sums project the band force and motion on the probe's ``sin``/``cos``; ``K̂, D̂``
     solve the 2×2 system. A response at the probe's frequency alone has ``det = |A₁| |A₂|``;
     far below it, other motion beats with the probe in the sums and the last estimate is
     kept. ``K̂``'s standard error is ``σ_r [A⁻¹ S A⁻ᵀ]₁₁^½``, ``σ_r²`` the a-priori
     residual's mean square (what the probe's answer does not explain) and ``S`` the
-    instrument's power over the residual's band."""
-    e = est.copy()
-    d = delay.copy()
-    n = d.shape[0] // _DELAY_ROWS
+    instrument's power over the residual's band.
+
+    long: a column's 52 states are read into locals (``s<row>``) and written back as packed
+    bytes, the four biquads written out for x, ẋ and F (list reads and writes and a loop
+    over the biquads cost half the tick), each operation the array code's in its order."""
+    n = delay.shape[0] // _DELAY_ROWS
     h, lam, a, ip = p.period, p.forget, p.sensor_pole, p.instrument_power
-    phase = float(e[1, 0])
+    a_, lam_ = 1.0 - a, 1.0 - lam
+    (b0, b1, b2, a1, a2, c0, c1, c2, g1, g2,
+     q0, q1, q2, r1, r2, u0, u1, u2, w1, w2) = p.hot_filters  # fmt: skip
+    phase = float(est[1, 0])
     z1, z2 = math.sin(phase), math.cos(phase)
-    e[1] = (phase + p.probe_step) % (2.0 * math.pi)
+    s1 = (phase + p.probe_step) % (2.0 * math.pi)  # the probe's phase at the next tick
     K6, D6, C6 = [0.0] * 6, [0.0] * 6, [0.0] * 6
-    vel, force = measured_velocity.tolist(), wrench.tolist()
+    fits = [None] * 6
+    e = est.copy()
+    e[1] = s1
+    d = delay.copy()
+    pack_line = _packer(_DELAY_ROWS * n)
     for j in p.active:
-        col = e[:, j].tolist()
-        x = col[0] + h * vel[j]
-        col[0] = x
-        ys = [x, vel[j], force[j]]
-        for q, (b0, b1, b2, a1, a2) in enumerate(p.highpass):
-            r = 2 + 6 * q
-            for k in range(3):
-                yk = ys[k]
-                yo = b0 * yk + col[r + k]
-                col[r + k] = b1 * yk - a1 * yo + col[r + 3 + k]
-                col[r + 3 + k] = b2 * yk - a2 * yo
-                ys[k] = yo
-            if q == 1:  # the high-pass alone: the ring fit's signals
-                xh, vh, Fh = ys
-        xb, vb, Fb = ys
-        if a > 0.0:
-            col[26] = a * col[26] + (1.0 - a) * xb
-            col[27] = a * col[27] + (1.0 - a) * vb
-            col[50] = a * col[50] + (1.0 - a) * xh
-            col[51] = a * col[51] + (1.0 - a) * vh
-            xb, vb, xh, vh = col[26], col[27], col[50], col[51]
-        if n:
+        (x0, _, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13, s14, s15, s16, s17,
+         s18, s19, s20, s21, s22, s23, s24, s25, s26, s27, A11, A12, A21, A22, B1, B2, P,
+         K, D, R, S, s39, s40, s41, s42, s43, s44, s45, s46, s47, s48, s49, s50,
+         s51) = e[:, j].tolist()  # fmt: skip
+        v, F = vel[j], force[j]
+        x0 = x0 + h * v
+        # the high-pass's first biquad (rows 2–4 its first state of x, ẋ, F, 5–7 its second)
+        x = b0 * x0 + s2
+        s2 = b1 * x0 - a1 * x + s5
+        s5 = b2 * x0 - a2 * x
+        y = b0 * v + s3
+        s3 = b1 * v - a1 * y + s6
+        s6 = b2 * v - a2 * y
+        v = y
+        y = b0 * F + s4
+        s4 = b1 * F - a1 * y + s7
+        s7 = b2 * F - a2 * y
+        F = y
+        # its second (rows 8–13): the high-passed signals, the ring fit's
+        xh = c0 * x + s8
+        s8 = c1 * x - g1 * xh + s11
+        s11 = c2 * x - g2 * xh
+        vh = c0 * v + s9
+        s9 = c1 * v - g1 * vh + s12
+        s12 = c2 * v - g2 * vh
+        Fh = c0 * F + s10
+        s10 = c1 * F - g1 * Fh + s13
+        s13 = c2 * F - g2 * Fh
+        # the two band-passes at the probe (rows 14–19 and 20–25)
+        x = q0 * xh + s14
+        s14 = q1 * xh - r1 * x + s17
+        s17 = q2 * xh - r2 * x
+        v = q0 * vh + s15
+        s15 = q1 * vh - r1 * v + s18
+        s18 = q2 * vh - r2 * v
+        F = q0 * Fh + s16
+        s16 = q1 * Fh - r1 * F + s19
+        s19 = q2 * Fh - r2 * F
+        xb = u0 * x + s20
+        s20 = u1 * x - w1 * xb + s23
+        s23 = u2 * x - w2 * xb
+        vb = u0 * v + s21
+        s21 = u1 * v - w1 * vb + s24
+        s24 = u2 * v - w2 * vb
+        Fb = u0 * F + s22
+        s22 = u1 * F - w1 * Fb + s25
+        s25 = u2 * F - w2 * Fb
+        if a > 0.0:  # the regressors through the sensor's low-pass ...
+            xb = s26 = a * s26 + a_ * xb
+            vb = s27 = a * s27 + a_ * vb
+            x = s50 = a * s50 + a_ * xh
+            v = s51 = a * s51 + a_ * vh
+        else:
+            x, v = xh, vh
+        if n:  # ... and its delay (the line holds the last sensor_delay_ticks ticks)
             line = d[:, j].tolist()
-            d[:, j] = line[_DELAY_ROWS:] + [xb, vb, xh, vh]
-            xb, vb, xh, vh = line[0], line[1], line[2], line[3]
-        col[44] = lam * col[44] + xh * xh  # the ring fit's sums
-        col[45] = lam * col[45] + xh * vh
-        col[46] = lam * col[46] + vh * vh
-        col[47] = lam * col[47] - xh * Fh
-        col[48] = lam * col[48] - vh * Fh
-        col[49] = lam * col[49] + Fh * Fh
+            d[:, j] = _frombuffer(pack_line(*line[_DELAY_ROWS:], xb, vb, x, v))
+            xb, vb, x, v = line[0], line[1], line[2], line[3]
+        s44 = lam * s44 + x * x  # the ring fit's sums
+        s45 = lam * s45 + x * v
+        s46 = lam * s46 + v * v
+        s47 = lam * s47 - x * Fh
+        s48 = lam * s48 - v * Fh
+        s49 = lam * s49 + Fh * Fh
         px, pv = -xb, -vb
-        A11 = col[28] = lam * col[28] + z1 * px
-        A12 = col[29] = lam * col[29] + z1 * pv
-        A21 = col[30] = lam * col[30] + z2 * px
-        A22 = col[31] = lam * col[31] + z2 * pv
-        b1_ = col[32] = lam * col[32] + z1 * Fb
-        b2_ = col[33] = lam * col[33] + z2 * Fb
-        col[34] = lam * col[34] + px * px
-        res = Fb - (col[35] * px + col[36] * pv)
-        col[37] = lam * col[37] + (1.0 - lam) * res * res
+        A11 = lam * A11 + z1 * px
+        A12 = lam * A12 + z1 * pv
+        A21 = lam * A21 + z2 * px
+        A22 = lam * A22 + z2 * pv
+        B1 = lam * B1 + z1 * Fb
+        B2 = lam * B2 + z2 * Fb
+        P = lam * P + px * px
+        res = Fb - (K * px + D * pv)
+        R = lam * R + lam_ * res * res
         det = A11 * A22 - A12 * A21
-        coherent = 2.0 * (1.0 - lam) * (A11 * A11 + A21 * A21)
-        conf = min(max(coherent / col[34], 0.0), 1.0) if col[34] > 0.0 else 0.0
+        coherent = 2.0 * lam_ * (A11 * A11 + A21 * A21)
+        if P > 0.0:  # min(max(coherent / P, 0), 1), NaN kept
+            c = coherent / P
+            C6[j] = 0.0 if c < 0.0 else (1.0 if c > 1.0 else c)
         scale = math.hypot(A11, A21) * math.hypot(A12, A22)
         if det > 0.5 * scale and scale > 0.0:
-            col[35] = (A22 * b1_ - A12 * b2_) / det
-            col[36] = (A11 * b2_ - A21 * b1_) / det
-            col[38] = math.sqrt(col[37] * (A22 * A22 + A12 * A12) * ip) / abs(det)
-        e[:, j] = col
-        K6[j], D6[j], C6[j] = col[35], col[36], conf
-    return e, d, np.array(K6), np.array(D6), np.array(C6)
+            K = (A22 * B1 - A12 * B2) / det
+            D = (A11 * B2 - A21 * B1) / det
+            S = math.sqrt(R * (A22 * A22 + A12 * A12) * ip) / abs(det)
+        e[:, j] = _frombuffer(_pack_column(
+            x0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13, s14, s15, s16, s17,
+            s18, s19, s20, s21, s22, s23, s24, s25, s26, s27, A11, A12, A21, A22, B1, B2, P,
+            K, D, R, S, s39, s40, s41, s42, s43, s44, s45, s46, s47, s48, s49, s50,
+            s51))  # fmt: skip
+        K6[j], D6[j] = K, D
+        fits[j] = (S, s44, s45, s46, s47, s48, s49)
+    return e, d, K6, D6, C6, fits
 
 
 def _critical(c: tuple, K: float, D: float) -> float:
