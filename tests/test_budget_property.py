@@ -309,7 +309,7 @@ STEP_FUNCTIONS = {
              "_probe", "event_candidates", "_held_and_slow", "_decayed", "raised_by_event"),
         ad: ("guarded_increment", "_spend"),
     },  # fmt: skip
-    "scheduled": {sch: ("scheduled_step", "_lift", "estimate_step", "_estimate_probe",
+    "scheduled": {sch: ("scheduled_step", "_lift", "_probe_fit", "_estimate_plain",
                         "_biquad"),
                   ad: ("guarded_increment", "_spend")},  # fmt: skip
 }

@@ -218,6 +218,7 @@ class ScheduledParams:
     ring_power: np.ndarray = field(init=False, repr=False, compare=False)
     # the same constants as Python floats, for the tick's float paths (_derive_hot)
     hot_filters: tuple = field(init=False, repr=False, compare=False)
+    hot_dof: tuple = field(init=False, repr=False, compare=False)
     hot_critical: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -342,6 +343,11 @@ class ScheduledParams:
         s = object.__setattr__
         f = tuple
         s(self, "hot_filters", f(c for q in self.highpass for c in q))
+        # per DOF: ψ's gains, m(0), m_max, m̄, R_d, the return limit's gain, the ring fit's
+        # band power and the mask
+        s(self, "hot_dof", f(f(a.tolist()) for a in (
+            self.acceleration_gain, self.velocity_gain, self.m0, self.m_max, self.m_bar,
+            self.damping_ratio, self.return_gain, self.ring_power, self.mask)))  # fmt: skip
         # per DOF, for _critical: T, 1/K_p, ρ/R_d (critical_gain / T: 0 on inactive DOFs) and
         # the share table with its slopes; an inactive DOF's share is 0 (a one-point table)
         gain = (self.critical_gain / self.lag).tolist()
@@ -424,9 +430,14 @@ def estimate_step(params: ScheduledParams, est: np.ndarray, delay: np.ndarray,
     does not come from the probe biases ``K̂, D̂``; ``confidence`` is the share of the band
     motion that is the probe's. Without it, least squares on all the band's content
     (``confidence``: the share of the band force it explains)."""
-    p = params
-    if p.probe_amplitude > 0.0:
-        return _estimate_probe(p, est, delay, measured_velocity, wrench)
+    if params.probe_amplitude > 0.0:
+        return _estimate_probe(params, est, delay, measured_velocity, wrench)
+    return _estimate_plain(params, est, delay, measured_velocity, wrench)
+
+
+def _estimate_plain(p: ScheduledParams, est, delay, measured_velocity, wrench):
+    """:func:`estimate_step` without the probe: least squares on all of the band, numpy on
+    the 6-vectors (the shipped scenarios all run the probe, :func:`_probe_fit`)."""
     e = est.copy()
     x = e[0] + p.period * measured_velocity  # as the discrete plant integrates: x at t_i
     e[0] = x
@@ -668,6 +679,18 @@ def _ring_dof(power: float, lam1: float, Rxx, Rxv, Rvv, rx, rv, rFF):
     return None
 
 
+def _ring_inertia(c: tuple, band: float, lam1: float, fit) -> float:
+    """``ρ m_c`` [kg·m², kg] at the ring fit's reading of one DOF (``c``, ``band``: its
+    :attr:`ScheduledParams.hot_critical` entry and ring power; ``fit``: its
+    :func:`_probe_fit` entry), 0 where the fit does not count (the array code's ``ρ m_c`` at
+    ``K = D = 0``, which is 0)."""
+    _, Rxx, Rxv, Rvv, rx, rv, rFF = fit
+    if not (band > 0.0 and lam1 * Rvv > band):  # (no excitation: _ring_dof's None)
+        return 0.0
+    ring = _ring_dof(band, lam1, Rxx, Rxv, Rvv, rx, rv, rFF)
+    return 0.0 if ring is None else _critical(c, ring[0], ring[1])
+
+
 def ring_fit(p: ScheduledParams, est: np.ndarray):
     """The ring fit: ``(K_r, D_r)`` [N·m/rad, N/m; N·m·s/rad, N·s/m] (6,) where the band
     holds motion the probe cannot explain, 0 elsewhere.
@@ -715,6 +738,11 @@ def _lift(p: ScheduledParams, est: np.ndarray, fresh: bool, psi: float, law, m) 
     return floor
 
 
+_new_state = tuple.__new__  # ScheduledState(...) without the NamedTuple's Python __new__
+_pack42 = _packer(42)  # Δm, m, d, K̂, D̂, confidence, m*
+_pack48 = _packer(48)  # ... and m_{i−1} = m(0) (schedule: damping)
+
+
 def scheduled_step(
     params: ScheduledParams,
     state: ScheduledState,
@@ -737,16 +765,34 @@ def scheduled_step(
         tank_energy: ``T_i`` [J].
         wrench: the sensed ``F_i`` [N·m, N] (6,) the admittance integrates.
         admittance_velocity: the admittance's own ``v_i`` (None: ``reference_velocity``).
-    """
+
+    On Python floats per DOF (docs/speed.md), each operation the array code's in its order;
+    ψ's sum of squares in order from +0 over the active DOFs (the inactive ones' gains are
+    0). The returned ``Δm, m, d, K̂, D̂``, confidence and target are views of one new array.
+
+    long: ψ, the estimator's call, the law per active DOF, then the fall and rise per DOF,
+    sharing the floats they read."""
     p = params
-    r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
-    r += p.velocity_gain * (reference_velocity - measured_velocity)
-    psi = math.sqrt(float(r @ r))
-    est, delay, K, D, conf = estimate_step(p, state.estimator, state.delay,
-                                           measured_velocity, wrench)  # fmt: skip
+    vel, force = measured_velocity.tolist(), wrench.tolist()
+    rv, ra, ma = (reference_velocity.tolist(), reference_acceleration.tolist(),
+                  measured_acceleration.tolist())  # fmt: skip
+    ag, vg, m0, m_max, m_bar, ratio, rg, power, mask = p.hot_dof
+    sq = 0.0
+    for j in p.active:
+        r = ag[j] * (ra[j] - ma[j]) + vg[j] * (rv[j] - vel[j])
+        sq += r * r
+    psi = math.sqrt(sq)
+    probe = p.probe_amplitude > 0.0
+    if probe:
+        est, delay, K, D, conf, fits = _probe_fit(p, state.estimator, state.delay, vel, force)
+    else:
+        est, delay, Ka, Da, Ca = _estimate_plain(p, state.estimator, state.delay,
+                                                 measured_velocity, wrench)  # fmt: skip
+        K, D, conf = Ka.tolist(), Da.tolist(), Ca.tolist()
     by_damping = p.schedule == "damping"
+    dm = state.delta_inertia.tolist()
     # the law's inertia m (with "damping": d / R_d, the inertia whose d = R_d m it keeps)
-    m = p.m0 + state.delta_inertia if by_damping else state.inertia
+    m = [a + b for a, b in zip(m0, dm, strict=True)] if by_damping else state.inertia.tolist()
     # the schedule follows K̂ where the arm is stiffer than m(0) holds by two standard errors
     # of K̂ (the noise of a relaxed arm's estimate makes the robot no heavier), and for the
     # estimator's memory after ψ > ε (the paper's detector: the arm stiffened, and the
@@ -754,49 +800,88 @@ def scheduled_step(
     was = float(est[39, 0])  # the trust left at the tick before
     trust = p.estimator_time if psi > p.threshold else max(was - p.period, 0.0)
     est[39] = trust
-    law = critical_inertia(p, K, D)
     # where a ring fills the band, the ring fit's reading (0 elsewhere): during a detection
     # the target; outside one (a relaxing arm's own force step can read as a stiff arm) it
     # holds what is there, and raises only as far as the probe's fit agrees
-    ring = critical_inertia(p, *ring_fit(p, est)) if p.probe_amplitude > 0.0 else np.zeros(6)
-    if trust <= 0.0:
-        ring = np.minimum(ring, np.maximum(m, law))
-    floor = _lift(p, est, was <= 0.0, psi, np.maximum(law, ring), m) if trust > 0.0 else ring
-    sure = critical_inertia(p, K - 2.0 * est[38], D) > p.m0
-    use = sure | (trust > 0.0) | (p.probe_amplitude <= 0.0)
-    target = np.clip(np.maximum(np.where(use, law, 0.0), np.maximum(floor, ring)), p.m0,
-                     p.m_max)  # fmt: skip
-    dm = state.delta_inertia
+    law, ring, floor = [0.0] * 6, [0.0] * 6, [0.0] * 6
+    lam1 = 1.0 - p.forget
+    for j in p.active:
+        c = p.hot_critical[j]
+        law_j = law[j] = _critical(c, K[j], D[j])
+        if probe:
+            fit = fits[j]
+            ring[j] = _ring_inertia(c, power[j], lam1, fit)
+        if trust <= 0.0:  # np.minimum(ring, np.maximum(m, law)), NaN kept
+            cap = m[j] if m[j] >= law_j or m[j] != m[j] else law_j
+            r = ring[j]
+            floor[j] = ring[j] = r if r <= cap or r != r else cap
+            # outside a detection K̂ counts where ρ m_c at K̂ less 2 σ exceeds m(0)
+            sure = not probe or _critical(c, K[j] - 2.0 * fit[0], D[j]) > m0[j]
+            law[j] = law_j if sure else 0.0
+    if trust > 0.0:
+        top = np.maximum(np.array(law), np.array(ring))
+        floor = _lift(p, est, was <= 0.0, psi, top, np.array(m)).tolist()
     # fall: toward the target by the forgetting factor β (eq. 24), the admittance's steady
     # speed F/(R_d m) changing slowly, and only as far as the estimator sees the arm: times
     # its confidence (the probe's share of the band motion), ~1 on a calm arm, ~0 while
     # another motion (an oscillation) fills the band and the estimate says nothing
-    F = np.abs(wrench)
-    limit = np.where(F > 0.0, p.return_gain * m * m / np.where(F > 0.0, F, 1.0), np.inf)
-    fall = np.minimum((1.0 - p.forgetting_factor) * np.maximum(m - target, 0.0), limit)
-    if p.probe_amplitude > 0.0:
-        fall = fall * conf
-    held = dm - fall
+    beta1 = 1.0 - p.forgetting_factor
+    target, held, want = list(m0), dm, [0.0] * 6  # (held: dm's list, ours to change)
+    for j in range(6):  # np.maximum / np.minimum / np.clip with NaN kept, as conditionals
+        if not mask[j] and floor[j] == 0.0 and m[j] == m0[j] and dm[j] == 0.0:
+            continue  # an inactive DOF at rest: target m(0), nothing falls or rises
+        f, r, x = floor[j], ring[j], law[j]
+        t = f if f >= r or f != f else r
+        t = x if x >= t or x != x else t
+        t = target[j] = m0[j] if t < m0[j] else (m_max[j] if t > m_max[j] else t)
+        mj = m[j]
+        F = abs(force[j])
+        limit = rg[j] * mj * mj / F if F > 0.0 else math.inf
+        g = mj - t
+        g = beta1 * (g if g >= 0.0 or g != g else 0.0)
+        g = g if g <= limit or g != g else limit
+        if probe:
+            g = g * conf[j]
+        h = held[j] = dm[j] - g
+        w = t - (m0[j] + h)
+        want[j] = (w if w >= 0.0 or w != w else 0.0) * mask[j]
     # rise: toward the target within eq. (22)'s budget, booked at v_{i+1}; a damping
     # asks nothing of the tank: at most m̄ R_d per tick
-    want = np.maximum(target - (p.m0 + held), 0.0) * p.mask
     if by_damping:
-        held = held + np.minimum(want, p.m_bar)
-    elif want.any():
+        for j in range(6):
+            w, b = want[j], m_bar[j]
+            held[j] += w if w <= b or w != w else b
+    elif any(want):  # (nothing rises on most ticks: the budget's arrays only when one does)
+        mv = state.inertia
         v = reference_velocity if admittance_velocity is None else admittance_velocity
-        weights = want / float(want.sum())
-        v_next = p.mask * (m * v + p.period * wrench) / (m + p.period * state.damping)
+        wa = np.array(want)
+        weights = wa / float(wa.sum())
+        v_next = p.mask * (mv * v + p.period * wrench) / (mv + p.period * state.damping)
         budget = guarded_increment(
-            m, state.previous_inertia, tank_energy, v, p.min_energy, p.x_dot_bound, p.m_bar,
+            mv, state.previous_inertia, tank_energy, v, p.min_energy, p.x_dot_bound, p.m_bar,
             2.0 * p.mask * weights, booking_velocity=v_next,
         )  # fmt: skip
-        held = held + np.minimum(want, budget)
-    new_m = p.m0 + held
-    inertia, previous = (p.m0.copy(), p.m0.copy()) if by_damping else (new_m, m)
-    return ScheduledState(
-        held, inertia, p.damping_ratio * new_m, previous, K, D, conf, target, psi,
-        psi > p.threshold, est, delay,
-    )  # fmt: skip
+        held = (np.array(held) + np.minimum(wa, budget)).tolist()
+    # m = m(0) + Δm, d = R_d m, written out (a comprehension costs more than the arithmetic)
+    h0, h1, h2, h3, h4, h5 = held
+    M0, M1, M2, M3, M4, M5 = m0
+    n0, n1, n2, n3, n4, n5 = M0 + h0, M1 + h1, M2 + h2, M3 + h3, M4 + h4, M5 + h5
+    R0, R1, R2, R3, R4, R5 = ratio
+    d0, d1, d2, d3, d4, d5 = R0 * n0, R1 * n1, R2 * n2, R3 * n3, R4 * n4, R5 * n5
+    if by_damping:
+        out = _frombuffer(bytearray(_pack48(
+            h0, h1, h2, h3, h4, h5, M0, M1, M2, M3, M4, M5, d0, d1, d2, d3, d4, d5,
+            M0, M1, M2, M3, M4, M5, *K, *D, *conf, *target)))  # fmt: skip
+        inertia, previous, rest = out[6:12], out[18:24], out[24:]
+    else:
+        out = _frombuffer(bytearray(_pack42(
+            h0, h1, h2, h3, h4, h5, n0, n1, n2, n3, n4, n5, d0, d1, d2, d3, d4, d5,
+            *K, *D, *conf, *target)))  # fmt: skip
+        inertia, previous, rest = out[6:12], state.inertia, out[18:]
+    return _new_state(ScheduledState, (
+        out[0:6], inertia, out[12:18], previous, rest[0:6], rest[6:12], rest[12:18],
+        rest[18:24], psi, psi > p.threshold, est, delay,
+    ))  # fmt: skip
 
 
 #: rows of the estimator that are its filters (the integrated x, the probe's phase, the
