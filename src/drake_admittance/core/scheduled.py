@@ -815,9 +815,11 @@ def scheduled_step(
             cap = m[j] if m[j] >= law_j or m[j] != m[j] else law_j
             r = ring[j]
             floor[j] = ring[j] = r if r <= cap or r != r else cap
-            # outside a detection K̂ counts where ρ m_c at K̂ less 2 σ exceeds m(0)
-            sure = not probe or _critical(c, K[j] - 2.0 * fit[0], D[j]) > m0[j]
-            law[j] = law_j if sure else 0.0
+            # outside a detection K̂ counts where ρ m_c at K̂ less 2 σ exceeds m(0); a law at
+            # or below m(0) (a relaxed arm) gives the target m(0) whether it counts or not
+            if probe and not law_j <= m0[j]:
+                sure = _critical(c, K[j] - 2.0 * fit[0], D[j]) > m0[j]
+                law[j] = law_j if sure else 0.0
     if trust > 0.0:
         top = np.maximum(np.array(law), np.array(ring))
         floor = _lift(p, est, was <= 0.0, psi, top, np.array(m)).tolist()
@@ -835,11 +837,14 @@ def scheduled_step(
         t = x if x >= t or x != x else t
         t = target[j] = m0[j] if t < m0[j] else (m_max[j] if t > m_max[j] else t)
         mj = m[j]
-        F = abs(force[j])
-        limit = rg[j] * mj * mj / F if F > 0.0 else math.inf
         g = mj - t
-        g = beta1 * (g if g >= 0.0 or g != g else 0.0)
-        g = g if g <= limit or g != g else limit
+        if g > 0.0:  # (else 0 or NaN, which the limit ≥ 0 leaves as it is)
+            F = abs(force[j])
+            limit = rg[j] * mj * mj / F if F > 0.0 else math.inf
+            g = beta1 * g
+            g = g if g <= limit else limit
+        else:
+            g = beta1 * (g if g >= 0.0 or g != g else 0.0)
         if probe:
             g = g * conf[j]
         h = held[j] = dm[j] - g
