@@ -61,7 +61,9 @@ velocity rad/s or m/s, times s, frequencies Hz; ψ, ε, ρ dimensionless.
 
 from __future__ import annotations
 
+import functools
 import math
+import struct
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -214,6 +216,10 @@ class ScheduledParams:
     active: tuple = field(init=False, repr=False, compare=False)  # indices of active DOFs
     instrument_power: float = field(init=False, repr=False, compare=False)
     ring_power: np.ndarray = field(init=False, repr=False, compare=False)
+    # the same constants as Python floats, for the tick's float paths (_derive_hot)
+    hot_filters: tuple = field(init=False, repr=False, compare=False)
+    hot_dof: tuple = field(init=False, repr=False, compare=False)
+    hot_critical: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         """Validates every field and derives the per-tick constants.
@@ -327,6 +333,32 @@ class ScheduledParams:
         s(self, "forget", math.exp(-self.period / self.estimator_time))
         pole = math.exp(-2.0 * math.pi * self.sensor_cutoff * self.period)
         s(self, "sensor_pole", pole if self.sensor_cutoff > 0.0 else 0.0)
+        self._derive_hot()
+
+    def _derive_hot(self):
+        """The constants of the tick's float paths: the arrays above as tuples of Python
+        floats (a numpy call on a 6-vector costs as much as ~25 float operations), each
+        computed by the same numpy operation the array code did, so the floats give its
+        bits."""
+        s = object.__setattr__
+        f = tuple
+        s(self, "hot_filters", f(c for q in self.highpass for c in q))
+        # per DOF: ψ's gains, m(0), m_max, m̄, R_d, the return limit's gain, the ring fit's
+        # band power and the mask
+        s(self, "hot_dof", f(f(a.tolist()) for a in (
+            self.acceleration_gain, self.velocity_gain, self.m0, self.m_max, self.m_bar,
+            self.damping_ratio, self.return_gain, self.ring_power, self.mask)))  # fmt: skip
+        # per DOF, for _critical: T, 1/K_p, ρ/R_d (critical_gain / T: 0 on inactive DOFs) and
+        # the share table with its slopes; an inactive DOF's share is 0 (a one-point table)
+        gain = (self.critical_gain / self.lag).tolist()
+        crit = []
+        for j in range(6):
+            xs, ys = (self.share_points[j] if self.active_dofs[j] else
+                      (np.array([1.0]), np.array([0.0])))  # fmt: skip
+            xs, ys = f(xs.tolist()), f(ys.tolist())
+            slopes = f((ys[k + 1] - ys[k]) / (xs[k + 1] - xs[k]) for k in range(len(xs) - 1))
+            crit.append((float(self.lag[j]), float(self.series[j]), gain[j], xs, ys, slopes))
+        s(self, "hot_critical", f(crit))
 
 
 #: estimator state per DOF: x and the probe's phase, the band-pass states of x, ẋ, F (4 biquads
@@ -398,9 +430,14 @@ def estimate_step(params: ScheduledParams, est: np.ndarray, delay: np.ndarray,
     does not come from the probe biases ``K̂, D̂``; ``confidence`` is the share of the band
     motion that is the probe's. Without it, least squares on all the band's content
     (``confidence``: the share of the band force it explains)."""
-    p = params
-    if p.probe_amplitude > 0.0:
-        return _estimate_probe(p, est, delay, measured_velocity, wrench)
+    if params.probe_amplitude > 0.0:
+        return _estimate_probe(params, est, delay, measured_velocity, wrench)
+    return _estimate_plain(params, est, delay, measured_velocity, wrench)
+
+
+def _estimate_plain(p: ScheduledParams, est, delay, measured_velocity, wrench):
+    """:func:`estimate_step` without the probe: least squares on all of the band, numpy on
+    the 6-vectors (the shipped scenarios all run the probe, :func:`_probe_fit`)."""
     e = est.copy()
     x = e[0] + p.period * measured_velocity  # as the discrete plant integrates: x at t_i
     e[0] = x
@@ -442,92 +479,216 @@ def estimate_step(params: ScheduledParams, est: np.ndarray, delay: np.ndarray,
     return e, d, K, D, conf
 
 
+# Python floats → float64 arrays as packed bytes (np.array of a list costs ~330 instructions
+# per element to discover its type, this ~60); a bytearray where the array is returned
+_frombuffer = np.frombuffer
+
+
+@functools.cache
+def _packer(n: int):
+    """``struct.Struct(f"{n}d").pack``: ``n`` Python floats → their float64 bytes."""
+    return struct.Struct(f"{n}d").pack
+
+
+_pack_column = _packer(_EST_ROWS)  # one estimator column
+
+
 def _estimate_probe(p: ScheduledParams, est, delay, measured_velocity, wrench):
-    """:func:`estimate_step` with the probe on, on Python floats per active DOF (a numpy call
-    on a 6-vector costs as much as ~25 float operations, and this is ~120 of them per DOF);
-    inactive DOFs keep their state and read 0.
+    """:func:`estimate_step` with the probe on: :func:`_probe_fit` on the arrays' floats."""
+    e, d, K, D, conf, _ = _probe_fit(p, est, delay, measured_velocity.tolist(), wrench.tolist())
+    return e, d, np.array(K), np.array(D), np.array(conf)
+
+
+def _probe_fit(p: ScheduledParams, est, delay, vel, force):
+    """The estimator's period with the probe on, on Python floats per active DOF (a numpy
+    call on a 6-vector costs as much as ~25 float operations, and this is ~150 of them per
+    DOF): ``(est', delay', K̂, D̂, confidence, fits)``, the middle three as lists of 6
+    floats (0 on inactive DOFs, whose estimator columns and delay line stand still),
+    ``fits[j]`` DOF j's new ``(σ_K, ring fit sums)``: its estimator rows 38 and 44–49 as 7
+    floats (None where inactive). ``vel``: the measured ``ẋ_i`` [rad/s, m/s], ``force``: the
+    sensed ``F_i`` [N·m, N], 6 floats each.
 
     The sums project the band force and motion on the probe's ``sin``/``cos``; ``K̂, D̂``
     solve the 2×2 system. A response at the probe's frequency alone has ``det = |A₁| |A₂|``;
     far below it, other motion beats with the probe in the sums and the last estimate is
     kept. ``K̂``'s standard error is ``σ_r [A⁻¹ S A⁻ᵀ]₁₁^½``, ``σ_r²`` the a-priori
     residual's mean square (what the probe's answer does not explain) and ``S`` the
-    instrument's power over the residual's band."""
-    e = est.copy()
-    d = delay.copy()
-    n = d.shape[0] // _DELAY_ROWS
+    instrument's power over the residual's band.
+
+    long: a column's 52 states are read into locals (``s<row>``) and written back as packed
+    bytes, the four biquads written out for x, ẋ and F (list reads and writes and a loop
+    over the biquads cost half the tick), each operation the array code's in its order."""
+    n = delay.shape[0] // _DELAY_ROWS
     h, lam, a, ip = p.period, p.forget, p.sensor_pole, p.instrument_power
-    phase = float(e[1, 0])
+    a_, lam_ = 1.0 - a, 1.0 - lam
+    (b0, b1, b2, a1, a2, c0, c1, c2, g1, g2,
+     q0, q1, q2, r1, r2, u0, u1, u2, w1, w2) = p.hot_filters  # fmt: skip
+    phase = float(est[1, 0])
     z1, z2 = math.sin(phase), math.cos(phase)
-    e[1] = (phase + p.probe_step) % (2.0 * math.pi)
+    s1 = (phase + p.probe_step) % (2.0 * math.pi)  # the probe's phase at the next tick
     K6, D6, C6 = [0.0] * 6, [0.0] * 6, [0.0] * 6
-    vel, force = measured_velocity.tolist(), wrench.tolist()
+    fits = [None] * 6
+    e = est.copy()
+    e[1] = s1
+    d = delay.copy()
+    pack_line = _packer(_DELAY_ROWS * n)
     for j in p.active:
-        col = e[:, j].tolist()
-        x = col[0] + h * vel[j]
-        col[0] = x
-        ys = [x, vel[j], force[j]]
-        for q, (b0, b1, b2, a1, a2) in enumerate(p.highpass):
-            r = 2 + 6 * q
-            for k in range(3):
-                yk = ys[k]
-                yo = b0 * yk + col[r + k]
-                col[r + k] = b1 * yk - a1 * yo + col[r + 3 + k]
-                col[r + 3 + k] = b2 * yk - a2 * yo
-                ys[k] = yo
-            if q == 1:  # the high-pass alone: the ring fit's signals
-                xh, vh, Fh = ys
-        xb, vb, Fb = ys
-        if a > 0.0:
-            col[26] = a * col[26] + (1.0 - a) * xb
-            col[27] = a * col[27] + (1.0 - a) * vb
-            col[50] = a * col[50] + (1.0 - a) * xh
-            col[51] = a * col[51] + (1.0 - a) * vh
-            xb, vb, xh, vh = col[26], col[27], col[50], col[51]
-        if n:
+        (x0, _, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13, s14, s15, s16, s17,
+         s18, s19, s20, s21, s22, s23, s24, s25, s26, s27, A11, A12, A21, A22, B1, B2, P,
+         K, D, R, S, s39, s40, s41, s42, s43, s44, s45, s46, s47, s48, s49, s50,
+         s51) = e[:, j].tolist()  # fmt: skip
+        v, F = vel[j], force[j]
+        x0 = x0 + h * v
+        # the high-pass's first biquad (rows 2–4 its first state of x, ẋ, F, 5–7 its second)
+        x = b0 * x0 + s2
+        s2 = b1 * x0 - a1 * x + s5
+        s5 = b2 * x0 - a2 * x
+        y = b0 * v + s3
+        s3 = b1 * v - a1 * y + s6
+        s6 = b2 * v - a2 * y
+        v = y
+        y = b0 * F + s4
+        s4 = b1 * F - a1 * y + s7
+        s7 = b2 * F - a2 * y
+        F = y
+        # its second (rows 8–13): the high-passed signals, the ring fit's
+        xh = c0 * x + s8
+        s8 = c1 * x - g1 * xh + s11
+        s11 = c2 * x - g2 * xh
+        vh = c0 * v + s9
+        s9 = c1 * v - g1 * vh + s12
+        s12 = c2 * v - g2 * vh
+        Fh = c0 * F + s10
+        s10 = c1 * F - g1 * Fh + s13
+        s13 = c2 * F - g2 * Fh
+        # the two band-passes at the probe (rows 14–19 and 20–25)
+        x = q0 * xh + s14
+        s14 = q1 * xh - r1 * x + s17
+        s17 = q2 * xh - r2 * x
+        v = q0 * vh + s15
+        s15 = q1 * vh - r1 * v + s18
+        s18 = q2 * vh - r2 * v
+        F = q0 * Fh + s16
+        s16 = q1 * Fh - r1 * F + s19
+        s19 = q2 * Fh - r2 * F
+        xb = u0 * x + s20
+        s20 = u1 * x - w1 * xb + s23
+        s23 = u2 * x - w2 * xb
+        vb = u0 * v + s21
+        s21 = u1 * v - w1 * vb + s24
+        s24 = u2 * v - w2 * vb
+        Fb = u0 * F + s22
+        s22 = u1 * F - w1 * Fb + s25
+        s25 = u2 * F - w2 * Fb
+        if a > 0.0:  # the regressors through the sensor's low-pass ...
+            xb = s26 = a * s26 + a_ * xb
+            vb = s27 = a * s27 + a_ * vb
+            x = s50 = a * s50 + a_ * xh
+            v = s51 = a * s51 + a_ * vh
+        else:
+            x, v = xh, vh
+        if n:  # ... and its delay (the line holds the last sensor_delay_ticks ticks)
             line = d[:, j].tolist()
-            d[:, j] = line[_DELAY_ROWS:] + [xb, vb, xh, vh]
-            xb, vb, xh, vh = line[0], line[1], line[2], line[3]
-        col[44] = lam * col[44] + xh * xh  # the ring fit's sums
-        col[45] = lam * col[45] + xh * vh
-        col[46] = lam * col[46] + vh * vh
-        col[47] = lam * col[47] - xh * Fh
-        col[48] = lam * col[48] - vh * Fh
-        col[49] = lam * col[49] + Fh * Fh
+            d[:, j] = _frombuffer(pack_line(*line[_DELAY_ROWS:], xb, vb, x, v))
+            xb, vb, x, v = line[0], line[1], line[2], line[3]
+        s44 = lam * s44 + x * x  # the ring fit's sums
+        s45 = lam * s45 + x * v
+        s46 = lam * s46 + v * v
+        s47 = lam * s47 - x * Fh
+        s48 = lam * s48 - v * Fh
+        s49 = lam * s49 + Fh * Fh
         px, pv = -xb, -vb
-        A11 = col[28] = lam * col[28] + z1 * px
-        A12 = col[29] = lam * col[29] + z1 * pv
-        A21 = col[30] = lam * col[30] + z2 * px
-        A22 = col[31] = lam * col[31] + z2 * pv
-        b1_ = col[32] = lam * col[32] + z1 * Fb
-        b2_ = col[33] = lam * col[33] + z2 * Fb
-        col[34] = lam * col[34] + px * px
-        res = Fb - (col[35] * px + col[36] * pv)
-        col[37] = lam * col[37] + (1.0 - lam) * res * res
+        A11 = lam * A11 + z1 * px
+        A12 = lam * A12 + z1 * pv
+        A21 = lam * A21 + z2 * px
+        A22 = lam * A22 + z2 * pv
+        B1 = lam * B1 + z1 * Fb
+        B2 = lam * B2 + z2 * Fb
+        P = lam * P + px * px
+        res = Fb - (K * px + D * pv)
+        R = lam * R + lam_ * res * res
         det = A11 * A22 - A12 * A21
-        coherent = 2.0 * (1.0 - lam) * (A11 * A11 + A21 * A21)
-        conf = min(max(coherent / col[34], 0.0), 1.0) if col[34] > 0.0 else 0.0
+        coherent = 2.0 * lam_ * (A11 * A11 + A21 * A21)
+        if P > 0.0:  # min(max(coherent / P, 0), 1), NaN kept
+            c = coherent / P
+            C6[j] = 0.0 if c < 0.0 else (1.0 if c > 1.0 else c)
         scale = math.hypot(A11, A21) * math.hypot(A12, A22)
         if det > 0.5 * scale and scale > 0.0:
-            col[35] = (A22 * b1_ - A12 * b2_) / det
-            col[36] = (A11 * b2_ - A21 * b1_) / det
-            col[38] = math.sqrt(col[37] * (A22 * A22 + A12 * A12) * ip) / abs(det)
-        e[:, j] = col
-        K6[j], D6[j], C6[j] = col[35], col[36], conf
-    return e, d, np.array(K6), np.array(D6), np.array(C6)
+            K = (A22 * B1 - A12 * B2) / det
+            D = (A11 * B2 - A21 * B1) / det
+            S = math.sqrt(R * (A22 * A22 + A12 * A12) * ip) / abs(det)
+        e[:, j] = _frombuffer(_pack_column(
+            x0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13, s14, s15, s16, s17,
+            s18, s19, s20, s21, s22, s23, s24, s25, s26, s27, A11, A12, A21, A22, B1, B2, P,
+            K, D, R, S, s39, s40, s41, s42, s43, s44, s45, s46, s47, s48, s49, s50,
+            s51))  # fmt: skip
+        K6[j], D6[j] = K, D
+        fits[j] = (S, s44, s45, s46, s47, s48, s49)
+    return e, d, K6, D6, C6, fits
+
+
+def _critical(c: tuple, K: float, D: float) -> float:
+    """:func:`critical_inertia` of one DOF on floats [kg·m², kg]: stiffness ``K`` [N·m/rad,
+    N/m] and damping ``D`` [N·m·s/rad, N·s/m], ``c`` the DOF's
+    :attr:`ScheduledParams.hot_critical` entry; ``np.interp``'s rules and formula for the
+    share, numpy's ``maximum`` (NaN kept) for the clamps."""
+    lag, series, gain, xs, ys, slopes = c
+    if K < 0.0:
+        K = 0.0
+    if not K > xs[0]:  # at or below the table (NaN: np.interp's NaN, or a one-point table's)
+        share = ys[0] if K == K or len(xs) == 1 else K
+    elif not K < xs[-1]:
+        share = ys[-1]
+    else:
+        k = 1
+        while not K < xs[k]:
+            k += 1
+        k -= 1  # xs[k] < K < xs[k + 1], or K on xs[k]
+        if K == xs[k]:
+            share = ys[k]
+        else:
+            share = slopes[k] * (K - xs[k]) + ys[k]
+            if share != share:  # np.interp: a NaN one way, try the other
+                share = slopes[k] * (K - xs[k + 1]) + ys[k + 1]
+                if share != share and ys[k] == ys[k + 1]:
+                    share = ys[k]
+    if D < 0.0:
+        D = 0.0
+    need = lag * K / (1.0 + K * series) - share * D
+    return gain * (need if not need < 0.0 else 0.0)
 
 
 def critical_inertia(p: ScheduledParams, K, D) -> np.ndarray:
     """``ρ m_c`` [kg·m², kg] (6,), 0 on inactive DOFs: the law's inertia for an arm of
     stiffness ``K`` [N·m/rad, N/m] (6,, negative read as 0) and damping ``D`` [N·m·s/rad,
-    N·s/m] (6,, negative read as 0), ``ρ max(T K K_p/(K + K_p) − s(K) D, 0)/R_d``."""
-    K = np.maximum(K, 0.0)
-    share = np.zeros(6)
-    for j in p.active:
-        Ks, ss = p.share_points[j]
-        share[j] = np.interp(K[j], Ks, ss)
-    need = p.lag * K / (1.0 + K * p.series) - share * np.maximum(D, 0.0)
-    return p.critical_gain / p.lag * np.maximum(need, 0.0)
+    N·s/m] (6,, negative read as 0), ``ρ max(T K K_p/(K + K_p) − s(K) D, 0)/R_d`` (the share
+    ``s`` linear between the measured points, constant beyond)."""
+    K, D = np.asarray(K, dtype=float).tolist(), np.asarray(D, dtype=float).tolist()
+    return np.array([_critical(c, k, d) for c, k, d in zip(p.hot_critical, K, D, strict=True)])
+
+
+def _ring_dof(power: float, lam1: float, Rxx, Rxv, Rvv, rx, rv, rFF):
+    """:func:`ring_fit` of one DOF on floats from its six sums: ``(K_r, D_r)``, or None where
+    it does not count (``power`` its band power, ``lam1 = 1 − λ``)."""
+    det = Rxx * Rvv - Rxv * Rxv
+    if power > 0.0 and lam1 * Rvv > power and det > 0.0:
+        K = (Rvv * rx - Rxv * rv) / det
+        D = (Rxx * rv - Rxv * rx) / det
+        if K * rx + D * rv > 0.5 * rFF:
+            return K, D
+    return None
+
+
+def _ring_inertia(c: tuple, band: float, lam1: float, fit) -> float:
+    """``ρ m_c`` [kg·m², kg] at the ring fit's reading of one DOF (``c``, ``band``: its
+    :attr:`ScheduledParams.hot_critical` entry and ring power; ``fit``: its
+    :func:`_probe_fit` entry), 0 where the fit does not count (the array code's ``ρ m_c`` at
+    ``K = D = 0``, which is 0)."""
+    _, Rxx, Rxv, Rvv, rx, rv, rFF = fit
+    if not (band > 0.0 and lam1 * Rvv > band):  # (no excitation: _ring_dof's None)
+        return 0.0
+    ring = _ring_dof(band, lam1, Rxx, Rxv, Rvv, rx, rv, rFF)
+    return 0.0 if ring is None else _critical(c, ring[0], ring[1])
 
 
 def ring_fit(p: ScheduledParams, est: np.ndarray):
@@ -543,14 +704,13 @@ def ring_fit(p: ScheduledParams, est: np.ndarray):
     the admittance turns into motion; and where the fit explains more of the band force than
     it leaves (a stiffness ramp's own force step, which no motion explains, does not count).
     The regressors pass the sensor's low-pass and delay, as the probe fit's do."""
-    Rxx, Rxv, Rvv, rx, rv, rFF = est[44], est[45], est[46], est[47], est[48], est[49]
-    det = Rxx * Rvv - Rxv * Rxv
-    excited = (p.ring_power > 0.0) & ((1.0 - p.forget) * Rvv > p.ring_power) & (det > 0.0)
-    safe = np.where(excited, det, 1.0)
-    K = (Rvv * rx - Rxv * rv) / safe
-    D = (Rxx * rv - Rxv * rx) / safe
-    fits = excited & (K * rx + D * rv > 0.5 * rFF)
-    return np.where(fits, K, 0.0), np.where(fits, D, 0.0)
+    K, D = [0.0] * 6, [0.0] * 6
+    sums, power, lam1 = est[44:50].T.tolist(), p.ring_power.tolist(), 1.0 - p.forget
+    for j in range(6):
+        fit = _ring_dof(power[j], lam1, *sums[j])
+        if fit is not None:
+            K[j], D[j] = fit
+    return np.array(K), np.array(D)
 
 
 def _lift(p: ScheduledParams, est: np.ndarray, fresh: bool, psi: float, law, m) -> np.ndarray:
@@ -578,6 +738,11 @@ def _lift(p: ScheduledParams, est: np.ndarray, fresh: bool, psi: float, law, m) 
     return floor
 
 
+_new_state = tuple.__new__  # ScheduledState(...) without the NamedTuple's Python __new__
+_pack42 = _packer(42)  # Δm, m, d, K̂, D̂, confidence, m*
+_pack48 = _packer(48)  # ... and m_{i−1} = m(0) (schedule: damping)
+
+
 def scheduled_step(
     params: ScheduledParams,
     state: ScheduledState,
@@ -600,16 +765,34 @@ def scheduled_step(
         tank_energy: ``T_i`` [J].
         wrench: the sensed ``F_i`` [N·m, N] (6,) the admittance integrates.
         admittance_velocity: the admittance's own ``v_i`` (None: ``reference_velocity``).
-    """
+
+    On Python floats per DOF (docs/speed.md), each operation the array code's in its order;
+    ψ's sum of squares in order from +0 over the active DOFs (the inactive ones' gains are
+    0). The returned ``Δm, m, d, K̂, D̂``, confidence and target are views of one new array.
+
+    long: ψ, the estimator's call, the law per active DOF, then the fall and rise per DOF,
+    sharing the floats they read."""
     p = params
-    r = p.acceleration_gain * (reference_acceleration - measured_acceleration)
-    r += p.velocity_gain * (reference_velocity - measured_velocity)
-    psi = math.sqrt(float(r @ r))
-    est, delay, K, D, conf = estimate_step(p, state.estimator, state.delay,
-                                           measured_velocity, wrench)  # fmt: skip
+    vel, force = measured_velocity.tolist(), wrench.tolist()
+    rv, ra, ma = (reference_velocity.tolist(), reference_acceleration.tolist(),
+                  measured_acceleration.tolist())  # fmt: skip
+    ag, vg, m0, m_max, m_bar, ratio, rg, power, mask = p.hot_dof
+    sq = 0.0
+    for j in p.active:
+        r = ag[j] * (ra[j] - ma[j]) + vg[j] * (rv[j] - vel[j])
+        sq += r * r
+    psi = math.sqrt(sq)
+    probe = p.probe_amplitude > 0.0
+    if probe:
+        est, delay, K, D, conf, fits = _probe_fit(p, state.estimator, state.delay, vel, force)
+    else:
+        est, delay, Ka, Da, Ca = _estimate_plain(p, state.estimator, state.delay,
+                                                 measured_velocity, wrench)  # fmt: skip
+        K, D, conf = Ka.tolist(), Da.tolist(), Ca.tolist()
     by_damping = p.schedule == "damping"
+    dm = state.delta_inertia.tolist()
     # the law's inertia m (with "damping": d / R_d, the inertia whose d = R_d m it keeps)
-    m = p.m0 + state.delta_inertia if by_damping else state.inertia
+    m = [a + b for a, b in zip(m0, dm, strict=True)] if by_damping else state.inertia.tolist()
     # the schedule follows K̂ where the arm is stiffer than m(0) holds by two standard errors
     # of K̂ (the noise of a relaxed arm's estimate makes the robot no heavier), and for the
     # estimator's memory after ψ > ε (the paper's detector: the arm stiffened, and the
@@ -617,49 +800,93 @@ def scheduled_step(
     was = float(est[39, 0])  # the trust left at the tick before
     trust = p.estimator_time if psi > p.threshold else max(was - p.period, 0.0)
     est[39] = trust
-    law = critical_inertia(p, K, D)
     # where a ring fills the band, the ring fit's reading (0 elsewhere): during a detection
     # the target; outside one (a relaxing arm's own force step can read as a stiff arm) it
     # holds what is there, and raises only as far as the probe's fit agrees
-    ring = critical_inertia(p, *ring_fit(p, est)) if p.probe_amplitude > 0.0 else np.zeros(6)
-    if trust <= 0.0:
-        ring = np.minimum(ring, np.maximum(m, law))
-    floor = _lift(p, est, was <= 0.0, psi, np.maximum(law, ring), m) if trust > 0.0 else ring
-    sure = critical_inertia(p, K - 2.0 * est[38], D) > p.m0
-    use = sure | (trust > 0.0) | (p.probe_amplitude <= 0.0)
-    target = np.clip(np.maximum(np.where(use, law, 0.0), np.maximum(floor, ring)), p.m0,
-                     p.m_max)  # fmt: skip
-    dm = state.delta_inertia
+    law, ring, floor = [0.0] * 6, [0.0] * 6, [0.0] * 6
+    lam1 = 1.0 - p.forget
+    for j in p.active:
+        c = p.hot_critical[j]
+        law_j = law[j] = _critical(c, K[j], D[j])
+        if probe:
+            fit = fits[j]
+            ring[j] = _ring_inertia(c, power[j], lam1, fit)
+        if trust <= 0.0:  # np.minimum(ring, np.maximum(m, law)), NaN kept
+            cap = m[j] if m[j] >= law_j or m[j] != m[j] else law_j
+            r = ring[j]
+            floor[j] = ring[j] = r if r <= cap or r != r else cap
+            # outside a detection K̂ counts where ρ m_c at K̂ less 2 σ exceeds m(0); a law at
+            # or below m(0) (a relaxed arm) gives the target m(0) whether it counts or not
+            if probe and not law_j <= m0[j]:
+                sure = _critical(c, K[j] - 2.0 * fit[0], D[j]) > m0[j]
+                law[j] = law_j if sure else 0.0
+    if trust > 0.0:
+        top = np.maximum(np.array(law), np.array(ring))
+        floor = _lift(p, est, was <= 0.0, psi, top, np.array(m)).tolist()
     # fall: toward the target by the forgetting factor β (eq. 24), the admittance's steady
     # speed F/(R_d m) changing slowly, and only as far as the estimator sees the arm: times
     # its confidence (the probe's share of the band motion), ~1 on a calm arm, ~0 while
     # another motion (an oscillation) fills the band and the estimate says nothing
-    F = np.abs(wrench)
-    limit = np.where(F > 0.0, p.return_gain * m * m / np.where(F > 0.0, F, 1.0), np.inf)
-    fall = np.minimum((1.0 - p.forgetting_factor) * np.maximum(m - target, 0.0), limit)
-    if p.probe_amplitude > 0.0:
-        fall = fall * conf
-    held = dm - fall
+    beta1 = 1.0 - p.forgetting_factor
+    target, held, want = list(m0), dm, [0.0] * 6  # (held: dm's list, ours to change)
+    for j in range(6):  # np.maximum / np.minimum / np.clip with NaN kept, as conditionals
+        if not mask[j] and floor[j] == 0.0 and m[j] == m0[j] and dm[j] == 0.0:
+            continue  # an inactive DOF at rest: target m(0), nothing falls or rises
+        f, r, x = floor[j], ring[j], law[j]
+        t = f if f >= r or f != f else r
+        t = x if x >= t or x != x else t
+        t = target[j] = m0[j] if t < m0[j] else (m_max[j] if t > m_max[j] else t)
+        mj = m[j]
+        g = mj - t
+        if g > 0.0:  # (else 0 or NaN, which the limit ≥ 0 leaves as it is)
+            F = abs(force[j])
+            limit = rg[j] * mj * mj / F if F > 0.0 else math.inf
+            g = beta1 * g
+            g = g if g <= limit else limit
+        else:
+            g = beta1 * (g if g >= 0.0 or g != g else 0.0)
+        if probe:
+            g = g * conf[j]
+        h = held[j] = dm[j] - g
+        w = t - (m0[j] + h)
+        want[j] = (w if w >= 0.0 or w != w else 0.0) * mask[j]
     # rise: toward the target within eq. (22)'s budget, booked at v_{i+1}; a damping
     # asks nothing of the tank: at most m̄ R_d per tick
-    want = np.maximum(target - (p.m0 + held), 0.0) * p.mask
     if by_damping:
-        held = held + np.minimum(want, p.m_bar)
-    elif want.any():
+        for j in range(6):
+            w, b = want[j], m_bar[j]
+            held[j] += w if w <= b or w != w else b
+    elif any(want):  # (nothing rises on most ticks: the budget's arrays only when one does)
+        mv = state.inertia
         v = reference_velocity if admittance_velocity is None else admittance_velocity
-        weights = want / float(want.sum())
-        v_next = p.mask * (m * v + p.period * wrench) / (m + p.period * state.damping)
+        wa = np.array(want)
+        weights = wa / float(wa.sum())
+        v_next = p.mask * (mv * v + p.period * wrench) / (mv + p.period * state.damping)
         budget = guarded_increment(
-            m, state.previous_inertia, tank_energy, v, p.min_energy, p.x_dot_bound, p.m_bar,
+            mv, state.previous_inertia, tank_energy, v, p.min_energy, p.x_dot_bound, p.m_bar,
             2.0 * p.mask * weights, booking_velocity=v_next,
         )  # fmt: skip
-        held = held + np.minimum(want, budget)
-    new_m = p.m0 + held
-    inertia, previous = (p.m0.copy(), p.m0.copy()) if by_damping else (new_m, m)
-    return ScheduledState(
-        held, inertia, p.damping_ratio * new_m, previous, K, D, conf, target, psi,
-        psi > p.threshold, est, delay,
-    )  # fmt: skip
+        held = (np.array(held) + np.minimum(wa, budget)).tolist()
+    # m = m(0) + Δm, d = R_d m, written out (a comprehension costs more than the arithmetic)
+    h0, h1, h2, h3, h4, h5 = held
+    M0, M1, M2, M3, M4, M5 = m0
+    n0, n1, n2, n3, n4, n5 = M0 + h0, M1 + h1, M2 + h2, M3 + h3, M4 + h4, M5 + h5
+    R0, R1, R2, R3, R4, R5 = ratio
+    d0, d1, d2, d3, d4, d5 = R0 * n0, R1 * n1, R2 * n2, R3 * n3, R4 * n4, R5 * n5
+    if by_damping:
+        out = _frombuffer(bytearray(_pack48(
+            h0, h1, h2, h3, h4, h5, M0, M1, M2, M3, M4, M5, d0, d1, d2, d3, d4, d5,
+            M0, M1, M2, M3, M4, M5, *K, *D, *conf, *target)))  # fmt: skip
+        inertia, previous, rest = out[6:12], out[18:24], out[24:]
+    else:
+        out = _frombuffer(bytearray(_pack42(
+            h0, h1, h2, h3, h4, h5, n0, n1, n2, n3, n4, n5, d0, d1, d2, d3, d4, d5,
+            *K, *D, *conf, *target)))  # fmt: skip
+        inertia, previous, rest = out[6:12], state.inertia, out[18:]
+    return _new_state(ScheduledState, (
+        out[0:6], inertia, out[12:18], previous, rest[0:6], rest[6:12], rest[12:18],
+        rest[18:24], psi, psi > p.threshold, est, delay,
+    ))  # fmt: skip
 
 
 #: rows of the estimator that are its filters (the integrated x, the probe's phase, the
