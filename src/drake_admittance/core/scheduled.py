@@ -47,6 +47,16 @@ fit reads a relaxed 250 N/m arm at 170–340 N/m and sees a stiffening before th
 At 7 Hz it shook the loop's own mode; 13 Hz lies above it and within the position loop's
 bandwidth. ``probe_amplitude`` 0 turns it off.
 
+**A ring: the ring fit.** Where the loop rings, the 20 µm probe drowns (a 2500 N/m arm read
+anywhere between −23 000 and 1 400 N/m), but the ring is itself the strongest excitation in
+the band: least squares of the high-passed force on the high-passed motion alone
+(:func:`ring_fit`, its regressors through the sensor's low-pass and delay, the same memory)
+reads that arm at 2000–2600 N/m. It counts where the band velocity's power is more than
+twice the probe's and the fit explains more of the band force than it leaves. During a
+detection its critical inertia is a target; outside one it holds the present inertia and
+raises it only as far as the probe's fit agrees (a relaxing arm's own force step, which no
+motion explains, can read as a stiff arm).
+
 **The guarantee.** Every increase goes through
 :func:`drake_admittance.core.adapter.guarded_increment` with weights over the DOFs that
 climb, at the velocity the tank books it (``v_{i+1}`` from the wrench this block reads), so no
