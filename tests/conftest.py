@@ -127,6 +127,20 @@ SHORT_RUN = {"fig2": 3.0, "fig2_robust": 3.0, "sensor-faults": 4.0}
 DEFAULT_SHORT_RUN = 2.5
 
 
+@functools.cache
+def benchmark_module(name: str):
+    """``benchmarks/NAME.py`` imported as a module (the benchmarks are scripts, not a
+    package), once per test session."""
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).resolve().parents[1] / "benchmarks" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
 def scenario_run(name: str, duration: float | None = None, adaptation: bool | None = None):
     """The shipped scenario ``name`` (cut to ``duration`` s and with ``controller.adaptation``
     set when given), simulated once per test session and shared by every test that needs

@@ -2,24 +2,15 @@
 
 from __future__ import annotations
 
-import importlib.util
-import pathlib
-
 import numpy as np
 import pytest
+from conftest import benchmark_module
 
 from drake_admittance.scenario import load_scenario
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-
 
 def _module():
-    spec = importlib.util.spec_from_file_location(
-        "fixed_inertia", ROOT / "benchmarks" / "fixed_inertia.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return benchmark_module("fixed_inertia")
 
 
 @pytest.mark.parametrize("m", [4.5, 20.0])

@@ -4,22 +4,17 @@ whose inertia is written by hand, and the verdict's targets at their edges."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import pathlib
 
 import numpy as np
 import pytest
+from conftest import benchmark_module
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
 H = 1e-3
 
 
 def _frozen():
-    spec = importlib.util.spec_from_file_location("frozen", ROOT / "benchmarks" / "frozen.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return benchmark_module("frozen")
 
 
 def _log(tmp_path, onset):

@@ -2,23 +2,17 @@
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import pathlib
 
 import numpy as np
+from conftest import benchmark_module
 
 from drake_admittance.core.human import hand_motion
 from drake_admittance.scenario import load_scenario
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-
 
 def _module():
-    spec = importlib.util.spec_from_file_location("low_band", ROOT / "benchmarks" / "low_band.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return benchmark_module("low_band")
 
 
 def test_the_hand_velocity_is_the_derivative_of_the_hand_motion():
