@@ -680,8 +680,10 @@ def critical_inertia(p: ScheduledParams, K, D) -> np.ndarray:
 def _ring_dof(power: float, lam1: float, Rxx, Rxv, Rvv, rx, rv, rFF):
     """:func:`ring_fit` of one DOF on floats from its six sums: ``(K_r, D_r)``, or None where
     it does not count (``power`` its band power, ``lam1 = 1 − λ``)."""
+    if not (power > 0.0 and lam1 * Rvv > power):  # no excitation (most ticks)
+        return None
     det = Rxx * Rvv - Rxv * Rxv
-    if power > 0.0 and lam1 * Rvv > power and det > 0.0:
+    if det > 0.0:
         K = (Rvv * rx - Rxv * rv) / det
         D = (Rxx * rv - Rxv * rx) / det
         if K * rx + D * rv > 0.5 * rFF:
@@ -694,10 +696,7 @@ def _ring_inertia(c: tuple, band: float, lam1: float, fit) -> float:
     :attr:`ScheduledParams.hot_critical` entry and ring power; ``fit``: its
     :func:`_probe_fit` entry), 0 where the fit does not count (the array code's ``ρ m_c`` at
     ``K = D = 0``, which is 0)."""
-    _, Rxx, Rxv, Rvv, rx, rv, rFF = fit
-    if not (band > 0.0 and lam1 * Rvv > band):  # (no excitation: _ring_dof's None)
-        return 0.0
-    ring = _ring_dof(band, lam1, Rxx, Rxv, Rvv, rx, rv, rFF)
+    ring = _ring_dof(band, lam1, *fit[1:])
     return 0.0 if ring is None else _critical(c, ring[0], ring[1])
 
 
@@ -900,8 +899,8 @@ def scheduled_step(
 
 
 #: rows of the estimator that are its filters (the integrated x, the probe's phase, the
-#: band-passes, the regressors' sensor low-pass); the rows after them are the fit's sums, its
-#: estimate and the schedule's timers
+#: band-passes, the regressors' sensor low-passes: rows 0–27 and 50–51); the others are the
+#: fits' sums, their estimates and the schedule's timers
 _FILTER_ROWS = np.r_[0:28, 50:52]
 
 
